@@ -1,0 +1,13 @@
+# adapters/: everything that touches the world or a file format. One target per adapter so that
+# a program links only what it uses (PCL and OpenCV stay out of what does not need them).
+find_package(nlohmann_json 3.10 REQUIRED)
+add_subdirectory(io)
+if(SURGAUTO_WITH_KNOWLEDGE AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/knowledge/CMakeLists.txt)
+  add_subdirectory(knowledge)
+endif()
+if(SURGAUTO_WITH_ROBOT AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/robot/CMakeLists.txt)
+  add_subdirectory(robot)
+endif()
+if(SURGAUTO_WITH_CAMERA AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/camera/CMakeLists.txt)
+  add_subdirectory(camera)
+endif()

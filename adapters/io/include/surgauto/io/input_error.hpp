@@ -1,0 +1,24 @@
+#pragma once
+// The one error type adapters throw for bad outside input. Its message always starts with the
+// place: "file:line:column: what was expected" (line/column omitted when not known), so the CLI
+// can print it as the single line of its failure.
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+
+namespace surgauto::io {
+
+class InputError : public std::runtime_error {
+ public:
+  InputError(std::string file, int64_t line, int64_t column, const std::string& what);
+  const std::string& file() const noexcept { return file_; }
+  int64_t line() const noexcept { return line_; }      ///< 1-based; 0 when not known
+  int64_t column() const noexcept { return column_; }  ///< 1-based; 0 when not known
+
+ private:
+  std::string file_;
+  int64_t line_;
+  int64_t column_;
+};
+
+}  // namespace surgauto::io

@@ -1,0 +1,12 @@
+#pragma once
+// Compile-time capacities of surgauto::core. Everything sized by these lives in fixed arrays,
+// so nothing called per tick allocates. Raise a capacity here and rebuild if a task needs more.
+
+namespace surgauto::core {
+
+inline constexpr int kDims = 3;         ///< Cartesian dimensions of a DMP (x, y, z)
+inline constexpr int kMaxBasis = 100;   ///< Gaussian basis functions of one forcing term
+inline constexpr int kMaxObstacles = 16;///< superquadric obstacles in one field
+inline constexpr int kMaxActions = 8;   ///< actions of a task (per-action obstacle radii)
+
+}  // namespace surgauto::core

@@ -1,0 +1,37 @@
+#pragma once
+// Status codes shared by every real-time entry point of surgauto::core.
+// Fixed integer values (documented in README.md, "Status codes"): >= 0 normal, < 0 error.
+// New codes are appended; existing values never change.
+#include <cstdint>
+
+namespace surgauto::core {
+
+enum class Status : int32_t {
+  // --- normal (>= 0) -----------------------------------------------------------------------
+  kOk = 0,              ///< stepped; still running
+  kConverged = 1,       ///< the motion reached its goal within tolerance (DMP stop rule)
+  kInsideObstacle = 2,  ///< stepped, but the point is at or inside an obstacle surface (C <= 0);
+                        ///< the repulsive force was clamped and stays finite
+  kHolding = 3,         ///< nothing to do: output holds the last set-point
+  kTaskDone = 4,        ///< the task is complete
+
+  // --- errors (< 0): the output is a defined safe command (hold, open nothing) ---------------
+  kNotConfigured = -1,     ///< configure() was not called or failed
+  kInvalidInput = -2,      ///< NaN/Inf or out-of-range input; rejected, state unchanged
+  kCapacityExceeded = -3,  ///< more basis functions/obstacles/rules than the compile-time capacity
+  kIntegratorFailure = -4, ///< SUNDIALS returned an error
+  kStepLimit = -5,         ///< hard cap on steps reached without converging
+  kNotStarted = -6,        ///< step() before start()
+  kStalePercept = -7,      ///< the latest percept is older than allowed
+  kOutOfWorkspace = -8,    ///< a target or state lies outside the workspace box
+  kVelocityLimit = -9,     ///< the commanded motion exceeds the velocity limit
+  kNoAction = -10,         ///< the rules chose no action (or more than one)
+};
+
+/// True for the normal codes (>= 0).
+constexpr bool is_ok(Status s) noexcept { return static_cast<int32_t>(s) >= 0; }
+
+/// Short stable name of a status code, e.g. "converged". Never null.
+const char* status_name(Status s) noexcept;
+
+}  // namespace surgauto::core

@@ -1,0 +1,26 @@
+#include "surgauto/core/status.hpp"
+
+namespace surgauto::core {
+
+const char* status_name(Status s) noexcept {
+  switch (s) {
+    case Status::kOk: return "ok";
+    case Status::kConverged: return "converged";
+    case Status::kInsideObstacle: return "inside_obstacle";
+    case Status::kHolding: return "holding";
+    case Status::kTaskDone: return "task_done";
+    case Status::kNotConfigured: return "not_configured";
+    case Status::kInvalidInput: return "invalid_input";
+    case Status::kCapacityExceeded: return "capacity_exceeded";
+    case Status::kIntegratorFailure: return "integrator_failure";
+    case Status::kStepLimit: return "step_limit";
+    case Status::kNotStarted: return "not_started";
+    case Status::kStalePercept: return "stale_percept";
+    case Status::kOutOfWorkspace: return "out_of_workspace";
+    case Status::kVelocityLimit: return "velocity_limit";
+    case Status::kNoAction: return "no_action";
+  }
+  return "unknown";
+}
+
+}  // namespace surgauto::core

@@ -1,0 +1,33 @@
+# The surgauto command-line program. Each adapter area adds its subcommands here when enabled.
+find_package(CLI11 2.1 REQUIRED)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+
+add_library(surgauto_harness_lib STATIC
+  src/cli_common.cpp
+  src/cmd_motion.cpp
+)
+target_include_directories(surgauto_harness_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(surgauto_harness_lib PUBLIC surgauto::core surgauto::io CLI11::CLI11
+  opencv_core opencv_imgproc opencv_imgcodecs PRIVATE surgauto_warnings)
+
+add_executable(surgauto src/main.cpp)
+target_link_libraries(surgauto PRIVATE surgauto_harness_lib surgauto_warnings)
+
+# Optional areas: each brings its own cmd_<area>.cpp and a SURGAUTO_HAVE_<AREA> definition.
+if(TARGET surgauto_knowledge)
+  target_sources(surgauto_harness_lib PRIVATE src/cmd_rules.cpp)
+  target_link_libraries(surgauto_harness_lib PUBLIC surgauto::knowledge)
+  target_compile_definitions(surgauto_harness_lib PUBLIC SURGAUTO_HAVE_KNOWLEDGE=1)
+endif()
+if(TARGET surgauto_robot)
+  target_sources(surgauto_harness_lib PRIVATE src/cmd_robot.cpp)
+  target_link_libraries(surgauto_harness_lib PUBLIC surgauto::robot)
+  target_compile_definitions(surgauto_harness_lib PUBLIC SURGAUTO_HAVE_ROBOT=1)
+endif()
+if(TARGET surgauto_camera)
+  target_sources(surgauto_harness_lib PRIVATE src/cmd_camera.cpp)
+  target_link_libraries(surgauto_harness_lib PUBLIC surgauto::camera)
+  target_compile_definitions(surgauto_harness_lib PUBLIC SURGAUTO_HAVE_CAMERA=1)
+endif()
+
+install(TARGETS surgauto RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
