@@ -2,6 +2,7 @@
 # a program links only what it uses (PCL and OpenCV stay out of what does not need them).
 find_package(nlohmann_json 3.10 REQUIRED)
 add_subdirectory(io)
+add_subdirectory(scene)
 if(SURGAUTO_WITH_KNOWLEDGE AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/knowledge/CMakeLists.txt)
   add_subdirectory(knowledge)
 endif()

@@ -1,0 +1,72 @@
+#pragma once
+// The peg-and-ring board as the adapters see it: table, pegs, rings, camera. Read from the
+// `board:` part of a scenario or scene YAML file (format in README.md, "Scene files").
+// Frame: the robot base frame (x forward, y left, z up), metres, radians.
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+namespace surgauto::scene {
+
+/// Ring and peg colours known to the task. Index order is stable (used in fixtures).
+enum class Colour : int { kRed = 0, kGreen = 1, kBlue = 2, kYellow = 3 };
+inline constexpr int kColourCount = 4;
+const char* colour_name(Colour c) noexcept;               ///< "red", "green", ...
+std::optional<Colour> colour_from_name(const std::string& name);
+/// Nominal sRGB of each colour as painted on the simulated objects (0..255).
+std::array<unsigned char, 3> colour_rgb(Colour c) noexcept;
+
+struct Peg {
+  Colour colour = Colour::kRed;
+  Eigen::Vector3d base = Eigen::Vector3d::Zero();  ///< centre of the peg's foot on the table
+  double radius = 0.006;                           ///< m
+  double height = 0.08;                            ///< m
+};
+
+struct Ring {
+  Colour colour = Colour::kRed;
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();  ///< centre of the torus
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();   ///< unit axis (lying flat: +z)
+  double major_radius = 0.03;                        ///< centre of torus to centre of tube, m
+  double minor_radius = 0.006;                       ///< tube radius, m
+};
+
+struct CameraModel {
+  int width = 640;
+  int height = 480;
+  double fx = 615.0, fy = 615.0, cx = 320.0, cy = 240.0;
+  /// Pose of the camera in the base frame; the camera looks along its +z, image x right, y down.
+  Eigen::Isometry3d base_from_camera = Eigen::Isometry3d::Identity();
+};
+
+struct Board {
+  double table_height = 0.0;  ///< z of the board surface, m
+  /// Workspace box (base frame) within which rings and goals must lie.
+  Eigen::Vector3d workspace_min{0.25, -0.35, -0.01};
+  Eigen::Vector3d workspace_max{0.75, 0.35, 0.45};
+  std::vector<Peg> pegs;
+  std::vector<Ring> rings;
+  CameraModel camera;
+};
+
+/// Camera pose from an eye point looking at a target, image "up" as close to `up` as possible.
+Eigen::Isometry3d look_at(const Eigen::Vector3d& eye, const Eigen::Vector3d& target,
+                          const Eigen::Vector3d& up = Eigen::Vector3d::UnitZ());
+
+/// The paper's layout (Fig. 5): red ring with its peg to the side, blue with its peg far on the
+/// diagonal, green with its peg in front; camera looking down at the board from the far side.
+Board paper_board();
+
+/// Reads a board from a YAML file: either a file whose top level is the board, or one with a
+/// `board:` key (a scenario). Unknown keys, wrong types, non-finite or impossible values throw
+/// io::InputError naming the file, line and key.
+Board load_board(const std::string& path);
+
+/// Parses a board from YAML text (`name` is used in error messages).
+Board parse_board(const std::string& yaml_text, const std::string& name);
+
+}  // namespace surgauto::scene

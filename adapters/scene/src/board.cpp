@@ -1,0 +1,233 @@
+#include "surgauto/scene/board.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <yaml-cpp/yaml.h>
+
+#include "surgauto/io/input_error.hpp"
+
+namespace surgauto::scene {
+
+const char* colour_name(Colour c) noexcept {
+  switch (c) {
+    case Colour::kRed: return "red";
+    case Colour::kGreen: return "green";
+    case Colour::kBlue: return "blue";
+    case Colour::kYellow: return "yellow";
+  }
+  return "unknown";
+}
+
+std::optional<Colour> colour_from_name(const std::string& name) {
+  for (int i = 0; i < kColourCount; ++i)
+    if (name == colour_name(static_cast<Colour>(i))) return static_cast<Colour>(i);
+  return std::nullopt;
+}
+
+std::array<unsigned char, 3> colour_rgb(Colour c) noexcept {
+  switch (c) {
+    case Colour::kRed: return {200, 30, 35};
+    case Colour::kGreen: return {30, 160, 60};
+    case Colour::kBlue: return {30, 70, 200};
+    case Colour::kYellow: return {220, 200, 30};
+  }
+  return {128, 128, 128};
+}
+
+Eigen::Isometry3d look_at(const Eigen::Vector3d& eye, const Eigen::Vector3d& target,
+                          const Eigen::Vector3d& up) {
+  const Eigen::Vector3d z = (target - eye).normalized();  // optical axis
+  Eigen::Vector3d x = z.cross(up);                         // image right
+  if (x.norm() < 1e-9) x = z.cross(Eigen::Vector3d::UnitX());
+  x.normalize();
+  const Eigen::Vector3d y = z.cross(x);  // image down
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear().col(0) = x;
+  pose.linear().col(1) = y;
+  pose.linear().col(2) = z;
+  pose.translation() = eye;
+  return pose;
+}
+
+Board paper_board() {
+  Board b;
+  // Rings in a row in front of the robot; pegs: red to the side of its ring, blue far on the
+  // diagonal, green in front (further from the robot along x).
+  Ring red, green, blue;
+  red.colour = Colour::kRed;
+  red.centre = {0.42, 0.12, 0.006};
+  blue.colour = Colour::kBlue;
+  blue.centre = {0.42, 0.0, 0.006};
+  green.colour = Colour::kGreen;
+  green.centre = {0.42, -0.12, 0.006};
+  b.rings = {red, blue, green};
+  Peg pr, pb, pg;
+  pr.colour = Colour::kRed;
+  pr.base = {0.42, 0.25, 0.0};
+  pb.colour = Colour::kBlue;
+  pb.base = {0.62, -0.22, 0.0};
+  pg.colour = Colour::kGreen;
+  pg.base = {0.60, -0.12, 0.0};
+  b.pegs = {pr, pb, pg};
+  b.camera.base_from_camera = look_at({0.95, 0.0, 0.55}, {0.5, 0.0, 0.0});
+  return b;
+}
+
+namespace {
+
+struct Ctx {
+  const std::string& file;
+  [[noreturn]] void fail(const YAML::Node& n, const std::string& what) const {
+    const auto m = n.Mark();
+    throw io::InputError(file, m.line >= 0 ? m.line + 1 : 0, m.column >= 0 ? m.column + 1 : 0, what);
+  }
+  void keys(const YAML::Node& map, const std::string& where, std::set<std::string> allowed) const {
+    if (!map.IsMap()) fail(map, where + ": expected a mapping");
+    for (const auto& kv : map) {
+      const std::string k = kv.first.as<std::string>();
+      if (!allowed.count(k)) {
+        std::string list;
+        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+        fail(kv.first, where + ": unknown key '" + k + "' (expected one of: " + list + ")");
+      }
+    }
+  }
+  double number(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsScalar()) fail(n, key + ": expected a number");
+    double v = 0;
+    try {
+      v = n.as<double>();
+    } catch (const YAML::Exception&) {
+      fail(n, key + ": '" + n.Scalar() + "' is not a number");
+    }
+    if (!std::isfinite(v)) fail(n, key + ": must be finite, got '" + n.Scalar() + "'");
+    return v;
+  }
+  double positive(const YAML::Node& n, const std::string& key) const {
+    const double v = number(n, key);
+    if (!(v > 0)) fail(n, key + ": must be > 0, got " + n.Scalar());
+    return v;
+  }
+  Eigen::Vector3d vec(const YAML::Node& n, const std::string& key, bool allow2, double z_default) const {
+    if (!n.IsSequence() || !(n.size() == 3 || (allow2 && n.size() == 2)))
+      fail(n, key + (allow2 ? ": expected [x, y] or [x, y, z]" : ": expected [x, y, z]"));
+    Eigen::Vector3d v(number(n[0], key), number(n[1], key), n.size() == 3 ? number(n[2], key) : z_default);
+    return v;
+  }
+  Colour colour(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsScalar()) fail(n, key + ": expected a colour name");
+    const auto c = colour_from_name(n.Scalar());
+    if (!c) fail(n, key + ": unknown colour '" + n.Scalar() + "' (expected red, green, blue or yellow)");
+    return *c;
+  }
+};
+
+Board parse_node(const YAML::Node& root, const Ctx& ctx) {
+  Board b;
+  b.pegs.clear();
+  b.rings.clear();
+  ctx.keys(root, "board", {"table_height", "workspace", "pegs", "rings", "camera"});
+  if (root["table_height"]) b.table_height = ctx.number(root["table_height"], "table_height");
+  if (const auto ws = root["workspace"]) {
+    ctx.keys(ws, "workspace", {"min", "max"});
+    if (!ws["min"] || !ws["max"]) ctx.fail(ws, "workspace: needs both min and max");
+    b.workspace_min = ctx.vec(ws["min"], "workspace.min", false, 0);
+    b.workspace_max = ctx.vec(ws["max"], "workspace.max", false, 0);
+    if (!(b.workspace_min.array() < b.workspace_max.array()).all())
+      ctx.fail(ws, "workspace: min must be below max on every axis");
+  }
+  const auto pegs = root["pegs"];
+  if (pegs) {
+    if (!pegs.IsSequence()) ctx.fail(pegs, "pegs: expected a list");
+    for (const auto& p : pegs) {
+      ctx.keys(p, "peg", {"colour", "base", "radius", "height"});
+      Peg peg;
+      if (!p["colour"] || !p["base"]) ctx.fail(p, "peg: needs colour and base");
+      peg.colour = ctx.colour(p["colour"], "peg.colour");
+      peg.base = ctx.vec(p["base"], "peg.base", true, b.table_height);
+      if (p["radius"]) peg.radius = ctx.positive(p["radius"], "peg.radius");
+      if (p["height"]) peg.height = ctx.positive(p["height"], "peg.height");
+      for (const auto& q : b.pegs)
+        if (q.colour == peg.colour) ctx.fail(p, std::string("peg: a second ") + colour_name(peg.colour) + " peg");
+      b.pegs.push_back(peg);
+    }
+  }
+  const auto rings = root["rings"];
+  if (rings) {
+    if (!rings.IsSequence()) ctx.fail(rings, "rings: expected a list");
+    for (const auto& r : rings) {
+      ctx.keys(r, "ring", {"colour", "centre", "axis", "major_radius", "minor_radius"});
+      Ring ring;
+      if (!r["colour"] || !r["centre"]) ctx.fail(r, "ring: needs colour and centre");
+      ring.colour = ctx.colour(r["colour"], "ring.colour");
+      if (r["major_radius"]) ring.major_radius = ctx.positive(r["major_radius"], "ring.major_radius");
+      if (r["minor_radius"]) ring.minor_radius = ctx.positive(r["minor_radius"], "ring.minor_radius");
+      if (ring.minor_radius >= ring.major_radius) ctx.fail(r, "ring: minor_radius must be below major_radius");
+      ring.centre = ctx.vec(r["centre"], "ring.centre", true, b.table_height + ring.minor_radius);
+      if (r["axis"]) {
+        ring.axis = ctx.vec(r["axis"], "ring.axis", false, 0);
+        if (ring.axis.norm() < 1e-9) ctx.fail(r["axis"], "ring.axis: must not be zero");
+        ring.axis.normalize();
+      }
+      for (const auto& q : b.rings)
+        if (q.colour == ring.colour) ctx.fail(r, std::string("ring: a second ") + colour_name(ring.colour) + " ring");
+      b.rings.push_back(ring);
+    }
+  }
+  if (const auto cam = root["camera"]) {
+    ctx.keys(cam, "camera", {"width", "height", "fx", "fy", "cx", "cy", "eye", "target"});
+    auto& c = b.camera;
+    if (cam["width"]) c.width = static_cast<int>(ctx.positive(cam["width"], "camera.width"));
+    if (cam["height"]) c.height = static_cast<int>(ctx.positive(cam["height"], "camera.height"));
+    if (c.width > 8192 || c.height > 8192) ctx.fail(cam, "camera: width and height must be at most 8192");
+    // Intrinsics scale with resolution unless given.
+    const double scale = c.width / 640.0;
+    c.fx = c.fy = 615.0 * scale;
+    c.cx = c.width / 2.0;
+    c.cy = c.height / 2.0;
+    if (cam["fx"]) c.fx = ctx.positive(cam["fx"], "camera.fx");
+    if (cam["fy"]) c.fy = ctx.positive(cam["fy"], "camera.fy");
+    if (cam["cx"]) c.cx = ctx.number(cam["cx"], "camera.cx");
+    if (cam["cy"]) c.cy = ctx.number(cam["cy"], "camera.cy");
+    if (cam["eye"] || cam["target"]) {
+      if (!cam["eye"] || !cam["target"]) ctx.fail(cam, "camera: eye and target go together");
+      const auto eye = ctx.vec(cam["eye"], "camera.eye", false, 0);
+      const auto target = ctx.vec(cam["target"], "camera.target", false, 0);
+      if ((target - eye).norm() < 1e-6) ctx.fail(cam, "camera: eye and target coincide");
+      c.base_from_camera = look_at(eye, target);
+    } else {
+      c.base_from_camera = paper_board().camera.base_from_camera;
+    }
+  } else {
+    b.camera.base_from_camera = paper_board().camera.base_from_camera;
+  }
+  return b;
+}
+
+}  // namespace
+
+Board parse_board(const std::string& yaml_text, const std::string& name) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::ParserException& e) {
+    throw io::InputError(name, e.mark.line + 1, e.mark.column + 1, "YAML syntax: " + e.msg);
+  }
+  const Ctx ctx{name};
+  if (!root.IsMap()) ctx.fail(root, "expected a mapping at the top level");
+  if (root["board"]) return parse_node(root["board"], ctx);
+  return parse_node(root, ctx);
+}
+
+Board load_board(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw io::InputError(path, 0, 0, "cannot open file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse_board(ss.str(), path);
+}
+
+}  // namespace surgauto::scene
