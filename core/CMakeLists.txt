@@ -1,6 +1,8 @@
 # surgauto::core: pure, allocation-free per tick, deterministic. Eigen + SUNDIALS + std only.
 add_library(surgauto_core
   src/status.cpp
+  src/rules_facts.cpp
+  src/rules_engine.cpp
 )
 add_library(surgauto::core ALIAS surgauto_core)
 set_target_properties(surgauto_core PROPERTIES EXPORT_NAME core OUTPUT_NAME surgauto_core)

@@ -9,6 +9,7 @@ const char* status_name(Status s) noexcept {
     case Status::kInsideObstacle: return "inside_obstacle";
     case Status::kHolding: return "holding";
     case Status::kTaskDone: return "task_done";
+    case Status::kActionKept: return "action_kept";
     case Status::kNotConfigured: return "not_configured";
     case Status::kInvalidInput: return "invalid_input";
     case Status::kCapacityExceeded: return "capacity_exceeded";
@@ -19,6 +20,9 @@ const char* status_name(Status s) noexcept {
     case Status::kOutOfWorkspace: return "out_of_workspace";
     case Status::kVelocityLimit: return "velocity_limit";
     case Status::kNoAction: return "no_action";
+    case Status::kRuleTableInvalid: return "rule_table_invalid";
+    case Status::kRuleConflict: return "rule_conflict";
+    case Status::kFactsOutOfTable: return "facts_out_of_table";
   }
   return "unknown";
 }

@@ -14,6 +14,7 @@ enum class Status : int32_t {
                         ///< the repulsive force was clamped and stays finite
   kHolding = 3,         ///< nothing to do: output holds the last set-point
   kTaskDone = 4,        ///< the task is complete
+  kActionKept = 20,     ///< rules: no action rule fired; the current action and target continue
 
   // --- errors (< 0): the output is a defined safe command (hold, open nothing) ---------------
   kNotConfigured = -1,     ///< configure() was not called or failed
@@ -26,6 +27,9 @@ enum class Status : int32_t {
   kOutOfWorkspace = -8,    ///< a target or state lies outside the workspace box
   kVelocityLimit = -9,     ///< the commanded motion exceeds the velocity limit
   kNoAction = -10,         ///< the rules chose no action (or more than one)
+  kRuleTableInvalid = -20,  ///< rules: the compiled rule table fails validation
+  kRuleConflict = -21,      ///< rules: two rules of equal priority chose different decisions
+  kFactsOutOfTable = -22,   ///< rules: ring count or target ring does not fit the table
 };
 
 /// True for the normal codes (>= 0).

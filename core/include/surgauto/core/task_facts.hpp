@@ -1,0 +1,84 @@
+#pragma once
+// The facts of one control tick, computed from a plain observation by small pure predicates
+// with named thresholds. The fact indices below are the observation vocabulary that an ontology
+// maps its properties onto (annotation surgauto:observedAs, see docs/knowledge.md); indices from
+// kFirstDerivedFact on are left to facts that rules derive (the loader allocates them).
+#include <array>
+#include <cstdint>
+
+#include "surgauto/core/capacity.hpp"
+#include "surgauto/core/fact_set.hpp"
+#include "surgauto/core/status.hpp"
+#include "surgauto/core/task_action.hpp"
+#include "surgauto/core/types.hpp"
+
+namespace surgauto::core {
+
+/// Fixed indices of the observed facts. Per-ring facts occupy kMaxRings consecutive indices
+/// (ring i at base + i), the current action kMaxActions (action a at kFactCurrentAction + a).
+enum FactIndex : int {
+  kFactEeAtStart = 0,        ///< end effector within start_tolerance of the start position
+  kFactGripperOpen = 1,      ///< gripper width >= open_width
+  kFactGripperHoldsRing = 2, ///< ring_width_min <= gripper width < open_width
+  kFactGripperMoving = 3,    ///< the gripper fingers are still moving
+  kFactTrackingValid = 4,    ///< perception tracks the ring at the gripper
+  kFactAllRingsPlaced = 5,   ///< every ring of the task sits on its peg
+  kFactRingOnPeg = 8,        ///< + ring: that ring sits on its own peg
+  kFactNextRing = kFactRingOnPeg + kMaxRings,  ///< + ring: first ring of the sequence off its peg
+  kFactTargetRing = kFactNextRing + kMaxRings, ///< + ring: the controller's current target ring
+  kFactCurrentAction = kFactTargetRing + kMaxRings,  ///< + action index: the current action
+  kFirstDerivedFact = kFactCurrentAction + kMaxActions,
+};
+static_assert(kFirstDerivedFact < kMaxFacts, "no room left for derived facts");
+
+/// Named thresholds of the fact predicates (SI units). Defaults fit the Panda hand (0-80 mm
+/// opening) and the training rings (tube about 8 mm thick, gripped across the tube).
+struct FactThresholds {
+  double start_tolerance = 0.005;  ///< m: end effector "at the start configuration"
+  double open_width = 0.070;       ///< m: fingers at least this far apart count as open
+  double ring_width_min = 0.004;   ///< m: closed on less than this means closed on nothing
+};
+
+/// What the controller knows at one tick, before any rule runs.
+struct TaskObservation {
+  Vec3 ee_position = Vec3::Zero();     ///< end-effector position, base frame, m
+  Vec3 start_position = Vec3::Zero();  ///< the standard start position, base frame, m
+  double gripper_width = 0.0;          ///< m, distance between the fingers
+  bool gripper_moving = false;         ///< fingers still moving (a grasp or release under way)
+  bool tracking_valid = false;         ///< perception tracks the ring at the gripper
+  int32_t ring_count = 0;              ///< rings of the task, 1..kMaxRings
+  std::array<bool, kMaxRings> ring_on_peg{};   ///< per ring index: sits on its own peg
+  std::array<int8_t, kMaxRings> sequence{};    ///< ring indices in the order perception reported
+  TaskAction current_action = TaskAction::kMoveToStart;
+  int8_t target_ring = -1;             ///< the controller's current target ring, -1 for none
+};
+
+/// The facts of one tick plus the two numbers the engine keeps when no rule decides.
+struct TaskFacts {
+  FactSet bits;
+  TaskAction current_action = TaskAction::kMoveToStart;
+  int8_t target_ring = -1;
+  int8_t ring_count = 0;
+};
+
+// --- the predicates (pure, noexcept; real-time safe: no allocation, no I/O, no throw) ---------
+
+/// End effector within `t.start_tolerance` (Euclidean) of the start position.
+bool ee_at_start(const TaskObservation& o, const FactThresholds& t) noexcept;
+/// Fingers at least `t.open_width` apart.
+bool gripper_open(const TaskObservation& o, const FactThresholds& t) noexcept;
+/// Fingers stopped between `t.ring_width_min` and `t.open_width`: closed on a ring.
+bool gripper_holds_ring(const TaskObservation& o, const FactThresholds& t) noexcept;
+/// The first ring of the perceived sequence that is not on its peg, or -1 when all are placed.
+int next_ring(const TaskObservation& o) noexcept;
+
+/// Checks an observation: finite numbers, ring_count in range, sequence a permutation of the
+/// rings, current action valid, target ring in range (and present when the current action is
+/// MoveAndGrasp or CarryAndLeave). Real-time safe.
+Status validate(const TaskObservation& o) noexcept;
+
+/// Computes every observed fact of the tick. On an invalid observation returns the error of
+/// validate() and leaves `out` with no facts. Real-time safe: no allocation, no I/O, no throw.
+Status compute_facts(const TaskObservation& o, const FactThresholds& t, TaskFacts& out) noexcept;
+
+}  // namespace surgauto::core

@@ -1,0 +1,103 @@
+// The rule engine (rules.hpp) and the rule-table check (rule_table.hpp).
+#include "surgauto/core/rules.hpp"
+
+namespace surgauto::core {
+
+namespace {
+
+bool facts_in(const FactSet& s, int fact_count) noexcept {
+  for (int i = fact_count; i < kMaxFacts; ++i)
+    if (s.test(i)) return false;
+  return true;
+}
+
+}  // namespace
+
+Status validate(const RuleTable& t) noexcept {
+  if (t.rule_count < 0 || t.rule_count > kMaxRules) return Status::kRuleTableInvalid;
+  if (t.fact_count < kFirstDerivedFact || t.fact_count > kMaxFacts) return Status::kRuleTableInvalid;
+  if (t.ring_count < 1 || t.ring_count > kMaxRings) return Status::kRuleTableInvalid;
+  for (int r = 0; r < t.ring_count; ++r)
+    if (t.ring_peg[static_cast<std::size_t>(r)] < 0 || t.ring_peg[static_cast<std::size_t>(r)] >= kMaxPegs)
+      return Status::kRuleTableInvalid;
+  FactSet derived_so_far;
+  FactSet derived_anywhere;
+  for (int i = 0; i < t.rule_count; ++i) derived_anywhere |= t.rules[static_cast<std::size_t>(i)].derive;
+  for (int i = 0; i < t.rule_count; ++i) {
+    const CompiledRule& r = t.rules[static_cast<std::size_t>(i)];
+    if (r.action < -1 || r.action >= kTaskActionCount) return Status::kRuleTableInvalid;
+    if (r.target_ring < -1 || r.target_ring >= t.ring_count) return Status::kRuleTableInvalid;
+    if (r.target_ring >= 0 && r.action < 0) return Status::kRuleTableInvalid;
+    if (!facts_in(r.require, t.fact_count) || !facts_in(r.forbid, t.fact_count) ||
+        !facts_in(r.derive, t.fact_count))
+      return Status::kRuleTableInvalid;
+    for (int f = 0; f < kFirstDerivedFact; ++f)
+      if (r.derive.test(f)) return Status::kRuleTableInvalid;  // rules never overwrite observations
+    // Order: a derived fact a rule needs must come from an earlier rule.
+    for (int f = kFirstDerivedFact; f < t.fact_count; ++f)
+      if ((r.require.test(f) || r.forbid.test(f)) && derived_anywhere.test(f) && !derived_so_far.test(f))
+        return Status::kRuleTableInvalid;
+    derived_so_far |= r.derive;
+  }
+  return Status::kOk;
+}
+
+Status RuleEngine::configure(const RuleTable& table) noexcept {
+  configured_ = false;
+  const Status s = validate(table);
+  if (!is_ok(s)) return s;
+  table_ = table;
+  configured_ = true;
+  return Status::kOk;
+}
+
+Decision RuleEngine::evaluate(const TaskFacts& facts) const noexcept {
+  Decision d;
+  d.action = is_valid(facts.current_action) ? facts.current_action : TaskAction::kMoveToStart;
+  d.target_ring = facts.target_ring;
+  d.facts = facts.bits;
+  const auto keep = [&](Status s) noexcept {
+    d.decided_by = -1;
+    d.target_peg = (d.target_ring >= 0 && d.target_ring < table_.ring_count)
+                       ? table_.ring_peg[static_cast<std::size_t>(d.target_ring)] : int8_t{-1};
+    d.open_gripper = table_.opens_gripper[static_cast<std::size_t>(d.action)];
+    d.status = s;
+    return d;
+  };
+  if (!configured_) return keep(Status::kNotConfigured);
+  if (!is_valid(facts.current_action) || facts.ring_count != table_.ring_count ||
+      facts.target_ring < -1 || facts.target_ring >= table_.ring_count) {
+    d.target_ring = -1;
+    return keep(Status::kFactsOutOfTable);
+  }
+
+  FactSet f = facts.bits;
+  int best = -1;
+  bool tie = false;
+  for (int i = 0; i < table_.rule_count; ++i) {
+    const CompiledRule& r = table_.rules[static_cast<std::size_t>(i)];
+    if (!f.contains_all(r.require) || !f.disjoint(r.forbid)) continue;
+    f |= r.derive;
+    d.fired[static_cast<std::size_t>(d.fired_count++)] = static_cast<uint8_t>(i);
+    if (r.action < 0) continue;
+    if (best < 0 || r.priority > table_.rules[static_cast<std::size_t>(best)].priority) {
+      best = i;
+      tie = false;
+    } else if (r.priority == table_.rules[static_cast<std::size_t>(best)].priority) {
+      const CompiledRule& b = table_.rules[static_cast<std::size_t>(best)];
+      if (b.action != r.action || b.target_ring != r.target_ring) tie = true;
+    }
+  }
+  d.facts = f;
+  if (tie) return keep(Status::kRuleConflict);
+  if (best < 0) return keep(Status::kActionKept);
+  const CompiledRule& b = table_.rules[static_cast<std::size_t>(best)];
+  d.action = static_cast<TaskAction>(b.action);
+  if (b.target_ring >= 0) d.target_ring = b.target_ring;
+  const Decision kept = keep(Status::kOk);
+  Decision out = kept;
+  out.decided_by = static_cast<int16_t>(best);
+  return out;
+}
+
+}  // namespace surgauto::core

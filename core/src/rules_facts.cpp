@@ -1,0 +1,72 @@
+// The fact predicates of one tick (task_facts.hpp). Pure functions, no allocation.
+#include "surgauto/core/task_facts.hpp"
+
+namespace surgauto::core {
+
+bool ee_at_start(const TaskObservation& o, const FactThresholds& t) noexcept {
+  return (o.ee_position - o.start_position).norm() <= t.start_tolerance;
+}
+
+bool gripper_open(const TaskObservation& o, const FactThresholds& t) noexcept {
+  return o.gripper_width >= t.open_width;
+}
+
+bool gripper_holds_ring(const TaskObservation& o, const FactThresholds& t) noexcept {
+  return o.gripper_width >= t.ring_width_min && o.gripper_width < t.open_width;
+}
+
+int next_ring(const TaskObservation& o) noexcept {
+  for (int i = 0; i < o.ring_count && i < kMaxRings; ++i) {
+    const int r = o.sequence[static_cast<std::size_t>(i)];
+    if (r >= 0 && r < o.ring_count && !o.ring_on_peg[static_cast<std::size_t>(r)]) return r;
+  }
+  return -1;
+}
+
+Status validate(const TaskObservation& o) noexcept {
+  if (!all_finite(o.ee_position) || !all_finite(o.start_position) || !is_finite(o.gripper_width))
+    return Status::kInvalidInput;
+  if (o.gripper_width < 0.0) return Status::kInvalidInput;
+  if (o.ring_count < 1 || o.ring_count > kMaxRings) return Status::kInvalidInput;
+  if (!is_valid(o.current_action)) return Status::kInvalidInput;
+  std::array<bool, kMaxRings> seen{};
+  for (int i = 0; i < o.ring_count; ++i) {
+    const int r = o.sequence[static_cast<std::size_t>(i)];
+    if (r < 0 || r >= o.ring_count || seen[static_cast<std::size_t>(r)]) return Status::kInvalidInput;
+    seen[static_cast<std::size_t>(r)] = true;
+  }
+  if (o.target_ring < -1 || o.target_ring >= o.ring_count) return Status::kInvalidInput;
+  const bool needs_target = o.current_action == TaskAction::kMoveAndGrasp ||
+                            o.current_action == TaskAction::kCarryAndLeave;
+  if (needs_target && o.target_ring < 0) return Status::kInvalidInput;
+  return Status::kOk;
+}
+
+Status compute_facts(const TaskObservation& o, const FactThresholds& t, TaskFacts& out) noexcept {
+  out = TaskFacts{};
+  const Status s = validate(o);
+  if (!is_ok(s)) return s;
+  FactSet& f = out.bits;
+  f.set(kFactEeAtStart, ee_at_start(o, t));
+  f.set(kFactGripperOpen, gripper_open(o, t));
+  f.set(kFactGripperHoldsRing, gripper_holds_ring(o, t));
+  f.set(kFactGripperMoving, o.gripper_moving);
+  f.set(kFactTrackingValid, o.tracking_valid);
+  bool all_placed = true;
+  for (int r = 0; r < o.ring_count; ++r) {
+    const bool on = o.ring_on_peg[static_cast<std::size_t>(r)];
+    f.set(kFactRingOnPeg + r, on);
+    all_placed = all_placed && on;
+  }
+  f.set(kFactAllRingsPlaced, all_placed);
+  const int next = next_ring(o);
+  if (next >= 0) f.set(kFactNextRing + next);
+  if (o.target_ring >= 0) f.set(kFactTargetRing + o.target_ring);
+  f.set(kFactCurrentAction + static_cast<int>(o.current_action));
+  out.current_action = o.current_action;
+  out.target_ring = o.target_ring;
+  out.ring_count = static_cast<int8_t>(o.ring_count);
+  return Status::kOk;
+}
+
+}  // namespace surgauto::core
