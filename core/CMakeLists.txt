@@ -3,6 +3,12 @@ add_library(surgauto_core
   src/status.cpp
   src/rules_facts.cpp
   src/rules_engine.cpp
+  src/forcing_term.cpp
+  src/superquadric.cpp
+  src/obstacle_field.cpp
+  src/dmp_model.cpp
+  src/dmp_learning.cpp
+  src/dmp_rollout.cpp
 )
 add_library(surgauto::core ALIAS surgauto_core)
 set_target_properties(surgauto_core PROPERTIES EXPORT_NAME core OUTPUT_NAME surgauto_core)

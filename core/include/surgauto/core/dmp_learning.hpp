@@ -1,0 +1,42 @@
+#pragma once
+// Learning a DMP's forcing term from one or many demonstrations of one gesture (set-up: may
+// allocate). How demonstrations of different start, goal and duration are brought together:
+//  1. each demonstration i gets its own tau_i = duration, x0_i = first sample, g_i = last sample,
+//     and its own phase s(t) = exp(-alpha (t - t_0) / tau_i), so time is normalised by phase;
+//  2. velocities and accelerations by second-order finite differences on its own time grid
+//     (non-uniform grids allowed), giving the desired forcing term (eq. 1a solved for f)
+//       f_i(t) = (tau_i^2 x'' + D tau_i x') / K - (g_i - x) + (g_i - x0_i) s;
+//  3. with kSimilarity, f_i is mapped into the canonical frame by S_i^-1 (see dmp_model.hpp);
+//  4. one weighted least-squares fit over all samples of all demonstrations, each demonstration
+//     weighted equally (its samples by 1 / its sample count), with a tiny ridge (1e-10 of the
+//     mean diagonal) for basis functions the samples barely reach.
+// The result is one DMP whose shape is the least-squares compromise of all demonstrations, not a
+// fit to the last one.
+#include <cstdint>
+#include <span>
+
+#include "surgauto/core/dmp_model.hpp"
+
+namespace surgauto::core {
+
+/// A view of one demonstration: `samples` times t[k] (seconds, strictly increasing) and
+/// positions x[3k .. 3k+2] (metres). The data stays with the caller.
+struct DemonstrationView {
+  const double* t = nullptr;
+  const double* x = nullptr;
+  int samples = 0;
+};
+
+struct LearnReport {
+  int bad_demo = -1;    ///< on kInvalidInput: which demonstration
+  int bad_sample = -1;  ///< and which sample (-1: the demonstration as a whole)
+  const char* reason = "";  ///< static text: what was wrong
+  double fit_rms = 0;   ///< RMS residual of the forcing-term fit (canonical units)
+};
+
+/// Learns model.weights (and the mean start/goal/duration, reference direction) from demos.
+/// model must be configured. Errors: kInvalidInput (fewer than 2 samples, non-finite value,
+/// time not strictly increasing, zero duration) with the place in *report; kNotConfigured.
+Status learn(DmpModel& model, std::span<const DemonstrationView> demos, LearnReport* report = nullptr);
+
+}  // namespace surgauto::core

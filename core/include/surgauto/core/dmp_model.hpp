@@ -1,0 +1,64 @@
+#pragma once
+// A learned Dynamic Movement Primitive of the paper's form (Park/Hoffmann 2009, paper eq. 1-2):
+//   tau v' = K (g - x) - D v - K (g - x0) s + K f(s) + phi(x, v)
+//   tau x' = v
+//   tau s' = -alpha s
+// K diagonal, D = 2 sqrt(K) (critically damped), f the normalised Gaussian RBF forcing term.
+//
+// Spatial invariance (Invariance::kSimilarity, the default): the forcing term is learned and
+// stored in a canonical frame in which the movement goes from 0 to the unit reference direction
+// e; a rollout from x0 to g maps it through S = |g - x0| R(e -> (g - x0)/|g - x0|), R the
+// minimal rotation. Because K is isotropic, the DMP is then equivariant: a demonstration
+// replayed with its own start and goal is reproduced, and demonstrations with different starts,
+// goals and durations share one shape. Invariance::kNone keeps f in world coordinates.
+#include <cstdint>
+
+#include "surgauto/core/capacity.hpp"
+#include "surgauto/core/forcing_term.hpp"
+#include "surgauto/core/status.hpp"
+#include "surgauto/core/types.hpp"
+
+namespace surgauto::core {
+
+enum class Invariance : int32_t { kNone = 0, kSimilarity = 1 };
+
+struct DmpParams {
+  double alpha = 3.0;                   ///< canonical system decay (paper: 3)
+  Vec3 stiffness = Vec3::Constant(1050.0);  ///< diagonal of K (paper: 1050)
+  double tolerance = 0.05;              ///< stop when |x - g| <= tolerance |g - x0| (paper: 5 %)
+  int basis_count = 50;                 ///< Gaussian basis functions, 2..kMaxBasis
+  Invariance invariance = Invariance::kSimilarity;
+
+  Vec3 damping() const noexcept { return 2.0 * stiffness.cwiseSqrt(); }  ///< D = 2 sqrt(K)
+};
+
+using DmpWeights = Eigen::Matrix<double, kMaxBasis, kDims>;
+
+struct DmpModel {
+  DmpParams params{};
+  ForcingBasis basis{};
+  DmpWeights weights = DmpWeights::Zero();  ///< row i: w_i (rows >= basis_count are zero)
+  Vec3 reference_direction = Vec3::UnitX(); ///< e, unit (canonical displacement direction)
+  // What the demonstrations looked like (defaults for a rollout with no start/goal/tau given).
+  Vec3 mean_start = Vec3::Zero();
+  Vec3 mean_goal = Vec3::UnitX();
+  double mean_duration = 1.0;
+  int demo_count = 0;
+
+  /// Set-up: validates params, builds the basis, zeroes the weights (f = 0).
+  Status configure(const DmpParams& p) noexcept;
+  /// The forcing term in world coordinates for a movement with transform S. Real-time safe.
+  Vec3 forcing(double s, const Mat3& transform) const noexcept {
+    return transform * basis.evaluate(s, weights);
+  }
+};
+
+/// S such that S e = d: |d| times the minimal rotation taking e to d/|d|. For d antiparallel
+/// to e, the half turn about the axis perpendicular to e closest to world z (keeps "up" up).
+/// Zero matrix when |d| < 1e-12 (no movement, no forcing). Real-time safe.
+Mat3 similarity_transform(const Vec3& reference_direction, const Vec3& displacement) noexcept;
+
+/// The transform a model applies for a movement from x0 to g (identity for kNone).
+Mat3 movement_transform(const DmpModel& model, const Vec3& x0, const Vec3& goal) noexcept;
+
+}  // namespace surgauto::core

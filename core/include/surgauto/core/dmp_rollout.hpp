@@ -1,0 +1,88 @@
+#pragma once
+// Step-wise execution of a DMP, integrated with SUNDIALS ARKODE (ARKStep, explicit classical
+// 4th-order Runge-Kutta given as a Butcher table, fixed step dt).
+//
+// Phases (ros2_control style): configure() makes every SUNDIALS object (allocates), takes one
+// warm-up step and resets; start(), set_goal() and step() are real-time safe: no allocation,
+// no throw, no I/O, no clock. Time is the integer step counter: t_k = k dt, never accumulated;
+// each step re-seats the integrator at (t_k, y_k), so a goal or obstacle change between steps is
+// seen by every stage of the next step.
+//
+// Stop rule (paper): converged when |x - g| <= tolerance |g - x0|; a hard cap of
+// max_duration_factor * tau / dt steps ends a rollout that does not converge (kStepLimit).
+#include <cstdint>
+
+#include "surgauto/core/dmp_model.hpp"
+#include "surgauto/core/obstacle_field.hpp"
+
+namespace surgauto::core {
+
+struct RolloutConfig {
+  double dt = 0.01;                 ///< integration step, s (paper: 10 ms)
+  double max_duration_factor = 5.0; ///< hard cap: steps <= factor * tau / dt
+};
+
+class DmpRollout {
+ public:
+  DmpRollout() = default;
+  ~DmpRollout();
+  DmpRollout(const DmpRollout&) = delete;
+  DmpRollout& operator=(const DmpRollout&) = delete;
+
+  /// Set-up (allocates): copies the model, creates the SUNDIALS context, vectors, ARKStep memory
+  /// and RK4 table, warms with one step, then resets.
+  Status configure(const DmpModel& model, const RolloutConfig& config = {});
+  bool configured() const noexcept { return mem_ != nullptr; }
+
+  /// Begins a movement from rest at x0 toward goal with time scale tau (> 0). Real-time safe.
+  Status start(const Vec3& x0, const Vec3& goal, double tau) noexcept;
+  /// Moves the goal while running (the ring was moved); the forcing term is re-mapped to the new
+  /// displacement and the converged flag re-evaluated. Real-time safe.
+  Status set_goal(const Vec3& goal) noexcept;
+  /// Advances one dt under the obstacles' repulsion (nullptr: none). Real-time safe.
+  /// Returns kOk, kConverged (also on every call after convergence: state holds),
+  /// kInsideObstacle (finite, clamped force; the point is at/inside a surface) or an error.
+  Status step(const ObstacleField* obstacles = nullptr) noexcept;
+
+  const Vec3& position() const noexcept { return x_; }
+  Vec3 velocity() const noexcept { return v_ / tau_; }  ///< dx/dt (m/s)
+  const Vec3& scaled_velocity() const noexcept { return v_; }  ///< v of eq. 1 (= tau dx/dt)
+  double phase() const noexcept { return s_; }
+  const Vec3& goal() const noexcept { return goal_; }
+  const Vec3& start_position() const noexcept { return x0_; }
+  double tau() const noexcept { return tau_; }
+  int64_t steps() const noexcept { return step_; }
+  double time() const noexcept { return static_cast<double>(step_) * config_.dt; }
+  bool converged() const noexcept { return converged_; }
+  /// Obstacles whose surface was reached by any stage of the last step (bit i = obstacle i).
+  uint32_t clamped_mask() const noexcept { return clamped_mask_; }
+  const DmpModel& model() const noexcept { return model_; }
+  const RolloutConfig& config() const noexcept { return config_; }
+
+  /// Right-hand side of the ODE at state (s, x, v) (exposed for tests). Real-time safe.
+  void derivatives(double s, const Vec3& x, const Vec3& v, const ObstacleField* obstacles,
+                   double& ds, Vec3& dx, Vec3& dv, uint32_t* clamped = nullptr) const noexcept;
+
+ private:
+  static int rhs(double t, void* y, void* ydot, void* self) noexcept;
+  void release() noexcept;
+  bool within_tolerance() const noexcept;
+
+  DmpModel model_{};
+  RolloutConfig config_{};
+  void* ctx_ = nullptr;    // SUNContext
+  void* mem_ = nullptr;    // ARKStep memory
+  void* y_nv_ = nullptr;   // N_Vector over y_
+  void* table_ = nullptr;  // ARKodeButcherTable
+  double y_[7] = {};       // s, x, v: storage shared with y_nv_
+
+  Vec3 x0_ = Vec3::Zero(), goal_ = Vec3::Zero(), x_ = Vec3::Zero(), v_ = Vec3::Zero();
+  double s_ = 1.0, tau_ = 1.0;
+  Mat3 transform_ = Mat3::Identity();
+  int64_t step_ = 0, max_steps_ = 0;
+  bool started_ = false, converged_ = false;
+  uint32_t clamped_mask_ = 0;
+  const ObstacleField* obstacles_ = nullptr;  // valid during step() only
+};
+
+}  // namespace surgauto::core

@@ -1,0 +1,132 @@
+#include "surgauto/core/dmp_learning.hpp"
+
+#include <cmath>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Dense>
+
+namespace surgauto::core {
+namespace {
+
+// np.gradient-like first derivative on a non-uniform grid: second-order central differences
+// inside, first-order one-sided at the ends.
+void derivative(const double* t, const Eigen::MatrixXd& f, int n, Eigen::MatrixXd& out) {
+  out.resize(n, f.cols());
+  if (n == 1) { out.setZero(); return; }
+  out.row(0) = (f.row(1) - f.row(0)) / (t[1] - t[0]);
+  out.row(n - 1) = (f.row(n - 1) - f.row(n - 2)) / (t[n - 1] - t[n - 2]);
+  for (int i = 1; i + 1 < n; ++i) {
+    const double h1 = t[i] - t[i - 1], h2 = t[i + 1] - t[i];
+    out.row(i) = (h1 * h1 * f.row(i + 1) - h2 * h2 * f.row(i - 1) + (h2 * h2 - h1 * h1) * f.row(i)) /
+                 (h1 * h2 * (h1 + h2));
+  }
+}
+
+Status fail(LearnReport* r, int demo, int sample, const char* why) {
+  if (r) {
+    r->bad_demo = demo;
+    r->bad_sample = sample;
+    r->reason = why;
+  }
+  return Status::kInvalidInput;
+}
+
+}  // namespace
+
+Status learn(DmpModel& model, std::span<const DemonstrationView> demos, LearnReport* report) {
+  if (model.basis.count() < 2) return Status::kNotConfigured;
+  if (demos.empty()) return fail(report, -1, -1, "no demonstrations");
+  const DmpParams& p = model.params;
+  const int nb = model.basis.count();
+  const Vec3 K = p.stiffness, D = p.damping();
+
+  // Validate everything first: nothing is changed on bad input.
+  Vec3 dir_sum = Vec3::Zero();
+  for (std::size_t i = 0; i < demos.size(); ++i) {
+    const auto& d = demos[i];
+    const int di = static_cast<int>(i);
+    if (d.samples < 2 || d.t == nullptr || d.x == nullptr) return fail(report, di, -1, "fewer than two samples");
+    for (int k = 0; k < d.samples; ++k) {
+      if (!is_finite(d.t[k])) return fail(report, di, k, "time is not finite");
+      for (int c = 0; c < kDims; ++c)
+        if (!is_finite(d.x[kDims * k + c])) return fail(report, di, k, "position is not finite");
+      if (k > 0 && !(d.t[k] > d.t[k - 1])) return fail(report, di, k, "time is not strictly increasing");
+    }
+    const Vec3 x0 = Eigen::Map<const Vec3>(d.x), g = Eigen::Map<const Vec3>(d.x + kDims * (d.samples - 1));
+    if ((g - x0).norm() > 1e-12) dir_sum += (g - x0).normalized();
+  }
+  Vec3 e = Vec3::UnitX();
+  if (dir_sum.norm() > 1e-9) {
+    e = dir_sum.normalized();
+  } else {  // all demonstrations return to their start, or cancel out: first non-zero direction
+    for (const auto& d : demos) {
+      const Vec3 dd = Eigen::Map<const Vec3>(d.x + kDims * (d.samples - 1)) - Eigen::Map<const Vec3>(d.x);
+      if (dd.norm() > 1e-12) { e = dd.normalized(); break; }
+    }
+  }
+
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(nb, nb);
+  Eigen::MatrixXd B = Eigen::MatrixXd::Zero(nb, kDims);
+  Eigen::MatrixXd X, V, Acc;
+  Eigen::Matrix<double, kMaxBasis, 1> phi;
+  Vec3 start_sum = Vec3::Zero(), goal_sum = Vec3::Zero();
+  double duration_sum = 0.0, weight_total = 0.0;
+  double ff = 0.0, wsum = 0.0;  // sum of w |f|^2 and of w, for the fit residual
+  for (const auto& d : demos) {
+    const int n = d.samples;
+    X = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, kDims, Eigen::RowMajor>>(d.x, n, kDims);
+    derivative(d.t, X, n, V);
+    derivative(d.t, V, n, Acc);
+    const double tau = d.t[n - 1] - d.t[0];
+    const Vec3 x0 = X.row(0).transpose(), g = X.row(n - 1).transpose();
+    const Mat3 S = p.invariance == Invariance::kSimilarity ? similarity_transform(e, g - x0) : Mat3::Identity();
+    const double len = (g - x0).norm();
+    // S^-1 = R^T / |d| (S is |d| times a rotation); skip the mapping for a zero displacement.
+    Mat3 S_inv = Mat3::Identity();
+    if (p.invariance == Invariance::kSimilarity) {
+      if (len < 1e-12) continue;  // a demonstration that does not move carries no shape
+      S_inv = S.transpose() / (len * len);
+    }
+    const double w = 1.0 / n;
+    start_sum += x0;
+    goal_sum += g;
+    duration_sum += tau;
+    for (int k = 0; k < n; ++k) {
+      const double s = std::exp(-p.alpha * (d.t[k] - d.t[0]) / tau);
+      const Vec3 x = X.row(k).transpose(), xd = V.row(k).transpose(), xdd = Acc.row(k).transpose();
+      const Vec3 f_world = ((tau * tau) * xdd + tau * D.cwiseProduct(xd)).cwiseQuotient(K) - (g - x) + (g - x0) * s;
+      const Vec3 f = S_inv * f_world;
+      const auto band = model.basis.weighted_basis(s, phi.data());
+      for (int a = band[0]; a < band[1]; ++a) {
+        for (int b = band[0]; b <= a; ++b) A(a, b) += w * phi[a] * phi[b];
+        B.row(a) += (w * phi[a]) * f.transpose();
+      }
+      ff += w * f.squaredNorm();
+      wsum += w;
+    }
+    weight_total += 1.0;
+  }
+  if (weight_total == 0) return fail(report, 0, -1, "no demonstration moves (start equals goal)");
+  A.triangularView<Eigen::StrictlyUpper>() = A.transpose().triangularView<Eigen::StrictlyUpper>();
+  const Eigen::MatrixXd A_plain = A;
+  const double ridge = 1e-10 * A.diagonal().mean() + 1e-300;
+  A.diagonal().array() += ridge;
+  const Eigen::MatrixXd W = A.ldlt().solve(B);
+  if (!W.allFinite()) return Status::kIntegratorFailure;
+
+  model.weights.setZero();
+  model.weights.topRows(nb) = W;
+  model.reference_direction = e;
+  model.mean_start = start_sum / weight_total;
+  model.mean_goal = goal_sum / weight_total;
+  model.mean_duration = duration_sum / weight_total;
+  model.demo_count = static_cast<int>(weight_total);
+  if (report) {
+    // sum w |phi^T W - f|^2 = sum w |f|^2 - 2 tr(W^T B) + tr(W^T A W)
+    const double se = ff - 2.0 * (W.transpose() * B).trace() + (W.transpose() * A_plain * W).trace();
+    report->fit_rms = std::sqrt(std::fmax(se, 0.0) / wsum);
+  }
+  return Status::kOk;
+}
+
+}  // namespace surgauto::core

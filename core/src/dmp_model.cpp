@@ -1,0 +1,55 @@
+#include "surgauto/core/dmp_model.hpp"
+
+#include <cmath>
+
+#include <Eigen/Geometry>
+
+namespace surgauto::core {
+
+Status DmpModel::configure(const DmpParams& p) noexcept {
+  if (p.basis_count > kMaxBasis) return Status::kCapacityExceeded;
+  if (!is_finite(p.alpha) || !(p.alpha > 0) || !all_finite(p.stiffness) ||
+      !(p.stiffness.array() > 0).all() || !is_finite(p.tolerance) || !(p.tolerance > 0) ||
+      p.tolerance >= 1 || p.basis_count < 2)
+    return Status::kInvalidInput;
+  if (p.invariance != Invariance::kNone && p.invariance != Invariance::kSimilarity)
+    return Status::kInvalidInput;
+  // The similarity map commutes with K only if K is isotropic.
+  if (p.invariance == Invariance::kSimilarity &&
+      (p.stiffness.x() != p.stiffness.y() || p.stiffness.x() != p.stiffness.z()))
+    return Status::kInvalidInput;
+  const Status s = basis.configure(p.basis_count, p.alpha);
+  if (s != Status::kOk) return s;
+  params = p;
+  weights.setZero();
+  return Status::kOk;
+}
+
+Mat3 similarity_transform(const Vec3& e_in, const Vec3& d) noexcept {
+  const double len = d.norm();
+  if (!(len >= 1e-12)) return Mat3::Zero();
+  const Vec3 e = e_in.normalized();
+  const Vec3 u = d / len;
+  const Vec3 v = e.cross(u);
+  const double c = e.dot(u);
+  Mat3 r;
+  if (c > -1.0 + 1e-9) {
+    // Rodrigues: R = I + [v]x + [v]x^2 / (1 + c)
+    Mat3 vx;
+    vx << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+    r = Mat3::Identity() + vx + (vx * vx) / (1.0 + c);
+  } else {
+    Vec3 axis = Vec3::UnitZ() - Vec3::UnitZ().dot(e) * e;
+    if (axis.norm() < 1e-6) axis = Vec3::UnitX() - Vec3::UnitX().dot(e) * e;
+    axis.normalize();
+    r = 2.0 * axis * axis.transpose() - Mat3::Identity();  // half turn about axis
+  }
+  return len * r;
+}
+
+Mat3 movement_transform(const DmpModel& model, const Vec3& x0, const Vec3& goal) noexcept {
+  if (model.params.invariance == Invariance::kNone) return Mat3::Identity();
+  return similarity_transform(model.reference_direction, goal - x0);
+}
+
+}  // namespace surgauto::core

@@ -1,0 +1,188 @@
+#include "surgauto/core/dmp_rollout.hpp"
+
+#include <cmath>
+
+#include <arkode/arkode_arkstep.h>
+#include <arkode/arkode_butcher.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+
+namespace surgauto::core {
+
+DmpRollout::~DmpRollout() { release(); }
+
+void DmpRollout::release() noexcept {
+  if (mem_) ARKStepFree(&mem_);
+  if (table_) {
+    ARKodeButcherTable_Free(static_cast<ARKodeButcherTable>(table_));
+    table_ = nullptr;
+  }
+  if (y_nv_) {
+    N_VDestroy(static_cast<N_Vector>(y_nv_));
+    y_nv_ = nullptr;
+  }
+  if (ctx_) {
+    SUNContext c = static_cast<SUNContext>(ctx_);
+    SUNContext_Free(&c);
+    ctx_ = nullptr;
+  }
+  mem_ = nullptr;
+}
+
+int DmpRollout::rhs(double /*t*/, void* y, void* ydot, void* self_ptr) noexcept {
+  const auto* self = static_cast<const DmpRollout*>(self_ptr);
+  const double* Y = N_VGetArrayPointer(static_cast<N_Vector>(y));
+  double* dY = N_VGetArrayPointer(static_cast<N_Vector>(ydot));
+  const Vec3 x(Y[1], Y[2], Y[3]), v(Y[4], Y[5], Y[6]);
+  double ds;
+  Vec3 dx, dv;
+  uint32_t clamped = 0;
+  self->derivatives(Y[0], x, v, self->obstacles_, ds, dx, dv, &clamped);
+  const_cast<DmpRollout*>(self)->clamped_mask_ |= clamped;
+  dY[0] = ds;
+  for (int i = 0; i < 3; ++i) {
+    dY[1 + i] = dx[i];
+    dY[4 + i] = dv[i];
+  }
+  for (int i = 0; i < 7; ++i)
+    if (!is_finite(dY[i])) return 1;  // recoverable error: ARKStep reports failure
+  return 0;
+}
+
+void DmpRollout::derivatives(double s, const Vec3& x, const Vec3& v, const ObstacleField* obstacles,
+                             double& ds, Vec3& dx, Vec3& dv, uint32_t* clamped) const noexcept {
+  const DmpParams& p = model_.params;
+  const Vec3& K = p.stiffness;
+  const Vec3 D = p.damping();
+  const Vec3 f = model_.forcing(s, transform_);
+  Vec3 phi = Vec3::Zero();
+  if (obstacles != nullptr && obstacles->count() > 0) phi = obstacles->force(x, v / tau_, clamped);
+  ds = -p.alpha * s / tau_;
+  dx = v / tau_;
+  dv = (K.cwiseProduct(goal_ - x) - D.cwiseProduct(v) - K.cwiseProduct(goal_ - x0_) * s + K.cwiseProduct(f) + phi) / tau_;
+}
+
+Status DmpRollout::configure(const DmpModel& model, const RolloutConfig& config) {
+  release();
+  if (model.basis.count() < 2) return Status::kNotConfigured;
+  if (!is_finite(config.dt) || !(config.dt > 0) || !is_finite(config.max_duration_factor) ||
+      !(config.max_duration_factor >= 1))
+    return Status::kInvalidInput;
+  model_ = model;
+  config_ = config;
+
+  SUNContext ctx = nullptr;
+  if (SUNContext_Create(nullptr, &ctx) != 0) return Status::kIntegratorFailure;
+  ctx_ = ctx;
+  y_[0] = 1.0;
+  N_Vector y = N_VMake_Serial(7, y_, ctx);
+  if (y == nullptr) { release(); return Status::kIntegratorFailure; }
+  y_nv_ = y;
+  void* mem = ARKStepCreate(
+      [](realtype t, N_Vector yy, N_Vector yd, void* u) -> int { return rhs(t, yy, yd, u); }, nullptr,
+      0.0, y, ctx);
+  if (mem == nullptr) { release(); return Status::kIntegratorFailure; }
+  mem_ = mem;
+
+  // Classical RK4. Given to ARKStep as an explicit table (not ERKStep, whose Debian 6.4 build
+  // mistakes this table for first-same-as-last and loses an order).
+  const realtype c[4] = {0.0, 0.5, 0.5, 1.0};
+  const realtype A[16] = {0.0, 0.0, 0.0, 0.0,  //
+                          0.5, 0.0, 0.0, 0.0,  //
+                          0.0, 0.5, 0.0, 0.0,  //
+                          0.0, 0.0, 1.0, 0.0};
+  const realtype b[4] = {1.0 / 6.0, 1.0 / 3.0, 1.0 / 3.0, 1.0 / 6.0};
+  ARKodeButcherTable table = ARKodeButcherTable_Create(4, 4, 0, const_cast<realtype*>(c),
+                                                       const_cast<realtype*>(A), const_cast<realtype*>(b), nullptr);
+  if (table == nullptr) { release(); return Status::kIntegratorFailure; }
+  table_ = table;
+  bool ok = ARKStepSetTables(mem, 4, 0, nullptr, table) == ARK_SUCCESS;
+  ok = ok && ARKStepSetUserData(mem, this) == ARK_SUCCESS;
+  ok = ok && ARKStepSetFixedStep(mem, config.dt) == ARK_SUCCESS;
+  ok = ok && ARKStepSetMaxNumSteps(mem, 2) == ARK_SUCCESS;
+  if (!ok) { release(); return Status::kIntegratorFailure; }
+
+  // Warm-up: one real step (lets SUNDIALS finish any lazy set-up), then reset.
+  const Vec3 a = model_.mean_start, g = model_.mean_goal;
+  Status s = start(a, (g - a).norm() > 1e-9 ? g : Vec3(a + Vec3::UnitX()), model_.mean_duration > 0 ? model_.mean_duration : 1.0);
+  if (s == Status::kOk) s = step(nullptr);
+  if (!is_ok(s)) { release(); return Status::kIntegratorFailure; }
+  started_ = false;
+  step_ = 0;
+  return Status::kOk;
+}
+
+bool DmpRollout::within_tolerance() const noexcept {
+  return (x_ - goal_).norm() <= model_.params.tolerance * (goal_ - x0_).norm();
+}
+
+Status DmpRollout::start(const Vec3& x0, const Vec3& goal, double tau) noexcept {
+  if (!configured()) return Status::kNotConfigured;
+  if (!all_finite(x0) || !all_finite(goal) || !is_finite(tau) || !(tau > 0)) return Status::kInvalidInput;
+  const double steps = std::ceil(config_.max_duration_factor * tau / config_.dt);
+  if (!(steps < 1e15)) return Status::kInvalidInput;
+  x0_ = x0;
+  goal_ = goal;
+  tau_ = tau;
+  x_ = x0;
+  v_.setZero();
+  s_ = 1.0;
+  step_ = 0;
+  max_steps_ = static_cast<int64_t>(steps);
+  transform_ = movement_transform(model_, x0, goal);
+  started_ = true;
+  clamped_mask_ = 0;
+  converged_ = within_tolerance();  // start == goal: nothing to do (no division by zero)
+  return converged_ ? Status::kConverged : Status::kOk;
+}
+
+Status DmpRollout::set_goal(const Vec3& goal) noexcept {
+  if (!configured()) return Status::kNotConfigured;
+  if (!started_) return Status::kNotStarted;
+  if (!all_finite(goal)) return Status::kInvalidInput;
+  goal_ = goal;
+  transform_ = movement_transform(model_, x0_, goal);
+  converged_ = within_tolerance();
+  return converged_ ? Status::kConverged : Status::kOk;
+}
+
+Status DmpRollout::step(const ObstacleField* obstacles) noexcept {
+  if (!configured()) return Status::kNotConfigured;
+  if (!started_) return Status::kNotStarted;
+  if (converged_) return Status::kConverged;
+  if (step_ >= max_steps_) return Status::kStepLimit;
+
+  y_[0] = s_;
+  for (int i = 0; i < 3; ++i) {
+    y_[1 + i] = x_[i];
+    y_[4 + i] = v_[i];
+  }
+  const double t0 = static_cast<double>(step_) * config_.dt;
+  const double t1 = static_cast<double>(step_ + 1) * config_.dt;
+  N_Vector y = static_cast<N_Vector>(y_nv_);
+  obstacles_ = obstacles;
+  clamped_mask_ = 0;
+  // Re-seat the integrator at (t_k, y_k): time from the integer counter, and no right-hand side
+  // cached from before a goal or obstacle change.
+  int flag = ARKStepReset(mem_, t0, y);
+  realtype tret = t0;
+  if (flag == ARK_SUCCESS) flag = ARKStepEvolve(mem_, t1, y, &tret, ARK_ONE_STEP);
+  obstacles_ = nullptr;
+  bool finite = flag >= 0;
+  for (int i = 0; i < 7 && finite; ++i) finite = is_finite(y_[i]);
+  if (!finite) return Status::kIntegratorFailure;  // state (s_, x_, v_) is unchanged
+
+  s_ = y_[0];
+  x_ = Vec3(y_[1], y_[2], y_[3]);
+  v_ = Vec3(y_[4], y_[5], y_[6]);
+  ++step_;
+  converged_ = within_tolerance();
+  if (obstacles != nullptr && obstacles->count() > 0 &&
+      (clamped_mask_ != 0 || obstacles->min_isopotential(x_) <= 0.0))
+    return Status::kInsideObstacle;
+  if (converged_) return Status::kConverged;
+  if (step_ >= max_steps_) return Status::kStepLimit;
+  return Status::kOk;
+}
+
+}  // namespace surgauto::core
