@@ -1,0 +1,29 @@
+# surgauto::robot: the Panda from the project's URDF (urdfdom), kinematics, the FCL collision
+# world, collision-free IK by seeded sampling + DLS, and the simulated arm with its gripper.
+find_package(urdfdom REQUIRED)
+find_package(fcl REQUIRED)
+find_package(tinyxml2 REQUIRED)
+find_package(console_bridge REQUIRED)
+
+add_library(surgauto_robot
+  src/robot_model.cpp
+  src/kinematics.cpp
+  src/collision_world.cpp
+  src/ik.cpp
+  src/simulated_arm.cpp
+)
+add_library(surgauto::robot ALIAS surgauto_robot)
+set_target_properties(surgauto_robot PROPERTIES EXPORT_NAME robot OUTPUT_NAME surgauto_robot)
+target_include_directories(surgauto_robot PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(surgauto_robot
+  PUBLIC surgauto::core surgauto::io surgauto::scene Eigen3::Eigen
+  PRIVATE fcl urdfdom::urdfdom_model tinyxml2::tinyxml2 ${console_bridge_LIBRARIES}
+          $<BUILD_INTERFACE:surgauto_warnings>)
+target_include_directories(surgauto_robot PRIVATE ${console_bridge_INCLUDE_DIRS})
+# Where the fixtures (the default URDF) are when SURGAUTO_FIXTURES_DIR is not set at run time.
+target_compile_definitions(surgauto_robot PRIVATE SURGAUTO_FIXTURES_DIR="${PROJECT_SOURCE_DIR}/fixtures")
+install(TARGETS surgauto_robot EXPORT surgautoTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

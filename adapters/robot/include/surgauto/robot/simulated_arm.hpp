@@ -1,0 +1,70 @@
+#pragma once
+// A kinematic simulation of the Panda and its gripper at 1 kHz (integer millisecond ticks).
+// Joints follow the commanded targets within the velocity and acceleration limits; the gripper
+// opens and closes at a finite finger speed; a ring whose tube lies between the fingers when they
+// close is held (moves with the hand) until the gripper opens or a fault drops it; a released
+// ring falls flat onto the table (around a peg if a peg passes through its hole).
+// step() and command() are real-time safe: no allocation, no I/O, no throw.
+#include <array>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "surgauto/core/robot_state.hpp"
+#include "surgauto/robot/collision_world.hpp"
+#include "surgauto/robot/kinematics.hpp"
+#include "surgauto/robot/robot_interface.hpp"
+#include "surgauto/scene/board.hpp"
+
+namespace surgauto::robot {
+
+struct ArmOptions {
+  /// rad/s^2 (panda-and-camera.md), used with a margin: acceleration_scale x these.
+  Joints max_acceleration = (Joints() << 16.5, 8.25, 13.75, 13.75, 16.5, 22.0, 22.0).finished();
+  double acceleration_scale = 0.8;
+  double velocity_scale = 0.9;           ///< fraction of the URDF velocity limits used
+  double finger_speed = 0.1;             ///< rate of change of the gripper width, m/s
+  double max_width = 0.08;               ///< fully open, m
+  /// A ring is caught when its tube's centre circle passes within this of the TCP, m.
+  double grasp_capture = 0.004;
+};
+
+class SimulatedArm final : public RobotInterface {
+ public:
+  SimulatedArm(const Kinematics& kinematics, const scene::Board& board, const Joints& q_start,
+               ArmOptions options = {});
+
+  const core::RobotState& state() const noexcept override { return state_; }
+  RobotStatus command(const core::RobotCommand& command) noexcept override;
+  RobotStatus step(int64_t period_ms) noexcept override;
+
+  /// Fault injection: the held ring slips out (falls); the fingers keep closing to zero.
+  void drop_ring() noexcept;
+  /// Index of the held ring in rings(), -1 when none (ground truth, not a sensor).
+  int held_ring() const noexcept { return held_; }
+  /// The rings with their current poses (for the camera simulation and checks).
+  const std::vector<scene::Ring>& rings() const noexcept { return rings_; }
+  /// Pose of the held ring in the tool frame (valid while held_ring() >= 0).
+  const Eigen::Isometry3d& tcp_from_held_ring() const noexcept { return tcp_from_ring_; }
+  const Joints& q() const noexcept { return q_; }
+
+ private:
+  void tick() noexcept;  // one millisecond
+  void publish() noexcept;
+  void release() noexcept;
+
+  const Kinematics& kin_;
+  ArmOptions options_;
+  scene::Board board_;
+  std::vector<scene::Ring> rings_;
+  Joints q_, dq_, target_;
+  double width_ = 0.08, width_target_ = 0.08;
+  bool closing_ = false, stalled_ = false;
+  int held_ = -1;
+  Eigen::Isometry3d tcp_from_ring_ = Eigen::Isometry3d::Identity();
+  int64_t time_ms_ = 0;
+  core::RobotState state_;
+};
+
+}  // namespace surgauto::robot

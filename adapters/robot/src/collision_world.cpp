@@ -1,0 +1,258 @@
+#include "surgauto/robot/collision_world.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include <fcl/narrowphase/distance.h>
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/capsule.h>
+#include <fcl/geometry/shape/cylinder.h>
+#include <fcl/geometry/shape/sphere.h>
+
+#include "surgauto/io/input_error.hpp"
+
+namespace surgauto::robot {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+std::shared_ptr<fcl::CollisionGeometry<double>> make_geometry(const CollisionShape& s, double& bound) {
+  switch (s.type) {
+    case ShapeType::kCapsule:
+      bound = s.radius + 0.5 * s.length;
+      return std::make_shared<fcl::Capsuled>(s.radius, s.length);
+    case ShapeType::kBox:
+      bound = 0.5 * s.box_size.norm();
+      return std::make_shared<fcl::Boxd>(s.box_size);
+    case ShapeType::kSphere:
+      bound = s.radius;
+      return std::make_shared<fcl::Sphered>(s.radius);
+    case ShapeType::kCylinder:
+      bound = std::hypot(s.radius, 0.5 * s.length);
+      return std::make_shared<fcl::Cylinderd>(s.radius, s.length);
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+std::vector<RingCapsule> torus_capsules(double major_radius, double minor_radius, int n) {
+  std::vector<RingCapsule> out;
+  const double pi = 3.14159265358979323846;
+  const double half = pi / n;
+  // Chords of the centre circle; the radius grows by the sagitta so the capsules enclose the torus.
+  const double radius = minor_radius + major_radius * (1.0 - std::cos(half));
+  const double length = 2.0 * major_radius * std::sin(half);
+  for (int k = 0; k < n; ++k) {
+    const double mid = (2 * k + 1) * half;
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    const Eigen::Vector3d tangent(-std::sin(mid), std::cos(mid), 0.0);
+    const Eigen::Vector3d radial(std::cos(mid), std::sin(mid), 0.0);
+    t.linear().col(0) = radial;
+    t.linear().col(2) = tangent;  // capsule axis along the chord
+    t.linear().col(1) = t.linear().col(2).cross(t.linear().col(0));
+    t.translation() = major_radius * std::cos(half) * radial;
+    out.push_back({t, length, radius});
+  }
+  return out;
+}
+
+CollisionWorld::CollisionWorld(const RobotModel& model, const std::vector<LinkPair>& skip, WorldOptions options)
+    : kin_(model), options_(std::move(options)) {
+  for (const CollisionShape& s : model.shapes) {
+    if (std::find(links_.begin(), links_.end(), s.link) == links_.end()) links_.push_back(s.link);
+  }
+  skip_.assign(links_.size(), std::vector<bool>(links_.size(), false));
+  auto link_index = [&](const std::string& n) {
+    return static_cast<int>(std::find(links_.begin(), links_.end(), n) - links_.begin());
+  };
+  for (const LinkPair& p : skip) {
+    const int a = link_index(p.a), b = link_index(p.b);
+    if (a == static_cast<int>(links_.size()) || b == static_cast<int>(links_.size()))
+      throw io::InputError(model.source, 0, 0, "skip list names a link without collision shapes: " +
+                           (a == static_cast<int>(links_.size()) ? p.a : p.b));
+    skip_[a][b] = skip_[b][a] = true;
+  }
+  for (const CollisionShape& s : model.shapes) {
+    Body b;
+    b.name = s.link + "/" + s.name;
+    b.kind = Kind::kRobot;
+    b.link = link_index(s.link);
+    b.shape = s;
+    b.geometry = make_geometry(s, b.bound);
+    // Capsules and boxes are centred on their shape origin, so the bound is about that origin.
+    bodies_.push_back(std::move(b));
+  }
+  robot_bodies_ = static_cast<int>(bodies_.size());
+  rebuild_pairs();
+}
+
+CollisionWorld::~CollisionWorld() = default;
+CollisionWorld::CollisionWorld(CollisionWorld&&) noexcept = default;
+CollisionWorld& CollisionWorld::operator=(CollisionWorld&&) noexcept = default;
+
+void CollisionWorld::clear_obstacles() {
+  std::vector<Body> keep;
+  for (Body& b : bodies_)
+    if (b.kind == Kind::kRobot || b.kind == Kind::kRing) keep.push_back(std::move(b));
+  bodies_ = std::move(keep);
+  rebuild_pairs();
+}
+
+void CollisionWorld::set_board(const scene::Board& board) {
+  clear_obstacles();
+  std::vector<Body> obstacles;
+  {
+    Body t;
+    t.name = "table";
+    t.kind = Kind::kTable;
+    const double hs = options_.table_half_size, th = options_.table_thickness;
+    t.geometry = std::make_shared<fcl::Boxd>(2 * hs, 2 * hs, th);
+    t.fixed.translation() = Eigen::Vector3d(0, 0, board.table_height - 0.5 * th);
+    t.bound = kInf;  // handled by a vertical bound
+    obstacles.push_back(std::move(t));
+  }
+  for (const scene::Peg& peg : board.pegs) {
+    Body p;
+    p.name = std::string("peg/") + scene::colour_name(peg.colour);
+    p.kind = Kind::kPeg;
+    p.geometry = std::make_shared<fcl::Cylinderd>(peg.radius, peg.height);
+    p.fixed.translation() = peg.base + Eigen::Vector3d(0, 0, 0.5 * peg.height);
+    p.bound = std::hypot(peg.radius, 0.5 * peg.height);
+    obstacles.push_back(std::move(p));
+  }
+  bodies_.insert(bodies_.begin() + robot_bodies_, std::make_move_iterator(obstacles.begin()),
+                 std::make_move_iterator(obstacles.end()));
+  rebuild_pairs();
+}
+
+void CollisionWorld::attach_ring(const Eigen::Isometry3d& tcp_from_ring, double major_radius, double minor_radius) {
+  if (!(major_radius > minor_radius) || !(minor_radius > 0))
+    throw std::invalid_argument("attach_ring: need major_radius > minor_radius > 0");
+  detach_ring();
+  int k = 0;
+  for (const RingCapsule& c : torus_capsules(major_radius, minor_radius, options_.ring_capsules)) {
+    Body b;
+    b.name = "held_ring/" + std::to_string(k++);
+    b.kind = Kind::kRing;
+    b.geometry = std::make_shared<fcl::Capsuled>(c.radius, c.length);
+    b.fixed = tcp_from_ring * c.ring_from_capsule;
+    b.bound = c.radius + 0.5 * c.length;
+    bodies_.push_back(std::move(b));
+  }
+  holding_ = true;
+  rebuild_pairs();
+}
+
+void CollisionWorld::detach_ring() {
+  std::vector<Body> keep;
+  for (Body& b : bodies_)
+    if (b.kind != Kind::kRing) keep.push_back(std::move(b));
+  bodies_ = std::move(keep);
+  holding_ = false;
+  rebuild_pairs();
+}
+
+void CollisionWorld::rebuild_pairs() {
+  pairs_.clear();
+  auto exempt = [&](const std::vector<std::string>& list, int link) {
+    return std::find(list.begin(), list.end(), links_[link]) != list.end();
+  };
+  const int n = static_cast<int>(bodies_.size());
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      const Body& a = bodies_[i];
+      const Body& b = bodies_[j];
+      if (a.kind == Kind::kRobot && b.kind == Kind::kRobot) {
+        if (a.link == b.link || skip_[a.link][b.link]) continue;
+      } else if (a.kind == Kind::kRobot) {
+        if (b.kind == Kind::kTable && exempt(options_.table_exempt_links, a.link)) continue;
+        if (b.kind == Kind::kRing && exempt(options_.ring_exempt_links, a.link)) continue;
+      } else {
+        // obstacle-obstacle never; ring-ring never; ring-obstacle yes
+        if (a.kind == b.kind || (a.kind != Kind::kRing && b.kind != Kind::kRing)) continue;
+      }
+      pairs_.push_back({i, j});
+    }
+  }
+  poses_.assign(bodies_.size(), Eigen::Isometry3d::Identity());
+  order_.assign(pairs_.size(), {0.0, 0});
+}
+
+int CollisionWorld::pair_count() const noexcept { return static_cast<int>(pairs_.size()); }
+
+bool CollisionWorld::place(const Joints& q, double finger) const noexcept {
+  if (!q.allFinite() || !std::isfinite(finger)) return false;
+  Frames f;
+  kin_.frames(q, f);
+  const Eigen::Isometry3d tcp = kin_.tcp_from(f);
+  for (std::size_t i = 0; i < bodies_.size(); ++i) {
+    const Body& b = bodies_[i];
+    switch (b.kind) {
+      case Kind::kRobot: poses_[i] = shape_pose(b.shape, f, finger); break;
+      case Kind::kRing: poses_[i] = tcp * b.fixed; break;
+      default: poses_[i] = b.fixed; break;
+    }
+  }
+  return true;
+}
+
+double CollisionWorld::lower_bound(const Pair& p) const noexcept {
+  const Body& a = bodies_[p.a];
+  const Body& b = bodies_[p.b];
+  if (b.kind == Kind::kTable) {
+    const double top = b.fixed.translation().z() + 0.5 * options_.table_thickness;
+    return poses_[p.a].translation().z() - a.bound - top;
+  }
+  return (poses_[p.a].translation() - poses_[p.b].translation()).norm() - a.bound - b.bound;
+}
+
+double CollisionWorld::distance(const Pair& p) const noexcept {
+  fcl::DistanceRequestd request;
+  request.enable_signed_distance = true;
+  request.enable_nearest_points = false;
+  fcl::DistanceResultd result;
+  fcl::distance(bodies_[p.a].geometry.get(), poses_[p.a], bodies_[p.b].geometry.get(), poses_[p.b],
+                request, result);
+  return result.min_distance;
+}
+
+CollisionReport CollisionWorld::check(const Joints& q, double finger) const noexcept {
+  CollisionReport r;
+  if (!place(q, finger)) {
+    r.free = false;
+    r.min_distance = -kInf;
+    return r;
+  }
+  const std::size_t n = pairs_.size();
+  for (std::size_t k = 0; k < n; ++k) order_[k] = {lower_bound(pairs_[k]), static_cast<int>(k)};
+  std::sort(order_.begin(), order_.begin() + static_cast<std::ptrdiff_t>(n));
+  double best = kInf;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (order_[k].first >= best) break;  // no later pair can be closer
+    const Pair& p = pairs_[order_[k].second];
+    const double d = distance(p);
+    ++r.pairs_checked;
+    if (d < best) {
+      best = d;
+      r.body_a = p.a;
+      r.body_b = p.b;
+    }
+  }
+  r.min_distance = best;
+  r.free = best > 0.0;
+  return r;
+}
+
+bool CollisionWorld::is_free(const Joints& q, double finger, double margin) const noexcept {
+  if (!place(q, finger)) return false;
+  for (const Pair& p : pairs_) {
+    if (lower_bound(p) >= margin) continue;
+    if (!(distance(p) > margin)) return false;
+  }
+  return true;
+}
+
+}  // namespace surgauto::robot

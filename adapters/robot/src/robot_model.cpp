@@ -1,0 +1,380 @@
+#include "surgauto/robot/robot_model.hpp"
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include <console_bridge/console.h>
+#include <tinyxml2.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include "surgauto/io/input_error.hpp"
+
+namespace surgauto::robot {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Line numbers of <link>, <joint> and <collision> elements (urdfdom does not keep them).
+struct Lines {
+  std::map<std::string, int64_t> link, joint, collision;  // collision key: link + "/" + name
+  int64_t of_link(const std::string& n) const { auto it = link.find(n); return it == link.end() ? 0 : it->second; }
+  int64_t of_joint(const std::string& n) const { auto it = joint.find(n); return it == joint.end() ? 0 : it->second; }
+  int64_t of_collision(const std::string& l, const std::string& c) const {
+    auto it = collision.find(l + "/" + c);
+    return it == collision.end() ? of_link(l) : it->second;
+  }
+};
+
+// Captures urdfdom's console_bridge messages instead of printing them.
+class CaptureOutput : public console_bridge::OutputHandler {
+ public:
+  CaptureOutput() { console_bridge::useOutputHandler(this); }
+  ~CaptureOutput() override { console_bridge::restorePreviousOutputHandler(); }
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR) last_error = text;
+  }
+  std::string last_error;
+};
+
+bool parse_number(const char* text, double& out) {
+  if (text == nullptr) return false;
+  char* end = nullptr;
+  out = std::strtod(text, &end);
+  return end != text && *end == '\0' && std::isfinite(out);
+}
+
+// Syntax check with line numbers, the checks urdfdom reports badly (joints without limits),
+// and the line map for later messages.
+Lines pre_parse(const std::string& xml, const std::string& name) {
+  tinyxml2::XMLDocument doc;
+  if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS)
+    throw io::InputError(name, doc.ErrorLineNum(), 0,
+                         std::string("not well-formed XML: ") + doc.ErrorStr());
+  const tinyxml2::XMLElement* robot = doc.FirstChildElement("robot");
+  if (robot == nullptr) throw io::InputError(name, 1, 0, "expected a <robot> root element (URDF)");
+  Lines lines;
+  for (auto* l = robot->FirstChildElement("link"); l; l = l->NextSiblingElement("link")) {
+    const char* ln = l->Attribute("name");
+    if (ln == nullptr) throw io::InputError(name, l->GetLineNum(), 0, "<link> without a name");
+    lines.link[ln] = l->GetLineNum();
+    for (auto* c = l->FirstChildElement("collision"); c; c = c->NextSiblingElement("collision")) {
+      const char* cn = c->Attribute("name");
+      if (cn) lines.collision[std::string(ln) + "/" + cn] = c->GetLineNum();
+    }
+  }
+  for (auto* j = robot->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
+    const char* jn = j->Attribute("name");
+    const char* type = j->Attribute("type");
+    if (jn == nullptr) throw io::InputError(name, j->GetLineNum(), 0, "<joint> without a name");
+    lines.joint[jn] = j->GetLineNum();
+    const std::string t = type ? type : "";
+    if (t == "revolute" || t == "prismatic") {
+      const tinyxml2::XMLElement* lim = j->FirstChildElement("limit");
+      if (lim == nullptr)
+        throw io::InputError(name, j->GetLineNum(), 0,
+                             "joint '" + std::string(jn) + "' (" + t + ") has no <limit>");
+      double v = 0;
+      for (const char* attr : {"lower", "upper", "velocity"})
+        if (!parse_number(lim->Attribute(attr), v))
+          throw io::InputError(name, lim->GetLineNum(), 0,
+                               "joint '" + std::string(jn) + "': <limit> needs a finite '" + attr + "'");
+    }
+  }
+  return lines;
+}
+
+Eigen::Isometry3d to_iso(const urdf::Pose& p) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  Eigen::Quaterniond q(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z);
+  t.linear() = q.normalized().toRotationMatrix();
+  t.translation() = Eigen::Vector3d(p.position.x, p.position.y, p.position.z);
+  return t;
+}
+
+// Resolves a mesh reference against the URDF's directory; empty when not found.
+std::string resolve_mesh(const std::string& ref, const std::string& base_dir) {
+  std::string s = ref;
+  if (s.rfind("file://", 0) == 0) s = s.substr(7);
+  if (s.rfind("package://", 0) == 0) {
+    const std::string rest = s.substr(10);
+    const std::size_t slash = rest.find('/');
+    if (slash == std::string::npos) return {};
+    const std::string pkg = rest.substr(0, slash), inner = rest.substr(slash + 1);
+    std::error_code ec;
+    for (fs::path d = fs::absolute(base_dir.empty() ? "." : base_dir, ec); !d.empty(); d = d.parent_path()) {
+      if (d.filename() == pkg && fs::exists(d / inner)) return (d / inner).string();
+      if (fs::exists(d / pkg / inner)) return (d / pkg / inner).string();
+      if (d == d.parent_path()) break;
+    }
+    return {};
+  }
+  fs::path p(s);
+  if (p.is_relative()) p = fs::path(base_dir.empty() ? "." : base_dir) / p;
+  return fs::exists(p) ? p.lexically_normal().string() : std::string();
+}
+
+struct Place {  // where a link sits: see CollisionShape
+  int frame = 0;
+  Eigen::Isometry3d a = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d axis = Eigen::Vector3d::Zero();
+  Eigen::Isometry3d b = Eigen::Isometry3d::Identity();
+  bool slid = false;
+};
+
+struct Piece {
+  const urdf::Collision* c;
+  Eigen::Isometry3d pose;
+  bool used = false;
+};
+
+void add_link_shapes(const urdf::Link& link, const Place& place, const std::string& name,
+                     const Lines& lines, RobotModel& model) {
+  std::vector<Piece> cylinders, spheres;
+  auto make = [&](ShapeType type, const std::string& cname, const Eigen::Isometry3d& pose) {
+    CollisionShape s;
+    s.link = link.name;
+    s.name = cname;
+    s.type = type;
+    s.moving_frame = place.frame;
+    if (place.slid) {
+      s.frame_from_slide = place.a;
+      s.slide_axis = place.axis;
+      s.slide_from_shape = place.b * pose;
+    } else {
+      s.frame_from_slide = place.a * pose;
+    }
+    return s;
+  };
+  for (const auto& c : link.collision_array) {
+    if (!c || !c->geometry) continue;
+    const Eigen::Isometry3d pose = to_iso(c->origin);
+    const int64_t line = lines.of_collision(link.name, c->name);
+    switch (c->geometry->type) {
+      case urdf::Geometry::CYLINDER: cylinders.push_back({c.get(), pose}); break;
+      case urdf::Geometry::SPHERE: spheres.push_back({c.get(), pose}); break;
+      case urdf::Geometry::BOX: {
+        const auto& box = static_cast<const urdf::Box&>(*c->geometry);
+        CollisionShape s = make(ShapeType::kBox, c->name, pose);
+        s.box_size = Eigen::Vector3d(box.dim.x, box.dim.y, box.dim.z);
+        if (!(s.box_size.minCoeff() > 0))
+          throw io::InputError(name, line, 0, "link '" + link.name + "': box with a non-positive side");
+        model.shapes.push_back(s);
+        break;
+      }
+      case urdf::Geometry::MESH:
+        throw io::InputError(name, line, 0, "link '" + link.name +
+                             "': collision meshes are not supported (use capsule triples or boxes)");
+    }
+  }
+  constexpr double kTol = 1e-6;
+  for (auto& cyl : cylinders) {
+    const auto& g = static_cast<const urdf::Cylinder&>(*cyl.c->geometry);
+    const Eigen::Vector3d axis = cyl.pose.linear().col(2);
+    const Eigen::Vector3d c = cyl.pose.translation();
+    const Eigen::Vector3d ends[2] = {c + 0.5 * g.length * axis, c - 0.5 * g.length * axis};
+    Piece* found[2] = {nullptr, nullptr};
+    for (int e = 0; e < 2; ++e)
+      for (auto& sp : spheres) {
+        const auto& sg = static_cast<const urdf::Sphere&>(*sp.c->geometry);
+        if (!sp.used && std::abs(sg.radius - g.radius) < 1e-9 &&
+            (sp.pose.translation() - ends[e]).norm() < kTol && &sp != found[0]) {
+          found[e] = &sp;
+          break;
+        }
+      }
+    if (!found[0] || !found[1] || !(g.radius > 0) || !(g.length >= 0)) {
+      std::ostringstream msg;
+      msg << "link '" << link.name << "': cylinder '" << cyl.c->name
+          << "' is not a capsule triple (needs two spheres of radius " << g.radius
+          << " centred on its end faces, within " << kTol << " m)";
+      throw io::InputError(name, lines.of_collision(link.name, cyl.c->name), 0, msg.str());
+    }
+    found[0]->used = found[1]->used = true;
+    CollisionShape s = make(ShapeType::kCapsule, cyl.c->name, cyl.pose);
+    s.radius = g.radius;
+    s.length = g.length;
+    model.shapes.push_back(s);
+  }
+  for (const auto& sp : spheres)
+    if (!sp.used)
+      throw io::InputError(name, lines.of_collision(link.name, sp.c->name), 0,
+                           "link '" + link.name + "': sphere '" + sp.c->name +
+                           "' is not part of a capsule triple (no cylinder ends at its centre)");
+}
+
+}  // namespace
+
+RobotModel parse_robot_model(const std::string& xml, const std::string& name,
+                             const std::string& base_dir, const LoadOptions& options) {
+  const Lines lines = pre_parse(xml, name);
+  urdf::ModelInterfaceSharedPtr urdf;
+  {
+    CaptureOutput capture;
+    urdf = urdf::parseURDF(xml);
+    if (!urdf)
+      throw io::InputError(name, 0, 0, "not a valid URDF: " +
+                           (capture.last_error.empty() ? std::string("urdfdom rejected it") : capture.last_error));
+  }
+  RobotModel model;
+  model.name = urdf->getName();
+  model.source = name;
+  model.base_link = options.base_link;
+  model.tcp_link = options.tcp_link;
+
+  urdf::LinkConstSharedPtr base = urdf->getLink(options.base_link);
+  urdf::LinkConstSharedPtr tcp = urdf->getLink(options.tcp_link);
+  if (!base) throw io::InputError(name, 0, 0, "expected a base link named '" + options.base_link + "'");
+  if (!tcp) throw io::InputError(name, 0, 0, "expected a tool centre point link named '" + options.tcp_link + "'");
+
+  // The chain: walk up from the tool centre point to the base.
+  std::vector<urdf::JointConstSharedPtr> chain;
+  for (urdf::LinkConstSharedPtr l = tcp; l != base;) {
+    urdf::JointConstSharedPtr j = l->parent_joint;
+    if (!j)
+      throw io::InputError(name, lines.of_link(options.tcp_link), 0,
+                           "link '" + options.tcp_link + "' is not below '" + options.base_link + "'");
+    chain.insert(chain.begin(), j);
+    l = urdf->getLink(j->parent_link_name);
+  }
+  int revolute = 0;
+  for (const auto& j : chain) {
+    if (j->type == urdf::Joint::REVOLUTE) {
+      ++revolute;
+    } else if (j->type != urdf::Joint::FIXED) {
+      throw io::InputError(name, lines.of_joint(j->name), 0, "joint '" + j->name +
+                           "' on the chain to the tool must be revolute (with limits) or fixed");
+    }
+  }
+  if (revolute != kJoints)
+    throw io::InputError(name, 0, 0, "expected " + std::to_string(kJoints) +
+                         " revolute joints from '" + options.base_link + "' to '" + options.tcp_link +
+                         "', found " + std::to_string(revolute));
+
+  // Fold fixed joints in, record the joint specs, then place every link below the base.
+  std::map<std::string, bool> on_chain;
+  for (const auto& j : chain) on_chain[j->name] = true;
+  std::map<std::string, Place> places;
+  Place p0;
+  places[base->name] = p0;
+  std::vector<urdf::LinkConstSharedPtr> stack{base};
+  int next_joint = 0;
+  while (!stack.empty()) {
+    urdf::LinkConstSharedPtr link = stack.back();
+    stack.pop_back();
+    const Place here = places.at(link->name);
+    for (const auto& j : link->child_joints) {
+      const Eigen::Isometry3d origin = to_iso(j->parent_to_joint_origin_transform);
+      const int64_t line = lines.of_joint(j->name);
+      Place p = here;
+      if (j->type == urdf::Joint::FIXED) {
+        if (p.slid) p.b = p.b * origin; else p.a = p.a * origin;
+      } else if (j->type == urdf::Joint::REVOLUTE && on_chain.count(j->name) && !here.slid) {
+        JointSpec& spec = model.joints[next_joint];
+        spec.name = j->name;
+        spec.origin = here.a * origin;
+        spec.axis = Eigen::Vector3d(j->axis.x, j->axis.y, j->axis.z);
+        if (!(spec.axis.norm() > 0.5)) throw io::InputError(name, line, 0, "joint '" + j->name + "': zero axis");
+        spec.axis.normalize();
+        if (!j->limits) throw io::InputError(name, line, 0, "joint '" + j->name + "' has no limits");
+        spec.hard_lower = j->limits->lower;
+        spec.hard_upper = j->limits->upper;
+        spec.max_velocity = j->limits->velocity;
+        spec.soft_lower = spec.hard_lower;
+        spec.soft_upper = spec.hard_upper;
+        if (j->safety) {
+          spec.soft_lower = j->safety->soft_lower_limit;
+          spec.soft_upper = j->safety->soft_upper_limit;
+        }
+        if (!(spec.hard_lower < spec.hard_upper) || !(spec.soft_lower < spec.soft_upper) ||
+            spec.soft_lower < spec.hard_lower || spec.soft_upper > spec.hard_upper || !(spec.max_velocity > 0))
+          throw io::InputError(name, line, 0, "joint '" + j->name +
+                               "': limits must satisfy hard_lower <= soft_lower < soft_upper <= hard_upper and velocity > 0");
+        ++next_joint;
+        p = Place{};
+        p.frame = next_joint;
+      } else if (j->type == urdf::Joint::PRISMATIC && !here.slid && !on_chain.count(j->name)) {
+        if (!j->limits || j->limits->lower != 0.0 || !(j->limits->upper > 0))
+          throw io::InputError(name, line, 0, "finger joint '" + j->name + "' needs limits 0 .. open (> 0)");
+        p.a = p.a * origin;
+        p.axis = Eigen::Vector3d(j->axis.x, j->axis.y, j->axis.z).normalized();
+        p.b = Eigen::Isometry3d::Identity();
+        p.slid = true;
+        if (model.finger_joints.empty() || j->limits->upper < model.finger_max) model.finger_max = j->limits->upper;
+        model.finger_joints.push_back(j->name);
+      } else {
+        throw io::InputError(name, line, 0, "joint '" + j->name +
+                             "' is neither on the arm chain nor a finger (prismatic on the hand)");
+      }
+      places[j->child_link_name] = p;
+      urdf::LinkConstSharedPtr child = urdf->getLink(j->child_link_name);
+      if (child) stack.push_back(child);
+    }
+  }
+  model.flange_from_tcp = places.at(tcp->name).a;
+
+  // Shapes, in a fixed order (the file's link order would do, but sort by name for stability).
+  for (const auto& [lname, place] : places) {
+    urdf::LinkConstSharedPtr link = urdf->getLink(lname);
+    add_link_shapes(*link, place, name, lines, model);
+    auto check_mesh = [&](const urdf::GeometrySharedPtr& g) {
+      if (!g || g->type != urdf::Geometry::MESH) return;
+      const auto& mesh = static_cast<const urdf::Mesh&>(*g);
+      const std::string resolved = resolve_mesh(mesh.filename, base_dir);
+      if (resolved.empty())
+        throw io::InputError(name, lines.of_link(lname), 0, "link '" + lname + "': mesh '" +
+                             mesh.filename + "' not found (relative to " + base_dir + " or as package://)");
+      model.meshes.push_back(resolved);
+    };
+    for (const auto& v : link->visual_array) if (v) check_mesh(v->geometry);
+  }
+  return model;
+}
+
+RobotModel load_robot_model(const std::string& path, const LoadOptions& options) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw io::InputError(path, 0, 0, "cannot open the URDF file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_robot_model(text.str(), path, fs::path(path).parent_path().string(), options);
+}
+
+std::vector<LinkPair> load_skip_list(const std::string& path, const RobotModel* model) {
+  std::ifstream in(path);
+  if (!in) throw io::InputError(path, 0, 0, "cannot open the self-collision skip list");
+  std::vector<LinkPair> pairs;
+  std::string line;
+  int64_t number = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    const std::size_t hash = line.find('#');
+    if (hash != std::string::npos) line.resize(hash);
+    std::istringstream fields(line);
+    std::string a, b, extra;
+    if (!(fields >> a)) continue;
+    if (!(fields >> b) || (fields >> extra))
+      throw io::InputError(path, number, 0, "expected two link names separated by spaces");
+    if (model) {
+      for (const std::string* n : {&a, &b}) {
+        bool known = false;
+        for (const auto& s : model->shapes) known = known || s.link == *n;
+        if (!known)
+          throw io::InputError(path, number, 0, "link '" + *n + "' has no collision shape in " + model->source);
+      }
+    }
+    pairs.push_back({a, b});
+  }
+  return pairs;
+}
+
+std::string default_fixtures_dir() {
+  if (const char* env = std::getenv("SURGAUTO_FIXTURES_DIR"); env && *env) return env;
+  return SURGAUTO_FIXTURES_DIR;
+}
+std::string default_urdf_path() { return default_fixtures_dir() + "/robots/panda/panda.urdf"; }
+std::string default_skip_list_path() { return default_fixtures_dir() + "/robots/panda/self_collision_skip.txt"; }
+
+}  // namespace surgauto::robot

@@ -1,0 +1,136 @@
+#include "surgauto/robot/simulated_arm.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace surgauto::robot {
+namespace {
+
+constexpr double kDt = 0.001;  // s, one tick
+
+Eigen::Isometry3d ring_pose(const scene::Ring& r) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), r.axis.normalized()).toRotationMatrix();
+  t.translation() = r.centre;
+  return t;
+}
+
+// Distance from p to the centre circle of the ring's tube.
+double distance_to_tube_circle(const scene::Ring& r, const Eigen::Vector3d& p) {
+  const Eigen::Vector3d n = r.axis.normalized();
+  Eigen::Vector3d v = p - r.centre;
+  const double h = v.dot(n);
+  const Eigen::Vector3d in_plane = v - h * n;
+  const double rho = in_plane.norm();
+  return std::hypot(rho - r.major_radius, h);
+}
+
+}  // namespace
+
+SimulatedArm::SimulatedArm(const Kinematics& kinematics, const scene::Board& board, const Joints& q_start,
+                           ArmOptions options)
+    : kin_(kinematics), options_(options), board_(board), rings_(board.rings),
+      q_(q_start.cwiseMax(kinematics.soft_lower()).cwiseMin(kinematics.soft_upper())),
+      dq_(Joints::Zero()), target_(q_), width_(options.max_width), width_target_(options.max_width) {
+  publish();
+}
+
+RobotStatus SimulatedArm::command(const core::RobotCommand& c) noexcept {
+  if (!core::is_finite(c)) return RobotStatus::kRejectedNonFinite;
+  Joints t;
+  for (int i = 0; i < kJoints; ++i) t[i] = c.q_target[i];
+  if (!kin_.within_soft_limits(t)) return RobotStatus::kRejectedLimits;
+  target_ = t;
+  switch (c.gripper) {
+    case core::GripperAction::kNone: break;
+    case core::GripperAction::kOpen:
+      closing_ = false;
+      stalled_ = false;
+      width_target_ = std::clamp(c.gripper_width, 0.0, options_.max_width);
+      if (held_ >= 0) release();
+      break;
+    case core::GripperAction::kClose:
+      closing_ = true;
+      stalled_ = false;
+      width_target_ = 0.0;
+      break;
+  }
+  return RobotStatus::kOk;
+}
+
+RobotStatus SimulatedArm::step(int64_t period_ms) noexcept {
+  for (int64_t k = 0; k < period_ms; ++k) tick();
+  publish();
+  return RobotStatus::kOk;
+}
+
+void SimulatedArm::drop_ring() noexcept {
+  if (held_ < 0) return;
+  release();
+  stalled_ = false;  // nothing between the fingers now: they close on
+}
+
+void SimulatedArm::release() noexcept {
+  scene::Ring& r = rings_[held_];
+  r.centre.z() = board_.table_height + r.minor_radius;
+  r.axis = Eigen::Vector3d::UnitZ();
+  held_ = -1;
+}
+
+void SimulatedArm::tick() noexcept {
+  // Joints: move toward the target, never faster than v_max, never accelerating faster than
+  // a_max, braking in time (v <= sqrt(2 a |e|)) and landing exactly (v <= |e| / dt).
+  for (int i = 0; i < kJoints; ++i) {
+    const double vmax = options_.velocity_scale * kin_.max_velocity()[i];
+    const double amax = options_.acceleration_scale * options_.max_acceleration[i];
+    const double e = target_[i] - q_[i];
+    const double speed = std::min({vmax, std::sqrt(2.0 * amax * std::abs(e)), std::abs(e) / kDt});
+    const double v_des = e >= 0 ? speed : -speed;
+    const double v = std::clamp(v_des, dq_[i] - amax * kDt, dq_[i] + amax * kDt);
+    q_[i] = std::clamp(q_[i] + v * kDt, kin_.hard_lower()[i], kin_.hard_upper()[i]);
+    dq_[i] = v;
+  }
+  // Gripper.
+  if (!stalled_) {
+    const double step = options_.finger_speed * kDt;
+    if (width_ < width_target_) width_ = std::min(width_target_, width_ + step);
+    else if (width_ > width_target_) width_ = std::max(width_target_, width_ - step);
+  }
+  Frames f;
+  kin_.frames(q_, f);
+  const Eigen::Isometry3d tcp = kin_.tcp_from(f);
+  if (closing_ && !stalled_ && held_ < 0) {
+    for (std::size_t k = 0; k < rings_.size(); ++k) {
+      const scene::Ring& r = rings_[k];
+      const double tube = 2.0 * r.minor_radius;
+      if (width_ <= tube && distance_to_tube_circle(r, tcp.translation()) <= options_.grasp_capture) {
+        width_ = tube;
+        stalled_ = true;
+        held_ = static_cast<int>(k);
+        tcp_from_ring_ = tcp.inverse() * ring_pose(r);
+        break;
+      }
+    }
+  }
+  if (held_ >= 0) {
+    const Eigen::Isometry3d pose = tcp * tcp_from_ring_;
+    rings_[held_].centre = pose.translation();
+    rings_[held_].axis = pose.linear().col(2);
+  }
+  ++time_ms_;
+}
+
+void SimulatedArm::publish() noexcept {
+  state_.time_ms = time_ms_;
+  for (int i = 0; i < kJoints; ++i) {
+    state_.q[i] = q_[i];
+    state_.dq[i] = dq_[i];
+  }
+  const Eigen::Isometry3d tcp = kin_.tcp(q_);
+  state_.tcp_position = tcp.translation();
+  state_.tcp_orientation = Eigen::Quaterniond(tcp.linear()).normalized();
+  state_.gripper_width = width_;
+  state_.gripper_grasped = closing_ && stalled_;
+}
+
+}  // namespace surgauto::robot
