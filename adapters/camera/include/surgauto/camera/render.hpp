@@ -1,0 +1,55 @@
+#pragma once
+// The simulated RGB-D camera: ray casts every pixel analytically through the scene (table plane,
+// pegs as capped cylinders, rings as tori, the gripper and extra objects as boxes) into an
+// organised cloud and an aligned colour image, then applies the D415-like depth model (stereo
+// noise sigma_z = z^2 s / (f B), 1 mm quantisation, missing pixels, minimum range) and colour noise,
+// all drawn from a counter-based generator keyed by (seed, pixel): a frame is reproducible bit for
+// bit and does not depend on the order pixels are visited.
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "surgauto/camera/frame.hpp"
+#include "surgauto/camera/gripper.hpp"
+#include "surgauto/scene/board.hpp"
+
+namespace surgauto::camera {
+
+/// What is in front of the camera: the board plus the robot's gripper and anything else.
+struct SimScene {
+  scene::Board board;
+  std::optional<GripperPose> gripper;  ///< drawn when set
+  std::vector<Box> extras;             ///< extra objects (unknown to the task)
+};
+
+struct RenderOptions {
+  uint64_t seed = 1;            ///< generator seed (use a different one per frame)
+  int64_t time_ms = 0;          ///< stamped on the frame
+  bool depth_noise = true;      ///< stereo noise on z
+  bool quantise = true;         ///< depth in whole millimetres
+  double missing_fraction = 0.01;  ///< pixels without depth, drawn at random
+  double min_range = 0.16;      ///< closer than this: no depth, m
+  double baseline = 0.055;      ///< stereo baseline B, m
+  double subpixel = 0.08;       ///< stereo subpixel accuracy s, px
+  double colour_noise = 2.0;    ///< sigma of the per-channel colour noise, 0..255 units
+  bool no_depth = false;        ///< drop every depth pixel (a failed depth stream)
+
+  /// No noise, no quantisation, nothing missing: the ideal frame (ground-truth tests).
+  static RenderOptions ideal() {
+    RenderOptions o;
+    o.depth_noise = false;
+    o.quantise = false;
+    o.missing_fraction = 0.0;
+    o.colour_noise = 0.0;
+    return o;
+  }
+};
+
+/// Renders one frame of the scene from scene.board.camera. Throws std::invalid_argument on a
+/// non-finite or impossible camera model.
+Frame render(const SimScene& scene, const RenderOptions& options);
+
+/// Colour of the table surface (neutral, low saturation).
+inline constexpr std::array<unsigned char, 3> kTableRgb{172, 166, 156};
+
+}  // namespace surgauto::camera

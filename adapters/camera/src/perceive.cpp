@@ -1,0 +1,319 @@
+// The only translation unit that includes PCL headers (they are heavy: keep them here).
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <stdexcept>
+
+#include <pcl/ModelCoefficients.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+#include <pcl/search/kdtree.h>
+#include <pcl/segmentation/extract_clusters.h>
+#include <pcl/segmentation/sac_segmentation.h>
+
+#include "surgauto/camera/perceiver.hpp"
+#include "surgauto/camera/ring_model.hpp"
+
+namespace surgauto::camera {
+
+namespace {
+
+using Vec3 = Eigen::Vector3d;
+
+void check_frame(const Frame& f) {
+  const auto& c = f.camera;
+  if (c.width <= 0 || c.height <= 0 || f.xyz.size() != 3 * f.pixels() || f.rgb.size() != 3 * f.pixels())
+    throw std::invalid_argument("perceive: frame arrays do not match the camera's width and height");
+  if (!(c.fx > 0) || !(c.fy > 0) || !std::isfinite(c.cx) || !std::isfinite(c.cy) ||
+      !c.base_from_camera.matrix().allFinite())
+    throw std::invalid_argument("perceive: camera model is not finite");
+}
+
+// A group of points of one colour within one Euclidean cluster.
+struct Group {
+  int cluster = 0;
+  int colour = -1;
+  std::vector<int> members;  // indices into the object arrays
+  Vec3 centroid = Vec3::Zero();
+  double height = 0;   // highest point above the plane
+  double radius = 0;   // largest horizontal distance from the centroid
+  bool peg_like = false;
+};
+
+}  // namespace
+
+Perceiver::Perceiver(const scene::Board& board, PerceptionParams params) : params_(params) {
+  ring_major_.fill(0.03);
+  ring_minor_.fill(0.006);
+  peg_radius_.fill(0.006);
+  for (const auto& r : board.rings) {
+    const int c = static_cast<int>(r.colour);
+    ring_expected_[c] = true;
+    ring_major_[c] = r.major_radius;
+    ring_minor_[c] = r.minor_radius;
+  }
+  for (const auto& p : board.pegs) {
+    const int c = static_cast<int>(p.colour);
+    peg_expected_[c] = true;
+    peg_radius_[c] = p.radius;
+  }
+  ws_min_ = board.workspace_min;
+  ws_max_ = board.workspace_max;
+  table_height_ = board.table_height;
+  if (params_.stride < 1) params_.stride = 1;
+}
+
+core::Percept Perceiver::calibrate(const Frame& frame, Segmentation* segmentation) {
+  core::Percept p = run(frame, nullptr, false, segmentation);
+  pegs_ = p.pegs;
+  calibrated_ = true;
+  p.missing &= ~static_cast<uint32_t>(core::kPerceptPegsNotCalibrated);
+  return p;
+}
+
+core::Percept Perceiver::perceive(const Frame& frame, const GripperPose* gripper, Segmentation* segmentation) const {
+  return run(frame, gripper, calibrated_, segmentation);
+}
+
+core::Percept Perceiver::run(const Frame& frame, const GripperPose* gripper, bool use_calibration,
+                             Segmentation* seg) const {
+  check_frame(frame);
+  core::Percept out;
+  out.time_ms = frame.time_ms;
+  if (seg) *seg = Segmentation{};
+  const auto& cam = frame.camera;
+  const Eigen::Matrix3d rot = cam.base_from_camera.linear();
+  const Vec3 eye = cam.base_from_camera.translation();
+  const int w = cam.width, h = cam.height, stride = params_.stride;
+
+  auto expected_missing = [&](core::Percept& p) {
+    for (int c = 0; c < core::kColourCount; ++c) {
+      if (ring_expected_[c] && !p.rings[c].found) p.missing |= core::kPerceptRingMissing;
+      if (peg_expected_[c] && !p.pegs[c].found) p.missing |= core::kPerceptPegMissing;
+    }
+  };
+  if (use_calibration) {
+    out.pegs = pegs_;
+  } else {
+    out.missing |= core::kPerceptPegsNotCalibrated;
+  }
+
+  // 1. Subsample the organised cloud by pixel stride, into the base frame, cropped to the workspace,
+  //    without the gripper's own points.
+  std::vector<Vec3> pts;
+  std::vector<std::size_t> pix;
+  pts.reserve(static_cast<std::size_t>(w / stride + 1) * (h / stride + 1));
+  pix.reserve(pts.capacity());
+  std::size_t valid_depth = 0, sampled = 0, coloured = 0;
+  for (int v = 0; v < h; v += stride) {
+    for (int u = 0; u < w; u += stride) {
+      const std::size_t i = static_cast<std::size_t>(v) * w + u;
+      ++sampled;
+      const uint8_t* c = &frame.rgb[3 * i];
+      if (std::max({c[0], c[1], c[2]}) >= params_.colours.min_value) ++coloured;
+      const float* q = &frame.xyz[3 * i];
+      if (!std::isfinite(q[0]) || !std::isfinite(q[1]) || !std::isfinite(q[2])) continue;
+      ++valid_depth;
+      const Vec3 p = rot * Vec3(q[0], q[1], q[2]) + eye;
+      if ((p.array() < ws_min_.array()).any() || (p.array() > ws_max_.array()).any()) continue;
+      if (gripper && inside_gripper(*gripper, p, params_.self_filter_margin)) continue;
+      pts.push_back(p);
+      pix.push_back(i);
+    }
+  }
+  if (coloured * 100 < sampled) out.missing |= core::kPerceptNoColour;
+  if (valid_depth < 100 || pts.size() < 100) {
+    out.missing |= core::kPerceptNoDepth | core::kPerceptNoTable;
+    expected_missing(out);
+    return out;
+  }
+
+  // 2. RANSAC plane (perpendicular to base z within 15 degrees) on an even subset.
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+  cloud->resize(pts.size());
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    (*cloud)[i] = pcl::PointXYZ(static_cast<float>(pts[i].x()), static_cast<float>(pts[i].y()),
+                                static_cast<float>(pts[i].z()));
+  pcl::IndicesPtr subset(new pcl::Indices);
+  const std::size_t step = std::max<std::size_t>(1, pts.size() / std::max(1, params_.ransac_max_points));
+  for (std::size_t i = 0; i < pts.size(); i += step) subset->push_back(static_cast<int>(i));
+  pcl::SACSegmentation<pcl::PointXYZ> sac;
+  sac.setOptimizeCoefficients(true);
+  sac.setModelType(pcl::SACMODEL_PERPENDICULAR_PLANE);
+  sac.setMethodType(pcl::SAC_RANSAC);
+  sac.setAxis(Eigen::Vector3f::UnitZ());
+  sac.setEpsAngle(15.0 * M_PI / 180.0);
+  sac.setDistanceThreshold(params_.plane_threshold);
+  sac.setMaxIterations(params_.ransac_iterations);
+  sac.setInputCloud(cloud);
+  sac.setIndices(subset);
+  pcl::PointIndices inliers;
+  pcl::ModelCoefficients coef;
+  sac.segment(inliers, coef);
+  Eigen::Vector4d plane(0, 0, 1, -table_height_);
+  if (coef.values.size() == 4 && inliers.indices.size() >= subset->size() / 5 && inliers.indices.size() >= 30) {
+    plane = Eigen::Vector4d(coef.values[0], coef.values[1], coef.values[2], coef.values[3]);
+    const double n = plane.head<3>().norm();
+    plane /= (plane[2] < 0 ? -n : n);
+  } else {
+    out.missing |= core::kPerceptNoTable;  // carry on with the board's table height
+  }
+
+  // 3. Points above the plane, without the calibrated pegs.
+  std::vector<int> obj;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const double d = plane.head<3>().dot(pts[i]) + plane[3];
+    if (d < params_.min_object_height) {
+      if (seg && std::abs(d) <= params_.plane_threshold) seg->table_pixels.push_back(pix[i]);
+      continue;
+    }
+    bool on_peg = false;
+    if (use_calibration) {
+      for (int c = 0; c < core::kColourCount && !on_peg; ++c) {
+        const auto& pg = pegs_[c];
+        if (!pg.found) continue;
+        const double m = params_.peg_filter_margin;
+        on_peg = (pts[i].head<2>() - pg.top.head<2>()).norm() < peg_radius_[c] + m && pts[i].z() < pg.top.z() + m;
+      }
+    }
+    if (!on_peg) obj.push_back(static_cast<int>(i));
+  }
+
+  // 4. Euclidean clustering of the object points.
+  std::vector<pcl::PointIndices> clusters;
+  if (obj.size() >= static_cast<std::size_t>(params_.min_cluster_points)) {
+    pcl::PointCloud<pcl::PointXYZ>::Ptr objects(new pcl::PointCloud<pcl::PointXYZ>);
+    objects->resize(obj.size());
+    for (std::size_t k = 0; k < obj.size(); ++k) (*objects)[k] = (*cloud)[obj[k]];
+    pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
+    pcl::EuclideanClusterExtraction<pcl::PointXYZ> ec;
+    ec.setClusterTolerance(params_.cluster_tolerance);
+    ec.setMinClusterSize(params_.min_cluster_points);
+    ec.setMaxClusterSize(static_cast<int>(obj.size()));
+    ec.setSearchMethod(tree);
+    ec.setInputCloud(objects);
+    ec.extract(clusters);
+  }
+
+  // 5. Colour groups within each cluster, classified by shape.
+  std::vector<Group> groups;
+  for (int ci = 0; ci < static_cast<int>(clusters.size()); ++ci) {
+    std::array<std::vector<int>, 5> by_colour;  // index colour + 1
+    for (const int k : clusters[ci].indices) {
+      const int pi = obj[k];
+      const uint8_t* c = &frame.rgb[3 * pix[pi]];
+      by_colour[classify_colour(c[0], c[1], c[2], params_.colours) + 1].push_back(pi);
+    }
+    int ring_colours = 0;
+    for (int col = -1; col < core::kColourCount; ++col) {
+      auto& m = by_colour[col + 1];
+      const int need = col < 0 ? params_.min_cluster_points : params_.min_colour_points;
+      if (static_cast<int>(m.size()) < need) continue;
+      Group g;
+      g.cluster = ci;
+      g.colour = col;
+      g.members = std::move(m);
+      for (const int pi : g.members) g.centroid += pts[pi];
+      g.centroid /= static_cast<double>(g.members.size());
+      for (const int pi : g.members) {
+        g.height = std::max(g.height, plane.head<3>().dot(pts[pi]) + plane[3]);
+        g.radius = std::max(g.radius, (pts[pi].head<2>() - g.centroid.head<2>()).norm());
+      }
+      g.peg_like = g.height >= params_.peg_min_height && g.radius <= params_.peg_max_radius;
+      if (col >= 0 && !g.peg_like) ++ring_colours;
+      groups.push_back(std::move(g));
+    }
+    if (ring_colours >= 2) out.missing |= core::kPerceptRingsTouching;
+  }
+
+  auto add_segment = [&](Segment::Kind kind, int colour, const std::vector<int>& members) {
+    if (!seg) return;
+    Segment s;
+    s.kind = kind;
+    s.colour = colour;
+    for (const int pi : members) s.pixels.push_back(pix[pi]);
+    seg->segments.push_back(std::move(s));
+  };
+
+  // 6. Rings: per colour the largest ring-like group, merged with same-colour groups close to it
+  //    (a ring split by an occluder); the rest of that colour is an unknown object.
+  for (int col = 0; col < core::kColourCount; ++col) {
+    const double R = ring_major_[col], r = ring_minor_[col];
+    int best = -1;
+    for (int gi = 0; gi < static_cast<int>(groups.size()); ++gi) {
+      const auto& g = groups[gi];
+      if (g.colour != col || g.peg_like) continue;
+      if (best < 0 || g.members.size() > groups[best].members.size()) best = gi;
+    }
+    if (best < 0) continue;
+    std::vector<int> members;
+    std::vector<int> used;
+    for (int gi = 0; gi < static_cast<int>(groups.size()); ++gi) {
+      const auto& g = groups[gi];
+      if (g.colour != col || g.peg_like) continue;
+      if ((g.centroid - groups[best].centroid).norm() <= 2 * (R + r)) {
+        members.insert(members.end(), g.members.begin(), g.members.end());
+        used.push_back(gi);
+      } else {
+        out.missing |= core::kPerceptUnknownObject;
+        add_segment(Segment::kUnknown, col, g.members);
+      }
+    }
+    std::sort(members.begin(), members.end());
+    std::vector<Vec3> rp;
+    rp.reserve(members.size());
+    for (const int pi : members) rp.push_back(pts[pi]);
+    const TorusFit fit = fit_torus(rp, R, r, params_.fit_axis);
+    if (!fit.ok || fit.rms > params_.ring_max_rms) {
+      out.missing |= core::kPerceptUnknownObject;
+      add_segment(Segment::kUnknown, col, members);
+      continue;
+    }
+    auto& ring = out.rings[col];
+    ring.found = true;
+    ring.colour = col;
+    ring.centre = fit.centre;
+    ring.axis = fit.axis;
+    ring.grasp = grasp_point(fit.centre, fit.axis, R);
+    ring.points = static_cast<int32_t>(rp.size());
+    ring.fit_rms = fit.rms;
+    if (angular_coverage(rp, fit.centre, fit.axis) < params_.partial_coverage) out.missing |= core::kPerceptRingPartial;
+    add_segment(Segment::kRing, col, members);
+  }
+
+  // 7. Pegs (only when not calibrated: calibrated pegs were removed before clustering).
+  for (int col = 0; col < core::kColourCount; ++col) {
+    int best = -1;
+    for (int gi = 0; gi < static_cast<int>(groups.size()); ++gi) {
+      const auto& g = groups[gi];
+      if (g.colour != col || !g.peg_like) continue;
+      if (best < 0 || g.members.size() > groups[best].members.size()) best = gi;
+    }
+    for (int gi = 0; gi < static_cast<int>(groups.size()); ++gi) {
+      const auto& g = groups[gi];
+      if (g.colour != col || !g.peg_like) continue;
+      if (gi != best || use_calibration) {
+        out.missing |= core::kPerceptUnknownObject;  // a second peg of a colour, or a new one
+        add_segment(Segment::kUnknown, col, g.members);
+        continue;
+      }
+      std::vector<Vec3> pp;
+      for (const int pi : g.members) pp.push_back(pts[pi]);
+      const PegFit fit = fit_peg(pp, peg_radius_[col], eye);
+      if (!fit.ok) continue;
+      out.pegs[col].found = true;
+      out.pegs[col].colour = col;
+      out.pegs[col].top = fit.top;
+      add_segment(Segment::kPeg, col, g.members);
+    }
+  }
+  for (const auto& g : groups)
+    if (g.colour < 0) {
+      out.missing |= core::kPerceptUnknownObject;
+      add_segment(Segment::kUnknown, -1, g.members);
+    }
+  expected_missing(out);
+  return out;
+}
+
+}  // namespace surgauto::camera
