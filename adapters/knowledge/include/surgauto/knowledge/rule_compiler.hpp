@@ -1,0 +1,39 @@
+#pragma once
+// Grounds an ontology's SWRL rules over its finite set of named individuals and compiles them
+// into the core rule table (facts as bit indices; pre-conditions, effects, action, priority),
+// plus the names that explain a decision outside the tick. Throws surgauto::io::InputError,
+// naming the rule's line, for: a rule set or fact set larger than core's capacity, rules of equal
+// priority that can fire together with different decisions, rules that derive each other's
+// facts in a cycle, an unknown surgautoRole, and entities the roles need that are missing.
+#include <array>
+#include <string>
+#include <vector>
+
+#include "surgauto/core/rule_table.hpp"
+#include "surgauto/core/task_action.hpp"
+#include "surgauto/knowledge/ontology.hpp"
+
+namespace surgauto::knowledge {
+
+struct CompiledKnowledge {
+  core::RuleTable table;
+  std::vector<std::string> rule_names;     ///< per table rule: label, with its ring, e.g. "rule-2-move-and-grasp[ring_red]"
+  std::vector<std::string> rule_comments;  ///< per table rule: the SWRL rule's rdfs:comment
+  std::vector<std::string> fact_names;     ///< per fact index (table.fact_count), "" when unused
+  std::vector<std::string> ring_names;     ///< per ring index (short names of the individuals)
+  std::vector<std::string> peg_names;      ///< per peg index
+  std::array<std::string, core::kTaskActionCount> action_names{};  ///< action individuals
+  OntologyMetrics metrics;
+  int ground_rules = 0;  ///< == table.rule_count
+};
+
+/// Compiles a parsed ontology.
+CompiledKnowledge compile_rules(const Ontology& ontology);
+
+/// read_ontology_file() then compile_rules().
+CompiledKnowledge load_knowledge(const std::string& path);
+
+/// Ring index of a ring's short name, or -1.
+int ring_index(const CompiledKnowledge& k, const std::string& name);
+
+}  // namespace surgauto::knowledge

@@ -1,0 +1,559 @@
+// Grounding and compilation of SWRL rules into the core rule table (rule_compiler.hpp).
+#include "surgauto/knowledge/rule_compiler.hpp"
+
+#include <algorithm>
+#include <functional>
+#include <map>
+#include <set>
+
+#include "surgauto/core/task_facts.hpp"
+#include "surgauto/io/input_error.hpp"
+#include "surgauto/knowledge/ontology_reader.hpp"
+
+namespace surgauto::knowledge {
+
+namespace {
+
+using core::FactSet;
+
+// The observation vocabulary an ontology can map its entities onto (surgautoRole "observe:<name>").
+enum class Observed { kNone, kScalar, kRingOnPeg, kNextRing, kTargetRing, kCurrentAction };
+struct ObservedRole {
+  const char* name;
+  Observed kind;
+  int fact;  // scalar: its index; per ring/action: the base index
+  EntityKind entity;
+};
+constexpr ObservedRole kObservedRoles[] = {
+    {"ee_at_start", Observed::kScalar, core::kFactEeAtStart, EntityKind::kDataProperty},
+    {"gripper_open", Observed::kScalar, core::kFactGripperOpen, EntityKind::kDataProperty},
+    {"gripper_holds_ring", Observed::kScalar, core::kFactGripperHoldsRing, EntityKind::kDataProperty},
+    {"gripper_moving", Observed::kScalar, core::kFactGripperMoving, EntityKind::kDataProperty},
+    {"tracking_valid", Observed::kScalar, core::kFactTrackingValid, EntityKind::kDataProperty},
+    {"all_rings_placed", Observed::kScalar, core::kFactAllRingsPlaced, EntityKind::kDataProperty},
+    {"ring_on_peg", Observed::kRingOnPeg, core::kFactRingOnPeg, EntityKind::kDataProperty},
+    {"next_ring", Observed::kNextRing, core::kFactNextRing, EntityKind::kObjectProperty},
+    {"target_ring", Observed::kTargetRing, core::kFactTargetRing, EntityKind::kObjectProperty},
+    {"current_action", Observed::kCurrentAction, core::kFactCurrentAction, EntityKind::kObjectProperty},
+};
+
+enum class Role { kNone, kObserved, kDecideAction, kDecideTarget, kOpensGripper, kTargetPeg };
+
+constexpr const char* kXsdBoolean = "http://www.w3.org/2001/XMLSchema#boolean";
+constexpr const char* kOwlThing = "http://www.w3.org/2002/07/owl#Thing";
+
+struct Ground {
+  FactSet require, forbid, derive;
+  int action = -1;
+  int target = -1;
+  int priority = 0;
+  int source = -1;
+  std::string name;
+  std::vector<int> needs_derived;  // derived facts in require
+};
+
+class Compiler {
+ public:
+  explicit Compiler(const Ontology& o) : o_(o) {}
+
+  CompiledKnowledge run() {
+    roles();
+    hierarchy();
+    individuals();
+    for (std::size_t i = 0; i < o_.rules.size(); ++i) derived_predicates(o_.rules[i]);
+    for (std::size_t i = 0; i < o_.rules.size(); ++i) ground(static_cast<int>(i));
+    drop_unreachable();
+    order();
+    conflicts();
+    return emit();
+  }
+
+ private:
+  [[noreturn]] void fail(int line, const std::string& what) const { throw io::InputError(o_.file, line, 0, what); }
+
+  const Entity* entity(const std::string& iri) const {
+    const auto it = o_.entities.find(iri);
+    return it == o_.entities.end() ? nullptr : &it->second;
+  }
+
+  // --- roles ------------------------------------------------------------------------------------
+  void roles() {
+    for (const AnnotationAssertion& a : o_.annotation_assertions) {
+      if (short_name(a.property) != "surgautoRole") continue;
+      const Entity* e = entity(a.subject);
+      if (e == nullptr) fail(a.line, "surgautoRole given to undeclared entity " + short_name(a.subject));
+      Role role = Role::kNone;
+      EntityKind want = EntityKind::kClass;
+      if (a.value.compare(0, 8, "observe:") == 0) {
+        const std::string n = a.value.substr(8);
+        const ObservedRole* found = nullptr;
+        for (const ObservedRole& r : kObservedRoles)
+          if (n == r.name) found = &r;
+        if (found == nullptr) fail(a.line, "unknown observed fact '" + n + "' (see docs/knowledge.md for the vocabulary)");
+        role = Role::kObserved;
+        want = found->entity;
+        observed_[a.subject] = found;
+      } else if (a.value == "decide:action") {
+        role = Role::kDecideAction;
+        want = EntityKind::kObjectProperty;
+      } else if (a.value == "decide:target_ring") {
+        role = Role::kDecideTarget;
+        want = EntityKind::kClass;
+      } else if (a.value == "data:opens_gripper") {
+        role = Role::kOpensGripper;
+        want = EntityKind::kDataProperty;
+        opens_gripper_prop_ = a.subject;
+      } else if (a.value == "data:target_peg") {
+        role = Role::kTargetPeg;
+        want = EntityKind::kObjectProperty;
+        target_peg_prop_ = a.subject;
+      } else {
+        fail(a.line, "unknown surgautoRole '" + a.value + "'");
+      }
+      if (e->kind != want)
+        fail(a.line, "surgautoRole '" + a.value + "' needs a " + entity_kind_name(want) + ", " + short_name(a.subject) +
+                         " is a " + entity_kind_name(e->kind));
+      if (role_.count(a.subject) && role_[a.subject] != role) fail(a.line, short_name(a.subject) + " has two surgautoRoles");
+      role_[a.subject] = role;
+    }
+    if (opens_gripper_prop_.empty()) fail(0, "no data property has surgautoRole 'data:opens_gripper'");
+    if (target_peg_prop_.empty()) fail(0, "no object property has surgautoRole 'data:target_peg'");
+  }
+  Role role(const std::string& iri) const {
+    const auto it = role_.find(iri);
+    return it == role_.end() ? Role::kNone : it->second;
+  }
+
+  // --- static facts -----------------------------------------------------------------------------
+  void hierarchy() {
+    for (const SubClass& s : o_.subclasses) supers_[s.sub].insert(s.super);
+    for (const SubProperty& s : o_.subproperties) super_props_[s.sub].insert(s.super);
+  }
+  std::set<std::string> closure(const std::map<std::string, std::set<std::string>>& up, const std::string& start) const {
+    std::set<std::string> seen{start};
+    std::vector<std::string> todo{start};
+    while (!todo.empty()) {
+      const std::string c = todo.back();
+      todo.pop_back();
+      const auto it = up.find(c);
+      if (it == up.end()) continue;
+      for (const std::string& s : it->second)
+        if (seen.insert(s).second) todo.push_back(s);
+    }
+    return seen;
+  }
+
+  void individuals() {
+    for (const ClassAssertion& a : o_.class_assertions)
+      for (const std::string& c : closure(supers_, a.cls)) types_[a.individual].insert(c);
+    for (const ObjectAssertion& a : o_.object_assertions)
+      for (const std::string& p : closure(super_props_, a.property)) links_.insert({p, a.subject, a.object});
+    for (const DataAssertion& a : o_.data_assertions) values_.insert({a.property, a.subject, a.datatype + "|" + a.literal});
+
+    // Rings and pegs in the order of their class assertions; actions by their class.
+    const char* action_classes[core::kTaskActionCount] = {"MoveToStart", "MoveAndGrasp", "CarryAndLeave", "Drop", "End"};
+    for (const ClassAssertion& a : o_.class_assertions) {
+      const auto& t = types_[a.individual];
+      const auto has = [&](const char* n) {
+        return std::any_of(t.begin(), t.end(), [&](const std::string& c) { return short_name(c) == n; });
+      };
+      if (has("Ring") && !ring_.count(a.individual)) {
+        ring_[a.individual] = static_cast<int>(rings_.size());
+        rings_.push_back(a.individual);
+        ring_line_.push_back(a.line);
+      }
+      if (has("Peg") && !peg_.count(a.individual)) {
+        peg_[a.individual] = static_cast<int>(pegs_.size());
+        pegs_.push_back(a.individual);
+      }
+      for (int k = 0; k < core::kTaskActionCount; ++k) {
+        if (!has(action_classes[k]) || action_.count(a.individual)) continue;
+        if (!actions_[static_cast<std::size_t>(k)].empty() && actions_[static_cast<std::size_t>(k)] != a.individual)
+          fail(a.line, std::string("two individuals of action class ") + action_classes[k] + ": " +
+                           short_name(actions_[static_cast<std::size_t>(k)]) + " and " + short_name(a.individual));
+        actions_[static_cast<std::size_t>(k)] = a.individual;
+        action_[a.individual] = k;
+      }
+    }
+    if (rings_.empty()) fail(0, "no individual of class Ring");
+    if (static_cast<int>(rings_.size()) > core::kMaxRings)
+      fail(ring_line_[static_cast<std::size_t>(core::kMaxRings)],
+           "more rings than core's capacity kMaxRings = " + std::to_string(core::kMaxRings));
+    if (static_cast<int>(pegs_.size()) > core::kMaxPegs)
+      fail(0, "more pegs than core's capacity kMaxPegs = " + std::to_string(core::kMaxPegs));
+    for (int k = 0; k < core::kTaskActionCount; ++k)
+      if (actions_[static_cast<std::size_t>(k)].empty())
+        fail(0, std::string("no individual of action class ") + action_classes[k]);
+    for (std::size_t r = 0; r < rings_.size(); ++r) {
+      int peg = -1;
+      for (const auto& l : links_)
+        if (std::get<0>(l) == target_peg_prop_ && std::get<1>(l) == rings_[r] && peg_.count(std::get<2>(l))) {
+          if (peg >= 0 && peg != peg_.at(std::get<2>(l))) fail(ring_line_[r], short_name(rings_[r]) + " has two target pegs");
+          peg = peg_.at(std::get<2>(l));
+        }
+      if (peg < 0) fail(ring_line_[r], short_name(rings_[r]) + " has no target peg (" + short_name(target_peg_prop_) + ")");
+      table_.ring_peg[r] = static_cast<int8_t>(peg);
+    }
+    for (int k = 0; k < core::kTaskActionCount; ++k) {
+      const std::string& a = actions_[static_cast<std::size_t>(k)];
+      int v = -1;
+      for (const auto& d : values_)
+        if (std::get<0>(d) == opens_gripper_prop_ && std::get<1>(d) == a) {
+          const std::string& lit = std::get<2>(d);
+          const std::string prefix = std::string(kXsdBoolean) + "|";
+          if (lit == prefix + "true" || lit == prefix + "1") v = 1;
+          else if (lit == prefix + "false" || lit == prefix + "0") v = 0;
+          else fail(0, short_name(opens_gripper_prop_) + " of " + short_name(a) + " must be an xsd:boolean");
+        }
+      if (v < 0) fail(0, "action " + short_name(a) + " has no " + short_name(opens_gripper_prop_) + " value");
+      table_.opens_gripper[static_cast<std::size_t>(k)] = v == 1;
+    }
+  }
+
+  // Predicates that some rule head concludes and that have no role: derived facts.
+  void derived_predicates(const Rule& r) {
+    for (const Atom& a : r.head) {
+      const Role ro = role(a.predicate);
+      if (ro == Role::kObserved) fail(a.line, "a rule head cannot assert the observed fact " + short_name(a.predicate));
+      if (ro == Role::kOpensGripper || ro == Role::kTargetPeg)
+        fail(a.line, "a rule head cannot change the task data " + short_name(a.predicate));
+      if (ro == Role::kNone) {
+        if (a.kind == AtomKind::kDataProperty) fail(a.line, "a rule head cannot derive a data property value");
+        derived_.insert(a.predicate);
+      }
+    }
+  }
+
+  // --- grounding ---------------------------------------------------------------------------------
+  bool is_static(const Atom& a) const { return role(a.predicate) == Role::kNone && !derived_.count(a.predicate); }
+
+  static bool parse_bool(const Atom& a, bool& value) {
+    if (a.datatype != kXsdBoolean) return false;
+    if (a.literal == "true" || a.literal == "1") value = true;
+    else if (a.literal == "false" || a.literal == "0") value = false;
+    else return false;
+    return true;
+  }
+  std::string data_key(const Atom& a) const {
+    bool b = false;
+    if (parse_bool(a, b)) return a.datatype + "|" + (b ? "true" : "false");
+    return a.datatype + "|" + a.literal;
+  }
+
+  bool static_holds(const Atom& a, const std::map<std::string, std::string>& env) const {
+    const auto val = [&](const Term& t) { return t.variable ? env.at(t.iri) : t.iri; };
+    switch (a.kind) {
+      case AtomKind::kClass: {
+        if (a.predicate == kOwlThing) return true;
+        const auto it = types_.find(val(a.subject));
+        return it != types_.end() && it->second.count(a.predicate) > 0;
+      }
+      case AtomKind::kObjectProperty: return links_.count({a.predicate, val(a.subject), val(a.object)}) > 0;
+      case AtomKind::kDataProperty: return values_.count({a.predicate, val(a.subject), data_key(a)}) > 0;
+    }
+    return false;
+  }
+
+  int derived_fact(const std::string& key, int line) {
+    const auto it = derived_index_.find(key);
+    if (it != derived_index_.end()) return it->second;
+    const int index = core::kFirstDerivedFact + static_cast<int>(derived_index_.size());
+    if (index >= core::kMaxFacts)
+      fail(line, "more facts than core's capacity kMaxFacts = " + std::to_string(core::kMaxFacts));
+    derived_index_[key] = index;
+    derived_names_[index] = key;
+    return index;
+  }
+
+  // Maps a dynamic body atom under env to its fact; returns false when the fact cannot exist
+  // (an observed per-ring fact about an individual that is not a ring, ...): the grounding is void.
+  bool body_fact(const Atom& a, const std::map<std::string, std::string>& env, Ground& g) {
+    const auto val = [&](const Term& t) { return t.variable ? env.at(t.iri) : t.iri; };
+    if (derived_.count(a.predicate)) {
+      std::string key = short_name(a.predicate) + "(" + short_name(val(a.subject));
+      if (a.kind == AtomKind::kObjectProperty) key += "," + short_name(val(a.object));
+      key += ")";
+      const int f = derived_fact(key, a.line);
+      g.require.set(f);
+      g.needs_derived.push_back(f);
+      return true;
+    }
+    const Role ro = role(a.predicate);
+    if (ro == Role::kDecideAction || ro == Role::kDecideTarget)
+      fail(a.line, "a rule body cannot test the decision " + short_name(a.predicate) + " (only heads conclude it)");
+    const ObservedRole& obs = *observed_.at(a.predicate);
+    bool value = true;
+    if (a.kind == AtomKind::kDataProperty && !parse_bool(a, value))
+      fail(a.line, "the observed fact " + short_name(a.predicate) + " compares with an xsd:boolean literal, found '" + a.literal + "'");
+    int fact = -1;
+    switch (obs.kind) {
+      case Observed::kScalar: fact = obs.fact; break;
+      case Observed::kRingOnPeg: {
+        const auto r = ring_.find(val(a.subject));
+        if (r == ring_.end()) return false;
+        fact = obs.fact + r->second;
+        break;
+      }
+      case Observed::kNextRing:
+      case Observed::kTargetRing: {
+        const auto r = ring_.find(val(a.object));
+        if (r == ring_.end()) return false;
+        fact = obs.fact + r->second;
+        break;
+      }
+      case Observed::kCurrentAction: {
+        const auto k = action_.find(val(a.object));
+        if (k == action_.end()) return false;
+        fact = obs.fact + k->second;
+        break;
+      }
+      case Observed::kNone: return false;
+    }
+    if (value) g.require.set(fact);
+    else g.forbid.set(fact);
+    if (g.require.test(fact) && g.forbid.test(fact)) return false;  // needs both true and false
+    return true;
+  }
+
+  void head_facts(const Rule& r, const std::map<std::string, std::string>& env, Ground& g) {
+    const auto val = [&](const Term& t) { return t.variable ? env.at(t.iri) : t.iri; };
+    for (const Atom& a : r.head) {
+      const Role ro = role(a.predicate);
+      if (ro == Role::kDecideAction) {
+        if (a.kind != AtomKind::kObjectProperty) fail(a.line, "the action decision must be an object property atom");
+        const auto k = action_.find(val(a.object));
+        if (k == action_.end()) fail(a.line, short_name(val(a.object)) + " is not an action individual");
+        if (g.action >= 0 && g.action != k->second) fail(a.line, "a rule head chooses two actions");
+        g.action = k->second;
+      } else if (ro == Role::kDecideTarget) {
+        const auto ring = ring_.find(val(a.subject));
+        if (ring == ring_.end()) fail(a.line, short_name(val(a.subject)) + " is not a ring, so it cannot be the target ring");
+        if (g.target >= 0 && g.target != ring->second) fail(a.line, "a rule head chooses two target rings");
+        g.target = ring->second;
+      } else {
+        std::string key = short_name(a.predicate) + "(" + short_name(val(a.subject));
+        if (a.kind == AtomKind::kObjectProperty) key += "," + short_name(val(a.object));
+        key += ")";
+        g.derive.set(derived_fact(key, a.line));
+      }
+    }
+    if (g.target >= 0 && g.action < 0) fail(r.line, "rule " + r.label + " names a target ring but no action");
+  }
+
+  void ground(int index) {
+    const Rule& r = o_.rules[static_cast<std::size_t>(index)];
+    std::vector<std::string> vars;
+    for (const Atom& a : r.body)
+      for (const Term* t : {&a.subject, &a.object})
+        if ((t == &a.subject || a.kind == AtomKind::kObjectProperty) && t->variable &&
+            std::find(vars.begin(), vars.end(), t->iri) == vars.end())
+          vars.push_back(t->iri);
+    // Each static atom is tested at the depth where its last variable is bound.
+    const auto depth_of = [&](const Atom& a) {
+      int d = -1;
+      for (const Term* t : {&a.subject, &a.object})
+        if ((t == &a.subject || a.kind == AtomKind::kObjectProperty) && t->variable)
+          d = std::max(d, static_cast<int>(std::find(vars.begin(), vars.end(), t->iri) - vars.begin()));
+      return d;
+    };
+    std::vector<std::vector<const Atom*>> checks(vars.size() + 1);
+    for (const Atom& a : r.body)
+      if (is_static(a)) checks[static_cast<std::size_t>(depth_of(a) + 1)].push_back(&a);
+
+    std::map<std::string, std::string> env;
+    const std::function<void(std::size_t)> bind = [&](std::size_t depth) {
+      for (const Atom* a : checks[depth])
+        if (!static_holds(*a, env)) return;
+      if (depth == vars.size()) {
+        emit_ground(index, r, env);
+        return;
+      }
+      for (const std::string& ind : o_.individual_order) {
+        env[vars[depth]] = ind;
+        bind(depth + 1);
+      }
+      env.erase(vars[depth]);
+    };
+    bind(0);
+  }
+
+  void emit_ground(int index, const Rule& r, const std::map<std::string, std::string>& env) {
+    Ground g;
+    g.source = index;
+    g.priority = r.priority;
+    for (const Atom& a : r.body)
+      if (!is_static(a) && !body_fact(a, env, g)) return;
+    head_facts(r, env, g);
+    if (g.action < 0 && g.derive.empty()) fail(r.line, "rule " + r.label + " concludes nothing");
+    // The name: label plus the rings it was ground for.
+    g.name = r.label;
+    std::string rings;
+    for (const auto& [var, ind] : env)
+      if (ring_.count(ind)) rings += (rings.empty() ? "" : ",") + short_name(ind);
+    if (!rings.empty()) g.name += "[" + rings + "]";
+    for (const Ground& h : grounds_)
+      if (h.require == g.require && h.forbid == g.forbid && h.derive == g.derive && h.action == g.action &&
+          h.target == g.target && h.source == g.source)
+        return;  // the same ground rule from another binding of an unconstrained variable
+    grounds_.push_back(std::move(g));
+  }
+
+  // Ground rules that need a derived fact no rule derives can never fire.
+  void drop_unreachable() {
+    bool changed = true;
+    while (changed) {
+      changed = false;
+      FactSet made;
+      for (const Ground& g : grounds_) made |= g.derive;
+      for (std::size_t i = 0; i < grounds_.size(); ++i) {
+        const bool dead = std::any_of(grounds_[i].needs_derived.begin(), grounds_[i].needs_derived.end(),
+                                      [&](int f) { return !made.test(f); });
+        if (dead) {
+          grounds_.erase(grounds_.begin() + static_cast<std::ptrdiff_t>(i));
+          changed = true;
+          break;
+        }
+      }
+    }
+  }
+
+  int rule_line(const Ground& g) const { return o_.rules[static_cast<std::size_t>(g.source)].line; }
+
+  // Producers before consumers (stable: file order otherwise); a cycle is an error.
+  void order() {
+    const std::size_t n = grounds_.size();
+    if (static_cast<int>(n) > core::kMaxRules)
+      fail(rule_line(grounds_[static_cast<std::size_t>(core::kMaxRules)]),
+           "the rules ground to " + std::to_string(n) + " rules, more than core's capacity kMaxRules = " +
+               std::to_string(core::kMaxRules));
+    std::vector<std::vector<std::size_t>> after(n);
+    std::vector<int> indegree(n, 0);
+    for (std::size_t a = 0; a < n; ++a)
+      for (std::size_t b = 0; b < n; ++b)
+        if (a != b) {
+          bool uses = false;
+          for (int f : grounds_[b].needs_derived) uses = uses || grounds_[a].derive.test(f);
+          if (uses) {
+            after[a].push_back(b);
+            ++indegree[b];
+          }
+        }
+    std::vector<std::size_t> out;
+    std::vector<bool> done(n, false);
+    while (out.size() < n) {
+      std::size_t pick = n;
+      for (std::size_t i = 0; i < n && pick == n; ++i)
+        if (!done[i] && indegree[i] == 0) pick = i;
+      if (pick == n) {
+        for (std::size_t i = 0; i < n; ++i)
+          if (!done[i]) fail(rule_line(grounds_[i]), "rule " + grounds_[i].name + " depends on its own conclusions through a cycle of rules");
+      }
+      done[pick] = true;
+      out.push_back(pick);
+      for (std::size_t b : after[pick]) --indegree[b];
+    }
+    std::vector<Ground> sorted;
+    for (std::size_t i : out) sorted.push_back(grounds_[i]);
+    grounds_ = std::move(sorted);
+  }
+
+  // Two ground rules are exclusive when one needs a fact the other forbids, or both need
+  // different members of a one-hot group (current action, next ring, target ring).
+  static bool exclusive(const Ground& a, const Ground& b) {
+    if (!a.require.disjoint(b.forbid) || !b.require.disjoint(a.forbid)) return true;
+    const auto one_hot = [&](int base, int size) {
+      int fa = -1, fb = -1;
+      for (int i = 0; i < size; ++i) {
+        if (a.require.test(base + i)) fa = i;
+        if (b.require.test(base + i)) fb = i;
+      }
+      return fa >= 0 && fb >= 0 && fa != fb;
+    };
+    return one_hot(core::kFactCurrentAction, core::kMaxActions) || one_hot(core::kFactNextRing, core::kMaxRings) ||
+           one_hot(core::kFactTargetRing, core::kMaxRings);
+  }
+
+  void conflicts() const {
+    for (std::size_t i = 0; i < grounds_.size(); ++i)
+      for (std::size_t j = i + 1; j < grounds_.size(); ++j) {
+        const Ground& a = grounds_[i];
+        const Ground& b = grounds_[j];
+        if (a.action < 0 || b.action < 0) continue;
+        if (a.action == b.action && a.target == b.target) continue;
+        if (a.priority != b.priority || exclusive(a, b)) continue;
+        fail(rule_line(b), "rules " + a.name + " (line " + std::to_string(rule_line(a)) + ") and " + b.name +
+                               " can fire together with different decisions and the same priority " +
+                               std::to_string(a.priority) + ": give one a higher surgautoPriority");
+      }
+  }
+
+  CompiledKnowledge emit() {
+    CompiledKnowledge k;
+    k.table = table_;
+    k.table.ring_count = static_cast<int32_t>(rings_.size());
+    k.table.rule_count = static_cast<int32_t>(grounds_.size());
+    k.table.fact_count = core::kFirstDerivedFact + static_cast<int32_t>(derived_index_.size());
+    for (std::size_t i = 0; i < grounds_.size(); ++i) {
+      const Ground& g = grounds_[i];
+      core::CompiledRule& c = k.table.rules[i];
+      c.require = g.require;
+      c.forbid = g.forbid;
+      c.derive = g.derive;
+      c.action = static_cast<int8_t>(g.action);
+      c.target_ring = static_cast<int8_t>(g.target);
+      c.priority = static_cast<int16_t>(g.priority);
+      c.source = static_cast<int16_t>(g.source);
+      k.rule_names.push_back(g.name);
+      k.rule_comments.push_back(o_.rules[static_cast<std::size_t>(g.source)].comment);
+    }
+    for (const std::string& r : rings_) k.ring_names.push_back(short_name(r));
+    for (const std::string& p : pegs_) k.peg_names.push_back(short_name(p));
+    for (int a = 0; a < core::kTaskActionCount; ++a)
+      k.action_names[static_cast<std::size_t>(a)] = short_name(actions_[static_cast<std::size_t>(a)]);
+    k.fact_names.assign(static_cast<std::size_t>(k.table.fact_count), "");
+    const auto put = [&](int f, const std::string& s) { k.fact_names[static_cast<std::size_t>(f)] = s; };
+    for (const ObservedRole& r : kObservedRoles) {
+      if (r.kind == Observed::kScalar) put(r.fact, r.name);
+      else if (r.kind == Observed::kCurrentAction)
+        for (int a = 0; a < core::kTaskActionCount; ++a) put(r.fact + a, std::string(r.name) + "(" + k.action_names[static_cast<std::size_t>(a)] + ")");
+      else
+        for (std::size_t i = 0; i < rings_.size(); ++i) put(r.fact + static_cast<int>(i), std::string(r.name) + "(" + k.ring_names[i] + ")");
+    }
+    for (const auto& [f, name] : derived_names_) put(f, name);
+    k.metrics = o_.metrics;
+    k.ground_rules = k.table.rule_count;
+    if (core::validate(k.table) != core::Status::kOk) fail(0, "internal error: the compiled table does not validate");
+    return k;
+  }
+
+  const Ontology& o_;
+  std::map<std::string, Role> role_;
+  std::map<std::string, const ObservedRole*> observed_;
+  std::string opens_gripper_prop_, target_peg_prop_;
+  std::map<std::string, std::set<std::string>> supers_, super_props_;
+  std::map<std::string, std::set<std::string>> types_;
+  std::set<std::tuple<std::string, std::string, std::string>> links_, values_;
+  std::map<std::string, int> ring_, peg_, action_;
+  std::vector<std::string> rings_, pegs_;
+  std::vector<int> ring_line_;
+  std::array<std::string, core::kTaskActionCount> actions_{};
+  std::set<std::string> derived_;
+  std::map<std::string, int> derived_index_;
+  std::map<int, std::string> derived_names_;
+  std::vector<Ground> grounds_;
+  core::RuleTable table_{};
+};
+
+}  // namespace
+
+CompiledKnowledge compile_rules(const Ontology& ontology) { return Compiler(ontology).run(); }
+
+CompiledKnowledge load_knowledge(const std::string& path) { return compile_rules(read_ontology_file(path)); }
+
+int ring_index(const CompiledKnowledge& k, const std::string& name) {
+  for (std::size_t i = 0; i < k.ring_names.size(); ++i)
+    if (k.ring_names[i] == name) return static_cast<int>(i);
+  return -1;
+}
+
+}  // namespace surgauto::knowledge

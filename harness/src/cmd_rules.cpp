@@ -1,0 +1,4 @@
+#include "cli_common.hpp"
+namespace surgauto::harness {
+void register_rules_commands(CLI::App&) {}
+}  // namespace surgauto::harness
