@@ -4,6 +4,8 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 
 add_library(surgauto_harness_lib STATIC
   src/cli_common.cpp
+  src/demo_generator.cpp
+  src/plot.cpp
   src/cmd_motion.cpp
 )
 target_include_directories(surgauto_harness_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -3,6 +3,8 @@
 add_library(surgauto_io
   src/number_format.cpp
   src/input_error.cpp
+  src/csv.cpp
+  src/dmp_json.cpp
 )
 add_library(surgauto::io ALIAS surgauto_io)
 set_target_properties(surgauto_io PROPERTIES EXPORT_NAME io OUTPUT_NAME surgauto_io)

@@ -79,11 +79,11 @@ Status learn(DmpModel& model, std::span<const DemonstrationView> demos, LearnRep
     derivative(d.t, V, n, Acc);
     const double tau = d.t[n - 1] - d.t[0];
     const Vec3 x0 = X.row(0).transpose(), g = X.row(n - 1).transpose();
-    const Mat3 S = p.invariance == Invariance::kSimilarity ? similarity_transform(e, g - x0) : Mat3::Identity();
+    const Mat3 S = shape_transform(p.invariance, e, g - x0);
     const double len = (g - x0).norm();
     // S^-1 = R^T / |d| (S is |d| times a rotation); skip the mapping for a zero displacement.
     Mat3 S_inv = Mat3::Identity();
-    if (p.invariance == Invariance::kSimilarity) {
+    if (p.invariance != Invariance::kNone) {
       if (len < 1e-12) continue;  // a demonstration that does not move carries no shape
       S_inv = S.transpose() / (len * len);
     }

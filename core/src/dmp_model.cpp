@@ -12,10 +12,11 @@ Status DmpModel::configure(const DmpParams& p) noexcept {
       !(p.stiffness.array() > 0).all() || !is_finite(p.tolerance) || !(p.tolerance > 0) ||
       p.tolerance >= 1 || p.basis_count < 2)
     return Status::kInvalidInput;
-  if (p.invariance != Invariance::kNone && p.invariance != Invariance::kSimilarity)
+  if (p.invariance != Invariance::kNone && p.invariance != Invariance::kSimilarity &&
+      p.invariance != Invariance::kHeading)
     return Status::kInvalidInput;
-  // The similarity map commutes with K only if K is isotropic.
-  if (p.invariance == Invariance::kSimilarity &&
+  // The shape maps commute with K only if K is isotropic.
+  if (p.invariance != Invariance::kNone &&
       (p.stiffness.x() != p.stiffness.y() || p.stiffness.x() != p.stiffness.z()))
     return Status::kInvalidInput;
   const Status s = basis.configure(p.basis_count, p.alpha);
@@ -47,9 +48,29 @@ Mat3 similarity_transform(const Vec3& e_in, const Vec3& d) noexcept {
   return len * r;
 }
 
+Mat3 heading_transform(const Vec3& d) noexcept {
+  const double len = d.norm();
+  if (!(len >= 1e-12)) return Mat3::Zero();
+  const double h = std::hypot(d.x(), d.y());
+  Mat3 r = Mat3::Identity();
+  if (h > 1e-12) {
+    const double c = d.x() / h, s = d.y() / h;
+    r << c, -s, 0, s, c, 0, 0, 0, 1;
+  }
+  return len * r;
+}
+
+Mat3 shape_transform(Invariance invariance, const Vec3& reference_direction, const Vec3& d) noexcept {
+  switch (invariance) {
+    case Invariance::kNone: return Mat3::Identity();
+    case Invariance::kSimilarity: return similarity_transform(reference_direction, d);
+    case Invariance::kHeading: return heading_transform(d);
+  }
+  return Mat3::Identity();
+}
+
 Mat3 movement_transform(const DmpModel& model, const Vec3& x0, const Vec3& goal) noexcept {
-  if (model.params.invariance == Invariance::kNone) return Mat3::Identity();
-  return similarity_transform(model.reference_direction, goal - x0);
+  return shape_transform(model.params.invariance, model.reference_direction, goal - x0);
 }
 
 }  // namespace surgauto::core

@@ -6,7 +6,7 @@
 //  2. velocities and accelerations by second-order finite differences on its own time grid
 //     (non-uniform grids allowed), giving the desired forcing term (eq. 1a solved for f)
 //       f_i(t) = (tau_i^2 x'' + D tau_i x') / K - (g_i - x) + (g_i - x0_i) s;
-//  3. with kSimilarity, f_i is mapped into the canonical frame by S_i^-1 (see dmp_model.hpp);
+//  3. f_i is mapped into the canonical frame by S_i^-1 (kHeading/kSimilarity, dmp_model.hpp);
 //  4. one weighted least-squares fit over all samples of all demonstrations, each demonstration
 //     weighted equally (its samples by 1 / its sample count), with a tiny ridge (1e-10 of the
 //     mean diagonal) for basis functions the samples barely reach.

@@ -1,6 +1,16 @@
 #pragma once
 // A learned Dynamic Movement Primitive of the paper's form (Park/Hoffmann 2009, paper eq. 1-2):
-//   tau v' = K (g - x) - D v - K (g - x0) s + K f(s) + phi(x, v)
+//   tau v' = K (g - x) - D v - K (// Spatial invariance: the forcing term is learned and stored in a canonical frame and a rollout
+// from x0 to g maps it through S = |g - x0| R, R a rotation chosen from g - x0:
+//  - kHeading (default): R turns about the world z axis by the heading of the horizontal part of
+//    g - x0 (canonical heading: +x). "Up" stays up, so a lift over the pegs stays a lift
+//    whatever the direction of travel on the table; the shape scales with the distance.
+//  - kSimilarity: R is the minimal rotation taking the reference direction e (mean demonstration
+//    direction) to g - x0; fully rotation-invariant (no preferred "up").
+//  - kNone: f stays in world coordinates (plain Park/Hoffmann DMP).
+// Because K is isotropic, the DMP equation commutes with S: a demonstration replayed with its own
+// start and goal is reproduced exactly, and demonstrations with different starts, goals and
+// durations are brought into one frame where their shapes are averaged by least squares.) s + K f(s) + phi(x, v)
 //   tau x' = v
 //   tau s' = -alpha s
 // K diagonal, D = 2 sqrt(K) (critically damped), f the normalised Gaussian RBF forcing term.
@@ -20,14 +30,14 @@
 
 namespace surgauto::core {
 
-enum class Invariance : int32_t { kNone = 0, kSimilarity = 1 };
+enum class Invariance : int32_t { kNone = 0, kSimilarity = 1, kHeading = 2 };
 
 struct DmpParams {
   double alpha = 3.0;                   ///< canonical system decay (paper: 3)
   Vec3 stiffness = Vec3::Constant(1050.0);  ///< diagonal of K (paper: 1050)
   double tolerance = 0.05;              ///< stop when |x - g| <= tolerance |g - x0| (paper: 5 %)
   int basis_count = 50;                 ///< Gaussian basis functions, 2..kMaxBasis
-  Invariance invariance = Invariance::kSimilarity;
+  Invariance invariance = Invariance::kHeading;
 
   Vec3 damping() const noexcept { return 2.0 * stiffness.cwiseSqrt(); }  ///< D = 2 sqrt(K)
 };
@@ -58,7 +68,12 @@ struct DmpModel {
 /// Zero matrix when |d| < 1e-12 (no movement, no forcing). Real-time safe.
 Mat3 similarity_transform(const Vec3& reference_direction, const Vec3& displacement) noexcept;
 
-/// The transform a model applies for a movement from x0 to g (identity for kNone).
+/// S = |d| R_z(heading of d's horizontal part) (R = I for a vertical d); zero for |d| < 1e-12.
+Mat3 heading_transform(const Vec3& displacement) noexcept;
+/// The shape map S of an invariance mode for displacement d (identity for kNone).
+Mat3 shape_transform(Invariance invariance, const Vec3& reference_direction, const Vec3& displacement) noexcept;
+
+/// The transform a model applies for a movement from x0 to g.
 Mat3 movement_transform(const DmpModel& model, const Vec3& x0, const Vec3& goal) noexcept;
 
 }  // namespace surgauto::core

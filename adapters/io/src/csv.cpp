@@ -1,0 +1,123 @@
+#include "surgauto/io/csv.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <string_view>
+
+#include "surgauto/io/input_error.hpp"
+#include "surgauto/io/number_format.hpp"
+
+namespace surgauto::io {
+namespace {
+
+std::string trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  return std::string(s);
+}
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, 0, "cannot open file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+}  // namespace
+
+Demonstration parse_demonstration(const std::string& text, const std::string& name) {
+  static const char* const kHeader[] = {"t", "x", "y", "z"};
+  Demonstration d;
+  d.source = name;
+  bool header_seen = false;
+  int64_t line_no = 0;
+  std::size_t pos = 0;
+  while (pos < text.size()) {
+    std::size_t end = text.find('\n', pos);
+    if (end == std::string::npos) end = text.size();
+    const std::string_view line(text.data() + pos, end - pos);
+    ++line_no;
+    pos = end + 1;
+    const std::string stripped = trim(line);
+    if (stripped.empty() || stripped[0] == '#') continue;
+    if (line.find('\0') != std::string_view::npos) throw InputError(name, line_no, 0, "binary data (NUL byte)");
+    // Split into fields, remembering each field's column.
+    std::vector<std::pair<std::string, int64_t>> fields;
+    std::size_t f = 0;
+    while (true) {
+      const std::size_t comma = line.find(',', f);
+      const std::size_t stop = comma == std::string_view::npos ? line.size() : comma;
+      fields.emplace_back(trim(line.substr(f, stop - f)), static_cast<int64_t>(f) + 1);
+      if (comma == std::string_view::npos) break;
+      f = comma + 1;
+    }
+    if (!header_seen) {
+      if (fields.size() != 4)
+        throw InputError(name, line_no, 1, "expected the header 't,x,y,z' (" + std::to_string(fields.size()) + " columns found)");
+      for (int i = 0; i < 4; ++i)
+        if (fields[i].first != kHeader[i])
+          throw InputError(name, line_no, fields[i].second,
+                           "expected header column '" + std::string(kHeader[i]) + "', found '" + fields[i].first + "'");
+      header_seen = true;
+      continue;
+    }
+    if (fields.size() != 4)
+      throw InputError(name, line_no, 1, "expected 4 fields (t,x,y,z), found " + std::to_string(fields.size()));
+    double v[4];
+    for (int i = 0; i < 4; ++i) {
+      if (!parse_double(fields[i].first, v[i]))
+        throw InputError(name, line_no, fields[i].second,
+                         std::string("column '") + kHeader[i] + "': '" + fields[i].first + "' is not a number");
+      if (!std::isfinite(v[i]))
+        throw InputError(name, line_no, fields[i].second,
+                         std::string("column '") + kHeader[i] + "': value must be finite, got '" + fields[i].first + "'");
+    }
+    if (!d.t.empty() && !(v[0] > d.t.back()))
+      throw InputError(name, line_no, fields[0].second,
+                       "time must increase strictly: " + fields[0].first + " after " + format_double(d.t.back()));
+    d.t.push_back(v[0]);
+    d.x.insert(d.x.end(), {v[1], v[2], v[3]});
+  }
+  if (!header_seen) throw InputError(name, line_no, 0, "empty file: expected the header 't,x,y,z' and samples");
+  if (d.t.size() < 2)
+    throw InputError(name, line_no, 0, "a demonstration needs at least two samples, found " + std::to_string(d.t.size()));
+  return d;
+}
+
+Demonstration read_demonstration(const std::string& path) { return parse_demonstration(read_file(path), path); }
+
+void write_demonstration(const std::string& path, const Demonstration& demo, const std::vector<std::string>& comments) {
+  std::string out;
+  for (const auto& c : comments) out += "# " + c + "\n";
+  out += "t,x,y,z\n";
+  for (int k = 0; k < demo.samples(); ++k) {
+    append_double(out, demo.t[k]);
+    for (int i = 0; i < 3; ++i) {
+      out += ',';
+      append_double(out, demo.x[3 * k + i]);
+    }
+    out += '\n';
+  }
+  std::ofstream f(path, std::ios::binary);
+  if (!f || !(f << out)) throw InputError(path, 0, 0, "cannot write file");
+}
+
+std::string format_trajectory(const std::vector<TrajectorySample>& samples) {
+  std::string out = "t,x,y,z,vx,vy,vz\n";
+  for (const auto& s : samples) {
+    append_double(out, s.t);
+    for (int i = 0; i < 3; ++i) { out += ','; append_double(out, s.x[i]); }
+    for (int i = 0; i < 3; ++i) { out += ','; append_double(out, s.v[i]); }
+    out += '\n';
+  }
+  return out;
+}
+
+void write_trajectory(const std::string& path, const std::vector<TrajectorySample>& samples) {
+  std::ofstream f(path, std::ios::binary);
+  if (!f || !(f << format_trajectory(samples))) throw InputError(path, 0, 0, "cannot write file");
+}
+
+}  // namespace surgauto::io
