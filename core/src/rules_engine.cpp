@@ -20,9 +20,7 @@ Status validate(const RuleTable& t) noexcept {
   for (int r = 0; r < t.ring_count; ++r)
     if (t.ring_peg[static_cast<std::size_t>(r)] < 0 || t.ring_peg[static_cast<std::size_t>(r)] >= kMaxPegs)
       return Status::kRuleTableInvalid;
-  FactSet derived_so_far;
-  FactSet derived_anywhere;
-  for (int i = 0; i < t.rule_count; ++i) derived_anywhere |= t.rules[static_cast<std::size_t>(i)].derive;
+  FactSet consumed;  // derived facts that an earlier rule already tested
   for (int i = 0; i < t.rule_count; ++i) {
     const CompiledRule& r = t.rules[static_cast<std::size_t>(i)];
     if (r.action < -1 || r.action >= kTaskActionCount) return Status::kRuleTableInvalid;
@@ -33,11 +31,10 @@ Status validate(const RuleTable& t) noexcept {
       return Status::kRuleTableInvalid;
     for (int f = 0; f < kFirstDerivedFact; ++f)
       if (r.derive.test(f)) return Status::kRuleTableInvalid;  // rules never overwrite observations
-    // Order: a derived fact a rule needs must come from an earlier rule.
-    for (int f = kFirstDerivedFact; f < t.fact_count; ++f)
-      if ((r.require.test(f) || r.forbid.test(f)) && derived_anywhere.test(f) && !derived_so_far.test(f))
-        return Status::kRuleTableInvalid;
-    derived_so_far |= r.derive;
+    // Order: every rule that derives a fact comes before every rule that tests it.
+    if (!r.derive.disjoint(consumed)) return Status::kRuleTableInvalid;
+    consumed |= r.require;
+    consumed |= r.forbid;
   }
   return Status::kOk;
 }

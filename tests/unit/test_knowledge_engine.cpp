@@ -1,8 +1,281 @@
-// Placeholder, replaced below.
+// Unit tests of each rule of the shipped ontology, the Rule 4 / Rule 5 conflict, the state
+// machine that follows from the rules, zero allocation per tick, and determinism.
 #include <gtest/gtest.h>
-#include "surgauto/knowledge/rule_compiler.hpp"
-TEST(KnowledgeEngine, Loads) {
-  const auto k = surgauto::knowledge::load_knowledge(SURGAUTO_FIXTURES_DIR "/ontology/peg_and_ring.owx");
-  for (int i = 0; i < k.table.rule_count; ++i) std::printf("%2d %s a=%d t=%d p=%d\n", i, k.rule_names[i].c_str(), k.table.rules[i].action, k.table.rules[i].target_ring, k.table.rules[i].priority);
-  for (std::size_t i = 0; i < k.fact_names.size(); ++i) if (!k.fact_names[i].empty()) std::printf("f%zu %s\n", i, k.fact_names[i].c_str());
+
+#include "alloc_guard.hpp"
+#include "test_knowledge_support.hpp"
+
+using namespace surgauto;
+namespace st = surgauto::testing;
+using core::TaskAction;
+using st::Grip;
+using st::observation;
+
+namespace {
+
+const std::array<bool, 3> kNone = {false, false, false};
+const std::array<bool, 3> kAll = {true, true, true};
+
+TEST(KnowledgeRules, ShippedOntologyCompiles) {
+  const auto& k = st::shipped();
+  EXPECT_EQ(k.table.ring_count, 3);
+  EXPECT_EQ(k.ring_names, (std::vector<std::string>{"ring_red", "ring_green", "ring_blue"}));
+  EXPECT_EQ(k.peg_names, (std::vector<std::string>{"peg_red", "peg_green", "peg_blue"}));
+  EXPECT_EQ(k.metrics.rules, 12);
+  // Rules over ?r ground once per ring; the others once: 9 + 3 * 4 (ring-left, replan, released, grasp).
+  EXPECT_EQ(k.table.rule_count, 20);
+  EXPECT_TRUE(k.table.opens_gripper[static_cast<int>(TaskAction::kDrop)]);
+  EXPECT_FALSE(k.table.opens_gripper[static_cast<int>(TaskAction::kCarryAndLeave)]);
+  core::RuleEngine e;
+  EXPECT_EQ(e.configure(k.table), core::Status::kOk);
 }
+
+TEST(KnowledgeRules, Rule1And2StartThenGraspFirstRingOfSequence) {
+  const auto e = st::shipped_engine();
+  const auto d = st::decide(e, observation(TaskAction::kMoveToStart, -1, Grip::kOpen, false, kNone, true));
+  EXPECT_EQ(d.status, core::Status::kOk);
+  EXPECT_EQ(d.action, TaskAction::kMoveAndGrasp);
+  EXPECT_EQ(d.target_ring, 1);  // green is first in the perceived sequence
+  EXPECT_EQ(d.target_peg, 1);
+  EXPECT_TRUE(st::fired(d, "rule-1-start"));
+  EXPECT_EQ(st::decided_by(d), "rule-2-move-and-grasp[ring_green]");
+}
+
+TEST(KnowledgeRules, Rule1NeedsStartPoseAndOpenGripper) {
+  const auto e = st::shipped_engine();
+  auto d = st::decide(e, observation(TaskAction::kMoveToStart, -1, Grip::kOpen, false, kNone, false));
+  EXPECT_EQ(d.status, core::Status::kActionKept);
+  EXPECT_EQ(d.action, TaskAction::kMoveToStart);
+  EXPECT_EQ(d.fired_count, 0);
+  d = st::decide(e, observation(TaskAction::kMoveToStart, -1, Grip::kEmpty, false, kNone, true));
+  EXPECT_EQ(d.status, core::Status::kActionKept);
+  EXPECT_TRUE(d.open_gripper);  // MoveToStart opens the gripper
+}
+
+TEST(KnowledgeRules, Rule3CarryOnceClosedOnTheRing) {
+  const auto e = st::shipped_engine();
+  auto d = st::decide(e, observation(TaskAction::kMoveAndGrasp, 1, Grip::kHolding, true, kNone));
+  EXPECT_EQ(d.action, TaskAction::kCarryAndLeave);
+  EXPECT_EQ(d.target_ring, 1);  // kept from the current target
+  EXPECT_FALSE(d.open_gripper);
+  EXPECT_EQ(st::decided_by(d), "rule-3-carry-and-leave");
+  // Fingers still closing: not yet.
+  d = st::decide(e, observation(TaskAction::kMoveAndGrasp, 1, Grip::kHolding, true, kNone, false, true));
+  EXPECT_EQ(d.status, core::Status::kActionKept);
+  EXPECT_EQ(d.action, TaskAction::kMoveAndGrasp);
+}
+
+TEST(KnowledgeRules, FailedGraspNoticedWhereCarryWouldStart) {
+  const auto e = st::shipped_engine();
+  auto d = st::decide(e, observation(TaskAction::kMoveAndGrasp, 0, Grip::kEmpty, false, kNone));
+  EXPECT_EQ(d.action, TaskAction::kDrop);
+  EXPECT_TRUE(d.open_gripper);
+  EXPECT_EQ(st::decided_by(d), "rule-3-grasp-failed");
+  // Once open, the same ring (red, first of this sequence off its peg) is grasped again.
+  d = st::decide(e, observation(TaskAction::kDrop, 0, Grip::kOpen, false, kNone, false, false, {0, 1, 2}));
+  EXPECT_EQ(d.action, TaskAction::kMoveAndGrasp);
+  EXPECT_EQ(d.target_ring, 0);
+  EXPECT_TRUE(st::fired(d, "rule-5-replan"));
+}
+
+TEST(KnowledgeRules, Rule4EndOnceTheLastRingIsOnItsPeg) {
+  const auto e = st::shipped_engine();
+  const auto d = st::decide(e, observation(TaskAction::kCarryAndLeave, 2, Grip::kOpen, false, kAll));
+  EXPECT_EQ(d.action, TaskAction::kEnd);
+  EXPECT_EQ(st::decided_by(d), "rule-4-end-of-task");
+  EXPECT_FALSE(st::fired(d, "rule-5-replan-at-failure[ring_blue]"));
+}
+
+TEST(KnowledgeRules, Rule4RingLeftMovesOnToTheNextRing) {
+  const auto e = st::shipped_engine();
+  // Green (first) left on its peg; red is next.
+  const auto d = st::decide(e, observation(TaskAction::kCarryAndLeave, 1, Grip::kOpen, false, {false, true, false}));
+  EXPECT_EQ(d.action, TaskAction::kMoveAndGrasp);
+  EXPECT_EQ(d.target_ring, 0);
+  EXPECT_TRUE(st::fired(d, "rule-4-ring-left[ring_green]"));
+  EXPECT_EQ(st::decided_by(d), "rule-2-move-and-grasp[ring_red]");
+}
+
+TEST(KnowledgeRules, Rule5DropWhenReleasedOffThePeg) {
+  const auto e = st::shipped_engine();
+  const auto d = st::decide(e, observation(TaskAction::kCarryAndLeave, 0, Grip::kOpen, false, {false, true, false}));
+  EXPECT_EQ(d.action, TaskAction::kDrop);
+  EXPECT_EQ(d.target_ring, 0);  // the ring that fell stays the target
+  EXPECT_EQ(st::decided_by(d), "rule-5-replan-at-failure[ring_red]");
+}
+
+TEST(KnowledgeRules, Rule5RingSlippedWhileCarrying) {
+  const auto e = st::shipped_engine();
+  const auto d = st::decide(e, observation(TaskAction::kCarryAndLeave, 0, Grip::kEmpty, false, kNone));
+  EXPECT_EQ(d.action, TaskAction::kDrop);
+  EXPECT_EQ(st::decided_by(d), "rule-5-ring-slipped");
+}
+
+TEST(KnowledgeRules, ConflictOfRules4And5ResolvedByRingOnPeg) {
+  // The paper's Rules 4 and 5 both hold when the last ring has just been released (gripper
+  // open, tracking lost). Whether that ring sits on its peg tells them apart.
+  const auto e = st::shipped_engine();
+  const auto placed = st::decide(e, observation(TaskAction::kCarryAndLeave, 2, Grip::kOpen, false, kAll));
+  EXPECT_EQ(placed.action, TaskAction::kEnd);
+  const auto fell = st::decide(e, observation(TaskAction::kCarryAndLeave, 2, Grip::kOpen, false, {true, true, false}));
+  EXPECT_EQ(fell.action, TaskAction::kDrop);
+  EXPECT_FALSE(st::fired(fell, "rule-4-end-of-task"));
+  // And the priorities alone would also choose Drop: Rule 5 outranks Rule 4.
+  const auto& k = st::shipped();
+  int p4 = -1, p5 = -1;
+  for (int i = 0; i < k.table.rule_count; ++i) {
+    if (k.rule_names[static_cast<std::size_t>(i)] == "rule-4-end-of-task") p4 = k.table.rules[static_cast<std::size_t>(i)].priority;
+    if (k.rule_names[static_cast<std::size_t>(i)] == "rule-5-replan-at-failure[ring_blue]") p5 = k.table.rules[static_cast<std::size_t>(i)].priority;
+  }
+  EXPECT_GT(p5, p4);
+}
+
+TEST(KnowledgeRules, PriorityBreaksATieAndEqualPriorityIsAConflict) {
+  // A hand-made table: two action rules on the same fact.
+  core::RuleTable t;
+  t.ring_count = 1;
+  t.fact_count = core::kFirstDerivedFact;
+  t.rule_count = 2;
+  t.rules[0].require.set(core::kFactGripperOpen);
+  t.rules[0].action = static_cast<int8_t>(TaskAction::kDrop);
+  t.rules[0].priority = 1;
+  t.rules[1].require.set(core::kFactGripperOpen);
+  t.rules[1].action = static_cast<int8_t>(TaskAction::kEnd);
+  t.rules[1].priority = 2;
+  core::RuleEngine e;
+  ASSERT_EQ(e.configure(t), core::Status::kOk);
+  core::TaskFacts f;
+  f.ring_count = 1;
+  f.bits.set(core::kFactGripperOpen);
+  auto d = e.evaluate(f);
+  EXPECT_EQ(d.status, core::Status::kOk);
+  EXPECT_EQ(d.action, TaskAction::kEnd);
+  EXPECT_EQ(d.fired_count, 2);
+  t.rules[1].priority = 1;
+  ASSERT_EQ(e.configure(t), core::Status::kOk);
+  d = e.evaluate(f);
+  EXPECT_EQ(d.status, core::Status::kRuleConflict);
+  EXPECT_EQ(d.action, TaskAction::kMoveToStart);  // the current action is kept
+}
+
+TEST(KnowledgeRules, InvalidTablesAndInputsAreRejected) {
+  core::RuleEngine e;
+  core::TaskFacts f;
+  EXPECT_EQ(e.evaluate(f).status, core::Status::kNotConfigured);
+  core::RuleTable t = st::shipped().table;
+  t.rule_count = core::kMaxRules + 1;
+  EXPECT_EQ(e.configure(t), core::Status::kRuleTableInvalid);
+  t = st::shipped().table;
+  std::swap(t.rules[0], t.rules[t.rule_count - 1]);  // rule-1-start after the rules that need it
+  EXPECT_EQ(e.configure(t), core::Status::kRuleTableInvalid);
+  t = st::shipped().table;
+  t.rules[0].derive.set(core::kFactGripperOpen);  // a rule may not overwrite an observation
+  EXPECT_EQ(e.configure(t), core::Status::kRuleTableInvalid);
+
+  const auto good = st::shipped_engine();
+  auto o = observation(TaskAction::kCarryAndLeave, -1, Grip::kHolding, true, kNone);
+  EXPECT_EQ(st::decide(good, o).status, core::Status::kInvalidInput);  // carrying needs a target
+  o = observation(TaskAction::kCarryAndLeave, 0, Grip::kHolding, true, kNone);
+  o.gripper_width = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(st::decide(good, o).status, core::Status::kInvalidInput);
+  o = observation(TaskAction::kCarryAndLeave, 0, Grip::kHolding, true, kNone, false, false, {0, 0, 2});
+  EXPECT_EQ(st::decide(good, o).status, core::Status::kInvalidInput);  // not a permutation
+  core::TaskFacts wrong;
+  wrong.ring_count = 2;  // the table has three rings
+  EXPECT_EQ(good.evaluate(wrong).status, core::Status::kFactsOutOfTable);
+}
+
+// A small world: scripted observations that respond to the chosen action, so that the state
+// machine of the paper is seen to follow from the rules alone.
+struct World {
+  std::array<bool, 3> on_peg{};
+  Grip grip = Grip::kOpen;
+  bool at_start = false;
+  bool tracking = false;
+  TaskAction current = TaskAction::kMoveToStart;
+  int target = -1;
+};
+
+std::vector<std::string> run_world(World w, int fail_grasp_of, int drop_ring) {
+  const auto e = st::shipped_engine();
+  std::vector<std::string> trace;
+  for (int tick = 0; tick < 200; ++tick) {
+    const auto d = st::decide(e, observation(w.current, w.target, w.grip, w.tracking, w.on_peg, w.at_start));
+    EXPECT_TRUE(core::is_ok(d.status)) << core::status_name(d.status);
+    if (d.action != w.current || d.target_ring != w.target)
+      trace.push_back(std::string(core::action_name(d.action)) +
+                      (d.target_ring >= 0 ? ":" + st::shipped().ring_names[static_cast<std::size_t>(d.target_ring)] : ""));
+    w.current = d.action;
+    w.target = d.target_ring;
+    // The world's response to the action (what the controller and the scene would do).
+    switch (d.action) {
+      case TaskAction::kMoveToStart: w.at_start = true; w.grip = Grip::kOpen; break;
+      case TaskAction::kMoveAndGrasp:
+        w.at_start = false;
+        if (w.grip != Grip::kOpen) { w.grip = Grip::kOpen; break; }
+        if (fail_grasp_of == w.target) { w.grip = Grip::kEmpty; fail_grasp_of = -1; }
+        else { w.grip = Grip::kHolding; w.tracking = true; }
+        break;
+      case TaskAction::kCarryAndLeave:
+        if (drop_ring == w.target) { w.grip = Grip::kEmpty; w.tracking = false; drop_ring = -1; break; }
+        w.on_peg[static_cast<std::size_t>(w.target)] = true;
+        w.grip = Grip::kOpen;
+        w.tracking = false;
+        break;
+      case TaskAction::kDrop: w.grip = Grip::kOpen; w.tracking = false; break;
+      case TaskAction::kEnd: return trace;
+    }
+  }
+  return trace;
+}
+
+TEST(KnowledgeRules, StateMachineFollowsFromTheRules) {
+  const auto trace = run_world(World{}, -1, -1);
+  const std::vector<std::string> expected = {
+      "MoveAndGrasp:ring_green", "CarryAndLeave:ring_green", "MoveAndGrasp:ring_red", "CarryAndLeave:ring_red",
+      "MoveAndGrasp:ring_blue", "CarryAndLeave:ring_blue", "End:ring_blue"};
+  EXPECT_EQ(trace, expected);
+}
+
+TEST(KnowledgeRules, FailedGraspAndDropReplanFromTheSameRing) {
+  const auto trace = run_world(World{}, /*fail_grasp_of=*/0, /*drop_ring=*/2);
+  const std::vector<std::string> expected = {
+      "MoveAndGrasp:ring_green", "CarryAndLeave:ring_green", "MoveAndGrasp:ring_red",
+      "Drop:ring_red", "MoveAndGrasp:ring_red",  // grasp closed on nothing: again
+      "CarryAndLeave:ring_red", "MoveAndGrasp:ring_blue", "CarryAndLeave:ring_blue",
+      "Drop:ring_blue", "MoveAndGrasp:ring_blue",  // ring fell while carrying: again
+      "CarryAndLeave:ring_blue", "End:ring_blue"};
+  EXPECT_EQ(trace, expected);
+}
+
+TEST(KnowledgeRules, ZeroAllocationsPerEvaluation) {
+  if (!st::AllocGuard::active()) GTEST_SKIP() << "allocation counting is off under sanitizers";
+  const auto e = st::shipped_engine();
+  const auto o = observation(TaskAction::kCarryAndLeave, 1, Grip::kOpen, false, {false, true, false});
+  const core::FactThresholds th;
+  core::TaskFacts f;
+  int kept = 0;
+  st::AllocGuard guard;
+  for (int i = 0; i < 1000; ++i) {
+    (void)core::compute_facts(o, th, f);
+    const core::Decision d = e.evaluate(f);
+    kept += d.fired_count;
+  }
+  EXPECT_EQ(guard.allocations(), 0);
+  EXPECT_GT(kept, 0);
+}
+
+TEST(KnowledgeRules, TwoRunsGiveIdenticalDecisions) {
+  const auto a = st::shipped_engine();
+  const auto b = st::shipped_engine();
+  for (int c = 0; c < core::kTaskActionCount; ++c)
+    for (int g = 0; g < 3; ++g)
+      for (int peg = 0; peg < 8; ++peg) {
+        const auto o = observation(static_cast<TaskAction>(c), 1, static_cast<Grip>(g), peg & 1,
+                                   {bool(peg & 1), bool(peg & 2), bool(peg & 4)}, g == 0);
+        EXPECT_EQ(st::to_text(st::decide(a, o)), st::to_text(st::decide(b, o)));
+        EXPECT_EQ(st::to_text(st::decide(a, o)), st::to_text(st::decide(a, o)));
+      }
+}
+
+}  // namespace

@@ -1,0 +1,88 @@
+#pragma once
+// Shared helpers of the knowledge tests: the shipped ontology compiled once, and observations
+// built from a few words.
+#include <string>
+
+#include "surgauto/core/rules.hpp"
+#include "surgauto/core/task_facts.hpp"
+#include "surgauto/knowledge/rule_compiler.hpp"
+
+namespace surgauto::testing {
+
+inline const char* shipped_ontology_path() { return SURGAUTO_FIXTURES_DIR "/ontology/peg_and_ring.owx"; }
+
+inline const knowledge::CompiledKnowledge& shipped() {
+  static const knowledge::CompiledKnowledge k = knowledge::load_knowledge(shipped_ontology_path());
+  return k;
+}
+
+inline core::RuleEngine shipped_engine() {
+  core::RuleEngine e;
+  (void)e.configure(shipped().table);
+  return e;
+}
+
+enum class Grip { kOpen, kHolding, kEmpty };
+
+inline double grip_width(Grip g) {
+  switch (g) {
+    case Grip::kOpen: return 0.080;
+    case Grip::kHolding: return 0.008;
+    case Grip::kEmpty: return 0.0;
+  }
+  return 0.0;
+}
+
+/// Three rings in the perceived order green, red, blue unless told otherwise.
+inline core::TaskObservation observation(core::TaskAction current, int target, Grip grip, bool tracking,
+                                         std::array<bool, 3> on_peg, bool at_start = false,
+                                         bool moving = false, std::array<int8_t, 3> sequence = {1, 0, 2}) {
+  core::TaskObservation o;
+  o.start_position = core::Vec3(0.4, 0.0, 0.3);
+  o.ee_position = at_start ? o.start_position + core::Vec3(0.001, 0.0, 0.0) : core::Vec3(0.5, 0.1, 0.05);
+  o.gripper_width = grip_width(grip);
+  o.gripper_moving = moving;
+  o.tracking_valid = tracking;
+  o.ring_count = 3;
+  for (int i = 0; i < 3; ++i) {
+    o.ring_on_peg[static_cast<std::size_t>(i)] = on_peg[static_cast<std::size_t>(i)];
+    o.sequence[static_cast<std::size_t>(i)] = sequence[static_cast<std::size_t>(i)];
+  }
+  o.current_action = current;
+  o.target_ring = static_cast<int8_t>(target);
+  return o;
+}
+
+inline core::Decision decide(const core::RuleEngine& e, const core::TaskObservation& o) {
+  core::TaskFacts f;
+  const core::Status s = core::compute_facts(o, core::FactThresholds{}, f);
+  if (!core::is_ok(s)) {
+    core::Decision d;
+    d.status = s;
+    return d;
+  }
+  return e.evaluate(f);
+}
+
+/// Name of the rule that chose the action ("" when the action was kept).
+inline std::string decided_by(const core::Decision& d) {
+  return d.decided_by < 0 ? std::string() : shipped().rule_names[static_cast<std::size_t>(d.decided_by)];
+}
+
+inline bool fired(const core::Decision& d, const std::string& name) {
+  for (int i = 0; i < d.fired_count; ++i)
+    if (shipped().rule_names[d.fired[static_cast<std::size_t>(i)]] == name) return true;
+  return false;
+}
+
+/// One line of text holding every field of a decision (for determinism and golden checks).
+inline std::string to_text(const core::Decision& d) {
+  std::string s = std::string(core::action_name(d.action)) + " t" + std::to_string(d.target_ring) + " p" +
+                  std::to_string(d.target_peg) + " o" + std::to_string(d.open_gripper) + " by" +
+                  std::to_string(d.decided_by) + " " + core::status_name(d.status) + " fired";
+  for (int i = 0; i < d.fired_count; ++i) s += " " + std::to_string(d.fired[static_cast<std::size_t>(i)]);
+  s += " facts " + std::to_string(d.facts.word(0)) + "," + std::to_string(d.facts.word(1));
+  return s;
+}
+
+}  // namespace surgauto::testing
