@@ -68,8 +68,12 @@ DmpFile parse_dmp(const std::string& text, const std::string& name) {
   try {
     j = json::parse(text);
   } catch (const json::parse_error& e) {
-    // e.what() carries "line L, column C" for syntax errors.
-    throw InputError(name, 0, 0, std::string("not valid JSON: ") + e.what());
+    // Place the error by the byte offset nlohmann reports (1-based, just past the culprit).
+    int64_t line = 1, col = 1;
+    for (std::size_t i = 0; i + 1 < e.byte && i < text.size(); ++i) {
+      if (text[i] == '\n') { ++line; col = 1; } else { ++col; }
+    }
+    throw InputError(name, line, col, std::string("not valid JSON: ") + e.what());
   }
   const Reader r{name};
   if (!j.is_object()) r.fail("expected a JSON object");
