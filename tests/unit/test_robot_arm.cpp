@@ -1,0 +1,204 @@
+// The simulated arm: limits on every tick, gripper timing, grasp/hold/release/drop, determinism,
+// no allocation per tick.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "alloc_guard.hpp"
+#include "surgauto/robot/ik.hpp"
+#include "surgauto/robot/simulated_arm.hpp"
+
+namespace {
+
+using namespace surgauto;
+
+const robot::RobotModel& model() {
+  static const robot::RobotModel m = robot::load_robot_model(robot::default_urdf_path());
+  return m;
+}
+const robot::Kinematics& kin() {
+  static const robot::Kinematics k(model());
+  return k;
+}
+const scene::Board& board() {
+  static const scene::Board b = scene::load_board(std::string(SURGAUTO_FIXTURES_DIR) + "/scenes/paper.yaml");
+  return b;
+}
+
+const robot::Joints kReady = (robot::Joints() << 0, -0.785398163397448, 0, -2.35619449019234, 0, 1.5707963267949,
+                              0.785398163397448).finished();
+
+core::RobotCommand to_command(const robot::Joints& q, core::GripperAction g = core::GripperAction::kNone,
+                              double width = 0.08) {
+  core::RobotCommand c;
+  for (int i = 0; i < 7; ++i) c.q_target[i] = q[i];
+  c.gripper = g;
+  c.gripper_width = width;
+  return c;
+}
+
+robot::Joints joints_for(const Eigen::Vector3d& p, const robot::Joints& from) {
+  static robot::CollisionWorld empty(model(), {});
+  robot::IkOptions opt;
+  opt.clearance = -1;
+  robot::IkRequest req;
+  req.target.setIdentity();
+  req.target.linear() = Eigen::Vector3d(1, -1, -1).asDiagonal();
+  req.target.translation() = p;
+  req.mode = robot::IkTarget::kPose;
+  req.q_current = from;
+  const robot::IkResult r = robot::IkSolver(empty, opt).solve(req);
+  EXPECT_GE(static_cast<int>(r.status), 0);
+  return r.q;
+}
+
+// Moves until the joints settle (bounded), checking the limits every tick.
+void run_to(robot::SimulatedArm& arm, const core::RobotCommand& c, int max_ms, const robot::ArmOptions& o = {}) {
+  ASSERT_EQ(arm.command(c), robot::RobotStatus::kOk);
+  core::JointVector prev_dq = arm.state().dq;
+  for (int t = 0; t < max_ms; ++t) {
+    arm.step(1);
+    const core::RobotState& s = arm.state();
+    for (int i = 0; i < 7; ++i) {
+      ASSERT_LE(std::abs(s.dq[i]), o.velocity_scale * kin().max_velocity()[i] * (1 + 1e-12)) << t << " " << i;
+      ASSERT_LE(std::abs(s.dq[i] - prev_dq[i]) / 0.001,
+                o.acceleration_scale * o.max_acceleration[i] * (1 + 1e-9)) << t << " " << i;
+      ASSERT_GE(s.q[i], kin().hard_lower()[i]);
+      ASSERT_LE(s.q[i], kin().hard_upper()[i]);
+    }
+    prev_dq = s.dq;
+  }
+}
+
+TEST(RobotArm, FollowsTargetsWithinLimitsAndArrives) {
+  robot::SimulatedArm arm(kin(), board(), kReady);
+  // To the soft limits and back: a long motion with every joint moving.
+  robot::Joints far = kin().soft_upper();
+  run_to(arm, to_command(far), 4000);
+  for (int i = 0; i < 7; ++i) EXPECT_EQ(arm.state().q[i], far[i]) << i;
+  for (int i = 0; i < 7; ++i) EXPECT_EQ(arm.state().dq[i], 0.0);
+  run_to(arm, to_command(kin().soft_lower()), 6000);
+  for (int i = 0; i < 7; ++i) EXPECT_EQ(arm.state().q[i], kin().soft_lower()[i]);
+  EXPECT_EQ(arm.state().time_ms, 10000);
+  // Reported tool pose is FK of the reported joints.
+  const Eigen::Isometry3d t = kin().tcp(arm.q());
+  EXPECT_EQ((t.translation() - arm.state().tcp_position).norm(), 0.0);
+}
+
+TEST(RobotArm, RejectsBadCommands) {
+  robot::SimulatedArm arm(kin(), board(), kReady);
+  core::RobotCommand c = to_command(kReady);
+  c.q_target[3] = std::nan("");
+  EXPECT_EQ(arm.command(c), robot::RobotStatus::kRejectedNonFinite);
+  c = to_command(kReady);
+  c.q_target[3] = 0.5;  // above the joint 4 limits
+  EXPECT_EQ(arm.command(c), robot::RobotStatus::kRejectedLimits);
+  arm.step(100);
+  for (int i = 0; i < 7; ++i) EXPECT_EQ(arm.state().q[i], kReady[i]);
+}
+
+TEST(RobotArm, GripperTakesRealisticTime) {
+  robot::SimulatedArm arm(kin(), board(), kReady);
+  EXPECT_EQ(arm.state().gripper_width, 0.08);
+  ASSERT_EQ(arm.command(to_command(kReady, core::GripperAction::kClose)), robot::RobotStatus::kOk);
+  arm.step(400);  // 0.1 m/s: 40 mm in 0.4 s
+  EXPECT_NEAR(arm.state().gripper_width, 0.04, 1e-12);
+  arm.step(400);
+  EXPECT_EQ(arm.state().gripper_width, 0.0);
+  EXPECT_FALSE(arm.state().gripper_grasped);  // closed on nothing
+  arm.command(to_command(kReady, core::GripperAction::kOpen, 0.05));
+  arm.step(1000);
+  EXPECT_NEAR(arm.state().gripper_width, 0.05, 1e-12);
+}
+
+TEST(RobotArm, GraspsHoldsAndReleasesARing) {
+  robot::SimulatedArm arm(kin(), board(), kReady);
+  const scene::Ring ring = board().rings[1];  // blue, at (0.42, 0, 0.006)... tube centre circle
+  // Tool on the tube's centre circle, on the ring's +x side.
+  const Eigen::Vector3d grasp = ring.centre + Eigen::Vector3d(ring.major_radius, 0, 0);
+  const Eigen::Vector3d above = grasp + Eigen::Vector3d(0, 0, 0.1);
+  const robot::Joints qa = joints_for(above, kReady);
+  const robot::Joints qg = joints_for(grasp, qa);
+  run_to(arm, to_command(qa), 3000);
+  run_to(arm, to_command(qg), 2000);
+  EXPECT_LT((arm.state().tcp_position - grasp).norm(), 1e-5);
+  ASSERT_EQ(arm.command(to_command(qg, core::GripperAction::kClose)), robot::RobotStatus::kOk);
+  arm.step(1000);
+  EXPECT_TRUE(arm.state().gripper_grasped);
+  EXPECT_NEAR(arm.state().gripper_width, 2 * ring.minor_radius, 1e-12);
+  EXPECT_EQ(arm.held_ring(), 1);
+  // Lift: the ring moves with the hand.
+  run_to(arm, to_command(qa), 2000);
+  EXPECT_NEAR((arm.rings()[1].centre - (ring.centre + Eigen::Vector3d(0, 0, 0.1))).norm(), 0, 2e-5);
+  EXPECT_TRUE(arm.state().gripper_grasped);
+  // Open: released, falls flat on the table where it is.
+  arm.command(to_command(qa, core::GripperAction::kOpen));
+  arm.step(10);
+  EXPECT_EQ(arm.held_ring(), -1);
+  EXPECT_FALSE(arm.state().gripper_grasped);
+  EXPECT_NEAR(arm.rings()[1].centre.z(), board().table_height + ring.minor_radius, 1e-15);
+  EXPECT_NEAR(arm.rings()[1].centre.x(), ring.centre.x(), 2e-5);
+}
+
+TEST(RobotArm, FaultDropsTheRingAndTheGripperReportsIt) {
+  robot::SimulatedArm arm(kin(), board(), kReady);
+  const scene::Ring ring = board().rings[0];
+  const Eigen::Vector3d grasp = ring.centre + Eigen::Vector3d(ring.major_radius, 0, 0);
+  const robot::Joints qg = joints_for(grasp, kReady);
+  run_to(arm, to_command(qg), 4000);
+  arm.command(to_command(qg, core::GripperAction::kClose));
+  arm.step(1000);
+  ASSERT_TRUE(arm.state().gripper_grasped);
+  const robot::Joints qa = joints_for(grasp + Eigen::Vector3d(0, 0, 0.08), qg);
+  run_to(arm, to_command(qa), 2000);
+  arm.drop_ring();
+  EXPECT_EQ(arm.held_ring(), -1);
+  arm.step(200);  // fingers close on through the empty gap
+  EXPECT_FALSE(arm.state().gripper_grasped);
+  EXPECT_EQ(arm.state().gripper_width, 0.0);
+  EXPECT_NEAR(arm.rings()[0].centre.z(), ring.minor_radius, 1e-15);
+}
+
+TEST(RobotArm, MissingTheRingGraspsNothing) {
+  robot::SimulatedArm arm(kin(), board(), kReady);
+  const scene::Ring ring = board().rings[0];
+  const robot::Joints q = joints_for(ring.centre + Eigen::Vector3d(ring.major_radius + 0.01, 0, 0), kReady);
+  run_to(arm, to_command(q), 4000);
+  arm.command(to_command(q, core::GripperAction::kClose));
+  arm.step(1000);
+  EXPECT_FALSE(arm.state().gripper_grasped);
+  EXPECT_EQ(arm.held_ring(), -1);
+}
+
+TEST(RobotArm, TwoArmsSameCommandsSameBytes) {
+  robot::SimulatedArm a(kin(), board(), kReady), b(kin(), board(), kReady);
+  const robot::Joints q1 = joints_for({0.5, 0.1, 0.1}, kReady);
+  for (robot::SimulatedArm* arm : {&a, &b}) {
+    arm->command(to_command(q1, core::GripperAction::kClose));
+    for (int t = 0; t < 700; ++t) arm->step(1);
+    arm->command(to_command(kReady, core::GripperAction::kOpen));
+    arm->step(900);
+  }
+  const core::RobotState& sa = a.state();
+  const core::RobotState& sb = b.state();
+  EXPECT_EQ(std::memcmp(sa.q.data(), sb.q.data(), sizeof(sa.q)), 0);
+  EXPECT_EQ(std::memcmp(sa.dq.data(), sb.dq.data(), sizeof(sa.dq)), 0);
+  EXPECT_EQ(std::memcmp(sa.tcp_position.data(), sb.tcp_position.data(), 3 * sizeof(double)), 0);
+  EXPECT_EQ(sa.gripper_width, sb.gripper_width);
+  EXPECT_EQ(sa.time_ms, sb.time_ms);
+}
+
+TEST(RobotArm, NoAllocationPerStep) {
+  if (!surgauto::testing::AllocGuard::active()) GTEST_SKIP();
+  robot::SimulatedArm arm(kin(), board(), kReady);
+  const core::RobotCommand c = to_command(joints_for({0.5, -0.1, 0.05}, kReady), core::GripperAction::kClose);
+  robot::RobotInterface& robot_if = arm;  // through the interface a real adapter implements
+  surgauto::testing::AllocGuard guard;
+  robot_if.command(c);
+  for (int t = 0; t < 300; ++t) robot_if.step(10);
+  EXPECT_EQ(guard.allocations(), 0);
+  EXPECT_TRUE(core::is_finite(robot_if.state()));
+}
+
+}  // namespace

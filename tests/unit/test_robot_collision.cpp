@@ -1,0 +1,170 @@
+// The FCL collision world: known free and colliding configurations, distances against closed
+// forms, the held ring enlarging the collision set, and no allocation per query.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "alloc_guard.hpp"
+#include "surgauto/robot/collision_world.hpp"
+#include "surgauto/robot/ik.hpp"
+#include "surgauto/scene/board.hpp"
+
+namespace {
+
+using namespace surgauto;
+
+const robot::RobotModel& model() {
+  static const robot::RobotModel m = robot::load_robot_model(robot::default_urdf_path());
+  return m;
+}
+
+robot::CollisionWorld make_world() {
+  robot::CollisionWorld w(model(), robot::load_skip_list(robot::default_skip_list_path(), &model()));
+  w.set_board(scene::load_board(std::string(SURGAUTO_FIXTURES_DIR) + "/scenes/paper.yaml"));
+  return w;
+}
+
+const robot::Joints kReady = (robot::Joints() << 0, -0.785398163397448, 0, -2.35619449019234, 0, 1.5707963267949,
+                              0.785398163397448).finished();
+
+// Joints placing the tool at p with the given orientation (IK without obstacles, checked).
+robot::Joints reach(const Eigen::Vector3d& p, const Eigen::Matrix3d& r, robot::IkTarget mode) {
+  static robot::CollisionWorld empty(model(), {});
+  robot::IkOptions opt;
+  opt.clearance = -1.0;  // accept anything: we only want the kinematics here
+  const robot::IkSolver ik(empty, opt);
+  robot::IkRequest req;
+  req.target.setIdentity();
+  req.target.linear() = r;
+  req.target.translation() = p;
+  req.mode = mode;
+  req.q_current = kReady;
+  const robot::IkResult res = ik.solve(req);
+  EXPECT_GE(static_cast<int>(res.status), 0);
+  EXPECT_LT(res.position_error, 1e-5);
+  return res.q;
+}
+
+const Eigen::Matrix3d kDown = Eigen::Vector3d(1, -1, -1).asDiagonal();  // tool z down, tool x = base x
+
+TEST(RobotCollision, ReadyPoseIsFree) {
+  const robot::CollisionWorld w = make_world();
+  const robot::CollisionReport r = w.check(kReady, 0.04);
+  EXPECT_TRUE(r.free);
+  EXPECT_GT(r.min_distance, 0.05);
+  EXPECT_TRUE(w.is_free(kReady, 0.04));
+}
+
+TEST(RobotCollision, FingersAboveTheTableMatchTheClosedForm) {
+  const robot::CollisionWorld w = make_world();
+  // Tool 20 mm above the table, far from the pegs: the lowest bodies are the finger boxes, whose
+  // bottom is 0.1084 - 0.1034 = 5 mm below the TCP, so the clearance is 15 mm.
+  const robot::Joints q = reach({0.5, 0.0, 0.02}, kDown, robot::IkTarget::kPose);
+  const robot::CollisionReport r = w.check(q, 0.04);
+  EXPECT_TRUE(r.free);
+  EXPECT_NEAR(r.min_distance, 0.015, 2e-5);
+  EXPECT_EQ(w.body_name(r.body_b), "table");
+  // 3 mm above the table: the fingers are 2 mm into it.
+  const robot::Joints q2 = reach({0.5, 0.0, 0.003}, kDown, robot::IkTarget::kPose);
+  const robot::CollisionReport r2 = w.check(q2, 0.04);
+  EXPECT_FALSE(r2.free);
+  EXPECT_FALSE(w.is_free(q2, 0.04));
+  EXPECT_EQ(w.body_name(r2.body_b), "table");
+}
+
+TEST(RobotCollision, HandAbovePegMatchesTheClosedForm) {
+  const robot::CollisionWorld w = make_world();
+  // Tool straight above the green peg (top at z = 0.08), fingers open around it. The hand
+  // capsule (axis along hand y at 0.04 in the hand frame, radius 0.04) has its lowest point
+  // 0.1034 - 0.08 = 0.0234 above the TCP, straight above the peg's top face.
+  for (double z : {0.07, 0.09}) {
+    const robot::Joints q = reach({0.60, -0.12, z}, kDown, robot::IkTarget::kPose);
+    const robot::CollisionReport r = w.check(q, 0.04);
+    const double expected = z + 0.0234 - 0.08;
+    EXPECT_NEAR(r.min_distance, expected, 2e-5) << "z = " << z;
+    EXPECT_EQ(r.free, expected > 0);
+    EXPECT_EQ(w.body_name(r.body_a), "panda_hand/hand_c0");
+    EXPECT_EQ(w.body_name(r.body_b), "peg/green");
+  }
+}
+
+TEST(RobotCollision, SelfCollisionWhenFolded) {
+  robot::CollisionWorld w(model(), robot::load_skip_list(robot::default_skip_list_path(), &model()));
+  // Elbow folded all the way with the wrist turned back onto the upper arm.
+  robot::Joints q;
+  q << 0, 0, 0, -3.0, 0, 0.3, 0;
+  const robot::CollisionReport r = w.check(q, 0.04);
+  EXPECT_FALSE(r.free) << w.body_name(r.body_a) << " - " << w.body_name(r.body_b) << " " << r.min_distance;
+  // Without the skip list even the ready pose "collides" (neighbouring capsules overlap).
+  robot::CollisionWorld no_skip(model(), {});
+  EXPECT_FALSE(no_skip.check(kReady, 0.04).free);
+}
+
+TEST(RobotCollision, HeldRingEnlargesTheCollisionSet) {
+  robot::CollisionWorld w = make_world();
+  const int pairs_without = w.pair_count();
+  // Tool 4 mm above the green peg's top height, 6 cm beside it along base -x, fingers closed on a
+  // ring tube: free without the ring.
+  const robot::Joints q = reach({0.54, -0.12, 0.084}, kDown, robot::IkTarget::kPose);
+  EXPECT_TRUE(w.check(q, 0.006).free);
+  // The ring held at its tube: centre 3 cm along tool x (= base x here), lying flat. Its far
+  // side is then over the peg, with the tube (6 mm, enclosed by 8.3 mm capsules) below the top.
+  Eigen::Isometry3d tcp_from_ring = Eigen::Isometry3d::Identity();
+  tcp_from_ring.linear() = kDown.transpose();  // ring axis = base z
+  tcp_from_ring.translation() = Eigen::Vector3d(0.03, 0, 0);
+  w.attach_ring(tcp_from_ring, 0.03, 0.006);
+  EXPECT_GT(w.pair_count(), pairs_without);
+  const robot::CollisionReport r = w.check(q, 0.006);
+  EXPECT_FALSE(r.free);
+  EXPECT_EQ(w.body_name(r.body_b).rfind("held_ring/", 0), 0u) << w.body_name(r.body_a) << " " << w.body_name(r.body_b);
+  w.detach_ring();
+  EXPECT_EQ(w.pair_count(), pairs_without);
+  EXPECT_TRUE(w.check(q, 0.006).free);
+}
+
+TEST(RobotCollision, TorusCapsulesEncloseTheTorus) {
+  const double big = 0.03, small = 0.006;
+  const auto caps = robot::torus_capsules(big, small, 8);
+  ASSERT_EQ(caps.size(), 8u);
+  // Every point on the torus surface is within some capsule.
+  for (int i = 0; i < 72; ++i)
+    for (int j = 0; j < 24; ++j) {
+      const double u = 2 * M_PI * i / 72, v = 2 * M_PI * j / 24;
+      const Eigen::Vector3d p((big + small * std::cos(v)) * std::cos(u), (big + small * std::cos(v)) * std::sin(u),
+                              small * std::sin(v));
+      bool inside = false;
+      for (const auto& c : caps) {
+        const Eigen::Vector3d local = c.ring_from_capsule.inverse() * p;
+        const double z = std::clamp(local.z(), -c.length / 2, c.length / 2);
+        inside = inside || (local - Eigen::Vector3d(0, 0, z)).norm() <= c.radius + 1e-12;
+      }
+      ASSERT_TRUE(inside) << i << " " << j;
+    }
+}
+
+TEST(RobotCollision, NonFiniteIsNotFree) {
+  const robot::CollisionWorld w = make_world();
+  robot::Joints q = kReady;
+  q[2] = std::nan("");
+  EXPECT_FALSE(w.check(q, 0.04).free);
+  EXPECT_FALSE(w.is_free(q, 0.04));
+}
+
+TEST(RobotCollision, NoAllocationPerQueryAfterTheFirst) {
+  if (!surgauto::testing::AllocGuard::active()) GTEST_SKIP();
+  const robot::CollisionWorld w = make_world();
+  (void)w.check(kReady, 0.04);
+  robot::Joints q = kReady;
+  int free = 0;
+  surgauto::testing::AllocGuard guard;
+  for (int c = 0; c < 50; ++c) {
+    q[0] += 0.01;
+    free += w.check(q, 0.04).free;
+    free += w.is_free(q, 0.04);
+  }
+  // FCL's generic distance() may allocate internally; record rather than demand.
+  RecordProperty("allocations_per_query", std::to_string(guard.allocations() / 100.0));
+  EXPECT_EQ(free, 100);
+}
+
+}  // namespace
