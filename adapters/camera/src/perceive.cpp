@@ -235,50 +235,62 @@ core::Percept Perceiver::run(const Frame& frame, const GripperPose* gripper, boo
     seg->segments.push_back(std::move(s));
   };
 
-  // 6. Rings: per colour the largest ring-like group, merged with same-colour groups close to it
-  //    (a ring split by an occluder); the rest of that colour is an unknown object.
+  // 6. Rings, per colour: ring-like groups, largest first, each merged with the same-colour
+  //    groups near it (a ring split by an occluder) into a candidate; every candidate is fitted
+  //    with the ring's model; the candidate with a good fit and the most points is the ring, the
+  //    others are unknown objects.
   for (int col = 0; col < core::kColourCount; ++col) {
     const double R = ring_major_[col], r = ring_minor_[col];
+    std::vector<int> order;
+    for (int gi = 0; gi < static_cast<int>(groups.size()); ++gi)
+      if (groups[gi].colour == col && !groups[gi].peg_like) order.push_back(gi);
+    std::stable_sort(order.begin(), order.end(),
+                     [&](int a, int b) { return groups[a].members.size() > groups[b].members.size(); });
+    std::vector<bool> taken(groups.size(), false);
+    struct Candidate {
+      std::vector<int> members;
+      std::vector<Vec3> points;
+      TorusFit fit;
+    };
+    std::vector<Candidate> cands;
+    for (const int seed : order) {
+      if (taken[seed]) continue;
+      Candidate cand;
+      for (const int gi : order) {
+        if (taken[gi] || (groups[gi].centroid - groups[seed].centroid).norm() > 2 * (R + r)) continue;
+        taken[gi] = true;
+        cand.members.insert(cand.members.end(), groups[gi].members.begin(), groups[gi].members.end());
+      }
+      std::sort(cand.members.begin(), cand.members.end());
+      cand.points.reserve(cand.members.size());
+      for (const int pi : cand.members) cand.points.push_back(pts[pi]);
+      cand.fit = fit_torus(cand.points, R, r, params_.fit_axis);
+      cands.push_back(std::move(cand));
+    }
     int best = -1;
-    for (int gi = 0; gi < static_cast<int>(groups.size()); ++gi) {
-      const auto& g = groups[gi];
-      if (g.colour != col || g.peg_like) continue;
-      if (best < 0 || g.members.size() > groups[best].members.size()) best = gi;
+    for (int k = 0; k < static_cast<int>(cands.size()); ++k) {
+      const auto& c = cands[k];
+      if (!c.fit.ok || c.fit.rms > params_.ring_max_rms) continue;
+      if (best < 0 || c.points.size() > cands[best].points.size()) best = k;
+    }
+    for (int k = 0; k < static_cast<int>(cands.size()); ++k) {
+      if (k == best) continue;
+      out.missing |= core::kPerceptUnknownObject;
+      add_segment(Segment::kUnknown, col, cands[k].members);
     }
     if (best < 0) continue;
-    std::vector<int> members;
-    std::vector<int> used;
-    for (int gi = 0; gi < static_cast<int>(groups.size()); ++gi) {
-      const auto& g = groups[gi];
-      if (g.colour != col || g.peg_like) continue;
-      if ((g.centroid - groups[best].centroid).norm() <= 2 * (R + r)) {
-        members.insert(members.end(), g.members.begin(), g.members.end());
-        used.push_back(gi);
-      } else {
-        out.missing |= core::kPerceptUnknownObject;
-        add_segment(Segment::kUnknown, col, g.members);
-      }
-    }
-    std::sort(members.begin(), members.end());
-    std::vector<Vec3> rp;
-    rp.reserve(members.size());
-    for (const int pi : members) rp.push_back(pts[pi]);
-    const TorusFit fit = fit_torus(rp, R, r, params_.fit_axis);
-    if (!fit.ok || fit.rms > params_.ring_max_rms) {
-      out.missing |= core::kPerceptUnknownObject;
-      add_segment(Segment::kUnknown, col, members);
-      continue;
-    }
+    const auto& c = cands[best];
     auto& ring = out.rings[col];
     ring.found = true;
     ring.colour = col;
-    ring.centre = fit.centre;
-    ring.axis = fit.axis;
-    ring.grasp = grasp_point(fit.centre, fit.axis, R);
-    ring.points = static_cast<int32_t>(rp.size());
-    ring.fit_rms = fit.rms;
-    if (angular_coverage(rp, fit.centre, fit.axis) < params_.partial_coverage) out.missing |= core::kPerceptRingPartial;
-    add_segment(Segment::kRing, col, members);
+    ring.centre = c.fit.centre;
+    ring.axis = c.fit.axis;
+    ring.grasp = grasp_point(c.fit.centre, c.fit.axis, R);
+    ring.points = static_cast<int32_t>(c.points.size());
+    ring.fit_rms = c.fit.rms;
+    if (angular_coverage(c.points, c.fit.centre, c.fit.axis) < params_.partial_coverage)
+      out.missing |= core::kPerceptRingPartial;
+    add_segment(Segment::kRing, col, c.members);
   }
 
   // 7. Pegs (only when not calibrated: calibrated pegs were removed before clustering).
