@@ -1,0 +1,172 @@
+// The simulated camera: reproducible bytes, points on the analytic surfaces, the noise model.
+#include <cmath>
+#include <cstring>
+
+#include <gtest/gtest.h>
+
+#include "surgauto/camera/colour_class.hpp"
+#include "surgauto/camera/render.hpp"
+#include "test_camera_layouts.hpp"
+
+using namespace surgauto;
+using namespace surgauto::camera;
+
+namespace {
+
+SimScene busy_scene() {
+  SimScene sim;
+  sim.board = scene::paper_board();
+  GripperPose g;
+  g.tcp = {0.55, 0.18, 0.06};
+  g.yaw = 0.4;
+  sim.gripper = g;
+  Box b;
+  b.centre = {0.35, -0.2, 0.02};
+  b.half = {0.02, 0.03, 0.02};
+  b.axes = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  sim.extras.push_back(b);
+  return sim;
+}
+
+// Distance from p to the nearest surface of the scene (each primitive's own closed form).
+double surface_distance(const SimScene& sim, const Eigen::Vector3d& p) {
+  double d = std::abs(p.z() - sim.board.table_height);
+  for (const auto& peg : sim.board.pegs) {
+    const double rho = (p - peg.base).head<2>().norm();
+    const double top = peg.base.z() + peg.height;
+    if (p.z() <= top + 1e-5) d = std::min(d, std::abs(rho - peg.radius));
+    if (rho <= peg.radius + 1e-5) d = std::min(d, std::abs(p.z() - top));
+  }
+  for (const auto& r : sim.board.rings) {
+    const Eigen::Vector3d q = p - r.centre;
+    const double h = q.dot(r.axis);
+    const double rho = (q - h * r.axis).norm();
+    d = std::min(d, std::abs(std::hypot(rho - r.major_radius, h) - r.minor_radius));
+  }
+  std::vector<Box> boxes = sim.extras;
+  if (sim.gripper)
+    for (const auto& b : gripper_boxes(*sim.gripper)) boxes.push_back(b);
+  for (const auto& b : boxes) {
+    const Eigen::Vector3d l = b.axes.transpose() * (p - b.centre);
+    const Eigen::Vector3d out = (l.cwiseAbs() - b.half);
+    if (out.maxCoeff() <= 1e-5) d = std::min(d, std::abs(out.maxCoeff()));  // on (or in) the box: nearest face
+  }
+  return d;
+}
+
+}  // namespace
+
+TEST(CameraRender, SameSeedSameBytesOtherSeedOtherNoise) {
+  const SimScene sim = busy_scene();
+  RenderOptions opt;
+  opt.seed = 9;
+  const Frame a = render(sim, opt), b = render(sim, opt);
+  ASSERT_EQ(a.xyz.size(), b.xyz.size());
+  EXPECT_EQ(std::memcmp(a.xyz.data(), b.xyz.data(), a.xyz.size() * sizeof(float)), 0);
+  EXPECT_EQ(a.rgb, b.rgb);
+  opt.seed = 10;
+  const Frame c = render(sim, opt);
+  EXPECT_NE(std::memcmp(a.xyz.data(), c.xyz.data(), a.xyz.size() * sizeof(float)), 0);
+  EXPECT_NE(a.rgb, c.rgb);
+}
+
+TEST(CameraRender, IdealPointsLieOnTheSurfacesAndReprojectToTheirPixel) {
+  const SimScene sim = busy_scene();
+  const Frame f = render(sim, RenderOptions::ideal());
+  const auto& cam = f.camera;
+  std::size_t n = 0;
+  double worst = 0, worst_px = 0;
+  for (int v = 0; v < cam.height; v += 3)
+    for (int u = 0; u < cam.width; u += 3) {
+      const std::size_t i = static_cast<std::size_t>(v) * cam.width + u;
+      ASSERT_TRUE(f.has_depth(i)) << u << "," << v;  // the ideal camera sees the table everywhere
+      const Eigen::Vector3d pc(f.xyz[3 * i], f.xyz[3 * i + 1], f.xyz[3 * i + 2]);
+      const Eigen::Vector3d pb = cam.base_from_camera * pc;
+      worst = std::max(worst, surface_distance(sim, pb));
+      double pu, pv;
+      ASSERT_TRUE(project(cam, pb, pu, pv));
+      worst_px = std::max(worst_px, std::hypot(pu - u, pv - v));
+      ++n;
+    }
+  EXPECT_GT(n, 30000u);
+  EXPECT_LT(worst, 2e-6) << "a point off every surface (float storage: about 1e-7 m)";
+  EXPECT_LT(worst_px, 1e-3);
+}
+
+TEST(CameraRender, ColoursWhereTheObjectsAre) {
+  SimScene sim;
+  sim.board = scene::paper_board();
+  const Frame f = render(sim, RenderOptions{});
+  ColourThresholds t;
+  for (const auto& r : sim.board.rings) {
+    double u, v;
+    // The top of the tube on the side nearest the camera is the ring's colour...
+    ASSERT_TRUE(project(f.camera, r.centre + Eigen::Vector3d(r.major_radius, 0, r.minor_radius), u, v));
+    std::size_t i = static_cast<std::size_t>(std::lround(v)) * f.width() + std::lround(u);
+    EXPECT_EQ(classify_colour(f.rgb[3 * i], f.rgb[3 * i + 1], f.rgb[3 * i + 2], t), static_cast<int>(r.colour));
+    // ...and through the hole one sees the table.
+    ASSERT_TRUE(project(f.camera, r.centre - Eigen::Vector3d(0, 0, r.minor_radius), u, v));
+    i = static_cast<std::size_t>(std::lround(v)) * f.width() + std::lround(u);
+    EXPECT_EQ(classify_colour(f.rgb[3 * i], f.rgb[3 * i + 1], f.rgb[3 * i + 2], t), -1);
+  }
+}
+
+TEST(CameraRender, DepthNoiseQuantisationAndMissingPixels) {
+  SimScene sim;
+  sim.board = scene::paper_board();
+  sim.board.rings.clear();
+  sim.board.pegs.clear();
+  const Frame ideal = render(sim, RenderOptions::ideal());
+  RenderOptions opt;
+  opt.seed = 5;
+  const Frame noisy = render(sim, opt);
+  const double focal = 615.0;
+  double sum2 = 0;
+  std::size_t n = 0, missing = 0, off_grid = 0;
+  for (std::size_t i = 0; i < noisy.pixels(); ++i) {
+    if (!noisy.has_depth(i)) {
+      ++missing;
+      continue;
+    }
+    const double z0 = ideal.xyz[3 * i + 2], z = noisy.xyz[3 * i + 2];
+    if (std::abs(z * 1000 - std::round(z * 1000)) > 1e-3) ++off_grid;
+    // Expected variance: stereo noise plus uniform quantisation (1 mm^2 / 12).
+    const double sigma = z0 * z0 * opt.subpixel / (focal * opt.baseline);
+    sum2 += (z - z0) * (z - z0) / (sigma * sigma + 1e-6 / 12);
+    ++n;
+  }
+  const double frac = static_cast<double>(missing) / noisy.pixels();
+  EXPECT_NEAR(frac, 0.01, 0.0015);
+  EXPECT_EQ(off_grid, 0u) << "depth not in whole millimetres";
+  EXPECT_NEAR(std::sqrt(sum2 / n), 1.0, 0.05) << "normalised depth error";
+  // About 1.1 mm at 0.7 m, as the D415 figures say.
+  EXPECT_NEAR(0.7 * 0.7 * 0.08 / (615.0 * 0.055), 0.00116, 0.00002);
+}
+
+TEST(CameraRender, MinimumRangeAndResolution) {
+  SimScene sim;
+  sim.board = scene::paper_board();
+  sim.board.camera.width = 1280;
+  sim.board.camera.height = 720;
+  sim.board.camera.fx = sim.board.camera.fy = 922;
+  sim.board.camera.cx = 640;
+  sim.board.camera.cy = 360;
+  Box near;  // a box 10 cm in front of the camera
+  near.centre = sim.board.camera.base_from_camera * Eigen::Vector3d(0, 0, 0.1);
+  near.half = {0.01, 0.01, 0.01};
+  sim.extras.push_back(near);
+  const Frame f = render(sim, RenderOptions::ideal());
+  EXPECT_EQ(f.pixels(), 1280u * 720u);
+  EXPECT_FALSE(f.has_depth(360 * 1280 + 640)) << "closer than the minimum range";
+  EXPECT_TRUE(f.has_depth(10 * 1280 + 10));
+}
+
+TEST(CameraRender, BadCameraThrows) {
+  SimScene sim;
+  sim.board = scene::paper_board();
+  sim.board.camera.fx = std::nan("");
+  EXPECT_THROW(render(sim, RenderOptions{}), std::invalid_argument);
+  sim.board.camera = scene::paper_board().camera;
+  sim.board.camera.width = 0;
+  EXPECT_THROW(render(sim, RenderOptions{}), std::invalid_argument);
+}
