@@ -65,6 +65,9 @@ class DmpRollout {
 
  private:
   static int rhs(double t, void* y, void* ydot, void* self) noexcept;
+  const Vec3& forcing_at(double t) noexcept;
+  void derivatives_at(double t, const Vec3& x, const Vec3& v, const ObstacleField* obstacles, Vec3& dx, Vec3& dv,
+                      uint32_t* clamped) noexcept;
   void release() noexcept;
   bool within_tolerance() const noexcept;
 
@@ -74,7 +77,15 @@ class DmpRollout {
   void* mem_ = nullptr;    // ARKStep memory
   void* y_nv_ = nullptr;   // N_Vector over y_
   void* table_ = nullptr;  // ARKodeButcherTable
-  double y_[7] = {};       // s, x, v: storage shared with y_nv_
+  double y_[6] = {};       // x, v: storage shared with y_nv_ (the phase is exp(-alpha t / tau))
+  struct ForcingCache {
+    double t = 0;
+    Vec3 f = Vec3::Zero();
+    bool valid = false;
+  };
+  ForcingCache cache_[2];
+  int cache_next_ = 0;
+  Vec3 damping_ = Vec3::Zero();
 
   Vec3 x0_ = Vec3::Zero(), goal_ = Vec3::Zero(), x_ = Vec3::Zero(), v_ = Vec3::Zero();
   double s_ = 1.0, tau_ = 1.0;
