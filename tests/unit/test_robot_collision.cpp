@@ -2,7 +2,12 @@
 // forms, the held ring enlarging the collision set, and no allocation per query.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <map>
+#include <string>
+#include <vector>
 
 #include "alloc_guard.hpp"
 #include "surgauto/robot/collision_world.hpp"
@@ -165,6 +170,107 @@ TEST(RobotCollision, NoAllocationPerQueryAfterTheFirst) {
   // FCL's generic distance() may allocate internally; record rather than demand.
   RecordProperty("allocations_per_query", std::to_string(guard.allocations() / 100.0));
   EXPECT_EQ(free, 100);
+}
+
+}  // namespace
+
+namespace {
+
+using namespace surgauto;
+
+TEST(RobotCollision, PrunedQueryEqualsExhaustive) {
+  // Bounding-sphere pruning must not change the answer: same minimum, same pair, bit for bit.
+  robot::CollisionWorld w = make_world();
+  Eigen::Isometry3d tcp_from_ring = Eigen::Isometry3d::Identity();
+  tcp_from_ring.translation() = Eigen::Vector3d(0.03, 0, 0);
+  robot::RngState g{5};
+  const robot::Kinematics& k = w.kinematics();
+  int pruned_calls = 0, all_calls = 0, colliding = 0;
+  for (int c = 0; c < 300; ++c) {
+    if (c == 150) w.attach_ring(tcp_from_ring, 0.03, 0.006);
+    robot::Joints q;
+    for (int i = 0; i < 7; ++i) q[i] = k.soft_lower()[i] + robot::next_unit(g) * (k.soft_upper()[i] - k.soft_lower()[i]);
+    const double finger = 0.04 * robot::next_unit(g);
+    const robot::CollisionReport a = w.check(q, finger), b = w.check_exhaustive(q, finger);
+    ASSERT_EQ(a.free, b.free) << c;
+    ASSERT_EQ(a.min_distance, b.min_distance) << c;
+    ASSERT_EQ(w.is_free(q, finger), b.free) << c;
+    ASSERT_EQ(w.is_free(q, finger, 0.02), b.min_distance > 0.02) << c;
+    pruned_calls += a.pairs_checked;
+    all_calls += b.pairs_checked;
+    colliding += !b.free;
+  }
+  EXPECT_GT(colliding, 10);   // the sample covers both cases
+  EXPECT_LT(colliding, 290);
+  EXPECT_LT(pruned_calls, all_calls);
+  RecordProperty("narrow_phase_fraction", std::to_string(double(pruned_calls) / all_calls));
+}
+
+// Closest distance between segments p0-p1 and q0-q1 (Ericson, Real-Time Collision Detection 5.1.9).
+double segment_distance(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, const Eigen::Vector3d& q0,
+                        const Eigen::Vector3d& q1) {
+  const Eigen::Vector3d d1 = p1 - p0, d2 = q1 - q0, r = p0 - q0;
+  const double a = d1.dot(d1), e = d2.dot(d2), f = d2.dot(r);
+  double s = 0, t = 0;
+  const double c = d1.dot(r), b = d1.dot(d2), denom = a * e - b * b;
+  s = denom > 1e-15 ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
+  t = (b * s + f) / e;
+  if (t < 0) {
+    t = 0;
+    s = std::clamp(-c / a, 0.0, 1.0);
+  } else if (t > 1) {
+    t = 1;
+    s = std::clamp((b - c) / a, 0.0, 1.0);
+  }
+  return ((p0 + s * d1) - (q0 + t * d2)).norm();
+}
+
+TEST(RobotCollision, ArmCapsuleDistancesMatchSegmentGeometry) {
+  // For every capsule-capsule self pair of the arm, the world's FCL distance equals the segment
+  // distance minus the radii (an independent closed form), at random configurations.
+  robot::CollisionWorld w(model(), {});
+  const robot::Kinematics& k = w.kinematics();
+  std::vector<const robot::CollisionShape*> caps;
+  for (const auto& s : model().shapes)
+    if (s.type == robot::ShapeType::kCapsule) caps.push_back(&s);
+  robot::RngState g{9};
+  for (int c = 0; c < 100; ++c) {
+    robot::Joints q;
+    for (int i = 0; i < 7; ++i) q[i] = k.soft_lower()[i] + robot::next_unit(g) * (k.soft_upper()[i] - k.soft_lower()[i]);
+    robot::Frames f;
+    k.frames(q, f);
+    // Per link pair: the smallest capsule distance and whether any capsule pair overlaps. Link
+    // pairs with an overlap go into the skip list of the world under test; over the others the
+    // world must find the smallest distance.
+    std::map<std::pair<std::string, std::string>, std::pair<double, bool>> per_link;
+    for (std::size_t i = 0; i < caps.size(); ++i)
+      for (std::size_t j = i + 1; j < caps.size(); ++j) {
+        if (caps[i]->link == caps[j]->link) continue;
+        const Eigen::Isometry3d a = robot::shape_pose(*caps[i], f, 0), b = robot::shape_pose(*caps[j], f, 0);
+        const Eigen::Vector3d ha = a.linear().col(2) * caps[i]->length / 2, hb = b.linear().col(2) * caps[j]->length / 2;
+        const double d = segment_distance(a.translation() - ha, a.translation() + ha, b.translation() - hb,
+                                          b.translation() + hb) - caps[i]->radius - caps[j]->radius;
+        auto key = std::minmax(caps[i]->link, caps[j]->link);
+        auto it = per_link.try_emplace({key.first, key.second}, std::numeric_limits<double>::infinity(), false).first;
+        it->second.first = std::min(it->second.first, d);
+        it->second.second = it->second.second || d <= 0;
+      }
+    double expected = std::numeric_limits<double>::infinity();
+    std::vector<robot::LinkPair> overlapping;
+    for (const auto& [key, v] : per_link) {
+      if (v.second) overlapping.push_back({key.first, key.second});
+      else expected = std::min(expected, v.first);
+    }
+    // Links with only capsules; the finger boxes are kept out by skipping them against all.
+    for (const char* finger : {"panda_leftfinger", "panda_rightfinger"})
+      for (const auto& s : model().shapes)
+        if (s.link != finger) overlapping.push_back({finger, s.link});
+    overlapping.push_back({"panda_leftfinger", "panda_rightfinger"});
+    robot::CollisionWorld sub(model(), overlapping);
+    const robot::CollisionReport r = sub.check(q, 0);
+    if (!std::isfinite(expected)) continue;
+    ASSERT_NEAR(r.min_distance, expected, 1e-9) << "case " << c;
+  }
 }
 
 }  // namespace

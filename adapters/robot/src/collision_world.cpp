@@ -210,13 +210,21 @@ double CollisionWorld::lower_bound(const Pair& p) const noexcept {
 }
 
 double CollisionWorld::distance(const Pair& p) const noexcept {
+  // Unsigned first: capsule-capsule takes FCL's closed form (no allocation); GJK pairs make two
+  // small libccd objects. Only an overlapping pair pays for the signed (EPA) penetration depth.
   fcl::DistanceRequestd request;
-  request.enable_signed_distance = true;
+  request.enable_signed_distance = false;
   request.enable_nearest_points = false;
   fcl::DistanceResultd result;
-  fcl::distance(bodies_[p.a].geometry.get(), poses_[p.a], bodies_[p.b].geometry.get(), poses_[p.b],
-                request, result);
-  return result.min_distance;
+  const auto* ga = bodies_[p.a].geometry.get();
+  const auto* gb = bodies_[p.b].geometry.get();
+  fcl::distance(ga, poses_[p.a], gb, poses_[p.b], request, result);
+  if (result.min_distance > 0) return result.min_distance;
+  request.enable_signed_distance = true;
+  result.clear();
+  fcl::distance(ga, poses_[p.a], gb, poses_[p.b], request, result);
+  // EPA can return 0 or a tiny positive value at contact: an overlap is never reported as free.
+  return std::min(result.min_distance, 0.0);
 }
 
 CollisionReport CollisionWorld::check(const Joints& q, double finger) const noexcept {
@@ -253,6 +261,32 @@ bool CollisionWorld::is_free(const Joints& q, double finger, double margin) cons
     if (!(distance(p) > margin)) return false;
   }
   return true;
+}
+
+}  // namespace surgauto::robot
+
+namespace surgauto::robot {
+
+CollisionReport CollisionWorld::check_exhaustive(const Joints& q, double finger) const noexcept {
+  CollisionReport r;
+  if (!place(q, finger)) {
+    r.free = false;
+    r.min_distance = -kInf;
+    return r;
+  }
+  double best = kInf;
+  for (const Pair& p : pairs_) {
+    const double d = distance(p);
+    ++r.pairs_checked;
+    if (d < best) {
+      best = d;
+      r.body_a = p.a;
+      r.body_b = p.b;
+    }
+  }
+  r.min_distance = best;
+  r.free = best > 0.0;
+  return r;
 }
 
 }  // namespace surgauto::robot

@@ -62,6 +62,8 @@ class CollisionWorld {
   CollisionReport check(const Joints& q, double finger) const noexcept;
   /// True when every checked pair is at least `margin` apart; stops at the first violation.
   bool is_free(const Joints& q, double finger, double margin = 0.0) const noexcept;
+  /// Reference query: FCL distance on every pair, no pruning (for tests and benchmarks).
+  CollisionReport check_exhaustive(const Joints& q, double finger) const noexcept;
 
   int body_count() const noexcept { return static_cast<int>(bodies_.size()); }
   const std::string& body_name(int i) const { return bodies_.at(i).name; }
