@@ -7,3 +7,7 @@ surgauto_add_test(test_motion_fixtures SOURCES unit/test_motion_fixtures.cpp LIB
 surgauto_add_test(test_cli_motion SOURCES unit/test_cli_motion.cpp LIBS surgauto::core)
 target_compile_definitions(test_cli_motion PRIVATE SURGAUTO_EXE="$<TARGET_FILE:surgauto>")
 add_dependencies(test_cli_motion surgauto)
+# find_package(surgauto) from another project, against the installed tree.
+add_test(NAME install.consumer COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+         -DWORK_DIR=${PROJECT_BINARY_DIR}/consumer-test -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+set_tests_properties(install.consumer PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
