@@ -41,6 +41,9 @@ enum class Role { kNone, kObserved, kDecideAction, kDecideTarget, kOpensGripper,
 
 constexpr const char* kXsdBoolean = "http://www.w3.org/2001/XMLSchema#boolean";
 constexpr const char* kOwlThing = "http://www.w3.org/2002/07/owl#Thing";
+// Bounds on grounding work, so that no input can make the loader run for long.
+constexpr std::size_t kMaxRuleVariables = 8;
+constexpr long long kMaxGroundingSteps = 500000;  // over all rules together
 
 struct Ground {
   FactSet require, forbid, derive;
@@ -360,8 +363,15 @@ class Compiler {
     for (const Atom& a : r.body)
       if (is_static(a)) checks[static_cast<std::size_t>(depth_of(a) + 1)].push_back(&a);
 
+    if (vars.size() > kMaxRuleVariables)
+      fail(r.line, "rule " + r.label + " has " + std::to_string(vars.size()) + " variables, more than " +
+                       std::to_string(kMaxRuleVariables));
     std::map<std::string, std::string> env;
+
     const std::function<void(std::size_t)> bind = [&](std::size_t depth) {
+      if (++grounding_steps_ > kMaxGroundingSteps)
+        fail(r.line, "grounding the rules needs more than " + std::to_string(kMaxGroundingSteps) +
+                         " steps (at rule " + r.label + "): constrain the variables with class atoms");
       for (const Atom* a : checks[depth])
         if (!static_holds(*a, env)) return;
       if (depth == vars.size()) {
@@ -395,6 +405,8 @@ class Compiler {
       if (h.require == g.require && h.forbid == g.forbid && h.derive == g.derive && h.action == g.action &&
           h.target == g.target && h.source == g.source)
         return;  // the same ground rule from another binding of an unconstrained variable
+    if (static_cast<int>(grounds_.size()) >= core::kMaxRules)
+      fail(r.line, "the rules ground to more than core's capacity kMaxRules = " + std::to_string(core::kMaxRules) + " rules");
     grounds_.push_back(std::move(g));
   }
 
@@ -542,6 +554,7 @@ class Compiler {
   std::map<int, std::string> derived_names_;
   std::vector<Ground> grounds_;
   core::RuleTable table_{};
+  long long grounding_steps_ = 0;
 };
 
 }  // namespace
