@@ -4,4 +4,30 @@ if(TARGET surgauto_camera)
   surgauto_add_test(test_camera_hard_cases SOURCES unit/test_camera_hard_cases.cpp LIBS surgauto::camera)
   surgauto_add_test(test_camera_track SOURCES unit/test_camera_track.cpp LIBS surgauto::camera)
   surgauto_add_test(test_camera_render SOURCES unit/test_camera_render.cpp LIBS surgauto::camera)
+  surgauto_add_test(test_camera_frame_io SOURCES unit/test_camera_frame_io.cpp LIBS surgauto::camera)
+endif()
+
+# The CLI: render a frame, perceive it (JSON + picture), and the documented exit codes on bad input.
+if(TARGET surgauto_camera AND TARGET surgauto)
+  set(_cam_out ${PROJECT_BINARY_DIR}/camera-cli)
+  add_test(NAME camera.cli.render COMMAND surgauto render --scene ${SURGAUTO_FIXTURES_DIR}/scenes/paper.yaml
+           --out ${_cam_out}/paper --seed 3 --time-ms 250)
+  add_test(NAME camera.cli.perceive COMMAND surgauto perceive --frame ${_cam_out}/paper
+           --out ${_cam_out}/paper.json --picture ${_cam_out}/paper.png)
+  set_tests_properties(camera.cli.perceive PROPERTIES DEPENDS camera.cli.render
+    PASS_REGULAR_EXPRESSION "ring red .*ring green .*ring blue .*peg  red .*missing: nothing")
+  add_test(NAME camera.cli.track COMMAND sh -c "\"$0\" render --scene \"$1\" --out \"$2\" --gripper 0.5,0.0,0.15 --hold red && \"$0\" perceive --frame \"$2\" --track red --tcp 0.5,0.0,0.15 --gripper 0.5,0.0,0.15 --opening 0.012"
+           $<TARGET_FILE:surgauto> ${SURGAUTO_FIXTURES_DIR}/scenes/paper.yaml ${_cam_out}/held)
+  set_tests_properties(camera.cli.track PROPERTIES PASS_REGULAR_EXPRESSION "tracking red: valid")
+  # Exit code 3 (bad input) with one line naming the file.
+  add_test(NAME camera.cli.missing_frame COMMAND sh -c "\"$0\" perceive --frame /nonexistent/frame 2>&1; test $? -eq 3"
+           $<TARGET_FILE:surgauto>)
+  set_tests_properties(camera.cli.missing_frame PROPERTIES PASS_REGULAR_EXPRESSION "surgauto perceive: error: /nonexistent/frame: not a frame directory")
+  add_test(NAME camera.cli.truncated_pcd COMMAND sh -c "mkdir -p \"$1\" && cp \"$2\"/camera.json \"$2\"/colour.png \"$1\"/ && head -c 1000 \"$2\"/cloud.pcd > \"$1\"/cloud.pcd && \"$0\" perceive --frame \"$1\" 2>&1; test $? -eq 3"
+           $<TARGET_FILE:surgauto> ${_cam_out}/truncated ${_cam_out}/paper)
+  set_tests_properties(camera.cli.truncated_pcd PROPERTIES DEPENDS camera.cli.render
+    PASS_REGULAR_EXPRESSION "cloud.pcd: truncated binary PCD")
+  add_test(NAME camera.cli.bad_colour COMMAND sh -c "\"$0\" perceive --frame \"$1\" --track purple --tcp 0,0,0 2>&1; test $? -eq 2"
+           $<TARGET_FILE:surgauto> ${_cam_out}/paper)
+  set_tests_properties(camera.cli.bad_colour PROPERTIES DEPENDS camera.cli.render PASS_REGULAR_EXPRESSION "usage error: --track: 'purple'")
 endif()

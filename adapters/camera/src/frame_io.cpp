@@ -334,6 +334,8 @@ void parse_camera_json(const std::string& text, const std::string& name, scene::
       }
     }
     throw InputError(name, line, col, std::string("JSON syntax: ") + e.what());
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(name, 0, 0, std::string("JSON: ") + e.what());
   }
   auto fail = [&](const std::string& what) -> void { throw InputError(name, 0, 0, what); };
   if (!j.is_object()) fail("expected a JSON object");
