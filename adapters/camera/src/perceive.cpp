@@ -104,6 +104,26 @@ core::Percept Perceiver::run(const Frame& frame, const GripperPose* gripper, boo
   std::vector<std::size_t> pix;
   pts.reserve(static_cast<std::size_t>(w / stride + 1) * (h / stride + 1));
   pix.reserve(pts.capacity());
+  // The gripper's boxes, made once; a bounding sphere rejects most points cheaply.
+  std::array<Box, kGripperBoxes> gboxes;
+  Vec3 gcentre = Vec3::Zero();
+  double gradius2 = -1;
+  if (gripper) {
+    gboxes = gripper_boxes(*gripper);
+    for (const auto& b : gboxes) gcentre += b.centre / kGripperBoxes;
+    double rad = 0;
+    for (const auto& b : gboxes) rad = std::max(rad, (b.centre - gcentre).norm() + b.half.norm());
+    rad += params_.self_filter_margin;
+    gradius2 = rad * rad;
+  }
+  auto in_gripper = [&](const Vec3& p) {
+    if ((p - gcentre).squaredNorm() > gradius2) return false;
+    for (const auto& b : gboxes) {
+      const Vec3 l = b.axes.transpose() * (p - b.centre);
+      if ((l.array().abs() <= b.half.array() + params_.self_filter_margin).all()) return true;
+    }
+    return false;
+  };
   std::size_t valid_depth = 0, sampled = 0, coloured = 0;
   for (int v = 0; v < h; v += stride) {
     for (int u = 0; u < w; u += stride) {
@@ -116,7 +136,7 @@ core::Percept Perceiver::run(const Frame& frame, const GripperPose* gripper, boo
       ++valid_depth;
       const Vec3 p = rot * Vec3(q[0], q[1], q[2]) + eye;
       if ((p.array() < ws_min_.array()).any() || (p.array() > ws_max_.array()).any()) continue;
-      if (gripper && inside_gripper(*gripper, p, params_.self_filter_margin)) continue;
+      if (gripper && in_gripper(p)) continue;
       pts.push_back(p);
       pix.push_back(i);
     }

@@ -15,6 +15,29 @@ using Vec5 = Eigen::Matrix<double, 5, 1>;
 
 Vec3 axis_of(const Vec5& x) { return Vec3(x[3], x[4], 1.0).normalized(); }
 
+// Residual of one point and its gradient with respect to (centre, axis parameters a, b), analytic:
+// e = sqrt((rho - R)^2 + h^2) - r with h = q.axis, rho = |q - h axis|, q = p - centre.
+double torus_residual_grad(const Vec5& x, const Vec3& p, double R, double r, Vec5* grad) {
+  const Vec3 n(x[3], x[4], 1.0);
+  const double nn = n.norm();
+  const Vec3 a = n / nn;
+  const Vec3 q = p - x.head<3>();
+  const double h = q.dot(a);
+  const double rho = std::max(std::sqrt(std::max(q.squaredNorm() - h * h, 0.0)), 1e-12);
+  const double s = std::max(std::sqrt((rho - R) * (rho - R) + h * h), 1e-12);
+  if (grad) {
+    const Vec3 dc = ((rho - R) * (-q + h * a) / rho - h * a) / s;
+    (*grad)[0] = dc[0];
+    (*grad)[1] = dc[1];
+    (*grad)[2] = dc[2];
+    const double k = h * (R / rho) / s;  // de/dh through both rho and h
+    // dh/dalpha = q . (e_x - a a_x) / |n|, likewise for beta.
+    (*grad)[3] = k * (q.x() - h * a.x()) / nn;
+    (*grad)[4] = k * (q.y() - h * a.y()) / nn;
+  }
+  return s - r;
+}
+
 double torus_residual(const Vec5& x, const Vec3& p, double R, double r) {
   const Vec3 a = axis_of(x);
   const Vec3 q = p - x.head<3>();
@@ -47,9 +70,9 @@ bool kasa_circle(const std::vector<Vec3>& pts, double& cx, double& cy, double& r
 TorusFit fit_torus(const std::vector<Vec3>& all, double R, double r, bool fit_axis) {
   TorusFit out;
   if (all.size() < 8) return out;
-  // At most 400 points, taken evenly (deterministic).
+  // At most 300 points, taken evenly (deterministic).
   std::vector<Vec3> pts;
-  const std::size_t step = (all.size() + 399) / 400;
+  const std::size_t step = (all.size() + 299) / 300;
   for (std::size_t i = 0; i < all.size(); i += step) pts.push_back(all[i]);
 
   Vec3 mean = Vec3::Zero();
@@ -81,13 +104,9 @@ TorusFit fit_torus(const std::vector<Vec3>& all, double R, double r, bool fit_ax
   Eigen::VectorXd e(pts.size());
   for (int it = 0; it < 30; ++it) {
     for (std::size_t i = 0; i < pts.size(); ++i) {
-      e[i] = torus_residual(x, pts[i], R, r);
-      for (int k = 0; k < np; ++k) {
-        Vec5 xp = x;
-        const double h = 1e-7;
-        xp[k] += h;
-        J(i, k) = (torus_residual(xp, pts[i], R, r) - e[i]) / h;
-      }
+      Vec5 grad;
+      e[i] = torus_residual_grad(x, pts[i], R, r, &grad);
+      for (int k = 0; k < np; ++k) J(i, k) = grad[k];
     }
     const Eigen::MatrixXd JtJ = J.transpose() * J;
     const Eigen::VectorXd g = J.transpose() * e;

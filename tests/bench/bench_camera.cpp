@@ -1,0 +1,89 @@
+// Camera stage costs, measured separately: rendering a frame, full point-cloud perception of a
+// frame, and colour tracking of the held ring. Run: ./dev bench, or
+//   build/tests/bench/bench_camera --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+#include <benchmark/benchmark.h>
+
+#include "surgauto/camera/perceiver.hpp"
+#include "surgauto/camera/render.hpp"
+
+using namespace surgauto;
+using namespace surgauto::camera;
+
+namespace {
+
+scene::Board board_at(int width) {
+  scene::Board b = scene::paper_board();
+  if (width == 1280) {
+    b.camera.width = 1280;
+    b.camera.height = 720;
+    b.camera.fx = b.camera.fy = 922;
+    b.camera.cx = 640;
+    b.camera.cy = 360;
+  }
+  return b;
+}
+
+// The paper's board with the gripper carrying the red ring (the closed loop's usual frame).
+SimScene carrying(int width) {
+  SimScene sim;
+  sim.board = board_at(width);
+  GripperPose g;
+  g.tcp = {0.52, 0.18, 0.14};
+  g.opening = 0.012;
+  sim.gripper = g;
+  sim.board.rings[0].centre = held_ring_centre(g, sim.board.rings[0].major_radius, -1);
+  return sim;
+}
+
+void BM_Render(benchmark::State& state) {
+  const SimScene sim = carrying(static_cast<int>(state.range(0)));
+  RenderOptions opt;
+  for (auto _ : state) {
+    ++opt.seed;
+    Frame f = render(sim, opt);
+    benchmark::DoNotOptimize(f.xyz.data());
+  }
+}
+BENCHMARK(BM_Render)->Arg(640)->Arg(1280)->Unit(benchmark::kMillisecond);
+
+void BM_Perceive(benchmark::State& state) {
+  const int width = static_cast<int>(state.range(0));
+  SimScene sim;
+  sim.board = board_at(width);
+  const Frame calib = render(sim, RenderOptions{});
+  const SimScene scene = carrying(width);
+  const Frame f = render(scene, RenderOptions{});
+  Perceiver perceiver(sim.board);
+  perceiver.calibrate(calib);
+  for (auto _ : state) {
+    core::Percept p = perceiver.perceive(f, &*scene.gripper);
+    benchmark::DoNotOptimize(p);
+  }
+}
+BENCHMARK(BM_Perceive)->Arg(640)->Arg(1280)->Unit(benchmark::kMillisecond);
+
+void BM_PerceiveBoardOnly(benchmark::State& state) {  // no gripper: the start-of-task frame
+  SimScene sim;
+  sim.board = board_at(640);
+  const Frame f = render(sim, RenderOptions{});
+  Perceiver perceiver(sim.board);
+  perceiver.calibrate(f);
+  for (auto _ : state) {
+    core::Percept p = perceiver.perceive(f);
+    benchmark::DoNotOptimize(p);
+  }
+}
+BENCHMARK(BM_PerceiveBoardOnly)->Unit(benchmark::kMillisecond);
+
+void BM_Track(benchmark::State& state) {
+  const SimScene scene = carrying(static_cast<int>(state.range(0)));
+  const Frame f = render(scene, RenderOptions{});
+  Perceiver perceiver(scene.board);
+  for (auto _ : state) {
+    TrackResult r = perceiver.track(f, scene.gripper->tcp, 0);
+    benchmark::DoNotOptimize(r);
+  }
+}
+BENCHMARK(BM_Track)->Arg(640)->Arg(1280)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
