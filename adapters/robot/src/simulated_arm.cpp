@@ -70,6 +70,12 @@ void SimulatedArm::drop_ring() noexcept {
   stalled_ = false;  // nothing between the fingers now: they close on
 }
 
+bool SimulatedArm::move_ring(int index, const Eigen::Vector3d& centre) noexcept {
+  if (index < 0 || index >= static_cast<int>(rings_.size()) || index == held_ || !centre.allFinite()) return false;
+  rings_[index].centre = centre;
+  return true;
+}
+
 void SimulatedArm::release() noexcept {
   scene::Ring& r = rings_[held_];
   r.centre.z() = board_.table_height + r.minor_radius;

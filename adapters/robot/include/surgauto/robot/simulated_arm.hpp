@@ -41,6 +41,9 @@ class SimulatedArm final : public RobotInterface {
 
   /// Fault injection: the held ring slips out (falls); the fingers keep closing to zero.
   void drop_ring() noexcept;
+  /// Fault injection: a ring lying on the table is moved to a new centre (someone pushed it).
+  /// False (and nothing moves) for the held ring or an index out of range.
+  bool move_ring(int index, const Eigen::Vector3d& centre) noexcept;
   /// Index of the held ring in rings(), -1 when none (ground truth, not a sensor).
   int held_ring() const noexcept { return held_; }
   /// The rings with their current poses (for the camera simulation and checks).
