@@ -1,7 +1,7 @@
 #pragma once
 // Counter-based generator for the renderer: the stream of pixel i of a frame is a pure function of
 // (seed, i), so frames are bit-reproducible whatever the order pixels are visited in.
-// splitmix64 (Steele, Lea, Flood 2014) for mixing; Box-Muller for normals.
+// splitmix64 (Steele, Lea, Flood 2014) for mixing; Box-Muller / Marsaglia polar for normals.
 #include <cmath>
 #include <cstdint>
 
@@ -17,6 +17,18 @@ class PixelRng {
   }
   /// Uniform in [0, 1).
   double uniform() noexcept { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
+  /// Two independent standard normals (Marsaglia's polar method: no trigonometry).
+  void normal_pair(double& a, double& b) noexcept {
+    double x, y, s;
+    do {
+      x = 2.0 * uniform() - 1.0;
+      y = 2.0 * uniform() - 1.0;
+      s = x * x + y * y;
+    } while (s >= 1.0 || s == 0.0);
+    const double f = std::sqrt(-2.0 * std::log(s) / s);
+    a = x * f;
+    b = y * f;
+  }
   /// Standard normal.
   double normal() noexcept {
     const double u1 = 1.0 - uniform();  // (0, 1]

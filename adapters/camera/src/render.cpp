@@ -164,8 +164,30 @@ void validate_camera(const scene::CameraModel& c) {
     throw std::invalid_argument("camera: intrinsics and pose must be finite, fx and fy > 0");
 }
 
+// Pixel rectangle that holds the image of a sphere (conservative: the projected corners of its
+// bounding cube); the whole image when any corner is near or behind the camera.
+struct Rect {
+  int u0 = 0, u1 = 0, v0 = 0, v1 = 0;
+  bool contains(int u, int v) const { return u >= u0 && u <= u1 && v >= v0 && v <= v1; }
+};
+Rect screen_rect(const scene::CameraModel& cam, const Vec3& c, double radius) {
+  Rect r{cam.width, -1, cam.height, -1};
+  const Eigen::Isometry3d cam_from_base = cam.base_from_camera.inverse();
+  for (int k = 0; k < 8; ++k) {
+    const Vec3 corner = c + radius * Vec3(k & 1 ? 1 : -1, k & 2 ? 1 : -1, k & 4 ? 1 : -1);
+    const Vec3 p = cam_from_base * corner;
+    if (p.z() < 1e-3) return Rect{0, cam.width - 1, 0, cam.height - 1};
+    const double u = cam.fx * p.x() / p.z() + cam.cx, v = cam.fy * p.y() / p.z() + cam.cy;
+    r.u0 = std::min(r.u0, static_cast<int>(std::floor(std::max(u, -1.0))) - 1);
+    r.u1 = std::max(r.u1, static_cast<int>(std::ceil(std::min(u, cam.width + 1.0))) + 1);
+    r.v0 = std::min(r.v0, static_cast<int>(std::floor(std::max(v, -1.0))) - 1);
+    r.v1 = std::max(r.v1, static_cast<int>(std::ceil(std::min(v, cam.height + 1.0))) + 1);
+  }
+  return r;
+}
+
 unsigned char to_byte(double v) {
-  return static_cast<unsigned char>(std::clamp(std::lround(v), 0L, 255L));
+  return static_cast<unsigned char>(std::clamp(v, 0.0, 255.0) + 0.5);  // round half up
 }
 
 }  // namespace
@@ -200,6 +222,10 @@ Frame render(const SimScene& scene, const RenderOptions& opt) {
     for (const auto& b : gripper_boxes(*scene.gripper)) boxes.push_back({b, b.half.norm() + 1e-6});
   for (const auto& b : scene.extras) boxes.push_back({b, b.half.norm() + 1e-6});
 
+  std::vector<Rect> peg_rects, ring_rects, box_rects;
+  for (const auto& p : pegs) peg_rects.push_back(screen_rect(cam, p.bs_centre, p.bs_radius));
+  for (const auto& r : rings) ring_rects.push_back(screen_rect(cam, r.centre, r.major + r.minor));
+  for (const auto& b : boxes) box_rects.push_back(screen_rect(cam, b.box.centre, b.bs_radius));
   const Eigen::Matrix3d rot = cam.base_from_camera.linear();
   const Vec3 eye = cam.base_from_camera.translation();
   const double table = scene.board.table_height;
@@ -221,17 +247,23 @@ Frame render(const SimScene& scene, const RenderOptions& opt) {
           hit.rgb = kTableRgb;
         }
       }
-      for (const auto& p : pegs) p.intersect(eye, d, hit);
-      for (const auto& r : rings) r.intersect(eye, d, hit);
-      for (const auto& b : boxes) b.intersect(eye, d, hit);
+      for (std::size_t k = 0; k < pegs.size(); ++k)
+        if (peg_rects[k].contains(u, v)) pegs[k].intersect(eye, d, hit);
+      for (std::size_t k = 0; k < rings.size(); ++k)
+        if (ring_rects[k].contains(u, v)) rings[k].intersect(eye, d, hit);
+      for (std::size_t k = 0; k < boxes.size(); ++k)
+        if (box_rects[k].contains(u, v)) boxes[k].intersect(eye, d, hit);
 
       PixelRng rng(opt.seed, i);
       const double u_missing = rng.uniform();
-      const double n_depth = rng.normal();
+      double n_depth, n_r, n_g, n_b;
+      rng.normal_pair(n_depth, n_r);
+      rng.normal_pair(n_g, n_b);
+      const double n_rgb[3] = {n_r, n_g, n_b};
       if (hit.t < kInf) {
         const double shade = 0.35 + 0.65 * std::max(0.0, -hit.normal.dot(d));
         for (int k = 0; k < 3; ++k) {
-          const double noise = opt.colour_noise > 0 ? opt.colour_noise * rng.normal() : 0.0;
+          const double noise = opt.colour_noise * n_rgb[k];
           frame.rgb[3 * i + k] = to_byte(hit.rgb[k] * shade + noise);
         }
         double z = hit.t / d_norm;  // depth along the optical axis
