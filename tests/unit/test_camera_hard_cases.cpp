@@ -189,3 +189,38 @@ TEST(CameraHardCases, RandomGripperPositionsNeverCrash) {
       }
   }
 }
+
+TEST(CameraHardCases, RingPlacedOnItsPeg) {
+  // After a transfer the ring lies around its peg: still a ring, the peg still calibrated.
+  SimScene sim;
+  sim.board = scene::paper_board();
+  Perceiver p(sim.board);
+  p.calibrate(render(sim, RenderOptions{}));
+  const auto& peg = sim.board.pegs[0];  // red
+  sim.board.rings[0].centre = peg.base + Eigen::Vector3d(0.004, -0.003, sim.board.rings[0].minor_radius);
+  const core::Percept q = p.perceive(render(sim, RenderOptions{}));
+  EXPECT_EQ(q.missing, 0u) << percept_flag_names(q.missing);
+  ASSERT_TRUE(q.rings[kRed].found);
+  EXPECT_LT((q.rings[kRed].centre - sim.board.rings[0].centre).norm(), 0.005);
+  EXPECT_TRUE(q.pegs[kRed].found);
+}
+
+TEST(CameraHardCases, HighResolutionFrame) {
+  SimScene sim;
+  sim.board = scene::paper_board();
+  auto& c = sim.board.camera;
+  c.width = 1280;
+  c.height = 720;
+  c.fx = c.fy = 922;
+  c.cx = 640;
+  c.cy = 360;
+  const Frame f = render(sim, RenderOptions{});
+  Perceiver p(sim.board);
+  const core::Percept q = p.calibrate(f);
+  EXPECT_EQ(q.missing, 0u) << percept_flag_names(q.missing);
+  for (const auto& r : sim.board.rings) {
+    const auto& got = q.rings[static_cast<int>(r.colour)];
+    ASSERT_TRUE(got.found);
+    EXPECT_LT((got.grasp - camera::testing::flat_ring_grasp(r.centre, r.major_radius)).norm(), 0.005);
+  }
+}
