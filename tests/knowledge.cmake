@@ -10,3 +10,13 @@ if(TARGET surgauto_knowledge)
   surgauto_add_test(test_knowledge_konclude SOURCES unit/test_knowledge_konclude.cpp
     LIBS surgauto::knowledge tinyxml2::tinyxml2)
 endif()
+
+# Fuzz targets (tests/fuzz/fuzz.cmake: libFuzzer with -DSURGAUTO_FUZZ=ON and clang, else replay).
+include(${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz.cmake)
+if(TARGET surgauto_knowledge)
+  surgauto_add_fuzz(fuzz_rules SOURCES fuzz/fuzz_rules.cpp LIBS surgauto::knowledge
+    CORPUS ${SURGAUTO_FIXTURES_DIR}/fuzz/rules MUTATIONS 200000)
+  surgauto_add_fuzz(fuzz_ontology SOURCES fuzz/fuzz_ontology.cpp LIBS surgauto::knowledge
+    CORPUS ${SURGAUTO_FIXTURES_DIR}/fuzz/ontology ${SURGAUTO_FIXTURES_DIR}/ontology/peg_and_ring.owx
+    MUTATIONS 20000 DICT ${SURGAUTO_FIXTURES_DIR}/fuzz/ontology.dict)
+endif()

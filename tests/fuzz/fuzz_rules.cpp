@@ -1,0 +1,89 @@
+// Fuzz target: arbitrary byte strings become sequences of observations fed tick by tick through
+// the fact predicates and the rule engine of the shipped ontology, closing the loop (the decision
+// becomes the next current action) unless the input overrides it. Every tick checks the
+// invariants; a violation traps.
+//   byte 0: perceived ring order (a permutation index), byte 1: start action;
+//   then 4 bytes per tick: flags, rings on pegs, override, raw gripper width.
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+
+#include "surgauto/core/rules.hpp"
+#include "surgauto/core/task_facts.hpp"
+#include "surgauto/knowledge/rule_compiler.hpp"
+
+using namespace surgauto;
+
+namespace {
+
+const knowledge::CompiledKnowledge& compiled() {
+  static const knowledge::CompiledKnowledge k =
+      knowledge::load_knowledge(SURGAUTO_FIXTURES_DIR "/ontology/peg_and_ring.owx");
+  return k;
+}
+
+[[noreturn]] void violated(const char* what, int tick) {
+  std::fprintf(stderr, "fuzz_rules: invariant violated at tick %d: %s\n", tick, what);
+  std::abort();
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  static const core::RuleEngine engine = [] {
+    core::RuleEngine e;
+    if (e.configure(compiled().table) != core::Status::kOk) std::abort();
+    return e;
+  }();
+  const auto& k = compiled();
+  if (size < 2) return 0;
+  static const int8_t kPerms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+  core::TaskObservation o;
+  o.ring_count = 3;
+  for (int i = 0; i < 3; ++i) o.sequence[static_cast<std::size_t>(i)] = kPerms[data[0] % 6][i];
+  o.current_action = static_cast<core::TaskAction>(data[1] % core::kTaskActionCount);
+  o.start_position = core::Vec3(0.4, 0.0, 0.3);
+  const core::FactThresholds th;
+  int tick = 0;
+  for (size_t at = 2; at + 4 <= size && tick < 4096; at += 4, ++tick) {
+    const uint8_t flags = data[at], pegs = data[at + 1], over = data[at + 2], width = data[at + 3];
+    o.ee_position = (flags & 1) ? o.start_position : core::Vec3(0.5, 0.1, 0.05);
+    o.gripper_moving = flags & 2;
+    o.tracking_valid = flags & 4;
+    o.gripper_width = 0.1 * width / 255.0;
+    for (int r = 0; r < 3; ++r) o.ring_on_peg[static_cast<std::size_t>(r)] = pegs & (1u << r);
+    if (flags & 8) o.current_action = static_cast<core::TaskAction>(over % 8);  // may be invalid
+    if (flags & 16) o.target_ring = static_cast<int8_t>(static_cast<int>(over >> 4) % 5 - 1);  // may be out of range
+    if (flags & 32) o.ring_count = 1 + (over & 7);  // may not match the table
+
+    core::TaskFacts f;
+    const core::Status fs = core::compute_facts(o, th, f);
+    if (!core::is_ok(fs)) {
+      if (fs != core::Status::kInvalidInput) violated("compute_facts returned an unexpected status", tick);
+      if (core::validate(o) == core::Status::kOk) violated("facts failed for a valid observation", tick);
+      o.current_action = core::TaskAction::kMoveToStart;  // the controller's safe fallback
+      o.target_ring = -1;
+      o.ring_count = 3;
+      continue;
+    }
+    const core::Decision d = engine.evaluate(f);
+    if (d.status == core::Status::kFactsOutOfTable) {
+      if (f.ring_count == k.table.ring_count) violated("facts out of table with a matching ring count", tick);
+      o.ring_count = 3;
+      continue;
+    }
+    if (d.status != core::Status::kOk && d.status != core::Status::kActionKept) violated("unexpected status", tick);
+    if (!core::is_valid(d.action)) violated("invalid action", tick);
+    if (d.fired_count < 0 || d.fired_count > k.table.rule_count) violated("fired count out of range", tick);
+    const bool holds = core::gripper_holds_ring(o, th);
+    bool all = true;
+    for (int r = 0; r < 3; ++r) all = all && o.ring_on_peg[static_cast<std::size_t>(r)];
+    if (d.action == core::TaskAction::kCarryAndLeave && !holds) violated("CarryAndLeave without a ring in the gripper", tick);
+    if (d.action == core::TaskAction::kEnd && !all) violated("End with a ring off its peg", tick);
+    if (d.action == core::TaskAction::kDrop && !d.open_gripper) violated("Drop without opening the gripper", tick);
+    if (d.target_ring < -1 || d.target_ring >= 3) violated("target ring out of range", tick);
+    o.current_action = d.action;
+    o.target_ring = d.target_ring;
+  }
+  return 0;
+}
