@@ -60,7 +60,7 @@ Perceiver::Perceiver(const scene::Board& board, PerceptionParams params) : param
   ws_min_ = board.workspace_min;
   ws_max_ = board.workspace_max;
   table_height_ = board.table_height;
-  if (params_.stride < 1) params_.stride = 1;
+  if (params_.stride < 0) params_.stride = 0;
 }
 
 core::Percept Perceiver::calibrate(const Frame& frame, Segmentation* segmentation) {
@@ -84,7 +84,8 @@ core::Percept Perceiver::run(const Frame& frame, const GripperPose* gripper, boo
   const auto& cam = frame.camera;
   const Eigen::Matrix3d rot = cam.base_from_camera.linear();
   const Vec3 eye = cam.base_from_camera.translation();
-  const int w = cam.width, h = cam.height, stride = params_.stride;
+  const int w = cam.width, h = cam.height;
+  const int stride = params_.stride > 0 ? params_.stride : std::max(1, (w + 160) / 320);
 
   auto expected_missing = [&](core::Percept& p) {
     for (int c = 0; c < core::kColourCount; ++c) {
