@@ -20,3 +20,8 @@ if(TARGET surgauto_knowledge)
     CORPUS ${SURGAUTO_FIXTURES_DIR}/fuzz/ontology ${SURGAUTO_FIXTURES_DIR}/ontology/peg_and_ring.owx
     MUTATIONS 20000 DICT ${SURGAUTO_FIXTURES_DIR}/fuzz/ontology.dict)
 endif()
+if(TARGET surgauto_knowledge AND TARGET surgauto)
+  surgauto_add_test(test_knowledge_cli SOURCES unit/test_knowledge_cli.cpp LIBS surgauto::knowledge)
+  target_compile_definitions(test_knowledge_cli PRIVATE SURGAUTO_CLI="$<TARGET_FILE:surgauto>")
+  add_dependencies(test_knowledge_cli surgauto)
+endif()

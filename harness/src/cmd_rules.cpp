@@ -1,4 +1,73 @@
+// The `rules` subcommand: evaluate the compiled ontology on hand-written situations, or check an
+// ontology and print its size.
+//   surgauto rules --ontology F.owx --situations S.json [--explain]
+//   surgauto rules --check F.owx
+#include <cstdio>
+#include <string>
+
 #include "cli_common.hpp"
+#include "surgauto/core/rules.hpp"
+#include "surgauto/knowledge/explain.hpp"
+#include "surgauto/knowledge/ontology_reader.hpp"
+#include "surgauto/knowledge/rule_compiler.hpp"
+#include "surgauto/knowledge/situations.hpp"
+
 namespace surgauto::harness {
-void register_rules_commands(CLI::App&) {}
+
+namespace {
+
+int cmd_rules_check(const std::string& path) {
+  const knowledge::CompiledKnowledge k = knowledge::load_knowledge(path);
+  const knowledge::OntologyMetrics& m = k.metrics;
+  int facts = 0;
+  for (const std::string& f : k.fact_names) facts += f.empty() ? 0 : 1;
+  std::printf("%s: ok\n", path.c_str());
+  std::printf("classes %d, object properties %d, data properties %d, annotation properties %d, individuals %d\n",
+              m.classes, m.object_properties, m.data_properties, m.annotation_properties, m.individuals);
+  std::printf("logical axioms %d, rules %d (ground rules %d, facts %d), rings %zu, pegs %zu\n", m.logical_axioms,
+              m.rules, k.ground_rules, facts, k.ring_names.size(), k.peg_names.size());
+  return kExitOk;
+}
+
+int cmd_rules_evaluate(const std::string& ontology, const std::string& situations, bool explain) {
+  const knowledge::CompiledKnowledge k = knowledge::load_knowledge(ontology);
+  const std::vector<knowledge::Situation> list = knowledge::read_situations(situations, k);
+  core::RuleEngine engine;
+  const core::Status s = engine.configure(k.table);
+  if (!core::is_ok(s)) throw std::runtime_error(std::string("the compiled table does not validate: ") + core::status_name(s));
+  bool failed = false;
+  if (!explain) std::printf("[\n");
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const core::Decision d = engine.evaluate(list[i].facts);
+    failed = failed || !core::is_ok(d.status);
+    if (explain) std::printf("%s", knowledge::decision_words(list[i].name, d, k).c_str());
+    else std::printf("  %s%s\n", knowledge::decision_json(list[i].name, d, k).c_str(), i + 1 < list.size() ? "," : "");
+  }
+  if (!explain) std::printf("]\n");
+  return failed ? kExitTaskFailed : kExitOk;
+}
+
+}  // namespace
+
+void register_rules_commands(CLI::App& app) {
+  auto* c = app.add_subcommand("rules", "Evaluate the task rules of an ontology on situations, or check an ontology");
+  static std::string ontology, situations, check;
+  static bool explain = false;
+  c->add_option("--ontology", ontology, "the ontology (OWL/XML .owx with SWRL rules)");
+  c->add_option("--situations", situations, "situations to evaluate (JSON, see docs/knowledge.md)");
+  c->add_flag("--explain", explain, "print each decision and the rules that fired in words instead of JSON");
+  c->add_option("--check", check, "validate this ontology and print its size");
+  c->callback([] {
+    command_exit_code() = run_guarded("rules", [] {
+      if (!check.empty()) {
+        if (!ontology.empty() || !situations.empty() || explain)
+          throw UsageError("--check takes only the ontology file");
+        return cmd_rules_check(check);
+      }
+      if (ontology.empty() || situations.empty()) throw UsageError("give --ontology F.owx --situations S.json, or --check F.owx");
+      return cmd_rules_evaluate(ontology, situations, explain);
+    });
+  });
+}
+
 }  // namespace surgauto::harness

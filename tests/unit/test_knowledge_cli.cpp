@@ -1,0 +1,107 @@
+// `surgauto rules`: decisions on the hand-written situations of fixtures/rules (each expected
+// action worked out by hand from Rules 1-5 as the ontology states them), --explain, --check,
+// and the documented exit codes with one clear line for bad input.
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "surgauto/io/input_error.hpp"
+#include "surgauto/knowledge/situations.hpp"
+#include "test_knowledge_support.hpp"
+
+using namespace surgauto;
+namespace st = surgauto::testing;
+
+namespace {
+
+struct CliRun {
+  int code = -1;
+  std::string out;
+};
+
+CliRun run(const std::string& args) {
+  CliRun r;
+  FILE* p = popen((std::string(SURGAUTO_CLI) + " " + args + " 2>&1").c_str(), "r");
+  if (!p) return r;
+  std::array<char, 4096> buf{};
+  while (std::fgets(buf.data(), buf.size(), p)) r.out += buf.data();
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+const std::string kOwx = SURGAUTO_FIXTURES_DIR "/ontology/peg_and_ring.owx";
+const std::string kSituations = SURGAUTO_FIXTURES_DIR "/rules/paper_situations.json";
+
+TEST(KnowledgeCli, DecisionsOnThePaperSituations) {
+  const CliRun r = run("rules --ontology " + kOwx + " --situations " + kSituations);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const std::pair<const char*, const char*> expected[] = {
+      {"start", "\"action\": \"MoveAndGrasp\", \"target_ring\": \"ring_green\""},
+      {"still-moving-to-start", "\"action\": \"MoveToStart\", \"target_ring\": null"},
+      {"grasped-green", "\"action\": \"CarryAndLeave\", \"target_ring\": \"ring_green\""},
+      {"grasp-closed-on-nothing", "\"action\": \"Drop\", \"target_ring\": \"ring_green\""},
+      {"green-left-on-peg", "\"action\": \"MoveAndGrasp\", \"target_ring\": \"ring_red\""},
+      {"red-fell-while-carrying", "\"action\": \"Drop\", \"target_ring\": \"ring_red\""},
+      {"gripper-open-after-drop", "\"action\": \"MoveAndGrasp\", \"target_ring\": \"ring_red\""},
+      {"last-ring-released-on-peg", "\"action\": \"End\""},
+      {"last-ring-released-off-peg", "\"action\": \"Drop\", \"target_ring\": \"ring_blue\""},
+  };
+  for (const auto& [name, decision] : expected)
+    EXPECT_NE(r.out.find("{\"name\": \"" + std::string(name) + "\", " + decision), std::string::npos) << name << "\n" << r.out;
+}
+
+TEST(KnowledgeCli, ExplainSaysWhichRulesFired) {
+  const CliRun r = run("rules --ontology " + kOwx + " --situations " + kSituations + " --explain");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("start: MoveAndGrasp ring_green to peg_green (gripper open)\n  fired: rule-1-start: "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("still-moving-to-start: MoveToStart (gripper open)\n  no rule fired, so the current action continues"), std::string::npos);
+}
+
+TEST(KnowledgeCli, CheckPrintsTheSize) {
+  const CliRun r = run("rules --check " + kOwx);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto& m = st::shipped().metrics;
+  EXPECT_NE(r.out.find("classes " + std::to_string(m.classes) + ", object properties " + std::to_string(m.object_properties)),
+            std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("rules 12 (ground rules 20"), std::string::npos) << r.out;
+}
+
+TEST(KnowledgeCli, BadInputGivesOneLineAndExitCode3) {
+  const std::string bad = std::string(SURGAUTO_BINARY_DIR) + "/cli_bad.owx";
+  std::ofstream(bad) << "<?xml version=\"1.0\"?>\n<Ontology xmlns=\"http://www.w3.org/2002/07/owl#\">\n<Frob/>\n</Ontology>\n";
+  CliRun r = run("rules --check " + bad);
+  EXPECT_EQ(r.code, 3);
+  EXPECT_EQ(r.out, "surgauto rules: error: " + bad + ":3: unknown OWL/XML element <Frob>\n");
+  const std::string json = std::string(SURGAUTO_BINARY_DIR) + "/cli_bad.json";
+  std::ofstream(json) << "{\"situations\": [\n  {\"name\": \"x\",,}\n]}\n";
+  r = run("rules --ontology " + kOwx + " --situations " + json);
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.out.find(json + ":2: not valid JSON"), std::string::npos) << r.out;
+  r = run("rules --ontology " + kOwx);
+  EXPECT_EQ(r.code, 2) << r.out;
+}
+
+TEST(KnowledgeSituations, RejectsUnknownRingsFieldsAndGripperStates) {
+  const auto& k = st::shipped();
+  const auto err = [&](const std::string& body) {
+    try {
+      (void)knowledge::parse_situations("{\"situations\": [{" + body + "}]}", "s.json", k);
+    } catch (const io::InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const std::string seq = "\"sequence\": [\"ring_red\", \"ring_green\", \"ring_blue\"]";
+  EXPECT_EQ(err("\"current_action\": \"Drop\", \"gripper\": \"open\", " + seq), "");
+  EXPECT_NE(err("\"current_action\": \"Drop\", \"gripper\": \"ajar\", " + seq).find("must be open, holding or empty"), std::string::npos);
+  EXPECT_NE(err("\"current_action\": \"Fly\", \"gripper\": \"open\", " + seq).find("unknown current_action 'Fly'"), std::string::npos);
+  EXPECT_NE(err("\"current_action\": \"Drop\", \"gripper\": \"open\", \"colour\": 1, " + seq).find("unknown field \"colour\""), std::string::npos);
+  EXPECT_NE(err("\"current_action\": \"Drop\", \"gripper\": \"open\", \"sequence\": [\"ring_red\"]").find("each of the 3 rings"), std::string::npos);
+  EXPECT_NE(err("\"current_action\": \"Drop\", \"gripper\": \"open\", \"target_ring\": \"ring_pink\", " + seq).find("unknown ring 'ring_pink'"), std::string::npos);
+}
+
+}  // namespace
