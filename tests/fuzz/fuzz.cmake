@@ -13,7 +13,7 @@
 # Each target writes <build>/fuzz/<name>.target (executable, dictionary, corpus) for the scripts.
 include_guard(GLOBAL)
 
-set(SURGAUTO_FUZZ_REPLAY_MAIN ${CMAKE_CURRENT_LIST_DIR}/replay_main.cpp)
+set(SURGAUTO_FUZZ_REPLAY_MAIN ${CMAKE_CURRENT_LIST_DIR}/replay_main.cpp CACHE INTERNAL "replay main of the fuzz targets")
 
 function(surgauto_add_fuzz name)
   cmake_parse_arguments(F "" "MUTATIONS;SEED;DICT" "SOURCES;LIBS;CORPUS" ${ARGN})
