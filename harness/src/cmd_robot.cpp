@@ -1,4 +1,5 @@
 // `surgauto ik` and `surgauto fk`: the robot adapter from the command line.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -118,7 +119,9 @@ void register_robot_commands(CLI::App& app) {
       req.q_current = a->from.empty() ? robot::Joints((robot::Joints() << 0, -0.785398163397448, 0, -2.35619449019234,
                                                           0, 1.5707963267949, 0.785398163397448).finished())
                                       : to_joints(parse_list("--from", a->from, robot::kJoints));
-      const std::size_t commas = static_cast<std::size_t>(std::count(a->pose.begin(), a->pose.end(), ','));
+      const auto commas = std::count(a->pose.begin(), a->pose.end(), ',');
+      if (commas != 2 && commas != 6)
+        throw UsageError("--pose: expected x,y,z or x,y,z,qw,qx,qy,qz, got '" + a->pose + "'");
       const std::vector<double> p = parse_list("--pose", a->pose, commas == 2 ? 3 : 7);
       req.target.setIdentity();
       req.target.translation() = Eigen::Vector3d(p[0], p[1], p[2]);

@@ -1,6 +1,10 @@
 // URDF loading: the fixture's figures, and clear errors for malformed models.
 #include <gtest/gtest.h>
 
+#include <cctype>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -134,6 +138,10 @@ TEST(RobotModel, MissingChainIsRejected) {
   // No tool centre point link.
   const std::string no_tcp = replaced(fixture_text(), "<child link=\"panda_hand_tcp\"/>", "<child link=\"panda_tcp2\"/>");
   EXPECT_FALSE(error_of(no_tcp).empty());
+  // A joint that makes the tool link its own parent (found by the corruption test: it used to loop).
+  const std::string self = replaced(fixture_text(), "<parent link=\"panda_hand\"/><child link=\"panda_hand_tcp\"/>",
+                                    "<parent link=\"panda_hand_tcp\"/><child link=\"panda_hand_tcp\"/>");
+  EXPECT_FALSE(error_of(self).empty());
 }
 
 TEST(RobotModel, CapsuleTripleThatDoesNotLineUpIsRejected) {
@@ -180,6 +188,57 @@ TEST(RobotModel, MeshPathsResolveOrFail) {
 
 TEST(RobotModel, MissingFileIsAnInputError) {
   EXPECT_THROW(robot::load_robot_model("/nonexistent/panda.urdf"), io::InputError);
+}
+
+}  // namespace
+
+namespace {
+
+// Seeded corruptions of the fixture (byte flips, deletions, truncations, digit changes): each
+// either loads (and then has 7 finite-limit joints) or throws io::InputError, never anything
+// else. SURGAUTO_URDF_MUTATIONS / SURGAUTO_URDF_SEED make it longer or different.
+TEST(RobotModel, CorruptedFilesLoadOrGiveAnInputError) {
+  const std::string base = fixture_text();
+  const char* env_n = std::getenv("SURGAUTO_URDF_MUTATIONS");
+  const char* env_s = std::getenv("SURGAUTO_URDF_SEED");
+  const int n = env_n ? std::atoi(env_n) : 300;
+  uint64_t s = env_s ? std::strtoull(env_s, nullptr, 10) : 1;
+  auto next = [&s] {  // xorshift64*
+    s ^= s >> 12;
+    s ^= s << 25;
+    s ^= s >> 27;
+    return s * 2685821657736338717ull;
+  };
+  int loaded = 0, rejected = 0;
+  const std::string junk = "<>\"/=x0.-9 e&;";
+  for (int c = 0; c < n; ++c) {
+    std::string xml = base;
+    const int edits = 1 + static_cast<int>(next() % 3);
+    for (int e = 0; e < edits && !xml.empty(); ++e) {
+      const std::size_t at = next() % xml.size();
+      switch (next() % 4) {
+        case 0: xml[at] = junk[next() % junk.size()]; break;
+        case 1: xml.erase(at, 1 + next() % 20); break;
+        case 2: xml.resize(at); break;
+        case 3: if (std::isdigit(static_cast<unsigned char>(xml[at]))) xml[at] = static_cast<char>('0' + next() % 10); break;
+      }
+    }
+    try {
+      const robot::RobotModel m = robot::parse_robot_model(xml, "mutant.urdf", ".");
+      for (const auto& j : m.joints) {
+        ASSERT_TRUE(std::isfinite(j.soft_lower) && std::isfinite(j.soft_upper)) << "case " << c;
+        ASSERT_LT(j.soft_lower, j.soft_upper) << "case " << c;
+      }
+      ++loaded;
+    } catch (const io::InputError& e) {
+      ASSERT_EQ(std::string(e.what()).rfind("mutant.urdf", 0), 0u) << e.what();
+      ++rejected;
+    } catch (const std::exception& e) {
+      FAIL() << "case " << c << ": unexpected exception " << e.what();
+    }
+  }
+  EXPECT_GT(rejected, n / 4);
+  RecordProperty("loaded", loaded);
 }
 
 }  // namespace

@@ -214,7 +214,11 @@ RobotModel parse_robot_model(const std::string& xml, const std::string& name,
   urdf::ModelInterfaceSharedPtr urdf;
   {
     CaptureOutput capture;
-    urdf = urdf::parseURDF(xml);
+    try {
+      urdf = urdf::parseURDF(xml);
+    } catch (const std::exception& e) {
+      throw io::InputError(name, 0, 0, std::string("not a valid URDF: ") + e.what());
+    }
     if (!urdf)
       throw io::InputError(name, 0, 0, "not a valid URDF: " +
                            (capture.last_error.empty() ? std::string("urdfdom rejected it") : capture.last_error));
@@ -232,8 +236,13 @@ RobotModel parse_robot_model(const std::string& xml, const std::string& name,
 
   // The chain: walk up from the tool centre point to the base.
   std::vector<urdf::JointConstSharedPtr> chain;
+  std::vector<urdf::LinkSharedPtr> all_links;
+  urdf->getLinks(all_links);
   for (urdf::LinkConstSharedPtr l = tcp; l != base;) {
+    if (!l) throw io::InputError(name, 0, 0, "a joint on the chain names a missing parent link");
     urdf::JointConstSharedPtr j = l->parent_joint;
+    if (chain.size() > all_links.size())  // a link made its own ancestor
+      throw io::InputError(name, lines.of_link(l->name), 0, "the links above '" + l->name + "' form a loop");
     if (!j)
       throw io::InputError(name, lines.of_link(options.tcp_link), 0,
                            "link '" + options.tcp_link + "' is not below '" + options.base_link + "'");
@@ -262,9 +271,12 @@ RobotModel parse_robot_model(const std::string& xml, const std::string& name,
   places[base->name] = p0;
   std::vector<urdf::LinkConstSharedPtr> stack{base};
   int next_joint = 0;
+  std::size_t visited = 0;
   while (!stack.empty()) {
     urdf::LinkConstSharedPtr link = stack.back();
     stack.pop_back();
+    if (++visited > all_links.size())
+      throw io::InputError(name, lines.of_link(link->name), 0, "the link tree has a loop at '" + link->name + "'");
     const Place here = places.at(link->name);
     for (const auto& j : link->child_joints) {
       const Eigen::Isometry3d origin = to_iso(j->parent_to_joint_origin_transform);
@@ -273,6 +285,7 @@ RobotModel parse_robot_model(const std::string& xml, const std::string& name,
       if (j->type == urdf::Joint::FIXED) {
         if (p.slid) p.b = p.b * origin; else p.a = p.a * origin;
       } else if (j->type == urdf::Joint::REVOLUTE && on_chain.count(j->name) && !here.slid) {
+        if (next_joint >= kJoints) throw io::InputError(name, line, 0, "more than 7 revolute joints on the chain");
         JointSpec& spec = model.joints[next_joint];
         spec.name = j->name;
         spec.origin = here.a * origin;
