@@ -75,6 +75,25 @@ void BM_PerceiveBoardOnly(benchmark::State& state) {  // no gripper: the start-o
 }
 BENCHMARK(BM_PerceiveBoardOnly)->Unit(benchmark::kMillisecond);
 
+// The straightforward pipeline for comparison: VoxelGrid (5 mm) over every pixel instead of the
+// pixel stride.
+void BM_PerceiveVoxelGrid(benchmark::State& state) {
+  SimScene sim;
+  sim.board = board_at(640);
+  const Frame calib = render(sim, RenderOptions{});
+  const SimScene scene = carrying(640);
+  const Frame f = render(scene, RenderOptions{});
+  PerceptionParams params;
+  params.voxel_leaf = 0.005;
+  Perceiver perceiver(sim.board, params);
+  perceiver.calibrate(calib);
+  for (auto _ : state) {
+    core::Percept p = perceiver.perceive(f, &*scene.gripper);
+    benchmark::DoNotOptimize(p);
+  }
+}
+BENCHMARK(BM_PerceiveVoxelGrid)->Unit(benchmark::kMillisecond);
+
 void BM_Track(benchmark::State& state) {
   const SimScene scene = carrying(static_cast<int>(state.range(0)));
   const Frame f = render(scene, RenderOptions{});

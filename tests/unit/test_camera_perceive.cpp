@@ -126,3 +126,20 @@ TEST(CameraPerceive, PegsNotCalibratedIsSaid) {
   p.calibrate(f);
   EXPECT_FALSE(p.perceive(f).has(core::kPerceptPegsNotCalibrated));
 }
+
+TEST(CameraPerceive, VoxelGridPipelineAgrees) {
+  // The straightforward pipeline (VoxelGrid 5 mm over all pixels) finds the same rings.
+  SimScene sim;
+  sim.board = scene::paper_board();
+  const Frame f = render(sim, RenderOptions{});
+  PerceptionParams params;
+  params.voxel_leaf = 0.005;
+  Perceiver voxel(sim.board, params), stride(sim.board);
+  const core::Percept a = voxel.calibrate(f), b = stride.calibrate(f);
+  EXPECT_EQ(a.missing, 0u) << percept_flag_names(a.missing);
+  for (int c = 0; c < 3; ++c) {
+    ASSERT_TRUE(a.rings[c].found && b.rings[c].found);
+    EXPECT_LT((a.rings[c].grasp - b.rings[c].grasp).norm(), 0.003) << c;
+    EXPECT_LT((a.pegs[c].top - b.pegs[c].top).norm(), 0.003) << c;
+  }
+}

@@ -9,6 +9,7 @@
 #include <pcl/point_types.h>
 #include <pcl/search/kdtree.h>
 #include <pcl/segmentation/extract_clusters.h>
+#include <pcl/filters/voxel_grid.h>
 #include <pcl/segmentation/sac_segmentation.h>
 
 #include "surgauto/camera/perceiver.hpp"
@@ -85,7 +86,8 @@ core::Percept Perceiver::run(const Frame& frame, const GripperPose* gripper, boo
   const Eigen::Matrix3d rot = cam.base_from_camera.linear();
   const Vec3 eye = cam.base_from_camera.translation();
   const int w = cam.width, h = cam.height;
-  const int stride = params_.stride > 0 ? params_.stride : std::max(1, (w + 160) / 320);
+  const bool voxel = params_.voxel_leaf > 0;
+  const int stride = voxel ? 1 : params_.stride > 0 ? params_.stride : std::max(1, (w + 160) / 320);
 
   auto expected_missing = [&](core::Percept& p) {
     for (int c = 0; c < core::kColourCount; ++c) {
@@ -140,6 +142,43 @@ core::Percept Perceiver::run(const Frame& frame, const GripperPose* gripper, boo
       if (gripper && in_gripper(p)) continue;
       pts.push_back(p);
       pix.push_back(i);
+    }
+  }
+  std::vector<std::array<uint8_t, 3>> rgb_of(pts.size());
+  for (std::size_t k = 0; k < pts.size(); ++k)
+    for (int j = 0; j < 3; ++j) rgb_of[k][j] = frame.rgb[3 * pix[k] + j];
+  if (voxel && !pts.empty()) {
+    // The straightforward pipeline, for comparison: a voxel grid over every cropped point; each
+    // voxel's centroid and mean colour, mapped back to the pixel it projects to.
+    pcl::PointCloud<pcl::PointXYZRGB>::Ptr full(new pcl::PointCloud<pcl::PointXYZRGB>);
+    full->resize(pts.size());
+    for (std::size_t k = 0; k < pts.size(); ++k) {
+      auto& q = (*full)[k];
+      q.x = static_cast<float>(pts[k].x());
+      q.y = static_cast<float>(pts[k].y());
+      q.z = static_cast<float>(pts[k].z());
+      q.r = rgb_of[k][0];
+      q.g = rgb_of[k][1];
+      q.b = rgb_of[k][2];
+    }
+    pcl::PointCloud<pcl::PointXYZRGB> down;
+    pcl::VoxelGrid<pcl::PointXYZRGB> grid;
+    const float leaf = static_cast<float>(params_.voxel_leaf);
+    grid.setLeafSize(leaf, leaf, leaf);
+    grid.setInputCloud(full);
+    grid.filter(down);
+    pts.clear();
+    pix.clear();
+    rgb_of.clear();
+    for (const auto& q : down) {
+      const Vec3 p(q.x, q.y, q.z);
+      double pu = 0, pv = 0;
+      if (!project(cam, p, pu, pv)) continue;
+      const int iu = std::clamp(static_cast<int>(std::lround(pu)), 0, w - 1);
+      const int iv = std::clamp(static_cast<int>(std::lround(pv)), 0, h - 1);
+      pts.push_back(p);
+      pix.push_back(static_cast<std::size_t>(iv) * w + iu);
+      rgb_of.push_back({q.r, q.g, q.b});
     }
   }
   if (coloured * 100 < sampled) out.missing |= core::kPerceptNoColour;
@@ -222,7 +261,7 @@ core::Percept Perceiver::run(const Frame& frame, const GripperPose* gripper, boo
     std::array<std::vector<int>, 5> by_colour;  // index colour + 1
     for (const int k : clusters[ci].indices) {
       const int pi = obj[k];
-      const uint8_t* c = &frame.rgb[3 * pix[pi]];
+      const uint8_t* c = rgb_of[pi].data();
       by_colour[classify_colour(c[0], c[1], c[2], params_.colours) + 1].push_back(pi);
     }
     int ring_colours = 0;

@@ -21,6 +21,7 @@ namespace surgauto::camera {
 
 struct PerceptionParams {
   int stride = 0;                     ///< take every stride-th pixel in u and v; 0: width / 320
+  double voxel_leaf = 0.0;            ///< > 0: VoxelGrid of this leaf over all pixels instead (slower; for comparison)
   double plane_threshold = 0.004;     ///< RANSAC inlier distance, m
   int ransac_max_points = 4000;       ///< points RANSAC sees (evenly taken)
   int ransac_iterations = 200;
