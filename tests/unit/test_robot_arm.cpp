@@ -115,8 +115,9 @@ TEST(RobotArm, GripperTakesRealisticTime) {
 TEST(RobotArm, GraspsHoldsAndReleasesARing) {
   robot::SimulatedArm arm(kin(), board(), kReady);
   const scene::Ring ring = board().rings[1];  // blue, at (0.42, 0, 0.006)... tube centre circle
-  // Tool on the tube's centre circle, on the ring's +x side.
-  const Eigen::Vector3d grasp = ring.centre + Eigen::Vector3d(ring.major_radius, 0, 0);
+  // Tool on the tube centre circle on the ring's +y side; the fingers close along tool y = base -y,
+  // across the tube.
+  const Eigen::Vector3d grasp = ring.centre + Eigen::Vector3d(0, ring.major_radius, 0);
   const Eigen::Vector3d above = grasp + Eigen::Vector3d(0, 0, 0.1);
   const robot::Joints qa = joints_for(above, kReady);
   const robot::Joints qg = joints_for(grasp, qa);
@@ -144,7 +145,7 @@ TEST(RobotArm, GraspsHoldsAndReleasesARing) {
 TEST(RobotArm, FaultDropsTheRingAndTheGripperReportsIt) {
   robot::SimulatedArm arm(kin(), board(), kReady);
   const scene::Ring ring = board().rings[0];
-  const Eigen::Vector3d grasp = ring.centre + Eigen::Vector3d(ring.major_radius, 0, 0);
+  const Eigen::Vector3d grasp = ring.centre + Eigen::Vector3d(0, ring.major_radius, 0);
   const robot::Joints qg = joints_for(grasp, kReady);
   run_to(arm, to_command(qg), 4000);
   arm.command(to_command(qg, core::GripperAction::kClose));
@@ -163,7 +164,7 @@ TEST(RobotArm, FaultDropsTheRingAndTheGripperReportsIt) {
 TEST(RobotArm, MissingTheRingGraspsNothing) {
   robot::SimulatedArm arm(kin(), board(), kReady);
   const scene::Ring ring = board().rings[0];
-  const robot::Joints q = joints_for(ring.centre + Eigen::Vector3d(ring.major_radius + 0.01, 0, 0), kReady);
+  const robot::Joints q = joints_for(ring.centre + Eigen::Vector3d(0, ring.major_radius + 0.01, 0), kReady);
   run_to(arm, to_command(q), 4000);
   arm.command(to_command(q, core::GripperAction::kClose));
   arm.step(1000);
@@ -199,6 +200,95 @@ TEST(RobotArm, NoAllocationPerStep) {
   for (int t = 0; t < 300; ++t) robot_if.step(10);
   EXPECT_EQ(guard.allocations(), 0);
   EXPECT_TRUE(core::is_finite(robot_if.state()));
+}
+
+}  // namespace
+
+namespace {
+
+// The closed loop's use, end to end: grasp a ring with the simulated arm, tell the collision
+// world about it, and lift, carry and lower it over a peg in 2 mm steps by warm-started IK,
+// each answer commanded to the arm for 10 ms.
+TEST(RobotArm, CarryARingOverAPegWithCollisionFreeIk) {
+  robot::CollisionWorld world(model(), robot::load_skip_list(robot::default_skip_list_path(), &model()));
+  world.set_board(board());
+  const robot::IkSolver ik(world);
+  robot::SimulatedArm arm(kin(), board(), kReady);
+  const scene::Ring ring = board().rings[2];  // green
+  const scene::Peg peg = board().pegs[2];     // green
+  const Eigen::Vector3d grasp = ring.centre + Eigen::Vector3d(0, ring.major_radius, 0);
+  const robot::Joints qg = joints_for(grasp, kReady);
+  run_to(arm, to_command(qg), 4000);
+  arm.command(to_command(qg, core::GripperAction::kClose));
+  arm.step(1000);
+  ASSERT_TRUE(arm.state().gripper_grasped);
+  world.attach_ring(arm.tcp_from_held_ring(), ring.major_radius, ring.minor_radius);
+
+  // Full pose, keeping the grasp orientation: with a free yaw (kVerticalGrasp) the ring, held
+  // 3 cm beside the TCP, would swing about the tool axis as the yaw drifts.
+  robot::IkRequest req;
+  req.mode = robot::IkTarget::kPose;
+  req.finger = 0.5 * arm.state().gripper_width;
+  req.q_current = arm.q();
+  const Eigen::Matrix3d grasp_orientation = kin().tcp(arm.q()).linear();
+  auto refused = [&](const Eigen::Vector3d& to) {
+    robot::IkRequest r = req;
+    r.target.linear() = grasp_orientation;
+    r.target.translation() = to;
+    return ik.solve(r).status == robot::IkStatus::kObstructed;
+  };
+  auto go = [&](const Eigen::Vector3d& to, bool expect_ok) {
+    const Eigen::Vector3d from = arm.state().tcp_position;
+    const int n = static_cast<int>((to - from).norm() / 0.002) + 1;
+    for (int k = 1; k <= n; ++k) {
+      req.target.setIdentity();
+      req.target.linear() = grasp_orientation;
+      req.target.translation() = from + (to - from) * (static_cast<double>(k) / n);
+      const robot::IkResult r = ik.solve(req);
+      if (!expect_ok && r.status != robot::IkStatus::kSolved) return false;
+      EXPECT_EQ(r.status, robot::IkStatus::kSolved) << "step " << k << " to " << req.target.translation().transpose();
+      if (r.status != robot::IkStatus::kSolved) return false;
+      EXPECT_EQ(arm.command(to_command(r.q)), robot::RobotStatus::kOk);
+      arm.step(10);
+      req.q_current = r.q;
+    }
+    arm.step(500);  // settle
+    req.q_current = arm.q();
+    return true;
+  };
+  // Up, then over the peg so that the ring's centre is above the peg's axis, then down it.
+  const Eigen::Vector3d offset = grasp - ring.centre;  // TCP relative to the ring centre
+  ASSERT_TRUE(go(grasp + Eigen::Vector3d(0, 0, 0.12), true));
+  ASSERT_TRUE(go(peg.base + offset + Eigen::Vector3d(0, 0, 0.12), true));
+  ASSERT_TRUE(go(peg.base + offset + Eigen::Vector3d(0, 0, 0.065), true));
+  EXPECT_TRUE(arm.state().gripper_grasped);
+  EXPECT_NEAR((arm.rings()[2].centre.head<2>() - peg.base.head<2>()).norm(), 0, 1e-4);
+  // Lower, the hand (20 cm wide along the fingers) would reach the peg top: refused. Moving the
+  // tube onto the peg instead (ring centre 3 cm off the axis) is refused too.
+  EXPECT_TRUE(refused(peg.base + offset + Eigen::Vector3d(0, 0, 0.045)));
+  EXPECT_TRUE(refused(peg.base + Eigen::Vector3d(0, 0, 0.065)));
+  // Release: the ring drops around the peg onto the table.
+  arm.command(to_command(arm.q(), core::GripperAction::kOpen));
+  world.detach_ring();
+  arm.step(10);
+  EXPECT_NEAR(arm.rings()[2].centre.z(), board().table_height + ring.minor_radius, 1e-15);
+  EXPECT_NEAR((arm.rings()[2].centre.head<2>() - peg.base.head<2>()).norm(), 0, 1e-4);
+}
+
+}  // namespace
+
+namespace {
+
+TEST(RobotArm, TubeAlongTheFingersIsNotCaught) {
+  // On the ring's +x side the tube runs along base y, i.e. along the closing direction.
+  robot::SimulatedArm arm(kin(), board(), kReady);
+  const scene::Ring ring = board().rings[1];
+  const robot::Joints q = joints_for(ring.centre + Eigen::Vector3d(ring.major_radius, 0, 0), kReady);
+  run_to(arm, to_command(q), 4000);
+  arm.command(to_command(q, core::GripperAction::kClose));
+  arm.step(1000);
+  EXPECT_FALSE(arm.state().gripper_grasped);
+  EXPECT_EQ(arm.held_ring(), -1);
 }
 
 }  // namespace

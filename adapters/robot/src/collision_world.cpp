@@ -171,8 +171,9 @@ void CollisionWorld::rebuild_pairs() {
         if (b.kind == Kind::kTable && exempt(options_.table_exempt_links, a.link)) continue;
         if (b.kind == Kind::kRing && exempt(options_.ring_exempt_links, a.link)) continue;
       } else {
-        // obstacle-obstacle never; ring-ring never; ring-obstacle yes
+        // obstacle-obstacle never; ring-ring never; ring-peg yes; ring-table if asked
         if (a.kind == b.kind || (a.kind != Kind::kRing && b.kind != Kind::kRing)) continue;
+        if ((a.kind == Kind::kTable || b.kind == Kind::kTable) && !options_.ring_vs_table) continue;
       }
       pairs_.push_back({i, j});
     }

@@ -15,13 +15,15 @@ Eigen::Isometry3d ring_pose(const scene::Ring& r) {
   return t;
 }
 
-// Distance from p to the centre circle of the ring's tube.
-double distance_to_tube_circle(const scene::Ring& r, const Eigen::Vector3d& p) {
+// Distance from p to the centre circle of the ring's tube; `radial` gets the unit direction
+// from the ring centre toward p in the ring's plane.
+double distance_to_tube_circle(const scene::Ring& r, const Eigen::Vector3d& p, Eigen::Vector3d& radial) {
   const Eigen::Vector3d n = r.axis.normalized();
-  Eigen::Vector3d v = p - r.centre;
+  const Eigen::Vector3d v = p - r.centre;
   const double h = v.dot(n);
   const Eigen::Vector3d in_plane = v - h * n;
   const double rho = in_plane.norm();
+  radial = rho > 1e-12 ? Eigen::Vector3d(in_plane / rho) : Eigen::Vector3d::Zero();
   return std::hypot(rho - r.major_radius, h);
 }
 
@@ -109,7 +111,10 @@ void SimulatedArm::tick() noexcept {
     for (std::size_t k = 0; k < rings_.size(); ++k) {
       const scene::Ring& r = rings_[k];
       const double tube = 2.0 * r.minor_radius;
-      if (width_ <= tube && distance_to_tube_circle(r, tcp.translation()) <= options_.grasp_capture) {
+      Eigen::Vector3d radial;
+      const double d = distance_to_tube_circle(r, tcp.translation(), radial);
+      const double across = std::abs(radial.dot(tcp.linear().col(1)));
+      if (width_ <= tube && d <= options_.grasp_capture && across >= std::cos(options_.grasp_max_misalignment)) {
         width_ = tube;
         stalled_ = true;
         held_ = static_cast<int>(k);

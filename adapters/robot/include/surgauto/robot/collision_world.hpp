@@ -25,6 +25,10 @@ struct WorldOptions {
   std::vector<std::string> table_exempt_links{"panda_link0", "panda_link1"};
   /// Links the held ring touches by design (not checked against the ring).
   std::vector<std::string> ring_exempt_links{"panda_hand", "panda_leftfinger", "panda_rightfinger"};
+  /// Check the held ring against the table. Off by default: a ring is lifted from and placed onto
+  /// the table, and its enclosing capsules reach 2.3 mm below the torus (the fingers, checked
+  /// against the table, keep the hand off it).
+  bool ring_vs_table = false;
   int ring_capsules = 8;          ///< capsules (chords) approximating a held torus
   double table_half_size = 1.0;   ///< half side of the table box, m
   double table_thickness = 0.05;  ///< m, below table_height

@@ -1,7 +1,8 @@
 #pragma once
 // A kinematic simulation of the Panda and its gripper at 1 kHz (integer millisecond ticks).
 // Joints follow the commanded targets within the velocity and acceleration limits; the gripper
-// opens and closes at a finite finger speed; a ring whose tube lies between the fingers when they
+// opens and closes at a finite finger speed; a ring whose tube lies across the gap between the
+// fingers (tool y within grasp_max_misalignment of the ring's radial direction) when they
 // close is held (moves with the hand) until the gripper opens or a fault drops it; a released
 // ring falls flat onto the table (around a peg if a peg passes through its hole).
 // step() and command() are real-time safe: no allocation, no I/O, no throw.
@@ -28,6 +29,10 @@ struct ArmOptions {
   double max_width = 0.08;               ///< fully open, m
   /// A ring is caught when its tube's centre circle passes within this of the TCP, m.
   double grasp_capture = 0.004;
+  /// The fingers close along the tool y axis; they catch the tube only when that axis is within
+  /// this angle of the ring's radial direction at the grasp point (the tube lies across the
+  /// gap, not along it), rad.
+  double grasp_max_misalignment = 0.7853981633974483;
 };
 
 class SimulatedArm final : public RobotInterface {
