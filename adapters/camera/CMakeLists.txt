@@ -5,7 +5,7 @@
 # PCL: VTK off (its MPI target breaks generation), no pcl_io (pulls VTK/OpenNI at run time): the
 # PCD reader/writer is our own. PCL headers are included only by src/perceive.cpp.
 set(CMAKE_DISABLE_FIND_PACKAGE_VTK ON)
-find_package(PCL 1.13 REQUIRED COMPONENTS common filters segmentation search kdtree sample_consensus)
+find_package(PCL 1.13 REQUIRED COMPONENTS common filters segmentation search kdtree octree sample_consensus)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 
 add_library(surgauto_camera
@@ -27,7 +27,7 @@ target_include_directories(surgauto_camera PUBLIC
 target_include_directories(surgauto_camera SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(surgauto_camera
   PUBLIC surgauto::core surgauto::scene surgauto::io Eigen3::Eigen
-  PRIVATE pcl_common pcl_filters pcl_segmentation pcl_search pcl_kdtree pcl_sample_consensus
+  PRIVATE pcl_common pcl_filters pcl_segmentation pcl_search pcl_kdtree pcl_octree pcl_sample_consensus
           opencv_core opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json
           $<BUILD_INTERFACE:surgauto_warnings>)
 install(TARGETS surgauto_camera EXPORT surgautoTargets

@@ -77,7 +77,7 @@ void random_layouts(bool noise, double grasp_tol) {
     worst.axis_deg = std::max(worst.axis_deg, e.axis_deg);
     if (::testing::Test::HasFailure()) break;  // one failing layout printed is enough
   }
-  std::printf("%d layouts (%s): worst grasp %.2f mm, centre %.2f mm, peg top %.2f mm, axis %.2f deg\n", n,
+  std::printf("%d layouts (%s): worst grasp %.4f mm, centre %.4f mm, peg top %.4f mm, axis %.4f deg\n", n,
               noise ? "noise" : "ideal", 1000 * worst.grasp, 1000 * worst.centre, 1000 * worst.peg, worst.axis_deg);
 }
 

@@ -7,7 +7,7 @@
 #include <pcl/ModelCoefficients.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
-#include <pcl/search/kdtree.h>
+#include <pcl/search/octree.h>
 #include <pcl/segmentation/extract_clusters.h>
 #include <pcl/filters/voxel_grid.h>
 #include <pcl/segmentation/sac_segmentation.h>
@@ -245,7 +245,9 @@ core::Percept Perceiver::run(const Frame& frame, const GripperPose* gripper, boo
     pcl::PointCloud<pcl::PointXYZ>::Ptr objects(new pcl::PointCloud<pcl::PointXYZ>);
     objects->resize(obj.size());
     for (std::size_t k = 0; k < obj.size(); ++k) (*objects)[k] = (*cloud)[obj[k]];
-    pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
+    // Octree search: FLANN's kd-tree enters an OpenMP region (one thread) per radius query,
+    // which costs more than the query itself here.
+    pcl::search::Search<pcl::PointXYZ>::Ptr tree(new pcl::search::Octree<pcl::PointXYZ>(0.01));
     pcl::EuclideanClusterExtraction<pcl::PointXYZ> ec;
     ec.setClusterTolerance(params_.cluster_tolerance);
     ec.setMinClusterSize(params_.min_cluster_points);
