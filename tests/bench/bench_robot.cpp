@@ -39,7 +39,7 @@ Eigen::Isometry3d down_at(const Eigen::Vector3d& p) {
 std::vector<Eigen::Vector3d> task_points() {
   std::vector<Eigen::Vector3d> out;
   for (const auto& r : setup().board.rings) {
-    const Eigen::Vector3d grasp = r.centre + Eigen::Vector3d(r.major_radius, 0, 0);
+    const Eigen::Vector3d grasp = r.centre + Eigen::Vector3d(0, r.major_radius, 0);  // tube across the fingers
     out.push_back(grasp + Eigen::Vector3d(0, 0, 0.10));
     out.push_back(grasp + Eigen::Vector3d(0, 0, 0.02));
     out.push_back(grasp);
@@ -135,5 +135,30 @@ void BM_IkCold(benchmark::State& state) {
                  std::to_string(p.z()).substr(0, 5));
 }
 BENCHMARK(BM_IkCold)->DenseRange(0, 11);
+
+}  // namespace
+
+namespace {
+
+// The work bound: a pose inside a peg (every start converges into a collision) and one out of
+// reach (no start converges). Both run all 1 + max_samples starts.
+void BM_IkWorstCase(benchmark::State& state, bool inside_peg) {
+  const robot::IkSolver ik(setup().world);
+  robot::IkRequest req;
+  req.target = down_at(inside_peg ? Eigen::Vector3d(setup().board.pegs[2].base + Eigen::Vector3d(0, 0, 0.04))
+                                  : Eigen::Vector3d(1.5, 0, 0.1));
+  req.mode = robot::IkTarget::kVerticalGrasp;
+  req.q_current = kReady;
+  robot::IkResult r;
+  for (auto _ : state) {
+    r = ik.solve(req);
+    benchmark::DoNotOptimize(r.q.data());
+  }
+  state.counters["starts"] = r.starts;
+  state.counters["iterations"] = r.iterations;
+  state.SetLabel(robot::ik_status_name(r.status));
+}
+BENCHMARK_CAPTURE(BM_IkWorstCase, obstructed, true);
+BENCHMARK_CAPTURE(BM_IkWorstCase, unreachable, false);
 
 }  // namespace
