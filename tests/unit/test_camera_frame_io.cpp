@@ -3,6 +3,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <random>
 
 #include <gtest/gtest.h>
 
@@ -190,4 +191,58 @@ TEST(CameraFrameIo, BadCameraJson) {
   write_all(d / "camera.json", "{\"width\": 160, \"height\": 120, \"fx\": 1, \"fy\": 1, \"cx\": 0, \"cy\": 0, \"lens\": 3}");
   expect_input_error([&] { read_frame(d.string()); }, {"camera.json", "unknown key 'lens'"});
   expect_input_error([&] { read_frame((d / "nope").string()); }, {"nope", "not a frame directory"});
+}
+
+TEST(CameraFrameIo, MutatedFilesGiveInputErrorsNeverCrashes) {
+  // Seeded random corruption of a valid binary and ascii PCD and camera.json: each either parses
+  // or throws io::InputError; nothing else escapes (run under the sanitizers in CI).
+  PcdCloud small;
+  small.width = 4;
+  small.height = 3;
+  for (int i = 0; i < 12; ++i) {
+    small.xyz.insert(small.xyz.end(), {0.01f * i, -0.02f * i, i % 5 ? 0.5f + i : std::nanf("")});
+    small.rgb.insert(small.rgb.end(), {static_cast<uint8_t>(20 * i), 7, 200});
+  }
+  const fs::path d = temp_dir("mutate");
+  write_pcd((d / "b.pcd").string(), small, PcdEncoding::kBinary);
+  write_pcd((d / "a.pcd").string(), small, PcdEncoding::kAscii);
+  const std::string inputs[2] = {read_all(d / "b.pcd"), read_all(d / "a.pcd")};
+  scene::CameraModel cam = scene::paper_board().camera;
+  const std::string json = camera_json(cam, 5);
+  std::mt19937_64 gen(2024);
+  const char alphabet[] = "0123456789 .-+eE\nnanFUIxyzrgbDATAWIDTH#{}[],\":";
+  int parsed = 0, refused = 0;
+  for (int iter = 0; iter < 3000; ++iter) {
+    const std::string& base = iter % 3 == 2 ? json : inputs[iter % 2];
+    std::string s = base;
+    const int edits = 1 + static_cast<int>(gen() % 4);
+    for (int e = 0; e < edits; ++e) {
+      const std::size_t at = gen() % s.size();
+      switch (gen() % 4) {
+        case 0: s[at] = alphabet[gen() % (sizeof alphabet - 1)]; break;       // replace
+        case 1: s.erase(at, 1 + gen() % 8); break;                            // delete
+        case 2: s.insert(s.begin() + static_cast<std::ptrdiff_t>(at), alphabet[gen() % (sizeof alphabet - 1)]); break;
+        default: s.resize(at); break;                                         // truncate
+      }
+      if (s.empty()) s.push_back(' ');
+    }
+    try {
+      if (&base == &json) {
+        scene::CameraModel c;
+        int64_t t = 0;
+        parse_camera_json(s, "m.json", c, t);
+        EXPECT_TRUE(c.base_from_camera.matrix().allFinite() && c.fx > 0);
+      } else {
+        const PcdCloud c = parse_pcd(s, "m.pcd");
+        EXPECT_EQ(c.xyz.size(), 3u * c.width * c.height);
+        EXPECT_TRUE(c.rgb.empty() || c.rgb.size() == c.xyz.size());
+      }
+      ++parsed;
+    } catch (const io::InputError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind("m.", 0), 0u) << e.what();  // names the file
+      ++refused;
+    }
+  }
+  EXPECT_GT(refused, 1000);
+  EXPECT_GT(parsed, 10);
 }

@@ -205,6 +205,16 @@ PcdCloud parse_pcd(const std::string& bytes, const std::string& name) {
   cloud.width = static_cast<int>(width);
   cloud.height = static_cast<int>(height);
   const std::size_t n = static_cast<std::size_t>(points);
+  // Check the data can be there before allocating for it (a header may claim 8192 x 8192).
+  const std::size_t have = bytes.size() - std::min(pos, bytes.size());
+  if (data == "binary" && have < n * static_cast<std::size_t>(offset))
+    throw InputError(name, 0, 0, "truncated binary PCD: expected " + std::to_string(n * static_cast<std::size_t>(offset)) +
+                                     " bytes of point data after the header (byte " + std::to_string(pos) +
+                                     "), found " + std::to_string(have));
+  if (data == "ascii" && have < n * 2 * static_cast<std::size_t>(values_per_point))  // "v " per value at least
+    throw InputError(name, header_lines + 1, 0, "truncated ascii PCD: " + std::to_string(n) + " points of " +
+                                                    std::to_string(values_per_point) + " values cannot fit in the " +
+                                                    std::to_string(have) + " bytes after the header");
   cloud.xyz.resize(3 * n);
   if (ic >= 0) cloud.rgb.resize(3 * n);
   const int xyz_fields[3] = {ix, iy, iz};
@@ -215,12 +225,6 @@ PcdCloud parse_pcd(const std::string& bytes, const std::string& name) {
   };
 
   if (data == "binary") {
-    const std::size_t need = n * static_cast<std::size_t>(offset);
-    const std::size_t have = bytes.size() - std::min(pos, bytes.size());
-    if (have < need)
-      throw InputError(name, 0, 0, "truncated binary PCD: expected " + std::to_string(need) +
-                                       " bytes of point data after the header (byte " + std::to_string(pos) +
-                                       "), found " + std::to_string(have));
     const char* base = bytes.data() + pos;
     for (std::size_t i = 0; i < n; ++i) {
       const char* p = base + i * offset;
