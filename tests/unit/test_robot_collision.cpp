@@ -119,6 +119,8 @@ TEST(RobotCollision, HeldRingEnlargesTheCollisionSet) {
   tcp_from_ring.translation() = Eigen::Vector3d(0.03, 0, 0);
   w.attach_ring(tcp_from_ring, 0.03, 0.006);
   EXPECT_GT(w.pair_count(), pairs_without);
+  // 8 ring capsules against the 10 arm capsules off the hand and fingers and the 3 pegs.
+  EXPECT_EQ(w.pair_count(), pairs_without + 8 * (10 + 3));
   const robot::CollisionReport r = w.check(q, 0.006);
   EXPECT_FALSE(r.free);
   EXPECT_EQ(w.body_name(r.body_b).rfind("held_ring/", 0), 0u) << w.body_name(r.body_a) << " " << w.body_name(r.body_b);
