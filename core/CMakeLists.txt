@@ -9,6 +9,7 @@ add_library(surgauto_core
   src/dmp_model.cpp
   src/dmp_learning.cpp
   src/dmp_rollout.cpp
+  src/controller.cpp
 )
 add_library(surgauto::core ALIAS surgauto_core)
 set_target_properties(surgauto_core PROPERTIES EXPORT_NAME core OUTPUT_NAME surgauto_core)

@@ -33,3 +33,14 @@ if(TARGET surgauto_camera)
 endif()
 
 install(TARGETS surgauto RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# The closed loop needs all three adapters.
+if(TARGET surgauto_knowledge AND TARGET surgauto_robot AND TARGET surgauto_camera)
+  find_package(yaml-cpp REQUIRED)
+  find_package(nlohmann_json 3.10 REQUIRED)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+  target_sources(surgauto_harness_lib PRIVATE src/scenario.cpp src/session.cpp src/simulation.cpp src/report.cpp src/cmd_loop.cpp)
+  target_link_libraries(surgauto_harness_lib PUBLIC yaml-cpp PkgConfig::ZSTD nlohmann_json::nlohmann_json)
+  target_compile_definitions(surgauto_harness_lib PUBLIC SURGAUTO_HAVE_LOOP=1)
+endif()

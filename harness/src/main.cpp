@@ -17,6 +17,9 @@ int main(int argc, char** argv) {
 #ifdef SURGAUTO_HAVE_CAMERA
   register_camera_commands(app);
 #endif
+#ifdef SURGAUTO_HAVE_LOOP
+  register_loop_commands(app);
+#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,176 @@
+#include "scenario.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <yaml-cpp/yaml.h>
+
+#include "surgauto/io/input_error.hpp"
+
+namespace surgauto::harness {
+namespace {
+
+struct Ctx {
+  const std::string& file;
+  [[noreturn]] void fail(const YAML::Node& n, const std::string& what) const {
+    const auto m = n.Mark();
+    throw io::InputError(file, m.line >= 0 ? m.line + 1 : 0, m.column >= 0 ? m.column + 1 : 0, what);
+  }
+  void keys(const YAML::Node& map, const std::string& where, const std::set<std::string>& allowed) const {
+    if (!map.IsMap()) fail(map, where + ": expected a mapping");
+    for (const auto& kv : map) {
+      const std::string k = kv.first.as<std::string>();
+      if (!allowed.count(k)) {
+        std::string list;
+        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+        fail(kv.first, where + ": unknown key '" + k + "' (expected one of: " + list + ")");
+      }
+    }
+  }
+  double number(const YAML::Node& n, const std::string& key, double lo, double hi) const {
+    if (!n.IsScalar()) fail(n, key + ": expected a number");
+    double v = 0;
+    try {
+      v = n.as<double>();
+    } catch (const YAML::Exception&) {
+      fail(n, key + ": '" + n.Scalar() + "' is not a number");
+    }
+    if (!std::isfinite(v) || v < lo || v > hi)
+      fail(n, key + ": " + n.Scalar() + " is out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    return v;
+  }
+  int integer(const YAML::Node& n, const std::string& key, int lo, int hi) const {
+    const double v = number(n, key, lo, hi);
+    if (v != std::floor(v)) fail(n, key + ": expected an integer, got " + n.Scalar());
+    return static_cast<int>(v);
+  }
+  int colour(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsScalar()) fail(n, key + ": expected a colour name");
+    const auto c = scene::colour_from_name(n.Scalar());
+    if (!c) fail(n, key + ": unknown colour '" + n.Scalar() + "'");
+    return static_cast<int>(*c);
+  }
+};
+
+Fault parse_fault(const YAML::Node& f, const Ctx& ctx) {
+  Fault out;
+  out.line = f.Mark().line + 1;
+  if (!f.IsMap() || !f["type"]) ctx.fail(f, "fault: needs a type");
+  const std::string type = f["type"].as<std::string>();
+  if (type == "drop_ring") {
+    out.kind = FaultKind::kDropRing;
+    ctx.keys(f, "fault drop_ring", {"type", "at", "carry_fraction", "ring", "count"});
+    if (f["at"]) out.at = ctx.number(f["at"], "at", 0, 3600);
+    if (f["carry_fraction"]) out.carry_fraction = ctx.number(f["carry_fraction"], "carry_fraction", 0, 1);
+    if ((out.at >= 0) == (out.carry_fraction >= 0)) ctx.fail(f, "fault drop_ring: give exactly one of at, carry_fraction");
+  } else if (type == "move_ring") {
+    out.kind = FaultKind::kMoveRing;
+    ctx.keys(f, "fault move_ring", {"type", "at", "approach_fraction", "ring", "by"});
+    if (f["at"]) out.at = ctx.number(f["at"], "at", 0, 3600);
+    if (f["approach_fraction"]) out.approach_fraction = ctx.number(f["approach_fraction"], "approach_fraction", 0, 1);
+    if ((out.at >= 0) == (out.approach_fraction >= 0)) ctx.fail(f, "fault move_ring: give exactly one of at, approach_fraction");
+    if (!f["by"] || !f["by"].IsSequence() || f["by"].size() != 2) ctx.fail(f, "fault move_ring: by: expected [dx, dy]");
+    out.by = Eigen::Vector2d(ctx.number(f["by"][0], "by", -0.3, 0.3), ctx.number(f["by"][1], "by", -0.3, 0.3));
+  } else if (type == "drop_frames" || type == "late_frames") {
+    out.kind = type == "drop_frames" ? FaultKind::kDropFrames : FaultKind::kLateFrames;
+    if (out.kind == FaultKind::kDropFrames) ctx.keys(f, "fault " + type, {"type", "from", "to"});
+    else ctx.keys(f, "fault " + type, {"type", "from", "to", "delay_ms"});
+    if (!f["from"] || !f["to"]) ctx.fail(f, "fault " + type + ": needs from and to");
+    out.from = ctx.number(f["from"], "from", 0, 3600);
+    out.to = ctx.number(f["to"], "to", 0, 3600);
+    if (!(out.to > out.from)) ctx.fail(f, "fault " + type + ": to must be after from");
+    if (out.kind == FaultKind::kLateFrames) {
+      if (!f["delay_ms"]) ctx.fail(f, "fault late_frames: needs delay_ms");
+      out.delay_ms = ctx.integer(f["delay_ms"], "delay_ms", 1, 10000);
+    }
+  } else if (type == "miss_grasp") {
+    out.kind = FaultKind::kMissGrasp;
+    ctx.keys(f, "fault miss_grasp", {"type", "ring", "count"});
+  } else {
+    ctx.fail(f["type"], "fault: unknown type '" + type + "' (drop_ring, move_ring, drop_frames, late_frames, miss_grasp)");
+  }
+  if (f["ring"]) out.ring = ctx.colour(f["ring"], "ring");
+  if (f["count"]) out.count = ctx.integer(f["count"], "count", 1, 100);
+  return out;
+}
+
+}  // namespace
+
+Scenario paper_scenario() {
+  Scenario s;
+  s.name = "paper";
+  s.board = scene::paper_board();
+  s.sequence = {static_cast<int>(scene::Colour::kRed), static_cast<int>(scene::Colour::kBlue),
+                static_cast<int>(scene::Colour::kGreen)};
+  return s;
+}
+
+Scenario parse_scenario(const std::string& text, const std::string& name) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw io::InputError(name, e.mark.line + 1, e.mark.column + 1, "YAML syntax: " + e.msg);
+  }
+  const Ctx ctx{name};
+  if (!root.IsMap()) ctx.fail(root, "expected a mapping at the top level");
+  ctx.keys(root, "scenario", {"board", "sequence", "rates", "seeds", "time_limit", "perception", "faults"});
+  if (!root["board"]) ctx.fail(root, "scenario: needs a board");
+  Scenario s;
+  s.name = std::filesystem::path(name).stem().string();
+  s.board = scene::parse_board(text, name);
+  if (s.board.rings.empty()) ctx.fail(root["board"], "board: needs at least one ring");
+  for (const auto& r : s.board.rings) {
+    bool has_peg = false;
+    for (const auto& p : s.board.pegs) has_peg = has_peg || p.colour == r.colour;
+    if (!has_peg) ctx.fail(root["board"], std::string("board: the ") + scene::colour_name(r.colour) + " ring has no peg");
+  }
+  if (const auto seq = root["sequence"]) {
+    if (!seq.IsSequence()) ctx.fail(seq, "sequence: expected a list of colours");
+    for (const auto& c : seq) {
+      const int col = ctx.colour(c, "sequence");
+      bool known = false;
+      for (const auto& r : s.board.rings) known = known || static_cast<int>(r.colour) == col;
+      if (!known) ctx.fail(c, "sequence: there is no " + c.Scalar() + " ring on the board");
+      for (int prev : s.sequence)
+        if (prev == col) ctx.fail(c, "sequence: " + c.Scalar() + " appears twice");
+      s.sequence.push_back(col);
+    }
+    if (s.sequence.size() != s.board.rings.size()) ctx.fail(seq, "sequence: must list every ring once");
+  } else {
+    for (const auto& r : s.board.rings) s.sequence.push_back(static_cast<int>(r.colour));
+  }
+  if (const auto r = root["rates"]) {
+    ctx.keys(r, "rates", {"robot_hz", "camera_hz"});
+    if (r["robot_hz"]) s.robot_hz = ctx.integer(r["robot_hz"], "rates.robot_hz", 1000, 1000);
+    if (r["camera_hz"]) s.camera_hz = ctx.integer(r["camera_hz"], "rates.camera_hz", 1, 90);
+  }
+  if (const auto sd = root["seeds"]) {
+    ctx.keys(sd, "seeds", {"camera", "ik"});
+    if (sd["camera"]) s.camera_seed = static_cast<uint64_t>(ctx.number(sd["camera"], "seeds.camera", 0, 9e15));
+    if (sd["ik"]) s.ik_seed = static_cast<uint64_t>(ctx.number(sd["ik"], "seeds.ik", 0, 9e15));
+  }
+  if (root["time_limit"]) s.time_limit = ctx.number(root["time_limit"], "time_limit", 1, 3600);
+  if (const auto p = root["perception"]) {
+    ctx.keys(p, "perception", {"full_every"});
+    if (p["full_every"]) s.full_perception_every = ctx.integer(p["full_every"], "perception.full_every", 1, 100);
+  }
+  if (const auto fs = root["faults"]) {
+    if (!fs.IsSequence()) ctx.fail(fs, "faults: expected a list");
+    for (const auto& f : fs) s.faults.push_back(parse_fault(f, ctx));
+  }
+  return s;
+}
+
+Scenario load_scenario(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw io::InputError(path, 0, 0, "cannot open file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse_scenario(ss.str(), path);
+}
+
+}  // namespace surgauto::harness

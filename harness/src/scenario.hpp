@@ -1,0 +1,52 @@
+#pragma once
+// Scenario files (YAML) for the closed-loop simulation: the board, the order of the rings, rates,
+// seeds, a time limit and faults (README.md, "Scenario files"). Unknown keys and impossible
+// values are io::InputErrors naming the file, line and key.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "surgauto/scene/board.hpp"
+
+namespace surgauto::harness {
+
+enum class FaultKind {
+  kDropRing,    ///< the carried ring is removed from the gripper
+  kMoveRing,    ///< a ring on the table is moved (while the arm approaches it)
+  kDropFrames,  ///< camera frames in [from, to) are lost
+  kLateFrames,  ///< camera frames in [from, to) arrive delay_ms late
+  kMissGrasp,   ///< the ring slides away as the fingers close: the grasp closes on nothing
+};
+
+struct Fault {
+  FaultKind kind = FaultKind::kDropRing;
+  int line = 0;             ///< where it was written (for messages)
+  double at = -1;           ///< s: when (drop_ring, move_ring), or -1
+  double carry_fraction = -1;    ///< drop_ring: at this fraction of the carry's DMP (0..1)
+  double approach_fraction = -1; ///< move_ring: at this fraction of the approach's DMP (0..1)
+  int ring = -1;            ///< colour id the fault concerns, -1: the current target
+  Eigen::Vector2d by = Eigen::Vector2d::Zero();  ///< move_ring: displacement on the table, m
+  double from = 0, to = 0;  ///< frames faults: time window, s
+  int delay_ms = 0;         ///< late_frames
+  int count = 1;            ///< how many times (drop_ring, miss_grasp)
+};
+
+struct Scenario {
+  std::string name;          ///< file stem or "paper"
+  scene::Board board;
+  std::vector<int> sequence; ///< colour ids in the order to place them
+  int robot_hz = 1000;
+  int camera_hz = 30;
+  uint64_t camera_seed = 1;
+  uint64_t ik_seed = 1;
+  double time_limit = 90.0;  ///< s of simulated time
+  int full_perception_every = 3;  ///< full point-cloud perception on every n-th frame (others: tracking)
+  std::vector<Fault> faults;
+};
+
+/// The paper's default: fixtures/scenes/paper.yaml's board, sequence red, blue, green.
+Scenario paper_scenario();
+Scenario load_scenario(const std::string& path);
+Scenario parse_scenario(const std::string& yaml_text, const std::string& name);
+
+}  // namespace surgauto::harness

@@ -1,0 +1,244 @@
+#include "session.hpp"
+
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include <zstd.h>
+
+#include "surgauto/io/input_error.hpp"
+#include "surgauto/io/number_format.hpp"
+
+namespace surgauto::harness {
+namespace {
+
+using io::append_double;
+
+bool ends_with(const std::string& s, const char* suffix) {
+  const std::size_t n = std::strlen(suffix);
+  return s.size() >= n && s.compare(s.size() - n, n, suffix) == 0;
+}
+
+void put(std::string& out, double v) {
+  out += ' ';
+  append_double(out, v);
+}
+void put(std::string& out, int64_t v) {
+  out += ' ';
+  out += std::to_string(v);
+}
+
+struct Fields {
+  const std::string& name;
+  int64_t line;
+  std::vector<std::string> f;
+  std::size_t i = 1;
+  [[noreturn]] void fail(const std::string& what) const { throw io::InputError(name, line, 0, what); }
+  const std::string& next(const char* what) {
+    if (i >= f.size()) fail(std::string("record ends early: expected ") + what);
+    return f[i++];
+  }
+  double num(const char* what) {
+    double v = 0;
+    const std::string& s = next(what);
+    if (!io::parse_double(s, v)) fail(std::string(what) + ": '" + s + "' is not a number");
+    return v;
+  }
+  int64_t integer(const char* what) {
+    const double v = num(what);
+    if (v != static_cast<double>(static_cast<int64_t>(v))) fail(std::string(what) + ": expected an integer");
+    return static_cast<int64_t>(v);
+  }
+  core::Vec3 vec(const char* what) {
+    const double a = num(what), b = num(what), c = num(what);
+    return {a, b, c};
+  }
+  void done() const {
+    if (i != f.size()) fail("record has " + std::to_string(f.size() - i) + " unexpected extra field(s)");
+  }
+};
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::size_t p = 0;
+  while (p < line.size()) {
+    while (p < line.size() && line[p] == ' ') ++p;
+    std::size_t e = line.find(' ', p);
+    if (e == std::string::npos) e = line.size();
+    if (e > p) out.push_back(line.substr(p, e - p));
+    p = e;
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string format_session(const Session& s) {
+  std::string out = "surgauto-session 1\n";
+  for (const auto& [name, text] : s.blobs) out += "blob " + name + " " + std::to_string(text.size()) + "\n" + text + "\n";
+  for (std::size_t k = 0; k < s.percepts.size(); ++k) {
+    const core::Percept& p = s.percepts[k];
+    out += "P";
+    put(out, static_cast<int64_t>(k));
+    put(out, p.time_ms);
+    put(out, static_cast<int64_t>(p.missing));
+    put(out, static_cast<int64_t>(p.tracked_colour));
+    put(out, static_cast<int64_t>(p.tracking_valid));
+    put(out, p.tracking_distance_px);
+    for (const auto& r : p.rings) {
+      put(out, static_cast<int64_t>(r.found));
+      put(out, static_cast<int64_t>(r.colour));
+      for (int i = 0; i < 3; ++i) put(out, r.centre[i]);
+      for (int i = 0; i < 3; ++i) put(out, r.axis[i]);
+      for (int i = 0; i < 3; ++i) put(out, r.grasp[i]);
+      put(out, static_cast<int64_t>(r.points));
+      put(out, r.fit_rms);
+    }
+    for (const auto& g : p.pegs) {
+      put(out, static_cast<int64_t>(g.found));
+      put(out, static_cast<int64_t>(g.colour));
+      for (int i = 0; i < 3; ++i) put(out, g.top[i]);
+    }
+    out += '\n';
+  }
+  for (const auto& t : s.ticks) {
+    out += "T";
+    put(out, t.tick);
+    put(out, static_cast<int64_t>(t.percept));
+    for (int i = 0; i < 3; ++i) put(out, t.tcp[i]);
+    put(out, t.gripper_width);
+    put(out, static_cast<int64_t>(t.grasped));
+    out += '\n';
+  }
+  return out;
+}
+
+Session parse_session(const std::string& text, const std::string& name) {
+  Session s;
+  std::size_t pos = 0;
+  int64_t line_no = 0;
+  auto next_line = [&](std::string& line) {
+    if (pos >= text.size()) return false;
+    std::size_t e = text.find('\n', pos);
+    if (e == std::string::npos) e = text.size();
+    line = text.substr(pos, e - pos);
+    pos = e + 1;
+    ++line_no;
+    return true;
+  };
+  std::string line;
+  if (!next_line(line) || line != "surgauto-session 1")
+    throw io::InputError(name, 1, 1, "not a surgauto session (expected the header 'surgauto-session 1')");
+  int64_t last_tick = -1;
+  while (next_line(line)) {
+    if (line.empty()) continue;
+    Fields f{name, line_no, split(line)};
+    const std::string& kind = f.f[0];
+    if (kind == "blob") {
+      const std::string blob = f.next("blob name");
+      const int64_t n = f.integer("blob size");
+      f.done();
+      if (n < 0 || pos + static_cast<std::size_t>(n) > text.size()) f.fail("blob '" + blob + "' runs past the end of the file");
+      s.blobs[blob] = text.substr(pos, static_cast<std::size_t>(n));
+      for (int64_t i = 0; i < n; ++i)
+        if (text[pos + static_cast<std::size_t>(i)] == '\n') ++line_no;
+      pos += static_cast<std::size_t>(n) + 1;
+      ++line_no;
+    } else if (kind == "P") {
+      const int64_t k = f.integer("percept index");
+      if (k != static_cast<int64_t>(s.percepts.size())) f.fail("percept index " + std::to_string(k) + " out of order");
+      core::Percept p;
+      p.time_ms = f.integer("time_ms");
+      p.missing = static_cast<uint32_t>(f.integer("missing"));
+      p.tracked_colour = static_cast<int32_t>(f.integer("tracked_colour"));
+      p.tracking_valid = f.integer("tracking_valid") != 0;
+      p.tracking_distance_px = f.num("tracking_distance_px");
+      for (auto& r : p.rings) {
+        r.found = f.integer("ring found") != 0;
+        r.colour = static_cast<int32_t>(f.integer("ring colour"));
+        r.centre = f.vec("ring centre");
+        r.axis = f.vec("ring axis");
+        r.grasp = f.vec("ring grasp");
+        r.points = static_cast<int32_t>(f.integer("ring points"));
+        r.fit_rms = f.num("ring fit_rms");
+      }
+      for (auto& g : p.pegs) {
+        g.found = f.integer("peg found") != 0;
+        g.colour = static_cast<int32_t>(f.integer("peg colour"));
+        g.top = f.vec("peg top");
+      }
+      f.done();
+      s.percepts.push_back(p);
+    } else if (kind == "T") {
+      SessionTick t;
+      t.tick = f.integer("tick");
+      if (t.tick <= last_tick) f.fail("tick " + std::to_string(t.tick) + " does not follow " + std::to_string(last_tick));
+      last_tick = t.tick;
+      t.percept = static_cast<int32_t>(f.integer("percept index"));
+      if (t.percept >= static_cast<int32_t>(s.percepts.size()) || t.percept < -1) f.fail("unknown percept index");
+      t.tcp = f.vec("tcp");
+      t.gripper_width = f.num("gripper width");
+      t.grasped = f.integer("grasped") != 0;
+      f.done();
+      s.ticks.push_back(t);
+    } else {
+      f.fail("unknown record '" + kind + "' (expected blob, P or T)");
+    }
+  }
+  return s;
+}
+
+std::string format_output(const core::ControllerOutput& o) {
+  std::string out = std::to_string(o.tick);
+  out += ' ';
+  out += core::status_name(o.status);
+  out += ' ';
+  out += core::action_name(o.action);
+  put(out, static_cast<int64_t>(o.target_ring));
+  put(out, static_cast<int64_t>(o.target_peg));
+  put(out, static_cast<int64_t>(o.phase));
+  for (int i = 0; i < 3; ++i) put(out, o.setpoint[i]);
+  put(out, o.yaw);
+  put(out, static_cast<int64_t>(o.gripper));
+  put(out, o.gripper_width);
+  put(out, static_cast<int64_t>(o.track_colour));
+  put(out, static_cast<int64_t>(o.decided_by));
+  out += ' ';
+  if (o.fired_count == 0) out += '-';
+  for (int i = 0; i < o.fired_count; ++i) {
+    if (i) out += ',';
+    out += std::to_string(o.fired[i]);
+  }
+  put(out, static_cast<int64_t>(o.clamped_mask));
+  return out;
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw io::InputError(path, 0, 0, "cannot open file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string data = ss.str();
+  if (!ends_with(path, ".zst")) return data;
+  const unsigned long long size = ZSTD_getFrameContentSize(data.data(), data.size());
+  if (size == ZSTD_CONTENTSIZE_ERROR || size == ZSTD_CONTENTSIZE_UNKNOWN || size > (1ull << 31))
+    throw io::InputError(path, 0, 0, "not a zstd frame with a known size");
+  std::string out(size, '\0');
+  const std::size_t got = ZSTD_decompress(out.data(), out.size(), data.data(), data.size());
+  if (ZSTD_isError(got) || got != size) throw io::InputError(path, 0, 0, std::string("zstd: ") + ZSTD_getErrorName(got));
+  return out;
+}
+
+void write_text(const std::string& path, const std::string& text) {
+  std::string data = text;
+  if (ends_with(path, ".zst")) {
+    data.resize(ZSTD_compressBound(text.size()));
+    const std::size_t n = ZSTD_compress(data.data(), data.size(), text.data(), text.size(), 19);
+    if (ZSTD_isError(n)) throw io::InputError(path, 0, 0, std::string("zstd: ") + ZSTD_getErrorName(n));
+    data.resize(n);
+  }
+  std::ofstream out(path, std::ios::binary);
+  if (!out || !(out << data)) throw io::InputError(path, 0, 0, "cannot write file");
+}
+
+}  // namespace surgauto::harness
