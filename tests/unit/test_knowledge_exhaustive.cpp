@@ -41,21 +41,30 @@ TEST(KnowledgeExhaustive, SafetyInvariantsHoldForEveryInput) {
             }
             for (int i = 0; i < d.fired_count; ++i) {
               const auto& r = k.table.rules[d.fired[static_cast<std::size_t>(i)]];
-              if (r.action >= 0 && r.priority == top)
+              if (r.action >= 0 && r.priority == top) {
                 ASSERT_TRUE(r.action == static_cast<int8_t>(d.action) && (r.target_ring < 0 || r.target_ring == d.target_ring)) << where;
+              }
             }
             // Never CarryAndLeave unless the gripper holds a ring.
-            if (d.action == TaskAction::kCarryAndLeave) ASSERT_TRUE(st::Grip(grip) == st::Grip::kHolding) << where;
+            if (d.action == TaskAction::kCarryAndLeave) {
+              ASSERT_TRUE(st::Grip(grip) == st::Grip::kHolding) << where;
+            }
             // Never End while a ring is off its peg.
-            if (d.action == TaskAction::kEnd) ASSERT_TRUE(on_peg[0] && on_peg[1] && on_peg[2]) << where;
+            if (d.action == TaskAction::kEnd) {
+              ASSERT_TRUE(on_peg[0] && on_peg[1] && on_peg[2]) << where;
+            }
             // Drop always opens the gripper.
-            if (d.action == TaskAction::kDrop) ASSERT_TRUE(d.open_gripper) << where;
+            if (d.action == TaskAction::kDrop) {
+              ASSERT_TRUE(d.open_gripper) << where;
+            }
             // A new Move and Grasp aims at the first ring of the sequence that is off its peg.
             if (d.decided_by >= 0 && d.action == TaskAction::kMoveAndGrasp) {
               ASSERT_EQ(d.target_ring, core::next_ring(o)) << where;
               ASSERT_FALSE(on_peg[static_cast<std::size_t>(d.target_ring)]) << where;
             }
-            if (d.target_ring >= 0) ASSERT_EQ(d.target_peg, k.table.ring_peg[static_cast<std::size_t>(d.target_ring)]) << where;
+            if (d.target_ring >= 0) {
+              ASSERT_EQ(d.target_peg, k.table.ring_peg[static_cast<std::size_t>(d.target_ring)]) << where;
+            }
             if (d.decided_by >= 0) ++decided;
             ++chosen[static_cast<std::size_t>(d.action)];
           }

@@ -217,7 +217,7 @@ TEST(KnowledgeKonclude, InferredClassesMatchTheEngineOn1200RandomSituations) {
   }
   int mismatches = 0;
   for (int n = 0; n < kFromObservations + kArbitrary; ++n) {
-    const std::string s = "s" + std::to_string(n);
+    const std::string s = std::string("s").append(std::to_string(n));
     std::set<std::string> got = types[s];
     got.erase("Thing");
     got.erase("Process");

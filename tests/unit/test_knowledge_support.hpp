@@ -80,7 +80,7 @@ inline std::string to_text(const core::Decision& d) {
   std::string s = std::string(core::action_name(d.action)) + " t" + std::to_string(d.target_ring) + " p" +
                   std::to_string(d.target_peg) + " o" + std::to_string(d.open_gripper) + " by" +
                   std::to_string(d.decided_by) + " " + core::status_name(d.status) + " fired";
-  for (int i = 0; i < d.fired_count; ++i) s += " " + std::to_string(d.fired[static_cast<std::size_t>(i)]);
+  for (int i = 0; i < d.fired_count; ++i) s.append(" ").append(std::to_string(d.fired[static_cast<std::size_t>(i)]));
   s += " facts " + std::to_string(d.facts.word(0)) + "," + std::to_string(d.facts.word(1));
   return s;
 }

@@ -274,7 +274,7 @@ class Compiler {
     const auto val = [&](const Term& t) { return t.variable ? env.at(t.iri) : t.iri; };
     if (derived_.count(a.predicate)) {
       std::string key = short_name(a.predicate) + "(" + short_name(val(a.subject));
-      if (a.kind == AtomKind::kObjectProperty) key += "," + short_name(val(a.object));
+      if (a.kind == AtomKind::kObjectProperty) key.append(",").append(short_name(val(a.object)));
       key += ")";
       const int f = derived_fact(key, a.line);
       g.require.set(f);
@@ -335,7 +335,7 @@ class Compiler {
         g.target = ring->second;
       } else {
         std::string key = short_name(a.predicate) + "(" + short_name(val(a.subject));
-        if (a.kind == AtomKind::kObjectProperty) key += "," + short_name(val(a.object));
+        if (a.kind == AtomKind::kObjectProperty) key.append(",").append(short_name(val(a.object)));
         key += ")";
         g.derive.set(derived_fact(key, a.line));
       }
@@ -399,8 +399,8 @@ class Compiler {
     g.name = r.label;
     std::string rings;
     for (const auto& [var, ind] : env)
-      if (ring_.count(ind)) rings += (rings.empty() ? "" : ",") + short_name(ind);
-    if (!rings.empty()) g.name += "[" + rings + "]";
+      if (ring_.count(ind)) rings.append(rings.empty() ? "" : ",").append(short_name(ind));
+    if (!rings.empty()) g.name.append("[").append(rings).append("]");
     for (const Ground& h : grounds_)
       if (h.require == g.require && h.forbid == g.forbid && h.derive == g.derive && h.action == g.action &&
           h.target == g.target && h.source == g.source)
