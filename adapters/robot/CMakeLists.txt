@@ -19,9 +19,8 @@ target_include_directories(surgauto_robot PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(surgauto_robot
   PUBLIC surgauto::core surgauto::io surgauto::scene Eigen3::Eigen
-  PRIVATE fcl urdfdom::urdfdom_model tinyxml2::tinyxml2 ${console_bridge_LIBRARIES}
+  PRIVATE fcl urdfdom::urdfdom_model tinyxml2::tinyxml2 console_bridge::console_bridge
           $<BUILD_INTERFACE:surgauto_warnings>)
-target_include_directories(surgauto_robot PRIVATE ${console_bridge_INCLUDE_DIRS})
 # Where the fixtures (the default URDF) are when SURGAUTO_FIXTURES_DIR is not set at run time.
 target_compile_definitions(surgauto_robot PRIVATE SURGAUTO_FIXTURES_DIR="${PROJECT_SOURCE_DIR}/fixtures")
 install(TARGETS surgauto_robot EXPORT surgautoTargets
