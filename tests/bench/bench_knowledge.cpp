@@ -55,7 +55,7 @@ void BM_Tick(benchmark::State& state) {
   core::RuleEngine e;
   (void)e.configure(k.table);
   const auto obs = observations();
-  const core::FactThresholds th;
+  const core::FactThresholds th = k.thresholds;
   std::size_t i = 0;
   for (auto _ : state) {
     core::TaskFacts f;
@@ -72,7 +72,7 @@ void BM_EvaluateOnly(benchmark::State& state) {
   (void)e.configure(k.table);
   const auto obs = observations();
   std::array<core::TaskFacts, 16> facts{};
-  for (std::size_t j = 0; j < 16; ++j) (void)core::compute_facts(obs[j], core::FactThresholds{}, facts[j]);
+  for (std::size_t j = 0; j < 16; ++j) (void)core::compute_facts(obs[j], k.thresholds, facts[j]);
   std::size_t i = 0;
   for (auto _ : state) {
     core::Decision d = e.evaluate(facts[i++ & 15]);

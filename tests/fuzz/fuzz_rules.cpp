@@ -43,7 +43,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   for (int i = 0; i < 3; ++i) o.sequence[static_cast<std::size_t>(i)] = kPerms[data[0] % 6][i];
   o.current_action = static_cast<core::TaskAction>(data[1] % core::kTaskActionCount);
   o.start_position = core::Vec3(0.4, 0.0, 0.3);
-  const core::FactThresholds th;
+  const core::FactThresholds th = k.thresholds;
   int tick = 0;
   for (size_t at = 2; at + 4 <= size && tick < 4096; at += 4, ++tick) {
     const uint8_t flags = data[at], pegs = data[at + 1], over = data[at + 2], width = data[at + 3];

@@ -1,5 +1,7 @@
 // Unit tests of each rule of the shipped ontology, the Rule 4 / Rule 5 conflict, the state
 // machine that follows from the rules, zero allocation per tick, and determinism.
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "alloc_guard.hpp"
@@ -252,7 +254,7 @@ TEST(KnowledgeRules, ZeroAllocationsPerEvaluation) {
   if (!st::AllocGuard::active()) GTEST_SKIP() << "allocation counting is off under sanitizers";
   const auto e = st::shipped_engine();
   const auto o = observation(TaskAction::kCarryAndLeave, 1, Grip::kOpen, false, {false, true, false});
-  const core::FactThresholds th;
+  const core::FactThresholds th = st::shipped().thresholds;
   core::TaskFacts f;
   int kept = 0;
   st::AllocGuard guard;
@@ -276,6 +278,35 @@ TEST(KnowledgeRules, TwoRunsGiveIdenticalDecisions) {
         EXPECT_EQ(st::to_text(st::decide(a, o)), st::to_text(st::decide(b, o)));
         EXPECT_EQ(st::to_text(st::decide(a, o)), st::to_text(st::decide(a, o)));
       }
+}
+
+}  // namespace
+
+namespace {
+
+TEST(KnowledgeRules, ThresholdsComeFromTheOntologysDatatypeRestrictions) {
+  // The shipped file states 5 mm, 70 mm and 4 mm; core's defaults agree with it.
+  const core::FactThresholds& t = st::shipped().thresholds;
+  EXPECT_EQ(t.start_tolerance, 0.005);
+  EXPECT_EQ(t.open_width, 0.07);
+  EXPECT_EQ(t.ring_width_min, 0.004);
+  // Boundaries as the predicates compute them (the Konclude test checks the same intervals).
+  auto o = observation(TaskAction::kMoveAndGrasp, 0, Grip::kOpen, false, kNone);
+  o.gripper_width = 0.07;
+  EXPECT_TRUE(core::gripper_open(o, t));
+  EXPECT_FALSE(core::gripper_holds_ring(o, t));
+  o.gripper_width = std::nextafter(0.07, 0.0);
+  EXPECT_FALSE(core::gripper_open(o, t));
+  EXPECT_TRUE(core::gripper_holds_ring(o, t));
+  o.gripper_width = 0.004;
+  EXPECT_TRUE(core::gripper_holds_ring(o, t));
+  o.gripper_width = std::nextafter(0.004, 0.0);
+  EXPECT_FALSE(core::gripper_holds_ring(o, t));
+  o.start_position = core::Vec3::Zero();
+  o.ee_position = core::Vec3(0.005, 0.0, 0.0);
+  EXPECT_TRUE(core::ee_at_start(o, t));
+  o.ee_position = core::Vec3(std::nextafter(0.005, 1.0), 0.0, 0.0);
+  EXPECT_FALSE(core::ee_at_start(o, t));
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 // Konclude traps handled here: always -w 2 and a timeout (it can hang otherwise), and any
 // "{error}" line fails the test (its exit code is 0 even when parsing failed).
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -117,20 +118,38 @@ TEST(KnowledgeKonclude, InferredClassesMatchTheEngineOn1200RandomSituations) {
   std::array<int, core::kTaskActionCount> chosen{};
   for (int n = 0; n < kFromObservations + kArbitrary; ++n) {
     core::TaskFacts facts;
+    double width = 0.0, distance = 0.0;
     if (n < kFromObservations) {
       std::array<int8_t, 3> seq = {0, 1, 2};
       for (int i = 2; i > 0; --i) std::swap(seq[static_cast<std::size_t>(i)], seq[static_cast<std::size_t>(rng.below(i + 1))]);
       const auto current = static_cast<TaskAction>(rng.below(core::kTaskActionCount));
       const bool needs = current == TaskAction::kMoveAndGrasp || current == TaskAction::kCarryAndLeave;
       const int target = needs ? rng.below(3) : rng.below(4) - 1;
-      const auto o = st::observation(current, target, static_cast<st::Grip>(rng.below(3)), rng.coin(),
-                                     {rng.coin(), rng.coin(), rng.coin()}, rng.coin(), rng.coin(), seq);
-      ASSERT_EQ(core::compute_facts(o, core::FactThresholds{}, facts), core::Status::kOk);
+      const bool tracking = rng.coin();
+      const std::array<bool, 3> on_peg = {rng.coin(), rng.coin(), rng.coin()};
+      const bool moving = rng.coin();
+      auto o = st::observation(current, target, st::Grip::kOpen, tracking, on_peg, false, moving, seq);
+      // Numbers on and next to the thresholds, and anywhere in the range: Konclude decides the
+      // datatype restrictions on the same doubles that core's predicates compare.
+      const double widths[] = {0.0, std::nextafter(0.004, 0.0), 0.004, 0.008, std::nextafter(0.07, 0.0), 0.07, 0.08,
+                               0.08 * static_cast<double>(rng.below(1000)) / 999.0};
+      const double distances[] = {0.0, 0.001, 0.005, std::nextafter(0.005, 1.0), 0.02,
+                                  0.02 * static_cast<double>(rng.below(1000)) / 999.0};
+      o.gripper_width = widths[rng.below(8)];
+      o.start_position = core::Vec3::Zero();
+      o.ee_position = core::Vec3(distances[rng.below(6)], 0.0, 0.0);
+      width = o.gripper_width;
+      distance = (o.ee_position - o.start_position).norm();
+      ASSERT_EQ(core::compute_facts(o, k.thresholds, facts), core::Status::kOk);
     } else {
       facts.ring_count = 3;
       for (int f : {core::kFactEeAtStart, core::kFactGripperOpen, core::kFactGripperHoldsRing, core::kFactGripperMoving,
                     core::kFactTrackingValid, core::kFactAllRingsPlaced})
         facts.bits.set(f, rng.coin());
+      // One width can only be open, on a ring or empty; the numbers realize the bits.
+      if (facts.bits.test(core::kFactGripperOpen)) facts.bits.set(core::kFactGripperHoldsRing, false);
+      width = facts.bits.test(core::kFactGripperOpen) ? 0.08 : (facts.bits.test(core::kFactGripperHoldsRing) ? 0.01 : 0.001);
+      distance = facts.bits.test(core::kFactEeAtStart) ? 0.002 : 0.1;
       for (int r = 0; r < 3; ++r) {
         facts.bits.set(core::kFactRingOnPeg + r, rng.coin());
         facts.bits.set(core::kFactNextRing + r, rng.coin());
@@ -176,9 +195,14 @@ TEST(KnowledgeKonclude, InferredClassesMatchTheEngineOn1200RandomSituations) {
          << "<ObjectPropertyAssertion><ObjectProperty IRI=\"#hasEndEffector\"/>" << ind(s) << ind(ee) << "</ObjectPropertyAssertion>\n"
          << "<ObjectPropertyAssertion><ObjectProperty IRI=\"#hasCurrentAction\"/>" << ind(s)
          << ind(std::string("#") + action_ind[static_cast<int>(facts.current_action)]) << "</ObjectPropertyAssertion>\n";
-    fact("atInitialConfiguration", ee, core::kFactEeAtStart);
-    fact("gripperOpen", g, core::kFactGripperOpen);
-    fact("gripperHoldsRing", g, core::kFactGripperHoldsRing);
+    const auto number = [&](const char* prop, const std::string& who, double v) {
+      char buf[40];
+      std::snprintf(buf, sizeof buf, "%.17g", v);
+      abox << "<DataPropertyAssertion><DataProperty IRI=\"#" << prop << "\"/>" << ind(who)
+           << "<Literal datatypeIRI=\"http://www.w3.org/2001/XMLSchema#double\">" << buf << "</Literal></DataPropertyAssertion>\n";
+    };
+    number("distanceToStart", ee, distance);
+    number("gripperWidth", g, width);
     fact("gripperMoving", g, core::kFactGripperMoving);
     fact("trackingValid", s, core::kFactTrackingValid);
     fact("allRingsPlaced", s, core::kFactAllRingsPlaced);

@@ -163,9 +163,9 @@ TEST(KnowledgeLoader, RejectsImportsAndUnknownAxioms) {
 
 TEST(KnowledgeLoader, RejectsAnObservedFactInARuleHead) {
   const std::string bad = replace(shipped_text(), "<Head>\n                <ClassAtom><Class IRI=\"#ReadyForNextRing\"/><Variable IRI=\"urn:swrl:var#t\"/></ClassAtom>",
-                                  "<Head>\n                <DataPropertyAtom><DataProperty IRI=\"#gripperOpen\"/><Variable IRI=\"urn:swrl:var#g\"/>"
+                                  "<Head>\n                <DataPropertyAtom><DataProperty IRI=\"#gripperMoving\"/><Variable IRI=\"urn:swrl:var#g\"/>"
                                   "<Literal datatypeIRI=\"http://www.w3.org/2001/XMLSchema#boolean\">true</Literal></DataPropertyAtom>");
-  EXPECT_NE(load_error(bad).find("cannot assert the observed fact gripperOpen"), std::string::npos) << load_error(bad);
+  EXPECT_NE(load_error(bad).find("cannot assert the observed fact gripperMoving"), std::string::npos) << load_error(bad);
 }
 
 TEST(KnowledgeLoader, RejectsAnUnknownRole) {
@@ -175,6 +175,34 @@ TEST(KnowledgeLoader, RejectsAnUnknownRole) {
 
 TEST(KnowledgeLoader, MissingFileIsAnInputError) {
   EXPECT_THROW(knowledge::load_knowledge("/nonexistent/x.owx"), io::InputError);
+}
+
+}  // namespace
+
+namespace {
+
+TEST(KnowledgeLoader, ThresholdsAreReadFromTheDatatypeRestrictions) {
+  // Move the open threshold to 60 mm in all three classes that use it: the loader follows.
+  std::string text = shipped_text();
+  for (int i = 0; i < 3; ++i)
+    text = replace(text, "#double\">0.07</Literal>", "#double\">0.06</Literal>");
+  const auto k = knowledge::compile_rules(knowledge::read_ontology_text(text, "t.owx"));
+  EXPECT_EQ(k.thresholds.open_width, 0.06);
+  EXPECT_EQ(k.thresholds.ring_width_min, 0.004);
+  EXPECT_EQ(k.thresholds.start_tolerance, 0.005);
+}
+
+TEST(KnowledgeLoader, RejectsARestrictionThatDisagreesWithCorePredicates) {
+  // ClosedGripper must be the complement of OpenGripper: (-inf, open_width).
+  const std::string marker = "<EquivalentClasses><Class IRI=\"#ClosedGripper\"/>";
+  std::string text = shipped_text();
+  const std::size_t at = text.find(marker);
+  const std::size_t v = text.find("0.07", at);
+  text.replace(v, 4, "0.06");
+  const std::string e = load_error(text);
+  EXPECT_NE(e.find(":" + std::to_string(line_of(text, marker)) + ": ClosedGripper restricts gripperWidth to (-inf, 0.059999999999999998)"),
+            std::string::npos) << e;
+  EXPECT_NE(e.find("core computes !gripper_open as (-inf, 0.070000000000000007)"), std::string::npos) << e;
 }
 
 }  // namespace

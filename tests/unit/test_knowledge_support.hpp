@@ -55,7 +55,7 @@ inline core::TaskObservation observation(core::TaskAction current, int target, G
 
 inline core::Decision decide(const core::RuleEngine& e, const core::TaskObservation& o) {
   core::TaskFacts f;
-  const core::Status s = core::compute_facts(o, core::FactThresholds{}, f);
+  const core::Status s = core::compute_facts(o, shipped().thresholds, f);
   if (!core::is_ok(s)) {
     core::Decision d;
     d.status = s;

@@ -1,6 +1,8 @@
 // OWL/XML reader (ontology_reader.hpp). tinyxml2 gives the line of every element.
 #include "surgauto/knowledge/ontology_reader.hpp"
 
+#include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -122,6 +124,7 @@ class Reader {
       else if (n == "ObjectPropertyAssertion") object_assertion(e);
       else if (n == "DataPropertyAssertion") data_assertion(e);
       else if (n == "DLSafeRule") rule(e);
+      else if (n == "EquivalentClasses") equivalent(e);
     }
     out_.metrics.rules = static_cast<int>(out_.rules.size());
     return std::move(out_);
@@ -249,6 +252,42 @@ class Reader {
     if (v.size() != 2) fail(e->GetLineNum(), "<SubClassOf> needs two class expressions");
     if (local(v[0]) == "Class" && local(v[1]) == "Class")
       out_.subclasses.push_back({iri_of(v[0]), iri_of(v[1]), e->GetLineNum()});
+  }
+  // EquivalentClasses(C, [ObjectIntersectionOf(B,] DataSomeValuesFrom(P, DatatypeRestriction(...))[)]).
+  void equivalent(const XMLElement* e) {
+    const auto v = operands(e);
+    if (v.size() != 2 || local(v[0]) != "Class") return;
+    DataRangeClass d;
+    d.cls = iri_of(v[0]);
+    d.line = e->GetLineNum();
+    const XMLElement* some = v[1];
+    if (local(some) == "ObjectIntersectionOf") {
+      const auto parts = operands(some);
+      if (parts.size() != 2 || local(parts[0]) != "Class" || local(parts[1]) != "DataSomeValuesFrom") return;
+      d.base = iri_of(parts[0]);
+      some = parts[1];
+    }
+    if (local(some) != "DataSomeValuesFrom") return;
+    const auto sv = operands(some);
+    if (sv.size() != 2 || local(sv[0]) != "DataProperty" || local(sv[1]) != "DatatypeRestriction") return;
+    d.property = iri_of(sv[0]);
+    const auto rv = operands(sv[1]);
+    if (rv.empty() || local(rv[0]) != "Datatype") fail(sv[1]->GetLineNum(), "<DatatypeRestriction> needs a <Datatype>");
+    d.datatype = iri_of(rv[0]);
+    for (std::size_t i = 1; i < rv.size(); ++i) {
+      const XMLElement* f = rv[i];
+      const char* facet = f->Attribute("facet");
+      const XMLElement* lit = f->FirstChildElement();
+      if (local(f) != "FacetRestriction" || facet == nullptr || lit == nullptr || local(lit) != "Literal")
+        fail(f->GetLineNum(), "<FacetRestriction facet=...> with a <Literal> expected");
+      const char* text = lit->GetText();
+      char* end = nullptr;
+      const double value = text ? std::strtod(text, &end) : 0.0;
+      if (text == nullptr || end == text || *end != '\0' || !std::isfinite(value))
+        fail(lit->GetLineNum(), std::string("facet value '") + (text ? text : "") + "' is not a finite number");
+      d.facets.push_back({short_name(resolve(facet)), value});
+    }
+    out_.data_range_classes.push_back(d);
   }
   void subproperty(const XMLElement* e) {
     const auto v = operands(e);

@@ -2,6 +2,8 @@
 #include "surgauto/knowledge/rule_compiler.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <functional>
 #include <map>
 #include <set>
@@ -61,6 +63,7 @@ class Compiler {
 
   CompiledKnowledge run() {
     roles();
+    thresholds();
     hierarchy();
     individuals();
     for (std::size_t i = 0; i < o_.rules.size(); ++i) derived_predicates(o_.rules[i]);
@@ -88,14 +91,36 @@ class Compiler {
       Role role = Role::kNone;
       EntityKind want = EntityKind::kClass;
       if (a.value.compare(0, 8, "observe:") == 0) {
-        const std::string n = a.value.substr(8);
-        const ObservedRole* found = nullptr;
-        for (const ObservedRole& r : kObservedRoles)
-          if (n == r.name) found = &r;
-        if (found == nullptr) fail(a.line, "unknown observed fact '" + n + "' (see docs/knowledge.md for the vocabulary)");
+        // A comma-separated list of facts, each optionally negated with '!'.
+        std::vector<std::pair<const ObservedRole*, bool>> lits;
+        std::string list = a.value.substr(8);
+        std::size_t pos = 0;
+        while (pos <= list.size()) {
+          const std::size_t comma = list.find(',', pos);
+          std::string item = list.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+          const bool positive = item.empty() || item[0] != '!';
+          if (!positive) item.erase(0, 1);
+          const ObservedRole* found = nullptr;
+          for (const ObservedRole& r : kObservedRoles)
+            if (item == r.name) found = &r;
+          if (found == nullptr) fail(a.line, "unknown observed fact '" + item + "' (see docs/knowledge.md for the vocabulary)");
+          lits.emplace_back(found, positive);
+          if (comma == std::string::npos) break;
+          pos = comma + 1;
+        }
         role = Role::kObserved;
-        want = found->entity;
-        observed_[a.subject] = found;
+        if (e->kind == EntityKind::kClass) {
+          want = EntityKind::kClass;
+          for (const auto& l : lits)
+            if (l.first->kind != Observed::kScalar)
+              fail(a.line, std::string("the observed fact ") + l.first->name + " is per ring or action: map it onto a property, not a class");
+          observed_class_[a.subject] = lits;
+        } else {
+          if (lits.size() != 1 || !lits[0].second)
+            fail(a.line, "an observed property maps onto exactly one fact, without '!'");
+          want = lits[0].first->entity;
+          observed_[a.subject] = lits[0].first;
+        }
       } else if (a.value == "decide:action") {
         role = Role::kDecideAction;
         want = EntityKind::kObjectProperty;
@@ -127,6 +152,85 @@ class Compiler {
     return it == role_.end() ? Role::kNone : it->second;
   }
 
+
+  // --- thresholds: the datatype restrictions of the observed classes ---------------------------
+  struct Interval {
+    double lo = -HUGE_VAL, hi = HUGE_VAL;
+    bool lo_incl = false, hi_incl = false;
+    bool operator==(const Interval& o) const {
+      return lo == o.lo && hi == o.hi && lo_incl == o.lo_incl && hi_incl == o.hi_incl;
+    }
+  };
+  static std::string text(const Interval& i) {
+    const auto num = [](double v) {
+      char b[32];
+      std::snprintf(b, sizeof b, "%.17g", v);
+      return std::string(b);
+    };
+    std::string s = i.lo_incl ? "[" : "(";
+    s.append(i.lo == -HUGE_VAL ? "-inf" : num(i.lo)).append(", ").append(i.hi == HUGE_VAL ? "inf" : num(i.hi));
+    return s.append(i.hi_incl ? "]" : ")");
+  }
+  static std::string lits_name(const std::vector<std::pair<const ObservedRole*, bool>>& lits) {
+    std::string s;
+    for (const auto& [o, positive] : lits) s.append(s.empty() ? "" : ",").append(positive ? "" : "!").append(o->name);
+    return s;
+  }
+
+  // The interval that core's predicates give each supported combination of gripper and
+  // end-effector facts, under thresholds t; false for a combination no predicate computes.
+  static bool core_interval(const std::string& lits, const core::FactThresholds& t, Interval& out) {
+    out = Interval{};
+    if (lits == "ee_at_start") { out.lo = 0.0; out.lo_incl = true; out.hi = t.start_tolerance; out.hi_incl = true; }
+    else if (lits == "gripper_open") { out.lo = t.open_width; out.lo_incl = true; }
+    else if (lits == "!gripper_open") { out.hi = t.open_width; }
+    else if (lits == "gripper_holds_ring") { out.lo = t.ring_width_min; out.lo_incl = true; out.hi = t.open_width; }
+    else if (lits == "!gripper_open,!gripper_holds_ring" || lits == "!gripper_holds_ring,!gripper_open") { out.hi = t.ring_width_min; }
+    else return false;
+    return true;
+  }
+
+  void thresholds() {
+    std::vector<std::tuple<const DataRangeClass*, std::string, Interval>> classes;
+    for (const DataRangeClass& d : o_.data_range_classes) {
+      const auto it = observed_class_.find(d.cls);
+      if (it == observed_class_.end()) continue;
+      if (d.datatype != "http://www.w3.org/2001/XMLSchema#double")
+        fail(d.line, "the observed class " + short_name(d.cls) + " must restrict an xsd:double");
+      Interval i;
+      for (const Facet& f : d.facets) {
+        if (f.name == "minInclusive" || f.name == "minExclusive") { i.lo = f.value; i.lo_incl = f.name == "minInclusive"; }
+        else if (f.name == "maxInclusive" || f.name == "maxExclusive") { i.hi = f.value; i.hi_incl = f.name == "maxInclusive"; }
+        else fail(d.line, "unsupported facet " + f.name + " in the definition of " + short_name(d.cls));
+      }
+      classes.emplace_back(&d, lits_name(it->second), i);
+    }
+    // A distance is never negative: "at most the tolerance" also reads as [0, tolerance].
+    core::FactThresholds t;
+    std::string width_property, distance_property;
+    for (auto& [d, lits, i] : classes) {
+      const bool distance = lits == "ee_at_start";
+      std::string& prop = distance ? distance_property : width_property;
+      if (!prop.empty() && prop != d->property)
+        fail(d->line, short_name(d->cls) + " restricts " + short_name(d->property) + ", other classes of the same measurement restrict " + short_name(prop));
+      prop = d->property;
+      if (distance && i.lo == -HUGE_VAL) { i.lo = 0.0; i.lo_incl = true; }
+      if (lits == "ee_at_start") t.start_tolerance = i.hi;
+      if (lits == "gripper_open") t.open_width = i.lo;
+      if (lits == "gripper_holds_ring") t.ring_width_min = i.lo;
+    }
+    if (!(t.start_tolerance > 0.0) || !(t.ring_width_min >= 0.0) || !(t.ring_width_min < t.open_width))
+      fail(0, "the thresholds need start tolerance > 0 and 0 <= ring width < open width");
+    for (const auto& [d, lits, i] : classes) {
+      Interval want;
+      if (!core_interval(lits, t, want))
+        fail(d->line, "no core predicate computes " + lits + " (the role of " + short_name(d->cls) + ")");
+      if (!(want == i))
+        fail(d->line, short_name(d->cls) + " restricts " + short_name(d->property) + " to " + text(i) + ", but core computes " +
+                          lits + " as " + text(want) + " with the thresholds of this ontology");
+    }
+    thresholds_ = t;
+  }
   // --- static facts -----------------------------------------------------------------------------
   void hierarchy() {
     for (const SubClass& s : o_.subclasses) supers_[s.sub].insert(s.super);
@@ -284,6 +388,14 @@ class Compiler {
     const Role ro = role(a.predicate);
     if (ro == Role::kDecideAction || ro == Role::kDecideTarget)
       fail(a.line, "a rule body cannot test the decision " + short_name(a.predicate) + " (only heads conclude it)");
+    if (a.kind == AtomKind::kClass) {
+      for (const auto& [obs, positive] : observed_class_.at(a.predicate)) {
+        if (positive) g.require.set(obs->fact);
+        else g.forbid.set(obs->fact);
+        if (g.require.test(obs->fact) && g.forbid.test(obs->fact)) return false;
+      }
+      return true;
+    }
     const ObservedRole& obs = *observed_.at(a.predicate);
     bool value = true;
     if (a.kind == AtomKind::kDataProperty && !parse_bool(a, value))
@@ -502,6 +614,7 @@ class Compiler {
   CompiledKnowledge emit() {
     CompiledKnowledge k;
     k.table = table_;
+    k.thresholds = thresholds_;
     k.table.ring_count = static_cast<int32_t>(rings_.size());
     k.table.rule_count = static_cast<int32_t>(grounds_.size());
     k.table.fact_count = core::kFirstDerivedFact + static_cast<int32_t>(derived_index_.size());
@@ -541,6 +654,8 @@ class Compiler {
   const Ontology& o_;
   std::map<std::string, Role> role_;
   std::map<std::string, const ObservedRole*> observed_;
+  std::map<std::string, std::vector<std::pair<const ObservedRole*, bool>>> observed_class_;
+  core::FactThresholds thresholds_{};
   std::string opens_gripper_prop_, target_peg_prop_;
   std::map<std::string, std::set<std::string>> supers_, super_props_;
   std::map<std::string, std::set<std::string>> types_;

@@ -57,6 +57,18 @@ struct AnnotationAssertion { std::string property, subject, value; int line = 0;
 struct SubClass { std::string sub, super; int line = 0; };
 struct SubProperty { std::string sub, super; int line = 0; };
 
+/// A class defined as a numeric interval of one data property, the form the comparisons of the
+/// rules take:  C == [B and] (P some xsd:double[facet value, ...]).
+struct Facet {
+  std::string name;  ///< minInclusive, minExclusive, maxInclusive or maxExclusive
+  double value = 0.0;
+};
+struct DataRangeClass {
+  std::string cls, base, property, datatype;  ///< base is "" when there is no intersection
+  std::vector<Facet> facets;
+  int line = 0;
+};
+
 /// Counts for `surgauto rules --check` (as Protege's metrics count them).
 struct OntologyMetrics {
   int classes = 0;
@@ -79,6 +91,7 @@ struct Ontology {
   std::vector<ObjectAssertion> object_assertions;
   std::vector<DataAssertion> data_assertions;
   std::vector<AnnotationAssertion> annotation_assertions;
+  std::vector<DataRangeClass> data_range_classes;
   std::vector<Rule> rules;
   OntologyMetrics metrics;
 };

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "surgauto/core/rule_table.hpp"
+#include "surgauto/core/task_facts.hpp"
 #include "surgauto/core/task_action.hpp"
 #include "surgauto/knowledge/ontology.hpp"
 
@@ -17,6 +18,7 @@ namespace surgauto::knowledge {
 
 struct CompiledKnowledge {
   core::RuleTable table;
+  core::FactThresholds thresholds;         ///< read from the datatype restrictions of the observed classes
   std::vector<std::string> rule_names;     ///< per table rule: label, with its ring, e.g. "rule-2-move-and-grasp[ring_red]"
   std::vector<std::string> rule_comments;  ///< per table rule: the SWRL rule's rdfs:comment
   std::vector<std::string> fact_names;     ///< per fact index (table.fact_count), "" when unused
