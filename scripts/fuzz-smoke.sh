@@ -17,6 +17,6 @@ CC=clang CXX=clang++ cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=Release -DSURGAUT
   -DSURGAUTO_BUILD_BENCHMARKS=OFF \
   -DCMAKE_C_FLAGS="$flags" -DCMAKE_CXX_FLAGS="$flags" >"$BUILD.configure.log" 2>&1 ||
   { cat "$BUILD.configure.log"; exit 1; }
-cmake --build "$BUILD" -j "$JOBS" --target "${targets[@]}" >"$BUILD.build.log" 2>&1 ||
-  { tail -40 "$BUILD.build.log"; exit 1; }
+cmake --build "$BUILD" -j "$JOBS" --target "${targets[@]}" >"$BUILD/fuzz-smoke-build.log" 2>&1 ||
+  { tail -40 "$BUILD/fuzz-smoke-build.log"; exit 1; }
 scripts/fuzz.sh "$BUILD" "$SECONDS_EACH" "${targets[@]}"
