@@ -40,7 +40,7 @@ struct Scenario {
   uint64_t camera_seed = 1;
   uint64_t ik_seed = 1;
   double time_limit = 90.0;  ///< s of simulated time
-  int full_perception_every = 3;  ///< full point-cloud perception on every n-th frame (others: tracking)
+  int full_perception_every = 6;  ///< full point-cloud perception on every n-th frame (5 Hz at 30 Hz; others: tracking)
   std::vector<Fault> faults;
 };
 

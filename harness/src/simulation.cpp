@@ -305,7 +305,7 @@ RunResult run_scenario(const LoopSetup& setup, const Scenario& sc, const RunOpti
   res.rings = static_cast<int>(arm.rings().size());
   res.transfer_times.assign(sc.sequence.size(), NAN);
   const int64_t limit = static_cast<int64_t>(std::llround(sc.time_limit * 1000.0));
-  int64_t ik_fail_run = 0;
+  int64_t ik_fail_run = 0, stale_run = 0;
   bool done = false;
 
   for (int64_t tick = 0; tick <= limit && !done; ++tick) {
@@ -330,10 +330,29 @@ RunResult run_scenario(const LoopSetup& setup, const Scenario& sc, const RunOpti
         gp.yaw = yaw_of(arm.state().tcp_orientation);
         gp.opening = arm.state().gripper_width;
         scene.gripper = gp;
+        // Render only what will be read: every stride-th pixel for the point-cloud pipeline, and the
+        // tracking window around the projected TCP at full resolution (same bits as a full render).
         camera::RenderOptions ro;
         ro.seed = sc.camera_seed * 1000003ull + static_cast<uint64_t>(frame_k);
         ro.time_ms = tick;
-        const camera::Frame frame = camera::render(scene, ro);
+        camera::Frame frame, window;
+        if (full) {
+          ro.stride = perceiver.params().stride > 0 ? perceiver.params().stride : 1;
+          frame = camera::render(scene, ro);
+        }
+        if (tracking) {
+          camera::RenderOptions rw = ro;
+          rw.stride = 1;
+          double pu = 0, pv = 0;
+          if (camera::project(sc.board.camera, arm.state().tcp_position, pu, pv)) {
+            const int half = static_cast<int>(std::ceil(1.5 * perceiver.params().track_threshold_px)) + 2;
+            rw.roi_u0 = static_cast<int>(pu) - half;
+            rw.roi_u1 = static_cast<int>(pu) + half + 1;
+            rw.roi_v0 = static_cast<int>(pv) - half;
+            rw.roi_v1 = static_cast<int>(pv) + half + 1;
+          }
+          window = camera::render(scene, rw);
+        }
         const auto t1 = Clock::now();
         tm.render += seconds(t0, t1);
         ++tm.frames;
@@ -356,7 +375,7 @@ RunResult run_scenario(const LoopSetup& setup, const Scenario& sc, const RunOpti
         p.tracked_colour = core::kColourNone;
         p.tracking_valid = false;
         p.tracking_distance_px = 0;
-        if (tracking) perceiver.track_into(p, frame, arm.state().tcp_position, out.track_colour);
+        if (tracking) perceiver.track_into(p, window, arm.state().tcp_position, out.track_colour);
         tm.track += seconds(t2, Clock::now());
         late.push_back({tick + delay, p});
       }
@@ -420,7 +439,17 @@ RunResult run_scenario(const LoopSetup& setup, const Scenario& sc, const RunOpti
       done = true;
       break;
     }
-    if (!core::is_ok(out.status)) {
+    if (out.status == core::Status::kStalePercept) {
+      // A transient hold: motion resumes with the next frame. Only a long outage ends the run.
+      if (++stale_run > 2000) {
+        res.reason = "no fresh percept for 2 s (t = " + io::format_double(tick / 1000.0) + " s)";
+        done = true;
+        break;
+      }
+    } else {
+      stale_run = 0;
+    }
+    if (!core::is_ok(out.status) && out.status != core::Status::kStalePercept) {
       res.reason = std::string("safe stop: ") + core::status_name(out.status) + " at t = " + io::format_double(tick / 1000.0) +
                    " s during " + core::action_name(out.action);
       done = true;

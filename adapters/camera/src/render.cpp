@@ -232,8 +232,14 @@ Frame render(const SimScene& scene, const RenderOptions& opt) {
   const double focal = 0.5 * (cam.fx + cam.fy);
   const float nan = std::numeric_limits<float>::quiet_NaN();
 
-  for (int v = 0; v < cam.height; ++v) {
-    for (int u = 0; u < cam.width; ++u) {
+  const bool roi = opt.roi_u1 > opt.roi_u0 && opt.roi_v1 > opt.roi_v0;
+  const int su = std::max(1, opt.stride);
+  const int u_begin = roi ? std::clamp(opt.roi_u0, 0, cam.width) : 0, u_end = roi ? std::clamp(opt.roi_u1, 0, cam.width) : cam.width;
+  const int v_begin = roi ? std::clamp(opt.roi_v0, 0, cam.height) : 0, v_end = roi ? std::clamp(opt.roi_v1, 0, cam.height) : cam.height;
+  for (int v = v_begin; v < v_end; ++v) {
+    if (v % su != 0) continue;
+    for (int u = u_begin; u < u_end; ++u) {
+      if (u % su != 0) continue;
       const std::size_t i = static_cast<std::size_t>(v) * cam.width + u;
       const Vec3 d_cam((u - cam.cx) / cam.fx, (v - cam.cy) / cam.fy, 1.0);
       const double d_norm = d_cam.norm();

@@ -63,7 +63,7 @@ struct ControllerConfig {
   // Safety.
   Vec3 workspace_min{0.20, -0.40, -0.005};
   Vec3 workspace_max{0.80, 0.40, 0.50};
-  int64_t max_percept_age_ms = 150;      ///< older than this: hold position
+  int64_t max_percept_age_ms = 300;      ///< older than this: hold position (full perception runs at 5 Hz)
   double max_speed = 1.0;                ///< m/s: faster set-points stop the motion
 
   // The rings of the task: ring index i is the ring of colour ring_colour[i].

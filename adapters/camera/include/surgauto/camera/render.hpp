@@ -33,6 +33,11 @@ struct RenderOptions {
   double subpixel = 0.08;       ///< stereo subpixel accuracy s, px
   double colour_noise = 2.0;    ///< sigma of the per-channel colour noise, 0..255 units
   bool no_depth = false;        ///< drop every depth pixel (a failed depth stream)
+  /// Render only the pixels a consumer will read (the rest stay without depth and black): a
+  /// window [roi_u0, roi_u1) x [roi_v0, roi_v1) (clamped to the image; empty = whole image) and
+  /// every stride-th pixel in u and v. A rendered pixel has the same bits as in a full render.
+  int roi_u0 = 0, roi_v0 = 0, roi_u1 = 0, roi_v1 = 0;
+  int stride = 1;
 
   /// No noise, no quantisation, nothing missing: the ideal frame (ground-truth tests).
   static RenderOptions ideal() {
