@@ -77,16 +77,13 @@ int run_perceive(const PerceiveArgs& a) {
   const camera::Frame f = camera::read_frame(a.frame);
   const scene::Board board = a.scene.empty() ? scene::paper_board() : scene::load_board(a.scene);
   camera::Perceiver perceiver(board);
-  camera::Segmentation seg;
-  // The frame stands alone: calibrate the pegs on it, then perceive with the gripper filtered.
-  core::Percept p = perceiver.calibrate(f);
+  // The frame stands alone: calibrate the pegs on it (keeping their segments for the picture),
+  // then perceive with the gripper filtered (calibrated pegs are removed before clustering).
+  camera::Segmentation peg_seg, seg;
+  (void)perceiver.calibrate(f, &peg_seg);
   std::unique_ptr<camera::GripperPose> gripper;
   if (!a.gripper.empty()) gripper = std::make_unique<camera::GripperPose>(gripper_arg(a.gripper, a.yaw, a.opening));
-  const core::Percept pegs = p;
-  p = perceiver.perceive(f, gripper.get(), &seg);
-  // Pegs were removed before clustering: add their segments back for the picture.
-  camera::Segmentation peg_seg;
-  (void)perceiver.calibrate(f, &peg_seg);
+  core::Percept p = perceiver.perceive(f, gripper.get(), &seg);
   for (auto& s : peg_seg.segments)
     if (s.kind == camera::Segment::kPeg) seg.segments.push_back(std::move(s));
   camera::TrackResult tr;
@@ -99,7 +96,6 @@ int run_perceive(const PerceiveArgs& a) {
     tr = perceiver.track(f, tcp, c);
     perceiver.track_into(p, f, tcp, c);
   }
-  (void)pegs;
   for (const auto& r : p.rings)
     if (r.found)
       std::printf("ring %-6s centre (%.4f, %.4f, %.4f)  grasp (%.4f, %.4f, %.4f)  %d points, rms %.2f mm\n",

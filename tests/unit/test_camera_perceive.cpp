@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include "surgauto/camera/frame_io.hpp"
 #include "surgauto/camera/perceiver.hpp"
 #include "surgauto/camera/percept_json.hpp"
 #include "surgauto/camera/render.hpp"
@@ -142,4 +143,21 @@ TEST(CameraPerceive, VoxelGridPipelineAgrees) {
     EXPECT_LT((a.rings[c].grasp - b.rings[c].grasp).norm(), 0.003) << c;
     EXPECT_LT((a.pegs[c].top - b.pegs[c].top).norm(), 0.003) << c;
   }
+}
+
+TEST(CameraPerceive, FromFilesSameAsInMemory) {
+  // A frame written to files and read back (the way recorded frames come in) perceives the same.
+  SimScene sim;
+  sim.board = random_board(11);
+  RenderOptions opt;
+  opt.time_ms = 700;
+  const Frame f = render(sim, opt);
+  const std::string dir = std::string(SURGAUTO_BINARY_DIR) + "/test_camera_perceive/frame";
+  write_frame(dir, f, PcdEncoding::kAscii);
+  const Frame g = read_frame(dir);
+  Perceiver a(sim.board), b(sim.board);
+  a.calibrate(f);
+  b.calibrate(g);
+  EXPECT_EQ(percept_json(a.perceive(f)), percept_json(b.perceive(g)));
+  EXPECT_EQ(b.perceive(g).time_ms, 700);
 }
