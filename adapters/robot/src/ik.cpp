@@ -37,8 +37,11 @@ Eigen::Vector3d rotation_error(const Eigen::Matrix3d& r, const Eigen::Matrix3d& 
     const Eigen::Vector3d z = r.col(2);
     const Eigen::Vector3d down(0, 0, -1);
     const Eigen::Vector3d c = z.cross(down);
-    angle = std::atan2(c.norm(), z.dot(down));
-    return c;
+    const double s = c.norm();
+    angle = std::atan2(s, z.dot(down));
+    // Axis-angle of the tilt (not the bare cross product, which vanishes at 180 degrees).
+    if (s > 1e-12) return c * (angle / s);
+    return angle > 1.0 ? Eigen::Vector3d(angle, 0, 0) : Eigen::Vector3d::Zero();
   }
   const Eigen::AngleAxisd aa(target * r.transpose());
   angle = std::abs(aa.angle());
