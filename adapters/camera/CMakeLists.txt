@@ -18,6 +18,7 @@ add_library(surgauto_camera
   src/track.cpp
   src/annotate.cpp
   src/percept_json.cpp
+  src/camera_stage.cpp
 )
 add_library(surgauto::camera ALIAS surgauto_camera)
 set_target_properties(surgauto_camera PROPERTIES EXPORT_NAME camera OUTPUT_NAME surgauto_camera)

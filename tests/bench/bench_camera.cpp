@@ -3,6 +3,7 @@
 //   build/tests/bench/bench_camera --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include "surgauto/camera/camera_stage.hpp"
 #include "surgauto/camera/perceiver.hpp"
 #include "surgauto/camera/render.hpp"
 
@@ -104,5 +105,33 @@ void BM_Track(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_Track)->Arg(640)->Arg(1280)->Unit(benchmark::kMicrosecond);
+
+// The whole camera stage of a 30 Hz loop: full perception every 5th frame, tracking on every
+// frame (CameraStage). Time per frame, averaged over the schedule.
+void BM_CameraStage30Hz(benchmark::State& state) {
+  SimScene board_only;
+  board_only.board = board_at(640);
+  std::vector<Frame> frames;
+  std::vector<GripperPose> poses;
+  for (int k = 0; k < 10; ++k) {
+    SimScene sim = carrying(640);
+    sim.gripper->tcp.x() += 0.005 * k;
+    sim.board.rings[0].centre = held_ring_centre(*sim.gripper, sim.board.rings[0].major_radius, -1);
+    RenderOptions opt;
+    opt.seed = 50 + k;
+    opt.time_ms = 33 * k;
+    frames.push_back(render(sim, opt));
+    poses.push_back(*sim.gripper);
+  }
+  CameraStage stage(board_only.board, PerceptionParams{}, 5);
+  stage.calibrate(render(board_only, RenderOptions{}));
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const core::Percept& p = stage.step(frames[k], &poses[k], 0);
+    benchmark::DoNotOptimize(p.tracking_valid);
+    k = (k + 1) % frames.size();
+  }
+}
+BENCHMARK(BM_CameraStage30Hz)->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -81,6 +81,7 @@ core::Percept Perceiver::run(const Frame& frame, const GripperPose* gripper, boo
   check_frame(frame);
   core::Percept out;
   out.time_ms = frame.time_ms;
+  out.scene_time_ms = frame.time_ms;
   if (seg) *seg = Segmentation{};
   const auto& cam = frame.camera;
   const Eigen::Matrix3d rot = cam.base_from_camera.linear();

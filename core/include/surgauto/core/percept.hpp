@@ -58,6 +58,9 @@ static_assert(kMaxRings >= kColourCount && kMaxPegs >= kColourCount,
 
 struct Percept {
   int64_t time_ms = 0;   ///< time of the frame, whole milliseconds
+  /// Time of the frame rings and pegs were perceived in (the same as time_ms after a full
+  /// perception; older when only tracking ran on this frame, see camera::CameraStage).
+  int64_t scene_time_ms = 0;
   uint32_t missing = 0;  ///< PerceptFlag bits
   std::array<RingPercept, kMaxRings> rings{};
   std::array<PegPercept, kMaxPegs> pegs{};

@@ -1,0 +1,45 @@
+#include "surgauto/camera/camera_stage.hpp"
+
+#include <algorithm>
+
+namespace surgauto::camera {
+
+CameraStage::CameraStage(const scene::Board& board, PerceptionParams params, int full_every)
+    : perceiver_(board, params), full_every_(std::max(1, full_every)) {}
+
+const core::Percept& CameraStage::calibrate(const Frame& frame) {
+  scene_ = perceiver_.calibrate(frame);
+  percept_ = scene_;
+  full_requested_ = false;
+  last_full_ = true;
+  frames_ = 1;
+  return percept_;
+}
+
+const core::Percept& CameraStage::step(const Frame& frame, const GripperPose* gripper, int32_t held_colour) {
+  last_full_ = full_requested_ || frames_ % full_every_ == 0;
+  full_requested_ = false;
+  ++frames_;
+  if (last_full_) scene_ = perceiver_.perceive(frame, gripper);
+  auto compose = [&] {
+    percept_ = scene_;
+    percept_.time_ms = frame.time_ms;
+    percept_.missing &= ~static_cast<uint32_t>(core::kPerceptTrackingLost);
+    percept_.tracked_colour = core::kColourNone;
+    percept_.tracking_valid = false;
+    percept_.tracking_distance_px = 0.0;
+    if (held_colour >= 0 && gripper) perceiver_.track_into(percept_, frame, gripper->tcp, held_colour);
+  };
+  compose();
+  const bool tracking = held_colour >= 0 && percept_.tracking_valid;
+  if (was_tracking_ && held_colour >= 0 && !tracking && !last_full_) {
+    // The held ring was just lost: find where it went on this very frame.
+    scene_ = perceiver_.perceive(frame, gripper);
+    last_full_ = true;
+    compose();
+  }
+  was_tracking_ = tracking;
+  return percept_;
+}
+
+}  // namespace surgauto::camera

@@ -1,0 +1,108 @@
+// The camera stage of the closed loop: schedule of full perception vs tracking, the fallen ring
+// found on the frame tracking is lost, determinism.
+#include <gtest/gtest.h>
+
+#include "surgauto/camera/camera_stage.hpp"
+#include "surgauto/camera/percept_json.hpp"
+#include "surgauto/camera/render.hpp"
+
+using namespace surgauto;
+using namespace surgauto::camera;
+
+namespace {
+
+constexpr int kRed = 0;
+
+// Frame k of a carry of the red ring along +x at 1 cm per frame (33 ms apart); from frame
+// `fall_at` on, the ring lies on the table where it fell.
+Frame carry_frame(int k, int fall_at, Eigen::Vector3d* fallen_centre = nullptr) {
+  SimScene sim;
+  sim.board = scene::paper_board();
+  GripperPose g;
+  g.tcp = {0.40 + 0.01 * k, 0.2, 0.14};
+  g.opening = 0.012;
+  sim.gripper = g;
+  auto& ring = sim.board.rings[0];
+  if (k < fall_at) {
+    ring.centre = held_ring_centre(g, ring.major_radius, -1);
+  } else {
+    GripperPose at_fall = g;
+    at_fall.tcp.x() = 0.40 + 0.01 * fall_at;
+    ring.centre = held_ring_centre(at_fall, ring.major_radius, -1);
+    ring.centre.z() = ring.minor_radius;
+    sim.gripper->opening = 0.0;
+    if (fallen_centre) *fallen_centre = ring.centre;
+  }
+  RenderOptions opt;
+  opt.seed = 100 + k;
+  opt.time_ms = 33 * k;
+  return render(sim, opt);
+}
+
+GripperPose gripper_at(int k) {
+  GripperPose g;
+  g.tcp = {0.40 + 0.01 * k, 0.2, 0.14};
+  g.opening = 0.012;
+  return g;
+}
+
+}  // namespace
+
+TEST(CameraStage, ScheduleTrackingAndTheFallenRing) {
+  SimScene board_only;
+  board_only.board = scene::paper_board();
+  CameraStage stage(board_only.board, PerceptionParams{}, 5);
+  const core::Percept& cal = stage.calibrate(render(board_only, RenderOptions{}));
+  EXPECT_EQ(cal.peg_count(), 3);
+  const int fall_at = 7;
+  for (int k = 0; k < 10; ++k) {
+    Eigen::Vector3d fallen;
+    const Frame f = carry_frame(k, fall_at, &fallen);
+    const GripperPose g = gripper_at(k);
+    const core::Percept& p = stage.step(f, &g, kRed);
+    EXPECT_EQ(p.time_ms, 33 * k);
+    EXPECT_EQ(p.peg_count(), 3);
+    if (k < fall_at) {
+      EXPECT_TRUE(p.tracking_valid) << k;
+      EXPECT_EQ(stage.last_was_full(), (k + 1) % 5 == 0) << k;  // calibrate() counted as frame 0
+      EXPECT_EQ(p.scene_time_ms, k >= 4 ? 33 * 4 : 0) << k;  // the calibration frame (t = 0), then frame 4
+    } else if (k == fall_at) {
+      EXPECT_FALSE(p.tracking_valid);
+      EXPECT_TRUE(p.has(core::kPerceptTrackingLost));
+      EXPECT_TRUE(stage.last_was_full()) << "lost: perceived at once";
+      EXPECT_EQ(p.scene_time_ms, 33 * k);
+      ASSERT_TRUE(p.rings[kRed].found);
+      EXPECT_LT((p.rings[kRed].centre - fallen).norm(), 0.005) << "the fallen ring, where it fell";
+    } else {
+      EXPECT_FALSE(p.tracking_valid);
+    }
+  }
+}
+
+TEST(CameraStage, SameFramesSameBytes) {
+  SimScene board_only;
+  board_only.board = scene::paper_board();
+  const Frame cal = render(board_only, RenderOptions{});
+  CameraStage a(board_only.board), b(board_only.board);
+  a.calibrate(cal);
+  b.calibrate(cal);
+  for (int k = 0; k < 6; ++k) {
+    const Frame f = carry_frame(k, 4);
+    const GripperPose g = gripper_at(k);
+    EXPECT_EQ(percept_json(a.step(f, &g, kRed)), percept_json(b.step(f, &g, kRed))) << k;
+  }
+}
+
+TEST(CameraStage, NoTrackingWithoutAHeldRing) {
+  SimScene board_only;
+  board_only.board = scene::paper_board();
+  CameraStage stage(board_only.board, PerceptionParams{}, 3);
+  stage.calibrate(render(board_only, RenderOptions{}));
+  const core::Percept& p = stage.step(render(board_only, RenderOptions{}), nullptr, core::kColourNone);
+  EXPECT_EQ(p.tracked_colour, core::kColourNone);
+  EXPECT_FALSE(p.has(core::kPerceptTrackingLost));
+  EXPECT_EQ(p.ring_count(), 3);
+  stage.request_full();
+  stage.step(render(board_only, RenderOptions{}), nullptr, core::kColourNone);
+  EXPECT_TRUE(stage.last_was_full());
+}
