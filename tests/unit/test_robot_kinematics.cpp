@@ -128,3 +128,14 @@ TEST(RobotKinematics, NoAllocationPerCall) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(RobotKinematics, JointConversionsRoundTrip) {
+  surgauto::core::JointVector a{0.1, -0.2, 0.3, -1.4, 0.5, 1.6, -0.7};
+  const surgauto::robot::Joints q = surgauto::robot::to_joints(a);
+  for (int i = 0; i < 7; ++i) EXPECT_EQ(q[i], a[static_cast<std::size_t>(i)]);
+  EXPECT_EQ(surgauto::robot::to_joint_vector(q), a);
+}
+
+}  // namespace

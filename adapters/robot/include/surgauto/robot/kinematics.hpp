@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "surgauto/core/robot_state.hpp"
 #include "surgauto/robot/robot_model.hpp"
 
 namespace surgauto::robot {
@@ -43,6 +44,14 @@ class Kinematics {
   Eigen::Isometry3d flange_from_tcp_;
   Joints soft_lower_, soft_upper_, hard_lower_, hard_upper_, max_velocity_;
 };
+
+/// Conversions between the core's plain joint array and the adapter's Eigen vector.
+inline Joints to_joints(const core::JointVector& q) noexcept { return Eigen::Map<const Joints>(q.data()); }
+inline core::JointVector to_joint_vector(const Joints& q) noexcept {
+  core::JointVector out;
+  Eigen::Map<Joints>(out.data()) = q;
+  return out;
+}
 
 /// Pose of one collision shape given the moving frames and the finger position (width / 2).
 Eigen::Isometry3d shape_pose(const CollisionShape& shape, const Frames& frames, double finger) noexcept;
