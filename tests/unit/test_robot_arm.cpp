@@ -292,3 +292,26 @@ TEST(RobotArm, TubeAlongTheFingersIsNotCaught) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(RobotArm, MoveRingOnlyWhenLyingOnTheBoard) {
+  robot::SimulatedArm arm(kin(), board(), kReady);
+  EXPECT_TRUE(arm.move_ring(0, Eigen::Vector3d(0.5, 0.1, 0.3)));
+  EXPECT_EQ(arm.rings()[0].centre, Eigen::Vector3d(0.5, 0.1, board().table_height + board().rings[0].minor_radius));
+  EXPECT_FALSE(arm.move_ring(7, Eigen::Vector3d(0.5, 0.1, 0.0)));
+  EXPECT_FALSE(arm.move_ring(-1, Eigen::Vector3d(0.5, 0.1, 0.0)));
+  EXPECT_FALSE(arm.move_ring(1, Eigen::Vector3d(std::nan(""), 0.1, 0.0)));
+  // A held ring is not moved.
+  const scene::Ring ring = board().rings[1];
+  const robot::Joints q = joints_for(ring.centre + Eigen::Vector3d(0, ring.major_radius, 0), kReady);
+  run_to(arm, to_command(q), 4000);
+  arm.command(to_command(q, core::GripperAction::kClose));
+  arm.step(1000);
+  ASSERT_EQ(arm.held_ring(), 1);
+  const Eigen::Vector3d before = arm.rings()[1].centre;
+  EXPECT_FALSE(arm.move_ring(1, Eigen::Vector3d(0.6, 0.0, 0.0)));
+  EXPECT_EQ(arm.rings()[1].centre, before);
+}
+
+}  // namespace
