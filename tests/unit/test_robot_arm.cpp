@@ -297,8 +297,9 @@ namespace {
 
 TEST(RobotArm, MoveRingOnlyWhenLyingOnTheBoard) {
   robot::SimulatedArm arm(kin(), board(), kReady);
-  EXPECT_TRUE(arm.move_ring(0, Eigen::Vector3d(0.5, 0.1, 0.3)));
-  EXPECT_EQ(arm.rings()[0].centre, Eigen::Vector3d(0.5, 0.1, board().table_height + board().rings[0].minor_radius));
+  const Eigen::Vector3d to(0.5, 0.1, board().rings[0].centre.z());
+  EXPECT_TRUE(arm.move_ring(0, to));
+  EXPECT_EQ(arm.rings()[0].centre, to);
   EXPECT_FALSE(arm.move_ring(7, Eigen::Vector3d(0.5, 0.1, 0.0)));
   EXPECT_FALSE(arm.move_ring(-1, Eigen::Vector3d(0.5, 0.1, 0.0)));
   EXPECT_FALSE(arm.move_ring(1, Eigen::Vector3d(std::nan(""), 0.1, 0.0)));

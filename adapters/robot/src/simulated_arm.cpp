@@ -78,14 +78,6 @@ bool SimulatedArm::move_ring(int index, const Eigen::Vector3d& centre) noexcept 
   return true;
 }
 
-bool SimulatedArm::move_ring(int index, const Eigen::Vector3d& centre) noexcept {
-  if (index < 0 || index >= static_cast<int>(rings_.size()) || index == held_ || !centre.allFinite()) return false;
-  scene::Ring& r = rings_[static_cast<std::size_t>(index)];
-  r.centre = Eigen::Vector3d(centre.x(), centre.y(), board_.table_height + r.minor_radius);
-  r.axis = Eigen::Vector3d::UnitZ();
-  return true;
-}
-
 void SimulatedArm::release() noexcept {
   scene::Ring& r = rings_[held_];
   r.centre.z() = board_.table_height + r.minor_radius;

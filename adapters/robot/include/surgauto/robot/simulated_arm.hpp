@@ -46,10 +46,6 @@ class SimulatedArm final : public RobotInterface {
 
   /// Fault injection: the held ring slips out (falls); the fingers keep closing to zero.
   void drop_ring() noexcept;
-  /// Fault injection / scene change: a ring lying on the board is moved to `centre` (x, y used;
-  /// it lies flat on the table). False, and nothing changes, when the index is out of range, the
-  /// ring is held or the centre is not finite.
-  bool move_ring(int index, const Eigen::Vector3d& centre) noexcept;
   /// Fault injection: a ring lying on the table is moved to a new centre (someone pushed it).
   /// False (and nothing moves) for the held ring or an index out of range.
   bool move_ring(int index, const Eigen::Vector3d& centre) noexcept;
