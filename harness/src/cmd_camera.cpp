@@ -26,6 +26,7 @@ struct RenderArgs {
 
 struct PerceiveArgs {
   std::string frame, out, picture, scene, track, tcp, gripper;
+  int stride = 0;
   double yaw = 0.0, opening = 0.08;
 };
 
@@ -76,7 +77,10 @@ int run_render(const RenderArgs& a) {
 int run_perceive(const PerceiveArgs& a) {
   const camera::Frame f = camera::read_frame(a.frame);
   const scene::Board board = a.scene.empty() ? scene::paper_board() : scene::load_board(a.scene);
-  camera::Perceiver perceiver(board);
+  camera::PerceptionParams params;
+  if (a.stride < 0) throw UsageError("--stride: must be >= 0");
+  params.stride = a.stride;
+  camera::Perceiver perceiver(board, params);
   // The frame stands alone: calibrate the pegs on it (keeping their segments for the picture),
   // then perceive with the gripper filtered (calibrated pegs are removed before clustering).
   camera::Segmentation peg_seg, seg;
@@ -148,6 +152,7 @@ void register_camera_commands(CLI::App& app) {
   p->add_option("--gripper", pa->gripper, "gripper TCP x,y,z: remove the gripper's own points");
   p->add_option("--yaw", pa->yaw, "gripper closing axis angle from +y, rad");
   p->add_option("--opening", pa->opening, "gripper finger opening, m");
+  p->add_option("--stride", pa->stride, "pixel stride of the cloud subsampling (0: width / 320)");
   p->callback([pa] { command_exit_code() = run_guarded("perceive", [pa] { return run_perceive(*pa); }); });
 }
 
