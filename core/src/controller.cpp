@@ -63,6 +63,8 @@ void Controller::reset() noexcept {
   yaw_ = yaw_target_ = 0.0;
   settle_start_ = 0;
   corrections_ = 0;
+  unseen_since_ = -1;
+  descending_ = false;
   clamped_mask_ = 0;
   latched_ = Status::kOk;
   started_ = false;
@@ -205,7 +207,8 @@ void Controller::enter(TaskAction action, int8_t ring, const Vec3& from) noexcep
       if (!inside(g, config_.workspace_min, config_.workspace_max)) { s = Status::kOutOfWorkspace; break; }
       aim_fingers(ring);
       const double tau = config_.grasp_tau > 0 ? config_.grasp_tau : config_.grasp_dmp.mean_duration;
-      s = start_motion(&grasp_, from, g, tau);
+      descending_ = false;
+      s = start_motion(&grasp_, from, g + Vec3(0, 0, config_.pregrasp_height), tau);
       break;
     }
     case TaskAction::kCarryAndLeave: {
@@ -270,6 +273,11 @@ void Controller::advance_motion(int64_t tick) noexcept {
       }
       setpoint_ = goal_;
       if (!aimed) break;  // wait for the fingers to line up across the tube
+      if (action_ == TaskAction::kMoveAndGrasp && !descending_ && target_ring_ >= 0) {
+        descending_ = true;  // above the ring: now straight down onto the tube
+        goal_ = grasp_goal(target_ring_);
+        break;
+      }
       if (action_ == TaskAction::kMoveAndGrasp) {
         gripper_ = GripperAction::kClose;
         phase_ = MotionPhase::kGripper;
@@ -386,6 +394,11 @@ Status Controller::step(const ControllerInput& in, ControllerOutput& out) noexce
       enter(d.action, d.target_ring, setpoint_);
       out.decided_by = d.decided_by;
       out.action_changed = true;
+      unseen_since_ = -1;
+    } else if (unseen_since_ < 0) {
+      unseen_since_ = in.tick;  // wait for perception to find the ring
+    } else if (in.tick - unseen_since_ > 1000) {
+      latched_ = Status::kRingNotFound;
     }
   } else if (phase_ == MotionPhase::kIdle && action_ == TaskAction::kMoveToStart) {
     enter(TaskAction::kMoveToStart, -1, setpoint_);
@@ -396,10 +409,14 @@ Status Controller::step(const ControllerInput& in, ControllerOutput& out) noexce
   }
 
   // 4. The ring moved while we approach it: move the goal (the DMP continues toward it).
-  if (action_ == TaskAction::kMoveAndGrasp && target_ring_ >= 0 &&
+  // Not once the fingers are close above it: there they hide the ring from the camera, and a fit
+  // of what is left of it is no reason to move. Nor for jumps no pushed ring makes.
+  const bool near_ring = target_ring_ >= 0 && (setpoint_ - ring_grasp_[target_ring_]).norm() < config_.freeze_distance;
+  if (action_ == TaskAction::kMoveAndGrasp && target_ring_ >= 0 && !descending_ && !near_ring &&
       (phase_ == MotionPhase::kDmp || phase_ == MotionPhase::kApproach)) {
-    const Vec3 g = grasp_goal(target_ring_);
-    if ((g - goal_).norm() > config_.goal_update_distance) {
+    const Vec3 g = grasp_goal(target_ring_) + Vec3(0, 0, config_.pregrasp_height);
+    const double jump = (g - goal_).norm();
+    if (jump > config_.goal_update_distance && jump < config_.max_goal_jump) {
       if (!inside(g, config_.workspace_min, config_.workspace_max)) {
         latched_ = Status::kOutOfWorkspace;
         hold(out, latched_);

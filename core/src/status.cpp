@@ -20,6 +20,7 @@ const char* status_name(Status s) noexcept {
     case Status::kOutOfWorkspace: return "out_of_workspace";
     case Status::kVelocityLimit: return "velocity_limit";
     case Status::kNoAction: return "no_action";
+    case Status::kRingNotFound: return "ring_not_found";
     case Status::kRuleTableInvalid: return "rule_table_invalid";
     case Status::kRuleConflict: return "rule_conflict";
     case Status::kFactsOutOfTable: return "facts_out_of_table";

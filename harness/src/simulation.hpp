@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "scenario.hpp"
+#include "replay.hpp"
 #include "session.hpp"
 #include "surgauto/core/controller.hpp"
 
@@ -28,8 +29,6 @@ LoopSetup load_setup(const std::string& fixtures_dir, const std::string& ontolog
                      const std::string& grasp_dmp = "", const std::string& carry_dmp = "");
 /// The controller configuration for a scenario's board and sequence (ring colours, start, ...).
 core::ControllerConfig controller_config(const LoopSetup& setup, const Scenario& scenario);
-/// Rebuilds the configuration from a session's blobs (replay): the same bytes as when recorded.
-core::ControllerConfig controller_config_from_session(const Session& session);
 
 struct TimelineEntry {
   int64_t tick;
@@ -81,9 +80,6 @@ struct RunOptions {
 /// Runs a scenario to the end (task done, safe stop, or time limit).
 RunResult run_scenario(const LoopSetup& setup, const Scenario& scenario, const RunOptions& options,
                        Session* session = nullptr, std::vector<std::string>* outputs = nullptr);
-
-/// Replays a session through a fresh core; returns one output line per tick.
-std::vector<std::string> replay_session(const Session& session);
 
 /// A randomised episode (layout, order, faults) for the Monte Carlo; the same (seed, index), the
 /// same scenario.

@@ -41,6 +41,8 @@ struct ControllerConfig {
   double carry_tau = 0.0;
   double start_tau = 1.5;                ///< MoveToStart (a straight, zero-forcing DMP)
   double approach_speed = 0.05;          ///< m/s: straight final approach after the DMP stops
+  double pregrasp_height = 0.03;         ///< m: MoveAndGrasp's DMP ends this far above the grasp point; the
+                                         ///< fingers then descend straight down onto the tube
 
   // Obstacles: pegs as cylinder-like superquadrics around the calibrated peg axes.
   double grasp_radius = 0.03;  ///< potential radius while moving to grasp (paper: 3 cm)
@@ -53,6 +55,8 @@ struct ControllerConfig {
   double ring_minor_radius = 0.006;      ///< tube radius of the rings, m
   double on_peg_radius = 0.012;          ///< ring centre this close to the peg axis: on the peg
   double goal_update_distance = 0.003;   ///< move the goal when the ring moved more than this
+  double max_goal_jump = 0.10;           ///< larger apparent moves are perception errors: ignored
+  double freeze_distance = 0.06;         ///< m: closer to the grasp point than this the goal stays
   double yaw_rate = 1.5;                 ///< rad/s: turning the fingers across the ring's tube
   double settle_ms = 60;                 ///< wait this long after arriving before checking the ring
   double settle_tolerance = 0.003;       ///< m: ring centre this close to the peg axis: release
@@ -160,6 +164,8 @@ class Controller {
   double yaw_ = 0.0, yaw_target_ = 0.0;
   int64_t settle_start_ = 0;
   int32_t corrections_ = 0;
+  int64_t unseen_since_ = -1;  ///< tick since the rules want a ring perception has not found
+  bool descending_ = false;    ///< MoveAndGrasp: the DMP is done, going straight down to the grasp point
   uint32_t clamped_mask_ = 0;
   Status latched_ = Status::kOk;  ///< a safe stop stays until reset()
   bool started_ = false;

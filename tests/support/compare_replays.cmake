@@ -1,0 +1,15 @@
+# Replays SESSION with the -O2 program (O2 replay --check GOLDEN --out) and the -O0 one, and
+# compares the two outputs byte for byte.
+file(MAKE_DIRECTORY ${WORK})
+execute_process(COMMAND ${O2} replay ${SESSION} --check ${GOLDEN} --out ${WORK}/O2.txt RESULT_VARIABLE r)
+if(NOT r EQUAL 0)
+  message(FATAL_ERROR "the -O2 replay does not match the golden outputs (${r})")
+endif()
+execute_process(COMMAND ${O0} ${SESSION} ${WORK}/O0.txt RESULT_VARIABLE r)
+if(NOT r EQUAL 0)
+  message(FATAL_ERROR "the -O0 replay failed (${r})")
+endif()
+execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${WORK}/O0.txt ${WORK}/O2.txt RESULT_VARIABLE r)
+if(NOT r EQUAL 0)
+  message(FATAL_ERROR "-O0 and -O2 replays differ")
+endif()

@@ -1,0 +1,139 @@
+// The paper's experimental protocol (Sec. IV) in the closed-loop simulation: the full task in 10
+// different ring orders, 5 rings dropped while carried, 5 rings moved while the arm approaches
+// them. Success is judged by the simulator's own state (every ring on its peg), independently of
+// the core's opinion, and no sampled configuration of the arm may collide.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "scenario.hpp"
+#include "simulation.hpp"
+
+using namespace surgauto;
+using namespace surgauto::harness;
+
+namespace {
+
+const LoopSetup& setup() {
+  static const LoopSetup s = load_setup(SURGAUTO_FIXTURES_DIR);
+  return s;
+}
+
+Scenario base(bool mirrored) {
+  Scenario s = load_scenario(std::string(SURGAUTO_FIXTURES_DIR) + "/scenarios/paper.yaml");
+  if (mirrored) {
+    for (auto& r : s.board.rings) r.centre.y() = -r.centre.y();
+    for (auto& p : s.board.pegs) p.base.y() = -p.base.y();
+  }
+  return s;
+}
+
+void expect_success(const Scenario& s, const std::string& what) {
+  const RunResult r = run_scenario(setup(), s, RunOptions{});
+  EXPECT_TRUE(r.success) << what << ": " << r.reason;
+  EXPECT_EQ(r.rings_placed, r.rings) << what;
+  EXPECT_EQ(r.collisions, 0) << what << ": " << r.first_collision;
+  EXPECT_GT(r.min_clearance, 0.0) << what;
+  for (double t : r.transfer_times) EXPECT_TRUE(std::isfinite(t)) << what;
+  if (!s.faults.empty()) EXPECT_EQ(r.faults_applied, static_cast<int>(s.faults.size())) << what;
+}
+
+class Orders : public ::testing::TestWithParam<int> {};
+
+TEST_P(Orders, FullTaskInThisOrder) {
+  const int k = GetParam();  // 0..5: the paper layout in every order; 6..9: mirrored layout
+  Scenario s = base(k >= 6);
+  std::vector<int> order = {0, 1, 2};  // red, green, blue
+  for (int i = 0; i < k % 6; ++i) std::next_permutation(order.begin(), order.end());
+  if (k >= 6) std::reverse(order.begin(), order.end());
+  s.sequence = order;
+  s.camera_seed = 100 + static_cast<uint64_t>(k);
+  expect_success(s, "order case " + std::to_string(k));
+}
+INSTANTIATE_TEST_SUITE_P(Paper, Orders, ::testing::Range(0, 10));
+
+class Drops : public ::testing::TestWithParam<int> {};
+
+TEST_P(Drops, RingFallsWhileCarriedAndIsRegrasped) {
+  const int k = GetParam();
+  Scenario s = base(false);
+  Fault f;
+  f.kind = FaultKind::kDropRing;
+  const int rings[] = {0, 2, 1, 0, 2};  // red, blue, green, red, blue
+  const double fractions[] = {0.3, 0.45, 0.6, 0.5, 0.35};
+  f.ring = rings[k];
+  f.carry_fraction = fractions[k];
+  s.faults = {f};
+  s.camera_seed = 200 + static_cast<uint64_t>(k);
+  const RunResult r = run_scenario(setup(), s, RunOptions{});
+  EXPECT_TRUE(r.success) << "drop case " << k << ": " << r.reason;
+  EXPECT_GE(r.drops, 1) << "the rules must have chosen Drop";
+  EXPECT_GE(r.regrasps, 1) << "and MoveAndGrasp again";
+  EXPECT_EQ(r.faults_applied, 1);
+  EXPECT_EQ(r.collisions, 0) << r.first_collision;
+}
+INSTANTIATE_TEST_SUITE_P(Paper, Drops, ::testing::Range(0, 5));
+
+class Moves : public ::testing::TestWithParam<int> {};
+
+TEST_P(Moves, RingMovedDuringTheApproachIsStillGrasped) {
+  const int k = GetParam();
+  Scenario s = base(false);
+  Fault f;
+  f.kind = FaultKind::kMoveRing;
+  const int rings[] = {0, 2, 1, 0, 1};
+  const Eigen::Vector2d by[] = {{0.03, 0.0}, {-0.03, 0.02}, {0.02, -0.03}, {0.0, -0.04}, {0.03, 0.03}};
+  f.ring = rings[k];
+  f.by = by[k];
+  f.approach_fraction = 0.3 + 0.05 * k;
+  s.faults = {f};
+  s.camera_seed = 300 + static_cast<uint64_t>(k);
+  const RunResult r = run_scenario(setup(), s, RunOptions{});
+  EXPECT_TRUE(r.success) << "move case " << k << ": " << r.reason;
+  EXPECT_EQ(r.faults_applied, 1);
+  EXPECT_EQ(r.drops, 0) << "the DMP re-plans at the motion level; no task-level recovery needed";
+  EXPECT_EQ(r.collisions, 0) << r.first_collision;
+}
+INSTANTIATE_TEST_SUITE_P(Paper, Moves, ::testing::Range(0, 5));
+
+TEST(Faults, MissedGraspIsNoticedAndRetried) {
+  Scenario s = base(false);
+  Fault f;
+  f.kind = FaultKind::kMissGrasp;
+  f.ring = 2;  // blue
+  s.faults = {f};
+  const RunResult r = run_scenario(setup(), s, RunOptions{});
+  EXPECT_TRUE(r.success) << r.reason;
+  EXPECT_EQ(r.faults_applied, 1);
+  EXPECT_GE(r.drops, 1) << "rule-3-grasp-failed chooses Drop";
+  EXPECT_GE(r.regrasps, 1);
+}
+
+TEST(Faults, DroppedFramesOnlyPauseTheMotion) {
+  Scenario s = base(false);
+  Fault f;
+  f.kind = FaultKind::kDropFrames;
+  f.from = 3.0;
+  f.to = 3.6;  // 600 ms without a frame: longer than the 300 ms percept age limit
+  Fault g;
+  g.kind = FaultKind::kLateFrames;
+  g.from = 7.0;
+  g.to = 9.0;
+  g.delay_ms = 120;
+  s.faults = {f, g};
+  const RunResult r = run_scenario(setup(), s, RunOptions{});
+  EXPECT_TRUE(r.success) << r.reason;
+}
+
+TEST(Faults, RingOutOfReachStopsSafelyWithAReason) {
+  Scenario s = base(false);
+  s.board.rings[2].centre.x() = 0.90;  // the green ring (last in the order) beyond the workspace box
+  const RunResult r = run_scenario(setup(), s, RunOptions{});
+  EXPECT_FALSE(r.success);
+  const bool named = r.reason.find("out_of_workspace") != std::string::npos || r.reason.find("ring_not_found") != std::string::npos;
+  EXPECT_TRUE(named) << r.reason;
+  EXPECT_EQ(r.rings_placed, 2) << "the two reachable rings are placed first";
+  EXPECT_EQ(r.collisions, 0);
+}
+
+}  // namespace
