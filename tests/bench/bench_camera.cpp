@@ -47,6 +47,55 @@ void BM_Render(benchmark::State& state) {
 }
 BENCHMARK(BM_Render)->Arg(640)->Arg(1280)->Unit(benchmark::kMillisecond);
 
+// What the closed loop renders (harness/src/simulation.cpp): every 2nd pixel in u and v for the
+// point-cloud pipeline, and a 215 x 215 window (1.5 x 70 px + 2 each side) around the projected TCP
+// for tracking (76 800 and 46 225 rendered pixels).
+void BM_RenderStride2(benchmark::State& state) {
+  const SimScene sim = carrying(640);
+  RenderOptions opt;
+  opt.stride = 2;
+  for (auto _ : state) {
+    ++opt.seed;
+    Frame f = render(sim, opt);
+    benchmark::DoNotOptimize(f.xyz.data());
+  }
+}
+BENCHMARK(BM_RenderStride2)->Unit(benchmark::kMillisecond);
+
+void BM_RenderTrackWindow(benchmark::State& state) {
+  const SimScene sim = carrying(640);
+  double pu = 0, pv = 0;
+  project(sim.board.camera, sim.gripper->tcp, pu, pv);
+  RenderOptions opt;
+  const int half = 107;
+  opt.roi_u0 = static_cast<int>(pu) - half;
+  opt.roi_u1 = static_cast<int>(pu) + half + 1;
+  opt.roi_v0 = static_cast<int>(pv) - half;
+  opt.roi_v1 = static_cast<int>(pv) + half + 1;
+  for (auto _ : state) {
+    ++opt.seed;
+    Frame f = render(sim, opt);
+    benchmark::DoNotOptimize(f.xyz.data());
+  }
+}
+BENCHMARK(BM_RenderTrackWindow)->Unit(benchmark::kMillisecond);
+
+// The fixed cost of a frame: a one-pixel window (allocating and clearing the full-size frame).
+void BM_RenderOnePixel(benchmark::State& state) {
+  const SimScene sim = carrying(640);
+  RenderOptions opt;
+  opt.roi_u0 = 320;
+  opt.roi_u1 = 321;
+  opt.roi_v0 = 240;
+  opt.roi_v1 = 241;
+  for (auto _ : state) {
+    ++opt.seed;
+    Frame f = render(sim, opt);
+    benchmark::DoNotOptimize(f.xyz.data());
+  }
+}
+BENCHMARK(BM_RenderOnePixel)->Unit(benchmark::kMicrosecond);
+
 void BM_Perceive(benchmark::State& state) {
   const int width = static_cast<int>(state.range(0));
   SimScene sim;

@@ -28,18 +28,23 @@ struct Hit {
   std::array<unsigned char, 3> rgb{0, 0, 0};
 };
 
-// Ray-sphere interval for the bounding sphere; d is a unit vector.
-bool sphere_interval(const Vec3& o, const Vec3& d, const Vec3& c, double radius, double& t0, double& t1) {
-  const Vec3 oc = o - c;
-  const double b = d.dot(oc);
-  const double cc = oc.squaredNorm() - radius * radius;
-  const double disc = b * b - cc;
-  if (disc < 0) return false;
-  const double s = std::sqrt(disc);
-  t0 = -b - s;
-  t1 = -b + s;
-  return t1 > 0;
-}
+// Ray-sphere interval for a bounding sphere, with the ray origin (the eye, the same for every
+// pixel) folded in once per frame; d is a unit vector.
+struct BoundingSphere {
+  Vec3 oc = Vec3::Zero();  // origin - centre
+  double cc = 0;           // |oc|^2 - radius^2
+  BoundingSphere() = default;
+  BoundingSphere(const Vec3& o, const Vec3& c, double radius) : oc(o - c), cc(oc.squaredNorm() - radius * radius) {}
+  bool interval(const Vec3& d, double& t0, double& t1) const {
+    const double b = d.dot(oc);
+    const double disc = b * b - cc;
+    if (disc < 0) return false;
+    const double s = std::sqrt(disc);
+    t0 = -b - s;
+    t1 = -b + s;
+    return t1 > 0;
+  }
+};
 
 struct Cylinder {  // vertical, capped at the top, standing on its base
   Vec3 base;
@@ -47,10 +52,11 @@ struct Cylinder {  // vertical, capped at the top, standing on its base
   std::array<unsigned char, 3> rgb;
   Vec3 bs_centre;
   double bs_radius;
+  BoundingSphere bs{};
 
   void intersect(const Vec3& o, const Vec3& d, Hit& hit) const {
     double t0, t1;
-    if (!sphere_interval(o, d, bs_centre, bs_radius, t0, t1) || t0 >= hit.t) return;
+    if (!bs.interval(d, t0, t1) || t0 >= hit.t) return;
     const double ox = o.x() - base.x(), oy = o.y() - base.y();
     const double a = d.x() * d.x() + d.y() * d.y();
     const double top = base.z() + height;
@@ -85,6 +91,8 @@ struct Torus {
   Eigen::Matrix3d local_from_base;  // rows: u, w, axis
   double major, minor;
   std::array<unsigned char, 3> rgb;
+  BoundingSphere bs{};
+  Vec3 lo = Vec3::Zero();  // the eye in the torus frame
 
   double sdf(const Vec3& p) const {
     const double rho = std::sqrt(p.x() * p.x() + p.y() * p.y());
@@ -92,26 +100,67 @@ struct Torus {
     return std::sqrt(qx * qx + p.z() * p.z()) - minor;
   }
 
-  void intersect(const Vec3& o, const Vec3& d, Hit& hit) const {
+  void intersect(const Vec3& d, Hit& hit) const {
     double t0, t1;
-    if (!sphere_interval(o, d, centre, major + minor, t0, t1) || t0 >= hit.t) return;
-    // Sphere tracing in the torus frame: the signed distance never overshoots the surface.
-    const Vec3 lo = local_from_base * (o - centre);
+    if (!bs.interval(d, t0, t1) || t0 >= hit.t) return;
     const Vec3 ld = local_from_base * d;
-    double t = std::max(t0, 0.0);
-    const double t_end = std::min(t1, hit.t);
-    for (int i = 0; i < 400 && t <= t_end; ++i) {
-      const Vec3 p = lo + t * ld;
-      const double dist = sdf(p);
-      if (dist < 1e-7) {
-        const double rho = std::max(std::sqrt(p.x() * p.x() + p.y() * p.y()), 1e-12);
-        const Vec3 on_circle(major * p.x() / rho, major * p.y() / rho, 0.0);
-        hit.t = t;
-        hit.normal = local_from_base.transpose() * (p - on_circle).normalized();
-        hit.rgb = rgb;
-        return;
+    // The tube lies in the slab |z| <= minor of the torus frame: clip the ray to it, so the sphere
+    // tracing starts on the slab (on or outside the tube) instead of on the bounding sphere.
+    if (std::abs(ld.z()) > 1e-12) {
+      double s0 = (-minor - lo.z()) / ld.z(), s1 = (minor - lo.z()) / ld.z();
+      if (s0 > s1) std::swap(s0, s1);
+      t0 = std::max(t0, s0);
+      t1 = std::min(t1, s1);
+    } else if (std::abs(lo.z()) > minor) {
+      return;
+    }
+    t0 = std::max(t0, 0.0);
+    t1 = std::min(t1, hit.t);
+    if (t0 > t1) return;
+    // The tube also lies in the shell (major - minor) <= rho <= (major + minor) around the axis;
+    // rho^2 is quadratic in t, so the part of [t0, t1] in the shell is at most two segments.
+    // Sphere trace only there (the hole and the outside hold no surface).
+    const double qa = ld.x() * ld.x() + ld.y() * ld.y();
+    const double qb = 2 * (lo.x() * ld.x() + lo.y() * ld.y());
+    const double qc = lo.x() * lo.x() + lo.y() * lo.y();
+    const double outer = major + minor, inner = major - minor;
+    std::array<double, 4> seg{t0, t1, kInf, -kInf};  // [seg[0], seg[1]] then [seg[2], seg[3]]
+    if (qa < 1e-14) {  // along the axis: rho is constant
+      if (qc > outer * outer || (inner > 0 && qc < inner * inner)) return;
+    } else {
+      const double disc_o = qb * qb - 4 * qa * (qc - outer * outer);
+      if (disc_o < 0) return;
+      const double so = std::sqrt(disc_o);
+      seg[0] = std::max(seg[0], (-qb - so) / (2 * qa));
+      seg[1] = std::min(seg[1], (-qb + so) / (2 * qa));
+      if (seg[0] > seg[1]) return;
+      const double disc_i = inner > 0 ? qb * qb - 4 * qa * (qc - inner * inner) : -1.0;
+      if (disc_i > 0) {
+        const double si = std::sqrt(disc_i);
+        const double h0 = (-qb - si) / (2 * qa), h1 = (-qb + si) / (2 * qa);  // inside the hole
+        seg[2] = std::max(seg[0], h1);
+        seg[3] = seg[1];
+        seg[1] = std::min(seg[1], h0);
       }
-      t += dist;
+    }
+    // Sphere tracing in the torus frame: the signed distance never overshoots the surface.
+    int steps = 0;
+    for (int s = 0; s < 4; s += 2) {
+      double t = seg[s];
+      const double t_end = seg[s + 1];
+      for (; steps < 400 && t <= t_end; ++steps) {
+        const Vec3 p = lo + t * ld;
+        const double dist = sdf(p);
+        if (dist < 1e-7) {
+          const double rho = std::max(std::sqrt(p.x() * p.x() + p.y() * p.y()), 1e-12);
+          const Vec3 on_circle(major * p.x() / rho, major * p.y() / rho, 0.0);
+          hit.t = t;
+          hit.normal = local_from_base.transpose() * (p - on_circle).normalized();
+          hit.rgb = rgb;
+          return;
+        }
+        t += dist;
+      }
     }
   }
 };
@@ -119,11 +168,12 @@ struct Torus {
 struct OrientedBox {
   Box box;
   double bs_radius;
+  BoundingSphere bs{};
+  Vec3 lo = Vec3::Zero();  // the eye in the box frame
 
-  void intersect(const Vec3& o, const Vec3& d, Hit& hit) const {
+  void intersect(const Vec3& d, Hit& hit) const {
     double t0, t1;
-    if (!sphere_interval(o, d, box.centre, bs_radius, t0, t1) || t0 >= hit.t) return;
-    const Vec3 lo = box.axes.transpose() * (o - box.centre);
+    if (!bs.interval(d, t0, t1) || t0 >= hit.t) return;
     const Vec3 ld = box.axes.transpose() * d;
     double tmin = -kInf, tmax = kInf;
     int axis = -1;
@@ -186,9 +236,102 @@ Rect screen_rect(const scene::CameraModel& cam, const Vec3& c, double radius) {
   return r;
 }
 
+// Pixel rectangle that holds the image of an oriented box (centre, unit axes as columns, half
+// extents): the projected corners, as screen_rect; the whole image when a corner is near or
+// behind the camera. Tighter than the bounding sphere's rectangle for flat or long objects.
+Rect box_screen_rect(const scene::CameraModel& cam, const Vec3& c, const Eigen::Matrix3d& axes, const Vec3& half) {
+  Rect r{cam.width, -1, cam.height, -1};
+  const Eigen::Isometry3d cam_from_base = cam.base_from_camera.inverse();
+  for (int k = 0; k < 8; ++k) {
+    const Vec3 corner = c + axes * Vec3(k & 1 ? half.x() : -half.x(), k & 2 ? half.y() : -half.y(),
+                                        k & 4 ? half.z() : -half.z());
+    const Vec3 p = cam_from_base * corner;
+    if (p.z() < 1e-3) return Rect{0, cam.width - 1, 0, cam.height - 1};
+    const double u = cam.fx * p.x() / p.z() + cam.cx, v = cam.fy * p.y() / p.z() + cam.cy;
+    r.u0 = std::min(r.u0, static_cast<int>(std::floor(std::max(u, -1.0))) - 1);
+    r.u1 = std::max(r.u1, static_cast<int>(std::ceil(std::min(u, cam.width + 1.0))) + 1);
+    r.v0 = std::min(r.v0, static_cast<int>(std::floor(std::max(v, -1.0))) - 1);
+    r.v1 = std::max(r.v1, static_cast<int>(std::ceil(std::min(v, cam.height + 1.0))) + 1);
+  }
+  return r;
+}
+
+Rect intersection(const Rect& a, const Rect& b) {
+  return Rect{std::max(a.u0, b.u0), std::min(a.u1, b.u1), std::max(a.v0, b.v0), std::min(a.v1, b.v1)};
+}
+
 unsigned char to_byte(double v) {
   return static_cast<unsigned char>(std::clamp(v, 0.0, 255.0) + 0.5);  // round half up
 }
+
+// std::round for the depth in millimetres without the library call. For 1 <= x < 2^52, x + 0.5 is
+// exact, or (at a binade change, x >= 2^k - 0.5 with 2^k an integer) rounds where x is past the
+// half already; truncating it then gives round half away from zero, as std::round does. (Below 1
+// it is not so: 0.5 - 2^-54 + 0.5 rounds to 1.)
+double round_positive(double x) {
+  if (x >= 1.0 && x < 0x1.0p52) return static_cast<double>(static_cast<int64_t>(x + 0.5));
+  return std::round(x);
+}
+
+// Standard normals by the ziggurat method (Marsaglia, Tsang 2000, 256 layers; exact distribution,
+// no rejection bias): one 64-bit draw gives the layer (8 bits), the sign (1 bit) and a 53-bit
+// uniform; about 99 % of draws are accepted by one multiply and compare, the rest go to the wedge
+// or tail test with further draws from a generator seeded by the first draw.
+class Ziggurat {
+ public:
+  static constexpr int kLayers = 256;
+  static constexpr double kR = 3.6541528853610088;      // start of the tail
+  static constexpr double kV = 4.92867323399e-3;        // area of each layer (unnormalised density)
+
+  static const Ziggurat& get() {
+    static const Ziggurat z;
+    return z;
+  }
+
+  [[gnu::always_inline]] double normal(uint64_t r) const noexcept {
+    const int layer = static_cast<int>(r & 0xff);
+    const double x = static_cast<double>(r >> 11) * 0x1.0p-53 * x_[layer];
+    if (x < x_[layer + 1]) return r & 0x100 ? -x : x;
+    return slow(r);
+  }
+
+  const std::array<double, kLayers + 1>& x() const noexcept { return x_; }
+  const std::array<double, kLayers + 1>& f() const noexcept { return f_; }
+
+ private:
+  Ziggurat() {
+    x_[0] = kV / std::exp(-0.5 * kR * kR);
+    x_[1] = kR;
+    for (int i = 1; i < kLayers - 1; ++i)
+      x_[i + 1] = std::sqrt(-2.0 * std::log(kV / x_[i] + std::exp(-0.5 * x_[i] * x_[i])));
+    x_[kLayers] = 0.0;
+    for (int i = 0; i <= kLayers; ++i) f_[i] = std::exp(-0.5 * x_[i] * x_[i]);
+  }
+
+  [[gnu::noinline]] double slow(uint64_t r) const noexcept {
+    PixelRng more(r, 0x5EEDull);
+    for (;;) {
+      const int layer = static_cast<int>(r & 0xff);
+      const bool negative = (r & 0x100) != 0;
+      const double x = static_cast<double>(r >> 11) * 0x1.0p-53 * x_[layer];
+      if (x < x_[layer + 1]) return negative ? -x : x;
+      if (layer == 0) {  // the tail beyond kR (Marsaglia 1964)
+        double a, b;
+        do {
+          a = -std::log(1.0 - more.uniform()) / kR;
+          b = -std::log(1.0 - more.uniform());
+        } while (b + b < a * a);
+        return negative ? -(kR + a) : kR + a;
+      }
+      // The wedge between the layer's rectangle and the curve.
+      const double y = f_[layer] + more.uniform() * (f_[layer + 1] - f_[layer]);
+      if (y < std::exp(-0.5 * x * x)) return negative ? -x : x;
+      r = more.next();
+    }
+  }
+
+  std::array<double, kLayers + 1> x_{}, f_{};
+};
 
 }  // namespace
 
@@ -222,28 +365,97 @@ Frame render(const SimScene& scene, const RenderOptions& opt) {
     for (const auto& b : gripper_boxes(*scene.gripper)) boxes.push_back({b, b.half.norm() + 1e-6});
   for (const auto& b : scene.extras) boxes.push_back({b, b.half.norm() + 1e-6});
 
-  std::vector<Rect> peg_rects, ring_rects, box_rects;
-  for (const auto& p : pegs) peg_rects.push_back(screen_rect(cam, p.bs_centre, p.bs_radius));
-  for (const auto& r : rings) ring_rects.push_back(screen_rect(cam, r.centre, r.major + r.minor));
-  for (const auto& b : boxes) box_rects.push_back(screen_rect(cam, b.box.centre, b.bs_radius));
-  const Eigen::Matrix3d rot = cam.base_from_camera.linear();
   const Vec3 eye = cam.base_from_camera.translation();
+  for (auto& p : pegs) p.bs = BoundingSphere(eye, p.bs_centre, p.bs_radius);
+  for (auto& r : rings) {
+    r.bs = BoundingSphere(eye, r.centre, r.major + r.minor);
+    r.lo = r.local_from_base * (eye - r.centre);
+  }
+  for (auto& b : boxes) {
+    b.bs = BoundingSphere(eye, b.box.centre, b.bs_radius);
+    b.lo = b.box.axes.transpose() * (eye - b.box.centre);
+  }
+  std::vector<Rect> peg_rects, ring_rects, box_rects;
+  // Each object's rectangle: its bounding sphere's and its bounding box's, whichever is tighter
+  // on each side (both hold the whole image of the object).
+  for (const auto& p : pegs)
+    peg_rects.push_back(intersection(
+        screen_rect(cam, p.bs_centre, p.bs_radius),
+        box_screen_rect(cam, p.bs_centre, Eigen::Matrix3d::Identity(),
+                        Vec3(p.radius + 1e-6, p.radius + 1e-6, p.height / 2 + 1e-6))));
+  for (const auto& r : rings)
+    ring_rects.push_back(intersection(
+        screen_rect(cam, r.centre, r.major + r.minor),
+        box_screen_rect(cam, r.centre, r.local_from_base.transpose(),
+                        Vec3(r.major + r.minor + 1e-6, r.major + r.minor + 1e-6, r.minor + 1e-6))));
+  for (const auto& b : boxes)
+    box_rects.push_back(intersection(screen_rect(cam, b.box.centre, b.bs_radius),
+                                     box_screen_rect(cam, b.box.centre, b.box.axes, b.box.half + Vec3::Constant(1e-6))));
+  const Eigen::Matrix3d rot = cam.base_from_camera.linear();
   const double table = scene.board.table_height;
   const double focal = 0.5 * (cam.fx + cam.fy);
-  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const double depth_sigma_per_z2 = opt.subpixel / (focal * opt.baseline);
+  const Ziggurat& zig = Ziggurat::get();
+  // Options and outputs in locals: the byte stores into the image may alias anything, which would
+  // make the compiler reload every option per pixel.
+  const double colour_noise = opt.colour_noise, missing_fraction = opt.missing_fraction;
+  const double min_range = opt.min_range;
+  const bool no_depth = opt.no_depth, depth_noise = opt.depth_noise, quantise = opt.quantise;
+  uint8_t* const rgb_out = frame.rgb.data();
+  float* const xyz_out = frame.xyz.data();
 
   const bool roi = opt.roi_u1 > opt.roi_u0 && opt.roi_v1 > opt.roi_v0;
   const int su = std::max(1, opt.stride);
-  const int u_begin = roi ? std::clamp(opt.roi_u0, 0, cam.width) : 0, u_end = roi ? std::clamp(opt.roi_u1, 0, cam.width) : cam.width;
-  const int v_begin = roi ? std::clamp(opt.roi_v0, 0, cam.height) : 0, v_end = roi ? std::clamp(opt.roi_v1, 0, cam.height) : cam.height;
-  for (int v = v_begin; v < v_end; ++v) {
-    if (v % su != 0) continue;
-    for (int u = u_begin; u < u_end; ++u) {
-      if (u % su != 0) continue;
+  const auto first_on_grid = [su](int b) { return (b + su - 1) / su * su; };  // b >= 0
+  const int u_begin = first_on_grid(roi ? std::clamp(opt.roi_u0, 0, cam.width) : 0);
+  const int u_end = roi ? std::clamp(opt.roi_u1, 0, cam.width) : cam.width;
+  const int v_begin = first_on_grid(roi ? std::clamp(opt.roi_v0, 0, cam.height) : 0);
+  const int v_end = roi ? std::clamp(opt.roi_v1, 0, cam.height) : cam.height;
+
+  // Ray directions: d_cam = (a_u, b_v, 1) and rot * d_cam = a_u rot.col(0) + (b_v rot.col(1) +
+  // rot.col(2)); the column and row parts are made once per frame.
+  const std::size_t n_cols = u_end > u_begin ? static_cast<std::size_t>(u_end - u_begin) : 0;
+  std::vector<double> col_a(n_cols);
+  std::vector<Vec3> col_dir(n_cols);
+  for (int u = u_begin; u < u_end; u += su) {
+    const std::size_t c = static_cast<std::size_t>(u - u_begin);
+    col_a[c] = (u - cam.cx) / cam.fx;
+    col_dir[c] = col_a[c] * rot.col(0);
+  }
+  // The pixel streams: draw s of pixel i is splitmix64's output number 8 i + s from a start given
+  // by the seed, so every pixel has its own independent draws whatever the visiting order.
+  constexpr uint64_t kGolden = 0x9E3779B97F4A7C15ull;
+  const uint64_t stream_start = PixelRng::mix(opt.seed ^ 0xC0FFEE5EEDull);
+  enum Draw : uint64_t { kMissingDraw = 0, kDepthDraw = 1, kColourDraw = 2 };  // colour: 2, 3, 4
+
+  std::vector<const Cylinder*> row_pegs;
+  std::vector<const Torus*> row_rings;
+  std::vector<const OrientedBox*> row_boxes;
+  std::vector<const Rect*> row_peg_rects, row_ring_rects, row_box_rects;
+  for (int v = v_begin; v < v_end; v += su) {
+    const double b = (v - cam.cy) / cam.fy;
+    const double b2_1 = b * b + 1.0;
+    const Vec3 row_dir = b * rot.col(1) + rot.col(2);
+    // The primitives whose screen rectangle meets this row.
+    row_pegs.clear();
+    row_rings.clear();
+    row_boxes.clear();
+    row_peg_rects.clear();
+    row_ring_rects.clear();
+    row_box_rects.clear();
+    for (std::size_t k = 0; k < pegs.size(); ++k)
+      if (v >= peg_rects[k].v0 && v <= peg_rects[k].v1) row_pegs.push_back(&pegs[k]), row_peg_rects.push_back(&peg_rects[k]);
+    for (std::size_t k = 0; k < rings.size(); ++k)
+      if (v >= ring_rects[k].v0 && v <= ring_rects[k].v1) row_rings.push_back(&rings[k]), row_ring_rects.push_back(&ring_rects[k]);
+    for (std::size_t k = 0; k < boxes.size(); ++k)
+      if (v >= box_rects[k].v0 && v <= box_rects[k].v1) row_boxes.push_back(&boxes[k]), row_box_rects.push_back(&box_rects[k]);
+
+    for (int u = u_begin; u < u_end; u += su) {
       const std::size_t i = static_cast<std::size_t>(v) * cam.width + u;
-      const Vec3 d_cam((u - cam.cx) / cam.fx, (v - cam.cy) / cam.fy, 1.0);
-      const double d_norm = d_cam.norm();
-      const Vec3 d = rot * (d_cam / d_norm);
+      const std::size_t c = static_cast<std::size_t>(u - u_begin);
+      const double a = col_a[c];
+      const double d_norm = std::sqrt(a * a + b2_1);
+      const Vec3 d = (col_dir[c] + row_dir) / d_norm;
       Hit hit;
       if (d.z() < 0) {
         const double t = (table - eye.z()) / d.z();
@@ -253,31 +465,32 @@ Frame render(const SimScene& scene, const RenderOptions& opt) {
           hit.rgb = kTableRgb;
         }
       }
-      for (std::size_t k = 0; k < pegs.size(); ++k)
-        if (peg_rects[k].contains(u, v)) pegs[k].intersect(eye, d, hit);
-      for (std::size_t k = 0; k < rings.size(); ++k)
-        if (ring_rects[k].contains(u, v)) rings[k].intersect(eye, d, hit);
-      for (std::size_t k = 0; k < boxes.size(); ++k)
-        if (box_rects[k].contains(u, v)) boxes[k].intersect(eye, d, hit);
+      for (std::size_t k = 0; k < row_pegs.size(); ++k)
+        if (u >= row_peg_rects[k]->u0 && u <= row_peg_rects[k]->u1) row_pegs[k]->intersect(eye, d, hit);
+      for (std::size_t k = 0; k < row_rings.size(); ++k)
+        if (u >= row_ring_rects[k]->u0 && u <= row_ring_rects[k]->u1) row_rings[k]->intersect(d, hit);
+      for (std::size_t k = 0; k < row_boxes.size(); ++k)
+        if (u >= row_box_rects[k]->u0 && u <= row_box_rects[k]->u1) row_boxes[k]->intersect(d, hit);
+      if (!(hit.t < kInf)) continue;  // nothing hit: no depth, black, no draws needed
 
-      PixelRng rng(opt.seed, i);
-      const double u_missing = rng.uniform();
-      double n_depth, n_r, n_g, n_b;
-      rng.normal_pair(n_depth, n_r);
-      rng.normal_pair(n_g, n_b);
-      const double n_rgb[3] = {n_r, n_g, n_b};
-      if (hit.t < kInf) {
-        const double shade = 0.35 + 0.65 * std::max(0.0, -hit.normal.dot(d));
-        for (int k = 0; k < 3; ++k) {
-          const double noise = opt.colour_noise * n_rgb[k];
-          frame.rgb[3 * i + k] = to_byte(hit.rgb[k] * shade + noise);
-        }
-        double z = hit.t / d_norm;  // depth along the optical axis
-        if (opt.depth_noise) z += z * z * opt.subpixel / (focal * opt.baseline) * n_depth;
-        if (opt.quantise) z = std::round(z * 1000.0) / 1000.0;
-        const bool missing = opt.no_depth || u_missing < opt.missing_fraction || z < opt.min_range;
-        for (int k = 0; k < 3; ++k) frame.xyz[3 * i + k] = missing ? nan : static_cast<float>(d_cam[k] * z);
+      const uint64_t pixel_stream = stream_start + 8 * static_cast<uint64_t>(i) * kGolden;
+      const auto draw = [pixel_stream](uint64_t s) { return PixelRng::mix(pixel_stream + s * kGolden); };
+      const double shade = 0.35 + 0.65 * std::max(0.0, -hit.normal.dot(d));
+      for (int k = 0; k < 3; ++k) {
+        const double noise = colour_noise != 0.0 ? colour_noise * zig.normal(draw(kColourDraw + k)) : 0.0;
+        rgb_out[3 * i + k] = to_byte(hit.rgb[k] * shade + noise);
       }
+      if (no_depth) continue;
+      if (missing_fraction > 0.0 && static_cast<double>(draw(kMissingDraw) >> 11) * 0x1.0p-53 < missing_fraction)
+        continue;
+      double z = hit.t / d_norm;  // depth along the optical axis
+      if (depth_noise) z += z * z * depth_sigma_per_z2 * zig.normal(draw(kDepthDraw));
+      if (quantise) z = round_positive(z * 1000.0) / 1000.0;
+      if (z < min_range) continue;
+      float* q = xyz_out + 3 * i;
+      q[0] = static_cast<float>(a * z);
+      q[1] = static_cast<float>(b * z);
+      q[2] = static_cast<float>(z);
     }
   }
   return frame;
