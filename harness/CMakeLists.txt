@@ -43,4 +43,5 @@ if(TARGET surgauto_knowledge AND TARGET surgauto_robot AND TARGET surgauto_camer
   target_sources(surgauto_harness_lib PRIVATE src/scenario.cpp src/session.cpp src/replay.cpp src/simulation.cpp src/report.cpp src/cmd_loop.cpp)
   target_link_libraries(surgauto_harness_lib PUBLIC yaml-cpp PkgConfig::ZSTD nlohmann_json::nlohmann_json)
   target_compile_definitions(surgauto_harness_lib PUBLIC SURGAUTO_HAVE_LOOP=1)
+  add_subdirectory(examples)
 endif()

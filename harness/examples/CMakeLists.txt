@@ -1,0 +1,28 @@
+# "Linking into a real controller": the core inside a libfranka-shaped 1 kHz callback and behind a
+# ros2_control-shaped update(time, period), fed by the simulated arm, IK and camera
+# (docs/examples.md). Neither libfranka nor ROS is needed: their types are plain stand-ins.
+find_package(Threads REQUIRED)
+
+add_library(surgauto_examples_sim STATIC sim_plant.cpp)
+target_include_directories(surgauto_examples_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(surgauto_examples_sim PUBLIC surgauto_harness_lib PRIVATE surgauto_warnings)
+
+foreach(example libfranka_shaped ros2_control_shaped)
+  string(REPLACE "_shaped" "" short ${example})
+  add_executable(surgauto_example_${short} ${example}.cpp)
+  target_link_libraries(surgauto_example_${short} PRIVATE surgauto_examples_sim Threads::Threads surgauto_warnings)
+  target_compile_definitions(surgauto_example_${short} PRIVATE SURGAUTO_FIXTURES_DIR="${PROJECT_SOURCE_DIR}/fixtures")
+endforeach()
+
+if(SURGAUTO_BUILD_TESTS)
+  enable_testing()
+  # Smoke runs: a few simulated seconds each, exit 0 (no safe stop, no abort).
+  add_test(NAME examples.libfranka_shaped.smoke COMMAND surgauto_example_libfranka --seconds 3)
+  add_test(NAME examples.ros2_control_shaped.smoke COMMAND surgauto_example_ros2_control --seconds 3)
+  # The loop must reject a non-finite command and abort the motion (exit 2, and say so).
+  add_test(NAME examples.libfranka_shaped.rejects_nan COMMAND surgauto_example_libfranka --seconds 1 --inject-nan-at 200)
+  set_tests_properties(examples.libfranka_shaped.rejects_nan PROPERTIES
+    PASS_REGULAR_EXPRESSION "aborted: non-finite command at tick 200")
+  set_tests_properties(examples.libfranka_shaped.smoke examples.ros2_control_shaped.smoke
+    examples.libfranka_shaped.rejects_nan PROPERTIES TIMEOUT 120 LABELS examples)
+endif()

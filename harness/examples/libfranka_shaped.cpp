@@ -1,0 +1,381 @@
+// The surgauto core inside a libfranka-shaped 1 kHz control callback (docs/examples.md).
+//
+// libfranka's shape: franka::Robot::control(callback) calls
+//     franka::CartesianPose callback(const franka::RobotState& state, franka::Duration period)
+// once per millisecond on its own real-time thread; `period` is the time since the previous call
+// in whole milliseconds (0 on the first call, 2 or more after a missed cycle); the library rejects
+// any non-finite command and aborts the motion; returning a command marked motion_finished ends it.
+//
+// This file has three parts:
+//   1. stand-ins for the libfranka types (so that neither libfranka nor a robot is needed);
+//   2. CoreCallback: THE PART TO PASTE into a real controller -- the core inside the callback;
+//   3. the loop owner: a real-time-style thread (absolute 1 ms deadlines with clock_nanosleep,
+//      SCHED_FIFO and mlockall when permitted) playing the robot with the simulated arm and IK,
+//      and a camera thread that hands percepts over lock-free (a triple buffer).
+//
+// Usage: surgauto_example_libfranka [--seconds S] [--scenario FILE] [--fixtures DIR]
+//                                   [--inject-nan-at TICK]
+// Exit: 0 the task done with every ring on its peg (or, with --seconds, the time ran out with
+// no safe stop); 1 a safe stop, a failed task or the time limit; 2 the motion was aborted (a
+// non-finite command); 3 bad arguments or set-up.
+#include <pthread.h>
+#include <sched.h>
+#include <sys/mman.h>
+
+#include <array>
+#include <atomic>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <exception>
+#include <string>
+#include <thread>
+
+#include "rt_stats.hpp"
+#include "sim_plant.hpp"
+#include "surgauto/core/controller.hpp"
+#include "triple_buffer.hpp"
+
+namespace franka_shaped {
+
+// ---- 1. Stand-ins for franka::Duration, franka::RobotState, franka::CartesianPose -------------
+
+/// Elapsed time in whole milliseconds (franka::Duration).
+class Duration {
+ public:
+  constexpr explicit Duration(uint64_t ms = 0) noexcept : ms_(ms) {}
+  constexpr uint64_t toMSec() const noexcept { return ms_; }
+  constexpr double toSec() const noexcept { return static_cast<double>(ms_) * 1e-3; }
+
+ private:
+  uint64_t ms_;
+};
+
+/// The measured state (the fields of franka::RobotState this controller reads). O_T_EE is the
+/// end-effector pose in the base frame, a 4x4 matrix in column-major order, as in libfranka. The
+/// gripper is a separate device in libfranka (franka::Gripper); its width is included here.
+struct RobotState {
+  std::array<double, 7> q{};
+  std::array<double, 7> dq{};
+  std::array<double, 16> O_T_EE{};
+  double gripper_width = 0.0;
+  bool gripper_grasped = false;
+};
+
+enum class GripperCommand : int8_t { kNone = 0, kOpen = 1, kGrasp = 2 };
+
+/// The command (franka::CartesianPose plus the gripper request, which a real controller forwards
+/// to the non-real-time franka::Gripper thread).
+struct Command {
+  std::array<double, 16> O_T_EE{};
+  GripperCommand gripper = GripperCommand::kNone;
+  double gripper_width = 0.08;
+  bool motion_finished = false;  ///< franka::MotionFinished(command)
+};
+
+inline bool is_finite(const Command& c) noexcept {
+  for (double v : c.O_T_EE)
+    if (!std::isfinite(v)) return false;
+  return std::isfinite(c.gripper_width);
+}
+
+}  // namespace franka_shaped
+
+namespace {
+
+using namespace surgauto;
+using examples::LatencySamples;
+using examples::TripleBuffer;
+
+// ---- 2. The part to paste: the core inside the callback ---------------------------------------
+
+/// The user's controller. Construct (and so configure the core) before Robot::control(); the
+/// call operator is the callback. Everything it touches is allocated here.
+class CoreCallback {
+ public:
+  /// Set-up (allocates): configures the core; percepts come from another thread through `percepts`.
+  CoreCallback(const core::ControllerConfig& config, TripleBuffer<core::Percept>& percepts, int64_t tick_limit,
+               std::size_t samples)
+      : percepts_(percepts), tick_limit_(tick_limit), step_ns_(samples) {
+    configured_ = controller_.configure(config);
+  }
+  core::Status configured() const noexcept { return configured_; }
+
+  /// The 1 kHz callback. Real-time safe: no allocation, no lock, no I/O, no throw. The core reads
+  /// no clock: time is the sum of the whole milliseconds libfranka passes in.
+  franka_shaped::Command operator()(const franka_shaped::RobotState& state, franka_shaped::Duration period) noexcept {
+    tick_ += static_cast<int64_t>(period.toMSec());
+    in_.tick = tick_;
+    in_.robot.time_ms = tick_;
+    in_.robot.q = state.q;
+    in_.robot.dq = state.dq;
+    in_.robot.tcp_position = core::Vec3(state.O_T_EE[12], state.O_T_EE[13], state.O_T_EE[14]);
+    in_.robot.gripper_width = state.gripper_width;
+    in_.robot.gripper_grasped = state.gripper_grasped;
+    in_.percept = percepts_.read();  // the latest percept, wait-free (a copy: the core keeps none)
+
+    const int64_t t0 = examples::monotonic_ns();  // instrumentation of this example, not the core
+    const core::Status s = controller_.step(in_, out_);
+    step_ns_.record(examples::monotonic_ns() - t0);
+
+    franka_shaped::Command cmd;
+    // Tool z straight down, the fingers' closing axis (tool y) at the heading yaw.
+    const double c = std::cos(out_.yaw), sn = std::sin(out_.yaw);
+    cmd.O_T_EE = {-c, -sn, 0.0, 0.0,  // column 0 (column-major, as O_T_EE in libfranka)
+                  -sn, c, 0.0, 0.0,   // column 1
+                  0.0, 0.0, -1.0, 0.0,
+                  out_.setpoint.x(), out_.setpoint.y(), out_.setpoint.z(), 1.0};
+    cmd.gripper = out_.gripper == core::GripperAction::kClose  ? franka_shaped::GripperCommand::kGrasp
+                  : out_.gripper == core::GripperAction::kOpen ? franka_shaped::GripperCommand::kOpen
+                                                               : franka_shaped::GripperCommand::kNone;
+    cmd.gripper_width = out_.gripper_width;
+    const bool stopped = !core::is_ok(s) && s != core::Status::kStalePercept;  // a latched safe stop
+    cmd.motion_finished = s == core::Status::kTaskDone || stopped || (tick_limit_ > 0 && tick_ >= tick_limit_);
+    if (tick_ == inject_nan_at_) cmd.O_T_EE[12] = std::nan("");  // --inject-nan-at: the loop must abort
+    return cmd;
+  }
+
+  const core::ControllerOutput& output() const noexcept { return out_; }
+  const LatencySamples& step_samples() const noexcept { return step_ns_; }
+  void inject_nan_at(int64_t tick) noexcept { inject_nan_at_ = tick; }
+
+ private:
+  core::Controller controller_;
+  core::Status configured_ = core::Status::kNotConfigured;
+  TripleBuffer<core::Percept>& percepts_;
+  core::ControllerInput in_;
+  core::ControllerOutput out_;
+  int64_t tick_ = 0;
+  int64_t tick_limit_ = 0;
+  int64_t inject_nan_at_ = -1;
+  LatencySamples step_ns_;
+};
+
+// ---- 3. The loop owner (stands in for franka::Robot and the camera driver) --------------------
+
+constexpr int64_t kPeriodNs = 1000000;
+
+void add_ns(timespec& t, int64_t ns) {
+  t.tv_nsec += static_cast<long>(ns % 1000000000);
+  t.tv_sec += static_cast<time_t>(ns / 1000000000);
+  if (t.tv_nsec >= 1000000000) {
+    t.tv_nsec -= 1000000000;
+    ++t.tv_sec;
+  }
+}
+int64_t to_ns(const timespec& t) { return static_cast<int64_t>(t.tv_sec) * 1000000000 + t.tv_nsec; }
+
+franka_shaped::RobotState to_franka(const core::RobotState& s) {
+  franka_shaped::RobotState r;
+  r.q = s.q;
+  r.dq = s.dq;
+  const Eigen::Matrix3d R = s.tcp_orientation.toRotationMatrix();
+  for (int c = 0; c < 3; ++c)
+    for (int row = 0; row < 3; ++row) r.O_T_EE[static_cast<std::size_t>(c * 4 + row)] = R(row, c);
+  r.O_T_EE[12] = s.tcp_position.x();
+  r.O_T_EE[13] = s.tcp_position.y();
+  r.O_T_EE[14] = s.tcp_position.z();
+  r.O_T_EE[15] = 1.0;
+  r.gripper_width = s.gripper_width;
+  r.gripper_grasped = s.gripper_grasped;
+  return r;
+}
+
+struct LoopResult {
+  bool aborted = false;        ///< a non-finite command: the motion was aborted
+  int64_t cycles = 0, ticks = 0;
+  int64_t late = 0;     ///< commands ready more than one period after their deadline
+  int64_t skipped = 0;  ///< deadlines passed without a callback (the next period was longer)
+  LatencySamples wake_ns, callback_ns, cycle_ns, robot_ns;
+  explicit LoopResult(std::size_t n) : wake_ns(n), callback_ns(n), cycle_ns(n), robot_ns(n) {}
+};
+
+/// franka::Robot::control, in simulation: one call of the callback per 1 ms deadline; the
+/// robot (simulated arm and its Cartesian IK) follows each command.
+void control_loop(CoreCallback& callback, examples::SimPlant& plant, TripleBuffer<examples::SceneSnapshot>& scene,
+                  LoopResult& res) {
+  timespec deadline{};
+  clock_gettime(CLOCK_MONOTONIC, &deadline);
+  uint64_t period_ms = 0;
+  int64_t tick = 0;
+  for (;;) {
+    clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &deadline, nullptr);
+    const int64_t t_wake = examples::monotonic_ns();
+    res.wake_ns.record(t_wake - to_ns(deadline));
+    if (period_ms > 0) plant.step(static_cast<int64_t>(period_ms));  // the robot moved meanwhile
+    const franka_shaped::RobotState state = to_franka(plant.state());
+    const int64_t t0 = examples::monotonic_ns();
+    const franka_shaped::Command cmd = callback(state, franka_shaped::Duration(period_ms));
+    const int64_t t1 = examples::monotonic_ns();
+    res.callback_ns.record(t1 - t0);
+    res.cycle_ns.record(t1 - to_ns(deadline));
+    if (t1 - to_ns(deadline) > kPeriodNs) ++res.late;
+    ++res.cycles;
+    if (!franka_shaped::is_finite(cmd)) {  // libfranka: a non-finite command aborts the motion
+      res.aborted = true;
+      break;
+    }
+    const double yaw = std::atan2(cmd.O_T_EE[1], cmd.O_T_EE[5]);  // column 1 is (-sin, cos, 0)
+    plant.command(core::Vec3(cmd.O_T_EE[12], cmd.O_T_EE[13], cmd.O_T_EE[14]), yaw,
+                  cmd.gripper == franka_shaped::GripperCommand::kGrasp  ? core::GripperAction::kClose
+                  : cmd.gripper == franka_shaped::GripperCommand::kOpen ? core::GripperAction::kOpen
+                                                                        : core::GripperAction::kNone,
+                  cmd.gripper_width);
+    plant.snapshot(scene.back(), tick, callback.output().track_colour);
+    scene.publish();
+    res.robot_ns.record(examples::monotonic_ns() - t1);
+    if (cmd.motion_finished) break;
+    // Next deadline; a cycle that overran one or more deadlines skips them (period grows).
+    period_ms = 1;
+    add_ns(deadline, kPeriodNs);
+    const int64_t now = examples::monotonic_ns();
+    while (now > to_ns(deadline) + kPeriodNs / 2) {  // woke too late to serve that deadline
+      ++res.skipped;
+      ++period_ms;
+      add_ns(deadline, kPeriodNs);
+    }
+    tick += static_cast<int64_t>(period_ms);
+  }
+  res.ticks = tick;
+}
+
+/// The camera driver and perception: 30 frames per second of wall time, each rendered from the
+/// latest snapshot of the scene and handed to the callback through the triple buffer.
+void camera_loop(examples::SimCamera& camera, int camera_hz, TripleBuffer<examples::SceneSnapshot>& scene,
+                 TripleBuffer<core::Percept>& percepts, const std::atomic<bool>& stop, LatencySamples& frame_ns) {
+  timespec start{};
+  clock_gettime(CLOCK_MONOTONIC, &start);
+  for (int64_t k = 0; !stop.load(std::memory_order_relaxed); ++k) {
+    timespec due = start;
+    add_ns(due, k * 1000000000 / camera_hz);
+    clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &due, nullptr);
+    const examples::SceneSnapshot& s = scene.read();
+    const int64_t t0 = examples::monotonic_ns();
+    if (camera.frame(s, k, percepts.back())) {
+      percepts.publish();
+      frame_ns.record(examples::monotonic_ns() - t0);
+    }
+  }
+}
+
+/// The loop owner decides scheduling, not the core: SCHED_FIFO for the control thread when
+/// permitted, else a note and carry on at normal priority.
+void try_realtime_priority(const char* who) {
+  sched_param sp{};
+  sp.sched_priority = 80;
+  const int rc = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
+  if (rc != 0)
+    std::printf("note: %s: SCHED_FIFO not permitted (%s); running at normal priority\n", who, std::strerror(rc));
+  else
+    std::printf("%s: SCHED_FIFO priority 80\n", who);
+}
+
+int usage(const char* msg) {
+  std::fprintf(stderr, "surgauto_example_libfranka: %s\n", msg);
+  std::fprintf(stderr, "usage: surgauto_example_libfranka [--seconds S] [--scenario FILE] [--fixtures DIR] [--inject-nan-at TICK]\n");
+  return 3;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  double seconds = 0;  // 0: to the end of the task (or the scenario's time limit)
+  std::string scenario_path = std::string(SURGAUTO_FIXTURES_DIR) + "/scenarios/paper.yaml";
+  std::string fixtures = SURGAUTO_FIXTURES_DIR;
+  int64_t inject_nan_at = -1;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (i + 1 >= argc) return usage(("missing value after " + a).c_str());
+    char* end = nullptr;
+    if (a == "--seconds") {
+      seconds = std::strtod(argv[++i], &end);
+      if (*end != '\0' || !(seconds >= 0)) return usage("--seconds expects a number >= 0");
+    } else if (a == "--scenario") {
+      scenario_path = argv[++i];
+    } else if (a == "--fixtures") {
+      fixtures = argv[++i];
+    } else if (a == "--inject-nan-at") {
+      inject_nan_at = std::strtoll(argv[++i], &end, 10);
+      if (*end != '\0' || inject_nan_at < 0) return usage("--inject-nan-at expects a tick >= 0");
+    } else {
+      return usage(("unknown option " + a).c_str());
+    }
+  }
+
+  try {
+    // --- set-up: everything that allocates happens here, before the loop ------------------------
+    examples::TaskSetup task = examples::load_task(fixtures, scenario_path);
+    const int64_t limit_ms = seconds > 0 ? static_cast<int64_t>(std::llround(seconds * 1000.0))
+                                         : static_cast<int64_t>(std::llround(task.scenario.time_limit * 1000.0));
+    const std::size_t n = static_cast<std::size_t>(limit_ms) + 16;
+    examples::SimPlant plant(task.scenario, task.config.start_position);
+    examples::SimCamera camera(task.scenario);
+    TripleBuffer<core::Percept> percepts;
+    TripleBuffer<examples::SceneSnapshot> scene;
+    CoreCallback callback(task.config, percepts, limit_ms, n);
+    if (callback.configured() != core::Status::kOk) {
+      std::fprintf(stderr, "surgauto_example_libfranka: controller configuration rejected: %s\n",
+                   core::status_name(callback.configured()));
+      return 3;
+    }
+    callback.inject_nan_at(inject_nan_at);
+    plant.snapshot(scene.back(), 0, core::kColourNone);
+    scene.publish();
+
+    if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
+      std::printf("note: mlockall not permitted (%s); pages may fault in the loop\n", std::strerror(errno));
+    std::printf("libfranka-shaped loop: %s, 1 kHz, up to %.1f s\n", task.scenario.name.c_str(), limit_ms / 1000.0);
+
+    LoopResult res(n);
+    LatencySamples frame_ns(static_cast<std::size_t>(limit_ms / 1000 + 2) * static_cast<std::size_t>(task.scenario.camera_hz));
+    std::atomic<bool> stop{false};
+    std::thread cam([&] { camera_loop(camera, task.scenario.camera_hz, scene, percepts, stop, frame_ns); });
+    std::thread rt([&] {
+      try_realtime_priority("control thread");
+      control_loop(callback, plant, scene, res);
+    });
+    rt.join();
+    stop.store(true);
+    cam.join();
+
+    // --- after the loop: report ---------------------------------------------------------------
+    const core::ControllerOutput& out = callback.output();
+    std::printf("ran %lld ms in %lld cycles; deadline misses: %lld commands late (> 1 ms after their deadline), %lld deadlines skipped;\n  final status %s, action %s; rings on their pegs %d of %d; "
+                "IK calls %lld, IK failures %d\n",
+                static_cast<long long>(res.ticks), static_cast<long long>(res.cycles), static_cast<long long>(res.late), static_cast<long long>(res.skipped),
+                core::status_name(out.status), core::action_name(out.action), plant.rings_on_pegs(), plant.ring_count(),
+                static_cast<long long>(plant.ik_calls()), plant.ik_failures());
+    std::printf("latency (microseconds):\n");
+    res.wake_ns.print("wake-up after deadline");
+    res.callback_ns.print("callback (state -> command)");
+    callback.step_samples().print("core step");
+    res.cycle_ns.print("deadline -> command ready");
+    res.robot_ns.print("robot: IK + arm (simulated)");
+    frame_ns.print("camera frame (other thread)");
+    if (res.aborted) {
+      std::printf("aborted: non-finite command at tick %lld: the motion was stopped\n", static_cast<long long>(res.ticks));
+      return 2;
+    }
+    if (out.status == core::Status::kTaskDone) {
+      const bool ok = plant.rings_on_pegs() == plant.ring_count();
+      std::printf(ok ? "task done: every ring on its peg\n" : "task declared done, but not every ring is on its peg\n");
+      return ok ? 0 : 1;
+    }
+    const bool stopped = !core::is_ok(out.status) && out.status != core::Status::kStalePercept;
+    if (stopped) {
+      std::printf("safe stop: %s\n", core::status_name(out.status));
+      return 1;
+    }
+    if (seconds > 0) {
+      std::printf("time up after %.1f s, no safe stop\n", seconds);
+      return 0;
+    }
+    std::printf("time limit reached before the task was done\n");
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "surgauto_example_libfranka: %s\n", e.what());
+    return 3;
+  }
+}

@@ -1,0 +1,167 @@
+// The core's tick, Controller::step, fed the inputs of a whole recorded session
+// (fixtures/sessions/paper.session.txt.zst: the paper's task, 3 rings, every tick at 1 kHz).
+//
+//   BM_SessionTick   -- every tick of the session timed on its own (manual time: the sum of the
+//                       step times); counters give the per-tick distribution over all iterations:
+//                       median, p99, p99.9 and max in ns, overall and for the ticks in the DMP phase.
+//   BM_DmpPhaseTick  -- the tick at 1 kHz in a steady DMP phase: the longest stretch of the session
+//                       in MotionPhase::kDmp stepped over and over (the core is reset and replayed
+//                       to the stretch's start, untimed, when the stretch runs out); one DMP
+//                       integration step every dmp_period_ms ticks, interpolation in between.
+// The per-tick timer (steady_clock, vDSO) costs about 20-30 ns per reading pair and is included.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "replay.hpp"
+#include "session.hpp"
+#include "surgauto/core/controller.hpp"
+
+namespace {
+
+using namespace surgauto;
+using Clock = std::chrono::steady_clock;
+
+struct Recorded {
+  core::ControllerConfig config;
+  std::vector<core::ControllerInput> inputs;
+  std::vector<core::MotionPhase> phase;  ///< per tick, from an untimed replay
+  core::Status final_status = core::Status::kNotConfigured;
+  std::size_t dmp_begin = 0, dmp_end = 0;  ///< the longest run of ticks in the DMP phase
+  std::string error;
+};
+
+const Recorded& recorded() {
+  static const Recorded r = [] {
+    Recorded x;
+    try {
+      const std::string path = std::string(SURGAUTO_FIXTURES_DIR) + "/sessions/paper.session.txt.zst";
+      const harness::Session s = harness::parse_session(harness::read_text(path), path);
+      x.config = harness::controller_config_from_session(s);
+      x.inputs.resize(s.ticks.size());
+      for (std::size_t i = 0; i < s.ticks.size(); ++i) {  // as harness::replay_session builds them
+        const harness::SessionTick& t = s.ticks[i];
+        core::ControllerInput& in = x.inputs[i];
+        in.tick = t.tick;
+        in.robot.time_ms = t.tick;
+        in.robot.tcp_position = t.tcp;
+        in.robot.gripper_width = t.gripper_width;
+        in.robot.gripper_grasped = t.grasped;
+        if (t.percept >= 0) in.percept = s.percepts[static_cast<std::size_t>(t.percept)];
+      }
+      core::Controller c;
+      if (c.configure(x.config) != core::Status::kOk) throw std::runtime_error("configuration rejected");
+      core::ControllerOutput o;
+      std::size_t run = 0;
+      for (std::size_t i = 0; i < x.inputs.size(); ++i) {
+        c.step(x.inputs[i], o);
+        x.phase.push_back(o.phase);
+        run = o.phase == core::MotionPhase::kDmp ? run + 1 : 0;
+        if (run > x.dmp_end - x.dmp_begin) {
+          x.dmp_begin = i + 1 - run;
+          x.dmp_end = i + 1;
+        }
+      }
+      x.final_status = o.status;
+    } catch (const std::exception& e) {
+      x.error = e.what();
+    }
+    return x;
+  }();
+  return r;
+}
+
+double percentile(const std::vector<int32_t>& sorted, double q) {
+  if (sorted.empty()) return 0;
+  const auto i = static_cast<std::size_t>(q * static_cast<double>(sorted.size() - 1) + 0.5);
+  return sorted[std::min(i, sorted.size() - 1)];
+}
+
+void distribution(benchmark::State& state, std::vector<int32_t>& v, const std::string& prefix) {
+  std::sort(v.begin(), v.end());
+  state.counters[prefix + "median_ns"] = percentile(v, 0.5);
+  state.counters[prefix + "p99_ns"] = percentile(v, 0.99);
+  state.counters[prefix + "p99.9_ns"] = percentile(v, 0.999);
+  state.counters[prefix + "max_ns"] = v.empty() ? 0 : v.back();
+}
+
+void BM_SessionTick(benchmark::State& state) {
+  const Recorded& r = recorded();
+  if (!r.error.empty()) {
+    state.SkipWithError(r.error.c_str());
+    return;
+  }
+  if (r.final_status != core::Status::kTaskDone) {
+    state.SkipWithError("the recorded session does not replay to kTaskDone");
+    return;
+  }
+  core::Controller c;
+  c.configure(r.config);
+  core::ControllerOutput o;
+  std::vector<int32_t> all, dmp;
+  all.reserve(r.inputs.size() * 16);
+  dmp.reserve(r.inputs.size() * 8);
+  std::vector<int32_t> ns(r.inputs.size());
+  for (auto _ : state) {
+    c.reset();
+    double total = 0;
+    for (std::size_t i = 0; i < r.inputs.size(); ++i) {
+      const auto t0 = Clock::now();
+      c.step(r.inputs[i], o);
+      const auto t1 = Clock::now();
+      ns[i] = static_cast<int32_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count());
+      total += std::chrono::duration<double>(t1 - t0).count();
+    }
+    benchmark::DoNotOptimize(o);
+    if (o.status != core::Status::kTaskDone) {
+      state.SkipWithError("reset() + replay did not reach kTaskDone");
+      return;
+    }
+    state.SetIterationTime(total);
+    all.insert(all.end(), ns.begin(), ns.end());
+    for (std::size_t i = 0; i < ns.size(); ++i)
+      if (r.phase[i] == core::MotionPhase::kDmp) dmp.push_back(ns[i]);
+  }
+  state.counters["ticks"] = static_cast<double>(r.inputs.size());
+  distribution(state, all, "");
+  distribution(state, dmp, "dmp_");
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations()) * static_cast<int64_t>(r.inputs.size()));
+}
+BENCHMARK(BM_SessionTick)->UseManualTime()->Unit(benchmark::kMillisecond);
+
+void BM_DmpPhaseTick(benchmark::State& state) {
+  const Recorded& r = recorded();
+  if (!r.error.empty() || r.dmp_end <= r.dmp_begin) {
+    state.SkipWithError(r.error.empty() ? "no DMP phase in the session" : r.error.c_str());
+    return;
+  }
+  core::Controller c;
+  c.configure(r.config);
+  core::ControllerOutput o;
+  auto rewind = [&] {
+    c.reset();
+    for (std::size_t i = 0; i < r.dmp_begin; ++i) c.step(r.inputs[i], o);
+  };
+  rewind();
+  std::size_t i = r.dmp_begin;
+  for (auto _ : state) {
+    if (i == r.dmp_end) {
+      state.PauseTiming();
+      rewind();
+      i = r.dmp_begin;
+      state.ResumeTiming();
+    }
+    c.step(r.inputs[i++], o);
+    benchmark::DoNotOptimize(o);
+  }
+  state.counters["stretch_ticks"] = static_cast<double>(r.dmp_end - r.dmp_begin);
+  state.counters["dmp_period_ms"] = r.config.dmp_period_ms;
+}
+BENCHMARK(BM_DmpPhaseTick)->Unit(benchmark::kNanosecond);
+
+}  // namespace
