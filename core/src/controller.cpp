@@ -139,7 +139,11 @@ Status Controller::ingest_percept(const ControllerInput& in) noexcept {
   return Status::kOk;
 }
 
-Vec3 Controller::grasp_goal(int ring) const noexcept { return ring_grasp_[ring]; }
+Vec3 Controller::grasp_goal(int ring) const noexcept {
+  Vec3 g = ring_grasp_[ring];
+  g.z() = std::fmax(g.z(), config_.table_height + config_.min_grasp_height);
+  return g;
+}
 
 void Controller::aim_fingers(int ring) noexcept {
   // The fingers close across the tube: the closing axis along the ring's radius at the grasp
@@ -156,9 +160,10 @@ void Controller::aim_fingers(int ring) noexcept {
 Vec3 Controller::carry_goal(int ring) const noexcept {
   // Centre the ring over its peg: keep the grasp point's offset from the ring centre, and lift
   // the ring's bottom release_clearance above the peg's top.
-  const Vec3 offset = ring_grasp_[ring] - ring_centre_[ring];
-  Vec3 g = peg_top_[ring] + Vec3(offset.x(), offset.y(), 0.0);
-  g.z() = peg_top_[ring].z() + config_.release_clearance + config_.ring_minor_radius + (ring_grasp_[ring].z() - ring_centre_[ring].z());
+  // The offset is the one seen before the fingers came close (they hide the ring); the fingers
+  // hold the tube at its centre height, so the ring's bottom is one tube radius below the TCP.
+  Vec3 g = peg_top_[ring] + Vec3(grasp_offset_.x(), grasp_offset_.y(), 0.0);
+  g.z() = peg_top_[ring].z() + config_.release_clearance + config_.ring_minor_radius;
   return g;
 }
 
@@ -191,8 +196,6 @@ void Controller::enter(TaskAction action, int8_t ring, const Vec3& from) noexcep
   target_ring_ = ring;
   if (pegs_calibrated_) {
     field_.set_action(static_cast<int>(action));
-    // While carrying, the target peg is where the ring goes: it does not repel.
-    if (action == TaskAction::kCarryAndLeave && ring >= 0) field_.set_enabled(ring, false);
   }
   Status s = Status::kOk;
   switch (action) {
@@ -206,6 +209,7 @@ void Controller::enter(TaskAction action, int8_t ring, const Vec3& from) noexcep
       const Vec3 g = grasp_goal(ring);
       if (!inside(g, config_.workspace_min, config_.workspace_max)) { s = Status::kOutOfWorkspace; break; }
       aim_fingers(ring);
+      grasp_offset_ = ring_grasp_[ring] - ring_centre_[ring];
       const double tau = config_.grasp_tau > 0 ? config_.grasp_tau : config_.grasp_dmp.mean_duration;
       descending_ = false;
       s = start_motion(&grasp_, from, g + Vec3(0, 0, config_.pregrasp_height), tau);
@@ -218,7 +222,11 @@ void Controller::enter(TaskAction action, int8_t ring, const Vec3& from) noexcep
       if (!inside(g, config_.workspace_min, config_.workspace_max)) { s = Status::kOutOfWorkspace; break; }
       const double tau = config_.carry_tau > 0 ? config_.carry_tau : config_.carry_dmp.mean_duration;
       corrections_ = 0;
-      s = start_motion(&carry_, from, g, tau);
+      descending_ = false;
+      release_goal_ = g;
+      // The DMP ends above the peg, clear of every potential (the target peg's too); the ring
+      // then goes straight down over its peg.
+      s = start_motion(&carry_, from, g + Vec3(0, 0, config_.prerelease_height), tau);
       break;
     }
     case TaskAction::kDrop:
@@ -276,6 +284,11 @@ void Controller::advance_motion(int64_t tick) noexcept {
       if (action_ == TaskAction::kMoveAndGrasp && !descending_ && target_ring_ >= 0) {
         descending_ = true;  // above the ring: now straight down onto the tube
         goal_ = grasp_goal(target_ring_);
+        break;
+      }
+      if (action_ == TaskAction::kCarryAndLeave && !descending_) {
+        descending_ = true;  // above the peg: now straight down to the release point
+        goal_ = release_goal_;
         break;
       }
       if (action_ == TaskAction::kMoveAndGrasp) {
@@ -424,6 +437,7 @@ Status Controller::step(const ControllerInput& in, ControllerOutput& out) noexce
       }
       goal_ = g;
       aim_fingers(target_ring_);
+      grasp_offset_ = ring_grasp_[target_ring_] - ring_centre_[target_ring_];
       if (phase_ == MotionPhase::kDmp) {
         active_->set_goal(g);
         dmp_done_ = active_->converged();
@@ -443,12 +457,18 @@ Status Controller::step(const ControllerInput& in, ControllerOutput& out) noexce
   if (!all_finite(setpoint_)) {
     setpoint_ = before;
     latched_ = Status::kInvalidInput;
-  } else if (!inside(setpoint_, config_.workspace_min, config_.workspace_max)) {
+  } else if (!inside(setpoint_, config_.workspace_min - Vec3(config_.setpoint_margin, config_.setpoint_margin, 0.0),
+                     config_.workspace_max + Vec3::Constant(config_.setpoint_margin))) {
     setpoint_ = before;
     latched_ = Status::kOutOfWorkspace;
-  } else if ((setpoint_ - before).norm() > config_.max_speed * 0.001) {
-    setpoint_ = before;
-    latched_ = Status::kVelocityLimit;
+  } else {
+    // The set-point moves at most max_speed: a faster DMP sample (a potential's push) is
+    // followed at that speed; falling more than max_lag behind the motion stops it.
+    const Vec3 d = setpoint_ - before;
+    const double max_step = config_.max_speed * 0.001;
+    if (d.norm() > max_step) setpoint_ = before + d * (max_step / d.norm());
+    const Vec3 wanted = phase_ == MotionPhase::kDmp ? dmp_next_ : goal_;
+    if (phase_ == MotionPhase::kDmp && (wanted - setpoint_).norm() > config_.max_lag) latched_ = Status::kVelocityLimit;
   }
   if (latched_ != Status::kOk) {
     hold(out, latched_);

@@ -26,6 +26,8 @@ std::string format_settings(const Settings& s) {
   io::append_double(out, s.peg_height);
   out += "\nring_minor_radius ";
   io::append_double(out, s.ring_minor);
+  out += "\ntable_height ";
+  io::append_double(out, s.table_height);
   out += "\n";
   return out;
 }
@@ -56,6 +58,8 @@ Settings parse_settings(const std::string& text) {
       num(s.peg_height);
     } else if (key == "ring_minor_radius") {
       num(s.ring_minor);
+    } else if (key == "table_height") {
+      num(s.table_height);
     } else {
       throw io::InputError("settings", 0, 0, "unknown setting '" + key + "'");
     }
@@ -70,6 +74,7 @@ core::ControllerConfig config_from_blobs(const std::string& grasp, const std::st
   c.carry_dmp = io::parse_dmp(carry, "CarryAndLeave.dmp.json").model;
   const auto k = knowledge::compile_rules(knowledge::read_ontology_text(ontology, "ontology.owx"));
   c.rules = k.table;
+  c.thresholds = k.thresholds;  // the fact thresholds come from the ontology's datatype restrictions
   const Settings s = parse_settings(settings_text);
   c.ring_count = s.ring_count;
   c.ring_colour = s.ring_colour;
@@ -79,6 +84,7 @@ core::ControllerConfig config_from_blobs(const std::string& grasp, const std::st
   c.workspace_max = s.ws_max;
   c.peg_height = s.peg_height;
   c.ring_minor_radius = s.ring_minor;
+  c.table_height = s.table_height;
   return c;
 }
 

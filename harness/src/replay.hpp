@@ -17,7 +17,7 @@ struct Settings {
   std::array<int8_t, core::kMaxRings> sequence{};
   int ring_count = 0;
   core::Vec3 start = core::Vec3::Zero(), ws_min = core::Vec3::Zero(), ws_max = core::Vec3::Zero();
-  double peg_height = 0.08, ring_minor = 0.006;
+  double peg_height = 0.08, ring_minor = 0.006, table_height = 0.0;
 };
 std::string format_settings(const Settings& s);
 Settings parse_settings(const std::string& text);

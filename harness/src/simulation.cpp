@@ -57,6 +57,7 @@ Settings settings_for(const LoopSetup& setup, const Scenario& sc) {
   s.ws_max = sc.board.workspace_max;
   s.peg_height = sc.board.pegs.empty() ? 0.08 : sc.board.pegs.front().height;
   s.ring_minor = sc.board.rings.front().minor_radius;
+  s.table_height = sc.board.table_height;
   return s;
 }
 

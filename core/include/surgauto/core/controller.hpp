@@ -68,7 +68,12 @@ struct ControllerConfig {
   Vec3 workspace_min{0.20, -0.40, -0.005};
   Vec3 workspace_max{0.80, 0.40, 0.50};
   int64_t max_percept_age_ms = 300;      ///< older than this: hold position (full perception runs at 5 Hz)
-  double max_speed = 1.0;                ///< m/s: faster set-points stop the motion
+  double max_speed = 0.5;                ///< m/s: the set-point never moves faster (rate limit)
+  double max_lag = 0.05;                 ///< m: a DMP this far ahead of the rate-limited set-point stops the motion
+  double setpoint_margin = 0.05;         ///< m: the set-point may leave the ring workspace by this much (not below it)
+  double table_height = 0.0;             ///< m: grasp points are kept at least min_grasp_height above it
+  double min_grasp_height = 0.0065;      ///< m: the fingers' tips stay clear of the table
+  double prerelease_height = 0.05;       ///< m: CarryAndLeave's DMP ends this far above the release point
 
   // The rings of the task: ring index i is the ring of colour ring_colour[i].
   int32_t ring_count = 3;
@@ -165,7 +170,9 @@ class Controller {
   int64_t settle_start_ = 0;
   int32_t corrections_ = 0;
   int64_t unseen_since_ = -1;  ///< tick since the rules want a ring perception has not found
-  bool descending_ = false;    ///< MoveAndGrasp: the DMP is done, going straight down to the grasp point
+  bool descending_ = false;    ///< the DMP is done, going straight down to the grasp or release point
+  Vec3 release_goal_ = Vec3::Zero();
+  Vec3 grasp_offset_ = Vec3::Zero();  ///< grasp point minus ring centre, seen from afar
   uint32_t clamped_mask_ = 0;
   Status latched_ = Status::kOk;  ///< a safe stop stays until reset()
   bool started_ = false;
