@@ -14,7 +14,7 @@
 //      and a camera thread that hands percepts over lock-free (a triple buffer).
 //
 // Usage: surgauto_example_libfranka [--seconds S] [--scenario FILE] [--fixtures DIR]
-//                                   [--inject-nan-at TICK]
+//                                   [--inject-nan-at TICK] [--ik-on-loop-thread]
 // Exit: 0 the task done with every ring on its peg (or, with --seconds, the time ran out with
 // no safe stop); 1 a safe stop, a failed task or the time limit; 2 the motion was aborted (a
 // non-finite command); 3 bad arguments or set-up.
@@ -194,8 +194,20 @@ struct LoopResult {
 
 /// franka::Robot::control, in simulation: one call of the callback per 1 ms deadline; the
 /// robot (simulated arm and its Cartesian IK) follows each command.
+/// With an IK thread (ik != nullptr) the loop only posts set-points and takes the latest joint
+/// answer, as a robot whose Cartesian interpolation runs beside its joint servo; without one the
+/// IK runs here, inside the 1 ms cycle.
+struct IkLink {
+  TripleBuffer<examples::SimPlant::IkJob> jobs;
+  TripleBuffer<examples::SimPlant::IkAnswer> answers;
+};
+
 void control_loop(CoreCallback& callback, examples::SimPlant& plant, TripleBuffer<examples::SceneSnapshot>& scene,
-                  LoopResult& res) {
+                  IkLink* ik, LoopResult& res) {
+  robot::Joints q_target = plant.start_q();
+  core::Vec3 last_setpoint = core::Vec3::Constant(-1e9);
+  double last_yaw = -1e9;
+  int64_t seq = 0;
   timespec deadline{};
   clock_gettime(CLOCK_MONOTONIC, &deadline);
   uint64_t period_ms = 0;
@@ -218,11 +230,24 @@ void control_loop(CoreCallback& callback, examples::SimPlant& plant, TripleBuffe
       break;
     }
     const double yaw = std::atan2(cmd.O_T_EE[1], cmd.O_T_EE[5]);  // column 1 is (-sin, cos, 0)
-    plant.command(core::Vec3(cmd.O_T_EE[12], cmd.O_T_EE[13], cmd.O_T_EE[14]), yaw,
-                  cmd.gripper == franka_shaped::GripperCommand::kGrasp  ? core::GripperAction::kClose
-                  : cmd.gripper == franka_shaped::GripperCommand::kOpen ? core::GripperAction::kOpen
-                                                                        : core::GripperAction::kNone,
-                  cmd.gripper_width);
+    const core::Vec3 setpoint(cmd.O_T_EE[12], cmd.O_T_EE[13], cmd.O_T_EE[14]);
+    const core::GripperAction gripper = cmd.gripper == franka_shaped::GripperCommand::kGrasp  ? core::GripperAction::kClose
+                                        : cmd.gripper == franka_shaped::GripperCommand::kOpen ? core::GripperAction::kOpen
+                                                                                              : core::GripperAction::kNone;
+    if (ik) {
+      if (!(setpoint.array() == last_setpoint.array()).all() || yaw != last_yaw) {
+        plant.ik_job(setpoint, yaw, ++seq, ik->jobs.back());
+        ik->jobs.publish();
+        last_setpoint = setpoint;
+        last_yaw = yaw;
+      }
+      bool fresh = false;
+      const examples::SimPlant::IkAnswer& a = ik->answers.read(&fresh);
+      if (fresh && a.solved) q_target = a.q;
+      plant.command_joints(q_target, gripper, cmd.gripper_width);
+    } else {
+      plant.command(setpoint, yaw, gripper, cmd.gripper_width);
+    }
     plant.snapshot(scene.back(), tick, callback.output().track_colour);
     scene.publish();
     res.robot_ns.record(examples::monotonic_ns() - t1);
@@ -239,6 +264,24 @@ void control_loop(CoreCallback& callback, examples::SimPlant& plant, TripleBuffe
     tick += static_cast<int64_t>(period_ms);
   }
   res.ticks = tick;
+}
+
+/// The robot's Cartesian-to-joint solver on its own thread: solves the newest set-point whenever
+/// one arrives (older ones are skipped), polling every 100 us.
+void ik_loop(examples::SimPlant& plant, IkLink& link, const std::atomic<bool>& stop, LatencySamples& ik_ns) {
+  const timespec pause{0, 100000};
+  while (!stop.load(std::memory_order_relaxed)) {
+    bool fresh = false;
+    const examples::SimPlant::IkJob& job = link.jobs.read(&fresh);
+    if (!fresh) {
+      clock_nanosleep(CLOCK_MONOTONIC, 0, &pause, nullptr);
+      continue;
+    }
+    const int64_t t0 = examples::monotonic_ns();
+    plant.solve(job, link.answers.back());
+    link.answers.publish();
+    ik_ns.record(examples::monotonic_ns() - t0);
+  }
 }
 
 /// The camera driver and perception: 30 frames per second of wall time, each rendered from the
@@ -274,7 +317,7 @@ void try_realtime_priority(const char* who) {
 
 int usage(const char* msg) {
   std::fprintf(stderr, "surgauto_example_libfranka: %s\n", msg);
-  std::fprintf(stderr, "usage: surgauto_example_libfranka [--seconds S] [--scenario FILE] [--fixtures DIR] [--inject-nan-at TICK]\n");
+  std::fprintf(stderr, "usage: surgauto_example_libfranka [--seconds S] [--scenario FILE] [--fixtures DIR] [--inject-nan-at TICK] [--ik-on-loop-thread]\n");
   return 3;
 }
 
@@ -285,8 +328,13 @@ int main(int argc, char** argv) {
   std::string scenario_path = std::string(SURGAUTO_FIXTURES_DIR) + "/scenarios/paper.yaml";
   std::string fixtures = SURGAUTO_FIXTURES_DIR;
   int64_t inject_nan_at = -1;
+  bool ik_on_loop = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
+    if (a == "--ik-on-loop-thread") {
+      ik_on_loop = true;
+      continue;
+    }
     if (i + 1 >= argc) return usage(("missing value after " + a).c_str());
     char* end = nullptr;
     if (a == "--seconds") {
@@ -321,6 +369,9 @@ int main(int argc, char** argv) {
       return 3;
     }
     callback.inject_nan_at(inject_nan_at);
+    IkLink ik_link;
+    if (!ik_on_loop) plant.enable_async_ik();
+    LatencySamples ik_ns(n);
     plant.snapshot(scene.back(), 0, core::kColourNone);
     scene.publish();
 
@@ -332,13 +383,18 @@ int main(int argc, char** argv) {
     LatencySamples frame_ns(static_cast<std::size_t>(limit_ms / 1000 + 2) * static_cast<std::size_t>(task.scenario.camera_hz));
     std::atomic<bool> stop{false};
     std::thread cam([&] { camera_loop(camera, task.scenario.camera_hz, scene, percepts, stop, frame_ns); });
+    std::atomic<bool> stop_ik{false};
+    std::thread ik_thread;
+    if (!ik_on_loop) ik_thread = std::thread([&] { ik_loop(plant, ik_link, stop_ik, ik_ns); });
     std::thread rt([&] {
       try_realtime_priority("control thread");
-      control_loop(callback, plant, scene, res);
+      control_loop(callback, plant, scene, ik_on_loop ? nullptr : &ik_link, res);
     });
     rt.join();
     stop.store(true);
+    stop_ik.store(true);
     cam.join();
+    if (ik_thread.joinable()) ik_thread.join();
 
     // --- after the loop: report ---------------------------------------------------------------
     const core::ControllerOutput& out = callback.output();
@@ -352,7 +408,8 @@ int main(int argc, char** argv) {
     res.callback_ns.print("callback (state -> command)");
     callback.step_samples().print("core step");
     res.cycle_ns.print("deadline -> command ready");
-    res.robot_ns.print("robot: IK + arm (simulated)");
+    res.robot_ns.print(ik_on_loop ? "robot: IK + arm (simulated)" : "robot: arm (simulated)");
+    if (!ik_on_loop) ik_ns.print("IK (IK thread)");
     frame_ns.print("camera frame (other thread)");
     if (res.aborted) {
       std::printf("aborted: non-finite command at tick %lld: the motion was stopped\n", static_cast<long long>(res.ticks));

@@ -41,6 +41,7 @@ SimPlant::SimPlant(const harness::Scenario& sc, const core::Vec3& start)
                                             robot::ik_status_name(r.status));
   rng_ = r.rng;
   q_target_ = r.q;
+  q_start_ = r.q;
   arm_ = std::make_unique<robot::SimulatedArm>(world_->kinematics(), board_, r.q);
   arm_->step(0);
 }
@@ -76,6 +77,7 @@ void SimPlant::command(const core::Vec3& setpoint, double yaw, core::GripperActi
 
 void SimPlant::step(int64_t period_ms) noexcept {
   arm_->step(period_ms);
+  if (async_ik_) return;  // the IK thread keeps the collision world (solve())
   if (arm_->held_ring() != held_before_) {  // the held ring enlarges the collision set of the IK
     if (arm_->held_ring() >= 0) {
       const auto& r = arm_->rings()[static_cast<std::size_t>(arm_->held_ring())];
@@ -158,6 +160,58 @@ bool SimCamera::frame(const SceneSnapshot& s, int64_t frame_k, core::Percept& ou
   }
   out = p;
   return true;
+}
+
+}  // namespace surgauto::examples
+
+namespace surgauto::examples {
+
+void SimPlant::ik_job(const core::Vec3& setpoint, double yaw, int64_t seq, IkJob& job) const noexcept {
+  job.seq = seq;
+  job.setpoint = setpoint;
+  job.yaw = yaw;
+  job.q_current = arm_->q();
+  job.finger = 0.5 * arm_->state().gripper_width;
+  job.held = arm_->held_ring();
+  if (job.held >= 0) {
+    const scene::Ring& r = arm_->rings()[static_cast<std::size_t>(job.held)];
+    job.tcp_from_ring = arm_->tcp_from_held_ring();
+    job.ring_major = r.major_radius;
+    job.ring_minor = r.minor_radius;
+  }
+}
+
+void SimPlant::solve(const IkJob& job, IkAnswer& answer) noexcept {
+  if (job.held != held_before_) {
+    if (job.held >= 0) world_->attach_ring(job.tcp_from_ring, job.ring_major, job.ring_minor);
+    else world_->detach_ring();
+    held_before_ = job.held;
+  }
+  robot::IkRequest req;
+  const double c = std::cos(job.yaw), s = std::sin(job.yaw);
+  req.target = Eigen::Isometry3d::Identity();
+  req.target.linear() << -c, -s, 0, -s, c, 0, 0, 0, -1;
+  req.target.translation() = job.setpoint;
+  req.mode = robot::IkTarget::kPose;
+  req.q_current = job.q_current;
+  req.finger = job.finger;
+  req.rng = rng_;
+  const robot::IkResult r = ik_->solve(req);
+  rng_ = r.rng;
+  ++ik_calls_;
+  answer.seq = job.seq;
+  answer.solved = static_cast<int>(r.status) >= 0;
+  if (answer.solved) answer.q = r.q;
+  else ++ik_failures_;
+}
+
+void SimPlant::command_joints(const robot::Joints& q_target, core::GripperAction gripper, double width) noexcept {
+  core::RobotCommand cmd;
+  for (int i = 0; i < core::kJoints; ++i) cmd.q_target[i] = q_target[i];
+  cmd.gripper = gripper != sent_gripper_ ? gripper : core::GripperAction::kNone;
+  cmd.gripper_width = width;
+  if (gripper != core::GripperAction::kNone) sent_gripper_ = gripper;
+  arm_->command(cmd);
 }
 
 }  // namespace surgauto::examples

@@ -51,6 +51,30 @@ class SimPlant {
   /// The robot's Cartesian controller: set-point (m, base frame, tool z down) and the heading of
   /// the fingers' closing axis, solved to joint targets; the gripper command on change.
   void command(const core::Vec3& setpoint, double yaw, core::GripperAction gripper, double width) noexcept;
+  /// IK on another thread (the loop thread only commands joints and steps the arm): call
+  /// enable_async_ik() once before the loop; then ik_job() on the loop thread, solve() on the IK
+  /// thread (which alone touches the collision world and the IK), command_joints() on the loop.
+  struct IkJob {
+    int64_t seq = 0;
+    core::Vec3 setpoint = core::Vec3::Zero();
+    double yaw = 0.0;
+    robot::Joints q_current = robot::Joints::Zero();
+    double finger = 0.04;
+    int held = -1;  ///< ring held (the IK's collision set grows by it)
+    Eigen::Isometry3d tcp_from_ring = Eigen::Isometry3d::Identity();
+    double ring_major = 0.0, ring_minor = 0.0;
+  };
+  struct IkAnswer {
+    int64_t seq = -1;  ///< the job answered, -1: none yet
+    bool solved = false;
+    robot::Joints q = robot::Joints::Zero();
+  };
+  void enable_async_ik() noexcept { async_ik_ = true; }
+  void ik_job(const core::Vec3& setpoint, double yaw, int64_t seq, IkJob& job) const noexcept;
+  void solve(const IkJob& job, IkAnswer& answer) noexcept;
+  void command_joints(const robot::Joints& q_target, core::GripperAction gripper, double width) noexcept;
+  const robot::Joints& start_q() const noexcept { return q_start_; }
+
   /// Advances the simulated arm by period_ms whole milliseconds.
   void step(int64_t period_ms) noexcept;
   void snapshot(SceneSnapshot& s, int64_t tick, int32_t track_colour) const noexcept;
@@ -72,6 +96,8 @@ class SimPlant {
   double last_yaw_ = -1e9;
   core::GripperAction sent_gripper_ = core::GripperAction::kNone;
   int held_before_ = -1;
+  bool async_ik_ = false;
+  robot::Joints q_start_;
   int ik_failures_ = 0;
   int64_t ik_calls_ = 0;
 };
