@@ -15,14 +15,19 @@ foreach(example libfranka_shaped ros2_control_shaped)
 endforeach()
 
 if(SURGAUTO_BUILD_TESTS)
-  enable_testing()
-  # Smoke runs: a few simulated seconds each, exit 0 (no safe stop, no abort).
-  add_test(NAME examples.libfranka_shaped.smoke COMMAND surgauto_example_libfranka --seconds 3)
-  add_test(NAME examples.ros2_control_shaped.smoke COMMAND surgauto_example_ros2_control --seconds 3)
-  # The loop must reject a non-finite command and abort the motion (exit 2, and say so).
-  add_test(NAME examples.libfranka_shaped.rejects_nan COMMAND surgauto_example_libfranka --seconds 1 --inject-nan-at 200)
-  set_tests_properties(examples.libfranka_shaped.rejects_nan PROPERTIES
-    PASS_REGULAR_EXPRESSION "aborted: non-finite command at tick 200")
-  set_tests_properties(examples.libfranka_shaped.smoke examples.ros2_control_shaped.smoke
-    examples.libfranka_shaped.rejects_nan PROPERTIES TIMEOUT 120 LABELS examples)
+  # Smoke runs (a few simulated seconds each, exit 0: no safe stop, no abort), and the loop's
+  # rejection of a non-finite command (exit 2, and it says so). harness/ has no CTest directory of
+  # its own, so the tests are handed to the top-level CTestTestfile through TEST_INCLUDE_FILES.
+  set(_lf $<TARGET_FILE:surgauto_example_libfranka>)
+  set(_ros $<TARGET_FILE:surgauto_example_ros2_control>)
+  file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/examples_tests.cmake CONTENT
+"add_test(examples.libfranka_shaped.smoke \"${_lf}\" --seconds 3)
+add_test(examples.ros2_control_shaped.smoke \"${_ros}\" --seconds 3)
+# The whole paper task through update(): deterministic (simulated time), about 6 s of wall time.
+add_test(examples.ros2_control_shaped.paper_task \"${_ros}\")
+add_test(examples.libfranka_shaped.rejects_nan \"${_lf}\" --seconds 1 --inject-nan-at 200)
+set_tests_properties(examples.libfranka_shaped.rejects_nan PROPERTIES PASS_REGULAR_EXPRESSION \"aborted: non-finite command at tick 200\")
+set_tests_properties(examples.libfranka_shaped.smoke examples.ros2_control_shaped.smoke examples.ros2_control_shaped.paper_task examples.libfranka_shaped.rejects_nan PROPERTIES TIMEOUT 120 LABELS examples)
+")
+  set_property(DIRECTORY ${PROJECT_SOURCE_DIR} APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_BINARY_DIR}/examples_tests.cmake)
 endif()
