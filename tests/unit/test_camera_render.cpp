@@ -170,3 +170,85 @@ TEST(CameraRender, BadCameraThrows) {
   sim.board.camera.width = 0;
   EXPECT_THROW(render(sim, RenderOptions{}), std::invalid_argument);
 }
+
+// The colour noise is N(0, colour_noise^2) per channel, independent across channels: moments and
+// two-sided tail fractions against the closed-form normal ones (erfc), out to the ziggurat's tail
+// beyond 3.654 sigma. A table-only frame: about 0.7 million draws away from the byte limits.
+TEST(CameraRender, ColourNoiseIsNormal) {
+  SimScene sim;
+  sim.board = scene::paper_board();
+  sim.board.rings.clear();
+  sim.board.pegs.clear();
+  const Frame ideal = render(sim, RenderOptions::ideal());
+  RenderOptions opt = RenderOptions::ideal();
+  const double sigma = 20.0;
+  opt.colour_noise = sigma;
+  opt.seed = 77;
+  const Frame noisy = render(sim, opt);
+  // Both the noisy and the ideal byte are rounded, so the byte difference k is round(f + sigma n)
+  // with f the ideal value's rounding offset (spread evenly over pixels): |k| > K exactly when
+  // |f + sigma n| >= K + 0.5, a normal tail at (K + 0.5) / sigma to within 1e-5 relative.
+  const int limits[] = {10, 20, 40, 60, 74};  // 0.525 .. 3.725 sigma
+  double beyond[5] = {0, 0, 0, 0, 0};
+  double n = 0, s1 = 0, s2 = 0, s4 = 0, s_rg = 0;
+  for (std::size_t i = 0; i < noisy.pixels(); ++i) {
+    double x[3];
+    bool usable = true;
+    for (int k = 0; k < 3; ++k) {
+      const double mean = ideal.rgb[3 * i + k];
+      usable = usable && mean - 5 * sigma > 0 && mean + 5 * sigma < 255;  // no clamping
+      x[k] = (noisy.rgb[3 * i + k] - mean) / sigma;
+    }
+    if (!usable) continue;
+    for (int k = 0; k < 3; ++k) {
+      n += 1;
+      s1 += x[k];
+      s2 += x[k] * x[k];
+      s4 += x[k] * x[k] * x[k] * x[k];
+      for (int j = 0; j < 5; ++j) beyond[j] += std::abs(noisy.rgb[3 * i + k] - ideal.rgb[3 * i + k]) > limits[j];
+    }
+    s_rg += x[0] * x[1];
+  }
+  ASSERT_GT(n, 600000);
+  EXPECT_NEAR(s1 / n, 0.0, 0.005);
+  // Both bytes are rounded: variance 1 + 2 / (12 sigma^2).
+  EXPECT_NEAR(s2 / n, 1.0 + 2.0 / (12 * sigma * sigma), 0.01);
+  EXPECT_NEAR(s4 / n, 3.0, 0.06);
+  EXPECT_NEAR(s_rg / (n / 3), 0.0, 0.01) << "red and green noise correlated";
+  for (int j = 0; j < 5; ++j) {
+    const double expected = std::erfc((limits[j] + 0.5) / sigma / std::sqrt(2.0));
+    const double sd = std::sqrt(expected * (1 - expected) / n);
+    EXPECT_NEAR(beyond[j] / n, expected, 5 * sd + 0.01 * expected) << "beyond " << limits[j] << " bytes";
+  }
+}
+
+// A window or stride renders the same bits as the full frame at the pixels it covers and leaves
+// the others without depth and black.
+TEST(CameraRender, WindowAndStrideMatchTheFullFrame) {
+  const SimScene sim = busy_scene();
+  RenderOptions opt;
+  opt.seed = 31;
+  const Frame full = render(sim, opt);
+  RenderOptions w = opt;
+  w.roi_u0 = 201;
+  w.roi_u1 = 330;
+  w.roi_v0 = 99;
+  w.roi_v1 = 260;
+  w.stride = 3;
+  const Frame part = render(sim, w);
+  std::size_t inside = 0;
+  for (int v = 0; v < full.height(); ++v)
+    for (int u = 0; u < full.width(); ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * full.width() + u;
+      const bool covered = u >= 201 && u < 330 && v >= 99 && v < 260 && u % 3 == 0 && v % 3 == 0;
+      if (covered) {
+        ++inside;
+        ASSERT_EQ(std::memcmp(&full.xyz[3 * i], &part.xyz[3 * i], 3 * sizeof(float)), 0) << u << "," << v;
+        ASSERT_EQ(std::memcmp(&full.rgb[3 * i], &part.rgb[3 * i], 3), 0) << u << "," << v;
+      } else {
+        ASSERT_FALSE(part.has_depth(i)) << u << "," << v;
+        ASSERT_EQ(part.rgb[3 * i] + part.rgb[3 * i + 1] + part.rgb[3 * i + 2], 0) << u << "," << v;
+      }
+    }
+  EXPECT_EQ(inside, 43u * 54u);
+}
