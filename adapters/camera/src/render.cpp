@@ -1,6 +1,7 @@
 #include "surgauto/camera/render.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -291,7 +292,8 @@ class Ziggurat {
   [[gnu::always_inline]] double normal(uint64_t r) const noexcept {
     const int layer = static_cast<int>(r & 0xff);
     const double x = static_cast<double>(r >> 11) * 0x1.0p-53 * x_[layer];
-    if (x < x_[layer + 1]) return r & 0x100 ? -x : x;
+    // The sign from bit 8 without a branch (it would be mispredicted half of the time).
+    if (x < x_[layer + 1]) return std::bit_cast<double>(std::bit_cast<uint64_t>(x) | (r & 0x100) << 55);
     return slow(r);
   }
 
@@ -455,7 +457,7 @@ Frame render(const SimScene& scene, const RenderOptions& opt) {
       const std::size_t c = static_cast<std::size_t>(u - u_begin);
       const double a = col_a[c];
       const double d_norm = std::sqrt(a * a + b2_1);
-      const Vec3 d = (col_dir[c] + row_dir) / d_norm;
+      const Vec3 d = (col_dir[c] + row_dir) * (1.0 / d_norm);
       Hit hit;
       if (d.z() < 0) {
         const double t = (table - eye.z()) / d.z();
