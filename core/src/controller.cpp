@@ -243,7 +243,7 @@ void Controller::enter(TaskAction action, int8_t ring, const Vec3& from) noexcep
   if (!is_ok(s)) latched_ = s;
 }
 
-void Controller::advance_motion(int64_t tick) noexcept {
+void Controller::advance_motion(int64_t tick, const Vec3& tcp) noexcept {
   const double dt_tick = 0.001;
   // The fingers turn toward their heading at a bounded rate.
   const double dy = yaw_target_ - yaw_, max_turn = config_.yaw_rate * dt_tick;
@@ -281,6 +281,7 @@ void Controller::advance_motion(int64_t tick) noexcept {
       }
       setpoint_ = goal_;
       if (!aimed) break;  // wait for the fingers to line up across the tube
+      if ((tcp - goal_).norm() > config_.arrive_tolerance) break;  // and for the arm to get there
       if (action_ == TaskAction::kMoveAndGrasp && !descending_ && target_ring_ >= 0) {
         descending_ = true;  // above the ring: now straight down onto the tube
         goal_ = grasp_goal(target_ring_);
@@ -446,7 +447,7 @@ Status Controller::step(const ControllerInput& in, ControllerOutput& out) noexce
   }
 
   const Vec3 before = setpoint_;
-  advance_motion(in.tick);
+  advance_motion(in.tick, in.robot.tcp_position);
   if (latched_ != Status::kOk) {
     setpoint_ = before;
     hold(out, latched_);

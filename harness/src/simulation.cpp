@@ -27,6 +27,8 @@ namespace surgauto::harness {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+// Largest joint change (rad) accepted between the current configuration and an IK answer.
+constexpr double kMaxJointJump = 0.6;
 double seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
 
 std::string slurp(const std::string& path) { return read_text(path); }
@@ -185,6 +187,7 @@ RunResult run_scenario(const LoopSetup& setup, const Scenario& sc, const RunOpti
   core::GripperAction sent_gripper = core::GripperAction::kNone;
   core::Vec3 last_ik_target = core::Vec3::Constant(NAN);
   double last_ik_yaw = NAN;
+  int ik_flip = 0;
   robot::Joints q_target = start_ik.q;
   int held_before = -1;
   int64_t action_start = 0;
@@ -407,26 +410,39 @@ RunResult run_scenario(const LoopSetup& setup, const Scenario& sc, const RunOpti
     // --- robot ----------------------------------------------------------------------------------
     const auto i0 = Clock::now();
     if (!(out.setpoint.array() == last_ik_target.array()).all() || out.yaw != last_ik_yaw) {
-      robot::IkRequest req;
-      // Tool z straight down, the fingers' closing axis (tool y) at the commanded heading.
-      const double c = std::cos(out.yaw), s = std::sin(out.yaw);
-      req.target = Eigen::Isometry3d::Identity();
-      req.target.linear() << -c, -s, 0, -s, c, 0, 0, 0, -1;
-      req.target.translation() = out.setpoint;
-      req.mode = robot::IkTarget::kPose;
-      req.q_current = arm.q();
-      req.finger = 0.5 * arm.state().gripper_width;
-      req.rng = rng;
-      const robot::IkResult r = ik.solve(req);
-      rng = r.rng;
-      ++tm.ik_calls;
-      if (static_cast<int>(r.status) >= 0) {
-        q_target = r.q;
+      // Tool z straight down, the fingers' closing axis (tool y) at the commanded heading; the
+      // fingers are symmetric, so the heading + pi is the same grasp: try it when the first has
+      // no answer near the current configuration. An answer far from it in joint space (a jump
+      // to another IK branch) would sweep the arm through the scene: refused.
+      robot::IkResult best;
+      bool found = false;
+      for (int attempt = 0; attempt < 2 && !found; ++attempt) {
+        const int flip = attempt == 0 ? ik_flip : 1 - ik_flip;  // the heading that worked last, first
+        const double yaw = out.yaw + (flip ? 3.141592653589793 : 0.0);
+        const double c = std::cos(yaw), s = std::sin(yaw);
+        robot::IkRequest req;
+        req.target = Eigen::Isometry3d::Identity();
+        req.target.linear() << -c, -s, 0, -s, c, 0, 0, 0, -1;
+        req.target.translation() = out.setpoint;
+        req.mode = robot::IkTarget::kPose;
+        req.q_current = arm.q();
+        req.finger = 0.5 * arm.state().gripper_width;
+        req.rng = rng;
+        best = ik.solve(req);
+        rng = best.rng;
+        ++tm.ik_calls;
+        const double jump = (best.q - arm.q()).cwiseAbs().maxCoeff();
+        found = static_cast<int>(best.status) >= 0 && jump <= kMaxJointJump;
+        if (found) ik_flip = flip;
+      }
+      if (found) {
+        q_target = best.q;
         ik_fail_run = 0;
       } else {
         ++res.ik_failures;
-        if (++ik_fail_run > 200) {
-          res.reason = std::string("the arm cannot follow the set-point (IK: ") + robot::ik_status_name(r.status) +
+        if (++ik_fail_run > 300) {
+          res.reason = std::string("the arm cannot follow the set-point (IK: ") +
+                       (static_cast<int>(best.status) >= 0 ? "only far configurations" : robot::ik_status_name(best.status)) +
                        ") at t = " + io::format_double(tick / 1000.0) + " s";
           done = true;
           break;

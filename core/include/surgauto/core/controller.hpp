@@ -41,6 +41,7 @@ struct ControllerConfig {
   double carry_tau = 0.0;
   double start_tau = 1.5;                ///< MoveToStart (a straight, zero-forcing DMP)
   double approach_speed = 0.05;          ///< m/s: straight final approach after the DMP stops
+  double arrive_tolerance = 0.004;       ///< m: the measured TCP this close to a goal counts as arrived
   double pregrasp_height = 0.03;         ///< m: MoveAndGrasp's DMP ends this far above the grasp point; the
                                          ///< fingers then descend straight down onto the tube
 
@@ -72,7 +73,7 @@ struct ControllerConfig {
   double max_lag = 0.05;                 ///< m: a DMP this far ahead of the rate-limited set-point stops the motion
   double setpoint_margin = 0.05;         ///< m: the set-point may leave the ring workspace by this much (not below it)
   double table_height = 0.0;             ///< m: grasp points are kept at least min_grasp_height above it
-  double min_grasp_height = 0.0065;      ///< m: the fingers' tips stay clear of the table
+  double min_grasp_height = 0.008;       ///< m: the fingers' tips (5 mm below the TCP) stay 3 mm clear of the table
   double prerelease_height = 0.05;       ///< m: CarryAndLeave's DMP ends this far above the release point
 
   // The rings of the task: ring index i is the ring of colour ring_colour[i].
@@ -146,7 +147,7 @@ class Controller {
   Status start_motion(DmpRollout* rollout, const Vec3& from, const Vec3& goal, double tau) noexcept;
   Vec3 grasp_goal(int ring) const noexcept;
   Vec3 carry_goal(int ring) const noexcept;
-  void advance_motion(int64_t tick) noexcept;
+  void advance_motion(int64_t tick, const Vec3& tcp) noexcept;
   void aim_fingers(int ring) noexcept;
   void hold(ControllerOutput& out, Status why) noexcept;
 
