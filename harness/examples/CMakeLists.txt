@@ -31,3 +31,20 @@ set_tests_properties(examples.libfranka_shaped.smoke examples.ros2_control_shape
 ")
   set_property(DIRECTORY ${PROJECT_SOURCE_DIR} APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_BINARY_DIR}/examples_tests.cmake)
 endif()
+
+# Unit tests of the pasted pieces (the triple buffer, CoreCallback over the recorded paper session).
+if(SURGAUTO_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  add_executable(test_examples ${PROJECT_SOURCE_DIR}/tests/unit/test_examples.cpp ${PROJECT_SOURCE_DIR}/tests/support/alloc_guard.cpp)
+  target_include_directories(test_examples PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+  target_link_libraries(test_examples PRIVATE surgauto_examples_sim Threads::Threads GTest::gtest GTest::gtest_main surgauto_warnings)
+  target_compile_definitions(test_examples PRIVATE SURGAUTO_FIXTURES_DIR="${PROJECT_SOURCE_DIR}/fixtures")
+  if(SURGAUTO_SANITIZE)
+    target_compile_definitions(test_examples PRIVATE SURGAUTO_SANITIZED=1)
+  endif()
+  file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/examples_unit_tests.cmake CONTENT
+"add_test(examples.unit \"$<TARGET_FILE:test_examples>\")
+set_tests_properties(examples.unit PROPERTIES TIMEOUT 120 LABELS examples)
+")
+  set_property(DIRECTORY ${PROJECT_SOURCE_DIR} APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_BINARY_DIR}/examples_unit_tests.cmake)
+endif()

@@ -1,0 +1,147 @@
+// The pieces of harness/examples that a user pastes: the wait-free triple buffer and the
+// libfranka-shaped CoreCallback (docs/examples.md).
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "alloc_guard.hpp"
+#include "libfranka_callback.hpp"
+#include "replay.hpp"
+#include "session.hpp"
+#include "triple_buffer.hpp"
+
+namespace {
+
+using namespace surgauto;
+using examples::TripleBuffer;
+
+TEST(TripleBuffer, ReaderSeesTheLatestPublishedValueAndWhetherItIsFresh) {
+  TripleBuffer<int> b(7);
+  bool fresh = true;
+  EXPECT_EQ(b.read(&fresh), 7);
+  EXPECT_FALSE(fresh);
+  b.write(1);
+  b.write(2);  // the reader skips 1: only the newest matters
+  EXPECT_EQ(b.read(&fresh), 2);
+  EXPECT_TRUE(fresh);
+  EXPECT_EQ(b.read(&fresh), 2);
+  EXPECT_FALSE(fresh);
+  b.back() = 3;  // filled but not published: invisible
+  EXPECT_EQ(b.read(&fresh), 2);
+  EXPECT_FALSE(fresh);
+  b.publish();
+  EXPECT_EQ(b.read(&fresh), 3);
+  EXPECT_TRUE(fresh);
+}
+
+// A value whose every field is the sequence number: a torn read would mix two numbers.
+struct Wide {
+  std::array<int64_t, 64> v{};
+};
+
+TEST(TripleBuffer, NoTornOrOutOfOrderReadsAcrossThreads) {
+  TripleBuffer<Wide> b;
+  constexpr int64_t kCount = 200000;
+  std::atomic<bool> done{false};
+  std::thread writer([&] {
+    for (int64_t k = 1; k <= kCount; ++k) {
+      Wide& w = b.back();
+      w.v.fill(k);
+      b.publish();
+    }
+    done.store(true);
+  });
+  int64_t last = 0, torn = 0, backwards = 0, reads = 0;
+  for (;;) {
+    const bool finished = done.load();
+    const Wide& w = b.read();
+    const int64_t k = w.v[0];
+    for (int64_t x : w.v) torn += x != k;
+    backwards += k < last;
+    last = k;
+    ++reads;
+    if (finished && k == kCount) break;
+    if (finished && reads > 10 * kCount) break;  // never hang
+  }
+  writer.join();
+  EXPECT_EQ(torn, 0);
+  EXPECT_EQ(backwards, 0);
+  EXPECT_EQ(last, kCount);  // the last value published is seen
+}
+
+TEST(TripleBuffer, ReadAndPublishDoNotAllocate) {
+  if (!surgauto::testing::AllocGuard::active()) GTEST_SKIP() << "allocation counting is off under sanitizers";
+  TripleBuffer<core::Percept> b;
+  core::Percept p;
+  surgauto::testing::AllocGuard guard;
+  for (int i = 0; i < 1000; ++i) {
+    p.time_ms = i;
+    b.write(p);
+    EXPECT_EQ(b.read().time_ms, i);
+  }
+  EXPECT_EQ(guard.allocations(), 0);
+}
+
+// The recorded paper session through the callback: the same outputs as the core called directly
+// (the callback adds nothing), finite commands, and no heap allocation in any tick.
+TEST(CoreCallback, ReplaysThePaperSessionLikeTheBareCoreWithoutAllocating) {
+  const std::string path = std::string(SURGAUTO_FIXTURES_DIR) + "/sessions/paper.session.txt.zst";
+  const harness::Session s = harness::parse_session(harness::read_text(path), path);
+  const core::ControllerConfig cfg = harness::controller_config_from_session(s);
+  const std::vector<std::string> expected = harness::replay_session(s);
+  ASSERT_EQ(expected.size(), s.ticks.size());
+
+  TripleBuffer<core::Percept> percepts;
+  examples::CoreCallback callback(cfg, percepts, 0, s.ticks.size() + 1);
+  ASSERT_EQ(callback.configured(), core::Status::kOk);
+  std::vector<core::ControllerOutput> outs(s.ticks.size());
+  std::vector<franka_shaped::Command> cmds(s.ticks.size());
+  int32_t published = -1;
+  int64_t non_finite = 0, finished_at = -1, previous_tick = 0;
+  franka_shaped::RobotState state;
+  state.O_T_EE[15] = 1.0;
+  {
+    const bool counting = surgauto::testing::AllocGuard::active();
+    surgauto::testing::AllocGuard guard;
+    for (std::size_t i = 0; i < s.ticks.size(); ++i) {
+      const harness::SessionTick& t = s.ticks[i];
+      if (t.percept != published && t.percept >= 0) {  // the camera thread's side, here in line
+        percepts.write(s.percepts[static_cast<std::size_t>(t.percept)]);
+        published = t.percept;
+      }
+      state.O_T_EE[12] = t.tcp.x();
+      state.O_T_EE[13] = t.tcp.y();
+      state.O_T_EE[14] = t.tcp.z();
+      state.gripper_width = t.gripper_width;
+      state.gripper_grasped = t.grasped;
+      const auto period = static_cast<uint64_t>(t.tick - previous_tick);  // 0 on the first call
+      previous_tick = t.tick;
+      const franka_shaped::Command cmd = callback(state, franka_shaped::Duration(period));
+      non_finite += franka_shaped::is_finite(cmd) ? 0 : 1;
+      if (cmd.motion_finished && finished_at < 0) finished_at = t.tick;
+      outs[i] = callback.output();
+      cmds[i] = cmd;
+    }
+    if (counting) {
+      EXPECT_EQ(guard.allocations(), 0);
+    }
+  }
+  EXPECT_EQ(non_finite, 0);
+  for (std::size_t i = 0; i < s.ticks.size(); ++i) {
+    const franka_shaped::Command& cmd = cmds[i];
+    ASSERT_EQ(cmd.O_T_EE[12], outs[i].setpoint.x());
+    ASSERT_EQ(cmd.O_T_EE[13], outs[i].setpoint.y());
+    ASSERT_EQ(cmd.O_T_EE[14], outs[i].setpoint.z());
+    ASSERT_NEAR(std::atan2(-cmd.O_T_EE[4], cmd.O_T_EE[5]), std::remainder(outs[i].yaw, 2 * M_PI), 1e-12);
+    ASSERT_EQ(harness::format_output(outs[i]), expected[i]) << "tick " << s.ticks[i].tick;
+  }
+  EXPECT_EQ(outs.back().status, core::Status::kTaskDone);
+  EXPECT_EQ(finished_at, s.ticks.back().tick);  // motion_finished exactly when the task is done
+}
+
+}  // namespace
