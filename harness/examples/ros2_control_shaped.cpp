@@ -7,7 +7,7 @@
 // update() on the controllers, write() on the hardware, every period. Time is passed in, never
 // read. Topics reach the real-time side through realtime_tools::RealtimeBuffer.
 //
-// This file has three parts:
+// Three parts (1 and 2 in ros2_controller.hpp, 3 here):
 //   1. stand-ins for the ROS types (Time, Duration, return types, loaned interfaces, RealtimeBuffer)
 //      as plain structs, so that no ROS is needed;
 //   2. SurgautoController: THE PART TO PASTE -- the core behind on_configure / on_activate / update;
@@ -26,146 +26,18 @@
 #include <string>
 #include <vector>
 
+#include "ros2_controller.hpp"
 #include "rt_stats.hpp"
 #include "sim_plant.hpp"
 #include "surgauto/core/controller.hpp"
 #include "triple_buffer.hpp"
 
-namespace ros2_shaped {
-
-// ---- 1. Stand-ins for rclcpp / hardware_interface / controller_interface / realtime_tools ------
-
-/// rclcpp::Time and rclcpp::Duration: integer nanoseconds.
-struct Time {
-  int64_t ns = 0;
-  int64_t nanoseconds() const noexcept { return ns; }
-  double seconds() const noexcept { return static_cast<double>(ns) * 1e-9; }
-};
-struct Duration {
-  int64_t ns = 0;
-  int64_t nanoseconds() const noexcept { return ns; }
-  double seconds() const noexcept { return static_cast<double>(ns) * 1e-9; }
-};
-
-enum class return_type { OK, ERROR };                      // controller_interface::return_type
-enum class CallbackReturn { SUCCESS, FAILURE, ERROR };     // lifecycle callbacks
-
-/// A named double owned by the hardware (hardware_interface::StateInterface / CommandInterface).
-struct StateInterface {
-  std::string name;
-  const double* value = nullptr;
-  double get_value() const noexcept { return *value; }
-};
-struct CommandInterface {
-  std::string name;
-  double* value = nullptr;
-  bool set_value(double v) noexcept {
-    *value = v;
-    return true;
-  }
-};
-
-struct InterfaceConfiguration {
-  std::vector<std::string> names;  ///< claimed in this order (controller_interface::interface_configuration_type::INDIVIDUAL)
-};
-
-/// realtime_tools::RealtimeBuffer: a non-real-time writer, a real-time reader, no lock on the
-/// reader's side (here: a wait-free triple buffer).
-template <class T>
-class RealtimeBuffer {
- public:
-  void writeFromNonRT(const T& v) noexcept { buffer_.write(v); }
-  const T* readFromRT() noexcept { return &buffer_.read(); }
-
- private:
-  surgauto::examples::TripleBuffer<T> buffer_;
-};
-
-}  // namespace ros2_shaped
-
 namespace {
 
 using namespace surgauto;
 using namespace ros2_shaped;
-
-// The interfaces, by name: the controller claims them in this order.
-const std::vector<std::string> kStateNames = {"panda/tcp.x", "panda/tcp.y", "panda/tcp.z", "gripper/width", "gripper/grasped"};
-const std::vector<std::string> kCommandNames = {"panda/tcp.x",     "panda/tcp.y",   "panda/tcp.z",
-                                                "panda/tcp.yaw",   "gripper/action", "gripper/width"};
-enum StateIndex { kSx = 0, kSy, kSz, kSWidth, kSGrasped };
-enum CommandIndex { kCx = 0, kCy, kCz, kCYaw, kCGripper, kCWidth };
-
-// ---- 2. The part to paste: the core behind a ros2_control controller --------------------------
-
-class SurgautoController {
- public:
-  InterfaceConfiguration state_interface_configuration() const { return {kStateNames}; }
-  InterfaceConfiguration command_interface_configuration() const { return {kCommandNames}; }
-
-  /// Not real-time: reads the parameters, loads the fixtures (DMPs, ontology, scenario) and
-  /// configures the core, which allocates everything it will ever use here.
-  CallbackReturn on_configure(const std::string& fixtures_dir, const std::string& scenario_path) {
-    try {
-      task_ = std::make_unique<examples::TaskSetup>(examples::load_task(fixtures_dir, scenario_path));
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "on_configure: %s\n", e.what());
-      return CallbackReturn::ERROR;
-    }
-    if (controller_.configure(task_->config) != core::Status::kOk) return CallbackReturn::ERROR;
-    return CallbackReturn::SUCCESS;
-  }
-
-  /// Not real-time: the controller manager hands over the loaned interfaces (in the order of the
-  /// configurations above); the core starts afresh; time starts at `time`.
-  CallbackReturn on_activate(std::vector<StateInterface> state, std::vector<CommandInterface> command, const Time& time) {
-    if (state.size() != kStateNames.size() || command.size() != kCommandNames.size()) return CallbackReturn::ERROR;
-    state_interfaces_ = std::move(state);
-    command_interfaces_ = std::move(command);
-    controller_.reset();
-    activated_ns_ = time.nanoseconds();
-    return CallbackReturn::SUCCESS;
-  }
-
-  /// The percept topic's subscriber callback (non-real-time thread): hands the percept over.
-  void percept_callback(const core::Percept& percept) noexcept { percept_buffer_.writeFromNonRT(percept); }
-
-  /// One control period. Must be real-time safe: no allocation, no lock, no I/O, no throw; time is
-  /// passed in (the core's integer tick is the whole milliseconds since activation).
-  return_type update(const Time& time, const Duration& /*period*/) noexcept {
-    in_.tick = (time.nanoseconds() - activated_ns_) / 1000000;
-    in_.robot.time_ms = in_.tick;
-    in_.robot.tcp_position = core::Vec3(state_interfaces_[kSx].get_value(), state_interfaces_[kSy].get_value(),
-                                        state_interfaces_[kSz].get_value());
-    in_.robot.gripper_width = state_interfaces_[kSWidth].get_value();
-    in_.robot.gripper_grasped = state_interfaces_[kSGrasped].get_value() > 0.5;
-    in_.percept = *percept_buffer_.readFromRT();
-
-    const core::Status s = controller_.step(in_, out_);
-
-    command_interfaces_[kCx].set_value(out_.setpoint.x());
-    command_interfaces_[kCy].set_value(out_.setpoint.y());
-    command_interfaces_[kCz].set_value(out_.setpoint.z());
-    command_interfaces_[kCYaw].set_value(out_.yaw);
-    command_interfaces_[kCGripper].set_value(static_cast<double>(static_cast<int>(out_.gripper)));
-    command_interfaces_[kCWidth].set_value(out_.gripper_width);
-    // A latched safe stop keeps commanding the hold set-point; ERROR tells the manager.
-    return core::is_ok(s) || s == core::Status::kStalePercept || s == core::Status::kTaskDone ? return_type::OK
-                                                                                               : return_type::ERROR;
-  }
-
-  const core::ControllerOutput& output() const noexcept { return out_; }
-  const examples::TaskSetup& task() const noexcept { return *task_; }
-
- private:
-  std::unique_ptr<examples::TaskSetup> task_;
-  core::Controller controller_;
-  RealtimeBuffer<core::Percept> percept_buffer_;
-  std::vector<StateInterface> state_interfaces_;
-  std::vector<CommandInterface> command_interfaces_;
-  int64_t activated_ns_ = 0;
-  core::ControllerInput in_;
-  core::ControllerOutput out_;
-};
+using examples::SurgautoController;
+using namespace examples;  // the interface names and indices
 
 // ---- 3. The hardware and the controller manager (simulation) ----------------------------------
 

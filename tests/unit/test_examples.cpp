@@ -11,6 +11,7 @@
 
 #include "alloc_guard.hpp"
 #include "libfranka_callback.hpp"
+#include "ros2_controller.hpp"
 #include "replay.hpp"
 #include "session.hpp"
 #include "triple_buffer.hpp"
@@ -142,6 +143,62 @@ TEST(CoreCallback, ReplaysThePaperSessionLikeTheBareCoreWithoutAllocating) {
   }
   EXPECT_EQ(outs.back().status, core::Status::kTaskDone);
   EXPECT_EQ(finished_at, s.ticks.back().tick);  // motion_finished exactly when the task is done
+}
+
+}  // namespace
+
+namespace {
+
+// The ros2_control shape: the recorded paper session through the loaned interfaces and update():
+// the bare core's outputs, finite commands, zero heap allocations in update().
+TEST(SurgautoController, UpdateReplaysThePaperSessionWithoutAllocating) {
+  using namespace ros2_shaped;
+  const std::string path = std::string(SURGAUTO_FIXTURES_DIR) + "/sessions/paper.session.txt.zst";
+  const harness::Session s = harness::parse_session(harness::read_text(path), path);
+  const std::vector<std::string> expected = harness::replay_session(s);
+
+  examples::SurgautoController controller;
+  ASSERT_EQ(controller.on_configure(harness::controller_config_from_session(s)), CallbackReturn::SUCCESS);
+  std::array<double, 5> state{};
+  std::array<double, 6> command{};
+  std::vector<StateInterface> si;
+  std::vector<CommandInterface> ci;
+  for (std::size_t i = 0; i < state.size(); ++i) si.push_back({examples::kStateNames[i], &state[i]});
+  for (std::size_t i = 0; i < command.size(); ++i) ci.push_back({examples::kCommandNames[i], &command[i]});
+  const Time t0{123456789000LL};
+  ASSERT_EQ(controller.on_activate(si, ci, t0), CallbackReturn::SUCCESS);
+
+  std::vector<core::ControllerOutput> outs(s.ticks.size());
+  std::vector<std::array<double, 6>> commands(s.ticks.size());
+  std::vector<return_type> results(s.ticks.size());
+  int32_t published = -1;
+  {
+    const bool counting = surgauto::testing::AllocGuard::active();
+    surgauto::testing::AllocGuard guard;
+    for (std::size_t i = 0; i < s.ticks.size(); ++i) {
+      const harness::SessionTick& t = s.ticks[i];
+      if (t.percept != published && t.percept >= 0) {
+        controller.percept_callback(s.percepts[static_cast<std::size_t>(t.percept)]);
+        published = t.percept;
+      }
+      state = {t.tcp.x(), t.tcp.y(), t.tcp.z(), t.gripper_width, t.grasped ? 1.0 : 0.0};
+      results[i] = controller.update(Time{t0.ns + t.tick * 1000000}, Duration{1000000});
+      outs[i] = controller.output();
+      commands[i] = command;
+    }
+    if (counting) {
+      EXPECT_EQ(guard.allocations(), 0);
+    }
+  }
+  for (std::size_t i = 0; i < s.ticks.size(); ++i) {
+    ASSERT_EQ(harness::format_output(outs[i]), expected[i]) << "tick " << s.ticks[i].tick;
+    ASSERT_EQ(results[i], return_type::OK) << "tick " << s.ticks[i].tick;
+    for (double v : commands[i]) ASSERT_TRUE(std::isfinite(v)) << "tick " << s.ticks[i].tick;
+    ASSERT_EQ(commands[i][0], outs[i].setpoint.x());
+    ASSERT_EQ(commands[i][3], outs[i].yaw);
+    ASSERT_EQ(commands[i][4], static_cast<double>(static_cast<int>(outs[i].gripper)));
+  }
+  EXPECT_EQ(outs.back().status, core::Status::kTaskDone);
 }
 
 }  // namespace
