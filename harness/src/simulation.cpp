@@ -27,7 +27,7 @@ namespace surgauto::harness {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-// Largest joint change (rad) accepted between the current configuration and an IK answer.
+// Largest joint change (rad) accepted for an IK answer whose straight joint segment is not free.
 constexpr double kMaxJointJump = 0.6;
 double seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
 
@@ -432,7 +432,8 @@ RunResult run_scenario(const LoopSetup& setup, const Scenario& sc, const RunOpti
         rng = best.rng;
         ++tm.ik_calls;
         const double jump = (best.q - arm.q()).cwiseAbs().maxCoeff();
-        found = static_cast<int>(best.status) >= 0 && jump <= kMaxJointJump;
+        // kSolved: the straight joint segment to the answer was checked free, whatever its length.
+        found = best.status == robot::IkStatus::kSolved || (static_cast<int>(best.status) >= 0 && jump <= kMaxJointJump);
         if (found) ik_flip = flip;
       }
       if (found) {
