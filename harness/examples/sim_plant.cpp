@@ -162,10 +162,6 @@ bool SimCamera::frame(const SceneSnapshot& s, int64_t frame_k, core::Percept& ou
   return true;
 }
 
-}  // namespace surgauto::examples
-
-namespace surgauto::examples {
-
 void SimPlant::ik_job(const core::Vec3& setpoint, double yaw, int64_t seq, IkJob& job) const noexcept {
   job.seq = seq;
   job.setpoint = setpoint;
