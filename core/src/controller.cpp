@@ -465,9 +465,9 @@ Status Controller::step(const ControllerInput& in, ControllerOutput& out) noexce
   } else {
     // The set-point moves at most max_speed: a faster DMP sample (a potential's push) is
     // followed at that speed; falling more than max_lag behind the motion stops it.
-    const Vec3 d = setpoint_ - before;
+    const Vec3 step_taken = setpoint_ - before;
     const double max_step = config_.max_speed * 0.001;
-    if (d.norm() > max_step) setpoint_ = before + d * (max_step / d.norm());
+    if (step_taken.norm() > max_step) setpoint_ = before + step_taken * (max_step / step_taken.norm());
     const Vec3 wanted = phase_ == MotionPhase::kDmp ? dmp_next_ : goal_;
     if (phase_ == MotionPhase::kDmp && (wanted - setpoint_).norm() > config_.max_lag) latched_ = Status::kVelocityLimit;
   }

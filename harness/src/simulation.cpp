@@ -231,7 +231,9 @@ RunResult run_scenario(const LoopSetup& setup, const Scenario& sc, const RunOpti
         ro.time_ms = tick;
         camera::Frame frame, window;
         if (full) {
-          ro.stride = perceiver.params().stride > 0 ? perceiver.params().stride : 1;
+          // The stride perception reads (its "auto" 0 means about 320 columns: perceive.cpp).
+          ro.stride = perceiver.params().stride > 0 ? perceiver.params().stride
+                                                    : std::max(1, (sc.board.camera.width + 160) / 320);
           frame = camera::render(scene, ro);
         }
         if (tracking) {

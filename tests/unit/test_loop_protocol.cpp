@@ -35,7 +35,9 @@ void expect_success(const Scenario& s, const std::string& what) {
   EXPECT_EQ(r.collisions, 0) << what << ": " << r.first_collision;
   EXPECT_GT(r.min_clearance, 0.0) << what;
   for (double t : r.transfer_times) EXPECT_TRUE(std::isfinite(t)) << what;
-  if (!s.faults.empty()) EXPECT_EQ(r.faults_applied, static_cast<int>(s.faults.size())) << what;
+  if (!s.faults.empty()) {
+    EXPECT_EQ(r.faults_applied, static_cast<int>(s.faults.size())) << what;
+  }
 }
 
 class Orders : public ::testing::TestWithParam<int> {};
