@@ -28,3 +28,10 @@ if(TARGET surgauto_knowledge AND TARGET surgauto_robot AND TARGET surgauto_camer
                      -DWORK=${PROJECT_BINARY_DIR}/replay-${name} -P ${CMAKE_CURRENT_SOURCE_DIR}/support/compare_replays.cmake)
   endforeach()
 endif()
+
+# A short Monte Carlo run (randomised layouts, orders and faults); the long one is on demand:
+#   build/harness/surgauto montecarlo --episodes 1000 --seed 1 --out mc.json
+if(TARGET surgauto_knowledge AND TARGET surgauto_robot AND TARGET surgauto_camera)
+  add_test(NAME montecarlo.smoke COMMAND surgauto montecarlo --episodes 3 --seed 7 --quiet)
+  set_tests_properties(montecarlo.smoke PROPERTIES TIMEOUT 600)
+endif()
