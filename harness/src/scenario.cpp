@@ -9,51 +9,16 @@
 #include <yaml-cpp/yaml.h>
 
 #include "surgauto/io/input_error.hpp"
+#include "surgauto/scene/yaml_reader.hpp"
 
 namespace surgauto::harness {
 namespace {
 
-struct Ctx {
-  const std::string& file;
-  [[noreturn]] void fail(const YAML::Node& n, const std::string& what) const {
-    const auto m = n.Mark();
-    throw io::InputError(file, m.line >= 0 ? m.line + 1 : 0, m.column >= 0 ? m.column + 1 : 0, what);
-  }
-  void keys(const YAML::Node& map, const std::string& where, const std::set<std::string>& allowed) const {
-    if (!map.IsMap()) fail(map, where + ": expected a mapping");
-    for (const auto& kv : map) {
-      const std::string k = kv.first.as<std::string>();
-      if (!allowed.count(k)) {
-        std::string list;
-        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        fail(kv.first, where + ": unknown key '" + k + "' (expected one of: " + list + ")");
-      }
-    }
-  }
-  double number(const YAML::Node& n, const std::string& key, double lo, double hi) const {
-    if (!n.IsScalar()) fail(n, key + ": expected a number");
-    double v = 0;
-    try {
-      v = n.as<double>();
-    } catch (const YAML::Exception&) {
-      fail(n, key + ": '" + n.Scalar() + "' is not a number");
-    }
-    if (!std::isfinite(v) || v < lo || v > hi)
-      fail(n, key + ": " + n.Scalar() + " is out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-    return v;
-  }
-  int integer(const YAML::Node& n, const std::string& key, int lo, int hi) const {
-    const double v = number(n, key, lo, hi);
-    if (v != std::floor(v)) fail(n, key + ": expected an integer, got " + n.Scalar());
-    return static_cast<int>(v);
-  }
-  int colour(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsScalar()) fail(n, key + ": expected a colour name");
-    const auto c = scene::colour_from_name(n.Scalar());
-    if (!c) fail(n, key + ": unknown colour '" + n.Scalar() + "'");
-    return static_cast<int>(*c);
-  }
-};
+using Ctx = scene::YamlReader;
+
+int colour_id(const Ctx& ctx, const YAML::Node& n, const std::string& key) {
+  return static_cast<int>(ctx.colour(n, key));
+}
 
 Fault parse_fault(const YAML::Node& f, const Ctx& ctx) {
   Fault out;
@@ -92,7 +57,7 @@ Fault parse_fault(const YAML::Node& f, const Ctx& ctx) {
   } else {
     ctx.fail(f["type"], "fault: unknown type '" + type + "' (drop_ring, move_ring, drop_frames, late_frames, miss_grasp)");
   }
-  if (f["ring"]) out.ring = ctx.colour(f["ring"], "ring");
+  if (f["ring"]) out.ring = colour_id(ctx, f["ring"], "ring");
   if (f["count"]) out.count = ctx.integer(f["count"], "count", 1, 100);
   return out;
 }
@@ -131,7 +96,7 @@ Scenario parse_scenario(const std::string& text, const std::string& name) {
   if (const auto seq = root["sequence"]) {
     if (!seq.IsSequence()) ctx.fail(seq, "sequence: expected a list of colours");
     for (const auto& c : seq) {
-      const int col = ctx.colour(c, "sequence");
+      const int col = colour_id(ctx, c, "sequence");
       bool known = false;
       for (const auto& r : s.board.rings) known = known || static_cast<int>(r.colour) == col;
       if (!known) ctx.fail(c, "sequence: there is no " + c.Scalar() + " ring on the board");
