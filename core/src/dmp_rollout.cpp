@@ -75,19 +75,6 @@ void DmpRollout::derivatives_at(double t, const Vec3& x, const Vec3& v, const Ob
   dv = (K.cwiseProduct(goal_ - x) - damping_.cwiseProduct(v) - s_term + K.cwiseProduct(f) + phi) / tau_;
 }
 
-void DmpRollout::derivatives(double s, const Vec3& x, const Vec3& v, const ObstacleField* obstacles,
-                             double& ds, Vec3& dx, Vec3& dv, uint32_t* clamped) const noexcept {
-  const DmpParams& p = model_.params;
-  const Vec3& K = p.stiffness;
-  const Vec3 D = p.damping();
-  const Vec3 f = model_.forcing(s, transform_);
-  Vec3 phi = Vec3::Zero();
-  if (obstacles != nullptr && obstacles->count() > 0) phi = obstacles->force(x, v / tau_, clamped);
-  ds = -p.alpha * s / tau_;
-  dx = v / tau_;
-  dv = (K.cwiseProduct(goal_ - x) - D.cwiseProduct(v) - K.cwiseProduct(goal_ - x0_) * s + K.cwiseProduct(f) + phi) / tau_;
-}
-
 Status DmpRollout::configure(const DmpModel& model, const RolloutConfig& config) {
   release();
   if (model.basis.count() < 2) return Status::kNotConfigured;

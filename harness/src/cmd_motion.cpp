@@ -64,8 +64,7 @@ RolloutResult run_rollout(core::DmpRollout& r, const core::Vec3& start, const co
       r.set_goal(changes[next].goal);
       ++next;
     }
-    if (r.converged() && next >= changes.size()) { out.status = core::Status::kConverged; break; }
-    if (r.converged()) {  // wait for the next goal change at rest
+    if (r.converged()) {  // done: goal changes due later than this are not applied
       out.status = core::Status::kConverged;
       break;
     }
@@ -74,7 +73,7 @@ RolloutResult run_rollout(core::DmpRollout& r, const core::Vec3& start, const co
     if (field) out.min_isopotential = std::min(out.min_isopotential, field->min_isopotential(r.position()));
     if (s == core::Status::kInsideObstacle) ++out.inside_steps;
     if (!core::is_ok(s)) { out.status = s; break; }
-    if (s == core::Status::kConverged) { out.status = s; if (next >= changes.size()) break; }
+    if (s == core::Status::kConverged) out.status = s;
   }
   return out;
 }
@@ -117,7 +116,7 @@ void add_rollout_options(CLI::App* c, RolloutOptions& o, bool out_required) {
   c->add_option("--gain", o.gain, "A of the static potential (default 10)");
   c->add_option("--eta", o.eta, "eta of the static potential (default 1)");
   c->add_option("--max-duration", o.max_factor, "hard cap on the rollout, in units of tau (default 5)");
-  c->add_option("--goal-change", o.goal_changes, "move the goal while running: t,x,y,z (repeatable)");
+  c->add_option("--goal-change", o.goal_changes, "move the goal while the DMP runs: t,x,y,z (repeatable; ignored after convergence)");
   auto* out = c->add_option("--out", o.out, out_required ? "trajectory CSV (t,x,y,z,vx,vy,vz)" : "PNG file");
   if (out_required) out->required();
 }

@@ -121,6 +121,15 @@ core::Percept first_percept() {
   return s.percepts.front();
 }
 
+// The inputs of the first tick: the arm at the standard location, gripper open, the first percept.
+core::ControllerInput at_start() {
+  core::ControllerInput in;
+  in.percept = first_percept();
+  in.robot.tcp_position = core::Vec3(0.40, 0.0, 0.30);
+  in.robot.gripper_width = 0.08;
+  return in;
+}
+
 bool finite(const core::ControllerOutput& o) {
   return core::all_finite(o.setpoint) && std::isfinite(o.yaw) && std::isfinite(o.gripper_width);
 }
@@ -128,10 +137,7 @@ bool finite(const core::ControllerOutput& o) {
 TEST(ControllerSafety, NanRobotStateHoldsWithAReason) {
   core::Controller c;
   ASSERT_EQ(c.configure(paper_config()), core::Status::kOk);
-  core::ControllerInput in;
-  in.percept = first_percept();
-  in.robot.tcp_position = core::Vec3(0.40, 0.0, 0.30);
-  in.robot.gripper_width = 0.08;
+  core::ControllerInput in = at_start();
   core::ControllerOutput out;
   for (int t = 0; t < 50; ++t) {
     in.tick = t;
@@ -153,11 +159,8 @@ TEST(ControllerSafety, NanRobotStateHoldsWithAReason) {
 TEST(ControllerSafety, NanPerceptAndPerceptFromTheFuture) {
   core::Controller c;
   ASSERT_EQ(c.configure(paper_config()), core::Status::kOk);
-  core::ControllerInput in;
-  in.percept = first_percept();
+  core::ControllerInput in = at_start();
   in.percept.rings[0].grasp.y() = std::nan("");
-  in.robot.tcp_position = core::Vec3(0.40, 0.0, 0.30);
-  in.robot.gripper_width = 0.08;
   core::ControllerOutput out;
   EXPECT_EQ(c.step(in, out), core::Status::kInvalidInput);
   EXPECT_TRUE(finite(out));
@@ -172,10 +175,7 @@ TEST(ControllerSafety, NanPerceptAndPerceptFromTheFuture) {
 TEST(ControllerSafety, StalePerceptHoldsThenResumes) {
   core::Controller c;
   ASSERT_EQ(c.configure(paper_config()), core::Status::kOk);
-  core::ControllerInput in;
-  in.percept = first_percept();
-  in.robot.tcp_position = core::Vec3(0.40, 0.0, 0.30);
-  in.robot.gripper_width = 0.08;
+  core::ControllerInput in = at_start();
   core::ControllerOutput out;
   for (int t = 0; t <= 300; ++t) {
     in.tick = t;
@@ -195,10 +195,7 @@ TEST(ControllerSafety, SetpointNeverLeavesTheWorkspace) {
   cfg.workspace_max.y() = 0.05;  // the red ring (y = 0.12) is now outside
   core::Controller c;
   ASSERT_EQ(c.configure(cfg), core::Status::kOk);
-  core::ControllerInput in;
-  in.percept = first_percept();
-  in.robot.tcp_position = core::Vec3(0.40, 0.0, 0.30);
-  in.robot.gripper_width = 0.08;
+  core::ControllerInput in = at_start();
   core::ControllerOutput out;
   core::Status last = core::Status::kOk;
   for (int t = 0; t < 100 && core::is_ok(last); ++t) {

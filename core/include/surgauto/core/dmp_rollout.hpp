@@ -59,10 +59,6 @@ class DmpRollout {
   const DmpModel& model() const noexcept { return model_; }
   const RolloutConfig& config() const noexcept { return config_; }
 
-  /// Right-hand side of the ODE at state (s, x, v) (exposed for tests). Real-time safe.
-  void derivatives(double s, const Vec3& x, const Vec3& v, const ObstacleField* obstacles,
-                   double& ds, Vec3& dx, Vec3& dv, uint32_t* clamped = nullptr) const noexcept;
-
  private:
   static int rhs(double t, void* y, void* ydot, void* self) noexcept;
   const Vec3& forcing_at(double t) noexcept;
