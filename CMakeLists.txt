@@ -5,8 +5,11 @@ project(surgauto VERSION 0.1.0 LANGUAGES C CXX)
 # Options. core/ needs only Eigen and SUNDIALS; everything else can be switched off.
 option(SURGAUTO_BUILD_ADAPTERS "Build adapters/ (I/O, knowledge, robot, camera)" ON)
 option(SURGAUTO_BUILD_HARNESS "Build the surgauto command-line program" ON)
-option(SURGAUTO_BUILD_TESTS "Build the GoogleTest suite" ON)
-option(SURGAUTO_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+# Tests, benchmarks and install rules only when surgauto is the top-level project (not when a
+# parent project adds it with add_subdirectory or FetchContent), unless asked for.
+option(SURGAUTO_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
+option(SURGAUTO_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
+option(SURGAUTO_INSTALL "Generate install and export rules" ${PROJECT_IS_TOP_LEVEL})
 option(SURGAUTO_WITH_KNOWLEDGE "Build the ontology (OWL/SWRL) adapter" ON)
 option(SURGAUTO_WITH_ROBOT "Build the robot adapter (urdfdom, FCL)" ON)
 option(SURGAUTO_WITH_CAMERA "Build the camera adapter (PCL, OpenCV)" ON)
@@ -50,7 +53,8 @@ if(SURGAUTO_BUILD_TESTS OR SURGAUTO_BUILD_BENCHMARKS OR SURGAUTO_FUZZ)
 endif()
 
 # ---------------------------------------------------------------------------------------------
-# Install and export: find_package(surgauto) from another project.
+# Install and export: find_package(surgauto [COMPONENTS ...]) from another project.
+if(SURGAUTO_INSTALL)
 include(CMakePackageConfigHelpers)
 configure_package_config_file(cmake/surgautoConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/surgautoConfig.cmake
@@ -61,3 +65,8 @@ install(EXPORT surgautoTargets NAMESPACE surgauto:: DESTINATION ${CMAKE_INSTALL_
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/surgautoConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/surgautoConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/surgauto)
+# The fixtures a consumer needs to configure a Controller from files (the ontology, DMPs, boards,
+# scenarios, robot model and the recorded sessions with their golden outputs).
+install(DIRECTORY fixtures/ontology fixtures/dmps fixtures/scenes fixtures/scenarios fixtures/robots fixtures/sessions
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/surgauto/fixtures)
+endif()

@@ -5,6 +5,8 @@ add_subdirectory(io)
 add_subdirectory(scene)
 if(SURGAUTO_WITH_KNOWLEDGE AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/knowledge/CMakeLists.txt)
   add_subdirectory(knowledge)
+  add_subdirectory(config)    # a ControllerConfig from files (ontology, DMPs, board)
+  add_subdirectory(session)   # recorded sessions and their replay
 endif()
 if(SURGAUTO_WITH_ROBOT AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/robot/CMakeLists.txt)
   add_subdirectory(robot)

@@ -9,7 +9,7 @@ add_library(surgauto_harness_lib STATIC
   src/cmd_motion.cpp
 )
 target_include_directories(surgauto_harness_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(surgauto_harness_lib PUBLIC surgauto::core surgauto::io CLI11::CLI11
+target_link_libraries(surgauto_harness_lib PUBLIC surgauto::core surgauto::learning surgauto::io CLI11::CLI11
   opencv_core opencv_imgproc opencv_imgcodecs PRIVATE surgauto_warnings)
 
 add_executable(surgauto src/main.cpp)
@@ -32,16 +32,16 @@ if(TARGET surgauto_camera)
   target_compile_definitions(surgauto_harness_lib PUBLIC SURGAUTO_HAVE_CAMERA=1)
 endif()
 
-install(TARGETS surgauto RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(SURGAUTO_INSTALL)
+  install(TARGETS surgauto RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
 
 # The closed loop needs all three adapters.
 if(TARGET surgauto_knowledge AND TARGET surgauto_robot AND TARGET surgauto_camera)
   find_package(yaml-cpp REQUIRED)
   find_package(nlohmann_json 3.10 REQUIRED)
-  find_package(PkgConfig REQUIRED)
-  pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET GLOBAL libzstd)
-  target_sources(surgauto_harness_lib PRIVATE src/scenario.cpp src/session.cpp src/replay.cpp src/simulation.cpp src/report.cpp src/cmd_loop.cpp)
-  target_link_libraries(surgauto_harness_lib PUBLIC yaml-cpp PkgConfig::ZSTD nlohmann_json::nlohmann_json)
+  target_sources(surgauto_harness_lib PRIVATE src/scenario.cpp src/simulation.cpp src/report.cpp src/cmd_loop.cpp)
+  target_link_libraries(surgauto_harness_lib PUBLIC surgauto::session surgauto::config yaml-cpp nlohmann_json::nlohmann_json)
   target_compile_definitions(surgauto_harness_lib PUBLIC SURGAUTO_HAVE_LOOP=1)
   add_subdirectory(examples)
 endif()

@@ -13,7 +13,7 @@ endif()
 if(TARGET surgauto_camera AND TARGET surgauto)
   set(_cam_out ${PROJECT_BINARY_DIR}/camera-cli)
   add_test(NAME camera.cli.render COMMAND surgauto render --scene ${SURGAUTO_FIXTURES_DIR}/scenes/paper.yaml
-           --out ${_cam_out}/paper --seed 3 --time-ms 250)
+           --out ${_cam_out}/paper --seed 3 --time-ns 250000000)
   add_test(NAME camera.cli.perceive COMMAND surgauto perceive --frame ${_cam_out}/paper
            --out ${_cam_out}/paper.json --picture ${_cam_out}/paper.png)
   set_tests_properties(camera.cli.perceive PROPERTIES DEPENDS camera.cli.render

@@ -19,6 +19,7 @@ add_library(surgauto_camera
   src/annotate.cpp
   src/percept_json.cpp
   src/camera_stage.cpp
+  src/simulated_camera.cpp
 )
 add_library(surgauto::camera ALIAS surgauto_camera)
 set_target_properties(surgauto_camera PROPERTIES EXPORT_NAME camera OUTPUT_NAME surgauto_camera)
@@ -31,6 +32,8 @@ target_link_libraries(surgauto_camera
   PRIVATE pcl_common pcl_filters pcl_segmentation pcl_search pcl_kdtree pcl_octree pcl_sample_consensus
           opencv_core opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json
           $<BUILD_INTERFACE:surgauto_warnings>)
-install(TARGETS surgauto_camera EXPORT surgautoTargets
+if(SURGAUTO_INSTALL)
+  install(TARGETS surgauto_camera EXPORT surgautoTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+endif()

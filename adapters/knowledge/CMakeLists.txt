@@ -13,6 +13,8 @@ target_include_directories(surgauto_knowledge PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(surgauto_knowledge PUBLIC surgauto::core surgauto::io
   PRIVATE tinyxml2::tinyxml2 nlohmann_json::nlohmann_json $<BUILD_INTERFACE:surgauto_warnings>)
-install(TARGETS surgauto_knowledge EXPORT surgautoTargets
+if(SURGAUTO_INSTALL)
+  install(TARGETS surgauto_knowledge EXPORT surgautoTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+endif()

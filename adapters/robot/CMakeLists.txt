@@ -11,6 +11,7 @@ add_library(surgauto_robot
   src/collision_world.cpp
   src/ik.cpp
   src/simulated_arm.cpp
+  src/sim_plant.cpp
 )
 add_library(surgauto::robot ALIAS surgauto_robot)
 set_target_properties(surgauto_robot PROPERTIES EXPORT_NAME robot OUTPUT_NAME surgauto_robot)
@@ -23,6 +24,8 @@ target_link_libraries(surgauto_robot
           $<BUILD_INTERFACE:surgauto_warnings>)
 # Where the fixtures (the default URDF) are when SURGAUTO_FIXTURES_DIR is not set at run time.
 target_compile_definitions(surgauto_robot PRIVATE SURGAUTO_FIXTURES_DIR="${PROJECT_SOURCE_DIR}/fixtures")
-install(TARGETS surgauto_robot EXPORT surgautoTargets
+if(SURGAUTO_INSTALL)
+  install(TARGETS surgauto_robot EXPORT surgautoTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+endif()

@@ -8,6 +8,8 @@ target_include_directories(surgauto_scene PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(surgauto_scene PUBLIC surgauto::io Eigen3::Eigen yaml-cpp PRIVATE $<BUILD_INTERFACE:surgauto_warnings>)
-install(TARGETS surgauto_scene EXPORT surgautoTargets
+if(SURGAUTO_INSTALL)
+  install(TARGETS surgauto_scene EXPORT surgautoTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+endif()

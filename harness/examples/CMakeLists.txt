@@ -3,9 +3,10 @@
 # (docs/examples.md). Neither libfranka nor ROS is needed: their types are plain stand-ins.
 find_package(Threads REQUIRED)
 
-add_library(surgauto_examples_sim STATIC sim_plant.cpp)
-target_include_directories(surgauto_examples_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(surgauto_examples_sim PUBLIC surgauto_harness_lib PRIVATE surgauto_warnings)
+# The examples' shared set-up (example_task.hpp): the harness's loaders, the one simulated plant.
+add_library(surgauto_examples_sim INTERFACE)
+target_include_directories(surgauto_examples_sim INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(surgauto_examples_sim INTERFACE surgauto_harness_lib)
 
 foreach(example libfranka_shaped ros2_control_shaped)
   string(REPLACE "_shaped" "" short ${example})

@@ -71,14 +71,15 @@ class CoreCallback {
   core::Status configured() const noexcept { return configured_; }
 
   /// The 1 kHz callback. Real-time safe: no allocation, no lock, no I/O, no throw. The core reads
-  /// no clock: time is the sum of the whole milliseconds libfranka passes in.
+  /// no clock: it advances by the period libfranka passes in (whole milliseconds).
   franka_shaped::Command operator()(const franka_shaped::RobotState& state, franka_shaped::Duration period) noexcept {
     tick_ += static_cast<int64_t>(period.toMSec());
-    in_.tick = tick_;
-    in_.robot.time_ms = tick_;
+    in_.period_ns = static_cast<int64_t>(period.toMSec()) * core::kNsPerMs;  // the real elapsed time: 2 ms after a missed cycle
     in_.robot.q = state.q;
     in_.robot.dq = state.dq;
-    in_.robot.tcp_position = core::Vec3(state.O_T_EE[12], state.O_T_EE[13], state.O_T_EE[14]);
+    const core::Pose measured = core::from_franka_o_t_ee(state.O_T_EE);
+    in_.robot.tcp_position = measured.position;
+    in_.robot.tcp_orientation = measured.orientation;
     in_.robot.gripper_width = state.gripper_width;
     in_.robot.gripper_grasped = state.gripper_grasped;
     in_.percept = percepts_.read();  // the latest percept, wait-free (a copy: the core keeps none)
@@ -88,15 +89,11 @@ class CoreCallback {
     step_ns_.record(examples::monotonic_ns() - t0);
 
     franka_shaped::Command cmd;
-    // Tool z straight down, the fingers' closing axis (tool y) at the heading yaw.
-    const double c = std::cos(out_.yaw), sn = std::sin(out_.yaw);
-    cmd.O_T_EE = {-c, -sn, 0.0, 0.0,  // column 0 (column-major, as O_T_EE in libfranka)
-                  -sn, c, 0.0, 0.0,   // column 1
-                  0.0, 0.0, -1.0, 0.0,
-                  out_.setpoint.x(), out_.setpoint.y(), out_.setpoint.z(), 1.0};
-    cmd.gripper = out_.gripper == core::GripperAction::kClose  ? franka_shaped::GripperCommand::kGrasp
-                  : out_.gripper == core::GripperAction::kOpen ? franka_shaped::GripperCommand::kOpen
-                                                               : franka_shaped::GripperCommand::kNone;
+    cmd.O_T_EE = core::to_franka_o_t_ee(out_.setpoint);  // the full pose, finger heading included
+    // The gripper is told once, on the tick its command starts (the output's event).
+    cmd.gripper = out_.gripper_event == core::GripperAction::kClose  ? franka_shaped::GripperCommand::kGrasp
+                  : out_.gripper_event == core::GripperAction::kOpen ? franka_shaped::GripperCommand::kOpen
+                                                                     : franka_shaped::GripperCommand::kNone;
     cmd.gripper_width = out_.gripper_width;
     const bool stopped = !core::is_ok(s) && s != core::Status::kStalePercept;  // a latched safe stop
     cmd.motion_finished = s == core::Status::kTaskDone || stopped || (tick_limit_ > 0 && tick_ >= tick_limit_);

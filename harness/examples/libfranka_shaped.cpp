@@ -35,7 +35,7 @@
 
 #include "libfranka_callback.hpp"
 #include "rt_stats.hpp"
-#include "sim_plant.hpp"
+#include "example_task.hpp"
 #include "surgauto/core/controller.hpp"
 #include "triple_buffer.hpp"
 
@@ -65,13 +65,7 @@ franka_shaped::RobotState to_franka(const core::RobotState& s) {
   franka_shaped::RobotState r;
   r.q = s.q;
   r.dq = s.dq;
-  const Eigen::Matrix3d R = s.tcp_orientation.toRotationMatrix();
-  for (int c = 0; c < 3; ++c)
-    for (int row = 0; row < 3; ++row) r.O_T_EE[static_cast<std::size_t>(c * 4 + row)] = R(row, c);
-  r.O_T_EE[12] = s.tcp_position.x();
-  r.O_T_EE[13] = s.tcp_position.y();
-  r.O_T_EE[14] = s.tcp_position.z();
-  r.O_T_EE[15] = 1.0;
+  r.O_T_EE = core::to_franka_o_t_ee(core::Pose{s.tcp_position, s.tcp_orientation});
   r.gripper_width = s.gripper_width;
   r.gripper_grasped = s.gripper_grasped;
   return r;
@@ -92,15 +86,14 @@ struct LoopResult {
 /// answer, as a robot whose Cartesian interpolation runs beside its joint servo; without one the
 /// IK runs here, inside the 1 ms cycle.
 struct IkLink {
-  TripleBuffer<examples::SimPlant::IkJob> jobs;
-  TripleBuffer<examples::SimPlant::IkAnswer> answers;
+  TripleBuffer<robot::SimPlant::IkJob> jobs;
+  TripleBuffer<robot::SimPlant::IkAnswer> answers;
 };
 
-void control_loop(CoreCallback& callback, examples::SimPlant& plant, TripleBuffer<examples::SceneSnapshot>& scene,
+void control_loop(CoreCallback& callback, robot::SimPlant& plant, TripleBuffer<camera::SceneSnapshot>& scene,
                   IkLink* ik, LoopResult& res) {
   robot::Joints q_target = plant.start_q();
-  core::Vec3 last_setpoint = core::Vec3::Constant(-1e9);
-  double last_yaw = -1e9;
+  core::Pose last_setpoint{core::Vec3::Constant(-1e9), core::Quat::Identity()};
   int64_t seq = 0;
   timespec deadline{};
   clock_gettime(CLOCK_MONOTONIC, &deadline);
@@ -110,7 +103,7 @@ void control_loop(CoreCallback& callback, examples::SimPlant& plant, TripleBuffe
     clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &deadline, nullptr);
     const int64_t t_wake = examples::monotonic_ns();
     res.wake_ns.record(t_wake - to_ns(deadline));
-    if (period_ms > 0) plant.step(static_cast<int64_t>(period_ms));  // the robot moved meanwhile
+    if (period_ms > 0) plant.step(static_cast<int64_t>(period_ms) * core::kNsPerMs);  // the robot moved meanwhile
     const franka_shaped::RobotState state = to_franka(plant.state());
     const int64_t t0 = examples::monotonic_ns();
     const franka_shaped::Command cmd = callback(state, franka_shaped::Duration(period_ms));
@@ -123,26 +116,25 @@ void control_loop(CoreCallback& callback, examples::SimPlant& plant, TripleBuffe
       res.aborted = true;
       break;
     }
-    const double yaw = std::atan2(-cmd.O_T_EE[4], cmd.O_T_EE[5]);  // column 1 (tool y) is (-sin, cos, 0)
-    const core::Vec3 setpoint(cmd.O_T_EE[12], cmd.O_T_EE[13], cmd.O_T_EE[14]);
+    const core::Pose setpoint = core::from_franka_o_t_ee(cmd.O_T_EE);
     const core::GripperAction gripper = cmd.gripper == franka_shaped::GripperCommand::kGrasp  ? core::GripperAction::kClose
                                         : cmd.gripper == franka_shaped::GripperCommand::kOpen ? core::GripperAction::kOpen
                                                                                               : core::GripperAction::kNone;
     if (ik) {
-      if (!(setpoint.array() == last_setpoint.array()).all() || yaw != last_yaw) {
-        plant.ik_job(setpoint, yaw, ++seq, ik->jobs.back());
+      if (!(setpoint.position.array() == last_setpoint.position.array()).all() ||
+          !(setpoint.orientation.coeffs().array() == last_setpoint.orientation.coeffs().array()).all()) {
+        plant.ik_job(setpoint, ++seq, ik->jobs.back());
         ik->jobs.publish();
         last_setpoint = setpoint;
-        last_yaw = yaw;
       }
       bool fresh = false;
-      const examples::SimPlant::IkAnswer& a = ik->answers.read(&fresh);
+      const robot::SimPlant::IkAnswer& a = ik->answers.read(&fresh);
       if (fresh && a.solved) q_target = a.q;
       plant.command_joints(q_target, gripper, cmd.gripper_width);
     } else {
-      plant.command(setpoint, yaw, gripper, cmd.gripper_width);
+      plant.command(setpoint, gripper, cmd.gripper_width);
     }
-    plant.snapshot(scene.back(), tick, callback.output().track_colour);
+    harness::snapshot_of(plant, tick * core::kNsPerMs, callback.output().track_colour, scene.back());
     scene.publish();
     res.robot_ns.record(examples::monotonic_ns() - t1);
     if (cmd.motion_finished) break;
@@ -162,11 +154,11 @@ void control_loop(CoreCallback& callback, examples::SimPlant& plant, TripleBuffe
 
 /// The robot's Cartesian-to-joint solver on its own thread: solves the newest set-point whenever
 /// one arrives (older ones are skipped), polling every 100 us.
-void ik_loop(examples::SimPlant& plant, IkLink& link, const std::atomic<bool>& stop, LatencySamples& ik_ns) {
+void ik_loop(robot::SimPlant& plant, IkLink& link, const std::atomic<bool>& stop, LatencySamples& ik_ns) {
   const timespec pause{0, 100000};
   while (!stop.load(std::memory_order_relaxed)) {
     bool fresh = false;
-    const examples::SimPlant::IkJob& job = link.jobs.read(&fresh);
+    const robot::SimPlant::IkJob& job = link.jobs.read(&fresh);
     if (!fresh) {
       clock_nanosleep(CLOCK_MONOTONIC, 0, &pause, nullptr);
       continue;
@@ -180,7 +172,7 @@ void ik_loop(examples::SimPlant& plant, IkLink& link, const std::atomic<bool>& s
 
 /// The camera driver and perception: 30 frames per second of wall time, each rendered from the
 /// latest snapshot of the scene and handed to the callback through the triple buffer.
-void camera_loop(examples::SimCamera& camera, int camera_hz, TripleBuffer<examples::SceneSnapshot>& scene,
+void camera_loop(camera::SimulatedCamera& camera, int camera_hz, TripleBuffer<camera::SceneSnapshot>& scene,
                  TripleBuffer<core::Percept>& percepts, const std::atomic<bool>& stop, LatencySamples& frame_ns) {
   timespec start{};
   clock_gettime(CLOCK_MONOTONIC, &start);
@@ -188,7 +180,7 @@ void camera_loop(examples::SimCamera& camera, int camera_hz, TripleBuffer<exampl
     timespec due = start;
     add_ns(due, k * 1000000000 / camera_hz);
     clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &due, nullptr);
-    const examples::SceneSnapshot& s = scene.read();
+    const camera::SceneSnapshot& s = scene.read();
     const int64_t t0 = examples::monotonic_ns();
     if (camera.frame(s, k, percepts.back())) {
       percepts.publish();
@@ -252,10 +244,10 @@ int main(int argc, char** argv) {
     const int64_t limit_ms = seconds > 0 ? static_cast<int64_t>(std::llround(seconds * 1000.0))
                                          : static_cast<int64_t>(std::llround(task.scenario.time_limit * 1000.0));
     const std::size_t n = static_cast<std::size_t>(limit_ms) + 16;
-    examples::SimPlant plant(task.scenario, task.config.start_position);
-    examples::SimCamera camera(task.scenario);
+    robot::SimPlant plant(task.scenario.board, task.config.settings.motion.start_position, examples::plant_options(task));
+    camera::SimulatedCamera camera(task.scenario.board, task.scenario.camera_seed, task.scenario.full_perception_every);
     TripleBuffer<core::Percept> percepts;
-    TripleBuffer<examples::SceneSnapshot> scene;
+    TripleBuffer<camera::SceneSnapshot> scene;
     CoreCallback callback(task.config, percepts, limit_ms, n);
     if (callback.configured() != core::Status::kOk) {
       std::fprintf(stderr, "surgauto_example_libfranka: controller configuration rejected: %s\n",
@@ -266,7 +258,7 @@ int main(int argc, char** argv) {
     IkLink ik_link;
     if (!ik_on_loop) plant.enable_async_ik();
     LatencySamples ik_ns(n);
-    plant.snapshot(scene.back(), 0, core::kColourNone);
+    harness::snapshot_of(plant, 0, core::kColourNone, scene.back());
     scene.publish();
 
     if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
@@ -295,7 +287,7 @@ int main(int argc, char** argv) {
     std::printf("ran %lld ms in %lld cycles; deadline misses: %lld commands late (> 1 ms after their deadline), %lld deadlines skipped;\n  final status %s, action %s; rings on their pegs %d of %d; "
                 "IK calls %lld, IK failures %d\n",
                 static_cast<long long>(res.ticks), static_cast<long long>(res.cycles), static_cast<long long>(res.late), static_cast<long long>(res.skipped),
-                core::status_name(out.status), core::action_name(out.action), plant.rings_on_pegs(), plant.ring_count(),
+                core::status_name(out.status), core::action_name(out.action), plant.rings_on_pegs(), static_cast<int>(plant.rings().size()),
                 static_cast<long long>(plant.ik_calls()), plant.ik_failures());
     std::printf("latency (microseconds):\n");
     res.wake_ns.print("wake-up after deadline");
@@ -310,7 +302,7 @@ int main(int argc, char** argv) {
       return 2;
     }
     if (out.status == core::Status::kTaskDone) {
-      const bool ok = plant.rings_on_pegs() == plant.ring_count();
+      const bool ok = plant.rings_on_pegs() == static_cast<int>(plant.rings().size());
       std::printf(ok ? "task done: every ring on its peg\n" : "task declared done, but not every ring is on its peg\n");
       return ok ? 0 : 1;
     }

@@ -28,7 +28,7 @@
 
 #include "ros2_controller.hpp"
 #include "rt_stats.hpp"
-#include "sim_plant.hpp"
+#include "example_task.hpp"
 #include "surgauto/core/controller.hpp"
 #include "triple_buffer.hpp"
 
@@ -45,11 +45,10 @@ using namespace examples;  // the interface names and indices
 /// state from the simulated arm, write() hands the command to its Cartesian IK and steps it.
 class SimHardware {
  public:
-  void on_configure(const harness::Scenario& sc, const core::Vec3& start) {
-    plant_ = std::make_unique<examples::SimPlant>(sc, start);
-    command_[kCx] = start.x();
-    command_[kCy] = start.y();
-    command_[kCz] = start.z();
+  void on_configure(const examples::TaskSetup& task) {
+    plant_ = std::make_unique<robot::SimPlant>(task.scenario.board, task.config.settings.motion.start_position, examples::plant_options(task));
+    read(Time{}, Duration{});
+    for (int i = 0; i < 7; ++i) command_[static_cast<std::size_t>(i)] = state_[static_cast<std::size_t>(i)];  // hold where it is
     command_[kCWidth] = 0.08;
   }
   std::vector<StateInterface> export_state_interfaces() {
@@ -67,6 +66,10 @@ class SimHardware {
     state_[kSx] = s.tcp_position.x();
     state_[kSy] = s.tcp_position.y();
     state_[kSz] = s.tcp_position.z();
+    state_[kSqx] = s.tcp_orientation.x();
+    state_[kSqy] = s.tcp_orientation.y();
+    state_[kSqz] = s.tcp_orientation.z();
+    state_[kSqw] = s.tcp_orientation.w();
     state_[kSWidth] = s.gripper_width;
     state_[kSGrasped] = s.gripper_grasped ? 1.0 : 0.0;
     return return_type::OK;
@@ -74,17 +77,19 @@ class SimHardware {
   return_type write(const Time&, const Duration& period) {
     for (double v : command_)
       if (!std::isfinite(v)) return return_type::ERROR;
-    plant_->command(core::Vec3(command_[kCx], command_[kCy], command_[kCz]), command_[kCYaw],
-                    static_cast<core::GripperAction>(static_cast<int>(command_[kCGripper])), command_[kCWidth]);
-    plant_->step(period.nanoseconds() / 1000000);
+    core::PoseMsg m;
+    m.position = {command_[kCx], command_[kCy], command_[kCz]};
+    m.orientation = {command_[kCqx], command_[kCqy], command_[kCqz], command_[kCqw]};
+    plant_->command(core::from_pose_msg(m), static_cast<core::GripperAction>(static_cast<int>(command_[kCGripper])), command_[kCWidth]);
+    plant_->step(period.nanoseconds());
     return return_type::OK;
   }
-  examples::SimPlant& plant() { return *plant_; }
+  robot::SimPlant& plant() { return *plant_; }
 
  private:
-  std::unique_ptr<examples::SimPlant> plant_;
-  std::array<double, 5> state_{};
-  std::array<double, 6> command_{};
+  std::unique_ptr<robot::SimPlant> plant_;
+  std::array<double, 9> state_{};
+  std::array<double, 9> command_{};
 };
 
 int usage(const char* msg) {
@@ -119,26 +124,27 @@ int main(int argc, char** argv) {
     if (controller.on_configure(fixtures, scenario_path) != CallbackReturn::SUCCESS) return 3;
     const harness::Scenario& sc = controller.task().scenario;
     SimHardware hardware;
-    hardware.on_configure(sc, controller.task().config.start_position);
+    hardware.on_configure(controller.task());
     const Time t0{1700000000LL * 1000000000LL};  // any epoch: the controller counts from activation
     if (controller.on_activate(hardware.export_state_interfaces(), hardware.export_command_interfaces(), t0) !=
         CallbackReturn::SUCCESS)
       return 3;
-    examples::SimCamera camera(sc);
-    examples::SceneSnapshot snap;
+    camera::SimulatedCamera camera(sc.board, sc.camera_seed, sc.full_perception_every);
+    camera::SceneSnapshot snap;
 
-    const int64_t limit_ms = static_cast<int64_t>(std::llround((seconds > 0 ? seconds : sc.time_limit) * 1000.0));
-    examples::LatencySamples update_ns(static_cast<std::size_t>(limit_ms) + 16);
-    const Duration period{1000000};  // 1 kHz
+    const int64_t limit_ns = static_cast<int64_t>(std::llround((seconds > 0 ? seconds : sc.time_limit) * 1e9));
+    const Duration period{core::period_of_rate(sc.robot_hz)};  // the controller manager's rate (the scenario's)
+    examples::LatencySamples update_ns(static_cast<std::size_t>(limit_ns / period.ns) + 16);
     int64_t frame_k = 0;
     int64_t tick = 0;
     bool error = false;
-    std::printf("ros2_control-shaped loop: %s, 1 kHz in simulated time, up to %.1f s\n", sc.name.c_str(), limit_ms / 1000.0);
-    for (; tick <= limit_ms; ++tick) {
+    std::printf("ros2_control-shaped loop: %s, %d Hz in simulated time, up to %.1f s\n", sc.name.c_str(), sc.robot_hz, limit_ns / 1e9);
+    for (; tick * period.ns <= limit_ns; ++tick) {
       const Time now{t0.ns + tick * period.ns};
-      // The camera node publishes at camera_hz; the subscriber hands the percept over.
-      if (tick == frame_k * 1000 / sc.camera_hz) {
-        hardware.plant().snapshot(snap, tick, controller.output().track_colour);
+      // The camera node publishes at camera_hz, its frames stamped in ROS time; the subscriber
+      // hands each percept over.
+      while (frame_k * core::kNsPerS / sc.camera_hz <= tick * period.ns) {
+        harness::snapshot_of(hardware.plant(), now.ns, controller.output().track_colour, snap);
         core::Percept p;
         if (camera.frame(snap, frame_k, p)) controller.percept_callback(p);
         ++frame_k;
@@ -159,13 +165,14 @@ int main(int argc, char** argv) {
       if (controller.output().status == core::Status::kTaskDone) break;
     }
     const core::ControllerOutput& out = controller.output();
-    examples::SimPlant& plant = hardware.plant();
-    std::printf("ran %lld ms; final status %s, action %s; rings on their pegs %d of %d\n", static_cast<long long>(out.tick),
-                core::status_name(out.status), core::action_name(out.action), plant.rings_on_pegs(), plant.ring_count());
+    robot::SimPlant& plant = hardware.plant();
+    const int ring_count = static_cast<int>(plant.rings().size());
+    std::printf("ran %.3f s; final status %s, action %s; rings on their pegs %d of %d\n", core::seconds(out.time_ns),
+                core::status_name(out.status), core::action_name(out.action), plant.rings_on_pegs(), ring_count);
     std::printf("latency (microseconds):\n");
     update_ns.print("update(time, period)");
     if (out.status == core::Status::kTaskDone) {
-      const bool ok = plant.rings_on_pegs() == plant.ring_count();
+      const bool ok = plant.rings_on_pegs() == ring_count;
       std::printf(ok ? "task done: every ring on its peg\n" : "task declared done, but not every ring is on its peg\n");
       return ok ? 0 : 1;
     }

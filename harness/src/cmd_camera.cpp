@@ -18,7 +18,7 @@ namespace {
 struct RenderArgs {
   std::string scene, out;
   uint64_t seed = 1;
-  int64_t time_ms = 0;
+  int64_t time_ns = 0;
   bool ideal = false, ascii = false, no_depth = false;
   std::string gripper, hold;
   double yaw = 0.0, opening = 0.08;
@@ -64,12 +64,12 @@ int run_render(const RenderArgs& a) {
   }
   camera::RenderOptions opt = a.ideal ? camera::RenderOptions::ideal() : camera::RenderOptions{};
   opt.seed = a.seed;
-  opt.time_ms = a.time_ms;
+  opt.time_ns = a.time_ns;
   opt.no_depth = a.no_depth;
   const camera::Frame f = camera::render(sim, opt);
   camera::write_frame(a.out, f, a.ascii ? camera::PcdEncoding::kAscii : camera::PcdEncoding::kBinary);
   std::printf("wrote %s/{cloud.pcd,colour.png,camera.json}: %dx%d, t=%lld ms, seed %llu%s\n", a.out.c_str(),
-              f.width(), f.height(), static_cast<long long>(f.time_ms), static_cast<unsigned long long>(a.seed),
+              f.width(), f.height(), static_cast<long long>(f.time_ns), static_cast<unsigned long long>(a.seed),
               a.ideal ? " (ideal: no noise)" : "");
   return kExitOk;
 }
@@ -131,7 +131,7 @@ void register_camera_commands(CLI::App& app) {
   r->add_option("--scene", ra->scene, "scene or scenario YAML (board: pegs, rings, camera)")->required();
   r->add_option("--out", ra->out, "frame directory to write")->required();
   r->add_option("--seed", ra->seed, "noise generator seed");
-  r->add_option("--time-ms", ra->time_ms, "frame time stamped on the frame, ms");
+  r->add_option("--time-ns", ra->time_ns, "frame time stamped on the frame, ns");
   r->add_flag("--ideal", ra->ideal, "no depth noise, quantisation, missing pixels or colour noise");
   r->add_flag("--ascii", ra->ascii, "write the PCD as ascii (default binary)");
   r->add_flag("--no-depth", ra->no_depth, "drop every depth pixel (a failed depth stream)");

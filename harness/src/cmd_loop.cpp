@@ -9,7 +9,8 @@
 #include "cli_common.hpp"
 #include "report.hpp"
 #include "scenario.hpp"
-#include "session.hpp"
+#include "surgauto/session/replay.hpp"
+#include "surgauto/session/session.hpp"
 #include "simulation.hpp"
 #include "surgauto/core/random.hpp"
 #include "surgauto/io/input_error.hpp"
@@ -19,6 +20,9 @@ namespace fs = std::filesystem;
 
 namespace surgauto::harness {
 namespace {
+
+using session::read_text;
+using session::write_text;
 
 std::string fixtures_dir(const std::string& given) { return given.empty() ? robot::default_fixtures_dir() : given; }
 
@@ -37,21 +41,21 @@ int cmd_run(const std::string& scenario_path, const std::string& out, const std:
   opt.quiet = quiet;
   opt.pictures = true;
   opt.picture_dir = out;
-  Session session;
+  session::Session session;
   std::vector<std::string> outputs;
   if (!quiet) std::fprintf(stderr, "surgauto run: scenario %s\n", sc.name.c_str());
   const RunResult r = run_scenario(setup, sc, opt, &session, &outputs);
   write_text(out + "/report.json", format_report(sc, setup, r, true));
   const std::string ext = compress ? ".zst" : "";
-  write_text(out + "/session.txt" + ext, format_session(session));
+  write_text(out + "/session.txt" + ext, session::format_session(session));
   std::string golden;
   for (const auto& l : outputs) golden += l + "\n";
   write_text(out + "/outputs.txt" + ext, golden);
   write_pictures(out, sc, setup, r);
-  const double rtf = r.timing.total > 0 ? (r.ticks / 1000.0) / r.timing.total : 0;
+  const double rtf = r.timing.total > 0 ? r.simulated_s / r.timing.total : 0;
   std::printf("%s: %s (%d/%d rings in %.1f s simulated, %.1f s wall, %.1fx real time, %d drop(s), %d regrasp(s), "
               "min clearance %.3f m, %d collision(s)) -> %s\n",
-              sc.name.c_str(), r.success ? "success" : "FAILED", r.rings_placed, r.rings, r.ticks / 1000.0, r.timing.total, rtf,
+              sc.name.c_str(), r.success ? "success" : "FAILED", r.rings_placed, r.rings, r.simulated_s, r.timing.total, rtf,
               r.drops, r.regrasps, r.min_clearance, r.collisions, out.c_str());
   if (!r.success) {
     std::fprintf(stderr, "surgauto run: %s\n", r.reason.c_str());
@@ -61,8 +65,8 @@ int cmd_run(const std::string& scenario_path, const std::string& out, const std:
 }
 
 int cmd_replay(const std::string& session_path, const std::string& check, const std::string& out) {
-  const Session s = parse_session(read_text(session_path), session_path);
-  const auto lines = replay_session(s);
+  const session::Session s = session::parse_session(read_text(session_path), session_path);
+  const auto lines = session::replay_session(s);
   std::string text;
   for (const auto& l : lines) text += l + "\n";
   if (!out.empty()) write_text(out, text);
@@ -71,43 +75,9 @@ int cmd_replay(const std::string& session_path, const std::string& check, const 
     std::fprintf(stderr, "replayed %zu ticks\n", lines.size());
     return kExitOk;
   }
-  const std::string golden = read_text(check);
-  static const char* const kFields[] = {"tick", "status", "action", "target_ring", "target_peg", "phase", "setpoint.x",
-                                        "setpoint.y", "setpoint.z", "yaw", "gripper", "gripper_width", "track_colour",
-                                        "decided_by", "fired", "clamped_mask"};
-  std::size_t pos = 0, line = 0;
-  for (const auto& l : lines) {
-    ++line;
-    std::size_t e = golden.find('\n', pos);
-    if (pos >= golden.size()) {
-      std::fprintf(stderr, "surgauto replay: %s ends at line %zu; the replay has %zu ticks\n", check.c_str(), line - 1, lines.size());
-      return kExitTaskFailed;
-    }
-    if (e == std::string::npos) e = golden.size();
-    const std::string g = golden.substr(pos, e - pos);
-    pos = e + 1;
-    if (g != l) {
-      // Name the first field that differs.
-      std::size_t a = 0, b = 0;
-      int field = 0;
-      std::string fa, fb;
-      while (true) {
-        const std::size_t ea = l.find(' ', a), eb = g.find(' ', b);
-        fa = l.substr(a, ea == std::string::npos ? std::string::npos : ea - a);
-        fb = g.substr(b, eb == std::string::npos ? std::string::npos : eb - b);
-        if (fa != fb || ea == std::string::npos || eb == std::string::npos) break;
-        a = ea + 1;
-        b = eb + 1;
-        ++field;
-      }
-      const std::string tick = l.substr(0, l.find(' '));
-      std::fprintf(stderr, "surgauto replay: differs from %s at line %zu (tick %s), field %s: replay '%s', golden '%s'\n",
-                   check.c_str(), line, tick.c_str(), field < 16 ? kFields[field] : "?", fa.c_str(), fb.c_str());
-      return kExitTaskFailed;
-    }
-  }
-  if (pos < golden.size()) {
-    std::fprintf(stderr, "surgauto replay: %s has more lines than the %zu replayed ticks\n", check.c_str(), lines.size());
+  const session::OutputDiff d = session::compare_outputs(lines, read_text(check));
+  if (d.line != 0) {
+    std::fprintf(stderr, "surgauto replay: %s %s\n", check.c_str(), d.message.c_str());
     return kExitTaskFailed;
   }
   std::printf("replay of %s matches %s bit for bit (%zu ticks)\n", session_path.c_str(), check.c_str(), lines.size());
@@ -186,10 +156,10 @@ int cmd_montecarlo(int episodes, uint64_t seed, double p_drop, double p_move, co
     min_clear = std::min(min_clear, r.min_clearance);
     for (double t : r.transfer_times)
       if (std::isfinite(t)) { transfer_sum += t; ++transfers; }
-    sim_time += r.ticks / 1000.0;
+    sim_time += r.simulated_s;
     wall += r.timing.total;
     eps.push_back({{"episode", i}, {"success", r.success}, {"reason", r.reason}, {"drops", r.drops},
-                   {"faults", r.faults_applied}, {"simulated_s", r.ticks / 1000.0}});
+                   {"faults", r.faults_applied}, {"simulated_s", r.simulated_s}});
     if (!quiet) {
       const int width = 40, filled = (i + 1) * width / episodes;
       std::fprintf(stderr, "\r[%s%s] %d/%d  success %d", std::string(filled, '#').c_str(), std::string(width - filled, '.').c_str(),

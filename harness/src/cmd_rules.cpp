@@ -6,7 +6,7 @@
 #include <string>
 
 #include "cli_common.hpp"
-#include "surgauto/core/rules.hpp"
+#include "surgauto/core/rule_engine.hpp"
 #include "surgauto/knowledge/explain.hpp"
 #include "surgauto/knowledge/ontology_reader.hpp"
 #include "surgauto/knowledge/rule_compiler.hpp"

@@ -17,6 +17,13 @@ using nlohmann::json;
 
 json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
+// Colour id of a ring index, by the colour the ontology gives it (hasColor); blue when unknown.
+int ring_colour_id(const LoopSetup& setup, int ring) {
+  if (ring < 0 || ring >= static_cast<int>(setup.knowledge.ring_colours.size())) return 2;
+  const auto c = scene::colour_from_name(setup.knowledge.ring_colours[static_cast<std::size_t>(ring)]);
+  return c ? static_cast<int>(*c) : 2;
+}
+
 cv::Scalar bgr(int colour) {
   const auto c = scene::colour_rgb(static_cast<scene::Colour>(colour));
   return cv::Scalar(c[2], c[1], c[0]);
@@ -30,7 +37,7 @@ std::string format_report(const Scenario& sc, const LoopSetup& setup, const RunR
   j["success"] = r.success;
   j["reason"] = r.reason;
   j["final_status"] = core::status_name(r.final_status);
-  j["simulated_time_s"] = r.ticks / 1000.0;
+  j["simulated_time_s"] = r.simulated_s;
   j["rings"] = r.rings;
   j["rings_placed"] = r.rings_placed;
   json seq = json::array(), transfers = json::array();
@@ -45,8 +52,8 @@ std::string format_report(const Scenario& sc, const LoopSetup& setup, const RunR
                      {"faults_applied", r.faults_applied}};
   json tl = json::array();
   for (const auto& e : r.timeline) {
-    json x = {{"t_s", e.tick / 1000.0}, {"action", core::action_name(e.action)}, {"status", e.status}};
-    if (e.target_ring >= 0 && e.target_ring < static_cast<int>(setup.ring_names.size())) x["ring"] = setup.ring_names[static_cast<std::size_t>(e.target_ring)];
+    json x = {{"t_s", core::seconds(e.time_ns)}, {"action", core::action_name(e.action)}, {"status", e.status}};
+    if (e.target_ring >= 0 && e.target_ring < static_cast<int>(setup.ring_names().size())) x["ring"] = setup.ring_names()[static_cast<std::size_t>(e.target_ring)];
     x["rule"] = e.rule.empty() ? json(nullptr) : json(e.rule);
     tl.push_back(x);
   }
@@ -60,15 +67,15 @@ std::string format_report(const Scenario& sc, const LoopSetup& setup, const RunR
   if (!r.first_collision.empty()) j["first_collision"] = r.first_collision;
   j["ik_failures"] = r.ik_failures;
   json faults = json::array();
-  for (const auto& [t, what] : r.fault_marks) faults.push_back({{"t_s", t / 1000.0}, {"fault", what}});
+  for (const auto& [t, what] : r.fault_marks) faults.push_back({{"t_s", core::seconds(t)}, {"fault", what}});
   j["faults"] = faults;
   if (with_timing) {
     const auto& t = r.timing;
     j["timing"] = {{"wall_s", t.total},
-                   {"real_time_factor", t.total > 0 ? (r.ticks / 1000.0) / t.total : 0.0},
+                   {"real_time_factor", t.total > 0 ? (r.simulated_s) / t.total : 0.0},
                    {"render_s", t.render},
                    {"perceive_s", t.perceive},
-                   {"track_s", t.track},
+                   
                    {"core_s", t.core},
                    {"ik_s", t.ik},
                    {"arm_and_checks_s", t.arm},
@@ -77,7 +84,8 @@ std::string format_report(const Scenario& sc, const LoopSetup& setup, const RunR
                    {"core_ticks", t.core_ticks},
                    {"core_mean_us", t.core_ticks ? 1e6 * t.core / static_cast<double>(t.core_ticks) : 0.0},
                    {"core_max_us", t.core_max_us},
-                   {"ik_calls", t.ik_calls}};
+                   {"ik_calls", t.ik_calls},
+                   {"ik_sampled", t.ik_sampled}};
   }
   return j.dump(2) + "\n";
 }
@@ -93,11 +101,7 @@ void write_pictures(const std::string& dir, const Scenario& sc, const LoopSetup&
     PlotSeries p;
     p.points = s.setpoints;
     p.thickness = 2;
-    const int colour = s.ring >= 0 && s.ring < static_cast<int>(setup.ring_names.size())
-                           ? (setup.ring_names[static_cast<std::size_t>(s.ring)].find("red") != std::string::npos ? 0
-                              : setup.ring_names[static_cast<std::size_t>(s.ring)].find("green") != std::string::npos ? 1
-                                                                                                                      : 2)
-                           : 2;
+    const int colour = ring_colour_id(setup, s.ring);
     if (s.action == core::TaskAction::kMoveAndGrasp) {
       p.colour = cv::Scalar(20, 20, 20);
       p.dashed = false;
@@ -127,7 +131,7 @@ void write_pictures(const std::string& dir, const Scenario& sc, const LoopSetup&
   // Timeline of actions and faults.
   const int W = 1400, H = 300, x0 = 150, x1 = W - 40;
   cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
-  const double T = std::max(1.0, r.ticks / 1000.0);
+  const double T = std::max(1.0, r.simulated_s);
   auto X = [&](double t) { return x0 + static_cast<int>((x1 - x0) * t / T); };
   const char* names[] = {"MoveToStart", "MoveAndGrasp", "CarryAndLeave", "Drop", "End"};
   for (int a = 0; a < 5; ++a) {
@@ -136,16 +140,14 @@ void write_pictures(const std::string& dir, const Scenario& sc, const LoopSetup&
   }
   for (std::size_t i = 0; i < r.timeline.size(); ++i) {
     const auto& e = r.timeline[i];
-    const double t_end = i + 1 < r.timeline.size() ? r.timeline[i + 1].tick / 1000.0 : T;
+    const double t_end = i + 1 < r.timeline.size() ? core::seconds(r.timeline[i + 1].time_ns) : T;
     const int a = static_cast<int>(e.action);
-    const cv::Scalar c = e.target_ring >= 0 ? bgr(setup.ring_names[static_cast<std::size_t>(e.target_ring)].find("red") != std::string::npos ? 0
-                                                  : setup.ring_names[static_cast<std::size_t>(e.target_ring)].find("green") != std::string::npos ? 1 : 2)
-                                            : cv::Scalar(120, 120, 120);
-    cv::rectangle(img, cv::Point(X(e.tick / 1000.0), 35 + a * 40), cv::Point(std::max(X(t_end), X(e.tick / 1000.0) + 2), 55 + a * 40), c, cv::FILLED);
+    const cv::Scalar c = e.target_ring >= 0 ? bgr(ring_colour_id(setup, e.target_ring)) : cv::Scalar(120, 120, 120);
+    cv::rectangle(img, cv::Point(X(core::seconds(e.time_ns)), 35 + a * 40), cv::Point(std::max(X(t_end), X(core::seconds(e.time_ns)) + 2), 55 + a * 40), c, cv::FILLED);
   }
   for (const auto& [t, what] : r.fault_marks) {
-    cv::line(img, {X(t / 1000.0), 25}, {X(t / 1000.0), 235}, cv::Scalar(0, 0, 255), 1);
-    cv::putText(img, what, {X(t / 1000.0) + 3, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 255), 1, cv::LINE_AA);
+    cv::line(img, {X(core::seconds(t)), 25}, {X(core::seconds(t)), 235}, cv::Scalar(0, 0, 255), 1);
+    cv::putText(img, what, {X(core::seconds(t)) + 3, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 255), 1, cv::LINE_AA);
   }
   for (int s = 0; s <= static_cast<int>(T); s += std::max(1, static_cast<int>(T / 15))) {
     cv::putText(img, std::to_string(s), {X(s) - 5, 260}, cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(60, 60, 60), 1, cv::LINE_AA);

@@ -51,11 +51,21 @@ Fault parse_fault(const YAML::Node& f, const Ctx& ctx) {
       if (!f["delay_ms"]) ctx.fail(f, "fault late_frames: needs delay_ms");
       out.delay_ms = ctx.integer(f["delay_ms"], "delay_ms", 1, 10000);
     }
+  } else if (type == "missed_cycles") {
+    out.kind = FaultKind::kMissedCycles;
+    ctx.keys(f, "fault missed_cycles", {"type", "from", "to", "every", "length"});
+    if (!f["from"] || !f["to"] || !f["every"]) ctx.fail(f, "fault missed_cycles: needs from, to and every");
+    out.from = ctx.number(f["from"], "from", 0, 3600);
+    out.to = ctx.number(f["to"], "to", 0, 3600);
+    if (!(out.to > out.from)) ctx.fail(f, "fault missed_cycles: to must be after from");
+    out.every = ctx.integer(f["every"], "every", 2, 1000);
+    if (f["length"]) out.length = ctx.integer(f["length"], "length", 1, 15);
+    if (out.length >= out.every) ctx.fail(f, "fault missed_cycles: length must be below every (some cycles must run)");
   } else if (type == "miss_grasp") {
     out.kind = FaultKind::kMissGrasp;
     ctx.keys(f, "fault miss_grasp", {"type", "ring", "count"});
   } else {
-    ctx.fail(f["type"], "fault: unknown type '" + type + "' (drop_ring, move_ring, drop_frames, late_frames, miss_grasp)");
+    ctx.fail(f["type"], "fault: unknown type '" + type + "' (drop_ring, move_ring, drop_frames, late_frames, missed_cycles, miss_grasp)");
   }
   if (f["ring"]) out.ring = colour_id(ctx, f["ring"], "ring");
   if (f["count"]) out.count = ctx.integer(f["count"], "count", 1, 100);
@@ -110,7 +120,7 @@ Scenario parse_scenario(const std::string& text, const std::string& name) {
   }
   if (const auto r = root["rates"]) {
     ctx.keys(r, "rates", {"robot_hz", "camera_hz"});
-    if (r["robot_hz"]) s.robot_hz = ctx.integer(r["robot_hz"], "rates.robot_hz", 1000, 1000);
+    if (r["robot_hz"]) s.robot_hz = ctx.integer(r["robot_hz"], "rates.robot_hz", 250, 4000);
     if (r["camera_hz"]) s.camera_hz = ctx.integer(r["camera_hz"], "rates.camera_hz", 1, 90);
   }
   if (const auto sd = root["seeds"]) {

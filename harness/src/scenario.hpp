@@ -16,6 +16,7 @@ enum class FaultKind {
   kDropFrames,  ///< camera frames in [from, to) are lost
   kLateFrames,  ///< camera frames in [from, to) arrive delay_ms late
   kMissGrasp,   ///< the ring slides away as the fingers close: the grasp closes on nothing
+  kMissedCycles,///< in [from, to), `length` control cycles in a row are missed every `every` cycles
 };
 
 struct Fault {
@@ -29,13 +30,14 @@ struct Fault {
   double from = 0, to = 0;  ///< frames faults: time window, s
   int delay_ms = 0;         ///< late_frames
   int count = 1;            ///< how many times (drop_ring, miss_grasp)
+  int every = 0, length = 1;  ///< missed_cycles
 };
 
 struct Scenario {
   std::string name;          ///< file stem or "paper"
   scene::Board board;
   std::vector<int> sequence; ///< colour ids in the order to place them
-  int robot_hz = 1000;
+  int robot_hz = 1000;       ///< the controller's rate, 250 .. 4000 Hz
   int camera_hz = 30;
   uint64_t camera_seed = 1;
   uint64_t ik_seed = 1;

@@ -1,37 +1,39 @@
 #pragma once
-// The closed loop in simulation: camera adapter (when a frame is due) -> percept; robot adapter
-// -> state; core Controller::step -> command; robot adapter turns the set-point into joints
-// (collision-free IK near the current configuration) and simulates 1 ms.
+// The closed loop in simulation: the plant (robot::SimPlant: IK-following kinematic arm) and the
+// camera (camera::SimulatedCamera: renderer + CameraStage) around core::Controller, at the
+// scenario's control rate; the faults the scenario asks for; the metrics of the run (transfer
+// times, recoveries, clearance, collisions: the simulator's own verdict, not the core's).
 #include <array>
 #include <cstdint>
-#include <memory>
 #include <string>
 #include <vector>
 
 #include "scenario.hpp"
-#include "replay.hpp"
-#include "session.hpp"
+#include "surgauto/config/controller_files.hpp"
 #include "surgauto/core/controller.hpp"
+#include "surgauto/session/session.hpp"
 
 namespace surgauto::harness {
 
 /// Everything loaded once and shared by runs (the Monte Carlo reuses it).
 struct LoopSetup {
   std::string fixtures_dir;
-  std::string grasp_dmp_text, carry_dmp_text, ontology_text;
-  std::vector<std::string> rule_names;   ///< per table rule
-  std::vector<std::string> ring_names;   ///< per ring index
-  core::ControllerConfig base;           ///< from the DMPs and the ontology
+  config::ControllerTexts texts;        ///< the DMP files and the ontology
+  knowledge::CompiledKnowledge knowledge;
+  const std::vector<std::string>& rule_names() const noexcept { return knowledge.rule_names; }
+  const std::vector<std::string>& ring_names() const noexcept { return knowledge.ring_names; }
 };
 
 /// Loads fixtures/dmps/*.dmp.json and fixtures/ontology/peg_and_ring.owx (or the given files).
-LoopSetup load_setup(const std::string& fixtures_dir, const std::string& ontology = "",
-                     const std::string& grasp_dmp = "", const std::string& carry_dmp = "");
-/// The controller configuration for a scenario's board and sequence (ring colours, start, ...).
+LoopSetup load_setup(const std::string& fixtures_dir, const std::string& ontology = "", const std::string& grasp_dmp = "",
+                     const std::string& carry_dmp = "");
+/// The controller settings for a scenario: its board and sequence (config::settings_for_board),
+/// its control rate.
+core::ControllerSettings controller_settings(const LoopSetup& setup, const Scenario& scenario);
 core::ControllerConfig controller_config(const LoopSetup& setup, const Scenario& scenario);
 
 struct TimelineEntry {
-  int64_t tick;
+  int64_t time_ns;
   core::TaskAction action;
   int target_ring;
   std::string rule;    ///< rule that chose it
@@ -39,15 +41,16 @@ struct TimelineEntry {
 };
 
 struct StageTiming {
-  double render = 0, perceive = 0, track = 0, core = 0, ik = 0, arm = 0, total = 0;  ///< wall s
-  int64_t frames = 0, full_frames = 0, core_ticks = 0, ik_calls = 0;
+  double render = 0, perceive = 0, core = 0, ik = 0, arm = 0, total = 0;  ///< wall s
+  int64_t frames = 0, full_frames = 0, core_ticks = 0, ik_calls = 0, ik_sampled = 0;
   double core_max_us = 0;
 };
 
 struct RunResult {
   bool success = false;
   std::string reason;          ///< one line: why it failed (or "all rings on their pegs")
-  int64_t ticks = 0;
+  int64_t ticks = 0;           ///< control ticks the controller ran
+  double simulated_s = 0;      ///< simulated time, s
   core::Status final_status = core::Status::kOk;
   int rings = 0, rings_placed = 0;
   std::vector<double> transfer_times;  ///< per ring in sequence order, s (MoveAndGrasp start -> on peg)
@@ -67,22 +70,34 @@ struct RunResult {
     core::Vec3 goal;
   };
   std::vector<Segment> segments;
-  std::vector<std::pair<int64_t, std::string>> fault_marks;
+  std::vector<std::pair<int64_t, std::string>> fault_marks;  ///< time ns, what
 };
 
 struct RunOptions {
-  bool record = false;          ///< fill *session and *outputs
   bool quiet = true;            ///< no progress line
   bool pictures = false;        ///< keep the first frame for the camera picture
   std::string picture_dir;      ///< write the camera picture of the first full frame here
 };
 
-/// Runs a scenario to the end (task done, safe stop, or time limit).
+/// Runs a scenario to the end (task done, safe stop, or time limit); fills *session and
+/// *outputs when given.
 RunResult run_scenario(const LoopSetup& setup, const Scenario& scenario, const RunOptions& options,
-                       Session* session = nullptr, std::vector<std::string>* outputs = nullptr);
+                       session::Session* session = nullptr, std::vector<std::string>* outputs = nullptr);
 
 /// A randomised episode (layout, order, faults) for the Monte Carlo; the same (seed, index), the
 /// same scenario.
 Scenario random_scenario(uint64_t seed, int index, double p_drop, double p_move);
 
+}  // namespace surgauto::harness
+
+namespace surgauto::robot {
+class SimPlant;
+}
+namespace surgauto::camera {
+struct SceneSnapshot;
+}
+namespace surgauto::harness {
+/// What the camera sees of the plant at time_ns: the rings, the gripper (TCP, finger heading,
+/// opening) and the colour the controller asks it to track. Real-time safe.
+void snapshot_of(const robot::SimPlant& plant, int64_t time_ns, int32_t track_colour, camera::SceneSnapshot& out) noexcept;
 }  // namespace surgauto::harness

@@ -168,7 +168,7 @@ void BM_CameraStage30Hz(benchmark::State& state) {
     sim.board.rings[0].centre = held_ring_centre(*sim.gripper, sim.board.rings[0].major_radius, -1);
     RenderOptions opt;
     opt.seed = 50 + k;
-    opt.time_ms = 33 * k;
+    opt.time_ns = 33 * k;
     frames.push_back(render(sim, opt));
     poses.push_back(*sim.gripper);
   }

@@ -5,7 +5,7 @@
 
 #include <benchmark/benchmark.h>
 
-#include "surgauto/core/rules.hpp"
+#include "surgauto/core/rule_engine.hpp"
 #include "surgauto/core/task_facts.hpp"
 #include "surgauto/knowledge/ontology_reader.hpp"
 #include "surgauto/knowledge/rule_compiler.hpp"

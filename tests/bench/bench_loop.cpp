@@ -7,7 +7,7 @@
 //   BM_DmpPhaseTick  -- the tick at 1 kHz in a steady DMP phase: the longest stretch of the session
 //                       in MotionPhase::kDmp stepped over and over (the core is reset and replayed
 //                       to the stretch's start, untimed, when the stretch runs out); one DMP
-//                       integration step every dmp_period_ms ticks, interpolation in between.
+//                       integration step every 10 ms (kDmpStepNs), interpolation in between.
 // The per-tick timer (steady_clock, vDSO) costs about 20-30 ns per reading pair and is included.
 #include <benchmark/benchmark.h>
 
@@ -18,8 +18,8 @@
 #include <string>
 #include <vector>
 
-#include "replay.hpp"
-#include "session.hpp"
+#include "surgauto/session/replay.hpp"
+#include "surgauto/session/session.hpp"
 #include "surgauto/core/controller.hpp"
 
 namespace {
@@ -41,19 +41,10 @@ const Recorded& recorded() {
     Recorded x;
     try {
       const std::string path = std::string(SURGAUTO_FIXTURES_DIR) + "/sessions/paper.session.txt.zst";
-      const harness::Session s = harness::parse_session(harness::read_text(path), path);
-      x.config = harness::controller_config_from_session(s);
+      const session::Session s = session::parse_session(session::read_text(path), path);
+      x.config = session::controller_config_from_session(s);
       x.inputs.resize(s.ticks.size());
-      for (std::size_t i = 0; i < s.ticks.size(); ++i) {  // as harness::replay_session builds them
-        const harness::SessionTick& t = s.ticks[i];
-        core::ControllerInput& in = x.inputs[i];
-        in.tick = t.tick;
-        in.robot.time_ms = t.tick;
-        in.robot.tcp_position = t.tcp;
-        in.robot.gripper_width = t.gripper_width;
-        in.robot.gripper_grasped = t.grasped;
-        if (t.percept >= 0) in.percept = s.percepts[static_cast<std::size_t>(t.percept)];
-      }
+      for (std::size_t i = 0; i < s.ticks.size(); ++i) x.inputs[i] = session::input_of(s, s.ticks[i]);  // as replay_session does
       core::Controller c;
       if (c.configure(x.config) != core::Status::kOk) throw std::runtime_error("configuration rejected");
       core::ControllerOutput o;
@@ -160,7 +151,7 @@ void BM_DmpPhaseTick(benchmark::State& state) {
     benchmark::DoNotOptimize(o);
   }
   state.counters["stretch_ticks"] = static_cast<double>(r.dmp_end - r.dmp_begin);
-  state.counters["dmp_period_ms"] = r.config.dmp_period_ms;
+  state.counters["dmp_step_ms"] = static_cast<double>(core::kDmpStepNs) / 1e6;
 }
 BENCHMARK(BM_DmpPhaseTick)->Unit(benchmark::kNanosecond);
 

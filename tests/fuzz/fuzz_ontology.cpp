@@ -7,7 +7,7 @@
 #include <exception>
 #include <string>
 
-#include "surgauto/core/rules.hpp"
+#include "surgauto/core/rule_engine.hpp"
 #include "surgauto/io/input_error.hpp"
 #include "surgauto/knowledge/ontology_reader.hpp"
 #include "surgauto/knowledge/rule_compiler.hpp"

@@ -8,7 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "surgauto/core/rules.hpp"
+#include "surgauto/core/rule_engine.hpp"
 #include "surgauto/core/task_facts.hpp"
 #include "surgauto/knowledge/rule_compiler.hpp"
 

@@ -44,7 +44,7 @@ Frame small_frame() {
   sim.board.camera.cy = 60;
   RenderOptions opt;
   opt.missing_fraction = 0.05;
-  opt.time_ms = 4321;
+  opt.time_ns = 4321;
   return render(sim, opt);
 }
 
@@ -77,7 +77,7 @@ TEST(CameraFrameIo, BinaryAndAsciiRoundTripBitForBit) {
     const Frame g = read_frame(d.string());
     EXPECT_TRUE(same_floats(f.xyz, g.xyz));  // NaN pixels included
     EXPECT_EQ(f.rgb, g.rgb);
-    EXPECT_EQ(g.time_ms, 4321);
+    EXPECT_EQ(g.time_ns, 4321);
     EXPECT_EQ(g.camera.width, 160);
     EXPECT_EQ(g.camera.fx, f.camera.fx);
     EXPECT_TRUE(g.camera.base_from_camera.matrix() == f.camera.base_from_camera.matrix());

@@ -112,8 +112,8 @@ TEST(CameraPerceive, FrameTimeCarried) {
   SimScene sim;
   sim.board = scene::paper_board();
   RenderOptions opt;
-  opt.time_ms = 123456;
-  EXPECT_EQ(Perceiver(sim.board).perceive(render(sim, opt)).time_ms, 123456);
+  opt.time_ns = 123456;
+  EXPECT_EQ(Perceiver(sim.board).perceive(render(sim, opt)).time_ns, 123456);
 }
 
 TEST(CameraPerceive, PegsNotCalibratedIsSaid) {
@@ -150,7 +150,7 @@ TEST(CameraPerceive, FromFilesSameAsInMemory) {
   SimScene sim;
   sim.board = random_board(11);
   RenderOptions opt;
-  opt.time_ms = 700;
+  opt.time_ns = 700;
   const Frame f = render(sim, opt);
   const std::string dir = std::string(SURGAUTO_BINARY_DIR) + "/test_camera_perceive/frame";
   write_frame(dir, f, PcdEncoding::kAscii);
@@ -159,5 +159,5 @@ TEST(CameraPerceive, FromFilesSameAsInMemory) {
   a.calibrate(f);
   b.calibrate(g);
   EXPECT_EQ(percept_json(a.perceive(f)), percept_json(b.perceive(g)));
-  EXPECT_EQ(b.perceive(g).time_ms, 700);
+  EXPECT_EQ(b.perceive(g).time_ns, 700);
 }

@@ -35,7 +35,7 @@ Frame carry_frame(int k, int fall_at, Eigen::Vector3d* fallen_centre = nullptr) 
   }
   RenderOptions opt;
   opt.seed = 100 + k;
-  opt.time_ms = 33 * k;
+  opt.time_ns = 33 * k;
   return render(sim, opt);
 }
 
@@ -60,17 +60,17 @@ TEST(CameraStage, ScheduleTrackingAndTheFallenRing) {
     const Frame f = carry_frame(k, fall_at, &fallen);
     const GripperPose g = gripper_at(k);
     const core::Percept& p = stage.step(f, &g, kRed);
-    EXPECT_EQ(p.time_ms, 33 * k);
+    EXPECT_EQ(p.time_ns, 33 * k);
     EXPECT_EQ(p.peg_count(), 3);
     if (k < fall_at) {
       EXPECT_TRUE(p.tracking_valid) << k;
       EXPECT_EQ(stage.last_was_full(), (k + 1) % 5 == 0) << k;  // calibrate() counted as frame 0
-      EXPECT_EQ(p.scene_time_ms, k >= 4 ? 33 * 4 : 0) << k;  // the calibration frame (t = 0), then frame 4
+      EXPECT_EQ(p.scene_time_ns, k >= 4 ? 33 * 4 : 0) << k;  // the calibration frame (t = 0), then frame 4
     } else if (k == fall_at) {
       EXPECT_FALSE(p.tracking_valid);
       EXPECT_TRUE(p.has(core::kPerceptTrackingLost));
       EXPECT_TRUE(stage.last_was_full()) << "lost: perceived at once";
-      EXPECT_EQ(p.scene_time_ms, 33 * k);
+      EXPECT_EQ(p.scene_time_ns, 33 * k);
       ASSERT_TRUE(p.rings[kRed].found);
       EXPECT_LT((p.rings[kRed].centre - fallen).norm(), 0.005) << "the fallen ring, where it fell";
     } else {

@@ -12,14 +12,32 @@
 #include "alloc_guard.hpp"
 #include "libfranka_callback.hpp"
 #include "ros2_controller.hpp"
-#include "replay.hpp"
-#include "session.hpp"
+#include "surgauto/session/replay.hpp"
+#include "surgauto/session/session.hpp"
 #include "triple_buffer.hpp"
 
 namespace {
 
 using namespace surgauto;
 using examples::TripleBuffer;
+
+// The bare core over a session whose measured orientations went through a conversion first (as a
+// libfranka matrix or a ROS message arrives): what the shims must reproduce exactly.
+std::vector<std::string> bare_core(const session::Session& s, core::Quat (*convert)(const core::Quat&)) {
+  core::Controller c;
+  EXPECT_EQ(c.configure(session::controller_config_from_session(s)), core::Status::kOk);
+  std::vector<std::string> out;
+  core::ControllerOutput o;
+  for (const auto& t : s.ticks) {
+    core::ControllerInput in = session::input_of(s, t);
+    in.robot.tcp_orientation = convert(in.robot.tcp_orientation);
+    c.step(in, o);
+    out.push_back(session::format_output(o));
+  }
+  return out;
+}
+core::Quat via_franka(const core::Quat& q) { return core::from_franka_o_t_ee(core::to_franka_o_t_ee(core::Pose{core::Vec3::Zero(), q})).orientation; }
+core::Quat via_pose_msg(const core::Quat& q) { return core::from_pose_msg(core::to_pose_msg(core::Pose{core::Vec3::Zero(), q})).orientation; }
 
 TEST(TripleBuffer, ReaderSeesTheLatestPublishedValueAndWhetherItIsFresh) {
   TripleBuffer<int> b(7);
@@ -81,9 +99,9 @@ TEST(TripleBuffer, ReadAndPublishDoNotAllocate) {
   core::Percept p;
   surgauto::testing::AllocGuard guard;
   for (int i = 0; i < 1000; ++i) {
-    p.time_ms = i;
+    p.time_ns = i;
     b.write(p);
-    EXPECT_EQ(b.read().time_ms, i);
+    EXPECT_EQ(b.read().time_ns, i);
   }
   EXPECT_EQ(guard.allocations(), 0);
 }
@@ -92,9 +110,9 @@ TEST(TripleBuffer, ReadAndPublishDoNotAllocate) {
 // (the callback adds nothing), finite commands, and no heap allocation in any tick.
 TEST(CoreCallback, ReplaysThePaperSessionLikeTheBareCoreWithoutAllocating) {
   const std::string path = std::string(SURGAUTO_FIXTURES_DIR) + "/sessions/paper.session.txt.zst";
-  const harness::Session s = harness::parse_session(harness::read_text(path), path);
-  const core::ControllerConfig cfg = harness::controller_config_from_session(s);
-  const std::vector<std::string> expected = harness::replay_session(s);
+  const session::Session s = session::parse_session(session::read_text(path), path);
+  const core::ControllerConfig cfg = session::controller_config_from_session(s);
+  const std::vector<std::string> expected = bare_core(s, via_franka);
   ASSERT_EQ(expected.size(), s.ticks.size());
 
   TripleBuffer<core::Percept> percepts;
@@ -103,28 +121,24 @@ TEST(CoreCallback, ReplaysThePaperSessionLikeTheBareCoreWithoutAllocating) {
   std::vector<core::ControllerOutput> outs(s.ticks.size());
   std::vector<franka_shaped::Command> cmds(s.ticks.size());
   int32_t published = -1;
-  int64_t non_finite = 0, finished_at = -1, previous_tick = 0;
+  int64_t non_finite = 0, finished_at = -1;
   franka_shaped::RobotState state;
-  state.O_T_EE[15] = 1.0;
   {
     const bool counting = surgauto::testing::AllocGuard::active();
     surgauto::testing::AllocGuard guard;
     for (std::size_t i = 0; i < s.ticks.size(); ++i) {
-      const harness::SessionTick& t = s.ticks[i];
+      const session::SessionTick& t = s.ticks[i];
       if (t.percept != published && t.percept >= 0) {  // the camera thread's side, here in line
         percepts.write(s.percepts[static_cast<std::size_t>(t.percept)]);
         published = t.percept;
       }
-      state.O_T_EE[12] = t.tcp.x();
-      state.O_T_EE[13] = t.tcp.y();
-      state.O_T_EE[14] = t.tcp.z();
+      state.O_T_EE = core::to_franka_o_t_ee(core::Pose{t.tcp, t.orientation});
       state.gripper_width = t.gripper_width;
       state.gripper_grasped = t.grasped;
-      const auto period = static_cast<uint64_t>(t.tick - previous_tick);  // 0 on the first call
-      previous_tick = t.tick;
+      const auto period = static_cast<uint64_t>(t.period_ns / core::kNsPerMs);  // 0 on the first call
       const franka_shaped::Command cmd = callback(state, franka_shaped::Duration(period));
       non_finite += franka_shaped::is_finite(cmd) ? 0 : 1;
-      if (cmd.motion_finished && finished_at < 0) finished_at = t.tick;
+      if (cmd.motion_finished && finished_at < 0) finished_at = t.time_ns;
       outs[i] = callback.output();
       cmds[i] = cmd;
     }
@@ -135,14 +149,15 @@ TEST(CoreCallback, ReplaysThePaperSessionLikeTheBareCoreWithoutAllocating) {
   EXPECT_EQ(non_finite, 0);
   for (std::size_t i = 0; i < s.ticks.size(); ++i) {
     const franka_shaped::Command& cmd = cmds[i];
-    ASSERT_EQ(cmd.O_T_EE[12], outs[i].setpoint.x());
-    ASSERT_EQ(cmd.O_T_EE[13], outs[i].setpoint.y());
-    ASSERT_EQ(cmd.O_T_EE[14], outs[i].setpoint.z());
-    ASSERT_NEAR(std::atan2(-cmd.O_T_EE[4], cmd.O_T_EE[5]), std::remainder(outs[i].yaw, 2 * M_PI), 1e-12);
-    ASSERT_EQ(harness::format_output(outs[i]), expected[i]) << "tick " << s.ticks[i].tick;
+    ASSERT_EQ(cmd.O_T_EE, core::to_franka_o_t_ee(outs[i].setpoint));
+    const auto want = outs[i].gripper_event == core::GripperAction::kClose  ? franka_shaped::GripperCommand::kGrasp
+                      : outs[i].gripper_event == core::GripperAction::kOpen ? franka_shaped::GripperCommand::kOpen
+                                                                            : franka_shaped::GripperCommand::kNone;
+    ASSERT_EQ(cmd.gripper, want);
+    ASSERT_EQ(session::format_output(outs[i]), expected[i]) << "time " << s.ticks[i].time_ns;
   }
   EXPECT_EQ(outs.back().status, core::Status::kTaskDone);
-  EXPECT_EQ(finished_at, s.ticks.back().tick);  // motion_finished exactly when the task is done
+  EXPECT_EQ(finished_at, s.ticks.back().time_ns);  // motion_finished exactly when the task is done
 }
 
 }  // namespace
@@ -154,13 +169,13 @@ namespace {
 TEST(SurgautoController, UpdateReplaysThePaperSessionWithoutAllocating) {
   using namespace ros2_shaped;
   const std::string path = std::string(SURGAUTO_FIXTURES_DIR) + "/sessions/paper.session.txt.zst";
-  const harness::Session s = harness::parse_session(harness::read_text(path), path);
-  const std::vector<std::string> expected = harness::replay_session(s);
+  const session::Session s = session::parse_session(session::read_text(path), path);
+  const std::vector<std::string> expected = bare_core(s, via_pose_msg);
 
   examples::SurgautoController controller;
-  ASSERT_EQ(controller.on_configure(harness::controller_config_from_session(s)), CallbackReturn::SUCCESS);
-  std::array<double, 5> state{};
-  std::array<double, 6> command{};
+  ASSERT_EQ(controller.on_configure(session::controller_config_from_session(s)), CallbackReturn::SUCCESS);
+  std::array<double, 9> state{};
+  std::array<double, 9> command{};
   std::vector<StateInterface> si;
   std::vector<CommandInterface> ci;
   for (std::size_t i = 0; i < state.size(); ++i) si.push_back({examples::kStateNames[i], &state[i]});
@@ -169,20 +184,24 @@ TEST(SurgautoController, UpdateReplaysThePaperSessionWithoutAllocating) {
   ASSERT_EQ(controller.on_activate(si, ci, t0), CallbackReturn::SUCCESS);
 
   std::vector<core::ControllerOutput> outs(s.ticks.size());
-  std::vector<std::array<double, 6>> commands(s.ticks.size());
+  std::vector<std::array<double, 9>> commands(s.ticks.size());
   std::vector<return_type> results(s.ticks.size());
   int32_t published = -1;
   {
     const bool counting = surgauto::testing::AllocGuard::active();
     surgauto::testing::AllocGuard guard;
     for (std::size_t i = 0; i < s.ticks.size(); ++i) {
-      const harness::SessionTick& t = s.ticks[i];
+      const session::SessionTick& t = s.ticks[i];
       if (t.percept != published && t.percept >= 0) {
-        controller.percept_callback(s.percepts[static_cast<std::size_t>(t.percept)]);
+        core::Percept p = s.percepts[static_cast<std::size_t>(t.percept)];  // stamped in ROS time, as a topic would be
+        p.time_ns += t0.ns;
+        p.scene_time_ns += t0.ns;
+        controller.percept_callback(p);
         published = t.percept;
       }
-      state = {t.tcp.x(), t.tcp.y(), t.tcp.z(), t.gripper_width, t.grasped ? 1.0 : 0.0};
-      results[i] = controller.update(Time{t0.ns + t.tick * 1000000}, Duration{1000000});
+      state = {t.tcp.x(), t.tcp.y(), t.tcp.z(), t.orientation.x(), t.orientation.y(), t.orientation.z(), t.orientation.w(),
+               t.gripper_width, t.grasped ? 1.0 : 0.0};
+      results[i] = controller.update(Time{t0.ns + t.time_ns}, Duration{t.period_ns});
       outs[i] = controller.output();
       commands[i] = command;
     }
@@ -191,12 +210,14 @@ TEST(SurgautoController, UpdateReplaysThePaperSessionWithoutAllocating) {
     }
   }
   for (std::size_t i = 0; i < s.ticks.size(); ++i) {
-    ASSERT_EQ(harness::format_output(outs[i]), expected[i]) << "tick " << s.ticks[i].tick;
-    ASSERT_EQ(results[i], return_type::OK) << "tick " << s.ticks[i].tick;
-    for (double v : commands[i]) ASSERT_TRUE(std::isfinite(v)) << "tick " << s.ticks[i].tick;
-    ASSERT_EQ(commands[i][0], outs[i].setpoint.x());
-    ASSERT_EQ(commands[i][3], outs[i].yaw);
-    ASSERT_EQ(commands[i][4], static_cast<double>(static_cast<int>(outs[i].gripper)));
+    ASSERT_EQ(session::format_output(outs[i]), expected[i]) << "time " << s.ticks[i].time_ns;
+    ASSERT_EQ(results[i], return_type::OK) << "time " << s.ticks[i].time_ns;
+    for (double v : commands[i]) ASSERT_TRUE(std::isfinite(v)) << "time " << s.ticks[i].time_ns;
+    const core::PoseMsg m = core::to_pose_msg(outs[i].setpoint);
+    ASSERT_EQ(commands[i][examples::kCx], m.position.x);
+    ASSERT_EQ(commands[i][examples::kCz], m.position.z);
+    ASSERT_EQ(commands[i][examples::kCqw], m.orientation.w);
+    ASSERT_EQ(commands[i][examples::kCGripper], static_cast<double>(static_cast<int>(outs[i].gripper_event)));
   }
   EXPECT_EQ(outs.back().status, core::Status::kTaskDone);
 }

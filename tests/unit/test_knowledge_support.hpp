@@ -3,7 +3,7 @@
 // built from a few words.
 #include <string>
 
-#include "surgauto/core/rules.hpp"
+#include "surgauto/core/rule_engine.hpp"
 #include "surgauto/core/task_facts.hpp"
 #include "surgauto/knowledge/rule_compiler.hpp"
 

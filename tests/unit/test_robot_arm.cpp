@@ -11,6 +11,8 @@
 
 namespace {
 
+constexpr int64_t kMs = 1000000;  // the arm steps by nanoseconds
+
 using namespace surgauto;
 
 const robot::RobotModel& model() {
@@ -58,7 +60,7 @@ void run_to(robot::SimulatedArm& arm, const core::RobotCommand& c, int max_ms, c
   ASSERT_EQ(arm.command(c), robot::RobotStatus::kOk);
   core::JointVector prev_dq = arm.state().dq;
   for (int t = 0; t < max_ms; ++t) {
-    arm.step(1);
+    arm.step((1) * kMs);
     const core::RobotState& s = arm.state();
     for (int i = 0; i < 7; ++i) {
       ASSERT_LE(std::abs(s.dq[i]), o.velocity_scale * kin().max_velocity()[i] * (1 + 1e-12)) << t << " " << i;
@@ -80,7 +82,7 @@ TEST(RobotArm, FollowsTargetsWithinLimitsAndArrives) {
   for (int i = 0; i < 7; ++i) EXPECT_EQ(arm.state().dq[i], 0.0);
   run_to(arm, to_command(kin().soft_lower()), 6000);
   for (int i = 0; i < 7; ++i) EXPECT_EQ(arm.state().q[i], kin().soft_lower()[i]);
-  EXPECT_EQ(arm.state().time_ms, 10000);
+  EXPECT_EQ(arm.state().time_ns, 10000 * kMs);
   // Reported tool pose is FK of the reported joints.
   const Eigen::Isometry3d t = kin().tcp(arm.q());
   EXPECT_EQ((t.translation() - arm.state().tcp_position).norm(), 0.0);
@@ -94,7 +96,7 @@ TEST(RobotArm, RejectsBadCommands) {
   c = to_command(kReady);
   c.q_target[3] = 0.5;  // above the joint 4 limits
   EXPECT_EQ(arm.command(c), robot::RobotStatus::kRejectedLimits);
-  arm.step(100);
+  arm.step((100) * kMs);
   for (int i = 0; i < 7; ++i) EXPECT_EQ(arm.state().q[i], kReady[i]);
 }
 
@@ -102,13 +104,13 @@ TEST(RobotArm, GripperTakesRealisticTime) {
   robot::SimulatedArm arm(kin(), board(), kReady);
   EXPECT_EQ(arm.state().gripper_width, 0.08);
   ASSERT_EQ(arm.command(to_command(kReady, core::GripperAction::kClose)), robot::RobotStatus::kOk);
-  arm.step(400);  // 0.1 m/s: 40 mm in 0.4 s
+  arm.step((400) * kMs);  // 0.1 m/s: 40 mm in 0.4 s
   EXPECT_NEAR(arm.state().gripper_width, 0.04, 1e-12);
-  arm.step(400);
+  arm.step((400) * kMs);
   EXPECT_EQ(arm.state().gripper_width, 0.0);
   EXPECT_FALSE(arm.state().gripper_grasped);  // closed on nothing
   arm.command(to_command(kReady, core::GripperAction::kOpen, 0.05));
-  arm.step(1000);
+  arm.step((1000) * kMs);
   EXPECT_NEAR(arm.state().gripper_width, 0.05, 1e-12);
 }
 
@@ -125,7 +127,7 @@ TEST(RobotArm, GraspsHoldsAndReleasesARing) {
   run_to(arm, to_command(qg), 2000);
   EXPECT_LT((arm.state().tcp_position - grasp).norm(), 1e-5);
   ASSERT_EQ(arm.command(to_command(qg, core::GripperAction::kClose)), robot::RobotStatus::kOk);
-  arm.step(1000);
+  arm.step((1000) * kMs);
   EXPECT_TRUE(arm.state().gripper_grasped);
   EXPECT_NEAR(arm.state().gripper_width, 2 * ring.minor_radius, 1e-12);
   EXPECT_EQ(arm.held_ring(), 1);
@@ -135,7 +137,7 @@ TEST(RobotArm, GraspsHoldsAndReleasesARing) {
   EXPECT_TRUE(arm.state().gripper_grasped);
   // Open: released, falls flat on the table where it is.
   arm.command(to_command(qa, core::GripperAction::kOpen));
-  arm.step(10);
+  arm.step((10) * kMs);
   EXPECT_EQ(arm.held_ring(), -1);
   EXPECT_FALSE(arm.state().gripper_grasped);
   EXPECT_NEAR(arm.rings()[1].centre.z(), board().table_height + ring.minor_radius, 1e-15);
@@ -149,13 +151,13 @@ TEST(RobotArm, FaultDropsTheRingAndTheGripperReportsIt) {
   const robot::Joints qg = joints_for(grasp, kReady);
   run_to(arm, to_command(qg), 4000);
   arm.command(to_command(qg, core::GripperAction::kClose));
-  arm.step(1000);
+  arm.step((1000) * kMs);
   ASSERT_TRUE(arm.state().gripper_grasped);
   const robot::Joints qa = joints_for(grasp + Eigen::Vector3d(0, 0, 0.08), qg);
   run_to(arm, to_command(qa), 2000);
   arm.drop_ring();
   EXPECT_EQ(arm.held_ring(), -1);
-  arm.step(200);  // fingers close on through the empty gap
+  arm.step((200) * kMs);  // fingers close on through the empty gap
   EXPECT_FALSE(arm.state().gripper_grasped);
   EXPECT_EQ(arm.state().gripper_width, 0.0);
   EXPECT_NEAR(arm.rings()[0].centre.z(), ring.minor_radius, 1e-15);
@@ -167,7 +169,7 @@ TEST(RobotArm, MissingTheRingGraspsNothing) {
   const robot::Joints q = joints_for(ring.centre + Eigen::Vector3d(0, ring.major_radius + 0.01, 0), kReady);
   run_to(arm, to_command(q), 4000);
   arm.command(to_command(q, core::GripperAction::kClose));
-  arm.step(1000);
+  arm.step((1000) * kMs);
   EXPECT_FALSE(arm.state().gripper_grasped);
   EXPECT_EQ(arm.held_ring(), -1);
 }
@@ -177,9 +179,9 @@ TEST(RobotArm, TwoArmsSameCommandsSameBytes) {
   const robot::Joints q1 = joints_for({0.5, 0.1, 0.1}, kReady);
   for (robot::SimulatedArm* arm : {&a, &b}) {
     arm->command(to_command(q1, core::GripperAction::kClose));
-    for (int t = 0; t < 700; ++t) arm->step(1);
+    for (int t = 0; t < 700; ++t) arm->step((1) * kMs);
     arm->command(to_command(kReady, core::GripperAction::kOpen));
-    arm->step(900);
+    arm->step((900) * kMs);
   }
   const core::RobotState& sa = a.state();
   const core::RobotState& sb = b.state();
@@ -187,7 +189,7 @@ TEST(RobotArm, TwoArmsSameCommandsSameBytes) {
   EXPECT_EQ(std::memcmp(sa.dq.data(), sb.dq.data(), sizeof(sa.dq)), 0);
   EXPECT_EQ(std::memcmp(sa.tcp_position.data(), sb.tcp_position.data(), 3 * sizeof(double)), 0);
   EXPECT_EQ(sa.gripper_width, sb.gripper_width);
-  EXPECT_EQ(sa.time_ms, sb.time_ms);
+  EXPECT_EQ(sa.time_ns, sb.time_ns);
 }
 
 TEST(RobotArm, NoAllocationPerStep) {
@@ -197,7 +199,7 @@ TEST(RobotArm, NoAllocationPerStep) {
   robot::RobotInterface& robot_if = arm;  // through the interface a real adapter implements
   surgauto::testing::AllocGuard guard;
   robot_if.command(c);
-  for (int t = 0; t < 300; ++t) robot_if.step(10);
+  for (int t = 0; t < 300; ++t) robot_if.step((10) * kMs);
   EXPECT_EQ(guard.allocations(), 0);
   EXPECT_TRUE(core::is_finite(robot_if.state()));
 }
@@ -220,7 +222,7 @@ TEST(RobotArm, CarryARingOverAPegWithCollisionFreeIk) {
   const robot::Joints qg = joints_for(grasp, kReady);
   run_to(arm, to_command(qg), 4000);
   arm.command(to_command(qg, core::GripperAction::kClose));
-  arm.step(1000);
+  arm.step((1000) * kMs);
   ASSERT_TRUE(arm.state().gripper_grasped);
   world.attach_ring(arm.tcp_from_held_ring(), ring.major_radius, ring.minor_radius);
 
@@ -249,10 +251,10 @@ TEST(RobotArm, CarryARingOverAPegWithCollisionFreeIk) {
       EXPECT_EQ(r.status, robot::IkStatus::kSolved) << "step " << k << " to " << req.target.translation().transpose();
       if (r.status != robot::IkStatus::kSolved) return false;
       EXPECT_EQ(arm.command(to_command(r.q)), robot::RobotStatus::kOk);
-      arm.step(10);
+      arm.step((10) * kMs);
       req.q_current = r.q;
     }
-    arm.step(500);  // settle
+    arm.step((500) * kMs);  // settle
     req.q_current = arm.q();
     return true;
   };
@@ -270,7 +272,7 @@ TEST(RobotArm, CarryARingOverAPegWithCollisionFreeIk) {
   // Release: the ring drops around the peg onto the table.
   arm.command(to_command(arm.q(), core::GripperAction::kOpen));
   world.detach_ring();
-  arm.step(10);
+  arm.step((10) * kMs);
   EXPECT_NEAR(arm.rings()[2].centre.z(), board().table_height + ring.minor_radius, 1e-15);
   EXPECT_NEAR((arm.rings()[2].centre.head<2>() - peg.base.head<2>()).norm(), 0, 1e-4);
 }
@@ -286,7 +288,7 @@ TEST(RobotArm, TubeAlongTheFingersIsNotCaught) {
   const robot::Joints q = joints_for(ring.centre + Eigen::Vector3d(ring.major_radius, 0, 0), kReady);
   run_to(arm, to_command(q), 4000);
   arm.command(to_command(q, core::GripperAction::kClose));
-  arm.step(1000);
+  arm.step((1000) * kMs);
   EXPECT_FALSE(arm.state().gripper_grasped);
   EXPECT_EQ(arm.held_ring(), -1);
 }
@@ -308,7 +310,7 @@ TEST(RobotArm, MoveRingOnlyWhenLyingOnTheBoard) {
   const robot::Joints q = joints_for(ring.centre + Eigen::Vector3d(0, ring.major_radius, 0), kReady);
   run_to(arm, to_command(q), 4000);
   arm.command(to_command(q, core::GripperAction::kClose));
-  arm.step(1000);
+  arm.step((1000) * kMs);
   ASSERT_EQ(arm.held_ring(), 1);
   const Eigen::Vector3d before = arm.rings()[1].centre;
   EXPECT_FALSE(arm.move_ring(1, Eigen::Vector3d(0.6, 0.0, 0.0)));

@@ -86,7 +86,7 @@ std::vector<uint8_t> annotate(const Frame& frame, const core::Percept& percept, 
                col, 1, cv::LINE_AA);
   }
   char line[160];
-  std::snprintf(line, sizeof line, "t=%lld ms  rings %d  pegs %d  missing 0x%x", static_cast<long long>(percept.time_ms),
+  std::snprintf(line, sizeof line, "t=%lld ns  rings %d  pegs %d  missing 0x%x", static_cast<long long>(percept.time_ns),
                 percept.ring_count(), percept.peg_count(), percept.missing);
   cv::putText(img, line, cv::Point(8, 18), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 2, cv::LINE_AA);
   cv::putText(img, line, cv::Point(8, 18), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);

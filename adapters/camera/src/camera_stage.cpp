@@ -16,14 +16,16 @@ const core::Percept& CameraStage::calibrate(const Frame& frame) {
   return percept_;
 }
 
-const core::Percept& CameraStage::step(const Frame& frame, const GripperPose* gripper, int32_t held_colour) {
-  last_full_ = full_requested_ || frames_ % full_every_ == 0;
+const core::Percept& CameraStage::step(const Frame& frame, const GripperPose* gripper, int32_t held_colour,
+                                       const std::function<const Frame&()>& full_frame) {
+  last_full_ = full_due();
   full_requested_ = false;
   ++frames_;
-  if (last_full_) scene_ = perceiver_.perceive(frame, gripper);
+  auto full_source = [&]() -> const Frame& { return full_frame ? full_frame() : frame; };
+  if (last_full_) scene_ = perceiver_.perceive(full_source(), gripper);
   auto compose = [&] {
     percept_ = scene_;
-    percept_.time_ms = frame.time_ms;
+    percept_.time_ns = frame.time_ns;
     percept_.missing &= ~static_cast<uint32_t>(core::kPerceptTrackingLost);
     percept_.tracked_colour = core::kColourNone;
     percept_.tracking_valid = false;
@@ -34,7 +36,7 @@ const core::Percept& CameraStage::step(const Frame& frame, const GripperPose* gr
   const bool tracking = held_colour >= 0 && percept_.tracking_valid;
   if (was_tracking_ && held_colour >= 0 && !tracking && !last_full_) {
     // The held ring was just lost: find where it went on this very frame.
-    scene_ = perceiver_.perceive(frame, gripper);
+    scene_ = perceiver_.perceive(full_source(), gripper);
     last_full_ = true;
     compose();
   }

@@ -298,7 +298,7 @@ PcdCloud parse_pcd(const std::string& bytes, const std::string& name) {
 
 PcdCloud read_pcd(const std::string& path) { return parse_pcd(slurp(path), path); }
 
-std::string camera_json(const scene::CameraModel& c, int64_t time_ms) {
+std::string camera_json(const scene::CameraModel& c, int64_t time_ns) {
   std::string out = "{\n  \"width\": " + std::to_string(c.width) + ",\n  \"height\": " + std::to_string(c.height);
   const std::pair<const char*, double> k[] = {{"fx", c.fx}, {"fy", c.fy}, {"cx", c.cx}, {"cy", c.cy}};
   for (const auto& [key, v] : k) {
@@ -317,12 +317,12 @@ std::string camera_json(const scene::CameraModel& c, int64_t time_ms) {
     }
     out += "]";
   }
-  out += "],\n  \"time_ms\": " + std::to_string(time_ms) + "\n}\n";
+  out += "],\n  \"time_ns\": " + std::to_string(time_ns) + "\n}\n";
   return out;
 }
 
 void parse_camera_json(const std::string& text, const std::string& name, scene::CameraModel& c,
-                       int64_t& time_ms) {
+                       int64_t& time_ns) {
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
@@ -345,7 +345,7 @@ void parse_camera_json(const std::string& text, const std::string& name, scene::
   if (!j.is_object()) fail("expected a JSON object");
   for (const auto& [key, v] : j.items()) {
     (void)v;
-    static const char* known[] = {"width", "height", "fx", "fy", "cx", "cy", "base_from_camera", "time_ms"};
+    static const char* known[] = {"width", "height", "fx", "fy", "cx", "cy", "base_from_camera", "time_ns"};
     bool ok = false;
     for (const char* k : known) ok = ok || key == k;
     if (!ok) fail("unknown key '" + key + "'");
@@ -386,10 +386,10 @@ void parse_camera_json(const std::string& text, const std::string& name, scene::
   if ((mat.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() > 0)
     fail("base_from_camera: the last row must be 0 0 0 1");
   c.base_from_camera.matrix() = mat;
-  time_ms = 0;
-  if (j.contains("time_ms")) {
-    if (!j["time_ms"].is_number_integer()) fail("time_ms: expected a whole number of milliseconds");
-    time_ms = j["time_ms"].get<int64_t>();
+  time_ns = 0;
+  if (j.contains("time_ns")) {
+    if (!j["time_ns"].is_number_integer()) fail("time_ns: expected a whole number of nanoseconds");
+    time_ns = j["time_ns"].get<int64_t>();
   }
 }
 
@@ -428,14 +428,14 @@ void write_frame(const std::string& dir, const Frame& frame, PcdEncoding encodin
   PcdCloud cloud{frame.width(), frame.height(), frame.xyz, frame.rgb};
   write_pcd(dir + "/cloud.pcd", cloud, encoding);
   write_png(dir + "/colour.png", frame.width(), frame.height(), frame.rgb);
-  write_file(dir + "/camera.json", camera_json(frame.camera, frame.time_ms));
+  write_file(dir + "/camera.json", camera_json(frame.camera, frame.time_ns));
 }
 
 Frame read_frame(const std::string& dir) {
   if (!std::filesystem::is_directory(dir)) throw InputError(dir, 0, 0, "not a frame directory");
   Frame f;
   const std::string cam_path = dir + "/camera.json";
-  parse_camera_json(slurp(cam_path), cam_path, f.camera, f.time_ms);
+  parse_camera_json(slurp(cam_path), cam_path, f.camera, f.time_ns);
   const std::string pcd_path = dir + "/cloud.pcd";
   PcdCloud cloud = read_pcd(pcd_path);
   if (cloud.width != f.camera.width || cloud.height != f.camera.height)

@@ -80,8 +80,8 @@ core::Percept Perceiver::run(const Frame& frame, const GripperPose* gripper, boo
                              Segmentation* seg) const {
   check_frame(frame);
   core::Percept out;
-  out.time_ms = frame.time_ms;
-  out.scene_time_ms = frame.time_ms;
+  out.time_ns = frame.time_ns;
+  out.scene_time_ns = frame.time_ns;
   if (seg) *seg = Segmentation{};
   const auto& cam = frame.camera;
   const Eigen::Matrix3d rot = cam.base_from_camera.linear();

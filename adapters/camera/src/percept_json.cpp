@@ -36,8 +36,8 @@ std::string percept_flag_names(uint32_t m) {
 }
 
 std::string percept_json(const core::Percept& p) {
-  std::string out = "{\n  \"time_ms\": " + std::to_string(p.time_ms) + ",\n  \"scene_time_ms\": " +
-                    std::to_string(p.scene_time_ms) + ",\n  \"missing\": " + std::to_string(p.missing) +
+  std::string out = "{\n  \"time_ns\": " + std::to_string(p.time_ns) + ",\n  \"scene_time_ns\": " +
+                    std::to_string(p.scene_time_ns) + ",\n  \"missing\": " + std::to_string(p.missing) +
                     ",\n  \"missing_names\": \"" + percept_flag_names(p.missing) + "\",\n  \"rings\": [";
   bool first = true;
   for (int c = 0; c < static_cast<int>(p.rings.size()); ++c) {

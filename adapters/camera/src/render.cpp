@@ -342,7 +342,7 @@ Frame render(const SimScene& scene, const RenderOptions& opt) {
   validate_camera(cam);
   Frame frame;
   frame.camera = cam;
-  frame.time_ms = opt.time_ms;
+  frame.time_ns = opt.time_ns;
   frame.resize(cam.width, cam.height);
 
   std::vector<Cylinder> pegs;

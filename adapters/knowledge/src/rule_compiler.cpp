@@ -39,7 +39,7 @@ constexpr ObservedRole kObservedRoles[] = {
     {"current_action", Observed::kCurrentAction, core::kFactCurrentAction, EntityKind::kObjectProperty},
 };
 
-enum class Role { kNone, kObserved, kDecideAction, kDecideTarget, kOpensGripper, kTargetPeg };
+enum class Role { kNone, kObserved, kDecideAction, kDecideTarget, kOpensGripper, kTargetPeg, kColour };
 
 constexpr const char* kXsdBoolean = "http://www.w3.org/2001/XMLSchema#boolean";
 constexpr const char* kOwlThing = "http://www.w3.org/2002/07/owl#Thing";
@@ -135,6 +135,10 @@ class Compiler {
         role = Role::kTargetPeg;
         want = EntityKind::kObjectProperty;
         target_peg_prop_ = a.subject;
+      } else if (a.value == "data:colour") {
+        role = Role::kColour;
+        want = EntityKind::kObjectProperty;
+        colour_prop_ = a.subject;
       } else {
         fail(a.line, "unknown surgautoRole '" + a.value + "'");
       }
@@ -322,7 +326,7 @@ class Compiler {
     for (const Atom& a : r.head) {
       const Role ro = role(a.predicate);
       if (ro == Role::kObserved) fail(a.line, "a rule head cannot assert the observed fact " + short_name(a.predicate));
-      if (ro == Role::kOpensGripper || ro == Role::kTargetPeg)
+      if (ro == Role::kOpensGripper || ro == Role::kTargetPeg || ro == Role::kColour)
         fail(a.line, "a rule head cannot change the task data " + short_name(a.predicate));
       if (ro == Role::kNone) {
         if (a.kind == AtomKind::kDataProperty) fail(a.line, "a rule head cannot derive a data property value");
@@ -632,6 +636,12 @@ class Compiler {
       k.rule_comments.push_back(o_.rules[static_cast<std::size_t>(g.source)].comment);
     }
     for (const std::string& r : rings_) k.ring_names.push_back(short_name(r));
+    for (const std::string& r : rings_) {  // the ring's colour: the object of the data:colour property
+      std::string colour;
+      for (const auto& l : links_)
+        if (!colour_prop_.empty() && std::get<0>(l) == colour_prop_ && std::get<1>(l) == r) colour = short_name(std::get<2>(l));
+      k.ring_colours.push_back(colour);
+    }
     for (const std::string& p : pegs_) k.peg_names.push_back(short_name(p));
     for (int a = 0; a < core::kTaskActionCount; ++a)
       k.action_names[static_cast<std::size_t>(a)] = short_name(actions_[static_cast<std::size_t>(a)]);
@@ -656,7 +666,7 @@ class Compiler {
   std::map<std::string, const ObservedRole*> observed_;
   std::map<std::string, std::vector<std::pair<const ObservedRole*, bool>>> observed_class_;
   core::FactThresholds thresholds_{};
-  std::string opens_gripper_prop_, target_peg_prop_;
+  std::string opens_gripper_prop_, target_peg_prop_, colour_prop_;
   std::map<std::string, std::set<std::string>> supers_, super_props_;
   std::map<std::string, std::set<std::string>> types_;
   std::set<std::tuple<std::string, std::string, std::string>> links_, values_;

@@ -6,7 +6,7 @@
 namespace surgauto::robot {
 namespace {
 
-constexpr double kDt = 0.001;  // s, one tick
+constexpr int64_t kMaxSubstepNs = 1000000;  // integration sub-step: at most 1 ms
 
 Eigen::Isometry3d ring_pose(const scene::Ring& r) {
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
@@ -60,8 +60,13 @@ RobotStatus SimulatedArm::command(const core::RobotCommand& c) noexcept {
   return RobotStatus::kOk;
 }
 
-RobotStatus SimulatedArm::step(int64_t period_ms) noexcept {
-  for (int64_t k = 0; k < period_ms; ++k) tick();
+RobotStatus SimulatedArm::step(int64_t period_ns) noexcept {
+  if (period_ns > 0) {
+    const int64_t n = (period_ns + kMaxSubstepNs - 1) / kMaxSubstepNs;
+    const double dt = static_cast<double>(period_ns) / static_cast<double>(n) / 1e9;
+    for (int64_t k = 0; k < n; ++k) tick(dt);
+    time_ns_ += period_ns;
+  }
   publish();
   return RobotStatus::kOk;
 }
@@ -85,22 +90,22 @@ void SimulatedArm::release() noexcept {
   held_ = -1;
 }
 
-void SimulatedArm::tick() noexcept {
+void SimulatedArm::tick(double dt) noexcept {
   // Joints: move toward the target, never faster than v_max, never accelerating faster than
   // a_max, braking in time (v <= sqrt(2 a |e|)) and landing exactly (v <= |e| / dt).
   for (int i = 0; i < kJoints; ++i) {
     const double vmax = options_.velocity_scale * kin_.max_velocity()[i];
     const double amax = options_.acceleration_scale * options_.max_acceleration[i];
     const double e = target_[i] - q_[i];
-    const double speed = std::min({vmax, std::sqrt(2.0 * amax * std::abs(e)), std::abs(e) / kDt});
+    const double speed = std::min({vmax, std::sqrt(2.0 * amax * std::abs(e)), std::abs(e) / dt});
     const double v_des = e >= 0 ? speed : -speed;
-    const double v = std::clamp(v_des, dq_[i] - amax * kDt, dq_[i] + amax * kDt);
-    q_[i] = std::clamp(q_[i] + v * kDt, kin_.hard_lower()[i], kin_.hard_upper()[i]);
+    const double v = std::clamp(v_des, dq_[i] - amax * dt, dq_[i] + amax * dt);
+    q_[i] = std::clamp(q_[i] + v * dt, kin_.hard_lower()[i], kin_.hard_upper()[i]);
     dq_[i] = v;
   }
   // Gripper.
   if (!stalled_) {
-    const double step = options_.finger_speed * kDt;
+    const double step = options_.finger_speed * dt;
     if (width_ < width_target_) width_ = std::min(width_target_, width_ + step);
     else if (width_ > width_target_) width_ = std::max(width_target_, width_ - step);
   }
@@ -128,11 +133,10 @@ void SimulatedArm::tick() noexcept {
     rings_[held_].centre = pose.translation();
     rings_[held_].axis = pose.linear().col(2);
   }
-  ++time_ms_;
 }
 
 void SimulatedArm::publish() noexcept {
-  state_.time_ms = time_ms_;
+  state_.time_ns = time_ns_;
   for (int i = 0; i < kJoints; ++i) {
     state_.q[i] = q_[i];
     state_.dq[i] = dq_[i];

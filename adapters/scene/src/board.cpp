@@ -187,3 +187,24 @@ Board load_board(const std::string& path) {
 }
 
 }  // namespace surgauto::scene
+
+namespace surgauto::scene {
+
+const Peg* peg_of_colour(const Board& board, Colour colour) noexcept {
+  for (const auto& p : board.pegs)
+    if (p.colour == colour) return &p;
+  return nullptr;
+}
+
+bool ring_threaded_on(const Ring& r, const Peg& p) noexcept {
+  const double d = std::hypot(r.centre.x() - p.base.x(), r.centre.y() - p.base.y());
+  return d <= r.major_radius - r.minor_radius - p.radius && r.centre.z() < p.base.z() + p.height &&
+         r.centre.z() > p.base.z() - r.major_radius;
+}
+
+bool ring_on_its_peg(const Ring& ring, const Board& board) noexcept {
+  const Peg* p = peg_of_colour(board, ring.colour);
+  return p != nullptr && ring_threaded_on(ring, *p);
+}
+
+}  // namespace surgauto::scene

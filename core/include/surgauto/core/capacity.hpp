@@ -1,6 +1,7 @@
 #pragma once
 // Compile-time capacities of surgauto::core. Everything sized by these lives in fixed arrays,
-// so nothing called per tick allocates. Raise a capacity here and rebuild if a task needs more.
+// so nothing called per tick allocates. Raise a capacity here and rebuild if a task needs more;
+// a compiled ontology or a configuration larger than these is rejected at set-up.
 
 namespace surgauto::core {
 
@@ -11,5 +12,7 @@ inline constexpr int kMaxActions = 8;    ///< actions of a task (per-action obst
 inline constexpr int kMaxRings = 4;      ///< rings on the board
 inline constexpr int kMaxPegs = 4;       ///< pegs on the board
 inline constexpr int kJoints = 7;        ///< joints of the arm (Panda)
+inline constexpr int kMaxFacts = 128;    ///< ground facts of a task (observed + derived)
+inline constexpr int kMaxRules = 64;     ///< ground rules after grounding the SWRL rules
 
 }  // namespace surgauto::core

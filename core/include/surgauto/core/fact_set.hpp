@@ -5,7 +5,7 @@
 #include <array>
 #include <cstdint>
 
-#include "surgauto/core/rule_capacity.hpp"
+#include "surgauto/core/capacity.hpp"
 
 namespace surgauto::core {
 

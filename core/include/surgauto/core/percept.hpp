@@ -3,7 +3,7 @@
 // pegs (colour, top), whether the held ring is still tracked, the frame time, and flags that say
 // what is missing. A plain value type of fixed size (std::array, Eigen fixed-size): header-only,
 // no allocation, so a simulated frame and a real one look the same to the core.
-// Frame: the robot base frame (x forward, y left, z up), metres. Time: whole milliseconds.
+// Frame: the robot base frame (x forward, y left, z up), metres. Time: integer nanoseconds on the controller's clock (Controller::time_ns()).
 #include <array>
 #include <cstdint>
 
@@ -57,10 +57,10 @@ static_assert(kMaxRings >= kColourCount && kMaxPegs >= kColourCount,
               "rings and pegs are stored one slot per colour");
 
 struct Percept {
-  int64_t time_ms = 0;   ///< time of the frame, whole milliseconds
-  /// Time of the frame rings and pegs were perceived in (the same as time_ms after a full
+  int64_t time_ns = 0;   ///< time of the frame, ns
+  /// Time of the frame rings and pegs were perceived in (the same as time_ns after a full
   /// perception; older when only tracking ran on this frame, see camera::CameraStage).
-  int64_t scene_time_ms = 0;
+  int64_t scene_time_ns = 0;
   uint32_t missing = 0;  ///< PerceptFlag bits
   std::array<RingPercept, kMaxRings> rings{};
   std::array<PegPercept, kMaxPegs> pegs{};

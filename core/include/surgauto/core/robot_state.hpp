@@ -18,7 +18,7 @@ using JointVector = std::array<double, kJoints>;
 
 /// The robot as measured at one tick.
 struct RobotState {
-  int64_t time_ms = 0;                          ///< integer time of the measurement, ms
+  int64_t time_ns = 0;                          ///< time of the measurement, ns (informative: the controller keeps its own clock)
   JointVector q{};                              ///< joint positions, rad
   JointVector dq{};                             ///< joint velocities, rad/s
   Eigen::Vector3d tcp_position = Eigen::Vector3d::Zero();  ///< tool centre point, m

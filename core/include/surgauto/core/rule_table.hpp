@@ -7,7 +7,7 @@
 
 #include "surgauto/core/capacity.hpp"
 #include "surgauto/core/fact_set.hpp"
-#include "surgauto/core/rule_capacity.hpp"
+#include "surgauto/core/capacity.hpp"
 #include "surgauto/core/status.hpp"
 #include "surgauto/core/task_action.hpp"
 

@@ -2,9 +2,10 @@
 // The camera stage of a closed loop: full point-cloud perception on every full_every-th frame (and
 // on the frame where tracking of the held ring is lost, so that the fallen ring is found at once),
 // colour tracking of the held ring on every frame. Rings and pegs between full perceptions are the
-// latest ones (Percept::scene_time_ms says how old). At 30 Hz with full_every = 5 this costs about
+// latest ones (Percept::scene_time_ns says how old). At 30 Hz with full_every = 5 this costs about
 // 1 ms per frame on average here (docs/camera.md, Benchmarks).
 #include <cstdint>
+#include <functional>
 
 #include "surgauto/camera/perceiver.hpp"
 
@@ -18,8 +19,16 @@ class CameraStage {
   const core::Percept& calibrate(const Frame& frame);
 
   /// One frame. gripper: the gripper's pose (self-filter; its TCP for tracking), or null.
-  /// held_colour: colour id of the ring in the gripper, or core::kColourNone.
-  const core::Percept& step(const Frame& frame, const GripperPose* gripper, int32_t held_colour);
+  /// held_colour: colour id of the ring in the gripper, or core::kColourNone. full_frame, when
+  /// given, supplies the frame full perception reads whenever one runs (for a `frame` that holds
+  /// only the tracking window: a simulated camera renders only what is read); without it full
+  /// perception reads `frame`.
+  const core::Percept& step(const Frame& frame, const GripperPose* gripper, int32_t held_colour,
+                            const std::function<const Frame&()>& full_frame = nullptr);
+  /// A frame nobody reads (no full perception due, nothing to track): the schedule moves on.
+  void skip() noexcept { ++frames_; }
+  /// Whether the schedule (or a request) runs the full perception on the next step().
+  bool full_due() const noexcept { return full_requested_ || frames_ % full_every_ == 0; }
 
   /// The next step() runs the full perception whatever the schedule.
   void request_full() noexcept { full_requested_ = true; }

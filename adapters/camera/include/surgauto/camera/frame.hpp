@@ -13,7 +13,7 @@ namespace surgauto::camera {
 
 struct Frame {
   scene::CameraModel camera;  ///< width, height, fx, fy, cx, cy, base_from_camera
-  int64_t time_ms = 0;        ///< frame time, whole milliseconds
+  int64_t time_ns = 0;        ///< frame time, nanoseconds (the controller's clock)
   /// Organised cloud, row-major, 3 floats per pixel (x right, y down, z forward, metres, camera
   /// frame). A pixel without depth holds NaN in all three.
   std::vector<float> xyz;

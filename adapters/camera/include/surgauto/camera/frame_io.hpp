@@ -29,10 +29,10 @@ void write_pcd(const std::string& path, const PcdCloud& cloud, PcdEncoding encod
 PcdCloud read_pcd(const std::string& path);
 PcdCloud parse_pcd(const std::string& bytes, const std::string& name);
 
-/// camera.json: {"width","height","fx","fy","cx","cy","base_from_camera": 4x4 rows,"time_ms"}.
-std::string camera_json(const scene::CameraModel& camera, int64_t time_ms);
+/// camera.json: {"width","height","fx","fy","cx","cy","base_from_camera": 4x4 rows,"time_ns"}.
+std::string camera_json(const scene::CameraModel& camera, int64_t time_ns);
 void parse_camera_json(const std::string& text, const std::string& name, scene::CameraModel& camera,
-                       int64_t& time_ms);
+                       int64_t& time_ns);
 
 void write_frame(const std::string& dir, const Frame& frame, PcdEncoding encoding = PcdEncoding::kBinary);
 Frame read_frame(const std::string& dir);

@@ -24,7 +24,7 @@ struct SimScene {
 
 struct RenderOptions {
   uint64_t seed = 1;            ///< generator seed (use a different one per frame)
-  int64_t time_ms = 0;          ///< stamped on the frame
+  int64_t time_ns = 0;          ///< stamped on the frame
   bool depth_noise = true;      ///< stereo noise on z
   bool quantise = true;         ///< depth in whole millimetres
   double missing_fraction = 0.01;  ///< pixels without depth, drawn at random

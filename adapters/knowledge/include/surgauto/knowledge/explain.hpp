@@ -2,7 +2,7 @@
 // Decisions in words and as JSON, with the names of the compiled ontology (outside the tick).
 #include <string>
 
-#include "surgauto/core/rules.hpp"
+#include "surgauto/core/rule_engine.hpp"
 #include "surgauto/knowledge/rule_compiler.hpp"
 
 namespace surgauto::knowledge {

@@ -24,6 +24,9 @@ struct CompiledKnowledge {
   std::vector<std::string> fact_names;     ///< per fact index (table.fact_count), "" when unused
   std::vector<std::string> ring_names;     ///< per ring index (short names of the individuals)
   std::vector<std::string> peg_names;      ///< per peg index
+  /// per ring index: short name of its colour individual (object of the property with surgautoRole
+  /// "data:colour", hasColor in peg_and_ring.owx), "" when the ontology gives none
+  std::vector<std::string> ring_colours;
   std::array<std::string, core::kTaskActionCount> action_names{};  ///< action individuals
   OntologyMetrics metrics;
   int ground_rules = 0;  ///< == table.rule_count

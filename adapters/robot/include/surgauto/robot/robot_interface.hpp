@@ -24,9 +24,9 @@ class RobotInterface {
   virtual const core::RobotState& state() const noexcept = 0;
   /// Sets the joint target and the gripper action for the following steps. Real-time safe.
   virtual RobotStatus command(const core::RobotCommand& command) noexcept = 0;
-  /// Advances by period_ms whole milliseconds (simulation: integrates; real robot: waits for
-  /// the next period(s) and reads the state). Real-time safe.
-  virtual RobotStatus step(int64_t period_ms) noexcept = 0;
+  /// Advances by period_ns nanoseconds (simulation: integrates; real robot: waits for the next
+  /// period(s) and reads the state). Real-time safe.
+  virtual RobotStatus step(int64_t period_ns) noexcept = 0;
 };
 
 }  // namespace surgauto::robot

@@ -1,5 +1,6 @@
 #pragma once
-// A kinematic simulation of the Panda and its gripper at 1 kHz (integer millisecond ticks).
+// A kinematic simulation of the Panda and its gripper, stepped by the real elapsed time of each
+// control tick (integer nanoseconds; integrated in equal sub-steps of at most 1 ms).
 // Joints follow the commanded targets within the velocity and acceleration limits; the gripper
 // opens and closes at a finite finger speed; a ring whose tube lies across the gap between the
 // fingers (tool y within grasp_max_misalignment of the ring's radial direction) when they
@@ -42,7 +43,7 @@ class SimulatedArm final : public RobotInterface {
 
   const core::RobotState& state() const noexcept override { return state_; }
   RobotStatus command(const core::RobotCommand& command) noexcept override;
-  RobotStatus step(int64_t period_ms) noexcept override;
+  RobotStatus step(int64_t period_ns) noexcept override;
 
   /// Fault injection: the held ring slips out (falls); the fingers keep closing to zero.
   void drop_ring() noexcept;
@@ -58,7 +59,7 @@ class SimulatedArm final : public RobotInterface {
   const Joints& q() const noexcept { return q_; }
 
  private:
-  void tick() noexcept;  // one millisecond
+  void tick(double dt) noexcept;  // one sub-step of dt seconds (<= 1 ms)
   void publish() noexcept;
   void release() noexcept;
 
@@ -71,7 +72,7 @@ class SimulatedArm final : public RobotInterface {
   bool closing_ = false, stalled_ = false;
   int held_ = -1;
   Eigen::Isometry3d tcp_from_ring_ = Eigen::Isometry3d::Identity();
-  int64_t time_ms_ = 0;
+  int64_t time_ns_ = 0;
   core::RobotState state_;
 };
 

@@ -69,4 +69,14 @@ Board load_board(const std::string& path);
 /// Parses a board from YAML text (`name` is used in error messages).
 Board parse_board(const std::string& yaml_text, const std::string& name);
 
+/// The peg of a colour on the board, or null.
+const Peg* peg_of_colour(const Board& board, Colour colour) noexcept;
+/// The simulator's verdict "ring threaded on this peg": the ring's hole is around the peg's axis
+/// (the axis passes through the hole with the tube clear of the peg: horizontal distance of the
+/// centre from the axis <= major - minor - peg radius) and the ring's centre is below the peg's
+/// top. A ring lying beside the peg, or resting on its top, is not threaded.
+bool ring_threaded_on(const Ring& ring, const Peg& peg) noexcept;
+/// ring_threaded_on() its own peg (the peg of its colour).
+bool ring_on_its_peg(const Ring& ring, const Board& board) noexcept;
+
 }  // namespace surgauto::scene

@@ -1,43 +1,7 @@
-// The rule engine (rules.hpp) and the rule-table check (rule_table.hpp).
-#include "surgauto/core/rules.hpp"
+// The rule engine (rule_engine.hpp).
+#include "surgauto/core/rule_engine.hpp"
 
 namespace surgauto::core {
-
-namespace {
-
-bool facts_in(const FactSet& s, int fact_count) noexcept {
-  for (int i = fact_count; i < kMaxFacts; ++i)
-    if (s.test(i)) return false;
-  return true;
-}
-
-}  // namespace
-
-Status validate(const RuleTable& t) noexcept {
-  if (t.rule_count < 0 || t.rule_count > kMaxRules) return Status::kRuleTableInvalid;
-  if (t.fact_count < kFirstDerivedFact || t.fact_count > kMaxFacts) return Status::kRuleTableInvalid;
-  if (t.ring_count < 1 || t.ring_count > kMaxRings) return Status::kRuleTableInvalid;
-  for (int r = 0; r < t.ring_count; ++r)
-    if (t.ring_peg[static_cast<std::size_t>(r)] < 0 || t.ring_peg[static_cast<std::size_t>(r)] >= kMaxPegs)
-      return Status::kRuleTableInvalid;
-  FactSet consumed;  // derived facts that an earlier rule already tested
-  for (int i = 0; i < t.rule_count; ++i) {
-    const CompiledRule& r = t.rules[static_cast<std::size_t>(i)];
-    if (r.action < -1 || r.action >= kTaskActionCount) return Status::kRuleTableInvalid;
-    if (r.target_ring < -1 || r.target_ring >= t.ring_count) return Status::kRuleTableInvalid;
-    if (r.target_ring >= 0 && r.action < 0) return Status::kRuleTableInvalid;
-    if (!facts_in(r.require, t.fact_count) || !facts_in(r.forbid, t.fact_count) ||
-        !facts_in(r.derive, t.fact_count))
-      return Status::kRuleTableInvalid;
-    for (int f = 0; f < kFirstDerivedFact; ++f)
-      if (r.derive.test(f)) return Status::kRuleTableInvalid;  // rules never overwrite observations
-    // Order: every rule that derives a fact comes before every rule that tests it.
-    if (!r.derive.disjoint(consumed)) return Status::kRuleTableInvalid;
-    consumed |= r.require;
-    consumed |= r.forbid;
-  }
-  return Status::kOk;
-}
 
 Status RuleEngine::configure(const RuleTable& table) noexcept {
   configured_ = false;

@@ -1,4 +1,4 @@
-#include "session.hpp"
+#include "surgauto/session/session.hpp"
 
 #include <cstring>
 #include <fstream>
@@ -9,7 +9,7 @@
 #include "surgauto/io/input_error.hpp"
 #include "surgauto/io/number_format.hpp"
 
-namespace surgauto::harness {
+namespace surgauto::session {
 namespace {
 
 using io::append_double;
@@ -74,13 +74,14 @@ std::vector<std::string> split(const std::string& line) {
 }  // namespace
 
 std::string format_session(const Session& s) {
-  std::string out = "surgauto-session 1\n";
+  std::string out = "surgauto-session 2\n";
   for (const auto& [name, text] : s.blobs) out += "blob " + name + " " + std::to_string(text.size()) + "\n" + text + "\n";
   for (std::size_t k = 0; k < s.percepts.size(); ++k) {
     const core::Percept& p = s.percepts[k];
     out += "P";
     put(out, static_cast<int64_t>(k));
-    put(out, p.time_ms);
+    put(out, p.time_ns);
+    put(out, p.scene_time_ns);
     put(out, static_cast<int64_t>(p.missing));
     put(out, static_cast<int64_t>(p.tracked_colour));
     put(out, static_cast<int64_t>(p.tracking_valid));
@@ -103,9 +104,14 @@ std::string format_session(const Session& s) {
   }
   for (const auto& t : s.ticks) {
     out += "T";
-    put(out, t.tick);
+    put(out, t.time_ns);
+    put(out, t.period_ns);
     put(out, static_cast<int64_t>(t.percept));
     for (int i = 0; i < 3; ++i) put(out, t.tcp[i]);
+    put(out, t.orientation.w());
+    put(out, t.orientation.x());
+    put(out, t.orientation.y());
+    put(out, t.orientation.z());
     put(out, t.gripper_width);
     put(out, static_cast<int64_t>(t.grasped));
     out += '\n';
@@ -127,9 +133,10 @@ Session parse_session(const std::string& text, const std::string& name) {
     return true;
   };
   std::string line;
-  if (!next_line(line) || line != "surgauto-session 1")
-    throw io::InputError(name, 1, 1, "not a surgauto session (expected the header 'surgauto-session 1')");
-  int64_t last_tick = -1;
+  if (!next_line(line) || line != "surgauto-session 2")
+    throw io::InputError(name, 1, 1, "not a surgauto session of this version (expected the header 'surgauto-session 2')");
+  int64_t last_time = -1;
+  bool first_tick = true;
   while (next_line(line)) {
     if (line.empty()) continue;
     Fields f{name, line_no, split(line)};
@@ -148,7 +155,8 @@ Session parse_session(const std::string& text, const std::string& name) {
       const int64_t k = f.integer("percept index");
       if (k != static_cast<int64_t>(s.percepts.size())) f.fail("percept index " + std::to_string(k) + " out of order");
       core::Percept p;
-      p.time_ms = f.integer("time_ms");
+      p.time_ns = f.integer("time_ns");
+      p.scene_time_ns = f.integer("scene_time_ns");
       p.missing = static_cast<uint32_t>(f.integer("missing"));
       p.tracked_colour = static_cast<int32_t>(f.integer("tracked_colour"));
       p.tracking_valid = f.integer("tracking_valid") != 0;
@@ -171,12 +179,19 @@ Session parse_session(const std::string& text, const std::string& name) {
       s.percepts.push_back(p);
     } else if (kind == "T") {
       SessionTick t;
-      t.tick = f.integer("tick");
-      if (t.tick <= last_tick) f.fail("tick " + std::to_string(t.tick) + " does not follow " + std::to_string(last_tick));
-      last_tick = t.tick;
+      t.time_ns = f.integer("time_ns");
+      t.period_ns = f.integer("period_ns");
+      if (!first_tick && t.time_ns < last_time)
+        f.fail("time " + std::to_string(t.time_ns) + " ns runs backwards (the previous tick was at " + std::to_string(last_time) + " ns)");
+      last_time = t.time_ns;
+      first_tick = false;
       t.percept = static_cast<int32_t>(f.integer("percept index"));
       if (t.percept >= static_cast<int32_t>(s.percepts.size()) || t.percept < -1) f.fail("unknown percept index");
       t.tcp = f.vec("tcp");
+      {
+        const double w = f.num("tcp qw"), x = f.num("tcp qx"), y = f.num("tcp qy"), z = f.num("tcp qz");
+        t.orientation = core::Quat(w, x, y, z);
+      }
       t.gripper_width = f.num("gripper width");
       t.grasped = f.integer("grasped") != 0;
       f.done();
@@ -188,8 +203,32 @@ Session parse_session(const std::string& text, const std::string& name) {
   return s;
 }
 
+core::ControllerInput input_of(const Session& s, const SessionTick& t) {
+  core::ControllerInput in;
+  in.period_ns = t.period_ns;
+  in.robot.time_ns = t.time_ns;
+  in.robot.tcp_position = t.tcp;
+  in.robot.tcp_orientation = t.orientation;
+  in.robot.gripper_width = t.gripper_width;
+  in.robot.gripper_grasped = t.grasped;
+  if (t.percept >= 0) in.percept = s.percepts[static_cast<std::size_t>(t.percept)];
+  return in;
+}
+
+SessionTick tick_of(const core::ControllerInput& in, int64_t time_ns, int32_t percept_index) {
+  SessionTick t;
+  t.time_ns = time_ns;
+  t.period_ns = in.period_ns;
+  t.percept = percept_index;
+  t.tcp = in.robot.tcp_position;
+  t.orientation = in.robot.tcp_orientation;
+  t.gripper_width = in.robot.gripper_width;
+  t.grasped = in.robot.gripper_grasped;
+  return t;
+}
+
 std::string format_output(const core::ControllerOutput& o) {
-  std::string out = std::to_string(o.tick);
+  std::string out = std::to_string(o.time_ns);
   out += ' ';
   out += core::status_name(o.status);
   out += ' ';
@@ -197,9 +236,15 @@ std::string format_output(const core::ControllerOutput& o) {
   put(out, static_cast<int64_t>(o.target_ring));
   put(out, static_cast<int64_t>(o.target_peg));
   put(out, static_cast<int64_t>(o.phase));
-  for (int i = 0; i < 3; ++i) put(out, o.setpoint[i]);
-  put(out, o.yaw);
+  for (int i = 0; i < 3; ++i) put(out, o.setpoint.position[i]);
+  put(out, o.setpoint.orientation.w());
+  put(out, o.setpoint.orientation.x());
+  put(out, o.setpoint.orientation.y());
+  put(out, o.setpoint.orientation.z());
+  for (int i = 0; i < 3; ++i) put(out, o.linear_velocity[i]);
+  for (int i = 0; i < 3; ++i) put(out, o.angular_velocity[i]);
   put(out, static_cast<int64_t>(o.gripper));
+  put(out, static_cast<int64_t>(o.gripper_event));
   put(out, o.gripper_width);
   put(out, static_cast<int64_t>(o.track_colour));
   put(out, static_cast<int64_t>(o.decided_by));
@@ -207,10 +252,20 @@ std::string format_output(const core::ControllerOutput& o) {
   if (o.fired_count == 0) out += '-';
   for (int i = 0; i < o.fired_count; ++i) {
     if (i) out += ',';
-    out += std::to_string(o.fired[i]);
+    out += std::to_string(o.fired[static_cast<std::size_t>(i)]);
   }
   put(out, static_cast<int64_t>(o.clamped_mask));
   return out;
+}
+
+const std::vector<std::string>& output_field_names() {
+  static const std::vector<std::string> names = {
+      "time_ns",      "status",        "action",        "target_ring",   "target_peg",    "phase",
+      "setpoint.x",   "setpoint.y",    "setpoint.z",    "setpoint.qw",   "setpoint.qx",   "setpoint.qy",
+      "setpoint.qz",  "velocity.x",    "velocity.y",    "velocity.z",    "angular.x",     "angular.y",
+      "angular.z",    "gripper",       "gripper_event", "gripper_width", "track_colour",  "decided_by",
+      "fired",        "clamped_mask"};
+  return names;
 }
 
 std::string read_text(const std::string& path) {
@@ -241,4 +296,4 @@ void write_text(const std::string& path, const std::string& text) {
   if (!out || !(out << data)) throw io::InputError(path, 0, 0, "cannot write file");
 }
 
-}  // namespace surgauto::harness
+}  // namespace surgauto::session

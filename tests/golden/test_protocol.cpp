@@ -6,8 +6,11 @@
 
 #include <algorithm>
 
+#include "output_lines.hpp"
 #include "scenario.hpp"
+#include "setpoint_limits.hpp"
 #include "simulation.hpp"
+#include "surgauto/io/input_error.hpp"
 
 using namespace surgauto;
 using namespace surgauto::harness;
@@ -28,8 +31,22 @@ Scenario base(bool mirrored) {
   return s;
 }
 
+// Runs a scenario; every run also checks that the set-point never exceeded its speed,
+// acceleration and jerk limits (finite differences of the recorded outputs), safe stops included.
+RunResult run(const Scenario& s, const std::string& what) {
+  std::vector<std::string> out;
+  const RunResult r = run_scenario(setup(), s, RunOptions{}, nullptr, &out);
+  surgauto::testing::SetpointLimits limits;
+  for (const auto& l : out) {
+    const auto o = surgauto::testing::parse_output_line(l);
+    limits.add(o.time_ns, o.setpoint);
+  }
+  EXPECT_EQ(limits.check(core::LimitSettings{}), "") << what;
+  return r;
+}
+
 void expect_success(const Scenario& s, const std::string& what) {
-  const RunResult r = run_scenario(setup(), s, RunOptions{});
+  const RunResult r = run(s, what);
   EXPECT_TRUE(r.success) << what << ": " << r.reason;
   EXPECT_EQ(r.rings_placed, r.rings) << what;
   EXPECT_EQ(r.collisions, 0) << what << ": " << r.first_collision;
@@ -67,7 +84,7 @@ TEST_P(Drops, RingFallsWhileCarriedAndIsRegrasped) {
   f.carry_fraction = fractions[k];
   s.faults = {f};
   s.camera_seed = 200 + static_cast<uint64_t>(k);
-  const RunResult r = run_scenario(setup(), s, RunOptions{});
+  const RunResult r = run(s, "drop case " + std::to_string(k));
   EXPECT_TRUE(r.success) << "drop case " << k << ": " << r.reason;
   EXPECT_GE(r.drops, 1) << "the rules must have chosen Drop";
   EXPECT_GE(r.regrasps, 1) << "and MoveAndGrasp again";
@@ -90,7 +107,7 @@ TEST_P(Moves, RingMovedDuringTheApproachIsStillGrasped) {
   f.approach_fraction = 0.3 + 0.05 * k;
   s.faults = {f};
   s.camera_seed = 300 + static_cast<uint64_t>(k);
-  const RunResult r = run_scenario(setup(), s, RunOptions{});
+  const RunResult r = run(s, "move case " + std::to_string(k));
   EXPECT_TRUE(r.success) << "move case " << k << ": " << r.reason;
   EXPECT_EQ(r.faults_applied, 1);
   EXPECT_EQ(r.drops, 0) << "the DMP re-plans at the motion level; no task-level recovery needed";
@@ -104,7 +121,7 @@ TEST(Faults, MissedGraspIsNoticedAndRetried) {
   f.kind = FaultKind::kMissGrasp;
   f.ring = 2;  // blue
   s.faults = {f};
-  const RunResult r = run_scenario(setup(), s, RunOptions{});
+  const RunResult r = run(s, ::testing::UnitTest::GetInstance()->current_test_info()->name());
   EXPECT_TRUE(r.success) << r.reason;
   EXPECT_EQ(r.faults_applied, 1);
   EXPECT_GE(r.drops, 1) << "rule-3-grasp-failed chooses Drop";
@@ -123,14 +140,14 @@ TEST(Faults, DroppedFramesOnlyPauseTheMotion) {
   g.to = 9.0;
   g.delay_ms = 120;
   s.faults = {f, g};
-  const RunResult r = run_scenario(setup(), s, RunOptions{});
+  const RunResult r = run(s, ::testing::UnitTest::GetInstance()->current_test_info()->name());
   EXPECT_TRUE(r.success) << r.reason;
 }
 
 TEST(Faults, RingOutOfReachStopsSafelyWithAReason) {
   Scenario s = base(false);
   s.board.rings[2].centre.x() = 0.90;  // the green ring (last in the order) beyond the workspace box
-  const RunResult r = run_scenario(setup(), s, RunOptions{});
+  const RunResult r = run(s, ::testing::UnitTest::GetInstance()->current_test_info()->name());
   EXPECT_FALSE(r.success);
   const bool named = r.reason.find("out_of_workspace") != std::string::npos || r.reason.find("ring_not_found") != std::string::npos;
   EXPECT_TRUE(named) << r.reason;

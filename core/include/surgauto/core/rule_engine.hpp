@@ -6,7 +6,7 @@
 #include <array>
 #include <cstdint>
 
-#include "surgauto/core/rule_capacity.hpp"
+#include "surgauto/core/capacity.hpp"
 #include "surgauto/core/rule_table.hpp"
 #include "surgauto/core/status.hpp"
 #include "surgauto/core/task_action.hpp"

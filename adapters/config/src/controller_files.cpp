@@ -1,0 +1,110 @@
+// The controller configuration from files (controller_files.hpp).
+#include "surgauto/config/controller_files.hpp"
+
+#include <algorithm>
+#include <fstream>
+#include <sstream>
+
+#include "surgauto/io/dmp_json.hpp"
+#include "surgauto/io/input_error.hpp"
+#include "surgauto/io/settings_text.hpp"
+#include "surgauto/knowledge/ontology_reader.hpp"
+
+namespace surgauto::config {
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw io::InputError(path, 0, 0, "cannot open file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+core::ControllerSettings settings_for_board(const knowledge::CompiledKnowledge& k, const scene::Board& board,
+                                            const TaskOptions& options, const std::string& board_name) {
+  core::ControllerSettings s;
+  const int n = static_cast<int>(k.ring_names.size());
+  if (n < 1 || n > core::kMaxRings)
+    throw io::InputError(board_name, 0, 0, "the ontology has " + std::to_string(n) + " rings (1 .. " + std::to_string(core::kMaxRings) + ")");
+  s.task.ring_count = n;
+  for (int i = 0; i < n; ++i) {
+    const std::string& cname = i < static_cast<int>(k.ring_colours.size()) ? k.ring_colours[static_cast<std::size_t>(i)] : "";
+    if (cname.empty())
+      throw io::InputError(board_name, 0, 0, "the ontology gives ring " + k.ring_names[static_cast<std::size_t>(i)] +
+                                                 " no colour (an object property with surgautoRole 'data:colour', e.g. hasColor)");
+    const auto c = scene::colour_from_name(cname);
+    if (!c) throw io::InputError(board_name, 0, 0, "ring " + k.ring_names[static_cast<std::size_t>(i)] + " has colour '" + cname +
+                                                       "', which perception does not know (red, green, blue, yellow)");
+    s.task.ring_colour[static_cast<std::size_t>(i)] = static_cast<int32_t>(*c);
+  }
+  // The board's rings, when it lists them (a simulated board), are the ontology's.
+  if (!board.rings.empty()) {
+    if (static_cast<int>(board.rings.size()) != n)
+      throw io::InputError(board_name, 0, 0, "the board has " + std::to_string(board.rings.size()) + " rings, the ontology " + std::to_string(n));
+    for (const auto& r : board.rings)
+      if (std::find(s.task.ring_colour.begin(), s.task.ring_colour.begin() + n, static_cast<int32_t>(r.colour)) ==
+          s.task.ring_colour.begin() + n)
+        throw io::InputError(board_name, 0, 0, std::string("the board has a ") + scene::colour_name(r.colour) + " ring, the ontology none");
+  }
+  for (int i = 0; i < n; ++i)
+    if (!scene::peg_of_colour(board, static_cast<scene::Colour>(s.task.ring_colour[static_cast<std::size_t>(i)])))
+      throw io::InputError(board_name, 0, 0, std::string("the board has no ") +
+                                                 scene::colour_name(static_cast<scene::Colour>(s.task.ring_colour[static_cast<std::size_t>(i)])) + " peg");
+  if (options.sequence.empty()) {
+    s.task.sequence_from_percept = true;
+    for (int i = 0; i < core::kMaxRings; ++i) s.task.sequence[static_cast<std::size_t>(i)] = i;
+  } else {
+    if (static_cast<int>(options.sequence.size()) != n)
+      throw io::InputError(board_name, 0, 0, "the sequence names " + std::to_string(options.sequence.size()) + " rings, the task has " + std::to_string(n));
+    for (int i = 0; i < n; ++i) {
+      const auto c = scene::colour_from_name(options.sequence[static_cast<std::size_t>(i)]);
+      int idx = -1;
+      for (int j = 0; j < n && c; ++j)
+        if (s.task.ring_colour[static_cast<std::size_t>(j)] == static_cast<int32_t>(*c)) idx = j;
+      if (idx < 0) throw io::InputError(board_name, 0, 0, "the sequence names '" + options.sequence[static_cast<std::size_t>(i)] + "', which is no ring of the task");
+      s.task.sequence[static_cast<std::size_t>(i)] = idx;
+    }
+  }
+  s.control_period_ns = options.control_period_ns;
+  s.limits.workspace_min = board.workspace_min;
+  s.limits.workspace_max = board.workspace_max;
+  s.limits.table_height = board.table_height;
+  double peg_height = 0, minor = 0;
+  for (const auto& p : board.pegs) peg_height = std::max(peg_height, p.height);
+  for (const auto& r : board.rings) minor = std::max(minor, r.minor_radius);
+  if (peg_height > 0) s.obstacles.peg_height = peg_height;
+  if (minor > 0) s.task.ring_minor_radius = minor;
+  return s;
+}
+
+core::ControllerConfig config_from_texts(const ControllerTexts& t, const core::ControllerSettings& settings) {
+  core::ControllerConfig c;
+  c.grasp_dmp = io::parse_dmp(t.grasp_dmp, t.grasp_name).model;
+  c.carry_dmp = io::parse_dmp(t.carry_dmp, t.carry_name).model;
+  const auto k = knowledge::compile_rules(knowledge::read_ontology_text(t.ontology, t.ontology_name));
+  c.rules = k.table;
+  c.thresholds = k.thresholds;  // the fact thresholds come from the ontology's datatype restrictions
+  c.settings = settings;
+  return c;
+}
+
+core::ControllerConfig config_from_texts(const ControllerTexts& t, const std::string& settings_text) {
+  return config_from_texts(t, io::parse_settings(settings_text, "settings"));
+}
+
+core::ControllerConfig load_controller_config(const std::string& ontology_path, const std::string& grasp_dmp_path,
+                                              const std::string& carry_dmp_path, const std::string& board_path,
+                                              const TaskOptions& options) {
+  ControllerTexts t;
+  t.ontology = read_file(ontology_path);
+  t.ontology_name = ontology_path;
+  t.grasp_dmp = read_file(grasp_dmp_path);
+  t.grasp_name = grasp_dmp_path;
+  t.carry_dmp = read_file(carry_dmp_path);
+  t.carry_name = carry_dmp_path;
+  const auto k = knowledge::compile_rules(knowledge::read_ontology_text(t.ontology, t.ontology_name));
+  const scene::Board board = scene::load_board(board_path);
+  return config_from_texts(t, settings_for_board(k, board, options, board_path));
+}
+
+}  // namespace surgauto::config

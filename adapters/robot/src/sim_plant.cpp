@@ -1,0 +1,165 @@
+// The simulated plant (sim_plant.hpp).
+#include "surgauto/robot/sim_plant.hpp"
+
+#include "surgauto/io/input_error.hpp"
+
+namespace surgauto::robot {
+namespace {
+
+Eigen::Isometry3d target_of(const core::Pose& p) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.linear() = p.orientation.normalized().toRotationMatrix();
+  t.translation() = p.position;
+  return t;
+}
+
+bool same(const core::Pose& a, const core::Pose& b) {
+  return (a.position.array() == b.position.array()).all() && (a.orientation.coeffs().array() == b.orientation.coeffs().array()).all();
+}
+
+}  // namespace
+
+SimPlant::SimPlant(const scene::Board& board, const Eigen::Vector3d& start, PlantOptions options)
+    : board_(board), model_(load_robot_model(default_urdf_path())), options_(options) {
+  world_ = std::make_unique<CollisionWorld>(model_, load_skip_list(default_skip_list_path(), &model_));
+  init(start);
+}
+
+SimPlant::SimPlant(const RobotModel& model, const std::vector<LinkPair>& skip, const scene::Board& board,
+                   const Eigen::Vector3d& start, PlantOptions options)
+    : board_(board), model_(model), options_(options) {
+  world_ = std::make_unique<CollisionWorld>(model_, skip);
+  init(start);
+}
+
+SimPlant::~SimPlant() = default;
+
+void SimPlant::init(const Eigen::Vector3d& start) {
+  world_->set_board(board_);
+  ik_ = std::make_unique<IkSolver>(*world_, options_.ik);
+  rng_.s = options_.ik_seed * 0x9E3779B97F4A7C15ull + 1;
+  // The start configuration: tool straight down at the start position, found from the Panda's
+  // ready pose (the heading is what the nearest answer gives).
+  Joints q_ready;
+  q_ready << 0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785;
+  IkRequest rq;
+  rq.target = Eigen::Isometry3d::Identity();
+  rq.target.translation() = start;
+  rq.mode = IkTarget::kVerticalGrasp;
+  rq.q_current = q_ready.cwiseMax(world_->kinematics().soft_lower()).cwiseMin(world_->kinematics().soft_upper());
+  rq.rng = rng_;
+  const IkResult r = ik_->solve(rq);
+  if (static_cast<int>(r.status) < 0)
+    throw io::InputError("robot", 0, 0, std::string("no collision-free configuration at the start position: ") + ik_status_name(r.status));
+  rng_ = r.rng;
+  q_target_ = q_start_ = r.q;
+  arm_ = std::make_unique<SimulatedArm>(world_->kinematics(), board_, r.q, options_.arm);
+  arm_->step(0);
+}
+
+bool SimPlant::acceptable(const IkResult& r, const Joints& q_current) const noexcept {
+  // kSolved: the straight joint segment to the answer was checked free, whatever its length.
+  const double jump = (r.q - q_current).cwiseAbs().maxCoeff();
+  return r.status == IkStatus::kSolved || (static_cast<int>(r.status) >= 0 && jump <= options_.max_joint_jump);
+}
+
+IkResult SimPlant::solve_pose(const core::Pose& setpoint, const Joints& q_current, double finger) noexcept {
+  IkRequest req;
+  req.target = target_of(setpoint);
+  req.mode = IkTarget::kPose;
+  req.q_current = q_current;
+  req.finger = finger;
+  req.rng = rng_;
+  const IkResult r = ik_->solve(req);
+  rng_ = r.rng;
+  ++ik_calls_;
+  if (r.starts > 1) ++ik_sampled_;
+  return r;
+}
+
+IkOutcome SimPlant::command(const core::Pose& setpoint, core::GripperAction gripper_event, double width) noexcept {
+  IkOutcome o;
+  if (!have_setpoint_ || !same(setpoint, last_setpoint_)) {
+    o.changed = true;
+    const IkResult r = solve_pose(setpoint, arm_->q(), 0.5 * arm_->state().gripper_width);
+    o.status = r.status;
+    o.solved = acceptable(r, arm_->q());
+    if (o.solved) {
+      q_target_ = r.q;
+      ik_fail_run_ = 0;
+    } else {
+      ++ik_failures_;
+      ++ik_fail_run_;
+    }
+    last_setpoint_ = setpoint;
+    have_setpoint_ = true;
+  } else {
+    o.solved = ik_fail_run_ == 0;
+  }
+  command_joints(q_target_, gripper_event, width);
+  return o;
+}
+
+void SimPlant::command_joints(const Joints& q_target, core::GripperAction gripper_event, double width) noexcept {
+  core::RobotCommand cmd;
+  for (int i = 0; i < core::kJoints; ++i) cmd.q_target[static_cast<std::size_t>(i)] = q_target[i];
+  cmd.gripper = gripper_event;
+  cmd.gripper_width = width;
+  arm_->command(cmd);
+}
+
+void SimPlant::sync_held_ring() noexcept {
+  if (arm_->held_ring() == held_before_) return;
+  if (arm_->held_ring() >= 0) {
+    const auto& r = arm_->rings()[static_cast<std::size_t>(arm_->held_ring())];
+    world_->attach_ring(arm_->tcp_from_held_ring(), r.major_radius, r.minor_radius);
+  } else {
+    world_->detach_ring();
+  }
+  held_before_ = arm_->held_ring();
+}
+
+void SimPlant::step(int64_t period_ns) noexcept {
+  arm_->step(period_ns);
+  if (!async_ik_) sync_held_ring();  // with async IK, solve() keeps the collision world
+}
+
+void SimPlant::ik_job(const core::Pose& setpoint, int64_t seq, IkJob& job) const noexcept {
+  job.seq = seq;
+  job.setpoint = setpoint;
+  job.q_current = arm_->q();
+  job.finger = 0.5 * arm_->state().gripper_width;
+  job.held = arm_->held_ring();
+  if (job.held >= 0) {
+    const scene::Ring& r = arm_->rings()[static_cast<std::size_t>(job.held)];
+    job.tcp_from_ring = arm_->tcp_from_held_ring();
+    job.ring_major = r.major_radius;
+    job.ring_minor = r.minor_radius;
+  }
+}
+
+void SimPlant::solve(const IkJob& job, IkAnswer& answer) noexcept {
+  if (job.held != held_before_) {
+    if (job.held >= 0) world_->attach_ring(job.tcp_from_ring, job.ring_major, job.ring_minor);
+    else world_->detach_ring();
+    held_before_ = job.held;
+  }
+  const IkResult r = solve_pose(job.setpoint, job.q_current, job.finger);
+  answer.seq = job.seq;
+  answer.solved = acceptable(r, job.q_current);
+  if (answer.solved) answer.q = r.q;
+  else ++ik_failures_;
+}
+
+int SimPlant::rings_on_pegs() const noexcept {
+  int n = 0;
+  for (std::size_t i = 0; i < arm_->rings().size(); ++i) n += ring_placed(static_cast<int>(i)) ? 1 : 0;
+  return n;
+}
+
+bool SimPlant::ring_placed(int index) const noexcept {
+  if (index < 0 || index >= static_cast<int>(arm_->rings().size()) || index == arm_->held_ring()) return false;
+  return scene::ring_on_its_peg(arm_->rings()[static_cast<std::size_t>(index)], board_);
+}
+
+}  // namespace surgauto::robot

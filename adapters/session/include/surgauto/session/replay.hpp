@@ -1,0 +1,32 @@
+#pragma once
+// Rebuilding the controller from a session's blobs and replaying the recorded inputs through it.
+// Depends on core, io, config and the knowledge adapter only (no camera, no robot), so that the
+// same replay can be built at another optimisation level (tests/golden: the -O0 replay).
+#include <string>
+#include <vector>
+
+#include "surgauto/config/controller_files.hpp"
+#include "surgauto/core/controller.hpp"
+#include "surgauto/session/session.hpp"
+
+namespace surgauto::session {
+
+/// The blobs a session stores for its controller: the two DMP files, the ontology and the
+/// settings text (io::format_settings).
+void put_config_blobs(Session& session, const config::ControllerTexts& texts, const core::ControllerSettings& settings);
+/// Rebuilds the configuration from a session's blobs (replay): the same bytes as when recorded.
+core::ControllerConfig controller_config_from_session(const Session& session);
+/// Replays a session through a fresh core; returns one output line per tick. Throws
+/// io::InputError when a replayed tick's clock differs from the recorded one.
+std::vector<std::string> replay_session(const Session& session);
+
+/// Where two output texts first differ: line (1-based, 0 when equal), the field's name and both
+/// values; `more` says which text has more lines when one is a prefix of the other.
+struct OutputDiff {
+  std::size_t line = 0;
+  std::string field, replay_value, golden_value, tick;
+  std::string message;  ///< one line for people, "" when equal
+};
+OutputDiff compare_outputs(const std::vector<std::string>& replay, const std::string& golden_text);
+
+}  // namespace surgauto::session

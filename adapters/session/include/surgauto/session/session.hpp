@@ -1,0 +1,62 @@
+#pragma once
+// Recorded sessions: every tick's core inputs (and, separately, outputs), in text whose numbers
+// round-trip exactly, so that a replay through a fresh core is a bit-for-bit check.
+//
+// Session file (README.md, "Formats"), one record per line:
+//   surgauto-session 2
+//   blob <name> <bytes>\n<bytes of text>   the DMP files, the ontology, the controller settings
+//                                          (io::format_settings: every setting that reaches the core)
+//   P <index> <time_ns> <scene_time_ns> <missing> <tracked_colour> <tracking_valid> <distance_px>
+//     then kMaxRings ring slots: <found> <colour> cx cy cz ax ay az gx gy gz <points> <fit_rms>
+//     then kMaxPegs peg slots:   <found> <colour> tx ty tz
+//   T <time_ns> <period_ns> <percept index> <tcp x y z> <tcp qw qx qy qz> <gripper width> <grasped>
+// The time of a T record is the controller's clock at that tick (the sum of the periods after
+// the first); a replay feeds period_ns and checks the clock it gets.
+// Output file: one line per tick (format_output()). Files ending in .zst are zstd-compressed.
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "surgauto/core/controller.hpp"
+
+namespace surgauto::session {
+
+struct SessionTick {
+  int64_t time_ns = 0;    ///< the controller's clock at this tick
+  int64_t period_ns = 0;  ///< what the tick gave the controller
+  int32_t percept = -1;   ///< index into Session::percepts, -1: none yet
+  core::Vec3 tcp = core::Vec3::Zero();
+  core::Quat orientation = core::Quat::Identity();
+  double gripper_width = 0;
+  bool grasped = false;
+};
+
+struct Session {
+  std::map<std::string, std::string> blobs;  ///< "MoveAndGrasp.dmp.json", "CarryAndLeave.dmp.json", "ontology.owx", "settings"
+  std::vector<core::Percept> percepts;
+  std::vector<SessionTick> ticks;
+};
+
+std::string format_session(const Session& s);
+/// Parses a session; io::InputError naming `name`, the line and the field for anything malformed.
+Session parse_session(const std::string& text, const std::string& name);
+
+/// The controller input a recorded tick stands for.
+core::ControllerInput input_of(const Session& s, const SessionTick& t);
+/// A recorded tick of an input (the percept's index given).
+SessionTick tick_of(const core::ControllerInput& in, int64_t time_ns, int32_t percept_index);
+
+/// One output line (no newline), the fields of output_field_names() in order: time_ns status
+/// action ring peg phase position(3) orientation(w x y z) linear velocity(3) angular velocity(3)
+/// gripper gripper_event width track decided_by fired(comma list or -) clamped.
+std::string format_output(const core::ControllerOutput& o);
+/// Names of the fields of an output line, for messages ("setpoint.x", ...).
+const std::vector<std::string>& output_field_names();
+
+/// Reads a file (zstd-decompressed when it ends in .zst); throws io::InputError.
+std::string read_text(const std::string& path);
+/// Writes a file (zstd level 19 when it ends in .zst); throws io::InputError.
+void write_text(const std::string& path, const std::string& text);
+
+}  // namespace surgauto::session

@@ -1,0 +1,119 @@
+#pragma once
+// Runs the motion of the action the rules chose, phase by phase (MotionPhase), and says what the
+// gripper should do. The desired pose it produces is continuous in time (every motion starts
+// where the last one's desired pose is); the safety filter downstream limits how the set-point
+// follows it.
+//
+//   MoveToStart    kDmp (straight, zero forcing) -> kApproach -> kHold
+//   MoveAndGrasp   kDmp (its gesture, to pregrasp_height above the grasp point) -> kApproach
+//                  (closing the DMP's 5 % tolerance, fingers turned across the tube) -> kDescend
+//                  (straight down onto the tube) -> kClose
+//   CarryAndLeave  kDmp (its gesture, to prerelease_height above the release point) -> kApproach
+//                  -> kDescend -> kSettle (a fresh percept: is the ring centred over its peg?)
+//                  -> kCorrect (move by the error seen, at most max_corrections times) -> kSettle
+//                  ... -> kOpen
+//   Drop, End      kHold, gripper open
+// While approaching a ring the goal follows it when it moves (the DMP continues to the new
+// goal), except close above it, where the fingers hide it from the camera.
+//
+// enter(), follow_target() and advance() are real-time safe: no allocation, no I/O, no throw.
+#include <cstdint>
+
+#include "surgauto/core/controller_config.hpp"
+#include "surgauto/core/dmp_rollout.hpp"
+#include "surgauto/core/pose.hpp"
+#include "surgauto/core/robot_state.hpp"
+#include "surgauto/core/task_action.hpp"
+#include "surgauto/core/world_model.hpp"
+
+namespace surgauto::core {
+
+/// The phases of an action's motion. Fixed values (they appear in recorded outputs).
+enum class MotionPhase : int8_t {
+  kIdle = 0,      ///< nothing commanded yet
+  kDmp = 1,       ///< following the action's DMP
+  kApproach = 2,  ///< straight to the DMP's goal, fingers turning to their heading
+  kDescend = 3,   ///< straight down onto the tube (grasp) or over the peg (release)
+  kClose = 4,     ///< at the grasp point, the gripper closing
+  kSettle = 5,    ///< at the release point, waiting for a fresh percept of the ring over its peg
+  kCorrect = 6,   ///< moving by the error that percept showed
+  kOpen = 7,      ///< releasing: the gripper opening
+  kHold = 8,      ///< holding position (Drop, End, the start reached)
+};
+const char* phase_name(MotionPhase p) noexcept;
+
+class ActionExecutor {
+ public:
+  ActionExecutor() = default;
+  ActionExecutor(const ActionExecutor&) = delete;
+  ActionExecutor& operator=(const ActionExecutor&) = delete;
+
+  /// Set-up (allocates: SUNDIALS memory of the three rollouts). The configuration is kept by
+  /// reference and must outlive the executor.
+  Status configure(const ControllerConfig& config);
+  /// Idle at `start` (the measured pose). Real-time safe.
+  void reset(const Pose& start) noexcept;
+
+  /// Starts the motion of `action` aimed at `ring` from the current desired pose. kOk, or the
+  /// reason it cannot start (kNoAction: no ring to aim at; kOutOfWorkspace: its goal is outside).
+  Status enter(TaskAction action, int8_t ring, const WorldModel& world, const ObstacleField* field) noexcept;
+  /// While approaching a ring: moves the goal when perception shows the ring moved.
+  /// kOutOfWorkspace when it moved out of the workspace.
+  Status follow_target(const WorldModel& world) noexcept;
+  /// Advances the motion by dt_ns of time. setpoint: the pose the robot was last sent (the
+  /// fingers' heading is checked on it); measured: the robot's measured TCP position (arrival).
+  Status advance(int64_t dt_ns, int64_t now_ns, const Pose& setpoint, const Vec3& measured, const WorldModel& world,
+                 const ObstacleField* field) noexcept;
+
+  TaskAction action() const noexcept { return action_; }
+  int8_t target_ring() const noexcept { return ring_; }
+  MotionPhase phase() const noexcept { return phase_; }
+  const Pose& desired() const noexcept { return desired_; }
+  GripperAction gripper() const noexcept { return gripper_; }
+  /// The current goal: the DMP's goal while it runs, the straight move's target after it.
+  const Vec3& goal() const noexcept { return goal_; }
+  const Vec3& motion_start() const noexcept { return motion_start_; }
+  bool in_dmp() const noexcept { return phase_ == MotionPhase::kDmp; }
+  int32_t corrections() const noexcept { return corrections_; }
+  /// Pegs whose potential surface a DMP stage touched since the last call (and clears it).
+  uint32_t take_clamped_mask() noexcept {
+    const uint32_t m = clamped_mask_;
+    clamped_mask_ = 0;
+    return m;
+  }
+
+ private:
+  Status start_dmp(DmpRollout* rollout, const Vec3& goal, double tau, const ObstacleField* field) noexcept;
+  Status step_dmp(int64_t& left_ns, const ObstacleField* field) noexcept;
+  bool straight(double dt) noexcept;  ///< moves the desired position toward goal_; true on it
+  bool aimed(const Pose& setpoint) const noexcept;
+  bool arrived(const Vec3& measured) const noexcept;
+  void arrive(int64_t now_ns, const WorldModel& world) noexcept;
+  Vec3 grasp_goal(const WorldModel& world, int ring) const noexcept;
+  Vec3 release_goal(const WorldModel& world, int ring) const noexcept;
+  void aim_at_ring(const WorldModel& world, int ring) noexcept;
+  double choose_heading(double axis_heading, const Vec3& target) const noexcept;
+
+  const ControllerConfig* config_ = nullptr;
+  DmpRollout grasp_, carry_, straight_;
+  DmpRollout* active_ = nullptr;
+
+  TaskAction action_ = TaskAction::kMoveToStart;
+  int8_t ring_ = -1;
+  MotionPhase phase_ = MotionPhase::kIdle;
+  GripperAction gripper_ = GripperAction::kOpen;
+  Pose desired_{};
+  double heading_ = 0.0;  ///< the fingers' target heading (desired orientation tool_down(heading_))
+  Vec3 goal_ = Vec3::Zero(), motion_start_ = Vec3::Zero();
+  // DMP sampling: samples every kDmpStepNs of motion time, the desired position interpolated.
+  int64_t dmp_time_ns_ = 0;  ///< motion time since the last sample, ns
+  Vec3 dmp_prev_ = Vec3::Zero(), dmp_next_ = Vec3::Zero();
+  bool dmp_done_ = false;
+  Vec3 grasp_offset_ = Vec3::Zero();  ///< grasp point minus ring centre, seen from afar
+  Vec3 release_ = Vec3::Zero();
+  int64_t settle_start_ns_ = 0;
+  int32_t corrections_ = 0;
+  uint32_t clamped_mask_ = 0;
+};
+
+}  // namespace surgauto::core

@@ -1,0 +1,200 @@
+#pragma once
+// What configure() takes: the two learned gestures, the compiled rules, the fact thresholds (both
+// from the ontology) and the settings, grouped by the part of the controller that reads them.
+// Every setting is listed once in visit_settings(), which the session writer, the reader and the
+// tests walk: a session records every setting that reaches the core, so a changed default shows
+// up as a changed session header, never as silently different outputs.
+//
+// Constants nobody varies are not settings; they are named here:
+#include <array>
+#include <cstdint>
+
+#include "surgauto/core/capacity.hpp"
+#include "surgauto/core/dmp_model.hpp"
+#include "surgauto/core/percept.hpp"
+#include "surgauto/core/rule_table.hpp"
+#include "surgauto/core/superquadric.hpp"
+#include "surgauto/core/task_facts.hpp"
+#include "surgauto/core/time.hpp"
+#include "surgauto/core/types.hpp"
+
+namespace surgauto::core {
+
+/// The DMP integration step: the paper's 10 ms. The set-point between two DMP samples is
+/// interpolated at the control rate (README, "Why 10 ms DMP steps").
+inline constexpr int64_t kDmpStepNs = 10 * kNsPerMs;
+/// A DMP that has not converged after this many times its time scale is stopped (kStepLimit).
+inline constexpr double kDmpMaxDurationFactor = 6.0;
+
+/// The motions of the actions.
+struct MotionSettings {
+  Vec3 start_position{0.40, 0.0, 0.30};  ///< the standard location above the board, m
+  double start_heading = 3.141592653589793;  ///< finger heading at the start location, rad
+  double start_tau = 1.5;                ///< s: MoveToStart (a straight, zero-forcing DMP)
+  double grasp_tau = 0.0;                ///< s: DMP time scale of MoveAndGrasp (0: the gesture's mean duration)
+  double carry_tau = 0.0;                ///< s: likewise for CarryAndLeave
+  double approach_speed = 0.05;          ///< m/s: straight final approach and descent after a DMP
+  double arrive_tolerance = 0.004;       ///< m: the measured TCP this close to a goal counts as arrived
+  double aim_tolerance = 0.01;           ///< rad: the set-point orientation this close to its target counts as aimed
+  double pregrasp_height = 0.03;         ///< m: MoveAndGrasp's DMP ends this far above the grasp point
+  double prerelease_height = 0.05;       ///< m: CarryAndLeave's DMP ends this far above the release point
+  double release_clearance = 0.015;      ///< m: the ring's bottom this far above its peg's top at release
+  double min_grasp_height = 0.008;       ///< m: grasp points are kept at least this far above the table
+  /// rad: of the two equivalent finger headings (the fingers are symmetric) the one within a
+  /// quarter turn of (azimuth of the target seen from the base + this) is chosen, so the wrist
+  /// stays near the middle of its range whatever the direction of the target.
+  double heading_reference = 3.141592653589793;  ///< the Panda: its hand closes along -y at the ready pose
+};
+
+/// The pegs as obstacles of the DMPs (paper: 3 cm while moving to grasp, 8 cm while carrying).
+struct ObstacleSettings {
+  double grasp_radius = 0.03;  ///< m: potential radius while moving to grasp
+  double carry_radius = 0.08;  ///< m: potential radius while carrying
+  double peg_height = 0.08;    ///< m: the peg stands from its top down to top - height
+  double top_margin = 0.02;    ///< m: the potential reaches this far above a peg's top
+  PotentialParams potential{};
+};
+
+/// How percepts are fused and trusted.
+struct PerceptionSettings {
+  int64_t max_percept_age_ns = 300 * kNsPerMs;  ///< older: hold position until a fresh one (5 Hz full perception)
+  double on_peg_radius = 0.012;          ///< m: ring centre this close to the peg axis (and below its top): on the peg
+  double goal_update_distance = 0.003;   ///< m: move the goal when the ring moved more than this
+  double max_goal_jump = 0.10;           ///< m: larger apparent moves are perception errors: ignored
+  double freeze_distance = 0.06;         ///< m: closer to the grasp point than this the goal stays
+  int64_t ring_not_found_ns = 1000 * kNsPerMs;  ///< the rules want a ring not yet seen this long: stop
+};
+
+/// Placing a ring on its peg: settle, check with a fresh percept, correct, release.
+struct PlacementSettings {
+  int64_t settle_ns = 60 * kNsPerMs;          ///< wait this long after arriving before checking
+  double settle_tolerance = 0.003;            ///< m: ring centre this close to the peg axis: release
+  double max_correction = 0.05;               ///< m: larger errors are not corrected (perception error)
+  int32_t max_corrections = 3;                ///< small corrections before releasing anyway
+  int64_t settle_timeout_ns = 400 * kNsPerMs; ///< release anyway when no fresh percept shows the ring
+};
+
+/// The safety envelope: workspace, set-point limits (a hold brakes within them), control period.
+struct LimitSettings {
+  Vec3 workspace_min{0.20, -0.40, -0.005};  ///< m: goals (ring grasp points, release points) inside
+  Vec3 workspace_max{0.80, 0.40, 0.50};
+  double setpoint_margin = 0.05;            ///< m: the set-point may leave the box by this much (not below it)
+  double table_height = 0.0;                ///< m
+  double max_speed = 0.5;                   ///< m/s: set-point speed
+  double max_acceleration = 4.0;            ///< m/s^2
+  double max_jerk = 400.0;                  ///< m/s^3
+  double max_angular_speed = 1.5;           ///< rad/s
+  double max_angular_acceleration = 10.0;   ///< rad/s^2
+  double max_angular_jerk = 1000.0;         ///< rad/s^3
+  double max_lag = 0.05;                    ///< m: a DMP this far ahead of the limited set-point stops the motion
+  /// The longest tick accepted: a longer gap since the last tick (many missed cycles) is invalid
+  /// input and stops the motion.
+  int64_t max_period_ns = 20 * kNsPerMs;
+};
+
+/// The task's objects: ring index i is the ring of colour ring_colour[i], placed on peg
+/// rules.ring_peg[i] (the peg of the same colour).
+struct TaskSettings {
+  int32_t ring_count = 3;
+  std::array<int32_t, kMaxRings> ring_colour{kColourRed, kColourGreen, kColourBlue, kColourYellow};
+  /// The order to place the rings (ring indices). sequence_from_percept: take the order from the
+  /// first percept that shows every ring instead (left to right as the robot sees them, +y first).
+  std::array<int32_t, kMaxRings> sequence{0, 1, 2, 3};
+  bool sequence_from_percept = false;
+  double ring_minor_radius = 0.006;   ///< m: tube radius of the rings (the fingers hold the tube's centre)
+  double gripper_open_width = 0.08;   ///< m
+};
+
+struct ControllerSettings {
+  /// The nominal control period, ns (250 Hz - 4 kHz). step() advances by the period each tick
+  /// gives; this one bounds what a tick may give (LimitSettings::max_period_ns).
+  int64_t control_period_ns = kNsPerMs;
+  MotionSettings motion{};
+  ObstacleSettings obstacles{};
+  PerceptionSettings perception{};
+  PlacementSettings placement{};
+  LimitSettings limits{};
+  TaskSettings task{};
+};
+
+struct ControllerConfig {
+  DmpModel grasp_dmp;  ///< the MoveAndGrasp gesture
+  DmpModel carry_dmp;  ///< the CarryAndLeave gesture
+  RuleTable rules;     ///< compiled from the ontology (adapters/knowledge)
+  FactThresholds thresholds{};  ///< from the ontology's datatype restrictions
+  ControllerSettings settings{};
+};
+
+/// Calls v(name, field) for every setting, in a fixed order, with a stable dotted name. Fields are
+/// double, int32_t, int64_t, bool, an int32_t-based enum, Vec3 or std::array<int32_t, kMaxRings>. S is ControllerSettings
+/// or const ControllerSettings. Adding a setting means adding one line here.
+template <class S, class V>
+void visit_settings(S& s, V&& v) {
+  v("control_period_ns", s.control_period_ns);
+  v("motion.start_position", s.motion.start_position);
+  v("motion.start_heading", s.motion.start_heading);
+  v("motion.start_tau", s.motion.start_tau);
+  v("motion.grasp_tau", s.motion.grasp_tau);
+  v("motion.carry_tau", s.motion.carry_tau);
+  v("motion.approach_speed", s.motion.approach_speed);
+  v("motion.arrive_tolerance", s.motion.arrive_tolerance);
+  v("motion.aim_tolerance", s.motion.aim_tolerance);
+  v("motion.pregrasp_height", s.motion.pregrasp_height);
+  v("motion.prerelease_height", s.motion.prerelease_height);
+  v("motion.release_clearance", s.motion.release_clearance);
+  v("motion.min_grasp_height", s.motion.min_grasp_height);
+  v("motion.heading_reference", s.motion.heading_reference);
+  v("obstacles.grasp_radius", s.obstacles.grasp_radius);
+  v("obstacles.carry_radius", s.obstacles.carry_radius);
+  v("obstacles.peg_height", s.obstacles.peg_height);
+  v("obstacles.top_margin", s.obstacles.top_margin);
+  v("obstacles.potential.kind", s.obstacles.potential.kind);
+  v("obstacles.potential.gain", s.obstacles.potential.gain);
+  v("obstacles.potential.eta", s.obstacles.potential.eta);
+  v("obstacles.potential.lambda", s.obstacles.potential.lambda);
+  v("obstacles.potential.beta", s.obstacles.potential.beta);
+  v("obstacles.potential.c_min", s.obstacles.potential.c_min);
+  v("obstacles.potential.max_force", s.obstacles.potential.max_force);
+  v("perception.max_percept_age_ns", s.perception.max_percept_age_ns);
+  v("perception.on_peg_radius", s.perception.on_peg_radius);
+  v("perception.goal_update_distance", s.perception.goal_update_distance);
+  v("perception.max_goal_jump", s.perception.max_goal_jump);
+  v("perception.freeze_distance", s.perception.freeze_distance);
+  v("perception.ring_not_found_ns", s.perception.ring_not_found_ns);
+  v("placement.settle_ns", s.placement.settle_ns);
+  v("placement.settle_tolerance", s.placement.settle_tolerance);
+  v("placement.max_correction", s.placement.max_correction);
+  v("placement.max_corrections", s.placement.max_corrections);
+  v("placement.settle_timeout_ns", s.placement.settle_timeout_ns);
+  v("limits.workspace_min", s.limits.workspace_min);
+  v("limits.workspace_max", s.limits.workspace_max);
+  v("limits.setpoint_margin", s.limits.setpoint_margin);
+  v("limits.table_height", s.limits.table_height);
+  v("limits.max_speed", s.limits.max_speed);
+  v("limits.max_acceleration", s.limits.max_acceleration);
+  v("limits.max_jerk", s.limits.max_jerk);
+  v("limits.max_angular_speed", s.limits.max_angular_speed);
+  v("limits.max_angular_acceleration", s.limits.max_angular_acceleration);
+  v("limits.max_angular_jerk", s.limits.max_angular_jerk);
+  v("limits.max_lag", s.limits.max_lag);
+  v("limits.max_period_ns", s.limits.max_period_ns);
+  v("task.ring_count", s.task.ring_count);
+  v("task.ring_colour", s.task.ring_colour);
+  v("task.sequence", s.task.sequence);
+  v("task.sequence_from_percept", s.task.sequence_from_percept);
+  v("task.ring_minor_radius", s.task.ring_minor_radius);
+  v("task.gripper_open_width", s.task.gripper_open_width);
+}
+
+/// Which setting is wrong, for configure(): the first setting (in visit_settings order) or part of
+/// the configuration that fails its check.
+struct ConfigError {
+  Status status = Status::kOk;  ///< kOk when the configuration is valid
+  const char* field = "";       ///< the setting's dotted name, or "grasp_dmp", "rules", ...
+  const char* reason = "";      ///< what is expected, e.g. "must be > 0"
+};
+
+/// Checks a configuration without configuring anything (Ruckig's validate_input()). Pure.
+ConfigError validate(const ControllerConfig& config) noexcept;
+
+}  // namespace surgauto::core

@@ -1,0 +1,66 @@
+#pragma once
+// The controller's picture of the board, fused from the percepts: where each ring was last seen
+// (centre, grasp point, when), whether it sits on its own peg, the pegs calibrated once (the paper
+// calibrates them at the start and keeps them), the placing order when it comes from perception,
+// and whether the camera still tracks the ring in the gripper.
+// ingest() is real-time safe: no allocation, no I/O, no throw.
+#include <array>
+#include <cstdint>
+
+#include "surgauto/core/controller_config.hpp"
+#include "surgauto/core/obstacle_field.hpp"
+#include "surgauto/core/percept.hpp"
+#include "surgauto/core/status.hpp"
+
+namespace surgauto::core {
+
+class WorldModel {
+ public:
+  /// Set-up: the settings it reads (kept by reference: they must outlive the model).
+  void configure(const ControllerSettings& settings) noexcept;
+  void reset() noexcept;
+
+  /// Takes a percept in when it is new (its time differs from the last one's). kInvalidInput for
+  /// a percept from the future (time > now) or with non-finite numbers; kOk otherwise.
+  /// target_ring: the ring the controller works on (its colour is the one tracking must report).
+  Status ingest(const Percept& percept, int64_t now_ns, int8_t target_ring) noexcept;
+  /// True once, on the ingest() that calibrated the pegs.
+  bool pegs_calibrated_now() const noexcept { return calibrated_now_; }
+  /// The latest percept is at most max_percept_age_ns old.
+  bool fresh(int64_t now_ns) const noexcept;
+  /// The pegs of the task as obstacles (radius by action: grasp / carry). Call once calibrated.
+  Status peg_obstacles(ObstacleField& field) const noexcept;
+
+  bool pegs_calibrated() const noexcept { return pegs_calibrated_; }
+  const Vec3& peg_top(int ring) const noexcept { return peg_top_[static_cast<std::size_t>(ring)]; }
+  bool ring_seen(int ring) const noexcept { return ring >= 0 && ring_seen_[static_cast<std::size_t>(ring)]; }
+  const Vec3& ring_centre(int ring) const noexcept { return ring_centre_[static_cast<std::size_t>(ring)]; }
+  const Vec3& ring_grasp(int ring) const noexcept { return ring_grasp_[static_cast<std::size_t>(ring)]; }
+  /// Time of the frame the ring was last perceived in (Percept::scene_time_ns), ns.
+  int64_t ring_time(int ring) const noexcept { return ring_time_[static_cast<std::size_t>(ring)]; }
+  bool ring_on_peg(int ring) const noexcept { return ring_on_peg_[static_cast<std::size_t>(ring)]; }
+  /// Horizontal offset of the ring's centre from its peg's axis, m (valid once calibrated and seen).
+  Vec3 ring_peg_offset(int ring) const noexcept;
+  bool sequence_known() const noexcept { return sequence_known_; }
+  const std::array<int8_t, kMaxRings>& sequence() const noexcept { return sequence_; }
+  bool tracking_valid() const noexcept { return tracking_valid_; }
+  bool have_percept() const noexcept { return have_percept_; }
+  int64_t percept_time() const noexcept { return percept_time_; }
+
+ private:
+  const ControllerSettings* s_ = nullptr;
+  bool have_percept_ = false;
+  int64_t percept_time_ = 0;
+  bool pegs_calibrated_ = false, calibrated_now_ = false;
+  bool sequence_known_ = false;
+  std::array<int8_t, kMaxRings> sequence_{};
+  std::array<Vec3, kMaxRings> peg_top_{};
+  std::array<Vec3, kMaxRings> ring_centre_{};
+  std::array<Vec3, kMaxRings> ring_grasp_{};
+  std::array<bool, kMaxRings> ring_seen_{};
+  std::array<int64_t, kMaxRings> ring_time_{};
+  std::array<bool, kMaxRings> ring_on_peg_{};
+  bool tracking_valid_ = false;
+};
+
+}  // namespace surgauto::core

@@ -1,0 +1,301 @@
+// The motion of each action, phase by phase (action_executor.hpp). Set-up is in
+// controller_setup.cpp.
+#include "surgauto/core/action_executor.hpp"
+
+#include <cmath>
+
+namespace surgauto::core {
+namespace {
+
+constexpr double kPi = 3.141592653589793;
+/// A finger heading already chosen is kept while it stays this far past a quarter turn from the
+/// reference (no flip of the wrist for a ring that moved a little).
+constexpr double kHeadingHysteresis = 0.35;
+/// Straight moves (approach, descent, corrections) slow down into their goal at this deceleration,
+/// m/s^2, so that the filtered set-point does not overshoot it (it would, by v / (e sqrt(Kv Kp)),
+/// after an abrupt stop: half a millimetre at 5 cm/s, which is a lot 3 mm above the table).
+constexpr double kStraightDeceleration = 0.5;
+
+bool inside(const Vec3& x, const Vec3& lo, const Vec3& hi) noexcept {
+  return (x.array() >= lo.array()).all() && (x.array() <= hi.array()).all();
+}
+
+double wrap(double a) noexcept {  // to (-pi, pi]
+  a = std::remainder(a, 2.0 * kPi);
+  return a <= -kPi ? a + 2.0 * kPi : a;
+}
+
+}  // namespace
+
+const char* phase_name(MotionPhase p) noexcept {
+  switch (p) {
+    case MotionPhase::kIdle: return "idle";
+    case MotionPhase::kDmp: return "dmp";
+    case MotionPhase::kApproach: return "approach";
+    case MotionPhase::kDescend: return "descend";
+    case MotionPhase::kClose: return "close";
+    case MotionPhase::kSettle: return "settle";
+    case MotionPhase::kCorrect: return "correct";
+    case MotionPhase::kOpen: return "open";
+    case MotionPhase::kHold: return "hold";
+  }
+  return "?";
+}
+
+void ActionExecutor::reset(const Pose& start) noexcept {
+  action_ = TaskAction::kMoveToStart;
+  ring_ = -1;
+  phase_ = MotionPhase::kIdle;
+  gripper_ = GripperAction::kOpen;
+  desired_ = start;
+  heading_ = finger_heading(start.orientation);
+  goal_ = motion_start_ = start.position;
+  active_ = nullptr;
+  dmp_time_ns_ = 0;
+  dmp_prev_ = dmp_next_ = start.position;
+  dmp_done_ = false;
+  grasp_offset_ = release_ = Vec3::Zero();
+  settle_start_ns_ = 0;
+  corrections_ = 0;
+  clamped_mask_ = 0;
+}
+
+double ActionExecutor::choose_heading(double axis_heading, const Vec3& target) const noexcept {
+  const double ref = std::atan2(target.y(), target.x()) + config_->settings.motion.heading_reference;
+  const double a = wrap(axis_heading), b = wrap(axis_heading + kPi);
+  const bool a_nearer = std::abs(wrap(a - heading_)) <= std::abs(wrap(b - heading_));
+  const double near = a_nearer ? a : b, far = a_nearer ? b : a;
+  return std::abs(wrap(near - ref)) <= 0.5 * kPi + kHeadingHysteresis ? near : far;
+}
+
+Vec3 ActionExecutor::grasp_goal(const WorldModel& w, int ring) const noexcept {
+  const ControllerSettings& s = config_->settings;
+  Vec3 g = w.ring_grasp(ring);
+  g.z() = std::fmax(g.z(), s.limits.table_height + s.motion.min_grasp_height);
+  return g;
+}
+
+Vec3 ActionExecutor::release_goal(const WorldModel& w, int ring) const noexcept {
+  // Centre the ring over its peg: keep the grasp point's offset from the ring centre (seen before
+  // the fingers came close and hid the ring), the ring's bottom release_clearance above the peg's
+  // top; the fingers hold the tube at its centre height, one tube radius above the ring's bottom.
+  const ControllerSettings& s = config_->settings;
+  Vec3 g = w.peg_top(ring) + Vec3(grasp_offset_.x(), grasp_offset_.y(), 0.0);
+  g.z() = w.peg_top(ring).z() + s.motion.release_clearance + s.task.ring_minor_radius;
+  return g;
+}
+
+void ActionExecutor::aim_at_ring(const WorldModel& w, int ring) noexcept {
+  // The fingers close across the tube: the closing axis along the ring's radius at the grasp point.
+  const Vec3 r = w.ring_grasp(ring) - w.ring_centre(ring);
+  if (std::hypot(r.x(), r.y()) < 1e-6) return;
+  heading_ = choose_heading(std::atan2(-r.x(), r.y()), w.ring_grasp(ring));
+  desired_.orientation = tool_down(heading_);
+}
+
+Status ActionExecutor::start_dmp(DmpRollout* rollout, const Vec3& goal, double tau, const ObstacleField* field) noexcept {
+  active_ = rollout;
+  goal_ = goal;
+  motion_start_ = desired_.position;
+  dmp_prev_ = dmp_next_ = desired_.position;
+  dmp_time_ns_ = 0;
+  dmp_done_ = false;
+  const Status s = rollout->start(desired_.position, goal, tau);
+  if (s == Status::kConverged) {
+    dmp_done_ = true;
+    phase_ = MotionPhase::kApproach;
+    return Status::kOk;
+  }
+  if (!is_ok(s)) return s;
+  phase_ = MotionPhase::kDmp;
+  const Status st = rollout->step(field);
+  clamped_mask_ |= rollout->clamped_mask();
+  if (!is_ok(st)) return st;
+  dmp_next_ = rollout->position();
+  dmp_done_ = rollout->converged();
+  return Status::kOk;
+}
+
+Status ActionExecutor::enter(TaskAction action, int8_t ring, const WorldModel& w, const ObstacleField* field) noexcept {
+  const ControllerSettings& s = config_->settings;
+  action_ = action;
+  ring_ = ring;
+  switch (action) {
+    case TaskAction::kMoveToStart:
+      gripper_ = GripperAction::kOpen;
+      heading_ = choose_heading(s.motion.start_heading, s.motion.start_position);
+      desired_.orientation = tool_down(heading_);
+      return start_dmp(&straight_, s.motion.start_position, s.motion.start_tau, field);
+    case TaskAction::kMoveAndGrasp: {
+      gripper_ = GripperAction::kOpen;
+      if (ring < 0 || !w.ring_seen(ring)) return Status::kNoAction;
+      const Vec3 g = grasp_goal(w, ring);
+      if (!inside(g, s.limits.workspace_min, s.limits.workspace_max)) return Status::kOutOfWorkspace;
+      aim_at_ring(w, ring);
+      grasp_offset_ = w.ring_grasp(ring) - w.ring_centre(ring);
+      const double tau = s.motion.grasp_tau > 0 ? s.motion.grasp_tau : config_->grasp_dmp.mean_duration;
+      return start_dmp(&grasp_, g + Vec3(0, 0, s.motion.pregrasp_height), tau, field);
+    }
+    case TaskAction::kCarryAndLeave: {
+      gripper_ = GripperAction::kClose;
+      if (ring < 0 || !w.pegs_calibrated()) return Status::kNoAction;
+      const Vec3 g = release_goal(w, ring);
+      if (!inside(g, s.limits.workspace_min, s.limits.workspace_max)) return Status::kOutOfWorkspace;
+      release_ = g;
+      corrections_ = 0;
+      const double tau = s.motion.carry_tau > 0 ? s.motion.carry_tau : config_->carry_dmp.mean_duration;
+      // The DMP ends above the peg, clear of every potential (the target peg's too); the ring
+      // then goes straight down over its peg.
+      return start_dmp(&carry_, g + Vec3(0, 0, s.motion.prerelease_height), tau, field);
+    }
+    case TaskAction::kDrop:
+    case TaskAction::kEnd:
+      gripper_ = GripperAction::kOpen;
+      phase_ = MotionPhase::kHold;
+      active_ = nullptr;
+      return Status::kOk;
+  }
+  return Status::kNoAction;
+}
+
+Status ActionExecutor::follow_target(const WorldModel& w) noexcept {
+  // Not once the fingers are close above the ring: there they hide it from the camera, and a fit
+  // of what is left of it is no reason to move. Nor for jumps no pushed ring makes.
+  const ControllerSettings& s = config_->settings;
+  if (action_ != TaskAction::kMoveAndGrasp || ring_ < 0) return Status::kOk;
+  if (phase_ != MotionPhase::kDmp && phase_ != MotionPhase::kApproach) return Status::kOk;
+  if ((desired_.position - w.ring_grasp(ring_)).norm() < s.perception.freeze_distance) return Status::kOk;
+  const Vec3 grasp = grasp_goal(w, ring_);
+  const Vec3 g = grasp + Vec3(0, 0, s.motion.pregrasp_height);
+  const double jump = (g - goal_).norm();
+  if (!(jump > s.perception.goal_update_distance && jump < s.perception.max_goal_jump)) return Status::kOk;
+  if (!inside(grasp, s.limits.workspace_min, s.limits.workspace_max)) return Status::kOutOfWorkspace;
+  goal_ = g;
+  aim_at_ring(w, ring_);
+  grasp_offset_ = w.ring_grasp(ring_) - w.ring_centre(ring_);
+  if (phase_ == MotionPhase::kDmp) {
+    active_->set_goal(g);
+    dmp_done_ = active_->converged();
+  }
+  return Status::kOk;
+}
+
+Status ActionExecutor::step_dmp(int64_t& left_ns, const ObstacleField* field) noexcept {
+  dmp_time_ns_ += left_ns;
+  left_ns = 0;
+  while (dmp_time_ns_ >= kDmpStepNs) {
+    if (dmp_done_) {  // the last sample is reached: the rest of the tick is the straight approach
+      left_ns = dmp_time_ns_ - kDmpStepNs;
+      dmp_time_ns_ = 0;
+      desired_.position = dmp_next_;
+      phase_ = MotionPhase::kApproach;
+      return Status::kOk;
+    }
+    dmp_time_ns_ -= kDmpStepNs;
+    dmp_prev_ = dmp_next_;
+    const Status s = active_->step(field);
+    clamped_mask_ |= active_->clamped_mask();
+    if (!is_ok(s)) return s;
+    dmp_next_ = active_->position();
+    dmp_done_ = active_->converged();
+  }
+  const double f = static_cast<double>(dmp_time_ns_) / static_cast<double>(kDmpStepNs);
+  desired_.position = dmp_prev_ + (dmp_next_ - dmp_prev_) * f;
+  return Status::kOk;
+}
+
+bool ActionExecutor::straight(double dt) noexcept {
+  const Vec3 d = goal_ - desired_.position;
+  const double dist = d.norm();
+  const double speed = std::fmin(config_->settings.motion.approach_speed, std::sqrt(2.0 * kStraightDeceleration * dist));
+  const double step = speed * dt;
+  if (dist > step) {
+    desired_.position += d * (step / dist);
+    return false;
+  }
+  desired_.position = goal_;
+  return true;
+}
+
+bool ActionExecutor::aimed(const Pose& setpoint) const noexcept {
+  return angle_between(setpoint.orientation, desired_.orientation) <= config_->settings.motion.aim_tolerance;
+}
+
+bool ActionExecutor::arrived(const Vec3& measured) const noexcept {
+  return (measured - goal_).norm() <= config_->settings.motion.arrive_tolerance;
+}
+
+void ActionExecutor::arrive(int64_t now_ns, const WorldModel& w) noexcept {
+  switch (phase_) {
+    case MotionPhase::kApproach:
+      if (action_ == TaskAction::kMoveAndGrasp && ring_ >= 0) {
+        phase_ = MotionPhase::kDescend;  // above the ring: now straight down onto the tube
+        goal_ = grasp_goal(w, ring_);
+      } else if (action_ == TaskAction::kCarryAndLeave) {
+        phase_ = MotionPhase::kDescend;  // above the peg: now straight down to the release point
+        goal_ = release_;
+      } else {
+        phase_ = MotionPhase::kHold;
+      }
+      break;
+    case MotionPhase::kDescend:
+      if (action_ == TaskAction::kMoveAndGrasp) {
+        phase_ = MotionPhase::kClose;
+        gripper_ = GripperAction::kClose;
+      } else if (action_ == TaskAction::kCarryAndLeave) {
+        phase_ = MotionPhase::kSettle;
+        settle_start_ns_ = now_ns;
+      } else {
+        phase_ = MotionPhase::kHold;
+      }
+      break;
+    case MotionPhase::kCorrect:
+      phase_ = MotionPhase::kSettle;
+      settle_start_ns_ = now_ns;
+      break;
+    default:
+      break;
+  }
+}
+
+Status ActionExecutor::advance(int64_t dt_ns, int64_t now_ns, const Pose& setpoint, const Vec3& measured,
+                               const WorldModel& w, const ObstacleField* field) noexcept {
+  int64_t left = dt_ns;
+  if (phase_ == MotionPhase::kDmp) {
+    const Status s = step_dmp(left, field);
+    if (!is_ok(s)) return s;
+  }
+  switch (phase_) {
+    case MotionPhase::kApproach:
+    case MotionPhase::kDescend:
+    case MotionPhase::kCorrect:
+      if (straight(seconds(left)) && aimed(setpoint) && arrived(measured)) arrive(now_ns, w);
+      break;
+    case MotionPhase::kSettle: {
+      // Release only when a percept taken after the arm settled shows the ring centred over its
+      // peg; otherwise move by the error seen (at most max_corrections times).
+      const PlacementSettings& p = config_->settings.placement;
+      const bool fresh = ring_ >= 0 && w.ring_time(ring_) >= settle_start_ns_ + p.settle_ns;
+      if (fresh) {
+        const Vec3 e = w.ring_peg_offset(ring_);
+        const double err = e.norm();
+        if (err > p.settle_tolerance && corrections_ < p.max_corrections && err < p.max_correction) {
+          goal_ -= e;
+          ++corrections_;
+          phase_ = MotionPhase::kCorrect;
+          break;
+        }
+      }
+      if (fresh || now_ns - settle_start_ns_ > p.settle_timeout_ns) {
+        gripper_ = GripperAction::kOpen;
+        phase_ = MotionPhase::kOpen;
+      }
+      break;
+    }
+    default:
+      break;
+  }
+  return Status::kOk;
+}
+
+}  // namespace surgauto::core

@@ -1,0 +1,151 @@
+// Set-up of the controller and its parts (controller.hpp, controller_config.hpp,
+// action_executor.hpp): validation of a configuration that names the setting at fault, and
+// configure(), which makes the SUNDIALS memory of the rollouts. Nothing here runs per tick.
+#include <cmath>
+
+#include "surgauto/core/action_executor.hpp"
+#include "surgauto/core/controller.hpp"
+
+namespace surgauto::core {
+namespace {
+
+bool finite_vec(const Vec3& v) noexcept { return all_finite(v); }
+bool pos(double v) noexcept { return is_finite(v) && v > 0; }
+bool nonneg(double v) noexcept { return is_finite(v) && v >= 0; }
+
+}  // namespace
+
+ConfigError validate(const ControllerConfig& c) noexcept {
+  const ControllerSettings& s = c.settings;
+  ConfigError e;
+  auto fail = [&](Status st, const char* field, const char* reason) {
+    if (e.status == Status::kOk) e = ConfigError{st, field, reason};
+  };
+  const Status bad = Status::kInvalidInput;
+  if (s.control_period_ns < kMinControlPeriodNs || s.control_period_ns > kMaxControlPeriodNs)
+    fail(bad, "control_period_ns", "must be 250000 .. 4000000 ns (4 kHz .. 250 Hz)");
+  // Motion.
+  if (!finite_vec(s.motion.start_position)) fail(bad, "motion.start_position", "must be finite");
+  if (!is_finite(s.motion.start_heading)) fail(bad, "motion.start_heading", "must be finite");
+  if (!pos(s.motion.start_tau)) fail(bad, "motion.start_tau", "must be > 0 s");
+  if (!nonneg(s.motion.grasp_tau)) fail(bad, "motion.grasp_tau", "must be >= 0 s (0: the gesture's mean duration)");
+  if (!nonneg(s.motion.carry_tau)) fail(bad, "motion.carry_tau", "must be >= 0 s (0: the gesture's mean duration)");
+  if (!pos(s.motion.approach_speed)) fail(bad, "motion.approach_speed", "must be > 0 m/s");
+  if (!pos(s.motion.arrive_tolerance)) fail(bad, "motion.arrive_tolerance", "must be > 0 m");
+  if (!pos(s.motion.aim_tolerance)) fail(bad, "motion.aim_tolerance", "must be > 0 rad");
+  if (!nonneg(s.motion.pregrasp_height)) fail(bad, "motion.pregrasp_height", "must be >= 0 m");
+  if (!nonneg(s.motion.prerelease_height)) fail(bad, "motion.prerelease_height", "must be >= 0 m");
+  if (!nonneg(s.motion.release_clearance)) fail(bad, "motion.release_clearance", "must be >= 0 m");
+  if (!nonneg(s.motion.min_grasp_height)) fail(bad, "motion.min_grasp_height", "must be >= 0 m");
+  if (!is_finite(s.motion.heading_reference)) fail(bad, "motion.heading_reference", "must be finite");
+  // Obstacles.
+  if (!pos(s.obstacles.grasp_radius)) fail(bad, "obstacles.grasp_radius", "must be > 0 m");
+  if (!pos(s.obstacles.carry_radius)) fail(bad, "obstacles.carry_radius", "must be > 0 m");
+  if (!pos(s.obstacles.peg_height)) fail(bad, "obstacles.peg_height", "must be > 0 m");
+  if (!nonneg(s.obstacles.top_margin)) fail(bad, "obstacles.top_margin", "must be >= 0 m");
+  if (!s.obstacles.potential.valid()) fail(bad, "obstacles.potential", "invalid potential parameters (superquadric.hpp)");
+  // Perception.
+  if (s.perception.max_percept_age_ns < 1) fail(bad, "perception.max_percept_age_ns", "must be > 0 ns");
+  if (!pos(s.perception.on_peg_radius)) fail(bad, "perception.on_peg_radius", "must be > 0 m");
+  if (!nonneg(s.perception.goal_update_distance)) fail(bad, "perception.goal_update_distance", "must be >= 0 m");
+  if (!(is_finite(s.perception.max_goal_jump) && s.perception.max_goal_jump > s.perception.goal_update_distance))
+    fail(bad, "perception.max_goal_jump", "must be > perception.goal_update_distance");
+  if (!nonneg(s.perception.freeze_distance)) fail(bad, "perception.freeze_distance", "must be >= 0 m");
+  if (s.perception.ring_not_found_ns < 0) fail(bad, "perception.ring_not_found_ns", "must be >= 0 ns");
+  // Placement.
+  if (s.placement.settle_ns < 0) fail(bad, "placement.settle_ns", "must be >= 0 ns");
+  if (!pos(s.placement.settle_tolerance)) fail(bad, "placement.settle_tolerance", "must be > 0 m");
+  if (!pos(s.placement.max_correction)) fail(bad, "placement.max_correction", "must be > 0 m");
+  if (s.placement.max_corrections < 0 || s.placement.max_corrections > 100)
+    fail(bad, "placement.max_corrections", "must be 0 .. 100");
+  if (s.placement.settle_timeout_ns < 0) fail(bad, "placement.settle_timeout_ns", "must be >= 0 ns");
+  // Limits.
+  const LimitSettings& l = s.limits;
+  if (!finite_vec(l.workspace_min) || !finite_vec(l.workspace_max) || !(l.workspace_min.array() < l.workspace_max.array()).all())
+    fail(bad, "limits.workspace_min", "must be finite and below limits.workspace_max on every axis");
+  if (!nonneg(l.setpoint_margin)) fail(bad, "limits.setpoint_margin", "must be >= 0 m");
+  if (!is_finite(l.table_height)) fail(bad, "limits.table_height", "must be finite");
+  if (!pos(l.max_speed)) fail(bad, "limits.max_speed", "must be > 0 m/s");
+  if (!pos(l.max_acceleration)) fail(bad, "limits.max_acceleration", "must be > 0 m/s^2");
+  if (!pos(l.max_jerk)) fail(bad, "limits.max_jerk", "must be > 0 m/s^3");
+  if (!pos(l.max_angular_speed)) fail(bad, "limits.max_angular_speed", "must be > 0 rad/s");
+  if (!pos(l.max_angular_acceleration)) fail(bad, "limits.max_angular_acceleration", "must be > 0 rad/s^2");
+  if (!pos(l.max_angular_jerk)) fail(bad, "limits.max_angular_jerk", "must be > 0 rad/s^3");
+  if (!pos(l.max_lag)) fail(bad, "limits.max_lag", "must be > 0 m");
+  if (l.max_period_ns < s.control_period_ns || l.max_period_ns > 100 * kNsPerMs)
+    fail(bad, "limits.max_period_ns", "must be control_period_ns .. 100 ms");
+  // Task.
+  const TaskSettings& t = s.task;
+  if (t.ring_count < 1 || t.ring_count > kMaxRings) fail(Status::kCapacityExceeded, "task.ring_count", "must be 1 .. kMaxRings (4)");
+  else {
+    bool colours_ok = true, sequence_ok = true;
+    std::array<bool, kMaxRings> seen{};
+    for (int i = 0; i < t.ring_count; ++i) {
+      const int32_t col = t.ring_colour[static_cast<std::size_t>(i)];
+      colours_ok = colours_ok && col >= 0 && col < kColourCount;
+      for (int j = 0; j < i; ++j) colours_ok = colours_ok && t.ring_colour[static_cast<std::size_t>(j)] != col;
+      const int32_t r = t.sequence[static_cast<std::size_t>(i)];
+      sequence_ok = sequence_ok && r >= 0 && r < t.ring_count && !seen[static_cast<std::size_t>(r)];
+      if (r >= 0 && r < kMaxRings) seen[static_cast<std::size_t>(r)] = true;
+    }
+    if (!colours_ok) fail(bad, "task.ring_colour", "must be distinct colour ids 0 .. 3, one per ring");
+    if (!sequence_ok) fail(bad, "task.sequence", "must be a permutation of the ring indices 0 .. ring_count-1");
+    if (c.rules.ring_count != t.ring_count) fail(Status::kFactsOutOfTable, "rules", "the rule table's ring count differs from task.ring_count");
+  }
+  if (!pos(t.ring_minor_radius)) fail(bad, "task.ring_minor_radius", "must be > 0 m");
+  if (!pos(t.gripper_open_width)) fail(bad, "task.gripper_open_width", "must be > 0 m");
+  // The parts from files.
+  if (c.grasp_dmp.basis.count() < 2) fail(Status::kNotConfigured, "grasp_dmp", "not a learned DMP (fewer than 2 basis functions)");
+  if (c.carry_dmp.basis.count() < 2) fail(Status::kNotConfigured, "carry_dmp", "not a learned DMP (fewer than 2 basis functions)");
+  if (e.status == Status::kOk) {
+    const Status r = validate(c.rules);
+    if (r != Status::kOk) fail(r, "rules", "the compiled rule table fails validation");
+  }
+  return e;
+}
+
+Status ActionExecutor::configure(const ControllerConfig& c) {
+  config_ = &c;
+  RolloutConfig rc;
+  rc.dt = seconds(kDmpStepNs);
+  rc.max_duration_factor = kDmpMaxDurationFactor;
+  Status s = grasp_.configure(c.grasp_dmp, rc);
+  if (s == Status::kOk) s = carry_.configure(c.carry_dmp, rc);
+  if (s != Status::kOk) return s;
+  DmpModel straight;
+  DmpParams sp = c.grasp_dmp.params;
+  sp.basis_count = 2;
+  s = straight.configure(sp);  // zero forcing: a critically damped straight movement
+  if (s == Status::kOk) s = straight_.configure(straight, rc);
+  if (s != Status::kOk) return s;
+  reset(Pose{});
+  return Status::kOk;
+}
+
+Status Controller::configure(const ControllerConfig& config) {
+  configured_ = false;
+  error_ = core::validate(config);
+  if (error_.status != Status::kOk) return error_.status;
+  config_ = config;
+  Status s = engine_.configure(config_.rules);
+  if (s != Status::kOk) {
+    error_ = ConfigError{s, "rules", "the rule engine rejected the table"};
+    return s;
+  }
+  world_.configure(config_.settings);
+  filter_.configure(config_.settings.limits);
+  s = exec_.configure(config_);
+  if (s != Status::kOk) {
+    error_ = ConfigError{s, "grasp_dmp", "a DMP rollout could not be set up (SUNDIALS)"};
+    return s;
+  }
+  if (field_.set_params(config_.settings.obstacles.potential) != Status::kOk) {
+    error_ = ConfigError{Status::kInvalidInput, "obstacles.potential", "rejected by the obstacle field"};
+    return error_.status;
+  }
+  configured_ = true;
+  reset();
+  return Status::kOk;
+}
+
+}  // namespace surgauto::core

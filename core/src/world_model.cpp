@@ -1,0 +1,118 @@
+// Percept fusion and peg calibration (world_model.hpp).
+#include "surgauto/core/world_model.hpp"
+
+#include <cmath>
+
+#include "surgauto/core/task_action.hpp"
+
+namespace surgauto::core {
+namespace {
+
+bool percept_finite(const Percept& p) noexcept {
+  for (const auto& r : p.rings)
+    if (r.found && (!all_finite(r.centre) || !all_finite(r.axis) || !all_finite(r.grasp) || !is_finite(r.fit_rms)))
+      return false;
+  for (const auto& g : p.pegs)
+    if (g.found && !all_finite(g.top)) return false;
+  return is_finite(p.tracking_distance_px);
+}
+
+}  // namespace
+
+void WorldModel::configure(const ControllerSettings& settings) noexcept {
+  s_ = &settings;
+  reset();
+}
+
+void WorldModel::reset() noexcept {
+  have_percept_ = false;
+  percept_time_ = 0;
+  pegs_calibrated_ = calibrated_now_ = false;
+  sequence_known_ = s_ != nullptr && !s_->task.sequence_from_percept;
+  for (int i = 0; i < kMaxRings; ++i)
+    sequence_[static_cast<std::size_t>(i)] = s_ ? static_cast<int8_t>(s_->task.sequence[static_cast<std::size_t>(i)]) : 0;
+  ring_seen_.fill(false);
+  ring_on_peg_.fill(false);
+  ring_time_.fill(0);
+  tracking_valid_ = false;
+}
+
+Status WorldModel::ingest(const Percept& p, int64_t now_ns, int8_t target_ring) noexcept {
+  calibrated_now_ = false;
+  if (have_percept_ && p.time_ns == percept_time_) return Status::kOk;  // nothing new
+  if (p.time_ns > now_ns) return Status::kInvalidInput;                 // from the future
+  if (p.scene_time_ns > p.time_ns) return Status::kInvalidInput;         // rings seen after the frame's time
+  if (!percept_finite(p)) return Status::kInvalidInput;
+  have_percept_ = true;
+  percept_time_ = p.time_ns;
+  const TaskSettings& task = s_->task;
+  const int n = task.ring_count;
+  auto colour = [&](int i) { return static_cast<std::size_t>(task.ring_colour[static_cast<std::size_t>(i)]); };
+  // Pegs are calibrated once, from the first percept that shows every peg of the task.
+  if (!pegs_calibrated_) {
+    bool all = true;
+    for (int i = 0; i < n; ++i) all = all && p.pegs[colour(i)].found;
+    if (all) {
+      for (int i = 0; i < n; ++i) peg_top_[static_cast<std::size_t>(i)] = p.pegs[colour(i)].top;
+      pegs_calibrated_ = calibrated_now_ = true;
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    const RingPercept& r = p.rings[colour(i)];
+    if (!r.found) continue;  // occluded or carried out of view: keep what we knew
+    const auto k = static_cast<std::size_t>(i);
+    ring_seen_[k] = true;
+    ring_time_[k] = p.scene_time_ns;  // when the ring data was perceived (a tracking frame carries older data)
+    ring_centre_[k] = r.centre;
+    ring_grasp_[k] = r.grasp;
+    if (pegs_calibrated_) {
+      const Vec3 d = ring_peg_offset(i);
+      ring_on_peg_[k] = std::hypot(d.x(), d.y()) <= s_->perception.on_peg_radius && r.centre.z() < peg_top_[k].z();
+    }
+  }
+  if (!sequence_known_) {
+    bool all = true;
+    for (int i = 0; i < n; ++i) all = all && ring_seen_[static_cast<std::size_t>(i)];
+    if (all) {  // left to right as seen from the robot: larger y first; ties by index
+      for (int i = 0; i < n; ++i) sequence_[static_cast<std::size_t>(i)] = static_cast<int8_t>(i);
+      for (int i = 1; i < n; ++i)
+        for (int j = i; j > 0 && ring_centre_[static_cast<std::size_t>(sequence_[static_cast<std::size_t>(j)])].y() >
+                                      ring_centre_[static_cast<std::size_t>(sequence_[static_cast<std::size_t>(j - 1)])].y();
+             --j) {
+          const int8_t t = sequence_[static_cast<std::size_t>(j)];
+          sequence_[static_cast<std::size_t>(j)] = sequence_[static_cast<std::size_t>(j - 1)];
+          sequence_[static_cast<std::size_t>(j - 1)] = t;
+        }
+      sequence_known_ = true;
+    }
+  }
+  const int32_t want = target_ring >= 0 ? task.ring_colour[static_cast<std::size_t>(target_ring)] : kColourNone;
+  tracking_valid_ = p.tracked_colour != kColourNone && p.tracked_colour == want && p.tracking_valid;
+  return Status::kOk;
+}
+
+bool WorldModel::fresh(int64_t now_ns) const noexcept {
+  return have_percept_ && now_ns - percept_time_ <= s_->perception.max_percept_age_ns;
+}
+
+Vec3 WorldModel::ring_peg_offset(int ring) const noexcept {
+  const auto k = static_cast<std::size_t>(ring);
+  return {ring_centre_[k].x() - peg_top_[k].x(), ring_centre_[k].y() - peg_top_[k].y(), 0.0};
+}
+
+Status WorldModel::peg_obstacles(ObstacleField& field) const noexcept {
+  field.clear();
+  const ObstacleSettings& o = s_->obstacles;
+  for (int i = 0; i < s_->task.ring_count; ++i) {
+    Obstacle ob;
+    const Vec3 base = peg_top_[static_cast<std::size_t>(i)] - Vec3(0, 0, o.peg_height);
+    ob.shape = peg_superquadric(base, o.peg_height, o.grasp_radius, o.top_margin);
+    ob.radius_by_action.fill(o.grasp_radius);
+    ob.radius_by_action[static_cast<std::size_t>(TaskAction::kCarryAndLeave)] = o.carry_radius;
+    const Status s = field.add(ob);
+    if (s != Status::kOk) return s;
+  }
+  return Status::kOk;
+}
+
+}  // namespace surgauto::core

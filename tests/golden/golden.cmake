@@ -1,0 +1,42 @@
+# Golden and protocol tests (the closed loop needs every adapter): the paper's protocol, the
+# control rates, recorded sessions replayed bit for bit, set-point limits over every run, and the
+# same replay built at -O0 compared byte for byte with the -O2 program.
+if(TARGET surgauto_knowledge AND TARGET surgauto_robot AND TARGET surgauto_camera)
+  surgauto_add_test(test_protocol SOURCES golden/test_protocol.cpp LIBS surgauto_harness_lib)
+  surgauto_add_test(test_golden SOURCES golden/test_golden.cpp LIBS surgauto_harness_lib)
+  surgauto_add_test(test_rates SOURCES golden/test_rates.cpp LIBS surgauto_harness_lib)
+  surgauto_add_test(test_scenario SOURCES unit/test_scenario.cpp LIBS surgauto_harness_lib)
+
+  find_package(nlohmann_json 3.10 REQUIRED)
+  find_package(yaml-cpp REQUIRED)
+  find_package(tinyxml2 REQUIRED)
+  # The -O0 replay: every library the replay uses (core, io, scene, knowledge, config, session) is
+  # compiled into the executable at -O0 from its sources, so no -O2 object takes part.
+  set(_o0_sources ${PROJECT_SOURCE_DIR}/tests/golden/replay_main.cpp)
+  foreach(lib surgauto_core surgauto_io surgauto_scene surgauto_knowledge surgauto_config surgauto_session)
+    get_target_property(_src ${lib} SOURCES)
+    get_target_property(_dir ${lib} SOURCE_DIR)
+    foreach(s ${_src})
+      list(APPEND _o0_sources ${_dir}/${s})
+    endforeach()
+  endforeach()
+  add_executable(surgauto_replay_O0 ${_o0_sources})
+  foreach(lib surgauto_core surgauto_io surgauto_scene surgauto_knowledge surgauto_config surgauto_session)
+    target_include_directories(surgauto_replay_O0 PRIVATE $<TARGET_PROPERTY:${lib},INTERFACE_INCLUDE_DIRECTORIES>)
+  endforeach()
+  target_link_libraries(surgauto_replay_O0 PRIVATE surgauto::fp_rules Eigen3::Eigen SUNDIALS::arkode_shared
+                        SUNDIALS::nvecserial_shared tinyxml2::tinyxml2 yaml-cpp nlohmann_json::nlohmann_json PkgConfig::ZSTD)
+  target_compile_options(surgauto_replay_O0 PRIVATE -O0)
+  foreach(name paper drop moved)
+    add_test(NAME replay.O0_vs_O2.${name}
+             COMMAND ${CMAKE_COMMAND} -DO0=$<TARGET_FILE:surgauto_replay_O0> -DO2=$<TARGET_FILE:surgauto>
+                     -DSESSION=${SURGAUTO_FIXTURES_DIR}/sessions/${name}.session.txt.zst
+                     -DGOLDEN=${SURGAUTO_FIXTURES_DIR}/sessions/${name}.outputs.txt.zst
+                     -DWORK=${PROJECT_BINARY_DIR}/replay-${name} -P ${CMAKE_CURRENT_SOURCE_DIR}/golden/compare_replays.cmake)
+  endforeach()
+
+  # A short Monte Carlo run (randomised layouts, orders and faults); the long one is on demand:
+  #   build/harness/surgauto montecarlo --episodes 1000 --seed 1 --out mc.json
+  add_test(NAME montecarlo.smoke COMMAND surgauto montecarlo --episodes 3 --seed 7 --quiet)
+  set_tests_properties(montecarlo.smoke PROPERTIES TIMEOUT 600)
+endif()

@@ -1,0 +1,144 @@
+// Golden sessions: each recorded session replays through a fresh core bit for bit; each golden is
+// regenerated from its scenario and must give the same bytes AND a run the simulator judges a
+// success (every ring threaded on its peg, no collision), so a golden can never bless a failed
+// run; the same scenario twice gives the same bytes; the core's tick allocates nothing over whole
+// recorded runs; every setting that reaches the core is in the session.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "alloc_guard.hpp"
+#include "scenario.hpp"
+#include "simulation.hpp"
+#include "surgauto/io/input_error.hpp"
+#include "surgauto/io/settings_text.hpp"
+#include "surgauto/session/replay.hpp"
+#include "surgauto/session/session.hpp"
+
+using namespace surgauto;
+using namespace surgauto::harness;
+using session::Session;
+
+namespace {
+
+std::string fixture(const std::string& name) { return std::string(SURGAUTO_FIXTURES_DIR) + "/sessions/" + name; }
+
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::size_t p = 0;
+  while (p < text.size()) {
+    std::size_t e = text.find('\n', p);
+    if (e == std::string::npos) e = text.size();
+    out.push_back(text.substr(p, e - p));
+    p = e + 1;
+  }
+  return out;
+}
+
+const LoopSetup& setup() {
+  static const LoopSetup s = load_setup(SURGAUTO_FIXTURES_DIR);
+  return s;
+}
+
+class Golden : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(Golden, RecordedSessionReplaysBitForBit) {
+  const std::string name = GetParam();
+  const Session s = session::parse_session(session::read_text(fixture(name + ".session.txt.zst")), name);
+  const std::string golden = session::read_text(fixture(name + ".outputs.txt.zst"));
+  const auto replayed = session::replay_session(s);
+  const session::OutputDiff d = session::compare_outputs(replayed, golden);
+  EXPECT_EQ(d.line, 0u) << name << ": " << d.message;
+  EXPECT_NE(lines(golden).back().find(" task_done End "), std::string::npos) << lines(golden).back();
+}
+
+TEST_P(Golden, RegeneratedFromItsScenarioGivesTheSameBytesAndASuccess) {
+  // The regeneration command (fixtures/sessions/README.md):
+  //   surgauto run fixtures/scenarios/<name>.yaml --out DIR --compress --quiet
+  const std::string name = GetParam();
+  const Scenario sc = load_scenario(std::string(SURGAUTO_FIXTURES_DIR) + "/scenarios/" + name + ".yaml");
+  Session s;
+  std::vector<std::string> out;
+  const RunResult r = run_scenario(setup(), sc, RunOptions{}, &s, &out);
+  // The simulator's verdict, independent of the core's opinion.
+  EXPECT_TRUE(r.success) << name << ": " << r.reason;
+  EXPECT_EQ(r.rings_placed, r.rings);
+  EXPECT_EQ(r.collisions, 0) << r.first_collision;
+  EXPECT_EQ(session::format_session(s), session::read_text(fixture(name + ".session.txt.zst")))
+      << name << ": the recorded session changed; if on purpose, regenerate it (fixtures/sessions/README.md)";
+  const session::OutputDiff d = session::compare_outputs(out, session::read_text(fixture(name + ".outputs.txt.zst")));
+  EXPECT_EQ(d.line, 0u) << name << ": " << d.message;
+}
+INSTANTIATE_TEST_SUITE_P(Sessions, Golden, ::testing::Values("paper", "drop", "moved"));
+
+TEST(Replay, TickLoopAllocatesNothingOverEveryGoldenSession) {
+  if (!surgauto::testing::AllocGuard::active()) GTEST_SKIP() << "allocation counting is off under sanitizers";
+  for (const char* name : {"paper", "drop", "moved"}) {
+    const Session s = session::parse_session(session::read_text(fixture(std::string(name) + ".session.txt.zst")), name);
+    core::Controller c;
+    ASSERT_EQ(c.configure(session::controller_config_from_session(s)), core::Status::kOk);
+    std::vector<core::ControllerInput> inputs;
+    inputs.reserve(s.ticks.size());
+    for (const auto& t : s.ticks) inputs.push_back(session::input_of(s, t));
+    core::ControllerOutput out;
+    int64_t allocations = 0;
+    int done = 0;
+    {
+      surgauto::testing::AllocGuard guard;
+      for (const auto& in : inputs) {
+        c.step(in, out);
+        done += out.status == core::Status::kTaskDone;
+      }
+      c.reset();
+      for (const auto& in : inputs) c.step(in, out);
+      allocations = guard.allocations();
+    }
+    EXPECT_EQ(allocations, 0) << name;
+    EXPECT_GT(done, 0) << name;
+  }
+}
+
+TEST(Replay, AllocationGuardCanFail) {
+  if (!surgauto::testing::AllocGuard::active()) GTEST_SKIP() << "allocation counting is off under sanitizers";
+  int64_t n = 0;
+  {
+    surgauto::testing::AllocGuard guard;
+    std::vector<int>* volatile v = new std::vector<int>(100);  // volatile: not optimised away
+    delete v;
+    n = guard.allocations();
+  }
+  EXPECT_GT(n, 0);
+}
+
+TEST(Replay, SameScenarioTwiceSameBytesAndRecordReplayAgree) {
+  Scenario sc = load_scenario(std::string(SURGAUTO_FIXTURES_DIR) + "/scenarios/paper.yaml");
+  sc.time_limit = 6.0;  // a prefix of the task is enough to compare
+  Session a, b;
+  std::vector<std::string> oa, ob;
+  run_scenario(setup(), sc, RunOptions{}, &a, &oa);
+  run_scenario(setup(), sc, RunOptions{}, &b, &ob);
+  EXPECT_EQ(session::format_session(a), session::format_session(b));
+  EXPECT_EQ(oa, ob);
+  const Session parsed = session::parse_session(session::format_session(a), "a");
+  EXPECT_EQ(session::format_session(parsed), session::format_session(a));  // decode-encode round trip
+  EXPECT_EQ(session::replay_session(parsed), oa);
+}
+
+TEST(Replay, TheSessionRecordsEverySettingThatReachedTheCore) {
+  // The session's settings blob is exactly the configuration the run used: a changed default
+  // shows up as a changed session header.
+  const Scenario sc = load_scenario(std::string(SURGAUTO_FIXTURES_DIR) + "/scenarios/paper.yaml");
+  Scenario shorter = sc;
+  shorter.time_limit = 1.0;
+  Session s;
+  run_scenario(setup(), shorter, RunOptions{}, &s);
+  const core::ControllerSettings used = controller_settings(setup(), sc);
+  EXPECT_EQ(s.blobs.at("settings"), io::format_settings(used));
+  core::ControllerSettings changed = used;
+  changed.placement.max_corrections += 1;
+  EXPECT_NE(io::format_settings(changed), s.blobs.at("settings"));
+  // And the replay's configuration is the recorded one, setting by setting.
+  EXPECT_EQ(io::format_settings(session::controller_config_from_session(s).settings), s.blobs.at("settings"));
+}
+
+}  // namespace

@@ -1,0 +1,355 @@
+// core::Controller on its own, without the camera or robot adapters: a scripted world (a robot
+// that reaches every set-point, a gripper that closes on a ring's tube, percepts made from the
+// true ring and peg positions) drives it through its phases, corrections before release, the ring
+// that is never found, and every hold: invalid input, stale and future percepts, ticks with a bad
+// period, goals outside the workspace; the first output is the measured pose, every output is
+// finite, set-points stay within the limits while moving and while braking, the gripper is told
+// once per command, and a configuration with a bad setting is refused naming it.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <vector>
+
+#include "setpoint_limits.hpp"
+#include "surgauto/config/controller_files.hpp"
+#include "surgauto/core/controller.hpp"
+
+using namespace surgauto;
+using namespace surgauto::core;
+
+namespace {
+
+std::string fx(const std::string& p) { return std::string(SURGAUTO_FIXTURES_DIR) + "/" + p; }
+
+ControllerConfig paper_config() {
+  static const ControllerConfig c = [] {
+    config::TaskOptions opt;
+    opt.sequence = {"red", "blue", "green"};
+    return config::load_controller_config(fx("ontology/peg_and_ring.owx"), fx("dmps/MoveAndGrasp.dmp.json"),
+                                          fx("dmps/CarryAndLeave.dmp.json"), fx("scenes/paper.yaml"), opt);
+  }();
+  return c;
+}
+
+bool finite(const ControllerOutput& o) {
+  return all_finite(o.setpoint.position) && all_finite(o.setpoint.orientation.coeffs()) && all_finite(o.linear_velocity) &&
+         all_finite(o.angular_velocity) && std::isfinite(o.gripper_width);
+}
+
+/// The scripted world: pegs and rings of the paper's board (ring index = colour order red, green,
+/// blue), a robot whose TCP is where it was last sent, a gripper closing on the tube under the TCP.
+struct World {
+  static constexpr double kMajor = 0.03, kMinor = 0.006;
+  std::array<Vec3, 3> peg_top{Vec3(0.42, 0.25, 0.08), Vec3(0.60, -0.12, 0.08), Vec3(0.62, -0.22, 0.08)};
+  std::array<Vec3, 3> ring{Vec3(0.42, 0.12, kMinor), Vec3(0.42, -0.12, kMinor), Vec3(0.42, 0.0, kMinor)};
+  int held = -1;
+  Vec3 held_offset = Vec3::Zero();  ///< ring centre minus TCP while held
+  double width = 0.08;
+  bool closing = false;
+  Pose tcp{Vec3(0.40, 0.0, 0.30), tool_down(3.141592653589793)};
+  Vec3 grasp_slip = Vec3::Zero();  ///< the ring shifts in the fingers by this as they close
+  bool hide_blue = false;
+  int64_t now = 0;
+
+  static int colour_of(int i) { return i == 0 ? kColourRed : i == 1 ? kColourGreen : kColourBlue; }
+
+  Percept percept(int32_t track_colour) const {
+    Percept p;
+    p.time_ns = p.scene_time_ns = now;
+    for (int i = 0; i < 3; ++i) {
+      PegPercept& g = p.pegs[static_cast<std::size_t>(colour_of(i))];
+      g.found = true;
+      g.colour = colour_of(i);
+      g.top = peg_top[static_cast<std::size_t>(i)];
+      if (i == 2 && hide_blue) continue;
+      RingPercept& r = p.rings[static_cast<std::size_t>(colour_of(i))];
+      r.found = true;
+      r.colour = colour_of(i);
+      r.centre = ring[static_cast<std::size_t>(i)];
+      r.axis = Vec3::UnitZ();
+      // The paper's grasp point: the point of the centre circle nearest the robot's x axis (where
+      // the circle crosses it, the crossing nearer the robot).
+      const Vec3 c = r.centre;
+      r.grasp = std::abs(c.y()) < kMajor ? Vec3(c.x() - std::sqrt(kMajor * kMajor - c.y() * c.y()), 0.0, c.z())
+                                         : Vec3(c.x(), c.y() - std::copysign(kMajor, c.y()), c.z());
+    }
+    p.tracked_colour = track_colour;
+    p.tracking_valid = track_colour != kColourNone && held >= 0 && colour_of(held) == track_colour;
+    return p;
+  }
+
+  RobotState state() const {
+    RobotState s;
+    s.time_ns = now;
+    s.tcp_position = tcp.position;
+    s.tcp_orientation = tcp.orientation;
+    s.gripper_width = width;
+    s.gripper_grasped = closing && held >= 0;
+    return s;
+  }
+
+  void apply(const ControllerOutput& o, int64_t period_ns) {
+    tcp = o.setpoint;  // a perfect robot: it is where it was sent
+    const double dt = seconds(period_ns);
+    if (o.gripper_event == GripperAction::kClose) closing = true;
+    if (o.gripper_event == GripperAction::kOpen) {
+      closing = false;
+      if (held >= 0) {  // released: drops straight down onto the table (or around its peg)
+        ring[static_cast<std::size_t>(held)].z() = kMinor;
+        held = -1;
+      }
+    }
+    if (closing && held < 0) {
+      width = std::max(0.0, width - 0.1 * dt);
+      for (int i = 0; i < 3 && held < 0; ++i) {
+        const Vec3 d = tcp.position - ring[static_cast<std::size_t>(i)];
+        const double rho = std::hypot(d.x(), d.y());
+        if (width <= 2 * kMinor && std::abs(rho - kMajor) < 0.004 && std::abs(d.z()) < 0.004) {
+          held = i;
+          held_offset = ring[static_cast<std::size_t>(i)] - tcp.position + grasp_slip;
+          width = 2 * kMinor;
+        }
+      }
+    } else if (!closing) {
+      width = std::min(0.08, width + 0.1 * dt);
+    }
+    if (held >= 0) ring[static_cast<std::size_t>(held)] = tcp.position + held_offset;
+    now += period_ns;
+  }
+
+  bool on_peg(int i) const {
+    const Vec3 d = ring[static_cast<std::size_t>(i)] - peg_top[static_cast<std::size_t>(i)];
+    return held != i && std::hypot(d.x(), d.y()) < kMajor - kMinor - 0.006 && ring[static_cast<std::size_t>(i)].z() < peg_top[static_cast<std::size_t>(i)].z();
+  }
+};
+
+/// Runs the controller in the scripted world; percepts every 33 ms.
+struct ScriptedRun {
+  Controller c;
+  World w;
+  ControllerOutput out;
+  std::vector<ControllerOutput> outs;
+  surgauto::testing::SetpointLimits limits;
+  int gripper_events = 0;
+  int64_t period_ns = kNsPerMs;
+
+  explicit ScriptedRun(const ControllerConfig& cfg = paper_config()) { EXPECT_EQ(c.configure(cfg), Status::kOk) << c.config_error().field; }
+
+  Status tick(bool first = false) {
+    ControllerInput in;
+    in.period_ns = first ? 0 : period_ns;
+    in.robot = w.state();
+    in.percept = last_percept_;
+    if (w.now >= next_frame_) {
+      last_percept_ = w.percept(out.track_colour);
+      in.percept = last_percept_;
+      next_frame_ += 33 * kNsPerMs;
+    }
+    const Status s = c.step(in, out);
+    EXPECT_TRUE(finite(out)) << "at " << w.now;
+    outs.push_back(out);
+    limits.add(out.time_ns, out.setpoint);
+    gripper_events += out.gripper_event != GripperAction::kNone;
+    w.apply(out, period_ns);
+    return s;
+  }
+  /// Ticks until `until` holds or the status is an error or the time runs out (simulated s).
+  Status run_until(double seconds_limit, const std::function<bool()>& until = [] { return false; }) {
+    Status s = Status::kOk;
+    const bool first = outs.empty();
+    if (first) s = tick(true);
+    while (is_ok(s) && s != Status::kTaskDone && seconds(w.now) < seconds_limit && !until()) s = tick();
+    return s;
+  }
+
+  void restart() {
+    outs.clear();
+    w.now = 0;
+    next_frame_ = 0;
+    last_percept_ = Percept{};
+  }
+
+ private:
+  Percept last_percept_{};
+  int64_t next_frame_ = 0;
+};
+
+TEST(Controller, FirstOutputIsTheMeasuredPose) {
+  ScriptedRun r;
+  r.w.tcp = Pose{Vec3(0.35, 0.05, 0.25), Quat(Eigen::AngleAxisd(0.4, Vec3(1, 1, 0).normalized())) * tool_down(1.0)};
+  r.tick(true);
+  EXPECT_EQ(r.out.time_ns, 0);
+  EXPECT_EQ(r.out.setpoint.position, r.w.state().tcp_position);
+  EXPECT_LT(angle_between(r.out.setpoint.orientation, r.w.state().tcp_orientation), 1e-15);
+  EXPECT_EQ(r.out.linear_velocity, Vec3::Zero());
+}
+
+TEST(Controller, FullTaskThroughEveryPhaseInTheScriptedWorld) {
+  ScriptedRun r;
+  const Status s = r.run_until(60.0);
+  EXPECT_EQ(s, Status::kTaskDone);
+  for (int i = 0; i < 3; ++i) EXPECT_TRUE(r.w.on_peg(i)) << "ring " << i;
+  // The phases of one transfer, in order, for the first ring.
+  std::vector<MotionPhase> seen;
+  for (const auto& o : r.outs)
+    if (o.target_ring == 0 && (seen.empty() || seen.back() != o.phase)) seen.push_back(o.phase);
+  const std::vector<MotionPhase> want = {MotionPhase::kDmp,  MotionPhase::kApproach, MotionPhase::kDescend, MotionPhase::kClose,
+                                         MotionPhase::kDmp,  MotionPhase::kApproach, MotionPhase::kDescend, MotionPhase::kSettle,
+                                         MotionPhase::kOpen};
+  ASSERT_GE(seen.size(), want.size());
+  EXPECT_TRUE(std::equal(want.begin(), want.end(), seen.begin())) << "phases of ring 0 differ";
+  EXPECT_EQ(r.limits.check(r.c.config().settings.limits), "");
+  // The gripper is told once per command: open at the start, then close and open per ring.
+  EXPECT_EQ(r.gripper_events, 1 + 2 * 3);
+}
+
+TEST(Controller, AnOffCentreRingIsCorrectedBeforeRelease) {
+  ScriptedRun r;
+  // The ring shifts 6 mm in the fingers as they close: at the release check it is off centre by
+  // that much, and the controller corrects (at most max_corrections times).
+  r.w.grasp_slip = Vec3(0.006, 0.0, 0.0);
+  const Status s = r.run_until(12.0, [&] { return r.out.phase == MotionPhase::kOpen; });
+  EXPECT_TRUE(is_ok(s)) << status_name(s) << " at " << seconds(r.w.now);
+  int corrections = 0;
+  MotionPhase last = MotionPhase::kIdle;
+  for (const auto& o : r.outs) {
+    if (o.phase == MotionPhase::kCorrect && last != MotionPhase::kCorrect) ++corrections;
+    last = o.phase;
+  }
+  EXPECT_GE(corrections, 1);
+  EXPECT_LE(corrections, r.c.config().settings.placement.max_corrections);
+  EXPECT_EQ(r.out.phase, MotionPhase::kOpen);
+}
+
+TEST(Controller, ARingNeverSeenEndsInASafeStopWithTheReason) {
+  ScriptedRun r;
+  r.w.hide_blue = true;  // blue is second in the order
+  const Status s = r.run_until(30.0);
+  EXPECT_EQ(s, Status::kRingNotFound);
+  EXPECT_TRUE(r.w.on_peg(0)) << "the red ring is placed first";
+  EXPECT_EQ(r.limits.check(r.c.config().settings.limits), "") << "the stop brakes within the limits";
+}
+
+TEST(Controller, NanRobotStateBrakesAndStaysLatched) {
+  ScriptedRun r;
+  r.run_until(1.0);
+  ASSERT_TRUE(is_ok(r.out.status)) << status_name(r.out.status);
+  ASSERT_GT(r.out.linear_velocity.norm(), 0.01) << "moving when the fault comes";
+  const GripperAction gripper = r.out.gripper;
+  r.w.tcp.position.x() = std::nan("");
+  EXPECT_EQ(r.tick(), Status::kInvalidInput);
+  r.w.tcp = r.out.setpoint;
+  for (int k = 0; k < 500; ++k) {
+    EXPECT_EQ(r.tick(), Status::kInvalidInput) << "latched until reset";
+    EXPECT_EQ(r.out.gripper_event, GripperAction::kNone) << "opens nothing, closes nothing";
+    EXPECT_EQ(r.out.gripper, gripper);
+  }
+  EXPECT_EQ(r.out.linear_velocity.norm(), 0.0) << "braked to rest";
+  EXPECT_EQ(r.limits.check(r.c.config().settings.limits), "");
+  r.c.reset();
+  r.restart();  // the controller's clock starts again at 0, and so do the percepts' stamps
+  EXPECT_TRUE(is_ok(r.tick(true))) << status_name(r.out.status);
+}
+
+TEST(Controller, PerceptFromTheFutureOrWithNanIsInvalid) {
+  ScriptedRun a;
+  a.tick(true);
+  ControllerInput in;
+  in.period_ns = kNsPerMs;
+  in.robot = a.w.state();
+  in.percept = a.w.percept(kColourNone);
+  in.percept.time_ns = 500 * kNsPerMs;  // the controller's clock is at 1 ms
+  in.percept.scene_time_ns = in.percept.time_ns;
+  EXPECT_EQ(a.c.step(in, a.out), Status::kInvalidInput);
+  EXPECT_TRUE(finite(a.out));
+  ScriptedRun b;
+  b.tick(true);
+  in.percept = b.w.percept(kColourNone);
+  in.percept.time_ns = in.percept.scene_time_ns = kNsPerMs;
+  in.percept.rings[0].grasp.y() = std::nan("");
+  EXPECT_EQ(b.c.step(in, b.out), Status::kInvalidInput);
+  EXPECT_TRUE(finite(b.out));
+}
+
+TEST(Controller, StalePerceptHoldsThenResumes) {
+  Controller c;
+  ASSERT_EQ(c.configure(paper_config()), Status::kOk);
+  World w;
+  ControllerInput in;
+  in.robot = w.state();
+  in.percept = w.percept(kColourNone);
+  ControllerOutput out;
+  in.period_ns = 0;
+  ASSERT_TRUE(is_ok(c.step(in, out)));
+  in.period_ns = kNsPerMs;
+  for (int t = 1; t <= 300; ++t) ASSERT_TRUE(is_ok(c.step(in, out))) << t;
+  EXPECT_EQ(c.step(in, out), Status::kStalePercept);  // 301 ms old
+  EXPECT_TRUE(finite(out));
+  in.percept.time_ns = in.percept.scene_time_ns = c.time_ns();
+  EXPECT_TRUE(is_ok(c.step(in, out))) << status_name(out.status);
+}
+
+TEST(Controller, TicksWithABadPeriodStopTheMotion) {
+  for (const int64_t bad : {int64_t{-1}, 21 * kNsPerMs}) {
+    ScriptedRun r;
+    r.run_until(0.5);
+    r.period_ns = bad;
+    EXPECT_EQ(r.tick(), Status::kInvalidInput) << bad;
+  }
+  // A missed cycle or two (2-3 ms) is a normal tick that advances the clock by what it says.
+  ScriptedRun r;
+  r.run_until(0.2);
+  const int64_t before = r.c.time_ns();
+  r.period_ns = 3 * kNsPerMs;
+  EXPECT_TRUE(is_ok(r.tick()));
+  EXPECT_EQ(r.c.time_ns(), before + 3 * kNsPerMs);
+}
+
+TEST(Controller, AGoalOutsideTheWorkspaceStopsWithTheReasonAndTheSetpointStaysInside) {
+  ControllerConfig cfg = paper_config();
+  cfg.settings.limits.workspace_max.y() = 0.05;  // the red ring's grasp point (y = 0.09) is outside
+  ScriptedRun r(cfg);
+  const Status s = r.run_until(5.0);
+  EXPECT_EQ(s, Status::kOutOfWorkspace);
+  for (const auto& o : r.outs) EXPECT_LE(o.setpoint.position.y(), 0.05 + cfg.settings.limits.setpoint_margin);
+}
+
+TEST(Controller, TwoControllersSideBySideAndAfterResetGiveTheSameBits) {
+  ScriptedRun a, b;
+  a.run_until(8.0);
+  b.run_until(8.0);
+  ASSERT_EQ(a.outs.size(), b.outs.size());
+  for (std::size_t i = 0; i < a.outs.size(); ++i) {
+    ASSERT_EQ(a.outs[i].setpoint.position, b.outs[i].setpoint.position) << i;
+    ASSERT_EQ(a.outs[i].setpoint.orientation.coeffs(), b.outs[i].setpoint.orientation.coeffs()) << i;
+    ASSERT_EQ(a.outs[i].status, b.outs[i].status) << i;
+  }
+}
+
+TEST(Controller, ConfigurationErrorsNameTheSetting) {
+  Controller c;
+  ControllerConfig cfg = paper_config();
+  cfg.settings.control_period_ns = 100000;  // 10 kHz
+  EXPECT_EQ(c.configure(cfg), Status::kInvalidInput);
+  EXPECT_STREQ(c.config_error().field, "control_period_ns");
+  cfg = paper_config();
+  cfg.settings.limits.max_jerk = -1;
+  EXPECT_EQ(c.configure(cfg), Status::kInvalidInput);
+  EXPECT_STREQ(c.config_error().field, "limits.max_jerk");
+  cfg = paper_config();
+  cfg.settings.task.sequence = {0, 0, 1, 3};
+  EXPECT_EQ(c.configure(cfg), Status::kInvalidInput);
+  EXPECT_STREQ(c.config_error().field, "task.sequence");
+  cfg = paper_config();
+  cfg.settings.task.ring_count = 2;
+  cfg.settings.task.sequence = {0, 1, 2, 3};
+  EXPECT_EQ(c.configure(cfg), Status::kFactsOutOfTable);
+  EXPECT_STREQ(c.config_error().field, "rules");
+  ControllerOutput out;
+  EXPECT_EQ(c.step(ControllerInput{}, out), Status::kNotConfigured);
+  EXPECT_TRUE(finite(out));
+}
+
+}  // namespace

@@ -1,0 +1,54 @@
+// Scenario files (harness/src/scenario.hpp): bad files name the file, line and key.
+#include <gtest/gtest.h>
+
+#include "scenario.hpp"
+#include "surgauto/io/input_error.hpp"
+
+using namespace surgauto;
+using namespace surgauto::harness;
+
+namespace {
+
+void expect_scenario_error(const std::string& yaml, const std::string& where, const std::string& what) {
+  try {
+    parse_scenario(yaml, "s.yaml");
+    FAIL() << "no error for: " << yaml;
+  } catch (const io::InputError& e) {
+    const std::string msg = e.what();
+    EXPECT_EQ(msg.rfind(where, 0), 0u) << msg;
+    EXPECT_NE(msg.find(what), std::string::npos) << msg;
+  }
+}
+
+const char* const kBoard =
+    "board:\n"
+    "  pegs: [{colour: red, base: [0.5, 0.2]}, {colour: blue, base: [0.6, -0.2]}]\n"
+    "  rings: [{colour: red, centre: [0.4, 0.1]}, {colour: blue, centre: [0.4, -0.1]}]\n";
+
+TEST(Scenario, BadFilesNameFileLineAndKey) {
+  const std::string b = kBoard;
+  EXPECT_NO_THROW(parse_scenario(b + "sequence: [blue, red]\n", "s.yaml"));
+  expect_scenario_error(b + "sequence: [blue, red]\nspeed: 3\n", "s.yaml:5:1:", "unknown key 'speed'");
+  expect_scenario_error(b + "sequence: [blue, green]\n", "s.yaml:4:", "no green ring");
+  expect_scenario_error(b + "sequence: [blue]\n", "s.yaml:4:", "every ring once");
+  expect_scenario_error(b + "rates: {camera_hz: 500}\n", "s.yaml:4:", "out of range");
+  expect_scenario_error(b + "rates: {robot_hz: 100}\n", "s.yaml:4:", "out of range");
+  expect_scenario_error(b + "faults:\n  - {type: teleport}\n", "s.yaml:5:", "unknown type 'teleport'");
+  expect_scenario_error(b + "faults:\n  - {type: move_ring, at: 1}\n", "s.yaml:5:", "by: expected [dx, dy]");
+  expect_scenario_error(b + "faults:\n  - {type: missed_cycles, from: 1, to: 2, every: 3, length: 3}\n", "s.yaml:5:",
+                        "length must be below every");
+  expect_scenario_error(b + "faults:\n  - {type: missed_cycles, from: 1, to: 2}\n", "s.yaml:5:", "needs from, to and every");
+  expect_scenario_error(b + "time_limit: .nan\n", "s.yaml:4:", "finite");
+  expect_scenario_error("board:\n  rings: [{colour: red, centre: [0.4, 0.1]}]\n", "s.yaml:", "has no peg");
+  expect_scenario_error("board: [1, 2\n", "s.yaml:", "YAML syntax");
+}
+
+TEST(Scenario, MissedCyclesParse) {
+  const Scenario s = parse_scenario(std::string(kBoard) + "faults:\n  - {type: missed_cycles, from: 1, to: 2, every: 5, length: 2}\n", "s.yaml");
+  ASSERT_EQ(s.faults.size(), 1u);
+  EXPECT_EQ(s.faults[0].kind, FaultKind::kMissedCycles);
+  EXPECT_EQ(s.faults[0].every, 5);
+  EXPECT_EQ(s.faults[0].length, 2);
+}
+
+}  // namespace

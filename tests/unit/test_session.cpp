@@ -1,0 +1,110 @@
+// Sessions (adapters/session) and the configuration from files (adapters/config): the session
+// format round-trips and names the line of a malformed record; a ControllerConfig built from the
+// ontology, the DMP files and a board without the harness is the one a recorded session holds.
+#include <gtest/gtest.h>
+
+#include "surgauto/config/controller_files.hpp"
+#include "surgauto/io/input_error.hpp"
+#include "surgauto/io/settings_text.hpp"
+#include "surgauto/session/replay.hpp"
+#include "surgauto/session/session.hpp"
+
+using namespace surgauto;
+
+namespace {
+
+std::string fx(const std::string& p) { return std::string(SURGAUTO_FIXTURES_DIR) + "/" + p; }
+
+void expect_error(const std::string& text, const std::string& where, const std::string& what) {
+  try {
+    session::parse_session(text, "bad.txt");
+    FAIL() << "no error for: " << text;
+  } catch (const io::InputError& e) {
+    const std::string msg = e.what();
+    EXPECT_EQ(msg.rfind(where, 0), 0u) << msg;
+    EXPECT_NE(msg.find(what), std::string::npos) << msg;
+  }
+}
+
+TEST(Session, MalformedFilesNameTheLine) {
+  expect_error("not a session\n", "bad.txt:1:", "surgauto-session 2");
+  expect_error("surgauto-session 1\n", "bad.txt:1:", "surgauto-session 2");  // an older version, said so
+  const std::string h = "surgauto-session 2\n";
+  expect_error(h + "T 0 0 -1 0.1 0.2 0.3 1 0 0 0 0.08\n", "bad.txt:2:", "grasped");
+  expect_error(h + "T 5 0 -1 0.1 0.2 0.3 1 0 0 0 0.08 0\nT 4 1 -1 0.1 0.2 0.3 1 0 0 0 0.08 0\n", "bad.txt:3:", "runs backwards");
+  expect_error(h + "T 0 0 7 0.1 0.2 0.3 1 0 0 0 0.08 0\n", "bad.txt:2:", "unknown percept index");
+  expect_error(h + "blob a 100\nshort\n", "bad.txt:2:", "runs past the end");
+  expect_error(h + "X 1 2\n", "bad.txt:2:", "unknown record 'X'");
+}
+
+TEST(Session, RoundTripsAndMapsTicksToInputs) {
+  session::Session s;
+  s.blobs["settings"] = "x 1\n";
+  core::Percept p;
+  p.time_ns = 33333333;
+  p.scene_time_ns = 0;
+  p.rings[1].found = true;
+  p.rings[1].centre = core::Vec3(0.4, 0.1, 0.006);
+  s.percepts.push_back(p);
+  core::ControllerInput in;
+  in.period_ns = 500000;
+  in.robot.tcp_position = core::Vec3(0.4, 0, 0.3);
+  in.robot.tcp_orientation = core::tool_down(0.25);
+  in.robot.gripper_width = 0.08;
+  s.ticks.push_back(session::tick_of(in, 0, -1));
+  s.ticks.push_back(session::tick_of(in, 500000, 0));
+  const std::string text = session::format_session(s);
+  const session::Session back = session::parse_session(text, "s");
+  EXPECT_EQ(session::format_session(back), text);
+  const core::ControllerInput again = session::input_of(back, back.ticks[1]);
+  EXPECT_EQ(again.period_ns, 500000);
+  EXPECT_EQ(again.robot.tcp_position, in.robot.tcp_position);
+  EXPECT_EQ(again.robot.tcp_orientation.coeffs(), in.robot.tcp_orientation.coeffs());
+  EXPECT_EQ(again.percept.time_ns, 33333333);
+  EXPECT_TRUE(again.percept.rings[1].found);
+}
+
+TEST(ConfigFromFiles, BuildsTheConfigurationARecordedSessionHolds) {
+  // The paper's session was recorded with the paper scenario's board and order (red, blue, green)
+  // at 1 kHz: the loader must give the same settings, setting by setting, from the files alone.
+  config::TaskOptions opt;
+  opt.sequence = {"red", "blue", "green"};
+  const core::ControllerConfig c = config::load_controller_config(
+      fx("ontology/peg_and_ring.owx"), fx("dmps/MoveAndGrasp.dmp.json"), fx("dmps/CarryAndLeave.dmp.json"),
+      fx("scenarios/paper.yaml"), opt);
+  const session::Session s = session::parse_session(session::read_text(fx("sessions/paper.session.txt.zst")), "paper");
+  EXPECT_EQ(io::format_settings(c.settings), s.blobs.at("settings"));
+  // Ring colours come from the ontology's hasColor: ring 0 red, 1 green, 2 blue.
+  EXPECT_EQ(c.settings.task.ring_colour[0], core::kColourRed);
+  EXPECT_EQ(c.settings.task.ring_colour[1], core::kColourGreen);
+  EXPECT_EQ(c.settings.task.ring_colour[2], core::kColourBlue);
+  core::Controller controller;
+  EXPECT_EQ(controller.configure(c), core::Status::kOk) << controller.config_error().field;
+}
+
+TEST(ConfigFromFiles, WithoutASequenceTheOrderComesFromPerception) {
+  const core::ControllerConfig c = config::load_controller_config(
+      fx("ontology/peg_and_ring.owx"), fx("dmps/MoveAndGrasp.dmp.json"), fx("dmps/CarryAndLeave.dmp.json"), fx("scenes/paper.yaml"));
+  EXPECT_TRUE(c.settings.task.sequence_from_percept);
+}
+
+TEST(ConfigFromFiles, BadInputNamesTheFile) {
+  auto load = [](const std::string& onto, const std::string& board, std::vector<std::string> seq) {
+    config::TaskOptions opt;
+    opt.sequence = std::move(seq);
+    return config::load_controller_config(onto, fx("dmps/MoveAndGrasp.dmp.json"), fx("dmps/CarryAndLeave.dmp.json"), board, opt);
+  };
+  auto expect_msg = [&](const std::string& onto, const std::string& board, std::vector<std::string> seq, const std::string& what) {
+    try {
+      load(onto, board, seq);
+      FAIL() << "no error";
+    } catch (const io::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  };
+  expect_msg(fx("ontology/missing.owx"), fx("scenes/paper.yaml"), {}, "missing.owx: cannot open file");
+  expect_msg(fx("ontology/peg_and_ring.owx"), fx("scenes/paper.yaml"), {"red", "purple", "blue"}, "names 'purple'");
+  expect_msg(fx("ontology/peg_and_ring.owx"), fx("scenes/paper.yaml"), {"red"}, "names 1 rings, the task has 3");
+}
+
+}  // namespace

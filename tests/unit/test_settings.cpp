@@ -1,0 +1,92 @@
+// The controller's settings as text (io/settings_text.hpp): every setting of visit_settings()
+// round-trips exactly, a change of any one of them changes the text (so a changed default shows as
+// a changed session header), and malformed text names the line and the setting.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <type_traits>
+
+#include "surgauto/io/input_error.hpp"
+#include "surgauto/io/settings_text.hpp"
+
+using namespace surgauto;
+
+namespace {
+
+// Changes one value of any setting kind to something else that round-trips.
+template <class T>
+void perturb(T& v) {
+  using U = std::remove_cv_t<T>;
+  if constexpr (std::is_same_v<U, double>) v = v * 1.5 + 0.1234567890123;
+  else if constexpr (std::is_same_v<U, bool>) v = !v;
+  else if constexpr (std::is_enum_v<U>) v = static_cast<U>(static_cast<int>(v) + 1);
+  else if constexpr (std::is_integral_v<U>) v = v + 7;
+  else if constexpr (std::is_same_v<U, core::Vec3>) v.y() += 1.0 / 3.0;
+  else v[1] += 1;
+}
+
+TEST(Settings, DefaultsRoundTripExactly) {
+  const core::ControllerSettings s;
+  const std::string text = io::format_settings(s);
+  EXPECT_EQ(io::format_settings(io::parse_settings(text, "settings")), text);
+  // One line per setting, each name once.
+  std::set<std::string> names;
+  int n = 0;
+  core::visit_settings(s, [&](const char* name, const auto&) {
+    names.insert(name);
+    ++n;
+  });
+  EXPECT_EQ(static_cast<int>(names.size()), n);
+  EXPECT_EQ(static_cast<int>(std::count(text.begin(), text.end(), '\n')), n);
+}
+
+TEST(Settings, EverySettingChangesTheTextAndRoundTrips) {
+  const core::ControllerSettings base;
+  const std::string base_text = io::format_settings(base);
+  int index = 0, total = 0;
+  core::visit_settings(base, [&](const char*, const auto&) { ++total; });
+  for (int k = 0; k < total; ++k) {
+    core::ControllerSettings s = base;
+    std::string name;
+    index = 0;
+    core::visit_settings(s, [&](const char* n, auto& v) {
+      if (index++ == k) {
+        perturb(v);
+        name = n;
+      }
+    });
+    const std::string text = io::format_settings(s);
+    EXPECT_NE(text, base_text) << name << ": a change of this setting would not show in a session";
+    EXPECT_EQ(io::format_settings(io::parse_settings(text, "settings")), text) << name;
+  }
+}
+
+void expect_error(const std::string& text, const std::string& where, const std::string& what) {
+  try {
+    io::parse_settings(text, "s.txt");
+    FAIL() << "no error";
+  } catch (const io::InputError& e) {
+    const std::string msg = e.what();
+    EXPECT_EQ(msg.rfind(where, 0), 0u) << msg;
+    EXPECT_NE(msg.find(what), std::string::npos) << msg;
+  }
+}
+
+TEST(Settings, MalformedTextNamesTheLineAndTheSetting) {
+  const std::string good = io::format_settings(core::ControllerSettings{});
+  const std::string first = good.substr(0, good.find('\n') + 1);  // control_period_ns 1000000
+  const std::string rest = good.substr(first.size());
+  expect_error(rest, "s.txt:", "'control_period_ns' is missing");
+  expect_error(good + "speed 3\n", "s.txt:", "unknown setting 'speed'");
+  expect_error(good + first, "s.txt:", "given twice");
+  expect_error("control_period_ns 1.5\n" + rest, "s.txt:1:", "control_period_ns: '1.5' is not an integer");
+  expect_error("control_period_ns\n" + rest, "s.txt:1:", "expected 1 value(s), found 0");
+  std::string bad_vec = good;
+  const std::size_t at = bad_vec.find("motion.start_position ");
+  bad_vec.replace(at, bad_vec.find('\n', at) - at, "motion.start_position 0.4 x 0.3");
+  expect_error(bad_vec, "s.txt:", "'x' is not a number");
+}
+
+}  // namespace
