@@ -56,9 +56,11 @@ endif()
 # Install and export: find_package(surgauto [COMPONENTS ...]) from another project.
 if(SURGAUTO_INSTALL)
 include(CMakePackageConfigHelpers)
+set(SURGAUTO_INSTALL_FIXTURES_DIR ${CMAKE_INSTALL_DATADIR}/surgauto/fixtures)
 configure_package_config_file(cmake/surgautoConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/surgautoConfig.cmake
-  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/surgauto)
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/surgauto
+  PATH_VARS SURGAUTO_INSTALL_FIXTURES_DIR)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/surgautoConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
 install(EXPORT surgautoTargets NAMESPACE surgauto:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/surgauto)

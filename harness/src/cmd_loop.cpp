@@ -33,8 +33,12 @@ void make_dir(const std::string& d) {
 }
 
 int cmd_run(const std::string& scenario_path, const std::string& out, const std::string& fixtures, bool quiet,
-            bool compress) {
-  const Scenario sc = scenario_path.empty() ? paper_scenario() : load_scenario(scenario_path);
+            bool compress, int rate) {
+  Scenario sc = scenario_path.empty() ? paper_scenario() : load_scenario(scenario_path);
+  if (rate != 0) {
+    if (rate < 250 || rate > 4000) throw UsageError("--rate must be 250 .. 4000 Hz");
+    sc.robot_hz = rate;
+  }
   const LoopSetup setup = load_setup(fixtures_dir(fixtures));
   make_dir(out);
   RunOptions opt;
@@ -188,12 +192,14 @@ void register_loop_commands(CLI::App& app) {
     auto* c = app.add_subcommand("run", "Run a scenario closed-loop in simulation; write report, session and pictures");
     static std::string scenario, out = "out/run", fixtures;
     static bool quiet = false, compress = false;
+    static int rate = 0;
     c->add_option("scenario", scenario, "scenario YAML (default: the paper's layout)");
+    c->add_option("--rate", rate, "control rate in Hz, 250 .. 4000 (default: the scenario's rates.robot_hz, 1000)");
     c->add_option("--out", out, "output directory (default out/run)");
     c->add_option("--fixtures", fixtures, "fixtures directory (default: the source tree's)");
     c->add_flag("--quiet", quiet, "no progress line");
     c->add_flag("--compress", compress, "write session and outputs zstd-compressed (.zst)");
-    c->callback([] { command_exit_code() = run_guarded("run", [] { return cmd_run(scenario, out, fixtures, quiet, compress); }); });
+    c->callback([] { command_exit_code() = run_guarded("run", [] { return cmd_run(scenario, out, fixtures, quiet, compress, rate); }); });
   }
   {
     auto* c = app.add_subcommand("replay", "Feed a recorded session through a fresh core; --check compares with golden outputs");

@@ -18,6 +18,11 @@
 #include <string>
 #include <vector>
 
+#include <map>
+
+#include "scenario.hpp"
+#include "simulation.hpp"
+#include "surgauto/core/safety_filter.hpp"
 #include "surgauto/session/replay.hpp"
 #include "surgauto/session/session.hpp"
 #include "surgauto/core/controller.hpp"
@@ -36,12 +41,19 @@ struct Recorded {
   std::string error;
 };
 
-const Recorded& recorded() {
-  static const Recorded r = [] {
+Recorded record(int hz) {
     Recorded x;
     try {
-      const std::string path = std::string(SURGAUTO_FIXTURES_DIR) + "/sessions/paper.session.txt.zst";
-      const session::Session s = session::parse_session(session::read_text(path), path);
+      // 1 kHz: the golden session; other rates: the same task recorded closed loop at that rate.
+      session::Session s;
+      if (hz == 1000) {
+        const std::string path = std::string(SURGAUTO_FIXTURES_DIR) + "/sessions/paper.session.txt.zst";
+        s = session::parse_session(session::read_text(path), path);
+      } else {
+        harness::Scenario sc = harness::load_scenario(std::string(SURGAUTO_FIXTURES_DIR) + "/scenarios/paper.yaml");
+        sc.robot_hz = hz;
+        harness::run_scenario(harness::load_setup(SURGAUTO_FIXTURES_DIR), sc, harness::RunOptions{}, &s);
+      }
       x.config = session::controller_config_from_session(s);
       x.inputs.resize(s.ticks.size());
       for (std::size_t i = 0; i < s.ticks.size(); ++i) x.inputs[i] = session::input_of(s, s.ticks[i]);  // as replay_session does
@@ -63,8 +75,13 @@ const Recorded& recorded() {
       x.error = e.what();
     }
     return x;
-  }();
-  return r;
+}
+
+const Recorded& recorded(int hz = 1000) {
+  static std::map<int, Recorded> cache;
+  auto it = cache.find(hz);
+  if (it == cache.end()) it = cache.emplace(hz, record(hz)).first;
+  return it->second;
 }
 
 double percentile(const std::vector<int32_t>& sorted, double q) {
@@ -82,7 +99,7 @@ void distribution(benchmark::State& state, std::vector<int32_t>& v, const std::s
 }
 
 void BM_SessionTick(benchmark::State& state) {
-  const Recorded& r = recorded();
+  const Recorded& r = recorded(static_cast<int>(state.range(0)));
   if (!r.error.empty()) {
     state.SkipWithError(r.error.c_str());
     return;
@@ -123,7 +140,7 @@ void BM_SessionTick(benchmark::State& state) {
   distribution(state, dmp, "dmp_");
   state.SetItemsProcessed(static_cast<int64_t>(state.iterations()) * static_cast<int64_t>(r.inputs.size()));
 }
-BENCHMARK(BM_SessionTick)->UseManualTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SessionTick)->ArgName("hz")->Arg(1000)->Arg(250)->Arg(500)->Arg(2000)->Arg(4000)->UseManualTime()->Unit(benchmark::kMillisecond);
 
 void BM_DmpPhaseTick(benchmark::State& state) {
   const Recorded& r = recorded();
@@ -154,5 +171,51 @@ void BM_DmpPhaseTick(benchmark::State& state) {
   state.counters["dmp_step_ms"] = static_cast<double>(core::kDmpStepNs) / 1e6;
 }
 BENCHMARK(BM_DmpPhaseTick)->Unit(benchmark::kNanosecond);
+
+}  // namespace
+
+namespace {
+
+// The safe-stop profile (not a timing: the figures are the counters). The set-point filter at the
+// given rate runs toward a far goal until it moves at `speed` (mm/s, the range argument), then
+// brakes: distance and time to rest, and the largest deceleration and jerk on the way, with the
+// default limits (4 m/s^2, 400 m/s^3).
+void BM_SafeStopProfile(benchmark::State& state) {
+  const double speed = static_cast<double>(state.range(0)) / 1000.0;
+  const int hz = static_cast<int>(state.range(1));
+  core::LimitSettings l;
+  double distance = 0, time = 0, decel = 0, jerk = 0;
+  for (auto _ : state) {
+    core::SafetyFilter f;
+    f.configure(l);
+    f.reset(core::Pose{core::Vec3::Zero(), core::tool_down(0.0)});
+    const double dt = 1.0 / hz;
+    // Accelerate by tracking a goal that moves at `speed`, so the filter settles at that speed.
+    core::Pose goal{core::Vec3::Zero(), core::tool_down(0.0)};
+    for (int k = 0; k < 2 * hz; ++k) {
+      goal.position.x() += speed * dt;
+      f.track(goal, dt);
+    }
+    const core::Vec3 from = f.pose().position;
+    core::Vec3 a_prev = f.acceleration();
+    int steps = 0;
+    decel = jerk = 0;
+    while (!f.at_rest() && steps < 100 * hz) {
+      f.brake(dt);
+      decel = std::max(decel, f.acceleration().norm());
+      jerk = std::max(jerk, (f.acceleration() - a_prev).norm() / dt);
+      a_prev = f.acceleration();
+      ++steps;
+    }
+    distance = (f.pose().position - from).norm();
+    time = steps * dt;
+    benchmark::DoNotOptimize(distance);
+  }
+  state.counters["stop_mm"] = distance * 1000;
+  state.counters["stop_ms"] = time * 1000;
+  state.counters["peak_decel_m_s2"] = decel;
+  state.counters["peak_jerk_m_s3"] = jerk;
+}
+BENCHMARK(BM_SafeStopProfile)->ArgNames({"mm_s", "hz"})->Args({100, 1000})->Args({250, 1000})->Args({475, 1000})->Args({475, 250})->Args({475, 4000})->Iterations(1);
 
 }  // namespace

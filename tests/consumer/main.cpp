@@ -1,19 +1,48 @@
-// Rolls out a zero-forcing DMP through the installed surgauto::core and checks it converges.
+// What a controller author does with the installed package: configure a Controller from the
+// installed fixtures (the ontology, the two DMP files and the paper's board, with the paper's ring
+// order) through the installed loader, step it through the recorded paper session, and get the
+// golden outputs byte for byte.
 #include <cstdio>
+#include <exception>
+#include <string>
 
-#include <surgauto/core/dmp_rollout.hpp>
+#include <surgauto/config/controller_files.hpp>
+#include <surgauto/core/controller.hpp>
+#include <surgauto/session/replay.hpp>
+#include <surgauto/session/session.hpp>
 
 int main() {
-  using namespace surgauto::core;
-  DmpModel model;
-  DmpParams p;
-  p.basis_count = 10;
-  if (model.configure(p) != Status::kOk) return 1;
-  DmpRollout rollout;
-  if (rollout.configure(model) != Status::kOk) return 2;
-  rollout.start(Vec3(0, 0, 0), Vec3(0.2, 0.1, 0.0), 1.0);
-  Status s = Status::kOk;
-  while (s == Status::kOk) s = rollout.step();
-  std::printf("consumer: %s after %lld steps\n", status_name(s), static_cast<long long>(rollout.steps()));
-  return s == Status::kConverged ? 0 : 3;
+  using namespace surgauto;
+  const std::string fx = SURGAUTO_FIXTURES;
+  try {
+    config::TaskOptions opt;
+    opt.sequence = {"red", "blue", "green"};
+    const core::ControllerConfig cfg = config::load_controller_config(
+        fx + "/ontology/peg_and_ring.owx", fx + "/dmps/MoveAndGrasp.dmp.json", fx + "/dmps/CarryAndLeave.dmp.json",
+        fx + "/scenarios/paper.yaml", opt);
+    core::Controller controller;
+    if (controller.configure(cfg) != core::Status::kOk) {
+      std::fprintf(stderr, "consumer: configuration rejected: %s: %s\n", controller.config_error().field,
+                   controller.config_error().reason);
+      return 2;
+    }
+    const session::Session s = session::parse_session(session::read_text(fx + "/sessions/paper.session.txt.zst"), "paper");
+    std::vector<std::string> lines;
+    core::ControllerOutput out;
+    for (const auto& t : s.ticks) {
+      controller.step(session::input_of(s, t), out);
+      lines.push_back(session::format_output(out));
+    }
+    const session::OutputDiff d = session::compare_outputs(lines, session::read_text(fx + "/sessions/paper.outputs.txt.zst"));
+    if (d.line != 0) {
+      std::fprintf(stderr, "consumer: the outputs %s\n", d.message.c_str());
+      return 3;
+    }
+    std::printf("consumer: %zu ticks, the golden outputs byte for byte; final status %s\n", lines.size(),
+                core::status_name(out.status));
+    return out.status == core::Status::kTaskDone ? 0 : 4;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "consumer: %s\n", e.what());
+    return 5;
+  }
 }
