@@ -1,5 +1,6 @@
 # surgauto::robot: the Panda from the project's URDF (urdfdom), kinematics, the FCL collision
-# world, collision-free IK by seeded sampling + DLS, and the simulated arm with its gripper.
+# world with its certified swept-segment check, collision-free IK by seeded sampling + DLS, and
+# the simulated arm with its gripper.
 find_package(urdfdom REQUIRED)
 find_package(fcl REQUIRED)
 find_package(tinyxml2 REQUIRED)
@@ -9,6 +10,7 @@ add_library(surgauto_robot
   src/robot_model.cpp
   src/kinematics.cpp
   src/collision_world.cpp
+  src/collision_segment.cpp
   src/ik.cpp
   src/simulated_arm.cpp
 )

@@ -60,7 +60,14 @@ std::vector<RingCapsule> torus_capsules(double major_radius, double minor_radius
 }
 
 CollisionWorld::CollisionWorld(const RobotModel& model, const std::vector<LinkPair>& skip, WorldOptions options)
-    : kin_(model), options_(std::move(options)) {
+    : kin_(model),
+      options_(std::move(options)),
+      flange_from_tcp_(model.flange_from_tcp),
+      finger_max_(model.finger_max) {
+  for (int i = 0; i < kJoints; ++i) {
+    joint_origin_[i] = model.joints[i].origin;
+    joint_axis_[i] = model.joints[i].axis;
+  }
   for (const CollisionShape& s : model.shapes) {
     if (std::find(links_.begin(), links_.end(), s.link) == links_.end()) links_.push_back(s.link);
   }
@@ -121,6 +128,9 @@ void CollisionWorld::set_board(const scene::Board& board) {
     p.geometry = std::make_shared<fcl::Cylinderd>(peg.radius, peg.height);
     p.fixed.translation() = peg.base + Eigen::Vector3d(0, 0, 0.5 * peg.height);
     p.bound = std::hypot(peg.radius, 0.5 * peg.height);
+    p.shape.type = ShapeType::kCylinder;  // its size, for the segment check's bounds
+    p.shape.radius = peg.radius;
+    p.shape.length = peg.height;
     obstacles.push_back(std::move(p));
   }
   bodies_.insert(bodies_.begin() + robot_bodies_, std::make_move_iterator(obstacles.begin()),
@@ -139,6 +149,9 @@ void CollisionWorld::attach_ring(const Eigen::Isometry3d& tcp_from_ring, double 
     b.kind = Kind::kRing;
     b.geometry = std::make_shared<fcl::Capsuled>(c.radius, c.length);
     b.fixed = tcp_from_ring * c.ring_from_capsule;
+    b.shape.type = ShapeType::kCapsule;  // its size, for the segment check's bounds
+    b.shape.radius = c.radius;
+    b.shape.length = c.length;
     b.bound = c.radius + 0.5 * c.length;
     bodies_.push_back(std::move(b));
   }
@@ -180,6 +193,12 @@ void CollisionWorld::rebuild_pairs() {
   }
   poses_.assign(bodies_.size(), Eigen::Isometry3d::Identity());
   order_.assign(pairs_.size(), {0.0, 0});
+  compute_reach();
+  seg_sweep_.assign(pairs_.size(), 0.0);
+  seg_slot_.assign(pairs_.size(), -1);
+  seg_items_.assign((kSegmentMaxDepth + 2) * pairs_.size(), SegmentItem{-1, 0.0, 0.0});
+  seg_stack_.assign(kSegmentMaxDepth + 2, SegmentPiece{0.0, 0.0, 0, 0});
+  seg_ends_.assign(bodies_.size(), {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()});
 }
 
 int CollisionWorld::pair_count() const noexcept { return static_cast<int>(pairs_.size()); }
@@ -210,7 +229,7 @@ double CollisionWorld::lower_bound(const Pair& p) const noexcept {
   return (poses_[p.a].translation() - poses_[p.b].translation()).norm() - a.bound - b.bound;
 }
 
-double CollisionWorld::distance(const Pair& p) const noexcept {
+double CollisionWorld::distance(const Pair& p, bool signed_depth) const noexcept {
   // Unsigned first: capsule-capsule takes FCL's closed form (no allocation); GJK pairs make two
   // small libccd objects. Only an overlapping pair pays for the signed (EPA) penetration depth.
   fcl::DistanceRequestd request;
@@ -221,6 +240,7 @@ double CollisionWorld::distance(const Pair& p) const noexcept {
   const auto* gb = bodies_[p.b].geometry.get();
   fcl::distance(ga, poses_[p.a], gb, poses_[p.b], request, result);
   if (result.min_distance > 0) return result.min_distance;
+  if (!signed_depth) return 0.0;  // overlapping or touching; the depth is not asked for
   request.enable_signed_distance = true;
   result.clear();
   fcl::distance(ga, poses_[p.a], gb, poses_[p.b], request, result);

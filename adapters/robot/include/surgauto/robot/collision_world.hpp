@@ -1,8 +1,11 @@
 #pragma once
 // The FCL collision world of the arm: the arm's capsules and finger boxes (self-collision with
 // a skip list), the table, the pegs, and the ring held by the gripper when there is one.
-// Set-up (constructor, set_board, attach_ring) allocates; check() and is_free() do not allocate
+// Set-up (constructor, set_board, attach_ring) allocates; check(), is_free() and check_segment()
+// (the certified swept-segment check, src/collision_segment.cpp) do not allocate
 // after the first call and never throw.
+#include <array>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -43,6 +46,37 @@ struct CollisionReport {
   int pairs_checked = 0;         ///< narrow-phase (FCL) distance calls made
 };
 
+/// Settings of the certified segment check (CollisionWorld::check_segment).
+struct SegmentOptions {
+  double margin = 0.0;            ///< every checked pair must stay farther apart than this, m
+  double min_step = 1e-4;         ///< no bisection below this largest joint change, rad
+  int max_configurations = 4096;  ///< configurations evaluated at most, both ends included
+};
+
+/// Outcome of check_segment. Fixed codes: >= 0 certified, < 0 not.
+enum class SegmentStatus : int32_t {
+  kFree = 0,           ///< certified: every checked pair stays > margin all along the segment
+  kCollision = -1,     ///< a configuration on the segment (an end or a bisection point) is within margin
+  kUncertified = -2,   ///< no collision found, but min_step or max_configurations was reached first
+  kInvalidInput = -3,  ///< non-finite joints, finger outside [0, finger_max], or bad options
+};
+const char* segment_status_name(SegmentStatus s) noexcept;
+
+struct SegmentReport {
+  SegmentStatus status = SegmentStatus::kInvalidInput;
+  bool free = false;  ///< status == kFree
+  /// Smallest pair distance found, m: the exact minimum over all pairs at each end, and the pairs
+  /// that needed refining at the bisection points. On a collision: the colliding pair's distance
+  /// (<= margin; 0 for an overlap, whose depth is not computed).
+  double min_distance = 0;
+  double at = 0;  ///< where min_distance was found: segment parameter in [0, 1], 0 = q0
+  /// When free: a certified lower bound of every checked pair's distance anywhere along the
+  /// segment (> margin; the true clearance lies between this and min_distance). -inf otherwise.
+  double clearance_bound = 0;
+  int configurations = 0;  ///< configurations placed (forward kinematics and body poses)
+  int pairs_checked = 0;   ///< narrow-phase (FCL) distance calls
+};
+
 class CollisionWorld {
  public:
   CollisionWorld(const RobotModel& model, const std::vector<LinkPair>& skip, WorldOptions options = {});
@@ -69,6 +103,30 @@ class CollisionWorld {
   /// Reference query: FCL distance on every pair, no pruning (for tests and benchmarks).
   CollisionReport check_exhaustive(const Joints& q, double finger) const noexcept;
 
+  /// Certified check of the straight joint-space segment q0 -> q1 at a fixed finger opening
+  /// (conservative advancement): a pair with lower bounds d(a), d(b) of its distance at the ends
+  /// of a piece [a, b] of the segment (enclosing-capsule distances, FCL's where those are too
+  /// close to tell) and d(a) + d(b) - M (b - a) > 2 (margin + 1e-6 m) is free all along the
+  /// piece, M bounding how far the pair's bodies move relative to each other over the whole
+  /// segment (see sweep_bound); pieces where some pair fails are bisected, down to min_step.
+  /// The 1e-6 m covers FCL's GJK distance tolerance. Pairs the world skips stay skipped. The
+  /// answer does not depend on the direction (q1 -> q0 gives the same report, `at` mirrored).
+  /// No allocation of its own (FCL's GJK pairs allocate inside FCL), no throw.
+  SegmentReport check_segment(const Joints& q0, const Joints& q1, double finger,
+                              const SegmentOptions& options = {}) const noexcept;
+  /// Per joint i: an upper bound of the distance from joint i's axis of any point of the
+  /// collision geometry after it (arm shapes, fingers anywhere in [0, finger_max], the held ring),
+  /// whatever the later joints are. Recomputed by attach_ring, detach_ring and set_board.
+  const Joints& joint_reach() const noexcept { return joint_reach_; }
+  /// Bound on the path length of any point of the moving geometry when the joints change by dq
+  /// along a straight segment: sum_i |dq_i| joint_reach()_i, m.
+  double sweep_bound(const Joints& dq) const noexcept;
+  /// Same for one body as seen from moving frame `from_frame` (0 = base; only the joints from
+  /// there to the body's frame count), with that body's own per-joint bounds. 0 for obstacles.
+  double sweep_bound(int body, const Joints& dq, int from_frame = 0) const noexcept;
+  /// One finger's largest opening in the model, m (check_segment accepts [0, finger_max]).
+  double finger_max() const noexcept { return finger_max_; }
+
   int body_count() const noexcept { return static_cast<int>(bodies_.size()); }
   const std::string& body_name(int i) const { return bodies_.at(i).name; }
   /// Number of body pairs a full query considers (self + environment + ring).
@@ -82,7 +140,7 @@ class CollisionWorld {
     Kind kind = Kind::kRobot;
     int link = -1;  // index into link names (robot bodies)
     std::shared_ptr<fcl::CollisionGeometry<double>> geometry;
-    CollisionShape shape;                                         // robot bodies
+    CollisionShape shape;  // robot bodies; type and size only for pegs and ring capsules
     Eigen::Isometry3d fixed = Eigen::Isometry3d::Identity();      // world pose (obstacles) or tcp_from_body (ring)
     double bound = 0;                                             // bounding sphere radius about the origin
   };
@@ -90,10 +148,36 @@ class CollisionWorld {
     int a, b;
   };
   void rebuild_pairs();
+  // Segment check (collision_segment.cpp): per-body, per-joint axis distance bounds, enclosing
+  // capsules and the per-pair sweep weights (set-up); the capsules placed at the current poses,
+  // and a pair's distance lower bound from them (query).
+  void compute_reach();
+  void place_hulls() const noexcept;
+  double hull_bound(const Pair& p) const noexcept;
   // Poses of every body at (q, finger) into poses_; returns false on non-finite input.
   bool place(const Joints& q, double finger) const noexcept;
   double lower_bound(const Pair& p) const noexcept;
-  double distance(const Pair& p) const noexcept;
+  // FCL distance; overlapping pairs give their (EPA) depth as a negative value, or 0 when
+  // !signed_depth.
+  double distance(const Pair& p, bool signed_depth = true) const noexcept;
+
+  // Segment check scratch: one pair still to certify on a piece, with its distances at the ends.
+  struct SegmentItem {
+    int pair;
+    double va, vb;
+  };
+  struct SegmentPiece {
+    double a, b;
+    int depth, count;
+  };
+  // A capsule enclosing a body: segment -half .. +half in the shape frame, radius; boxes keep
+  // their half sides (the table bound uses the corners).
+  struct Hull {
+    Eigen::Vector3d half = Eigen::Vector3d::Zero();
+    double radius = 0;
+    Eigen::Vector3d box_half = Eigen::Vector3d::Zero();
+  };
+  static constexpr int kSegmentMaxDepth = 40;
 
   Kinematics kin_;
   WorldOptions options_;
@@ -105,6 +189,21 @@ class CollisionWorld {
   std::vector<Pair> pairs_;
   mutable std::vector<Eigen::Isometry3d> poses_;
   mutable std::vector<std::pair<double, int>> order_;
+  // Certified segment check (collision_segment.cpp).
+  std::array<Eigen::Isometry3d, kJoints> joint_origin_;  // parent moving frame to joint frame at q = 0
+  std::array<Eigen::Vector3d, kJoints> joint_axis_;      // in the joint frame
+  Eigen::Isometry3d flange_from_tcp_ = Eigen::Isometry3d::Identity();
+  double finger_max_ = 0.04;
+  std::vector<int> body_frame_;                          // moving frame (ring: 7), -1 for obstacles
+  std::vector<std::array<double, kJoints>> body_reach_;  // per body, per joint: axis distance bound
+  std::vector<std::array<double, kJoints>> pair_weight_; // per pair: relative sweep per |dq_j|
+  std::vector<Hull> body_hull_;
+  Joints joint_reach_ = Joints::Zero();
+  mutable std::vector<double> seg_sweep_;       // per pair: relative motion bound over the segment
+  mutable std::vector<int> seg_slot_;           // per pair: index among the first piece's items
+  mutable std::vector<SegmentItem> seg_items_;  // (kSegmentMaxDepth + 2) x pair count
+  mutable std::vector<SegmentPiece> seg_stack_;
+  mutable std::vector<std::array<Eigen::Vector3d, 2>> seg_ends_;  // per body: hull segment ends, base frame
 };
 
 /// Capsules (centre pose with z along the chord, length, radius) enclosing a torus of the given
