@@ -1,13 +1,16 @@
 // Robot adapter benchmarks (figures in docs/robot.md): one collision query (pruned, exhaustive,
 // free-or-not), collision-free IK warm-started along a carry path (the closed loop's case, one
-// target per 10 ms DMP step) and cold from the ready pose for each task pose.
+// target per 10 ms DMP step) and cold from the ready pose for each task pose; the certified segment
+// check against IkSolver's discrete one, and the joint planner around a peg.
 //   build-robot/tests/bench_robot --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <string>
 #include <vector>
 
 #include "surgauto/robot/ik.hpp"
+#include "surgauto/robot/joint_planner.hpp"
 #include "surgauto/scene/board.hpp"
 
 using namespace surgauto;
@@ -160,5 +163,92 @@ void BM_IkWorstCase(benchmark::State& state, bool inside_peg) {
 }
 BENCHMARK_CAPTURE(BM_IkWorstCase, obstructed, true);
 BENCHMARK_CAPTURE(BM_IkWorstCase, unreachable, false);
+
+}  // namespace
+
+namespace {
+
+// The planner's blocked case (tests/unit/test_robot_planner.cpp): the tool 3 cm over the table
+// on the circle about the base through the red peg, 0.3 rad before it, tool x radial; the goal
+// turns joint 1 by 0.6 rad, so the straight joint segment carries the tool through the peg.
+robot::Joints beside_red_peg(double offset, double height) {
+  const Eigen::Vector3d peg = setup().board.pegs[0].base;
+  const double radius = peg.head<2>().norm(), angle = std::atan2(peg.y(), peg.x()) + offset;
+  const robot::IkSolver ik(setup().world);
+  robot::IkRequest req;
+  req.target = down_at(Eigen::Vector3d(radius * std::cos(angle), radius * std::sin(angle), height));
+  req.target.linear() = Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitZ()).toRotationMatrix() * req.target.linear();
+  req.q_current = kReady;
+  return ik.solve(req).q;
+}
+
+struct Move {
+  robot::Joints from, to;
+};
+// 0: high over the board (free); 1: 3 cm over the table, away from the peg (free); 2: through
+// the red peg (blocked).
+Move segment_case(int which) {
+  if (which == 0) {
+    robot::Joints to = kReady;
+    to[0] += 0.8;
+    to[3] += 0.3;
+    return {kReady, to};
+  }
+  const robot::Joints from = beside_red_peg(-0.3, 0.03);
+  robot::Joints to = from;
+  to[0] += which == 1 ? -0.4 : 0.6;
+  return {from, to};
+}
+
+void BM_SegmentCheck(benchmark::State& state, bool certified) {
+  const Move m = segment_case(static_cast<int>(state.range(0)));
+  const robot::CollisionWorld& w = setup().world;
+  const robot::IkSolver ik(w);
+  robot::SegmentReport r;
+  int free = 0;
+  for (auto _ : state) {
+    if (certified) {
+      r = w.check_segment(m.from, m.to, 0.04);
+      free = r.free;
+      benchmark::DoNotOptimize(r.min_distance);
+    } else {
+      free = ik.segment_free(m.from, m.to, 0.04);
+      benchmark::DoNotOptimize(free);
+    }
+  }
+  state.counters["free"] = free;
+  if (certified) {
+    state.counters["configurations"] = r.configurations;
+    state.counters["fcl_calls"] = r.pairs_checked;
+  } else {  // IkSolver checks every 0.02 rad of the largest joint change
+    state.counters["configurations"] = std::ceil((m.to - m.from).cwiseAbs().maxCoeff() / ik.options().segment_resolution);
+  }
+  state.SetLabel(state.range(0) == 0 ? "high_free" : state.range(0) == 1 ? "low_free" : "through_peg");
+}
+BENCHMARK_CAPTURE(BM_SegmentCheck, certified, true)->DenseRange(0, 2);
+BENCHMARK_CAPTURE(BM_SegmentCheck, discrete_0_02rad, false)->DenseRange(0, 2);
+
+// Plan time for the blocked case (RRT-Connect, certified motion checks, shortcutting, the final
+// certification), with no clearance margin and with 5 mm, for a few seeds.
+void BM_PlanAroundPeg(benchmark::State& state, double margin) {
+  const Move m = segment_case(2);
+  robot::PlannerOptions o;
+  o.segment.margin = margin;
+  const robot::JointPlanner planner(setup().world, o);
+  robot::PlanRequest req{m.from, m.to, 0.04, static_cast<uint64_t>(state.range(0))};
+  robot::JointPath p;
+  for (auto _ : state) {
+    p = planner.plan(req);
+    benchmark::DoNotOptimize(p.length);
+  }
+  state.counters["waypoints"] = static_cast<double>(p.waypoints.size());
+  state.counters["iterations"] = p.iterations;
+  state.counters["segment_checks"] = p.segment_checks;
+  state.counters["length_rad"] = p.length;
+  state.counters["min_clearance_mm"] = 1e3 * p.min_clearance;
+  state.SetLabel(robot::plan_status_name(p.status));
+}
+BENCHMARK_CAPTURE(BM_PlanAroundPeg, margin_0, 0.0)->DenseRange(1, 4)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_PlanAroundPeg, margin_5mm, 0.005)->DenseRange(1, 4)->Unit(benchmark::kMillisecond);
 
 }  // namespace
