@@ -37,6 +37,12 @@ if(TARGET surgauto_knowledge AND TARGET surgauto_robot AND TARGET surgauto_camer
 
   # A short Monte Carlo run (randomised layouts, orders and faults); the long one is on demand:
   #   build/harness/surgauto montecarlo --episodes 1000 --seed 1 --out mc.json
+  # surgauto run at other control rates, and a rate it refuses.
+  foreach(hz 500 2000)
+    add_test(NAME cli.run.rate${hz} COMMAND surgauto run --rate ${hz} --quiet --out ${PROJECT_BINARY_DIR}/cli-run-${hz})
+  endforeach()
+  add_test(NAME cli.run.bad_rate COMMAND surgauto run --rate 100 --quiet --out ${PROJECT_BINARY_DIR}/cli-run-bad)
+  set_tests_properties(cli.run.bad_rate PROPERTIES PASS_REGULAR_EXPRESSION "--rate must be 250 .. 4000 Hz")
   add_test(NAME montecarlo.smoke COMMAND surgauto montecarlo --episodes 3 --seed 7 --quiet)
   set_tests_properties(montecarlo.smoke PROPERTIES TIMEOUT 600)
 endif()
