@@ -1,6 +1,9 @@
 // The closed loop: run, replay, montecarlo.
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <csignal>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 
@@ -11,6 +14,7 @@
 #include "scenario.hpp"
 #include "surgauto/session/replay.hpp"
 #include "surgauto/session/session.hpp"
+#include "montecarlo.hpp"
 #include "simulation.hpp"
 #include "surgauto/core/random.hpp"
 #include "surgauto/io/input_error.hpp"
@@ -90,99 +94,51 @@ int cmd_replay(const std::string& session_path, const std::string& check, const 
 
 }  // namespace
 
-Scenario random_scenario(uint64_t seed, int index, double p_drop, double p_move) {
-  core::SplitMix64 g(seed * 0x2545F4914F6CDD1Dull + static_cast<uint64_t>(index) * 7919 + 3);
-  Scenario s = paper_scenario();
-  s.name = "episode-" + std::to_string(index);
-  s.camera_seed = g.next() >> 20;
-  s.ik_seed = g.next() >> 20;
-  // Pegs along the far side, rings in the near half: every ring at least 10 cm from every peg and
-  // 9 cm from every other ring.
-  for (int attempt = 0; attempt < 1000; ++attempt) {
-    bool ok = true;
-    for (auto& p : s.board.pegs) p.base = {g.uniform(0.52, 0.66), g.uniform(-0.24, 0.24), 0.0};
-    for (auto& r : s.board.rings) r.centre = {g.uniform(0.34, 0.48), g.uniform(-0.22, 0.22), r.minor_radius};
-    for (std::size_t i = 0; i < s.board.pegs.size() && ok; ++i)
-      for (std::size_t j = i + 1; j < s.board.pegs.size(); ++j)
-        ok = ok && (s.board.pegs[i].base - s.board.pegs[j].base).head<2>().norm() > 0.10;
-    for (const auto& r : s.board.rings)
-      for (const auto& p : s.board.pegs) ok = ok && (r.centre - p.base).head<2>().norm() > 0.12;
-    for (std::size_t i = 0; i < s.board.rings.size() && ok; ++i)
-      for (std::size_t j = i + 1; j < s.board.rings.size(); ++j)
-        ok = ok && (s.board.rings[i].centre - s.board.rings[j].centre).head<2>().norm() > 0.09;
-    if (ok) break;
-  }
-  // A random order.
-  for (std::size_t i = s.sequence.size(); i > 1; --i) std::swap(s.sequence[i - 1], s.sequence[g.next() % i]);
-  if (g.uniform() < p_drop) {
-    Fault f;
-    f.kind = FaultKind::kDropRing;
-    f.carry_fraction = g.uniform(0.25, 0.6);
-    f.ring = s.sequence[g.next() % s.sequence.size()];
-    s.faults.push_back(f);
-  }
-  if (g.uniform() < p_move) {
-    Fault f;
-    f.kind = FaultKind::kMoveRing;
-    f.approach_fraction = g.uniform(0.2, 0.5);
-    f.ring = s.sequence[g.next() % s.sequence.size()];
-    const double a = g.uniform(0, 6.283185307179586);
-    f.by = Eigen::Vector2d(0.03 * std::cos(a), 0.03 * std::sin(a));
-    s.faults.push_back(f);
-  }
-  return s;
-}
-
 namespace {
 
-int cmd_montecarlo(int episodes, uint64_t seed, double p_drop, double p_move, const std::string& out,
-                   const std::string& fixtures, bool quiet) {
-  if (episodes < 1 || episodes > 100000) throw UsageError("--episodes must be in 1..100000");
-  if (!(p_drop >= 0 && p_drop <= 1) || !(p_move >= 0 && p_move <= 1)) throw UsageError("fault probabilities must be in [0, 1]");
+std::atomic<bool> g_interrupted{false};
+extern "C" void on_interrupt(int) { g_interrupted.store(true); }
+
+void parse_shard(const std::string& text, int& shard, int& shards) {
+  const auto slash = text.find('/');
+  char* end = nullptr;
+  if (slash == std::string::npos) throw UsageError("--shard expects i/n, e.g. 0/4");
+  const long i = std::strtol(text.substr(0, slash).c_str(), &end, 10);
+  if (*end != '\0') throw UsageError("--shard expects i/n, e.g. 0/4");
+  const long n = std::strtol(text.substr(slash + 1).c_str(), &end, 10);
+  if (*end != '\0' || n < 1 || n > 100000 || i < 0 || i >= n) throw UsageError("--shard i/n needs 0 <= i < n");
+  shard = static_cast<int>(i);
+  shards = static_cast<int>(n);
+}
+
+int cmd_montecarlo(MonteCarloOptions o, const std::string& distribution, const std::string& shard, const std::string& fixtures) {
+  if (o.episodes < 1 || o.episodes > 1000000) throw UsageError("--episodes must be in 1..1000000");
+  for (double p : {o.faults.drop, o.faults.move, o.faults.miss, o.faults.frames})
+    if (!(p >= 0 && p <= 1)) throw UsageError("fault probabilities must be in [0, 1]");
+  if (o.jobs < 0 || o.jobs > 1024) throw UsageError("--jobs must be in 0..1024 (0: one per hardware thread)");
+  const auto d = distribution_from_name(distribution);
+  if (!d) throw UsageError("--distribution must be wide or paper");
+  o.distribution = *d;
+  if (!shard.empty()) parse_shard(shard, o.shard, o.shards);
   const LoopSetup setup = load_setup(fixtures_dir(fixtures));
-  int ok = 0, drops = 0, regrasps = 0, collisions = 0;
-  double min_clear = INFINITY, transfer_sum = 0, sim_time = 0, wall = 0;
-  int transfers = 0;
-  nlohmann::json eps = nlohmann::json::array();
-  for (int i = 0; i < episodes; ++i) {
-    const Scenario sc = random_scenario(seed, i, p_drop, p_move);
-    RunOptions opt;
-    RunResult r;
-    try {
-      r = run_scenario(setup, sc, opt);
-    } catch (const std::exception& e) {
-      r.reason = std::string("error: ") + e.what();
-    }
-    ok += r.success ? 1 : 0;
-    drops += r.drops;
-    regrasps += r.regrasps;
-    collisions += r.collisions;
-    min_clear = std::min(min_clear, r.min_clearance);
-    for (double t : r.transfer_times)
-      if (std::isfinite(t)) { transfer_sum += t; ++transfers; }
-    sim_time += r.simulated_s;
-    wall += r.timing.total;
-    eps.push_back({{"episode", i}, {"success", r.success}, {"reason", r.reason}, {"drops", r.drops},
-                   {"faults", r.faults_applied}, {"simulated_s", r.simulated_s}});
-    if (!quiet) {
-      const int width = 40, filled = (i + 1) * width / episodes;
-      std::fprintf(stderr, "\r[%s%s] %d/%d  success %d", std::string(filled, '#').c_str(), std::string(width - filled, '.').c_str(),
-                   i + 1, episodes, ok);
-      std::fflush(stderr);
-    }
-  }
-  if (!quiet) std::fprintf(stderr, "\n");
-  nlohmann::json j = {{"episodes", episodes}, {"seed", seed}, {"p_drop", p_drop}, {"p_move", p_move},
-                      {"successes", ok}, {"success_rate", static_cast<double>(ok) / episodes},
-                      {"drops", drops}, {"regrasps", regrasps}, {"collisions", collisions},
-                      {"mean_transfer_s", transfers ? transfer_sum / transfers : 0.0},
-                      {"min_clearance_m", std::isfinite(min_clear) ? nlohmann::json(min_clear) : nlohmann::json(nullptr)},
-                      {"simulated_s", sim_time}, {"wall_s", wall}, {"episodes_detail", eps}};
-  if (!out.empty()) write_text(out, j.dump(2) + "\n");
-  std::printf("montecarlo: %d/%d episodes succeeded (%.1f %%), %d drops and %d regrasps, mean transfer %.2f s, min clearance "
-              "%.3f m, %d collisions\n",
-              ok, episodes, 100.0 * ok / episodes, drops, regrasps, transfers ? transfer_sum / transfers : 0.0, min_clear, collisions);
-  return ok == episodes ? kExitOk : kExitTaskFailed;
+  g_interrupted.store(false);
+  const auto previous = std::signal(SIGINT, on_interrupt);
+  const MonteCarloReport r = run_montecarlo(setup, o, &g_interrupted);
+  std::signal(SIGINT, previous);
+  const std::string summary = o.out + "/summary.json";
+  std::printf("montecarlo: %d/%d episodes succeeded (%.1f %%)%s -> %s\n", r.successes, r.total,
+              r.total ? 100.0 * r.successes / r.total : 0.0,
+              r.interrupted ? ", interrupted (run the same command with --resume to continue)" : r.complete ? "" : ", incomplete",
+              summary.c_str());
+  if (r.interrupted) return 130;
+  return r.successes == r.total ? kExitOk : kExitTaskFailed;
+}
+
+int cmd_merge(const std::vector<std::string>& dirs, const std::string& out) {
+  const MonteCarloReport r = merge_montecarlo(dirs, out);
+  std::printf("montecarlo-merge: %d episodes from %zu directories, %d succeeded (%.1f %%)%s -> %s/summary.json\n", r.total, dirs.size(),
+              r.successes, r.total ? 100.0 * r.successes / r.total : 0.0, r.complete ? "" : ", some episodes missing", out.c_str());
+  return r.successes == r.total ? kExitOk : kExitTaskFailed;
 }
 
 }  // namespace
@@ -210,22 +166,38 @@ void register_loop_commands(CLI::App& app) {
     c->callback([] { command_exit_code() = run_guarded("replay", [] { return cmd_replay(session, check, out); }); });
   }
   {
-    auto* c = app.add_subcommand("montecarlo", "Randomised layouts, orders and faults; success summary as JSON");
-    static int episodes = 100;
-    static uint64_t seed = 1;
-    static double p_drop = 0.3, p_move = 0.3;
-    static std::string out, fixtures;
-    static bool quiet = false;
-    c->add_option("--episodes", episodes, "episodes (default 100)");
-    c->add_option("--seed", seed, "seed (default 1)");
-    c->add_option("--p-drop", p_drop, "probability of a ring dropped while carried (default 0.3)");
-    c->add_option("--p-move", p_move, "probability of a ring moved during the approach (default 0.3)");
-    c->add_option("--out", out, "summary JSON file");
+    auto* c = app.add_subcommand("montecarlo",
+                                 "Randomised layouts, viewpoints, objects, orders and faults on every core; JSON lines, summary, picture");
+    static MonteCarloOptions o;
+    static std::string distribution = "wide", shard, fixtures;
+    static bool no_failures = false;
+    o.out = "out/montecarlo";
+    c->add_option("--episodes", o.episodes, "episodes (default 1000)");
+    c->add_option("--seed", o.seed, "seed (default 1)");
+    c->add_option("--distribution", distribution, "wide (default) or paper (the earlier, narrower one)");
+    c->add_option("--p-drop", o.faults.drop, "probability of a ring dropped while carried (default 0.3)");
+    c->add_option("--p-move", o.faults.move, "probability of a ring moved during the approach (default 0.3)");
+    c->add_option("--p-miss", o.faults.miss, "probability of a missed grasp (default 0.15)");
+    c->add_option("--p-frames", o.faults.frames, "probability of a window of late or dropped frames (default 0.15)");
+    c->add_option("--shard", shard, "run the slice i/n: the episodes k with k % n == i (default 0/1)");
+    c->add_option("--jobs", o.jobs, "worker threads (default 0: one per hardware thread); results do not depend on it");
+    c->add_option("--out", o.out, "run directory (default out/montecarlo): run.json, episodes.jsonl, summary.json, summary.png, failures/");
+    c->add_flag("--resume", o.resume, "continue the run in --out where it stopped (same parameters)");
+    c->add_flag("--no-failures", no_failures, "do not write the scenario and session of failed episodes");
     c->add_option("--fixtures", fixtures, "fixtures directory");
-    c->add_flag("--quiet", quiet, "no progress bar");
+    c->add_flag("--quiet", o.quiet, "no progress bar");
     c->callback([] {
-      command_exit_code() = run_guarded("montecarlo", [] { return cmd_montecarlo(episodes, seed, p_drop, p_move, out, fixtures, quiet); });
+      o.write_failures = !no_failures;
+      command_exit_code() = run_guarded("montecarlo", [] { return cmd_montecarlo(o, distribution, shard, fixtures); });
     });
+  }
+  {
+    auto* c = app.add_subcommand("montecarlo-merge", "Merge Monte Carlo run directories (shards of one run) into one report");
+    static std::vector<std::string> dirs;
+    static std::string out;
+    c->add_option("dirs", dirs, "run directories (each with run.json and episodes.jsonl)")->required();
+    c->add_option("--out", out, "merged run directory")->required();
+    c->callback([] { command_exit_code() = run_guarded("montecarlo-merge", [] { return cmd_merge(dirs, out); }); });
   }
 }
 

@@ -149,3 +149,53 @@ Scenario load_scenario(const std::string& path) {
 }
 
 }  // namespace surgauto::harness
+
+#include "surgauto/io/number_format.hpp"
+
+namespace surgauto::harness {
+
+std::string format_scenario(const Scenario& s) {
+  auto num = [](double v) { return io::format_double(v); };
+  auto colour = [](int c) { return std::string(scene::colour_name(static_cast<scene::Colour>(c))); };
+  std::string out = "# scenario " + s.name + " (re-run: surgauto run THIS_FILE)\n";
+  out += scene::format_board(s.board);
+  out += "sequence: [";
+  for (std::size_t i = 0; i < s.sequence.size(); ++i) out += (i ? ", " : "") + colour(s.sequence[i]);
+  out += "]\n";
+  out += "rates: {robot_hz: " + std::to_string(s.robot_hz) + ", camera_hz: " + std::to_string(s.camera_hz) + "}\n";
+  out += "seeds: {camera: " + std::to_string(s.camera_seed) + ", ik: " + std::to_string(s.ik_seed) + "}\n";
+  out += "time_limit: " + num(s.time_limit) + "\n";
+  out += "perception: {full_every: " + std::to_string(s.full_perception_every) + "}\n";
+  if (!s.faults.empty()) out += "faults:\n";
+  for (const Fault& f : s.faults) {
+    std::string line;
+    const std::string ring = f.ring >= 0 ? ", ring: " + colour(f.ring) : "";
+    switch (f.kind) {
+      case FaultKind::kDropRing:
+        line = "{type: drop_ring" + ring + (f.at >= 0 ? ", at: " + num(f.at) : ", carry_fraction: " + num(f.carry_fraction)) +
+               ", count: " + std::to_string(f.count) + "}";
+        break;
+      case FaultKind::kMoveRing:
+        line = "{type: move_ring" + ring + (f.at >= 0 ? ", at: " + num(f.at) : ", approach_fraction: " + num(f.approach_fraction)) +
+               ", by: [" + num(f.by.x()) + ", " + num(f.by.y()) + "]}";
+        break;
+      case FaultKind::kDropFrames:
+        line = "{type: drop_frames, from: " + num(f.from) + ", to: " + num(f.to) + "}";
+        break;
+      case FaultKind::kLateFrames:
+        line = "{type: late_frames, from: " + num(f.from) + ", to: " + num(f.to) + ", delay_ms: " + std::to_string(f.delay_ms) + "}";
+        break;
+      case FaultKind::kMissedCycles:
+        line = "{type: missed_cycles, from: " + num(f.from) + ", to: " + num(f.to) + ", every: " + std::to_string(f.every) +
+               ", length: " + std::to_string(f.length) + "}";
+        break;
+      case FaultKind::kMissGrasp:
+        line = "{type: miss_grasp" + ring + ", count: " + std::to_string(f.count) + "}";
+        break;
+    }
+    out += "  - " + line + "\n";
+  }
+  return out;
+}
+
+}  // namespace surgauto::harness

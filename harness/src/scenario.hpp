@@ -50,5 +50,8 @@ struct Scenario {
 Scenario paper_scenario();
 Scenario load_scenario(const std::string& path);
 Scenario parse_scenario(const std::string& yaml_text, const std::string& name);
+/// The scenario as YAML that parse_scenario() reads back to the same scenario (numbers in their
+/// shortest round-trip form): what a failed Monte Carlo episode writes, re-runnable with `surgauto run`.
+std::string format_scenario(const Scenario& scenario);
 
 }  // namespace surgauto::harness

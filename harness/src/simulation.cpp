@@ -152,6 +152,10 @@ RunResult run_scenario(const LoopSetup& setup, const Scenario& sc, const RunOpti
   bool first = true;
 
   for (int64_t t = 0; t <= limit; t += period, ++cycle) {
+    if (opt.cancel && (cycle & 255) == 0 && opt.cancel->load(std::memory_order_relaxed)) {
+      res.reason = "cancelled";
+      break;
+    }
     // --- camera: frames at camera_hz, rendered from the world as it is now -------------------------
     while (frame_time(frame_k) <= t) {
       bool dropped = false;

@@ -4,6 +4,7 @@
 // scenario's control rate; the faults the scenario asks for; the metrics of the run (transfer
 // times, recoveries, clearance, collisions: the simulator's own verdict, not the core's).
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -75,6 +76,8 @@ struct RunResult {
 
 struct RunOptions {
   bool quiet = true;            ///< no progress line
+  /// When it becomes true the run stops at once (reason "cancelled"); null: never.
+  const std::atomic<bool>* cancel = nullptr;
   bool pictures = false;        ///< keep the first frame for the camera picture
   std::string picture_dir;      ///< write the camera picture of the first full frame here
 };
@@ -84,9 +87,6 @@ struct RunOptions {
 RunResult run_scenario(const LoopSetup& setup, const Scenario& scenario, const RunOptions& options,
                        session::Session* session = nullptr, std::vector<std::string>* outputs = nullptr);
 
-/// A randomised episode (layout, order, faults) for the Monte Carlo; the same (seed, index), the
-/// same scenario.
-Scenario random_scenario(uint64_t seed, int index, double p_drop, double p_move);
 
 }  // namespace surgauto::harness
 

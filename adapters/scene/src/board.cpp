@@ -73,7 +73,7 @@ Board paper_board() {
   pg.colour = Colour::kGreen;
   pg.base = {0.60, -0.12, 0.0};
   b.pegs = {pr, pb, pg};
-  b.camera.base_from_camera = look_at({0.95, 0.0, 0.55}, {0.5, 0.0, 0.0});
+  b.camera.look({0.95, 0.0, 0.55}, {0.5, 0.0, 0.0});
   return b;
 }
 
@@ -153,12 +153,12 @@ Board parse_node(const YAML::Node& root, const Ctx& ctx) {
       const auto eye = ctx.vec(cam["eye"], "camera.eye", false, 0);
       const auto target = ctx.vec(cam["target"], "camera.target", false, 0);
       if ((target - eye).norm() < 1e-6) ctx.fail(cam, "camera: eye and target coincide");
-      c.base_from_camera = look_at(eye, target);
+      c.look(eye, target);
     } else {
-      c.base_from_camera = paper_board().camera.base_from_camera;
+      c.look(paper_board().camera.eye, paper_board().camera.target);
     }
   } else {
-    b.camera.base_from_camera = paper_board().camera.base_from_camera;
+    b.camera.look(paper_board().camera.eye, paper_board().camera.target);
   }
   return b;
 }
@@ -205,6 +205,48 @@ bool ring_threaded_on(const Ring& r, const Peg& p) noexcept {
 bool ring_on_its_peg(const Ring& ring, const Board& board) noexcept {
   const Peg* p = peg_of_colour(board, ring.colour);
   return p != nullptr && ring_threaded_on(ring, *p);
+}
+
+}  // namespace surgauto::scene
+
+#include "surgauto/io/number_format.hpp"
+
+namespace surgauto::scene {
+
+void CameraModel::look(const Eigen::Vector3d& from, const Eigen::Vector3d& at) {
+  eye = from;
+  target = at;
+  base_from_camera = look_at(from, at);
+}
+
+namespace {
+
+std::string num(double v) { return io::format_double(v); }
+std::string vec(const Eigen::Vector3d& v, int n = 3) {
+  std::string s = "[" + num(v.x()) + ", " + num(v.y());
+  if (n == 3) s += ", " + num(v.z());
+  return s + "]";
+}
+
+}  // namespace
+
+std::string format_board(const Board& b) {
+  std::string out = "board:\n";
+  out += "  table_height: " + num(b.table_height) + "\n";
+  out += "  workspace: {min: " + vec(b.workspace_min) + ", max: " + vec(b.workspace_max) + "}\n";
+  out += "  pegs:\n";
+  for (const auto& p : b.pegs)
+    out += std::string("    - {colour: ") + colour_name(p.colour) + ", base: " + vec(p.base, p.base.z() == b.table_height ? 2 : 3) +
+           ", radius: " + num(p.radius) + ", height: " + num(p.height) + "}\n";
+  out += "  rings:\n";
+  for (const auto& r : b.rings)
+    out += std::string("    - {colour: ") + colour_name(r.colour) + ", centre: " + vec(r.centre) + ", axis: " + vec(r.axis) +
+           ", major_radius: " + num(r.major_radius) + ", minor_radius: " + num(r.minor_radius) + "}\n";
+  const CameraModel& c = b.camera;
+  out += "  camera: {width: " + std::to_string(c.width) + ", height: " + std::to_string(c.height) + ", fx: " + num(c.fx) +
+         ", fy: " + num(c.fy) + ", cx: " + num(c.cx) + ", cy: " + num(c.cy) + ", eye: " + vec(c.eye) + ", target: " + vec(c.target) +
+         "}\n";
+  return out;
 }
 
 }  // namespace surgauto::scene

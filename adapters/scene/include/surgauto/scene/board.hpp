@@ -41,6 +41,10 @@ struct CameraModel {
   double fx = 615.0, fy = 615.0, cx = 320.0, cy = 240.0;
   /// Pose of the camera in the base frame; the camera looks along its +z, image x right, y down.
   Eigen::Isometry3d base_from_camera = Eigen::Isometry3d::Identity();
+  /// The eye point and target it was made from (look_at), kept so that a board can be written back.
+  Eigen::Vector3d eye{0.95, 0.0, 0.55}, target{0.5, 0.0, 0.0};
+  /// Points the camera from `eye` at `target` (base_from_camera = look_at(eye, target)).
+  void look(const Eigen::Vector3d& from, const Eigen::Vector3d& at);
 };
 
 struct Board {
@@ -68,6 +72,9 @@ Board load_board(const std::string& path);
 
 /// Parses a board from YAML text (`name` is used in error messages).
 Board parse_board(const std::string& yaml_text, const std::string& name);
+/// The board as YAML under a `board:` key, numbers in their shortest round-trip form: parse_board()
+/// of the text gives the same board (the camera by its eye and target).
+std::string format_board(const Board& board);
 
 /// The peg of a colour on the board, or null.
 const Peg* peg_of_colour(const Board& board, Colour colour) noexcept;

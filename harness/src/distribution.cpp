@@ -1,0 +1,176 @@
+// The Monte Carlo's distributions of episodes (distribution.hpp).
+#include "distribution.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "surgauto/core/random.hpp"
+
+namespace surgauto::harness {
+namespace {
+
+constexpr double kPi = 3.141592653589793;
+
+double planar(const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return (a - b).head<2>().norm(); }
+
+// The earlier distribution, unchanged (`--distribution paper`).
+Scenario paper_distribution(uint64_t seed, int index, const FaultRates& rates) {
+  core::SplitMix64 g(seed * 0x2545F4914F6CDD1Dull + static_cast<uint64_t>(index) * 7919 + 3);
+  Scenario s = paper_scenario();
+  s.name = "episode-" + std::to_string(index);
+  s.camera_seed = g.next() >> 20;
+  s.ik_seed = g.next() >> 20;
+  // Pegs along the far side, rings in the near half: every ring at least 10 cm from every peg and
+  // 9 cm from every other ring.
+  for (int attempt = 0; attempt < 1000; ++attempt) {
+    bool ok = true;
+    for (auto& p : s.board.pegs) p.base = {g.uniform(0.52, 0.66), g.uniform(-0.24, 0.24), 0.0};
+    for (auto& r : s.board.rings) r.centre = {g.uniform(0.34, 0.48), g.uniform(-0.22, 0.22), r.minor_radius};
+    for (std::size_t i = 0; i < s.board.pegs.size() && ok; ++i)
+      for (std::size_t j = i + 1; j < s.board.pegs.size(); ++j) ok = ok && planar(s.board.pegs[i].base, s.board.pegs[j].base) > 0.10;
+    for (const auto& r : s.board.rings)
+      for (const auto& p : s.board.pegs) ok = ok && planar(r.centre, p.base) > 0.12;
+    for (std::size_t i = 0; i < s.board.rings.size() && ok; ++i)
+      for (std::size_t j = i + 1; j < s.board.rings.size(); ++j) ok = ok && planar(s.board.rings[i].centre, s.board.rings[j].centre) > 0.09;
+    if (ok) break;
+  }
+  for (std::size_t i = s.sequence.size(); i > 1; --i) std::swap(s.sequence[i - 1], s.sequence[g.next() % i]);
+  if (g.uniform() < rates.drop) {
+    Fault f;
+    f.kind = FaultKind::kDropRing;
+    f.carry_fraction = g.uniform(0.25, 0.6);
+    f.ring = s.sequence[g.next() % s.sequence.size()];
+    s.faults.push_back(f);
+  }
+  if (g.uniform() < rates.move) {
+    Fault f;
+    f.kind = FaultKind::kMoveRing;
+    f.approach_fraction = g.uniform(0.2, 0.5);
+    f.ring = s.sequence[g.next() % s.sequence.size()];
+    const double a = g.uniform(0, 2 * kPi);
+    f.by = Eigen::Vector2d(0.03 * std::cos(a), 0.03 * std::sin(a));
+    s.faults.push_back(f);
+  }
+  return s;
+}
+
+bool inside(const PlacementRegion& r, const Eigen::Vector3d& p) {
+  const double rho = std::hypot(p.x(), p.y());
+  return p.x() >= r.x_min && p.x() <= r.x_max && p.y() >= r.y_min && p.y() <= r.y_max && rho >= r.r_min && rho <= r.r_max;
+}
+
+bool separated(const scene::Board& b) {
+  for (std::size_t i = 0; i < b.pegs.size(); ++i)
+    for (std::size_t j = i + 1; j < b.pegs.size(); ++j)
+      if (planar(b.pegs[i].base, b.pegs[j].base) < 0.08) return false;
+  for (const auto& r : b.rings)
+    for (const auto& p : b.pegs)
+      if (planar(r.centre, p.base) < 0.08) return false;
+  for (std::size_t i = 0; i < b.rings.size(); ++i)
+    for (std::size_t j = i + 1; j < b.rings.size(); ++j)
+      if (planar(b.rings[i].centre, b.rings[j].centre) < 0.07) return false;
+  return true;
+}
+
+Scenario wide_distribution(uint64_t seed, int index, const FaultRates& rates) {
+  core::SplitMix64 g(seed * 0x9E3779B97F4A7C15ull + static_cast<uint64_t>(index) * 0xD1B54A32D192ED03ull + 11);
+  Scenario s = paper_scenario();
+  s.name = "episode-" + std::to_string(index);
+  s.camera_seed = g.next() >> 20;
+  s.ik_seed = g.next() >> 20;
+  s.time_limit = 120.0;
+  const PlacementRegion region;
+  // Object models: ring major radius 3 cm +-15 %, tube 6 mm +-20 %, peg height 6 .. 10 cm.
+  for (auto& r : s.board.rings) {
+    r.major_radius = 0.03 * g.uniform(0.85, 1.15);
+    r.minor_radius = 0.006 * g.uniform(0.8, 1.2);
+    r.axis = Eigen::Vector3d::UnitZ();
+  }
+  for (auto& p : s.board.pegs) p.height = g.uniform(0.06, 0.10);
+  // Layout: uniform over the region, by rejection until the separations hold.
+  auto draw = [&](double z) {
+    for (;;) {
+      const Eigen::Vector3d p(g.uniform(region.x_min, region.x_max), g.uniform(region.y_min, region.y_max), z);
+      if (inside(region, p)) return p;
+    }
+  };
+  for (int attempt = 0; attempt < 100000; ++attempt) {
+    for (auto& p : s.board.pegs) p.base = draw(s.board.table_height);
+    for (auto& r : s.board.rings) r.centre = draw(s.board.table_height + r.minor_radius);
+    if (separated(s.board)) break;
+  }
+  // The camera: a sector of the hemisphere over the board centre.
+  const Eigen::Vector3d centre(0.5, 0.0, s.board.table_height);
+  const double az = g.uniform(-120.0, 120.0) * kPi / 180.0, el = g.uniform(25.0, 88.0) * kPi / 180.0;
+  const double dist = g.uniform(0.5, 1.0);
+  s.board.camera.look(centre + dist * Eigen::Vector3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el)), centre);
+  // A random order.
+  for (std::size_t i = s.sequence.size(); i > 1; --i) std::swap(s.sequence[i - 1], s.sequence[g.next() % i]);
+  // Faults, each drawn on its own.
+  const int n = static_cast<int>(s.sequence.size());
+  if (g.uniform() < rates.drop) {
+    Fault f;
+    f.kind = FaultKind::kDropRing;
+    f.carry_fraction = g.uniform(0.2, 0.7);
+    f.ring = s.sequence[g.next() % static_cast<uint64_t>(n)];
+    s.faults.push_back(f);
+  }
+  if (g.uniform() < rates.move) {
+    // Moved 2 .. 4 cm in a direction that keeps the board's separations and the region.
+    Fault f;
+    f.kind = FaultKind::kMoveRing;
+    f.approach_fraction = g.uniform(0.2, 0.5);
+    f.ring = s.sequence[g.next() % static_cast<uint64_t>(n)];
+    for (int attempt = 0; attempt < 64; ++attempt) {
+      const double a = g.uniform(0, 2 * kPi), d = g.uniform(0.02, 0.04);
+      scene::Board moved = s.board;
+      for (auto& r : moved.rings)
+        if (static_cast<int>(r.colour) == f.ring) r.centre += Eigen::Vector3d(d * std::cos(a), d * std::sin(a), 0.0);
+      bool ok = separated(moved);
+      for (const auto& r : moved.rings) ok = ok && inside(region, r.centre);
+      if (ok) {
+        f.by = Eigen::Vector2d(d * std::cos(a), d * std::sin(a));
+        s.faults.push_back(f);
+        break;
+      }
+    }
+  }
+  if (g.uniform() < rates.miss) {
+    Fault f;
+    f.kind = FaultKind::kMissGrasp;
+    f.ring = s.sequence[g.next() % static_cast<uint64_t>(n)];
+    s.faults.push_back(f);
+  }
+  if (g.uniform() < rates.frames) {
+    Fault f;
+    const bool late = g.uniform() < 0.5;
+    f.kind = late ? FaultKind::kLateFrames : FaultKind::kDropFrames;
+    f.from = g.uniform(1.0, 15.0);
+    f.to = f.from + (late ? g.uniform(0.5, 2.0) : g.uniform(0.2, 0.8));
+    if (late) f.delay_ms = static_cast<int>(g.uniform(40.0, 150.0));
+    s.faults.push_back(f);
+  }
+  return s;
+}
+
+}  // namespace
+
+const char* distribution_name(Distribution d) noexcept {
+  switch (d) {
+    case Distribution::kWide: return "wide";
+    case Distribution::kPaper: return "paper";
+  }
+  return "?";
+}
+
+std::optional<Distribution> distribution_from_name(const std::string& name) {
+  if (name == "wide") return Distribution::kWide;
+  if (name == "paper") return Distribution::kPaper;
+  return std::nullopt;
+}
+
+Scenario random_scenario(Distribution d, uint64_t seed, int index, const FaultRates& rates) {
+  return d == Distribution::kPaper ? paper_distribution(seed, index, rates) : wide_distribution(seed, index, rates);
+}
+
+}  // namespace surgauto::harness

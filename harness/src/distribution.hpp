@@ -1,0 +1,44 @@
+#pragma once
+// The randomised episodes of the Monte Carlo: a scenario drawn from a named distribution by
+// (seed, index) alone, so that episode k is the same whichever worker, shard or machine runs it.
+//
+//   wide  (the default): pegs and rings anywhere on the reachable board (rings beyond, beside or
+//         between the pegs), ring-peg >= 8 cm, ring-ring >= 7 cm, peg-peg >= 8 cm apart; the
+//         camera anywhere on a sector of the hemisphere over the board (front, left, right,
+//         above: azimuth -120 .. 120 deg from the far side, elevation 25 .. 88 deg, 0.5 .. 1.0 m
+//         from the board centre, looking at it); ring major radius 3 cm +-15 %, tube 6 mm +-20 %,
+//         peg height 6 .. 10 cm; a random order; faults alone and combined: a drop while
+//         carrying, a ring moved during the approach, a missed grasp, late or dropped frames.
+//   paper: the earlier distribution (pegs along the far side, rings in the near half, the
+//         paper's camera, drops and moves only).
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "scenario.hpp"
+
+namespace surgauto::harness {
+
+enum class Distribution { kWide, kPaper };
+const char* distribution_name(Distribution d) noexcept;
+std::optional<Distribution> distribution_from_name(const std::string& name);
+
+/// Probabilities of the faults of an episode (each drawn on its own, so they combine).
+struct FaultRates {
+  double drop = 0.3;    ///< the carried ring falls
+  double move = 0.3;    ///< a ring is moved while the arm approaches it
+  double miss = 0.15;   ///< the ring slides away as the fingers close
+  double frames = 0.15; ///< a window of late or dropped camera frames
+};
+
+/// Where the wide distribution puts pegs and ring centres (the board's reachable part), base frame.
+struct PlacementRegion {
+  double x_min = 0.30, x_max = 0.70, y_min = -0.30, y_max = 0.30;
+  double r_min = 0.30, r_max = 0.72;  ///< distance from the robot's base axis
+};
+
+/// Episode `index` of the distribution for `seed`: the same (distribution, seed, index, rates),
+/// the same scenario, bit for bit.
+Scenario random_scenario(Distribution d, uint64_t seed, int index, const FaultRates& rates);
+
+}  // namespace surgauto::harness
