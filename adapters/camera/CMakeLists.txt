@@ -20,6 +20,7 @@ add_library(surgauto_camera
   src/percept_json.cpp
   src/camera_stage.cpp
   src/simulated_camera.cpp
+  src/grasp_candidates.cpp
 )
 add_library(surgauto::camera ALIAS surgauto_camera)
 set_target_properties(surgauto_camera PROPERTIES EXPORT_NAME camera OUTPUT_NAME surgauto_camera)

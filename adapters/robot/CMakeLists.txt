@@ -20,6 +20,7 @@ add_library(surgauto_robot
   src/joint_planner.cpp
   src/simulated_arm.cpp
   src/sim_plant.cpp
+  src/grasp_checker.cpp
 )
 add_library(surgauto::robot ALIAS surgauto_robot)
 set_target_properties(surgauto_robot PROPERTIES EXPORT_NAME robot OUTPUT_NAME surgauto_robot)

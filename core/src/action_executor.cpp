@@ -15,6 +15,11 @@ constexpr double kHeadingHysteresis = 0.35;
 /// m/s^2, so that the filtered set-point does not overshoot it (it would, by v / (e sqrt(Kv Kp)),
 /// after an abrupt stop: half a millimetre at 5 cm/s, which is a lot 3 mm above the table).
 constexpr double kStraightDeceleration = 0.5;
+/// Two fresh percepts of the ring over its peg agree when their errors are this close, m; a
+/// correction needs two that agree, and after kSettleSamples percepts without agreement the ring
+/// is released as it is.
+constexpr double kSettleAgreement = 0.003;
+constexpr int kSettleSamples = 3;
 
 bool inside(const Vec3& x, const Vec3& lo, const Vec3& hi) noexcept {
   return (x.array() >= lo.array()).all() && (x.array() <= hi.array()).all();
@@ -25,6 +30,7 @@ double wrap(double a) noexcept {  // to (-pi, pi]
   return a <= -kPi ? a + 2.0 * kPi : a;
 }
 
+double planar_angle(const Vec3& v) noexcept { return std::atan2(v.y(), v.x()); }
 }  // namespace
 
 const char* phase_name(MotionPhase p) noexcept {
@@ -57,6 +63,9 @@ void ActionExecutor::reset(const Pose& start) noexcept {
   grasp_offset_ = release_ = Vec3::Zero();
   settle_start_ns_ = 0;
   corrections_ = 0;
+  samples_ = 0;
+  sample_time_ = -1;
+  sample_error_ = Vec3::Zero();
   clamped_mask_ = 0;
 }
 
@@ -68,9 +77,53 @@ double ActionExecutor::choose_heading(double axis_heading, const Vec3& target) c
   return std::abs(wrap(near - ref)) <= 0.5 * kPi + kHeadingHysteresis ? near : far;
 }
 
+
+
+const GraspCandidate* ActionExecutor::matched_candidate(const WorldModel& w, int ring) const noexcept {
+  if (!use_candidate_) return nullptr;
+  const GraspCandidate* best = nullptr;
+  double best_d = 1e9;
+  for (int k = 0; k < w.candidate_count(ring); ++k) {
+    const GraspCandidate& c = w.candidate(ring, k);
+    const double d = std::abs(wrap(planar_angle(c.point - w.ring_centre(ring)) - candidate_angle_));
+    if (d < best_d) {
+      best_d = d;
+      best = &c;
+    }
+  }
+  return best;
+}
+
+Vec3 ActionExecutor::grasp_point(const WorldModel& w, int ring) const noexcept {
+  const GraspCandidate* c = matched_candidate(w, ring);
+  return c ? c->point : w.ring_grasp(ring);
+}
+
+bool ActionExecutor::select_candidate(const WorldModel& w, int ring, int32_t failures) noexcept {
+  use_candidate_ = false;
+  const int n = w.candidate_count(ring);
+  if (n <= 0) return true;  // no candidates offered: the percept's grasp point
+  // Usable: not found unreachable by a robot-side check. The (failures)-th usable, in order.
+  int usable = 0;
+  for (int k = 0; k < n; ++k) usable += (w.candidate(ring, k).checked && !w.candidate(ring, k).reachable) ? 0 : 1;
+  if (usable == 0) return false;
+  int want = failures % usable;
+  for (int k = 0; k < n; ++k) {
+    const GraspCandidate& c = w.candidate(ring, k);
+    if (c.checked && !c.reachable) continue;
+    if (want-- == 0) {
+      use_candidate_ = true;
+      candidate_angle_ = planar_angle(c.point - w.ring_centre(ring));
+      return true;
+    }
+  }
+  return false;
+}
+
+
 Vec3 ActionExecutor::grasp_goal(const WorldModel& w, int ring) const noexcept {
   const ControllerSettings& s = config_->settings;
-  Vec3 g = w.ring_grasp(ring);
+  Vec3 g = grasp_point(w, ring);
   g.z() = std::fmax(g.z(), s.limits.table_height + s.motion.min_grasp_height);
   return g;
 }
@@ -87,9 +140,16 @@ Vec3 ActionExecutor::release_goal(const WorldModel& w, int ring) const noexcept 
 
 void ActionExecutor::aim_at_ring(const WorldModel& w, int ring) noexcept {
   // The fingers close across the tube: the closing axis along the ring's radius at the grasp point.
-  const Vec3 r = w.ring_grasp(ring) - w.ring_centre(ring);
-  if (std::hypot(r.x(), r.y()) < 1e-6) return;
-  heading_ = choose_heading(std::atan2(-r.x(), r.y()), w.ring_grasp(ring));
+  // A candidate the robot-side check passed comes with the heading it passed with.
+  const GraspCandidate* c = matched_candidate(w, ring);
+  if (c && c->checked && c->reachable) {
+    heading_ = c->heading;
+  } else {
+    const Vec3 point = grasp_point(w, ring);
+    const Vec3 r = point - w.ring_centre(ring);
+    if (std::hypot(r.x(), r.y()) < 1e-6) return;
+    heading_ = choose_heading(std::atan2(-r.x(), r.y()), point);
+  }
   desired_.orientation = tool_down(heading_);
 }
 
@@ -116,7 +176,8 @@ Status ActionExecutor::start_dmp(DmpRollout* rollout, const Vec3& goal, double t
   return Status::kOk;
 }
 
-Status ActionExecutor::enter(TaskAction action, int8_t ring, const WorldModel& w, const ObstacleField* field) noexcept {
+Status ActionExecutor::enter(TaskAction action, int8_t ring, const WorldModel& w, const ObstacleField* field,
+                             int32_t grasp_failures) noexcept {
   const ControllerSettings& s = config_->settings;
   action_ = action;
   ring_ = ring;
@@ -129,10 +190,11 @@ Status ActionExecutor::enter(TaskAction action, int8_t ring, const WorldModel& w
     case TaskAction::kMoveAndGrasp: {
       gripper_ = GripperAction::kOpen;
       if (ring < 0 || !w.ring_seen(ring)) return Status::kNoAction;
+      if (!select_candidate(w, ring, grasp_failures)) return Status::kRingOutOfReach;
       const Vec3 g = grasp_goal(w, ring);
       if (!inside(g, s.limits.workspace_min, s.limits.workspace_max)) return Status::kOutOfWorkspace;
       aim_at_ring(w, ring);
-      grasp_offset_ = w.ring_grasp(ring) - w.ring_centre(ring);
+      grasp_offset_ = grasp_point(w, ring) - w.ring_centre(ring);
       const double tau = s.motion.grasp_tau > 0 ? s.motion.grasp_tau : config_->grasp_dmp.mean_duration;
       return start_dmp(&grasp_, g + Vec3(0, 0, s.motion.pregrasp_height), tau, field);
     }
@@ -164,7 +226,7 @@ Status ActionExecutor::follow_target(const WorldModel& w) noexcept {
   const ControllerSettings& s = config_->settings;
   if (action_ != TaskAction::kMoveAndGrasp || ring_ < 0) return Status::kOk;
   if (phase_ != MotionPhase::kDmp && phase_ != MotionPhase::kApproach) return Status::kOk;
-  if ((desired_.position - w.ring_grasp(ring_)).norm() < s.perception.freeze_distance) return Status::kOk;
+  if ((desired_.position - grasp_point(w, ring_)).norm() < s.perception.freeze_distance) return Status::kOk;
   const Vec3 grasp = grasp_goal(w, ring_);
   const Vec3 g = grasp + Vec3(0, 0, s.motion.pregrasp_height);
   const double jump = (g - goal_).norm();
@@ -172,7 +234,7 @@ Status ActionExecutor::follow_target(const WorldModel& w) noexcept {
   if (!inside(grasp, s.limits.workspace_min, s.limits.workspace_max)) return Status::kOutOfWorkspace;
   goal_ = g;
   aim_at_ring(w, ring_);
-  grasp_offset_ = w.ring_grasp(ring_) - w.ring_centre(ring_);
+  grasp_offset_ = grasp_point(w, ring_) - w.ring_centre(ring_);
   if (phase_ == MotionPhase::kDmp) {
     active_->set_goal(g);
     dmp_done_ = active_->converged();
@@ -245,6 +307,8 @@ void ActionExecutor::arrive(int64_t now_ns, const WorldModel& w) noexcept {
       } else if (action_ == TaskAction::kCarryAndLeave) {
         phase_ = MotionPhase::kSettle;
         settle_start_ns_ = now_ns;
+        samples_ = 0;
+        sample_time_ = -1;
       } else {
         phase_ = MotionPhase::kHold;
       }
@@ -272,21 +336,35 @@ Status ActionExecutor::advance(int64_t dt_ns, int64_t now_ns, const Pose& setpoi
       if (straight(seconds(left)) && aimed(setpoint) && arrived(measured)) arrive(now_ns, w);
       break;
     case MotionPhase::kSettle: {
-      // Release only when a percept taken after the arm settled shows the ring centred over its
-      // peg; otherwise move by the error seen (at most max_corrections times).
+      // Release when a percept taken after the arm settled shows the ring centred over its peg.
+      // Otherwise move by the error seen (at most max_corrections times, at most max_correction):
+      // but only when two fresh percepts agree on it (a held ring is half hidden by the fingers: one
+      // fit may be off), else release as it is after kSettleSamples percepts or the timeout.
       const PlacementSettings& p = config_->settings.placement;
-      const bool fresh = ring_ >= 0 && w.ring_time(ring_) >= settle_start_ns_ + p.settle_ns;
-      if (fresh) {
+      const int64_t seen = ring_ >= 0 ? w.ring_time(ring_) : -1;
+      bool release = now_ns - settle_start_ns_ > p.settle_timeout_ns;
+      if (seen >= settle_start_ns_ + p.settle_ns && seen != sample_time_) {
+        sample_time_ = seen;
         const Vec3 e = w.ring_peg_offset(ring_);
-        const double err = e.norm();
-        if (err > p.settle_tolerance && corrections_ < p.max_corrections && err < p.max_correction) {
-          goal_ -= e;
-          ++corrections_;
-          phase_ = MotionPhase::kCorrect;
-          break;
+        ++samples_;
+        if (e.norm() <= p.settle_tolerance || corrections_ >= p.max_corrections) {
+          release = true;
+        } else if (samples_ > 1 && (e - sample_error_).norm() <= kSettleAgreement) {
+          const Vec3 mean = 0.5 * (e + sample_error_);
+          if (mean.norm() < p.max_correction) {
+            goal_ -= mean;
+            ++corrections_;
+            samples_ = 0;
+            phase_ = MotionPhase::kCorrect;
+            break;
+          }
+          release = true;  // an error no slip in the fingers makes: perception, not placement
+        } else {
+          sample_error_ = e;
+          release = release || samples_ >= kSettleSamples;
         }
       }
-      if (fresh || now_ns - settle_start_ns_ > p.settle_timeout_ns) {
+      if (release) {
         gripper_ = GripperAction::kOpen;
         phase_ = MotionPhase::kOpen;
       }

@@ -24,6 +24,8 @@ void Controller::reset() noexcept {
   unseen_since_ = -1;
   last_width_ = 0.0;
   have_width_ = false;
+  grasp_attempts_.fill(0);
+  grasp_failures_.fill(0);
 }
 
 Status Controller::validate(const ControllerInput& in) const noexcept {
@@ -39,9 +41,35 @@ Status Controller::validate(const ControllerInput& in) const noexcept {
   return Status::kOk;
 }
 
+void Controller::aim_tool_points() noexcept {
+  // The potentials act on the tool centre point and on the hand's two ends, placed by the
+  // orientation the tool is turning to (the hand is the part of the tool that reaches the pegs).
+  const ObstacleSettings& o = config_.settings.obstacles;
+  if (!(o.hand_radius > 0)) {
+    field_.set_control_points(nullptr, 0);
+    return;
+  }
+  const Mat3 r = exec_.desired().orientation.toRotationMatrix();
+  std::array<ControlPoint, 3> p{};
+  p[1].offset = r * Vec3(0.0, o.hand_half_span, -o.hand_height);
+  p[2].offset = r * Vec3(0.0, -o.hand_half_span, -o.hand_height);
+  p[1].radius = p[2].radius = o.hand_clearance;
+  p[1].lift = p[2].lift = o.hand_radius;
+  p[1].gain = p[2].gain = o.hand_gain;
+  field_.set_control_points(p.data(), 3);
+}
+
 Status Controller::enter(TaskAction action, int8_t ring) noexcept {
+  // The attempts per ring: every MoveAndGrasp start counts (the rules bound them); a Drop right
+  // after MoveAndGrasp is a grasp that closed on nothing: the next grasp takes the next candidate.
+  if (action == TaskAction::kDrop && exec_.action() == TaskAction::kMoveAndGrasp && exec_.target_ring() >= 0)
+    ++grasp_failures_[static_cast<std::size_t>(exec_.target_ring())];
+  if (action == TaskAction::kMoveAndGrasp && ring >= 0) ++grasp_attempts_[static_cast<std::size_t>(ring)];
   if (world_.pegs_calibrated()) field_.set_action(static_cast<int>(action));
-  return exec_.enter(action, ring, world_, world_.pegs_calibrated() ? &field_ : nullptr);
+  const Status s = exec_.enter(action, ring, world_, world_.pegs_calibrated() ? &field_ : nullptr,
+                               ring >= 0 ? grasp_failures_[static_cast<std::size_t>(ring)] : 0);
+  aim_tool_points();
+  return s;
 }
 
 Status Controller::decide(const ControllerInput& in, ControllerOutput& out) noexcept {
@@ -91,6 +119,7 @@ Status Controller::decide(const ControllerInput& in, ControllerOutput& out) noex
 Status Controller::execute(const ControllerInput& in) noexcept {
   const Status s = exec_.follow_target(world_);
   if (s != Status::kOk) return s;
+  aim_tool_points();
   return exec_.advance(started_ ? in.period_ns : 0, now_, filter_.pose(), in.robot.tcp_position, world_,
                        world_.pegs_calibrated() ? &field_ : nullptr);
 }

@@ -43,6 +43,11 @@ ConfigError validate(const ControllerConfig& c) noexcept {
   if (!pos(s.obstacles.carry_radius)) fail(bad, "obstacles.carry_radius", "must be > 0 m");
   if (!pos(s.obstacles.peg_height)) fail(bad, "obstacles.peg_height", "must be > 0 m");
   if (!nonneg(s.obstacles.top_margin)) fail(bad, "obstacles.top_margin", "must be >= 0 m");
+  if (!nonneg(s.obstacles.hand_half_span)) fail(bad, "obstacles.hand_half_span", "must be >= 0 m");
+  if (!is_finite(s.obstacles.hand_height)) fail(bad, "obstacles.hand_height", "must be finite");
+  if (!nonneg(s.obstacles.hand_radius)) fail(bad, "obstacles.hand_radius", "must be >= 0 m");
+  if (!nonneg(s.obstacles.hand_clearance)) fail(bad, "obstacles.hand_clearance", "must be >= 0 m");
+  if (!(s.obstacles.hand_gain >= 0 && s.obstacles.hand_gain <= 1)) fail(bad, "obstacles.hand_gain", "must be 0 .. 1");
   if (!s.obstacles.potential.valid()) fail(bad, "obstacles.potential", "invalid potential parameters (superquadric.hpp)");
   // Perception.
   if (s.perception.max_percept_age_ns < 1) fail(bad, "perception.max_percept_age_ns", "must be > 0 ns");

@@ -21,6 +21,8 @@ const char* status_name(Status s) noexcept {
     case Status::kVelocityLimit: return "velocity_limit";
     case Status::kNoAction: return "no_action";
     case Status::kRingNotFound: return "ring_not_found";
+    case Status::kRingOutOfReach: return "ring_out_of_reach";
+    case Status::kGraspAttemptsExhausted: return "grasp_attempts_exhausted";
     case Status::kRuleTableInvalid: return "rule_table_invalid";
     case Status::kRuleConflict: return "rule_conflict";
     case Status::kFactsOutOfTable: return "facts_out_of_table";

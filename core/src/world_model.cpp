@@ -12,6 +12,14 @@ bool percept_finite(const Percept& p) noexcept {
   for (const auto& r : p.rings)
     if (r.found && (!all_finite(r.centre) || !all_finite(r.axis) || !all_finite(r.grasp) || !is_finite(r.fit_rms)))
       return false;
+  for (const auto& r : p.rings) {
+    if (!r.found) continue;
+    if (r.candidate_count < 0 || r.candidate_count > kMaxGraspCandidates) return false;
+    for (int i = 0; i < r.candidate_count; ++i) {
+      const GraspCandidate& c = r.candidates[static_cast<std::size_t>(i)];
+      if (!all_finite(c.point) || !is_finite(c.heading)) return false;
+    }
+  }
   for (const auto& g : p.pegs)
     if (g.found && !all_finite(g.top)) return false;
   return is_finite(p.tracking_distance_px);
@@ -33,6 +41,7 @@ void WorldModel::reset() noexcept {
     sequence_[static_cast<std::size_t>(i)] = s_ ? static_cast<int8_t>(s_->task.sequence[static_cast<std::size_t>(i)]) : 0;
   ring_seen_.fill(false);
   ring_on_peg_.fill(false);
+  candidate_count_.fill(0);
   ring_time_.fill(0);
   tracking_valid_ = false;
 }
@@ -65,6 +74,8 @@ Status WorldModel::ingest(const Percept& p, int64_t now_ns, int8_t target_ring) 
     ring_time_[k] = p.scene_time_ns;  // when the ring data was perceived (a tracking frame carries older data)
     ring_centre_[k] = r.centre;
     ring_grasp_[k] = r.grasp;
+    candidate_count_[k] = r.candidate_count;
+    candidates_[k] = r.candidates;
     if (pegs_calibrated_) {
       const Vec3 d = ring_peg_offset(i);
       ring_on_peg_[k] = std::hypot(d.x(), d.y()) <= s_->perception.on_peg_radius && r.centre.z() < peg_top_[k].z();

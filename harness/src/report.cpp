@@ -40,6 +40,11 @@ std::string format_report(const Scenario& sc, const LoopSetup& setup, const RunR
   j["simulated_time_s"] = r.simulated_s;
   j["rings"] = r.rings;
   j["rings_placed"] = r.rings_placed;
+  json finals = json::array();
+  for (const auto& g : r.final_rings)
+    finals.push_back({{"ring", scene::colour_name(g.colour)}, {"centre", {g.centre.x(), g.centre.y(), g.centre.z()}},
+                      {"on_its_peg", scene::ring_on_its_peg(g, sc.board)}});
+  j["final_rings"] = finals;
   json seq = json::array(), transfers = json::array();
   for (std::size_t k = 0; k < sc.sequence.size(); ++k) {
     seq.push_back(scene::colour_name(static_cast<scene::Colour>(sc.sequence[k])));
@@ -75,6 +80,7 @@ std::string format_report(const Scenario& sc, const LoopSetup& setup, const RunR
                    {"real_time_factor", t.total > 0 ? (r.simulated_s) / t.total : 0.0},
                    {"render_s", t.render},
                    {"perceive_s", t.perceive},
+                   {"grasp_check_s", t.grasp_check},
                    
                    {"core_s", t.core},
                    {"ik_s", t.ik},

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <deque>
 #include <memory>
 
@@ -14,6 +15,7 @@
 #include "surgauto/io/number_format.hpp"
 #include "surgauto/knowledge/ontology_reader.hpp"
 #include "surgauto/robot/collision_world.hpp"
+#include "surgauto/robot/grasp_checker.hpp"
 #include "surgauto/robot/robot_model.hpp"
 #include "surgauto/robot/sim_plant.hpp"
 #include "surgauto/session/replay.hpp"
@@ -88,7 +90,9 @@ core::ControllerSettings controller_settings(const LoopSetup& setup, const Scena
   config::TaskOptions opt;
   for (int c : sc.sequence) opt.sequence.push_back(scene::colour_name(static_cast<scene::Colour>(c)));
   opt.control_period_ns = core::period_of_rate(sc.robot_hz);
-  return config::settings_for_board(setup.knowledge, sc.board, opt, sc.name);
+  core::ControllerSettings s = config::settings_for_board(setup.knowledge, sc.board, opt, sc.name);
+  if (const char* e = std::getenv("SURGAUTO_DEBUG_HAND")) s.obstacles.hand_radius = std::atof(e);  // TEMPORARY A/B
+  return s;
 }
 
 core::ControllerConfig controller_config(const LoopSetup& setup, const Scenario& sc) {
@@ -114,6 +118,14 @@ RunResult run_scenario(const LoopSetup& setup, const Scenario& sc, const RunOpti
   robot::SimPlant plant(sc.board, settings.motion.start_position, po);
   camera::SimulatedCamera cam(sc.board, sc.camera_seed, sc.full_perception_every);
   const PegClearance clearance(plant.model(), sc.board);
+  // The robot side of choosing where to grasp: which of perception's candidates the arm reaches.
+  robot::GraspCheckOptions go;
+  go.pregrasp_height = settings.motion.pregrasp_height;
+  go.min_grasp_height = settings.motion.min_grasp_height;
+  go.heading_reference = settings.motion.heading_reference;
+  go.seed = sc.ik_seed;
+  robot::GraspChecker grasp_checker(plant.model(), robot::load_skip_list(robot::default_skip_list_path(), &plant.model()), sc.board,
+                                    plant.start_q(), go);
   res.peg_clearance.fill(INFINITY);
   res.min_clearance = INFINITY;
 
@@ -177,6 +189,9 @@ RunResult run_scenario(const LoopSetup& setup, const Scenario& sc, const RunOpti
             const core::Percept shown = cam.perceiver().perceive(full, nullptr, &seg);
             camera::write_annotated_png(opt.picture_dir + "/camera_view.png", full, shown, seg);
           }
+          const auto g0 = Clock::now();
+          grasp_checker.check(p);
+          tm.grasp_check += seconds_since(g0);
           late.push_back({t + delay, p});
         }
       }
@@ -316,12 +331,15 @@ RunResult run_scenario(const LoopSetup& setup, const Scenario& sc, const RunOpti
     const robot::IkOutcome ik = missed ? robot::IkOutcome{} : plant.command(out.setpoint, out.gripper_event, out.gripper_width);
     if (!ik.solved && plant.ik_failure_run() > 300) {
       res.reason = std::string("the arm cannot follow the set-point (IK: ") +
-                   (static_cast<int>(ik.status) >= 0 ? "only far configurations" : robot::ik_status_name(ik.status)) + ") at t = " +
-                   at_time(t) + " s";
+                   (static_cast<int>(ik.status) >= 0 ? "only far configurations" : robot::ik_status_name(ik.status)) +
+                   (plant.obstruction().empty() ? "" : ", " + plant.obstruction()) + ") at t = " + at_time(t) + " s during " +
+                   core::action_name(out.action) + " " + core::phase_name(out.phase);
       break;
     }
     const auto i1 = Clock::now();
     tm.ik += std::chrono::duration<double>(i1 - i0).count();
+    const robot::Joints q_before = plant.q();
+    const double width_before = plant.state().gripper_width;
     plant.step(period);
     // Ground truth: rings threaded on their pegs.
     for (std::size_t i = 0; i < plant.rings().size(); ++i) {
@@ -338,17 +356,24 @@ RunResult run_scenario(const LoopSetup& setup, const Scenario& sc, const RunOpti
       }
       placed[i] = on;
     }
-    // Clearance and collisions, every 10 ms.
-    if (t % (10 * core::kNsPerMs) < period) {
-      const double finger = 0.5 * plant.state().gripper_width;
-      const auto rep = plant.world().check(plant.q(), finger);
-      if (!rep.free) {
+    // Contacts, the simulator's verdict: every tick, and between ticks (the joint segment the arm
+    // swept during the tick, certified by CollisionWorld::check_segment), arm, gripper and held
+    // ring against pegs, table and itself. Clearance to each peg every 10 ms.
+    {
+      const double finger = std::min(plant.world().finger_max(), 0.5 * std::max(width_before, plant.state().gripper_width));
+      const auto seg = plant.world().check_segment(q_before, plant.q(), finger);
+      if (!seg.free) {
+        const auto rep = plant.world().check(plant.q(), finger);
+        const auto at = plant.world().check(q_before + seg.at * (plant.q() - q_before), finger);
+        const auto& c = rep.free ? at : rep;
         if (res.collisions == 0)
-          res.first_collision = plant.world().body_name(rep.body_a) + " and " + plant.world().body_name(rep.body_b) + " at t = " + at_time(t) + " s";
+          res.first_collision = (c.body_a >= 0 ? plant.world().body_name(c.body_a) + " and " + plant.world().body_name(c.body_b)
+                                               : std::string("the swept segment")) +
+                                " at t = " + at_time(t) + " s";
         ++res.collisions;
       }
-      res.min_clearance = std::min(res.min_clearance, rep.min_distance);
-      clearance.update(plant.q(), finger, res.peg_clearance);
+      res.min_clearance = std::min(res.min_clearance, seg.min_distance);
+      if (t % (10 * core::kNsPerMs) < period) clearance.update(plant.q(), finger, res.peg_clearance);
     }
     tm.arm += seconds_since(i1);
     if (!opt.quiet && t % core::kNsPerS < period) {
@@ -371,6 +396,7 @@ RunResult run_scenario(const LoopSetup& setup, const Scenario& sc, const RunOpti
   tm.frames = cam.timing().frames;
   tm.full_frames = cam.timing().full_frames;
   res.rings_placed = plant.rings_on_pegs();
+  res.final_rings = plant.rings();
   if (out.status == core::Status::kTaskDone) {
     if (res.rings_placed == res.rings) {
       res.success = res.collisions == 0;

@@ -42,7 +42,7 @@ struct TimelineEntry {
 };
 
 struct StageTiming {
-  double render = 0, perceive = 0, core = 0, ik = 0, arm = 0, total = 0;  ///< wall s
+  double render = 0, perceive = 0, grasp_check = 0, core = 0, ik = 0, arm = 0, total = 0;  ///< wall s
   int64_t frames = 0, full_frames = 0, core_ticks = 0, ik_calls = 0, ik_sampled = 0;
   double core_max_us = 0;
 };
@@ -54,6 +54,7 @@ struct RunResult {
   double simulated_s = 0;      ///< simulated time, s
   core::Status final_status = core::Status::kOk;
   int rings = 0, rings_placed = 0;
+  std::vector<scene::Ring> final_rings;  ///< where the rings ended (the simulator's state)
   std::vector<double> transfer_times;  ///< per ring in sequence order, s (MoveAndGrasp start -> on peg)
   int drops = 0, regrasps = 0, goal_changes = 0, faults_applied = 0;
   std::vector<TimelineEntry> timeline;

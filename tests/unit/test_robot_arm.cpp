@@ -166,12 +166,35 @@ TEST(RobotArm, FaultDropsTheRingAndTheGripperReportsIt) {
 TEST(RobotArm, MissingTheRingGraspsNothing) {
   robot::SimulatedArm arm(kin(), board(), kReady);
   const scene::Ring ring = board().rings[0];
-  const robot::Joints q = joints_for(ring.centre + Eigen::Vector3d(0, ring.major_radius + 0.01, 0), kReady);
+  // 2 cm outside the tube: beyond what a finger touching first pushes into the gap (12 mm).
+  const robot::Joints q = joints_for(ring.centre + Eigen::Vector3d(0, ring.major_radius + 0.02, 0), kReady);
   run_to(arm, to_command(q), 4000);
   arm.command(to_command(q, core::GripperAction::kClose));
   arm.step((1000) * kMs);
   EXPECT_FALSE(arm.state().gripper_grasped);
   EXPECT_EQ(arm.held_ring(), -1);
+  // Above the tube's centre by more than the fingertips reach: closes over it, nothing held.
+  robot::SimulatedArm high(kin(), board(), kReady);
+  const robot::Joints qh = joints_for(ring.centre + Eigen::Vector3d(0, ring.major_radius, ring.minor_radius + 0.007), kReady);
+  run_to(high, to_command(qh), 4000);
+  high.command(to_command(qh, core::GripperAction::kClose));
+  high.step((1000) * kMs);
+  EXPECT_EQ(high.held_ring(), -1);
+}
+
+TEST(RobotArm, AFingerTouchingFirstPushesTheTubeBetweenThePads) {
+  robot::SimulatedArm arm(kin(), board(), kReady);
+  const scene::Ring ring = board().rings[0];
+  // 6 mm off radially and 3 mm above the tube's centre (a thin tube under a grasp height clamp).
+  const Eigen::Vector3d at = ring.centre + Eigen::Vector3d(0, ring.major_radius + 0.006, 0.003);
+  const robot::Joints q = joints_for(at, kReady);
+  run_to(arm, to_command(q), 4000);
+  arm.command(to_command(q, core::GripperAction::kClose));
+  arm.step((1000) * kMs);
+  ASSERT_EQ(arm.held_ring(), 0);
+  // The ring slid 6 mm toward the TCP: its tube is now centred between the pads.
+  EXPECT_NEAR(arm.rings()[0].centre.y(), ring.centre.y() + 0.006, 2e-5);
+  EXPECT_NEAR(arm.rings()[0].centre.z(), ring.centre.z(), 1e-12);
 }
 
 TEST(RobotArm, TwoArmsSameCommandsSameBytes) {

@@ -1,6 +1,8 @@
 // The simulated camera (simulated_camera.hpp).
 #include "surgauto/camera/simulated_camera.hpp"
 
+#include "surgauto/camera/grasp_candidates.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -81,6 +83,7 @@ bool SimulatedCamera::frame(const SceneSnapshot& s, int64_t k, core::Percept& ou
                    : stage_.step(render_stride(), &s.gripper, core::kColourNone);
     timing_.perceive_s += since(p0) - (timing_.render_s - render_before);
   }
+  add_grasp_candidates(out);  // where the fingers may take each ring (geometry; a robot-side check follows)
   ++timing_.frames;
   if (full_out && have_stride) *full_out = stride_frame;
   return true;

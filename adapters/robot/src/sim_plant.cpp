@@ -1,6 +1,9 @@
 // The simulated plant (sim_plant.hpp).
 #include "surgauto/robot/sim_plant.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include "surgauto/io/input_error.hpp"
 
 namespace surgauto::robot {
@@ -37,6 +40,7 @@ SimPlant::~SimPlant() = default;
 void SimPlant::init(const Eigen::Vector3d& start) {
   world_->set_board(board_);
   ik_ = std::make_unique<IkSolver>(*world_, options_.ik);
+  planner_ = std::make_unique<JointPlanner>(*world_, options_.planner);
   rng_.s = options_.ik_seed * 0x9E3779B97F4A7C15ull + 1;
   // The start configuration: tool straight down at the start position, found from the Panda's
   // ready pose (the heading is what the nearest answer gives).
@@ -77,13 +81,67 @@ IkResult SimPlant::solve_pose(const core::Pose& setpoint, const Joints& q_curren
   return r;
 }
 
+bool SimPlant::plan_around(const Joints& to) noexcept {
+  if (!options_.plan_blocked_moves) return false;
+  PlanRequest req;
+  req.from = arm_->q();
+  req.to = to;
+  req.finger = 0.5 * arm_->state().gripper_width;
+  req.seed = options_.ik_seed * 0x9E3779B97F4A7C15ull + static_cast<uint64_t>(plans_) + 1;
+  JointPath p;
+  try {
+    p = planner_->plan(req);
+  } catch (...) {  // std::bad_alloc: no path
+    return false;
+  }
+  if (static_cast<int>(p.status) < 0 || p.waypoints.size() < 2) return false;
+  ++plans_;
+  // Densified: the arm moves each joint on its own toward a target, so closely spaced targets
+  // keep it on the certified straight pieces.
+  path_.clear();
+  for (std::size_t k = 1; k < p.waypoints.size(); ++k) {
+    const Joints& a = p.waypoints[k - 1];
+    const Joints& b = p.waypoints[k];
+    const int n = std::max(1, static_cast<int>(std::ceil((b - a).cwiseAbs().maxCoeff() / options_.path_step)));
+    for (int i = 1; i <= n; ++i) path_.push_back(a + (b - a) * (static_cast<double>(i) / n));
+  }
+  path_next_ = 0;
+  return true;
+}
+
 IkOutcome SimPlant::command(const core::Pose& setpoint, core::GripperAction gripper_event, double width) noexcept {
   IkOutcome o;
+  if (path_next_ < path_.size()) {
+    // Following a planned path: the next target once the arm reached this one; new set-points wait.
+    if ((arm_->q() - path_[path_next_]).cwiseAbs().maxCoeff() <= options_.path_arrive) ++path_next_;
+    if (path_next_ < path_.size()) {
+      q_target_ = path_[path_next_];
+      have_setpoint_ = false;  // the set-point is solved afresh after the path
+      command_joints(q_target_, gripper_event, width);
+      return o;
+    }
+    q_target_ = path_.back();
+  }
   if (!have_setpoint_ || !same(setpoint, last_setpoint_)) {
     o.changed = true;
     const IkResult r = solve_pose(setpoint, arm_->q(), 0.5 * arm_->state().gripper_width);
     o.status = r.status;
     o.solved = acceptable(r, arm_->q());
+    if (!o.solved && static_cast<int>(r.status) >= 0 && plan_around(r.q)) {
+      o.solved = true;  // reached, the straight move blocked: the robot's planner goes around
+      last_setpoint_ = setpoint;
+      have_setpoint_ = false;
+      ik_fail_run_ = 0;
+      q_target_ = path_[path_next_];
+      command_joints(q_target_, gripper_event, width);
+      return o;
+    }
+    if (!o.solved) {
+      // What is in the way: the pair of bodies closest at the best attempt (for the failure's reason).
+      const CollisionReport c = world_->check(r.q, 0.5 * arm_->state().gripper_width);
+      if (!c.free && c.body_a >= 0 && c.body_b >= 0) obstruction_ = world_->body_name(c.body_a) + " against " + world_->body_name(c.body_b);
+      else obstruction_ = r.status == IkStatus::kSegmentBlocked ? "the straight joint move" : "";
+    }
     if (o.solved) {
       q_target_ = r.q;
       ik_fail_run_ = 0;

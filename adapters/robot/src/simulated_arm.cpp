@@ -15,17 +15,6 @@ Eigen::Isometry3d ring_pose(const scene::Ring& r) {
   return t;
 }
 
-// Distance from p to the centre circle of the ring's tube; `radial` gets the unit direction
-// from the ring centre toward p in the ring's plane.
-double distance_to_tube_circle(const scene::Ring& r, const Eigen::Vector3d& p, Eigen::Vector3d& radial) {
-  const Eigen::Vector3d n = r.axis.normalized();
-  const Eigen::Vector3d v = p - r.centre;
-  const double h = v.dot(n);
-  const Eigen::Vector3d in_plane = v - h * n;
-  const double rho = in_plane.norm();
-  radial = rho > 1e-12 ? Eigen::Vector3d(in_plane / rho) : Eigen::Vector3d::Zero();
-  return std::hypot(rho - r.major_radius, h);
-}
 
 }  // namespace
 
@@ -87,6 +76,19 @@ void SimulatedArm::release() noexcept {
   scene::Ring& r = rings_[held_];
   r.centre.z() = board_.table_height + r.minor_radius;
   r.axis = Eigen::Vector3d::UnitZ();
+  // A ring cannot come to rest through a peg: one whose tube would cut a peg slides off it, into
+  // the threaded position when the peg is nearer the hole's middle than the tube's, else outward.
+  for (const auto& p : board_.pegs) {
+    Eigen::Vector2d d(r.centre.x() - p.base.x(), r.centre.y() - p.base.y());
+    const double dist = d.norm(), inner = r.major_radius - r.minor_radius - p.radius,
+                 outer = r.major_radius + r.minor_radius + p.radius;
+    if (dist <= inner || dist >= outer) continue;
+    if (dist < 1e-9) d = Eigen::Vector2d(1, 0);
+    const double to = dist < r.major_radius ? std::max(0.0, inner - 1e-3) : outer + 1e-3;
+    const Eigen::Vector2d c = Eigen::Vector2d(p.base.x(), p.base.y()) + d.normalized() * to;
+    r.centre.x() = c.x();
+    r.centre.y() = c.y();
+  }
   held_ = -1;
 }
 
@@ -114,12 +116,24 @@ void SimulatedArm::tick(double dt) noexcept {
   const Eigen::Isometry3d tcp = kin_.tcp_from(f);
   if (closing_ && !stalled_ && held_ < 0) {
     for (std::size_t k = 0; k < rings_.size(); ++k) {
-      const scene::Ring& r = rings_[k];
+      scene::Ring& r = rings_[k];
       const double tube = 2.0 * r.minor_radius;
-      Eigen::Vector3d radial;
-      const double d = distance_to_tube_circle(r, tcp.translation(), radial);
+      if (width_ > tube) continue;
+      // In the ring's plane: how far the TCP is from the tube's centre circle (radially), and the
+      // height of the tube's centre relative to the TCP along the ring's axis (flat: vertical).
+      const Eigen::Vector3d n = r.axis.normalized();
+      const Eigen::Vector3d v = tcp.translation() - r.centre;
+      const double h = v.dot(n);
+      const Eigen::Vector3d in_plane = v - h * n;
+      const double rho = in_plane.norm();
+      if (rho < 1e-9) continue;
+      const Eigen::Vector3d radial = in_plane / rho;
       const double across = std::abs(radial.dot(tcp.linear().col(1)));
-      if (width_ <= tube && d <= options_.grasp_capture && across >= std::cos(options_.grasp_max_misalignment)) {
+      const double tube_above_tcp = -h;  // the tube's centre above the TCP (tool z down)
+      if (std::abs(rho - r.major_radius) <= options_.grasp_capture && tube_above_tcp >= -options_.finger_tip_below &&
+          tube_above_tcp <= options_.finger_pad_above && across >= std::cos(options_.grasp_max_misalignment)) {
+        // The first finger to touch pushed the ring until the tube sits centred between the pads.
+        r.centre += radial * (rho - r.major_radius);
         width_ = tube;
         stalled_ = true;
         held_ = static_cast<int>(k);

@@ -94,6 +94,13 @@ std::string format_session(const Session& s) {
       for (int i = 0; i < 3; ++i) put(out, r.grasp[i]);
       put(out, static_cast<int64_t>(r.points));
       put(out, r.fit_rms);
+      put(out, static_cast<int64_t>(r.candidate_count));
+      for (const auto& c : r.candidates) {
+        for (int i = 0; i < 3; ++i) put(out, c.point[i]);
+        put(out, c.heading);
+        put(out, static_cast<int64_t>(c.checked));
+        put(out, static_cast<int64_t>(c.reachable));
+      }
     }
     for (const auto& g : p.pegs) {
       put(out, static_cast<int64_t>(g.found));
@@ -169,6 +176,14 @@ Session parse_session(const std::string& text, const std::string& name) {
         r.grasp = f.vec("ring grasp");
         r.points = static_cast<int32_t>(f.integer("ring points"));
         r.fit_rms = f.num("ring fit_rms");
+        r.candidate_count = static_cast<int32_t>(f.integer("ring candidate_count"));
+        if (r.candidate_count < 0 || r.candidate_count > core::kMaxGraspCandidates) f.fail("ring candidate_count out of range");
+        for (auto& c : r.candidates) {
+          c.point = f.vec("candidate point");
+          c.heading = f.num("candidate heading");
+          c.checked = f.integer("candidate checked") != 0;
+          c.reachable = f.integer("candidate reachable") != 0;
+        }
       }
       for (auto& g : p.pegs) {
         g.found = f.integer("peg found") != 0;

@@ -56,7 +56,11 @@ class ActionExecutor {
 
   /// Starts the motion of `action` aimed at `ring` from the current desired pose. kOk, or the
   /// reason it cannot start (kNoAction: no ring to aim at; kOutOfWorkspace: its goal is outside).
-  Status enter(TaskAction action, int8_t ring, const WorldModel& world, const ObstacleField* field) noexcept;
+  /// grasp_failures: how many grasps of `ring` closed on nothing so far: MoveAndGrasp takes the next
+  /// usable grasp candidate (the first when 0); kRingOutOfReach when the ring has candidates but
+  /// the robot-side check passed none.
+  Status enter(TaskAction action, int8_t ring, const WorldModel& world, const ObstacleField* field,
+               int32_t grasp_failures = 0) noexcept;
   /// While approaching a ring: moves the goal when perception shows the ring moved.
   /// kOutOfWorkspace when it moved out of the workspace.
   Status follow_target(const WorldModel& world) noexcept;
@@ -92,6 +96,9 @@ class ActionExecutor {
   Vec3 grasp_goal(const WorldModel& world, int ring) const noexcept;
   Vec3 release_goal(const WorldModel& world, int ring) const noexcept;
   void aim_at_ring(const WorldModel& world, int ring) noexcept;
+  bool select_candidate(const WorldModel& world, int ring, int32_t failures) noexcept;
+  const GraspCandidate* matched_candidate(const WorldModel& world, int ring) const noexcept;
+  Vec3 grasp_point(const WorldModel& world, int ring) const noexcept;
   double choose_heading(double axis_heading, const Vec3& target) const noexcept;
 
   const ControllerConfig* config_ = nullptr;
@@ -110,9 +117,14 @@ class ActionExecutor {
   Vec3 dmp_prev_ = Vec3::Zero(), dmp_next_ = Vec3::Zero();
   bool dmp_done_ = false;
   Vec3 grasp_offset_ = Vec3::Zero();  ///< grasp point minus ring centre, seen from afar
+  bool use_candidate_ = false;        ///< the grasp point is one of perception's candidates
+  double candidate_angle_ = 0.0;      ///< ... the one at this planar angle around the ring centre
   Vec3 release_ = Vec3::Zero();
   int64_t settle_start_ns_ = 0;
   int32_t corrections_ = 0;
+  int32_t samples_ = 0;            ///< fresh percepts of the ring seen while settling
+  int64_t sample_time_ = -1;       ///< scene time of the last one
+  Vec3 sample_error_ = Vec3::Zero();  ///< its error (ring centre minus peg axis)
   uint32_t clamped_mask_ = 0;
 };
 

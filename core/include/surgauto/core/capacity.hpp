@@ -14,5 +14,7 @@ inline constexpr int kMaxPegs = 4;       ///< pegs on the board
 inline constexpr int kJoints = 7;        ///< joints of the arm (Panda)
 inline constexpr int kMaxFacts = 128;    ///< ground facts of a task (observed + derived)
 inline constexpr int kMaxRules = 64;     ///< ground rules after grounding the SWRL rules
+inline constexpr int kMaxGraspCandidates = 8;  ///< grasp points offered per ring (percept)
+inline constexpr int kMaxControlPoints = 4;    ///< points of the tool the obstacle potentials act on
 
 }  // namespace surgauto::core

@@ -97,6 +97,9 @@ class Controller {
   const Vec3& peg_top(int ring) const noexcept { return world_.peg_top(ring); }
   const Vec3& motion_goal() const noexcept { return exec_.goal(); }
   const Vec3& motion_start() const noexcept { return exec_.motion_start(); }
+  /// How many times MoveAndGrasp started for a ring, and how many of those grasps closed on nothing.
+  int32_t grasp_attempts(int ring) const noexcept { return grasp_attempts_[static_cast<std::size_t>(ring)]; }
+  int32_t grasp_failures(int ring) const noexcept { return grasp_failures_[static_cast<std::size_t>(ring)]; }
 
  private:
   Status validate(const ControllerInput& in) const noexcept;
@@ -104,6 +107,7 @@ class Controller {
   Status execute(const ControllerInput& in) noexcept;
   Status filter(double dt) noexcept;
   Status enter(TaskAction action, int8_t ring) noexcept;
+  void aim_tool_points() noexcept;
   void write(Status status, ControllerOutput& out) noexcept;
 
   ControllerConfig config_{};
@@ -122,6 +126,8 @@ class Controller {
   int64_t unseen_since_ = -1;      ///< since when the rules want a ring perception has not found
   double last_width_ = 0.0;
   bool have_width_ = false;
+  std::array<int32_t, kMaxRings> grasp_attempts_{};  ///< MoveAndGrasp starts per ring
+  std::array<int32_t, kMaxRings> grasp_failures_{};  ///< grasps per ring that closed on nothing
 };
 
 }  // namespace surgauto::core

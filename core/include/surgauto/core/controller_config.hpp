@@ -52,6 +52,16 @@ struct ObstacleSettings {
   double carry_radius = 0.08;  ///< m: potential radius while carrying
   double peg_height = 0.08;    ///< m: the peg stands from its top down to top - height
   double top_margin = 0.02;    ///< m: the potential reaches this far above a peg's top
+  /// The potentials act on the hand too, not only on the tool centre point: two points at
+  /// hand_height above the TCP, hand_half_span to either side along the closing axis, the hand
+  /// hand_radius thick around them (the Panda hand's capsule); for them a peg has the radius
+  /// hand_clearance (hand and peg radii and a margin) whatever the action. 0 hand_radius: the
+  /// TCP alone.
+  double hand_half_span = 0.05;
+  double hand_height = 0.063;
+  double hand_radius = 0.04;
+  double hand_clearance = 0.046;
+  double hand_gain = 0.3;  ///< the hand's forces count this much (a grasp pose next to a peg stays reachable)
   PotentialParams potential{};
 };
 
@@ -69,9 +79,9 @@ struct PerceptionSettings {
 struct PlacementSettings {
   int64_t settle_ns = 60 * kNsPerMs;          ///< wait this long after arriving before checking
   double settle_tolerance = 0.003;            ///< m: ring centre this close to the peg axis: release
-  double max_correction = 0.05;               ///< m: larger errors are not corrected (perception error)
+  double max_correction = 0.01;               ///< m: larger errors are not corrected (no slip in the fingers is that large)
   int32_t max_corrections = 3;                ///< small corrections before releasing anyway
-  int64_t settle_timeout_ns = 400 * kNsPerMs; ///< release anyway when no fresh percept shows the ring
+  int64_t settle_timeout_ns = 800 * kNsPerMs; ///< release anyway when no fresh percepts settle it
 };
 
 /// The safety envelope: workspace, set-point limits (a hold brakes within them), control period.
@@ -148,6 +158,11 @@ void visit_settings(S& s, V&& v) {
   v("obstacles.carry_radius", s.obstacles.carry_radius);
   v("obstacles.peg_height", s.obstacles.peg_height);
   v("obstacles.top_margin", s.obstacles.top_margin);
+  v("obstacles.hand_half_span", s.obstacles.hand_half_span);
+  v("obstacles.hand_height", s.obstacles.hand_height);
+  v("obstacles.hand_radius", s.obstacles.hand_radius);
+  v("obstacles.hand_clearance", s.obstacles.hand_clearance);
+  v("obstacles.hand_gain", s.obstacles.hand_gain);
   v("obstacles.potential.kind", s.obstacles.potential.kind);
   v("obstacles.potential.gain", s.obstacles.potential.gain);
   v("obstacles.potential.eta", s.obstacles.potential.eta);

@@ -20,6 +20,17 @@ struct Obstacle {
   std::array<bool, kMaxActions> enabled_by_action{true, true, true, true, true, true, true, true};
 };
 
+/// A point of the tool the potentials act on: its offset from the tool centre point (base frame,
+/// set as the tool turns), the radius the obstacles have for it (0: the action's radius, the one
+/// the tool centre point has) and how much higher they reach for it (its own thickness: the part
+/// of the tool around the point reaches that far below it).
+struct ControlPoint {
+  Vec3 offset = Vec3::Zero();
+  double radius = 0.0;  ///< m, >= 0
+  double lift = 0.0;    ///< m, >= 0
+  double gain = 1.0;    ///< its forces count this much, 0 .. 1
+};
+
 class ObstacleField {
  public:
   /// Set-up: add an obstacle. kCapacityExceeded beyond kMaxObstacles, kInvalidInput if invalid.
@@ -42,8 +53,13 @@ class ObstacleField {
   bool enabled(int i) const noexcept { return enabled_[i]; }
   const Obstacle& obstacle(int i) const noexcept { return obstacles_[i]; }
 
-  /// phi(x, v): the summed repulsive force. *clamped_mask gets bit i set when x is at or inside
-  /// obstacle i's surface. Real-time safe.
+  /// The points of the tool the potentials act on (none: the tool centre point alone). Their forces
+  /// add up at the tool centre point, the DMP's state: a rigid tool is pushed by every part of it.
+  /// Real-time safe.
+  Status set_control_points(const ControlPoint* points, int count) noexcept;
+  int control_point_count() const noexcept { return point_count_; }
+  /// phi(x, v): the summed repulsive force (over the control points when set). *clamped_mask
+  /// gets bit i set when a control point is at or inside obstacle i's surface. Real-time safe.
   Vec3 force(const Vec3& x, const Vec3& velocity, uint32_t* clamped_mask = nullptr) const noexcept;
 
   /// Smallest isopotential C over the enabled obstacles at x (+inf when none): < 0 means inside.
@@ -51,9 +67,13 @@ class ObstacleField {
 
  private:
   void apply(int i) noexcept;
+  void inflate(int i) noexcept;
 
   int count_ = 0;
   int action_ = 0;
+  int point_count_ = 0;
+  std::array<ControlPoint, kMaxControlPoints> points_{};
+  std::array<std::array<Superquadric, kMaxControlPoints>, kMaxObstacles> inflated_{};  ///< active shapes grown by each point
   PotentialParams params_{};
   std::array<Obstacle, kMaxObstacles> obstacles_{};
   std::array<Superquadric, kMaxObstacles> active_{};

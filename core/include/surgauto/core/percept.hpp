@@ -35,6 +35,16 @@ enum PerceptFlag : uint32_t {
   kPerceptPegsNotCalibrated = 1u << 9,  ///< pegs were never calibrated (pegs[] is empty)
 };
 
+/// A place the fingers may take the ring at: a point of the tube's centre circle, with the heading of
+/// the fingers' closing axis there (radial: across the tube). Perception offers them in order (the
+/// paper's point first, then others by clearance); a robot-side check may mark which are reachable.
+struct GraspCandidate {
+  Vec3 point = Vec3::Zero();  ///< base frame, m
+  double heading = 0.0;       ///< of the closing axis, rad (either of the two equivalent ones until checked)
+  bool checked = false;       ///< a robot-side check ran on it (collision-free IK at pre-grasp and grasp)
+  bool reachable = false;     ///< ... and passed; `heading` is then the one it passed with
+};
+
 /// One ring slot. Slot i holds the ring of colour i (rings[kColourBlue] is the blue ring).
 struct RingPercept {
   bool found = false;
@@ -44,6 +54,8 @@ struct RingPercept {
   Vec3 grasp = Vec3::Zero();   ///< grasp point on the tube's centre circle (paper's rule)
   int32_t points = 0;          ///< cloud points the fit used
   double fit_rms = 0.0;        ///< rms distance of those points to the fitted torus surface, m
+  int32_t candidate_count = 0; ///< grasp candidates offered (0: only `grasp`)
+  std::array<GraspCandidate, kMaxGraspCandidates> candidates{};
 };
 
 /// One peg slot. Slot i holds the peg of colour i.

@@ -28,6 +28,8 @@ enum class Status : int32_t {
   kVelocityLimit = -9,     ///< the commanded motion exceeds the velocity limit
   kNoAction = -10,         ///< the rules chose no action (or more than one)
   kRingNotFound = -11,     ///< the rules chose a ring that perception has not found for 1 s (missing, out of reach)
+  kRingOutOfReach = -12,   ///< no grasp candidate of the ring passed the robot's reachability check
+  kGraspAttemptsExhausted = -13,  ///< the rules stopped the task: a ring cannot be grasped within the ontology's maximum of attempts
   kRuleTableInvalid = -20,  ///< rules: the compiled rule table fails validation
   kRuleConflict = -21,      ///< rules: two rules of equal priority chose different decisions
   kFactsOutOfTable = -22,   ///< rules: ring count or target ring does not fit the table

@@ -41,6 +41,11 @@ class WorldModel {
   bool ring_on_peg(int ring) const noexcept { return ring_on_peg_[static_cast<std::size_t>(ring)]; }
   /// Horizontal offset of the ring's centre from its peg's axis, m (valid once calibrated and seen).
   Vec3 ring_peg_offset(int ring) const noexcept;
+  /// The grasp candidates perception offered for the ring (in its order), from the latest percept.
+  int32_t candidate_count(int ring) const noexcept { return candidate_count_[static_cast<std::size_t>(ring)]; }
+  const GraspCandidate& candidate(int ring, int k) const noexcept {
+    return candidates_[static_cast<std::size_t>(ring)][static_cast<std::size_t>(k)];
+  }
   bool sequence_known() const noexcept { return sequence_known_; }
   const std::array<int8_t, kMaxRings>& sequence() const noexcept { return sequence_; }
   bool tracking_valid() const noexcept { return tracking_valid_; }
@@ -57,6 +62,8 @@ class WorldModel {
   std::array<Vec3, kMaxRings> peg_top_{};
   std::array<Vec3, kMaxRings> ring_centre_{};
   std::array<Vec3, kMaxRings> ring_grasp_{};
+  std::array<std::array<GraspCandidate, kMaxGraspCandidates>, kMaxRings> candidates_{};
+  std::array<int32_t, kMaxRings> candidate_count_{};
   std::array<bool, kMaxRings> ring_seen_{};
   std::array<int64_t, kMaxRings> ring_time_{};
   std::array<bool, kMaxRings> ring_on_peg_{};

@@ -15,12 +15,14 @@
 // command(), command_joints() and step() do not allocate after set-up and never throw.
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "surgauto/core/pose.hpp"
 #include "surgauto/core/robot_state.hpp"
 #include "surgauto/robot/collision_world.hpp"
 #include "surgauto/robot/ik.hpp"
+#include "surgauto/robot/joint_planner.hpp"
 #include "surgauto/robot/robot_model.hpp"
 #include "surgauto/robot/simulated_arm.hpp"
 #include "surgauto/scene/board.hpp"
@@ -35,6 +37,14 @@ struct PlantOptions {
   /// checked free is taken only when no joint moves more than this (a jump to another IK branch
   /// would sweep the arm through the scene).
   double max_joint_jump = 0.6;
+  /// Where the IK's answer is reached but the straight joint move to it is blocked (or it is a far
+  /// jump to another branch), the robot's own planner finds a joint path around the obstacles
+  /// (JointPlanner: OMPL RRT-Connect, certified segments, bounded, seeded) and the arm follows it
+  /// before it takes new set-points again; without a path the set-point counts as not followed.
+  bool plan_blocked_moves = true;
+  PlannerOptions planner{};
+  double path_step = 0.05;    ///< rad: a planned segment is followed through targets this far apart
+  double path_arrive = 0.01;  ///< rad: ... each reached within this before the next
 };
 
 /// What command() made of a set-point.
@@ -110,6 +120,11 @@ class SimPlant {
   int64_t ik_sampled() const noexcept { return ik_sampled_; }
   /// Consecutive set-points the IK could not follow (0 after a solved one).
   int64_t ik_failure_run() const noexcept { return ik_fail_run_; }
+  /// Joint paths planned around obstacles, and whether one is being followed now.
+  int plans() const noexcept { return plans_; }
+  bool following_path() const noexcept { return path_next_ < path_.size(); }
+  /// What was in the way at the last set-point the IK could not follow ("panda_hand against peg_red").
+  const std::string& obstruction() const noexcept { return obstruction_; }
 
  private:
   void init(const Eigen::Vector3d& start);
@@ -122,7 +137,12 @@ class SimPlant {
   PlantOptions options_;
   std::unique_ptr<CollisionWorld> world_;
   std::unique_ptr<IkSolver> ik_;
+  std::unique_ptr<JointPlanner> planner_;
   std::unique_ptr<SimulatedArm> arm_;
+  std::vector<Joints> path_;  ///< the planned path being followed (densified)
+  std::size_t path_next_ = 0;
+  int plans_ = 0;
+  bool plan_around(const Joints& to) noexcept;
   RngState rng_;
   Joints q_target_ = Joints::Zero(), q_start_ = Joints::Zero();
   core::Pose last_setpoint_{};
@@ -131,6 +151,7 @@ class SimPlant {
   bool async_ik_ = false;
   int ik_failures_ = 0;
   int64_t ik_calls_ = 0, ik_fail_run_ = 0, ik_sampled_ = 0;
+  std::string obstruction_;
 };
 
 }  // namespace surgauto::robot

@@ -5,7 +5,8 @@
 // opens and closes at a finite finger speed; a ring whose tube lies across the gap between the
 // fingers (tool y within grasp_max_misalignment of the ring's radial direction) when they
 // close is held (moves with the hand) until the gripper opens or a fault drops it; a released
-// ring falls flat onto the table (around a peg if a peg passes through its hole).
+// ring falls flat onto the table (around a peg if a peg passes through its hole; a ring whose
+// tube would cut a peg slides off it).
 // step() and command() are real-time safe: no allocation, no I/O, no throw.
 #include <array>
 #include <vector>
@@ -28,8 +29,13 @@ struct ArmOptions {
   double velocity_scale = 0.9;           ///< fraction of the URDF velocity limits used
   double finger_speed = 0.1;             ///< rate of change of the gripper width, m/s
   double max_width = 0.08;               ///< fully open, m
-  /// A ring is caught when its tube's centre circle passes within this of the TCP, m.
-  double grasp_capture = 0.004;
+  /// The fingers catch a ring's tube when, as they close to the tube's thickness, the tube lies
+  /// between them: its centre circle within grasp_capture of the TCP in the ring's plane (a finger
+  /// touching first pushes the ring the rest of the way, so it ends centred between the pads), and
+  /// the tube's centre between the fingertips (finger_tip_below the TCP) and finger_pad_above it.
+  double grasp_capture = 0.012;
+  double finger_tip_below = 0.005;  ///< m: the fingertips below the TCP
+  double finger_pad_above = 0.03;   ///< m: the pads reach this far above the TCP
   /// The fingers close along the tool y axis; they catch the tube only when that axis is within
   /// this angle of the ring's radial direction at the grasp point (the tube lies across the
   /// gap, not along it), rad.

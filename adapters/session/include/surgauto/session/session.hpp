@@ -8,6 +8,7 @@
 //                                          (io::format_settings: every setting that reaches the core)
 //   P <index> <time_ns> <scene_time_ns> <missing> <tracked_colour> <tracking_valid> <distance_px>
 //     then kMaxRings ring slots: <found> <colour> cx cy cz ax ay az gx gy gz <points> <fit_rms>
+//       <candidate count> and kMaxGraspCandidates times: px py pz heading <checked> <reachable>
 //     then kMaxPegs peg slots:   <found> <colour> tx ty tz
 //   T <time_ns> <period_ns> <percept index> <tcp x y z> <tcp qw qx qy qz> <gripper width> <grasped>
 // The time of a T record is the controller's clock at that tick (the sum of the periods after

@@ -1,0 +1,72 @@
+#pragma once
+// The robot side of choosing where to grasp: for each ring's grasp candidates (perception's, in
+// its order), whether the arm reaches the pre-grasp pose and descends straight to the grasp pose
+// without collision (collision-free IK at both, tool down, the straight joint move between them
+// free), against the table and the pegs as perception calibrated them, fingers open. Of the two
+// equivalent finger headings, the one that keeps the wrist near the middle of its range is tried
+// first; the one that passes is written into the candidate. Candidates are checked in order until
+// `want_reachable` passed (the rest stay unchecked). A ring seen again within `reuse_distance` of
+// where it was checked reuses the answers (matched by angle around the ring), so the check runs
+// when a ring appears or moves, not on every frame. Deterministic: the same percepts in the same
+// order give the same answers.
+#include <array>
+#include <cstdint>
+#include <memory>
+
+#include "surgauto/core/percept.hpp"
+#include "surgauto/robot/collision_world.hpp"
+#include "surgauto/robot/ik.hpp"
+#include "surgauto/robot/robot_model.hpp"
+#include "surgauto/scene/board.hpp"
+
+namespace surgauto::robot {
+
+struct GraspCheckOptions {
+  double pregrasp_height = 0.03;   ///< m above the grasp point (the controller's motion.pregrasp_height)
+  double min_grasp_height = 0.008; ///< m above the table (the controller's motion.min_grasp_height)
+  double finger = 0.04;            ///< one finger's opening, m (open)
+  double heading_reference = 3.141592653589793;  ///< the controller's motion.heading_reference
+  int want_reachable = 4;          ///< stop checking a ring's candidates after this many passed
+  double reuse_distance = 0.003;   ///< m
+  uint64_t seed = 1;
+};
+
+class GraspChecker {
+ public:
+  /// The project's Panda; `board` gives the table and the peg models (radius), `seed_q` the
+  /// configuration IK starts from (the arm's start configuration).
+  GraspChecker(const scene::Board& board, const Joints& seed_q, GraspCheckOptions options = {});
+  GraspChecker(const RobotModel& model, const std::vector<LinkPair>& skip, const scene::Board& board, const Joints& seed_q,
+               GraspCheckOptions options = {});
+  ~GraspChecker();
+
+  /// Marks the candidates of every found ring (checked, reachable, heading). Allocates nothing
+  /// after the pegs are known; may take milliseconds when a ring is new or moved.
+  void check(core::Percept& percept);
+  int64_t ik_checks() const noexcept { return ik_checks_; }
+
+ private:
+  struct Cached {
+    bool valid = false;
+    core::Vec3 centre = core::Vec3::Zero();
+    int count = 0;
+    std::array<double, core::kMaxGraspCandidates> angle{}, heading{};
+    std::array<bool, core::kMaxGraspCandidates> checked{}, reachable{};
+  };
+  bool reachable(const core::Vec3& point, double radial_heading, double& heading_out);
+  bool pose_free(const core::Vec3& p, double heading, const Joints& from, Joints& q);
+  void update_pegs(const core::Percept& percept);
+
+  scene::Board board_;
+  RobotModel model_;
+  GraspCheckOptions options_;
+  std::unique_ptr<CollisionWorld> world_;
+  std::unique_ptr<IkSolver> ik_;
+  Joints seed_q_;
+  RngState rng_;
+  bool pegs_set_ = false;
+  std::array<Cached, core::kMaxRings> cache_{};
+  int64_t ik_checks_ = 0;
+};
+
+}  // namespace surgauto::robot

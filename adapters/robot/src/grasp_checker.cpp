@@ -1,0 +1,138 @@
+// The robot-side grasp check (grasp_checker.hpp).
+#include "surgauto/robot/grasp_checker.hpp"
+
+#include <cmath>
+
+#include "surgauto/core/pose.hpp"
+
+namespace surgauto::robot {
+namespace {
+
+constexpr double kPi = 3.141592653589793;
+double wrap(double a) {
+  a = std::remainder(a, 2.0 * kPi);
+  return a <= -kPi ? a + 2.0 * kPi : a;
+}
+double planar_angle(const core::Vec3& v) { return std::atan2(v.y(), v.x()); }
+
+}  // namespace
+
+GraspChecker::GraspChecker(const scene::Board& board, const Joints& seed_q, GraspCheckOptions options)
+    : board_(board), model_(load_robot_model(default_urdf_path())), options_(options), seed_q_(seed_q) {
+  world_ = std::make_unique<CollisionWorld>(model_, load_skip_list(default_skip_list_path(), &model_));
+  rng_.s = options_.seed * 0xD1B54A32D192ED03ull + 7;
+}
+
+GraspChecker::GraspChecker(const RobotModel& model, const std::vector<LinkPair>& skip, const scene::Board& board,
+                           const Joints& seed_q, GraspCheckOptions options)
+    : board_(board), model_(model), options_(options), seed_q_(seed_q) {
+  world_ = std::make_unique<CollisionWorld>(model_, skip);
+  rng_.s = options_.seed * 0xD1B54A32D192ED03ull + 7;
+}
+
+GraspChecker::~GraspChecker() = default;
+
+void GraspChecker::update_pegs(const core::Percept& p) {
+  if (pegs_set_) return;
+  // The pegs as perception calibrated them (their tops), with the board's peg models; the rings
+  // are not obstacles (the fingers go around the one they take).
+  scene::Board b = board_;
+  b.rings.clear();
+  b.pegs.clear();
+  for (const auto& g : p.pegs) {
+    if (!g.found) continue;
+    scene::Peg peg;
+    peg.colour = static_cast<scene::Colour>(g.colour);
+    const scene::Peg* model = scene::peg_of_colour(board_, peg.colour);
+    peg.radius = model ? model->radius : 0.006;
+    peg.height = std::max(0.005, g.top.z() - board_.table_height);
+    peg.base = core::Vec3(g.top.x(), g.top.y(), board_.table_height);
+    b.pegs.push_back(peg);
+  }
+  if (b.pegs.empty()) return;
+  world_->set_board(b);
+  ik_ = std::make_unique<IkSolver>(*world_);
+  pegs_set_ = true;
+}
+
+bool GraspChecker::pose_free(const core::Vec3& p, double heading, const Joints& from, Joints& q) {
+  IkRequest req;
+  req.target = Eigen::Isometry3d::Identity();
+  req.target.linear() = core::tool_down(heading).toRotationMatrix();
+  req.target.translation() = p;
+  req.mode = IkTarget::kPose;
+  req.q_current = from;
+  req.finger = options_.finger;
+  req.rng = rng_;
+  const IkResult r = ik_->solve(req);
+  rng_ = r.rng;
+  ++ik_checks_;
+  q = r.q;
+  return static_cast<int>(r.status) >= 0;
+}
+
+bool GraspChecker::reachable(const core::Vec3& point, double radial_heading, double& heading_out) {
+  core::Vec3 grasp = point;
+  grasp.z() = std::fmax(grasp.z(), board_.table_height + options_.min_grasp_height);
+  const core::Vec3 pre = grasp + core::Vec3(0, 0, options_.pregrasp_height);
+  // The heading family that keeps the wrist near the middle of its range first.
+  const double ref = planar_angle(grasp) + options_.heading_reference;
+  const double a = wrap(radial_heading), b = wrap(radial_heading + kPi);
+  const double first = std::abs(wrap(a - ref)) <= std::abs(wrap(b - ref)) ? a : b, second = first == a ? b : a;
+  for (const double h : {first, second}) {
+    Joints q_pre, q_grasp;
+    if (!pose_free(pre, h, seed_q_, q_pre)) continue;
+    if (!pose_free(grasp, h, q_pre, q_grasp)) continue;
+    if (!ik_->segment_free(q_pre, q_grasp, options_.finger)) continue;  // the straight descent
+    heading_out = h;
+    return true;
+  }
+  return false;
+}
+
+void GraspChecker::check(core::Percept& p) {
+  update_pegs(p);
+  if (!pegs_set_) return;  // nothing calibrated to check against yet
+  for (int s = 0; s < static_cast<int>(p.rings.size()); ++s) {
+    core::RingPercept& r = p.rings[static_cast<std::size_t>(s)];
+    if (!r.found || r.candidate_count <= 0) continue;
+    Cached& c = cache_[static_cast<std::size_t>(s)];
+    const bool reuse = c.valid && (r.centre - c.centre).norm() <= options_.reuse_distance;
+    if (reuse) {
+      for (int k = 0; k < r.candidate_count; ++k) {
+        core::GraspCandidate& g = r.candidates[static_cast<std::size_t>(k)];
+        const double ang = planar_angle(g.point - r.centre);
+        for (int j = 0; j < c.count; ++j)
+          if (std::abs(wrap(ang - c.angle[static_cast<std::size_t>(j)])) < 10.0 * kPi / 180.0) {
+            g.checked = c.checked[static_cast<std::size_t>(j)];
+            g.reachable = c.reachable[static_cast<std::size_t>(j)];
+            if (g.reachable) g.heading = c.heading[static_cast<std::size_t>(j)];
+          }
+      }
+      continue;
+    }
+    int passed = 0;
+    c = Cached{};
+    c.valid = true;
+    c.centre = r.centre;
+    c.count = r.candidate_count;
+    for (int k = 0; k < r.candidate_count; ++k) {
+      core::GraspCandidate& g = r.candidates[static_cast<std::size_t>(k)];
+      const auto ks = static_cast<std::size_t>(k);
+      c.angle[ks] = planar_angle(g.point - r.centre);
+      if (passed >= options_.want_reachable) continue;  // enough: the rest stay unchecked
+      double h = g.heading;
+      g.checked = true;
+      g.reachable = reachable(g.point, g.heading, h);
+      if (g.reachable) {
+        g.heading = h;
+        ++passed;
+      }
+      c.checked[ks] = true;
+      c.reachable[ks] = g.reachable;
+      c.heading[ks] = g.heading;
+    }
+  }
+}
+
+}  // namespace surgauto::robot
