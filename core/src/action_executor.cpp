@@ -150,6 +150,7 @@ Status ActionExecutor::enter(TaskAction action, int8_t ring, const WorldModel& w
     }
     case TaskAction::kDrop:
     case TaskAction::kEnd:
+    case TaskAction::kStop:
       gripper_ = GripperAction::kOpen;
       phase_ = MotionPhase::kHold;
       active_ = nullptr;

@@ -23,6 +23,11 @@ int next_ring(const TaskObservation& o) noexcept {
   return -1;
 }
 
+bool ring_attempts_exhausted(const TaskObservation& o, const FactThresholds& t, int ring) noexcept {
+  if (ring < 0 || ring >= o.ring_count || ring >= kMaxRings) return false;
+  return o.grasp_attempts[static_cast<std::size_t>(ring)] >= t.max_grasp_attempts;
+}
+
 Status validate(const TaskObservation& o) noexcept {
   if (!all_finite(o.ee_position) || !all_finite(o.start_position) || !is_finite(o.gripper_width))
     return Status::kInvalidInput;
@@ -35,6 +40,8 @@ Status validate(const TaskObservation& o) noexcept {
     if (r < 0 || r >= o.ring_count || seen[static_cast<std::size_t>(r)]) return Status::kInvalidInput;
     seen[static_cast<std::size_t>(r)] = true;
   }
+  for (int r = 0; r < o.ring_count; ++r)
+    if (o.grasp_attempts[static_cast<std::size_t>(r)] < 0) return Status::kInvalidInput;
   if (o.target_ring < -1 || o.target_ring >= o.ring_count) return Status::kInvalidInput;
   const bool needs_target = o.current_action == TaskAction::kMoveAndGrasp ||
                             o.current_action == TaskAction::kCarryAndLeave;
@@ -56,6 +63,7 @@ Status compute_facts(const TaskObservation& o, const FactThresholds& t, TaskFact
   for (int r = 0; r < o.ring_count; ++r) {
     const bool on = o.ring_on_peg[static_cast<std::size_t>(r)];
     f.set(kFactRingOnPeg + r, on);
+    f.set(kFactRingExhausted + r, ring_attempts_exhausted(o, t, r));
     all_placed = all_placed && on;
   }
   f.set(kFactAllRingsPlaced, all_placed);

@@ -3,7 +3,10 @@
 // becomes the next current action) unless the input overrides it. Every tick checks the
 // invariants; a violation traps.
 //   byte 0: perceived ring order (a permutation index), byte 1: start action;
-//   then 4 bytes per tick: flags, rings on pegs, override, raw gripper width.
+//   then 4 bytes per tick: flags, rings on pegs, override, raw gripper width. Flag 64 overrides
+//   the grasp attempts of ring (override & 3) with (pegs >> 3) - 1 (which may be negative);
+//   otherwise the attempts are counted as the controller counts them: one per Move and Grasp the
+//   rules choose for a ring.
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -55,6 +58,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (flags & 8) o.current_action = static_cast<core::TaskAction>(over % 8);  // may be invalid
     if (flags & 16) o.target_ring = static_cast<int8_t>(static_cast<int>(over >> 4) % 5 - 1);  // may be out of range
     if (flags & 32) o.ring_count = 1 + (over & 7);  // may not match the table
+    if (flags & 64) o.grasp_attempts[static_cast<std::size_t>(over & 3)] = (pegs >> 3) - 1;  // may be negative
 
     core::TaskFacts f;
     const core::Status fs = core::compute_facts(o, th, f);
@@ -63,6 +67,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       if (core::validate(o) == core::Status::kOk) violated("facts failed for a valid observation", tick);
       o.current_action = core::TaskAction::kMoveToStart;  // the controller's safe fallback
       o.target_ring = -1;
+      for (auto& a : o.grasp_attempts) a = a < 0 ? 0 : a;
       o.ring_count = 3;
       continue;
     }
@@ -82,6 +87,29 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (d.action == core::TaskAction::kEnd && !all) violated("End with a ring off its peg", tick);
     if (d.action == core::TaskAction::kDrop && !d.open_gripper) violated("Drop without opening the gripper", tick);
     if (d.target_ring < -1 || d.target_ring >= 3) violated("target ring out of range", tick);
+    // Bounded retries: a Move and Grasp the rules choose never aims at an exhausted ring; Stop is
+    // chosen exactly when the task is ready for a ring and the next ring is exhausted, aims at that
+    // ring and opens the gripper; once current, Stop is kept.
+    const bool fresh = d.decided_by >= 0;
+    const int next = core::next_ring(o);
+    if (fresh && d.action == core::TaskAction::kMoveAndGrasp && core::ring_attempts_exhausted(o, th, d.target_ring))
+      violated("MoveAndGrasp aimed at a ring whose grasp attempts are used up", tick);
+    const bool ready = core::gripper_open(o, th) &&
+                       ((o.current_action == core::TaskAction::kMoveToStart && core::ee_at_start(o, th)) ||
+                        o.current_action == core::TaskAction::kDrop ||
+                        (o.current_action == core::TaskAction::kCarryAndLeave && o.target_ring >= 0 &&
+                         o.ring_on_peg[static_cast<std::size_t>(o.target_ring)] && !all));
+    const bool must_stop = ready && next >= 0 && core::ring_attempts_exhausted(o, th, next);
+    if ((fresh && d.action == core::TaskAction::kStop) != must_stop)
+      violated("Stop chosen other than exactly when ready and the next ring is exhausted", tick);
+    if (must_stop && d.target_ring != next) violated("Stop not aimed at the exhausted next ring", tick);
+    if (d.action == core::TaskAction::kStop && !d.open_gripper) violated("Stop without opening the gripper", tick);
+    if (o.current_action == core::TaskAction::kStop && (d.action != core::TaskAction::kStop || fresh))
+      violated("a rule left Stop", tick);
+    if (fresh && d.action == core::TaskAction::kMoveAndGrasp && d.target_ring >= 0) {
+      int32_t& a = o.grasp_attempts[static_cast<std::size_t>(d.target_ring)];
+      if (a < 1000000) ++a;  // the controller counts every start of Move and Grasp for a ring
+    }
     o.current_action = d.action;
     o.target_ring = d.target_ring;
   }

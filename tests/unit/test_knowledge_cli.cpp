@@ -49,6 +49,8 @@ TEST(KnowledgeCli, DecisionsOnThePaperSituations) {
       {"gripper-open-after-drop", "\"action\": \"MoveAndGrasp\", \"target_ring\": \"ring_red\""},
       {"last-ring-released-on-peg", "\"action\": \"End\""},
       {"last-ring-released-off-peg", "\"action\": \"Drop\", \"target_ring\": \"ring_blue\""},
+      {"red-exhausted-open-after-drop", "\"action\": \"Stop\", \"target_ring\": \"ring_red\", \"target_peg\": \"peg_red\", \"open_gripper\": true, \"status\": \"ok\", \"decided_by\": \"rule-6-attempts-exhausted[ring_red]\""},
+      {"stopped", "\"action\": \"Stop\", \"target_ring\": \"ring_red\", \"target_peg\": \"peg_red\", \"open_gripper\": true, \"status\": \"action_kept\", \"decided_by\": null, \"fired\": []"},
   };
   for (const auto& [name, decision] : expected)
     EXPECT_NE(r.out.find("{\"name\": \"" + std::string(name) + "\", " + decision), std::string::npos) << name << "\n" << r.out;
@@ -59,6 +61,9 @@ TEST(KnowledgeCli, ExplainSaysWhichRulesFired) {
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("start: MoveAndGrasp ring_green to peg_green (gripper open)\n  fired: rule-1-start: "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("still-moving-to-start: MoveToStart (gripper open)\n  no rule fired, so the current action continues"), std::string::npos);
+  EXPECT_NE(r.out.find("red-exhausted-open-after-drop: Stop ring_red (gripper open)\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("  chose: rule-6-attempts-exhausted[ring_red]: ready for the next ring, but that ring was not grasped within the "
+                       "maximum of grasp attempts"), std::string::npos) << r.out;
 }
 
 TEST(KnowledgeCli, CheckPrintsTheSize) {
@@ -67,7 +72,7 @@ TEST(KnowledgeCli, CheckPrintsTheSize) {
   const auto& m = st::shipped().metrics;
   EXPECT_NE(r.out.find("classes " + std::to_string(m.classes) + ", object properties " + std::to_string(m.object_properties)),
             std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("rules 12 (ground rules 20"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("rules 13 (ground rules 23"), std::string::npos) << r.out;
 }
 
 TEST(KnowledgeCli, BadInputGivesOneLineAndExitCode3) {
@@ -97,6 +102,9 @@ TEST(KnowledgeSituations, RejectsUnknownRingsFieldsAndGripperStates) {
   };
   const std::string seq = "\"sequence\": [\"ring_red\", \"ring_green\", \"ring_blue\"]";
   EXPECT_EQ(err("\"current_action\": \"Drop\", \"gripper\": \"open\", " + seq), "");
+  EXPECT_EQ(err("\"current_action\": \"Stop\", \"gripper\": \"open\", \"attempts_exhausted\": [\"ring_red\"], " + seq), "");
+  EXPECT_NE(err("\"current_action\": \"Drop\", \"gripper\": \"open\", \"attempts_exhausted\": true, " + seq).find("must be an array of ring names"), std::string::npos);
+  EXPECT_NE(err("\"current_action\": \"Drop\", \"gripper\": \"open\", \"attempts_exhausted\": [\"ring_pink\"], " + seq).find("\"attempts_exhausted\": unknown ring 'ring_pink'"), std::string::npos);
   EXPECT_NE(err("\"current_action\": \"Drop\", \"gripper\": \"ajar\", " + seq).find("must be open, holding or empty"), std::string::npos);
   EXPECT_NE(err("\"current_action\": \"Fly\", \"gripper\": \"open\", " + seq).find("unknown current_action 'Fly'"), std::string::npos);
   EXPECT_NE(err("\"current_action\": \"Drop\", \"gripper\": \"open\", \"colour\": 1, " + seq).find("unknown field \"colour\""), std::string::npos);

@@ -1,5 +1,6 @@
 // Unit tests of each rule of the shipped ontology, the Rule 4 / Rule 5 conflict, the state
 // machine that follows from the rules, zero allocation per tick, and determinism.
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -23,11 +24,18 @@ TEST(KnowledgeRules, ShippedOntologyCompiles) {
   EXPECT_EQ(k.table.ring_count, 3);
   EXPECT_EQ(k.ring_names, (std::vector<std::string>{"ring_red", "ring_green", "ring_blue"}));
   EXPECT_EQ(k.peg_names, (std::vector<std::string>{"peg_red", "peg_green", "peg_blue"}));
-  EXPECT_EQ(k.metrics.rules, 12);
-  // Rules over ?r ground once per ring; the others once: 9 + 3 * 4 (ring-left, replan, released, grasp).
-  EXPECT_EQ(k.table.rule_count, 20);
+  EXPECT_EQ(k.metrics.rules, 13);
+  // Rules over ?r ground once per ring; the others once: 8 + 3 * 5 (ring-left, replan-at-failure,
+  // released-off-peg, move-and-grasp, attempts-exhausted).
+  EXPECT_EQ(k.table.rule_count, 23);
   EXPECT_TRUE(k.table.opens_gripper[static_cast<int>(TaskAction::kDrop)]);
   EXPECT_FALSE(k.table.opens_gripper[static_cast<int>(TaskAction::kCarryAndLeave)]);
+  EXPECT_TRUE(k.table.opens_gripper[static_cast<int>(TaskAction::kStop)]);
+  EXPECT_EQ(k.action_names[static_cast<int>(TaskAction::kStop)], "stop_task");
+  // The rule added for Stop comes after the older ones: their table indices (recorded in sessions)
+  // are unchanged.
+  EXPECT_EQ(k.rule_names[20], "rule-6-attempts-exhausted[ring_red]");
+  EXPECT_EQ(k.rule_names[22], "rule-6-attempts-exhausted[ring_blue]");
   core::RuleEngine e;
   EXPECT_EQ(e.configure(k.table), core::Status::kOk);
 }
@@ -196,14 +204,20 @@ struct World {
   bool tracking = false;
   TaskAction current = TaskAction::kMoveToStart;
   int target = -1;
+  std::array<int32_t, core::kMaxRings> attempts{};  ///< Move and Grasp starts per ring, as the controller counts them
 };
 
-std::vector<std::string> run_world(World w, int fail_grasp_of, int drop_ring) {
+// fail_grasp_of: the ring whose grasps close on nothing, `failures` times; drop_ring: the ring that
+// falls once while carried.
+std::vector<std::string> run_world(World w, int fail_grasp_of, int drop_ring, int failures = 1) {
   const auto e = st::shipped_engine();
   std::vector<std::string> trace;
   for (int tick = 0; tick < 200; ++tick) {
-    const auto d = st::decide(e, observation(w.current, w.target, w.grip, w.tracking, w.on_peg, w.at_start));
+    auto o = observation(w.current, w.target, w.grip, w.tracking, w.on_peg, w.at_start);
+    o.grasp_attempts = w.attempts;
+    const auto d = st::decide(e, o);
     EXPECT_TRUE(core::is_ok(d.status)) << core::status_name(d.status);
+    if (d.decided_by >= 0 && d.action == TaskAction::kMoveAndGrasp) ++w.attempts[static_cast<std::size_t>(d.target_ring)];
     if (d.action != w.current || d.target_ring != w.target)
       trace.push_back(std::string(core::action_name(d.action)) +
                       (d.target_ring >= 0 ? ":" + st::shipped().ring_names[static_cast<std::size_t>(d.target_ring)] : ""));
@@ -215,7 +229,10 @@ std::vector<std::string> run_world(World w, int fail_grasp_of, int drop_ring) {
       case TaskAction::kMoveAndGrasp:
         w.at_start = false;
         if (w.grip != Grip::kOpen) { w.grip = Grip::kOpen; break; }
-        if (fail_grasp_of == w.target) { w.grip = Grip::kEmpty; fail_grasp_of = -1; }
+        if (fail_grasp_of == w.target) {
+          w.grip = Grip::kEmpty;
+          if (--failures == 0) fail_grasp_of = -1;
+        }
         else { w.grip = Grip::kHolding; w.tracking = true; }
         break;
       case TaskAction::kCarryAndLeave:
@@ -225,7 +242,8 @@ std::vector<std::string> run_world(World w, int fail_grasp_of, int drop_ring) {
         w.tracking = false;
         break;
       case TaskAction::kDrop: w.grip = Grip::kOpen; w.tracking = false; break;
-      case TaskAction::kEnd: return trace;
+      case TaskAction::kEnd:
+      case TaskAction::kStop: return trace;
     }
   }
   return trace;
@@ -248,6 +266,135 @@ TEST(KnowledgeRules, FailedGraspAndDropReplanFromTheSameRing) {
       "Drop:ring_blue", "MoveAndGrasp:ring_blue",  // ring fell while carrying: again
       "CarryAndLeave:ring_blue", "End:ring_blue"};
   EXPECT_EQ(trace, expected);
+}
+
+TEST(KnowledgeRules, GraspsThatAlwaysFailEndInAStopAfterTheMaximumOfAttempts) {
+  // Red never closes on anything. Before Stop existed this looped until the time limit; now the
+  // ontology's maximum (4 starts of Move and Grasp) ends it with Stop aimed at red.
+  ASSERT_EQ(st::shipped().thresholds.max_grasp_attempts, 4);
+  const auto trace = run_world(World{}, /*fail_grasp_of=*/0, /*drop_ring=*/-1, /*failures=*/1000);
+  const std::vector<std::string> expected = {
+      "MoveAndGrasp:ring_green", "CarryAndLeave:ring_green",
+      "MoveAndGrasp:ring_red", "Drop:ring_red", "MoveAndGrasp:ring_red", "Drop:ring_red",
+      "MoveAndGrasp:ring_red", "Drop:ring_red", "MoveAndGrasp:ring_red", "Drop:ring_red",
+      "Stop:ring_red"};
+  EXPECT_EQ(trace, expected);
+  // Three failures leave the fourth attempt, which succeeds: the task ends normally.
+  const auto recovered = run_world(World{}, 0, -1, 3);
+  ASSERT_FALSE(recovered.empty());
+  EXPECT_EQ(recovered.back(), "End:ring_blue");
+  EXPECT_EQ(std::count(recovered.begin(), recovered.end(), "MoveAndGrasp:ring_red"), 4);
+}
+
+TEST(KnowledgeRules, FailedGraspAfterThreeEarlierAttemptsDropsThenStops) {
+  const auto e = st::shipped_engine();
+  // The fourth Move and Grasp of red (three earlier ones) closed on nothing: Drop, as before.
+  auto o = observation(TaskAction::kMoveAndGrasp, 0, Grip::kEmpty, false, kNone, false, false, {0, 1, 2});
+  o.grasp_attempts = {4, 0, 0, 0};
+  auto d = st::decide(e, o);
+  EXPECT_EQ(d.action, TaskAction::kDrop);
+  EXPECT_EQ(st::decided_by(d), "rule-3-grasp-failed");
+  // Gripper open after the drop: red is next but exhausted, so Stop aimed at red, not MoveAndGrasp.
+  o = observation(TaskAction::kDrop, 0, Grip::kOpen, false, kNone, false, false, {0, 1, 2});
+  o.grasp_attempts = {4, 0, 0, 0};
+  d = st::decide(e, o);
+  EXPECT_EQ(d.status, core::Status::kOk);
+  EXPECT_EQ(d.action, TaskAction::kStop);
+  EXPECT_EQ(d.target_ring, 0);
+  EXPECT_EQ(d.target_peg, 0);
+  EXPECT_TRUE(d.open_gripper);
+  EXPECT_EQ(st::decided_by(d), "rule-6-attempts-exhausted[ring_red]");
+  EXPECT_TRUE(st::fired(d, "rule-5-replan"));
+  EXPECT_TRUE(st::fired(d, "rule-2-move-and-grasp[ring_red]"));  // outranked: 25 against 20
+  // One attempt fewer: grasp red again.
+  o.grasp_attempts = {3, 0, 0, 0};
+  d = st::decide(e, o);
+  EXPECT_EQ(d.action, TaskAction::kMoveAndGrasp);
+  EXPECT_EQ(d.target_ring, 0);
+  // Another ring's attempts do not matter: only the next ring's do.
+  o.grasp_attempts = {3, 9, 9, 0};
+  EXPECT_EQ(st::decide(e, o).action, TaskAction::kMoveAndGrasp);
+}
+
+TEST(KnowledgeRules, StopAlsoWhenTheNextRingAfterALeftRingIsExhausted) {
+  const auto e = st::shipped_engine();
+  // Green (first) left on its peg; red is next and exhausted.
+  auto o = observation(TaskAction::kCarryAndLeave, 1, Grip::kOpen, false, {false, true, false});
+  o.grasp_attempts = {5, 1, 0, 0};
+  const auto d = st::decide(e, o);
+  EXPECT_EQ(d.action, TaskAction::kStop);
+  EXPECT_EQ(d.target_ring, 0);
+  EXPECT_TRUE(st::fired(d, "rule-4-ring-left[ring_green]"));
+  EXPECT_EQ(st::decided_by(d), "rule-6-attempts-exhausted[ring_red]");
+}
+
+TEST(KnowledgeRules, StopIsTerminal) {
+  const auto e = st::shipped_engine();
+  for (int g = 0; g < 3; ++g)
+    for (int pegs = 0; pegs < 8; ++pegs) {
+      auto o = observation(TaskAction::kStop, 0, static_cast<Grip>(g), pegs & 1, {bool(pegs & 1), bool(pegs & 2), bool(pegs & 4)},
+                           g == 0);
+      o.grasp_attempts = {4, 4, 4, 0};
+      const auto d = st::decide(e, o);
+      EXPECT_EQ(d.status, core::Status::kActionKept);
+      EXPECT_EQ(d.action, TaskAction::kStop);
+      EXPECT_EQ(d.target_ring, 0);
+      EXPECT_EQ(d.fired_count, 0);
+      EXPECT_TRUE(d.open_gripper);
+    }
+}
+
+TEST(KnowledgeRules, AttemptsExhaustedIsAPredicateOfTheCountAndTheMaximum) {
+  core::FactThresholds t;
+  EXPECT_EQ(t.max_grasp_attempts, 4);  // core's default agrees with the shipped ontology
+  auto o = observation(TaskAction::kDrop, -1, Grip::kOpen, false, kNone);
+  o.grasp_attempts = {3, 4, 7, 0};
+  EXPECT_FALSE(core::ring_attempts_exhausted(o, t, 0));
+  EXPECT_TRUE(core::ring_attempts_exhausted(o, t, 1));
+  EXPECT_TRUE(core::ring_attempts_exhausted(o, t, 2));
+  EXPECT_FALSE(core::ring_attempts_exhausted(o, t, 3));   // not a ring of this task
+  EXPECT_FALSE(core::ring_attempts_exhausted(o, t, -1));
+  core::TaskFacts f;
+  ASSERT_EQ(core::compute_facts(o, t, f), core::Status::kOk);
+  EXPECT_FALSE(f.bits.test(core::kFactRingExhausted + 0));
+  EXPECT_TRUE(f.bits.test(core::kFactRingExhausted + 1));
+  EXPECT_TRUE(f.bits.test(core::kFactRingExhausted + 2));
+  t.max_grasp_attempts = 8;
+  ASSERT_EQ(core::compute_facts(o, t, f), core::Status::kOk);
+  EXPECT_FALSE(f.bits.test(core::kFactRingExhausted + 2));
+  // A negative count is an invalid observation; an unused ring's entry is not looked at.
+  o.grasp_attempts = {0, -1, 0, 0};
+  EXPECT_EQ(core::validate(o), core::Status::kInvalidInput);
+  EXPECT_EQ(core::compute_facts(o, t, f), core::Status::kInvalidInput);
+  o.grasp_attempts = {0, 0, 0, -1};
+  EXPECT_EQ(core::validate(o), core::Status::kOk);
+  // The older fact indices kept their values; the new block follows the per-action one.
+  static_assert(core::kFactCurrentAction == 20 && core::kFactRingExhausted == 28 && core::kFirstDerivedFact == 32);
+}
+
+TEST(KnowledgeRules, AHandMadeTableWithStopEvaluates) {
+  core::RuleTable t;
+  t.ring_count = 2;
+  t.ring_peg = {1, 0, 0, 0};
+  t.fact_count = core::kFirstDerivedFact;
+  t.opens_gripper[static_cast<int>(TaskAction::kStop)] = true;
+  t.rule_count = 1;
+  t.rules[0].require.set(core::kFactRingExhausted + 1);
+  t.rules[0].action = static_cast<int8_t>(TaskAction::kStop);
+  t.rules[0].target_ring = 1;
+  core::RuleEngine e;
+  ASSERT_EQ(e.configure(t), core::Status::kOk);
+  core::TaskFacts f;
+  f.ring_count = 2;
+  f.bits.set(core::kFactRingExhausted + 1);
+  const auto d = e.evaluate(f);
+  EXPECT_EQ(d.status, core::Status::kOk);
+  EXPECT_EQ(d.action, TaskAction::kStop);
+  EXPECT_EQ(d.target_ring, 1);
+  EXPECT_EQ(d.target_peg, 0);
+  EXPECT_TRUE(d.open_gripper);
+  t.rules[0].action = static_cast<int8_t>(core::kTaskActionCount);  // no such action
+  EXPECT_EQ(e.configure(t), core::Status::kRuleTableInvalid);
 }
 
 TEST(KnowledgeRules, ZeroAllocationsPerEvaluation) {

@@ -1,7 +1,8 @@
 // Cross-check against an independent reasoner. Konclude (Debian package konclude) realizes an
 // ontology made of the shipped TBox and rules plus 1,200 random situations written as OWL/XML
-// individuals; the classes it infers for each situation (the action chosen, the target ring,
-// the derived ReadyForNextRing) must equal what the engine's fired rules concluded.
+// individuals (grasp attempts exhausted or not, current action Stop included); the classes it
+// infers for each situation (the action chosen, Stop included, the target ring, the derived
+// ReadyForNextRing) must equal what the engine's fired rules concluded.
 // Konclude traps handled here: always -w 2 and a timeout (it can hang otherwise), and any
 // "{error}" line fails the test (its exit code is 0 even when parsing failed).
 #include <array>
@@ -80,7 +81,7 @@ struct Expected {
 };
 
 const char* kChoose[core::kTaskActionCount] = {"ChoosesMoveToStart", "ChoosesMoveAndGrasp", "ChoosesCarryAndLeave",
-                                               "ChoosesDrop", "ChoosesEnd"};
+                                               "ChoosesDrop", "ChoosesEnd", "ChoosesStop"};
 
 std::string boolean(bool b) {
   return std::string("<Literal datatypeIRI=\"http://www.w3.org/2001/XMLSchema#boolean\">") + (b ? "true" : "false") + "</Literal>";
@@ -114,7 +115,7 @@ TEST(KnowledgeKonclude, InferredClassesMatchTheEngineOn1200RandomSituations) {
   Rng rng{20261212};
   std::ostringstream abox;
   std::vector<Expected> expected;
-  const char* action_ind[core::kTaskActionCount] = {"move_to_start", "move_and_grasp", "carry_and_leave", "drop", "end_of_task"};
+  const char* action_ind[core::kTaskActionCount] = {"move_to_start", "move_and_grasp", "carry_and_leave", "drop", "end_of_task", "stop_task"};
   std::array<int, core::kTaskActionCount> chosen{};
   for (int n = 0; n < kFromObservations + kArbitrary; ++n) {
     core::TaskFacts facts;
@@ -129,6 +130,10 @@ TEST(KnowledgeKonclude, InferredClassesMatchTheEngineOn1200RandomSituations) {
       const std::array<bool, 3> on_peg = {rng.coin(), rng.coin(), rng.coin()};
       const bool moving = rng.coin();
       auto o = st::observation(current, target, st::Grip::kOpen, tracking, on_peg, false, moving, seq);
+      // Grasp attempts on both sides of the ontology's maximum (the engine sees the exhausted flag).
+      for (int r = 0; r < 3; ++r)
+        o.grasp_attempts[static_cast<std::size_t>(r)] =
+            rng.coin() ? k.thresholds.max_grasp_attempts + rng.below(3) : rng.below(k.thresholds.max_grasp_attempts);
       // Numbers on and next to the thresholds, and anywhere in the range: Konclude decides the
       // datatype restrictions on the same doubles that core's predicates compare.
       const double widths[] = {0.0, std::nextafter(0.004, 0.0), 0.004, 0.008, std::nextafter(0.07, 0.0), 0.07, 0.08,
@@ -153,6 +158,7 @@ TEST(KnowledgeKonclude, InferredClassesMatchTheEngineOn1200RandomSituations) {
       for (int r = 0; r < 3; ++r) {
         facts.bits.set(core::kFactRingOnPeg + r, rng.coin());
         facts.bits.set(core::kFactNextRing + r, rng.coin());
+        facts.bits.set(core::kFactRingExhausted + r, rng.coin());
       }
       facts.current_action = static_cast<TaskAction>(rng.below(core::kTaskActionCount));
       facts.bits.set(core::kFactCurrentAction + static_cast<int>(facts.current_action));
@@ -211,6 +217,7 @@ TEST(KnowledgeKonclude, InferredClassesMatchTheEngineOn1200RandomSituations) {
       abox << "<Declaration>" << ind(ri) << "</Declaration>\n<ClassAssertion><Class IRI=\"#Ring\"/>" << ind(ri) << "</ClassAssertion>\n"
            << "<ObjectPropertyAssertion><ObjectProperty IRI=\"#hasRing\"/>" << ind(s) << ind(ri) << "</ObjectPropertyAssertion>\n";
       fact("ringOnPeg", ri, core::kFactRingOnPeg + r);
+      fact("graspAttemptsExhausted", ri, core::kFactRingExhausted + r);
       if (facts.bits.test(core::kFactNextRing + r))
         abox << "<ObjectPropertyAssertion><ObjectProperty IRI=\"#isNextRing\"/>" << ind(s) << ind(ri) << "</ObjectPropertyAssertion>\n";
       if (facts.bits.test(core::kFactTargetRing + r))

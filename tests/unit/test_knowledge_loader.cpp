@@ -62,7 +62,7 @@ TEST(KnowledgeLoader, ShippedOntologyMetrics) {
   EXPECT_EQ(o.metrics.data_properties, count(text, "<Declaration><DataProperty "));
   EXPECT_EQ(o.metrics.individuals, count(text, "<Declaration><NamedIndividual "));
   EXPECT_EQ(o.metrics.rules, count(text, "<DLSafeRule>"));
-  EXPECT_EQ(o.metrics.rules, 12);
+  EXPECT_EQ(o.metrics.rules, 13);
   // Top-level elements are the lines indented by four spaces that open an element.
   int top_level = 0;
   std::istringstream lines(text);
@@ -203,6 +203,135 @@ TEST(KnowledgeLoader, RejectsARestrictionThatDisagreesWithCorePredicates) {
   EXPECT_NE(e.find(":" + std::to_string(line_of(text, marker)) + ": ClosedGripper restricts gripperWidth to (-inf, 0.059999999999999998)"),
             std::string::npos) << e;
   EXPECT_NE(e.find("core computes !gripper_open as (-inf, 0.070000000000000007)"), std::string::npos) << e;
+}
+
+}  // namespace
+
+namespace {
+
+// The text without the DLSafeRule labelled `label`.
+std::string without_rule(const std::string& text, const std::string& label) {
+  const std::size_t at = text.find("<Literal>" + label + "</Literal>");
+  EXPECT_NE(at, std::string::npos) << label;
+  const std::size_t begin = text.rfind("    <DLSafeRule>", at);
+  const std::size_t end = text.find(kRuleEnd, at) + std::string(kRuleEnd).size();
+  return text.substr(0, begin) + text.substr(end);
+}
+
+const char* kMaxAssertion =
+    "<DataPropertyAssertion><DataProperty IRI=\"#maxGraspAttempts\"/><NamedIndividual IRI=\"#task\"/>"
+    "<Literal datatypeIRI=\"http://www.w3.org/2001/XMLSchema#integer\">4</Literal></DataPropertyAssertion>";
+
+std::string with_max(const std::string& literal, const std::string& type = "integer") {
+  std::string m = kMaxAssertion;
+  m = replace(m, "#integer\">4<", "#" + type + "\">" + literal + "<");
+  return replace(shipped_text(), kMaxAssertion, m);
+}
+
+TEST(KnowledgeLoader, TheAttemptsRolesLoad) {
+  const auto& k = st::shipped();
+  EXPECT_EQ(k.thresholds.max_grasp_attempts, 4);
+  ASSERT_GT(k.fact_names.size(), static_cast<std::size_t>(core::kFactRingExhausted + 2));
+  EXPECT_EQ(k.fact_names[core::kFactRingExhausted + 0], "attempts_exhausted(ring_red)");
+  EXPECT_EQ(k.fact_names[core::kFactRingExhausted + 2], "attempts_exhausted(ring_blue)");
+  EXPECT_EQ(k.fact_names[core::kFactCurrentAction + static_cast<int>(core::TaskAction::kStop)], "current_action(stop_task)");
+  // The maximum is data: the loader follows the file.
+  EXPECT_EQ(knowledge::compile_rules(knowledge::read_ontology_text(with_max("2"), "t.owx")).thresholds.max_grasp_attempts, 2);
+  EXPECT_EQ(knowledge::compile_rules(knowledge::read_ontology_text(with_max("+7", "positiveInteger"), "t.owx"))
+                .thresholds.max_grasp_attempts, 7);
+}
+
+TEST(KnowledgeLoader, RejectsABadMaximumOfGraspAttemptsNamingItsLine) {
+  const int line = line_of(shipped_text(), kMaxAssertion);
+  std::string e = load_error(with_max("0"));
+  EXPECT_NE(e.find("bad.owx:" + std::to_string(line) + ": maxGraspAttempts of task is 0: the maximum of grasp attempts must be at least 1"),
+            std::string::npos) << e;
+  e = load_error(with_max("-3"));
+  EXPECT_NE(e.find("bad.owx:" + std::to_string(line) + ": maxGraspAttempts of task is -3"), std::string::npos) << e;
+  e = load_error(with_max("four"));
+  EXPECT_NE(e.find("bad.owx:" + std::to_string(line) + ": maxGraspAttempts of task must be an integer literal (xsd:integer), found 'four'"),
+            std::string::npos) << e;
+  e = load_error(with_max("4.0", "double"));
+  EXPECT_NE(e.find("bad.owx:" + std::to_string(line) + ": maxGraspAttempts of task must be an integer literal"), std::string::npos) << e;
+  e = load_error(with_max("99999999999"));
+  EXPECT_NE(e.find("must be an integer literal"), std::string::npos) << e;
+  // Two different maxima: the second is named, with the line of the first.
+  const std::string two = replace(shipped_text(), kMaxAssertion, std::string(kMaxAssertion) + "\n    " + replace(kMaxAssertion, ">4<", ">5<"));
+  e = load_error(two);
+  EXPECT_NE(e.find("bad.owx:" + std::to_string(line + 1) + ": maxGraspAttempts of task is 5, but line " + std::to_string(line) + " already gives 4"),
+            std::string::npos) << e;
+}
+
+TEST(KnowledgeLoader, AMissingMaximumIsAnErrorOnlyWhenARuleTestsTheAttempts) {
+  const std::string no_max = replace(shipped_text(), kMaxAssertion, "");
+  const std::string e = load_error(no_max);
+  const std::string atom = "<DataPropertyAtom><DataProperty IRI=\"#graspAttemptsExhausted\"/>";
+  EXPECT_NE(e.find("bad.owx:" + std::to_string(line_of(no_max, atom)) +
+                   ": rule rule-6-attempts-exhausted tests graspAttemptsExhausted (attempts_exhausted), but no individual has a "
+                   "maxGraspAttempts value"),
+            std::string::npos) << e;
+  const std::string no_role = replace(shipped_text(), "<AnnotationAssertion><AnnotationProperty IRI=\"#surgautoRole\"/><IRI>#maxGraspAttempts</IRI><Literal>data:max_grasp_attempts</Literal></AnnotationAssertion>", "");
+  EXPECT_NE(load_error(no_role).find("no data property has surgautoRole 'data:max_grasp_attempts'"), std::string::npos) << load_error(no_role);
+  // Without the rule that tests it, no maximum is needed (core's default stays).
+  const std::string neither = without_rule(no_max, "rule-6-attempts-exhausted");
+  EXPECT_EQ(load_error(neither), "");
+  EXPECT_EQ(knowledge::compile_rules(knowledge::read_ontology_text(neither, "t.owx")).thresholds.max_grasp_attempts,
+            core::FactThresholds{}.max_grasp_attempts);
+}
+
+TEST(KnowledgeLoader, RejectsMisusedAttemptsRolesNamingTheLine) {
+  // The per-ring fact on an object property, and on a class; the maximum on an object property.
+  std::string text = replace(shipped_text(), "<IRI>#graspAttemptsExhausted</IRI><Literal>observe:attempts_exhausted",
+                             "<IRI>#hasRing</IRI><Literal>observe:attempts_exhausted");
+  std::string e = load_error(text);
+  EXPECT_NE(e.find(":" + std::to_string(line_of(text, "<IRI>#hasRing</IRI>")) +
+                   ": surgautoRole 'observe:attempts_exhausted' needs a data property, hasRing is a object property"),
+            std::string::npos) << e;
+  text = replace(shipped_text(), "<IRI>#graspAttemptsExhausted</IRI><Literal>observe:attempts_exhausted",
+                 "<IRI>#NextTargetRing</IRI><Literal>observe:attempts_exhausted");
+  e = load_error(text);
+  EXPECT_NE(e.find("the observed fact attempts_exhausted is per ring or action: map it onto a property"), std::string::npos) << e;
+  text = replace(shipped_text(), "<IRI>#maxGraspAttempts</IRI><Literal>data:max_grasp_attempts", "<IRI>#hasRing</IRI><Literal>data:max_grasp_attempts");
+  e = load_error(text);
+  EXPECT_NE(e.find(":" + std::to_string(line_of(text, "<IRI>#hasRing</IRI><Literal>data:max")) +
+                   ": surgautoRole 'data:max_grasp_attempts' needs a data property"),
+            std::string::npos) << e;
+  // A rule may not conclude the observed flag or the task data.
+  const std::string head = "<Head>\n                <ClassAtom><Class IRI=\"#ReadyForNextRing\"/><Variable IRI=\"urn:swrl:var#t\"/></ClassAtom>";
+  text = replace(shipped_text(), head,
+                 "<Head>\n                <DataPropertyAtom><DataProperty IRI=\"#maxGraspAttempts\"/><Variable IRI=\"urn:swrl:var#t\"/>"
+                 "<Literal datatypeIRI=\"http://www.w3.org/2001/XMLSchema#integer\">9</Literal></DataPropertyAtom>");
+  e = load_error(text);
+  EXPECT_NE(e.find(":" + std::to_string(line_of(text, "IRI=\"#maxGraspAttempts\"/><Variable")) + ": a rule head cannot change the task data maxGraspAttempts"),
+            std::string::npos) << e;
+}
+
+TEST(KnowledgeLoader, TaskDataInARuleBodyIsTestedFromTheAssertions) {
+  // A rule body may test static task data (here hasTargetPeg); it is evaluated while grounding,
+  // like any asserted property, instead of escaping as an internal error.
+  const std::string marker = "<ObjectPropertyAtom><ObjectProperty IRI=\"#isNextRing\"/><Variable IRI=\"urn:swrl:var#t\"/><Variable IRI=\"urn:swrl:var#r\"/></ObjectPropertyAtom>";
+  const std::string text = replace(shipped_text(), marker,
+                                   marker + "\n<ObjectPropertyAtom><ObjectProperty IRI=\"#hasTargetPeg\"/><Variable IRI=\"urn:swrl:var#r\"/>"
+                                   "<NamedIndividual IRI=\"#peg_red\"/></ObjectPropertyAtom>");
+  const auto k = knowledge::compile_rules(knowledge::read_ontology_text(text, "t.owx"));
+  int grounds = 0;
+  for (const std::string& n : k.rule_names) grounds += n.rfind("rule-2-move-and-grasp", 0) == 0 ? 1 : 0;
+  EXPECT_EQ(grounds, 1);  // only ring_red's target peg is peg_red
+}
+
+TEST(KnowledgeLoader, AnOntologyWithoutStopStillLoads) {
+  // Written before Stop existed (as in older recorded sessions): no Stop individual, no rule that
+  // chooses it. Stop then holds with the gripper open.
+  std::string text = without_rule(shipped_text(), "rule-6-attempts-exhausted");
+  text = replace(text, "<ClassAssertion><Class IRI=\"#Stop\"/><NamedIndividual IRI=\"#stop_task\"/></ClassAssertion>", "");
+  const auto k = knowledge::compile_rules(knowledge::read_ontology_text(text, "t.owx"));
+  EXPECT_EQ(k.table.rule_count, 20);
+  EXPECT_EQ(k.action_names[static_cast<int>(core::TaskAction::kStop)], "");
+  EXPECT_TRUE(k.table.opens_gripper[static_cast<int>(core::TaskAction::kStop)]);
+  EXPECT_EQ(k.fact_names[core::kFactCurrentAction + static_cast<int>(core::TaskAction::kStop)], "current_action(Stop)");
+  // A rule that names stop_task then fails: it is not an action individual.
+  const std::string with_rule = replace(shipped_text(), "<ClassAssertion><Class IRI=\"#Stop\"/><NamedIndividual IRI=\"#stop_task\"/></ClassAssertion>", "");
+  EXPECT_NE(load_error(with_rule).find("stop_task is not an action individual"), std::string::npos) << load_error(with_rule);
 }
 
 }  // namespace

@@ -51,7 +51,10 @@ std::string decision_json(const std::string& name, const core::Decision& d, cons
 
 std::string decision_words(const std::string& name, const core::Decision& d, const CompiledKnowledge& k) {
   std::string o = name + ": " + core::action_name(d.action);
-  if (d.target_ring >= 0) o.append(" ").append(ring_name(k, d.target_ring)).append(" to ").append(peg_name(k, d.target_peg));
+  if (d.target_ring >= 0) {
+    o.append(" ").append(ring_name(k, d.target_ring));
+    if (d.action != core::TaskAction::kStop) o.append(" to ").append(peg_name(k, d.target_peg));  // Stop names the ring only
+  }
   o += d.open_gripper ? " (gripper open)" : " (gripper closed)";
   if (!core::is_ok(d.status)) o += std::string(" -- error: ") + core::status_name(d.status);
   o += "\n";

@@ -19,7 +19,9 @@ namespace {
 using core::FactSet;
 
 // The observation vocabulary an ontology can map its entities onto (surgautoRole "observe:<name>").
-enum class Observed { kNone, kScalar, kRingOnPeg, kNextRing, kTargetRing, kCurrentAction };
+// kRingBool: a boolean data property of a ring (ring_on_peg, attempts_exhausted); kNextRing and
+// kTargetRing: an object property from the task to a ring; kCurrentAction: to an action.
+enum class Observed { kNone, kScalar, kRingBool, kNextRing, kTargetRing, kCurrentAction };
 struct ObservedRole {
   const char* name;
   Observed kind;
@@ -33,13 +35,46 @@ constexpr ObservedRole kObservedRoles[] = {
     {"gripper_moving", Observed::kScalar, core::kFactGripperMoving, EntityKind::kDataProperty},
     {"tracking_valid", Observed::kScalar, core::kFactTrackingValid, EntityKind::kDataProperty},
     {"all_rings_placed", Observed::kScalar, core::kFactAllRingsPlaced, EntityKind::kDataProperty},
-    {"ring_on_peg", Observed::kRingOnPeg, core::kFactRingOnPeg, EntityKind::kDataProperty},
+    {"ring_on_peg", Observed::kRingBool, core::kFactRingOnPeg, EntityKind::kDataProperty},
+    {"attempts_exhausted", Observed::kRingBool, core::kFactRingExhausted, EntityKind::kDataProperty},
     {"next_ring", Observed::kNextRing, core::kFactNextRing, EntityKind::kObjectProperty},
     {"target_ring", Observed::kTargetRing, core::kFactTargetRing, EntityKind::kObjectProperty},
     {"current_action", Observed::kCurrentAction, core::kFactCurrentAction, EntityKind::kObjectProperty},
 };
 
-enum class Role { kNone, kObserved, kDecideAction, kDecideTarget, kOpensGripper, kTargetPeg, kColour };
+enum class Role { kNone, kObserved, kDecideAction, kDecideTarget, kOpensGripper, kTargetPeg, kColour, kMaxGraspAttempts };
+// Roles of static task data: read from the assertions, never concluded by a rule; a rule body
+// may test them like any other asserted property.
+bool is_task_data(Role r) {
+  return r == Role::kOpensGripper || r == Role::kTargetPeg || r == Role::kColour || r == Role::kMaxGraspAttempts;
+}
+
+constexpr const char* kXsdNs = "http://www.w3.org/2001/XMLSchema#";
+// The XSD datatypes whose values are integers (xsd:integer and the types derived from it).
+bool is_xsd_integer_type(const std::string& iri) {
+  static const char* const kTypes[] = {"integer", "int", "long", "short", "byte", "nonNegativeInteger", "positiveInteger",
+                                       "unsignedLong", "unsignedInt", "unsignedShort", "unsignedByte"};
+  for (const char* t : kTypes)
+    if (iri == std::string(kXsdNs) + t) return true;
+  return false;
+}
+// An integer literal ([+-]?digits, the XSD lexical form) that fits in an int32.
+bool parse_int32(const std::string& s, int32_t& out) {
+  std::size_t i = 0;
+  bool negative = false;
+  if (i < s.size() && (s[i] == '+' || s[i] == '-')) negative = s[i++] == '-';
+  if (i == s.size()) return false;
+  long long v = 0;
+  for (; i < s.size(); ++i) {
+    if (s[i] < '0' || s[i] > '9') return false;
+    v = v * 10 + (s[i] - '0');
+    if (v > 2147483648LL) return false;
+  }
+  if (negative) v = -v;
+  if (v > 2147483647LL || v < -2147483648LL) return false;
+  out = static_cast<int32_t>(v);
+  return true;
+}
 
 constexpr const char* kXsdBoolean = "http://www.w3.org/2001/XMLSchema#boolean";
 constexpr const char* kOwlThing = "http://www.w3.org/2002/07/owl#Thing";
@@ -66,6 +101,7 @@ class Compiler {
     thresholds();
     hierarchy();
     individuals();
+    max_grasp_attempts();
     for (std::size_t i = 0; i < o_.rules.size(); ++i) derived_predicates(o_.rules[i]);
     for (std::size_t i = 0; i < o_.rules.size(); ++i) ground(static_cast<int>(i));
     drop_unreachable();
@@ -139,6 +175,10 @@ class Compiler {
         role = Role::kColour;
         want = EntityKind::kObjectProperty;
         colour_prop_ = a.subject;
+      } else if (a.value == "data:max_grasp_attempts") {
+        role = Role::kMaxGraspAttempts;
+        want = EntityKind::kDataProperty;
+        max_attempts_prop_ = a.subject;
       } else {
         fail(a.line, "unknown surgautoRole '" + a.value + "'");
       }
@@ -262,7 +302,7 @@ class Compiler {
     for (const DataAssertion& a : o_.data_assertions) values_.insert({a.property, a.subject, a.datatype + "|" + a.literal});
 
     // Rings and pegs in the order of their class assertions; actions by their class.
-    const char* action_classes[core::kTaskActionCount] = {"MoveToStart", "MoveAndGrasp", "CarryAndLeave", "Drop", "End"};
+    const char* action_classes[core::kTaskActionCount] = {"MoveToStart", "MoveAndGrasp", "CarryAndLeave", "Drop", "End", "Stop"};
     for (const ClassAssertion& a : o_.class_assertions) {
       const auto& t = types_[a.individual];
       const auto has = [&](const char* n) {
@@ -292,8 +332,10 @@ class Compiler {
            "more rings than core's capacity kMaxRings = " + std::to_string(core::kMaxRings));
     if (static_cast<int>(pegs_.size()) > core::kMaxPegs)
       fail(0, "more pegs than core's capacity kMaxPegs = " + std::to_string(core::kMaxPegs));
+    // Stop is optional: an ontology without it (written before it existed, such as the ones
+    // recorded in older sessions) has no rule that can choose it.
     for (int k = 0; k < core::kTaskActionCount; ++k)
-      if (actions_[static_cast<std::size_t>(k)].empty())
+      if (actions_[static_cast<std::size_t>(k)].empty() && k != static_cast<int>(core::TaskAction::kStop))
         fail(0, std::string("no individual of action class ") + action_classes[k]);
     for (std::size_t r = 0; r < rings_.size(); ++r) {
       int peg = -1;
@@ -307,6 +349,10 @@ class Compiler {
     }
     for (int k = 0; k < core::kTaskActionCount; ++k) {
       const std::string& a = actions_[static_cast<std::size_t>(k)];
+      if (a.empty()) {  // no Stop individual: stopping holds with the gripper open, as Drop and End do
+        table_.opens_gripper[static_cast<std::size_t>(k)] = true;
+        continue;
+      }
       int v = -1;
       for (const auto& d : values_)
         if (std::get<0>(d) == opens_gripper_prop_ && std::get<1>(d) == a) {
@@ -321,12 +367,41 @@ class Compiler {
     }
   }
 
+  // The maximum of grasp attempts per ring: the integer value of the data:max_grasp_attempts
+  // property (on the task individual). Needed only when a rule tests attempts_exhausted.
+  void max_grasp_attempts() {
+    const DataAssertion* found = nullptr;
+    if (!max_attempts_prop_.empty())
+      for (const DataAssertion& d : o_.data_assertions) {
+        if (d.property != max_attempts_prop_) continue;
+        const std::string what = short_name(d.property) + " of " + short_name(d.subject);
+        int32_t v = 0;
+        if (!is_xsd_integer_type(d.datatype) || !parse_int32(d.literal, v))
+          fail(d.line, what + " must be an integer literal (xsd:integer), found '" + d.literal + "'");
+        if (v < 1) fail(d.line, what + " is " + d.literal + ": the maximum of grasp attempts must be at least 1");
+        if (found != nullptr && v != thresholds_.max_grasp_attempts)
+          fail(d.line, what + " is " + d.literal + ", but line " + std::to_string(found->line) + " already gives " +
+                           std::to_string(thresholds_.max_grasp_attempts));
+        thresholds_.max_grasp_attempts = v;
+        found = &d;
+      }
+    if (found != nullptr) return;
+    for (const Rule& r : o_.rules)
+      for (const Atom& a : r.body) {
+        const auto it = observed_.find(a.predicate);
+        if (it == observed_.end() || it->second->fact != core::kFactRingExhausted) continue;
+        fail(a.line, "rule " + r.label + " tests " + short_name(a.predicate) + " (attempts_exhausted), but " +
+                         (max_attempts_prop_.empty() ? std::string("no data property has surgautoRole 'data:max_grasp_attempts'")
+                                                     : "no individual has a " + short_name(max_attempts_prop_) + " value"));
+      }
+  }
+
   // Predicates that some rule head concludes and that have no role: derived facts.
   void derived_predicates(const Rule& r) {
     for (const Atom& a : r.head) {
       const Role ro = role(a.predicate);
       if (ro == Role::kObserved) fail(a.line, "a rule head cannot assert the observed fact " + short_name(a.predicate));
-      if (ro == Role::kOpensGripper || ro == Role::kTargetPeg || ro == Role::kColour)
+      if (is_task_data(ro))
         fail(a.line, "a rule head cannot change the task data " + short_name(a.predicate));
       if (ro == Role::kNone) {
         if (a.kind == AtomKind::kDataProperty) fail(a.line, "a rule head cannot derive a data property value");
@@ -336,7 +411,11 @@ class Compiler {
   }
 
   // --- grounding ---------------------------------------------------------------------------------
-  bool is_static(const Atom& a) const { return role(a.predicate) == Role::kNone && !derived_.count(a.predicate); }
+  // Static: tested once while grounding, from the assertions (task data included).
+  bool is_static(const Atom& a) const {
+    const Role ro = role(a.predicate);
+    return (ro == Role::kNone || is_task_data(ro)) && !derived_.count(a.predicate);
+  }
 
   static bool parse_bool(const Atom& a, bool& value) {
     if (a.datatype != kXsdBoolean) return false;
@@ -407,7 +486,7 @@ class Compiler {
     int fact = -1;
     switch (obs.kind) {
       case Observed::kScalar: fact = obs.fact; break;
-      case Observed::kRingOnPeg: {
+      case Observed::kRingBool: {
         const auto r = ring_.find(val(a.subject));
         if (r == ring_.end()) return false;
         fact = obs.fact + r->second;
@@ -650,7 +729,10 @@ class Compiler {
     for (const ObservedRole& r : kObservedRoles) {
       if (r.kind == Observed::kScalar) put(r.fact, r.name);
       else if (r.kind == Observed::kCurrentAction)
-        for (int a = 0; a < core::kTaskActionCount; ++a) put(r.fact + a, std::string(r.name) + "(" + k.action_names[static_cast<std::size_t>(a)] + ")");
+        for (int a = 0; a < core::kTaskActionCount; ++a) {
+          const std::string& n = k.action_names[static_cast<std::size_t>(a)];
+          put(r.fact + a, std::string(r.name) + "(" + (n.empty() ? core::action_name(static_cast<core::TaskAction>(a)) : n) + ")");
+        }
       else
         for (std::size_t i = 0; i < rings_.size(); ++i) put(r.fact + static_cast<int>(i), std::string(r.name) + "(" + k.ring_names[i] + ")");
     }
@@ -666,7 +748,7 @@ class Compiler {
   std::map<std::string, const ObservedRole*> observed_;
   std::map<std::string, std::vector<std::pair<const ObservedRole*, bool>>> observed_class_;
   core::FactThresholds thresholds_{};
-  std::string opens_gripper_prop_, target_peg_prop_, colour_prop_;
+  std::string opens_gripper_prop_, target_peg_prop_, colour_prop_, max_attempts_prop_;
   std::map<std::string, std::set<std::string>> supers_, super_props_;
   std::map<std::string, std::set<std::string>> types_;
   std::set<std::tuple<std::string, std::string, std::string>> links_, values_;

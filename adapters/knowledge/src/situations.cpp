@@ -49,7 +49,8 @@ std::vector<Situation> parse_situations(const std::string& text, const std::stri
     sit.name = s.contains("name") && s["name"].is_string() ? s["name"].get<std::string>() : "situation-" + std::to_string(index);
     where += " ('" + sit.name + "')";
     static const std::set<std::string> kKeys = {"name", "current_action", "target_ring", "ee_at_start", "gripper",
-                                                "gripper_moving", "tracking_valid", "rings_on_pegs", "sequence"};
+                                                "gripper_moving", "tracking_valid", "rings_on_pegs", "attempts_exhausted",
+                                                "sequence"};
     for (auto it = s.begin(); it != s.end(); ++it)
       if (!kKeys.count(it.key())) fail(where, "unknown field \"" + it.key() + "\"");
     const auto boolean = [&](const char* key) {
@@ -70,7 +71,9 @@ std::vector<Situation> parse_situations(const std::string& text, const std::stri
     const std::string act = s["current_action"].get<std::string>();
     int a = -1;
     for (int i = 0; i < core::kTaskActionCount; ++i)
-      if (act == core::action_name(static_cast<core::TaskAction>(i)) || act == k.action_names[static_cast<std::size_t>(i)]) a = i;
+      if (act == core::action_name(static_cast<core::TaskAction>(i)) ||
+          (!k.action_names[static_cast<std::size_t>(i)].empty() && act == k.action_names[static_cast<std::size_t>(i)]))
+        a = i;
     if (a < 0) fail(where, "unknown current_action '" + act + "'");
     f.current_action = static_cast<core::TaskAction>(a);
     f.bits.set(core::kFactCurrentAction + a);
@@ -105,6 +108,11 @@ std::vector<Situation> parse_situations(const std::string& text, const std::stri
       all = all && on[static_cast<std::size_t>(r)];
     }
     f.bits.set(core::kFactAllRingsPlaced, all);
+    // The rings whose grasp attempts reached the ontology's maximum (optional, none by default).
+    if (s.contains("attempts_exhausted")) {
+      if (!s["attempts_exhausted"].is_array()) fail(where, "\"attempts_exhausted\" must be an array of ring names");
+      for (const json& r : s["attempts_exhausted"]) f.bits.set(core::kFactRingExhausted + ring(r, "attempts_exhausted"));
+    }
     for (int r : seq)
       if (!on[static_cast<std::size_t>(r)]) {
         f.bits.set(core::kFactNextRing + r);

@@ -16,6 +16,7 @@ namespace surgauto::core {
 
 /// Fixed indices of the observed facts. Per-ring facts occupy kMaxRings consecutive indices
 /// (ring i at base + i), the current action kMaxActions (action a at kFactCurrentAction + a).
+/// New facts go after the last block, so that the indices of the older ones keep their values.
 enum FactIndex : int {
   kFactEeAtStart = 0,        ///< end effector within start_tolerance of the start position
   kFactGripperOpen = 1,      ///< gripper width >= open_width
@@ -27,7 +28,8 @@ enum FactIndex : int {
   kFactNextRing = kFactRingOnPeg + kMaxRings,  ///< + ring: first ring of the sequence off its peg
   kFactTargetRing = kFactNextRing + kMaxRings, ///< + ring: the controller's current target ring
   kFactCurrentAction = kFactTargetRing + kMaxRings,  ///< + action index: the current action
-  kFirstDerivedFact = kFactCurrentAction + kMaxActions,
+  kFactRingExhausted = kFactCurrentAction + kMaxActions,  ///< + ring: its grasp attempts reached the maximum
+  kFirstDerivedFact = kFactRingExhausted + kMaxRings,
 };
 static_assert(kFirstDerivedFact < kMaxFacts, "no room left for derived facts");
 
@@ -37,6 +39,9 @@ struct FactThresholds {
   double start_tolerance = 0.005;  ///< m: end effector "at the start configuration"
   double open_width = 0.070;       ///< m: fingers at least this far apart count as open
   double ring_width_min = 0.004;   ///< m: closed on less than this means closed on nothing
+  /// Move and Grasp starts per ring after which the ring counts as exhausted (the ontology's
+  /// maxGraspAttempts, surgautoRole "data:max_grasp_attempts"): attempts >= this.
+  int32_t max_grasp_attempts = 4;
 };
 
 /// What the controller knows at one tick, before any rule runs.
@@ -51,6 +56,9 @@ struct TaskObservation {
   std::array<int8_t, kMaxRings> sequence{};    ///< ring indices in the order perception reported
   TaskAction current_action = TaskAction::kMoveToStart;
   int8_t target_ring = -1;             ///< the controller's current target ring, -1 for none
+  /// per ring index: how many times Move and Grasp has started for that ring (counted by the
+  /// controller, every start of the action for the ring; never negative)
+  std::array<int32_t, kMaxRings> grasp_attempts{};
 };
 
 /// The facts of one tick plus the two numbers the engine keeps when no rule decides.
@@ -71,10 +79,13 @@ bool gripper_open(const TaskObservation& o, const FactThresholds& t) noexcept;
 bool gripper_holds_ring(const TaskObservation& o, const FactThresholds& t) noexcept;
 /// The first ring of the perceived sequence that is not on its peg, or -1 when all are placed.
 int next_ring(const TaskObservation& o) noexcept;
+/// Ring `ring` has used up its grasp attempts: grasp_attempts[ring] >= t.max_grasp_attempts
+/// (false for a ring index outside [0, ring_count)).
+bool ring_attempts_exhausted(const TaskObservation& o, const FactThresholds& t, int ring) noexcept;
 
 /// Checks an observation: finite numbers, ring_count in range, sequence a permutation of the
-/// rings, current action valid, target ring in range (and present when the current action is
-/// MoveAndGrasp or CarryAndLeave). Real-time safe.
+/// rings, no negative grasp attempts (of the task's rings), current action valid, target ring in
+/// range (and present when the current action is MoveAndGrasp or CarryAndLeave). Real-time safe.
 Status validate(const TaskObservation& o) noexcept;
 
 /// Computes every observed fact of the tick. On an invalid observation returns the error of

@@ -4,7 +4,8 @@
 // plus the names that explain a decision outside the tick. Throws surgauto::io::InputError,
 // naming the rule's line, for: a rule set or fact set larger than core's capacity, rules of equal
 // priority that can fire together with different decisions, rules that derive each other's
-// facts in a cycle, an unknown surgautoRole, and entities the roles need that are missing.
+// facts in a cycle, an unknown surgautoRole, entities the roles need that are missing, and a
+// maximum of grasp attempts that is not an integer >= 1 (or missing while a rule tests it).
 #include <array>
 #include <string>
 #include <vector>
@@ -18,7 +19,9 @@ namespace surgauto::knowledge {
 
 struct CompiledKnowledge {
   core::RuleTable table;
-  core::FactThresholds thresholds;         ///< read from the datatype restrictions of the observed classes
+  /// read from the datatype restrictions of the observed classes, and max_grasp_attempts from the
+  /// integer property with surgautoRole "data:max_grasp_attempts" (core's default when absent)
+  core::FactThresholds thresholds;
   std::vector<std::string> rule_names;     ///< per table rule: label, with its ring, e.g. "rule-2-move-and-grasp[ring_red]"
   std::vector<std::string> rule_comments;  ///< per table rule: the SWRL rule's rdfs:comment
   std::vector<std::string> fact_names;     ///< per fact index (table.fact_count), "" when unused
@@ -27,7 +30,9 @@ struct CompiledKnowledge {
   /// per ring index: short name of its colour individual (object of the property with surgautoRole
   /// "data:colour", hasColor in peg_and_ring.owx), "" when the ontology gives none
   std::vector<std::string> ring_colours;
-  std::array<std::string, core::kTaskActionCount> action_names{};  ///< action individuals
+  /// per TaskAction: short name of its action individual; "" for Stop when the ontology has no
+  /// individual of class Stop (then no rule can choose it)
+  std::array<std::string, core::kTaskActionCount> action_names{};
   OntologyMetrics metrics;
   int ground_rules = 0;  ///< == table.rule_count
 };

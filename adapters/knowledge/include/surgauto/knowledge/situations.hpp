@@ -6,6 +6,8 @@
 //     "rings_on_pegs": [], "sequence": ["ring_green", "ring_red", "ring_blue"]}]}
 // "gripper" is "open", "holding" (closed on a ring) or "empty" (closed on nothing); the next
 // ring (first of the sequence off its peg) and "all rings placed" follow from the lists.
+// Optional "attempts_exhausted": the rings whose grasp attempts reached the ontology's maximum
+// (default none).
 // Throws surgauto::io::InputError: syntax errors with their line, other errors naming the
 // situation and the field.
 #include <string>
