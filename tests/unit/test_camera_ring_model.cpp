@@ -72,9 +72,12 @@ TEST(CameraRingModel, PegFitFromItsVisibleHalf) {
   const double pr = 0.006, height = 0.08;
   std::vector<Vector3d> pts;
   const Vector3d toward = (eye - base).cwiseProduct(Vector3d(1, 1, 0)).normalized();
+  // The part of the side the camera sees: up to the tangents from the eye, a little less than the
+  // half facing it (the fit follows each point's ray, so a point the eye cannot see would not fit).
+  const double visible = std::acos(pr / (eye - base).head<2>().norm()) - 1e-3;
   for (int i = 0; i < 20; ++i)
-    for (int k = 0; k < 15; ++k) {  // the half facing the camera
-      const double th = std::atan2(toward.y(), toward.x()) + M_PI * (k / 14.0 - 0.5);
+    for (int k = 0; k < 15; ++k) {
+      const double th = std::atan2(toward.y(), toward.x()) + visible * (k / 7.0 - 1.0);
       pts.push_back(base + Vector3d(pr * std::cos(th), pr * std::sin(th), height * i / 20.0));
     }
   for (int k = 0; k < 10; ++k) pts.push_back(base + Vector3d(0.003 * std::cos(k), 0.003 * std::sin(k), height));

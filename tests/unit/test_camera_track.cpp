@@ -88,8 +88,9 @@ TEST(CameraTrack, BlobOutsideThresholdIsLost) {
   EXPECT_TRUE(far.blob);
   EXPECT_GT(far.distance_px, 70.0);
   EXPECT_FALSE(far.valid);
-  // The threshold is a parameter.
-  params.track_threshold_px = 200.0;
+  // The threshold is a parameter (a distance in metres since tracking is judged in 3-D: it was
+  // track_threshold_px = 200 when the 70 px rule was the test).
+  params.track_threshold_m = 0.2;
   EXPECT_TRUE(Perceiver(board, params).track(f, g.tcp + Eigen::Vector3d(0, 0.12, 0), 0).valid);
 }
 

@@ -28,7 +28,7 @@ const core::Percept& CameraStage::step(const Frame& frame, const GripperPose* gr
     percept_.tracked_colour = core::kColourNone;
     percept_.tracking_valid = false;
     percept_.tracking_distance_px = 0.0;
-    if (held_colour >= 0 && gripper) perceiver_.track_into(percept_, frame, gripper->tcp, held_colour);
+    if (held_colour >= 0 && gripper) perceiver_.track_into(percept_, frame, *gripper, held_colour);
   };
   compose();
   const bool tracking = held_colour >= 0 && percept_.tracking_valid;

@@ -1,7 +1,6 @@
 // The only translation unit that includes PCL headers (they are heavy: keep them here).
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <stdexcept>
 
 #include <pcl/ModelCoefficients.h>
@@ -12,6 +11,7 @@
 #include <pcl/filters/voxel_grid.h>
 #include <pcl/segmentation/sac_segmentation.h>
 
+#include "ray_tests.hpp"
 #include "surgauto/camera/perceiver.hpp"
 #include "surgauto/camera/ring_model.hpp"
 
@@ -30,14 +30,24 @@ void check_frame(const Frame& f) {
     throw std::invalid_argument("perceive: camera model is not finite");
 }
 
-// A group of points of one colour within one Euclidean cluster.
-struct Group {
-  int cluster = 0;
+// One sampled point of the cloud.
+struct Sample {
+  Vec3 p;             // base frame
+  double depth = 0;   // camera z
+  double sigma = 0;   // sigma of its range along the ray (noise model)
+  double area = 0;    // area it stands for, seen from the camera (stride^2 pixels at its depth), m^2
+  std::size_t pix = 0;
   int colour = -1;
-  std::vector<int> members;  // indices into the object arrays
+};
+
+// A cluster of points of one colour.
+struct Group {
+  int colour = -1;
+  std::vector<int> members;  // indices into the samples
   Vec3 centroid = Vec3::Zero();
   double height = 0;   // highest point above the plane
   double radius = 0;   // largest horizontal distance from the centroid
+  double area = 0;
   bool peg_like = false;
 };
 
@@ -47,19 +57,22 @@ Perceiver::Perceiver(const scene::Board& board, PerceptionParams params) : param
   ring_major_.fill(0.03);
   ring_minor_.fill(0.006);
   peg_radius_.fill(0.006);
+  double reach = 0.036;  // how far a ring whose centre is in the workspace reaches beyond it
   for (const auto& r : board.rings) {
     const int c = static_cast<int>(r.colour);
     ring_expected_[c] = true;
     ring_major_[c] = r.major_radius;
     ring_minor_[c] = r.minor_radius;
+    reach = std::max(reach, r.major_radius + r.minor_radius);
   }
   for (const auto& p : board.pegs) {
     const int c = static_cast<int>(p.colour);
     peg_expected_[c] = true;
     peg_radius_[c] = p.radius;
   }
-  ws_min_ = board.workspace_min;
-  ws_max_ = board.workspace_max;
+  // The workspace bounds the rings' centres; their points reach a ring's outer radius beyond.
+  ws_min_ = board.workspace_min - Vec3(reach + 0.005, reach + 0.005, 0);
+  ws_max_ = board.workspace_max + Vec3(reach + 0.005, reach + 0.005, 0);
   table_height_ = board.table_height;
   if (params_.stride < 0) params_.stride = 0;
 }
@@ -89,6 +102,9 @@ core::Percept Perceiver::run(const Frame& frame, const GripperPose* gripper, boo
   const int w = cam.width, h = cam.height;
   const bool voxel = params_.voxel_leaf > 0;
   const int stride = voxel ? 1 : params_.stride > 0 ? params_.stride : std::max(1, (w + 160) / 320);
+  const double focal = 0.5 * (cam.fx + cam.fy);
+  const detail::DepthNoise noise{params_.stereo_subpixel / (focal * params_.stereo_baseline), params_.depth_step};
+  const double k_sigma = params_.noise_sigmas;
 
   auto expected_missing = [&](core::Percept& p) {
     for (int c = 0; c < core::kColourCount; ++c) {
@@ -102,31 +118,40 @@ core::Percept Perceiver::run(const Frame& frame, const GripperPose* gripper, boo
     out.missing |= core::kPerceptPegsNotCalibrated;
   }
 
-  // 1. Subsample the organised cloud by pixel stride, into the base frame, cropped to the workspace,
-  //    without the gripper's own points.
-  std::vector<Vec3> pts;
-  std::vector<std::size_t> pix;
+  // 1. Subsample the organised cloud by pixel stride, into the base frame, cropped to the workspace
+  //    (widened by a ring's reach), without the gripper's own points: a point is the gripper's when,
+  //    moved along its ray by up to k sigma of its range, it meets a gripper box inflated by the
+  //    margin (the range noise at 1 m is 2.4 mm, more than a fixed margin can cover).
+  std::vector<Sample> pts;
   pts.reserve(static_cast<std::size_t>(w / stride + 1) * (h / stride + 1));
-  pix.reserve(pts.capacity());
-  // The gripper's boxes, made once; a bounding sphere rejects most points cheaply.
   std::array<Box, kGripperBoxes> gboxes;
   Vec3 gcentre = Vec3::Zero();
-  double gradius2 = -1;
+  double gradius = -1;
   if (gripper) {
     gboxes = gripper_boxes(*gripper);
     for (const auto& b : gboxes) gcentre += b.centre / kGripperBoxes;
-    double rad = 0;
-    for (const auto& b : gboxes) rad = std::max(rad, (b.centre - gcentre).norm() + b.half.norm());
-    rad += params_.self_filter_margin;
-    gradius2 = rad * rad;
+    gradius = 0;
+    for (const auto& b : gboxes) gradius = std::max(gradius, (b.centre - gcentre).norm() + b.half.norm());
+    gradius += params_.self_filter_margin;
   }
-  auto in_gripper = [&](const Vec3& p) {
-    if ((p - gcentre).squaredNorm() > gradius2) return false;
-    for (const auto& b : gboxes) {
-      const Vec3 l = b.axes.transpose() * (p - b.centre);
-      if ((l.array().abs() <= b.half.array() + params_.self_filter_margin).all()) return true;
-    }
+  auto on_gripper = [&](const Vec3& p, double range, double sigma) {
+    const double reach = k_sigma * sigma;
+    if ((p - gcentre).norm() > gradius + reach) return false;
+    const Vec3 d = (p - eye) / range;
+    for (const auto& b : gboxes)
+      if (detail::segment_meets_box(p, d, reach, b, params_.self_filter_margin)) return true;
     return false;
+  };
+  auto make_sample = [&](const Vec3& p, double depth, std::size_t pix, const uint8_t* c, int area_stride) {
+    Sample s;
+    s.p = p;
+    s.depth = depth;
+    s.sigma = noise.sigma_range(depth, (p - eye).norm());
+    const double side = area_stride * depth / focal;
+    s.area = side * side;
+    s.pix = pix;
+    s.colour = classify_colour(c[0], c[1], c[2], params_.colours);
+    return s;
   };
   std::size_t valid_depth = 0, sampled = 0, coloured = 0;
   for (int v = 0; v < h; v += stride) {
@@ -140,14 +165,11 @@ core::Percept Perceiver::run(const Frame& frame, const GripperPose* gripper, boo
       ++valid_depth;
       const Vec3 p = rot * Vec3(q[0], q[1], q[2]) + eye;
       if ((p.array() < ws_min_.array()).any() || (p.array() > ws_max_.array()).any()) continue;
-      if (gripper && in_gripper(p)) continue;
-      pts.push_back(p);
-      pix.push_back(i);
+      Sample s = make_sample(p, q[2], i, c, stride);
+      if (gripper && on_gripper(p, (p - eye).norm(), s.sigma)) continue;
+      pts.push_back(s);
     }
   }
-  std::vector<std::array<uint8_t, 3>> rgb_of(pts.size());
-  for (std::size_t k = 0; k < pts.size(); ++k)
-    for (int j = 0; j < 3; ++j) rgb_of[k][j] = frame.rgb[3 * pix[k] + j];
   if (voxel && !pts.empty()) {
     // The straightforward pipeline, for comparison: a voxel grid over every cropped point; each
     // voxel's centroid and mean colour, mapped back to the pixel it projects to.
@@ -155,12 +177,12 @@ core::Percept Perceiver::run(const Frame& frame, const GripperPose* gripper, boo
     full->resize(pts.size());
     for (std::size_t k = 0; k < pts.size(); ++k) {
       auto& q = (*full)[k];
-      q.x = static_cast<float>(pts[k].x());
-      q.y = static_cast<float>(pts[k].y());
-      q.z = static_cast<float>(pts[k].z());
-      q.r = rgb_of[k][0];
-      q.g = rgb_of[k][1];
-      q.b = rgb_of[k][2];
+      q.x = static_cast<float>(pts[k].p.x());
+      q.y = static_cast<float>(pts[k].p.y());
+      q.z = static_cast<float>(pts[k].p.z());
+      q.r = frame.rgb[3 * pts[k].pix];
+      q.g = frame.rgb[3 * pts[k].pix + 1];
+      q.b = frame.rgb[3 * pts[k].pix + 2];
     }
     pcl::PointCloud<pcl::PointXYZRGB> down;
     pcl::VoxelGrid<pcl::PointXYZRGB> grid;
@@ -169,17 +191,18 @@ core::Percept Perceiver::run(const Frame& frame, const GripperPose* gripper, boo
     grid.setInputCloud(full);
     grid.filter(down);
     pts.clear();
-    pix.clear();
-    rgb_of.clear();
+    const Eigen::Isometry3d cam_from_base = cam.base_from_camera.inverse();
     for (const auto& q : down) {
       const Vec3 p(q.x, q.y, q.z);
       double pu = 0, pv = 0;
       if (!project(cam, p, pu, pv)) continue;
       const int iu = std::clamp(static_cast<int>(std::lround(pu)), 0, w - 1);
       const int iv = std::clamp(static_cast<int>(std::lround(pv)), 0, h - 1);
-      pts.push_back(p);
-      pix.push_back(static_cast<std::size_t>(iv) * w + iu);
-      rgb_of.push_back({q.r, q.g, q.b});
+      const uint8_t c[3] = {q.r, q.g, q.b};
+      Sample s = make_sample(p, (cam_from_base * p).z(), static_cast<std::size_t>(iv) * w + iu, c, 1);
+      const double side = std::max(s.depth * stride / focal, params_.voxel_leaf);
+      s.area = side * side;
+      pts.push_back(s);
     }
   }
   if (coloured * 100 < sampled) out.missing |= core::kPerceptNoColour;
@@ -193,8 +216,8 @@ core::Percept Perceiver::run(const Frame& frame, const GripperPose* gripper, boo
   pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
   cloud->resize(pts.size());
   for (std::size_t i = 0; i < pts.size(); ++i)
-    (*cloud)[i] = pcl::PointXYZ(static_cast<float>(pts[i].x()), static_cast<float>(pts[i].y()),
-                                static_cast<float>(pts[i].z()));
+    (*cloud)[i] = pcl::PointXYZ(static_cast<float>(pts[i].p.x()), static_cast<float>(pts[i].p.y()),
+                                static_cast<float>(pts[i].p.z()));
   pcl::IndicesPtr subset(new pcl::Indices);
   const std::size_t step = std::max<std::size_t>(1, pts.size() / std::max(1, params_.ransac_max_points));
   for (std::size_t i = 0; i < pts.size(); i += step) subset->push_back(static_cast<int>(i));
@@ -219,89 +242,147 @@ core::Percept Perceiver::run(const Frame& frame, const GripperPose* gripper, boo
   } else {
     out.missing |= core::kPerceptNoTable;  // carry on with the board's table height
   }
+  auto above_plane = [&](const Vec3& p) { return plane.head<3>().dot(p) + plane[3]; };
+  auto plane_z_at = [&](double x, double y) { return -(plane[0] * x + plane[1] * y + plane[3]) / plane[2]; };
 
-  // 3. Points above the plane, without the calibrated pegs.
+  // 3. Object points: a point of a task colour belongs to an object wherever it is (the table has
+  //    none, and a ring's lower half is at the table's height: from a low viewpoint that is most of
+  //    what is seen of it); an uncoloured one only when higher than the plane's noise can put it.
+  //    After calibration, points on the stored pegs go (moved along their ray by up to k sigma
+  //    they meet the peg inflated by the margin), so a ring around its peg is not merged with it.
   std::vector<int> obj;
   for (std::size_t i = 0; i < pts.size(); ++i) {
-    const double d = plane.head<3>().dot(pts[i]) + plane[3];
-    if (d < params_.min_object_height) {
-      if (seg && std::abs(d) <= params_.plane_threshold) seg->table_pixels.push_back(pix[i]);
+    const Sample& s = pts[i];
+    const double d = above_plane(s.p);
+    const bool object = s.colour >= 0 ? d > -(params_.plane_threshold + k_sigma * s.sigma)
+                                      : d >= std::max(params_.min_object_height, k_sigma * s.sigma);
+    if (!object) {
+      if (seg && std::abs(d) <= params_.plane_threshold) seg->table_pixels.push_back(s.pix);
       continue;
     }
     bool on_peg = false;
     if (use_calibration) {
+      const Vec3 dir = (s.p - eye).normalized();
       for (int c = 0; c < core::kColourCount && !on_peg; ++c) {
         const auto& pg = pegs_[c];
         if (!pg.found) continue;
         const double m = params_.peg_filter_margin;
-        on_peg = (pts[i].head<2>() - pg.top.head<2>()).norm() < peg_radius_[c] + m && pts[i].z() < pg.top.z() + m;
+        on_peg = detail::segment_meets_cylinder(s.p, dir, k_sigma * s.sigma, pg.top.x(), pg.top.y(), peg_radius_[c] + m,
+                                                -1e9, pg.top.z() + m);
       }
     }
     if (!on_peg) obj.push_back(static_cast<int>(i));
   }
 
-  // 4. Euclidean clustering of the object points.
-  std::vector<pcl::PointIndices> clusters;
-  if (obj.size() >= static_cast<std::size_t>(params_.min_cluster_points)) {
-    pcl::PointCloud<pcl::PointXYZ>::Ptr objects(new pcl::PointCloud<pcl::PointXYZ>);
-    objects->resize(obj.size());
-    for (std::size_t k = 0; k < obj.size(); ++k) (*objects)[k] = (*cloud)[obj[k]];
+  // 4. Euclidean clustering (PCL) of each colour's points on its own (uncoloured points too), the
+  //    distance at least cluster_spacings sample spacings at the colour's farthest depth: samples
+  //    one stride apart are stride * depth / f apart on a surface facing the camera, more on one
+  //    seen at a grazing angle (a peg's side seen from above).
+  std::vector<Group> groups;
+  for (int col = -1; col < core::kColourCount; ++col) {
+    std::vector<int> idx;
+    double far = 0;
+    for (const int i : obj)
+      if (pts[i].colour == col) {
+        idx.push_back(i);
+        far = std::max(far, pts[i].depth);
+      }
+    if (idx.size() < 5) continue;
+    pcl::PointCloud<pcl::PointXYZ>::Ptr sub(new pcl::PointCloud<pcl::PointXYZ>);
+    sub->resize(idx.size());
+    for (std::size_t k = 0; k < idx.size(); ++k) (*sub)[k] = (*cloud)[idx[k]];
+    const double tol = std::max(params_.cluster_tolerance, params_.cluster_spacings * stride * far / focal);
     // Octree search: FLANN's kd-tree enters an OpenMP region (one thread) per radius query,
     // which costs more than the query itself here.
-    pcl::search::Search<pcl::PointXYZ>::Ptr tree(new pcl::search::Octree<pcl::PointXYZ>(0.01));
+    pcl::search::Search<pcl::PointXYZ>::Ptr tree(new pcl::search::Octree<pcl::PointXYZ>(tol));
     pcl::EuclideanClusterExtraction<pcl::PointXYZ> ec;
-    ec.setClusterTolerance(params_.cluster_tolerance);
-    ec.setMinClusterSize(params_.min_cluster_points);
-    ec.setMaxClusterSize(static_cast<int>(obj.size()));
+    ec.setClusterTolerance(tol);
+    ec.setMinClusterSize(1);
+    ec.setMaxClusterSize(static_cast<int>(idx.size()));
     ec.setSearchMethod(tree);
-    ec.setInputCloud(objects);
+    ec.setInputCloud(sub);
+    std::vector<pcl::PointIndices> clusters;
     ec.extract(clusters);
-  }
-
-  // 5. Colour groups within each cluster, classified by shape.
-  std::vector<Group> groups;
-  for (int ci = 0; ci < static_cast<int>(clusters.size()); ++ci) {
-    std::array<std::vector<int>, 5> by_colour;  // index colour + 1
-    for (const int k : clusters[ci].indices) {
-      const int pi = obj[k];
-      const uint8_t* c = rgb_of[pi].data();
-      by_colour[classify_colour(c[0], c[1], c[2], params_.colours) + 1].push_back(pi);
-    }
-    int ring_colours = 0;
-    for (int col = -1; col < core::kColourCount; ++col) {
-      auto& m = by_colour[col + 1];
-      const int need = col < 0 ? params_.min_cluster_points : params_.min_colour_points;
-      if (static_cast<int>(m.size()) < need) continue;
+    for (const auto& cl : clusters) {
       Group g;
-      g.cluster = ci;
       g.colour = col;
-      g.members = std::move(m);
-      for (const int pi : g.members) g.centroid += pts[pi];
-      g.centroid /= static_cast<double>(g.members.size());
-      for (const int pi : g.members) {
-        g.height = std::max(g.height, plane.head<3>().dot(pts[pi]) + plane[3]);
-        g.radius = std::max(g.radius, (pts[pi].head<2>() - g.centroid.head<2>()).norm());
-      }
-      g.peg_like = g.height >= params_.peg_min_height && g.radius <= params_.peg_max_radius;
-      if (col >= 0 && !g.peg_like) ++ring_colours;
+      for (const int k : cl.indices) g.members.push_back(idx[k]);
+      std::sort(g.members.begin(), g.members.end());
       groups.push_back(std::move(g));
     }
-    if (ring_colours >= 2) out.missing |= core::kPerceptRingsTouching;
   }
+  auto describe = [&](Group& g) {
+    g.centroid.setZero();
+    g.area = 0;
+    for (const int pi : g.members) {
+      g.centroid += pts[pi].p;
+      g.area += pts[pi].area;
+    }
+    g.centroid /= static_cast<double>(g.members.size());
+    g.height = 0;
+    g.radius = 0;
+    for (const int pi : g.members) {
+      g.height = std::max(g.height, above_plane(pts[pi].p));
+      g.radius = std::max(g.radius, (pts[pi].p.head<2>() - g.centroid.head<2>()).norm());
+    }
+    g.peg_like = g.colour >= 0 && g.height >= params_.peg_min_height && g.radius <= params_.peg_max_radius;
+  };
+  for (auto& g : groups) describe(g);
+  // A peg seen from above is a cap and a few strips of side, far apart in 3-D: pieces of one colour
+  // standing on one vertical line (narrow, centroids within a peg's width) are one object.
+  for (bool merged = true; merged;) {
+    merged = false;
+    for (std::size_t a = 0; a < groups.size() && !merged; ++a)
+      for (std::size_t b = a + 1; b < groups.size() && !merged; ++b) {
+        Group& ga = groups[a];
+        Group& gb = groups[b];
+        if (ga.colour != gb.colour || ga.colour < 0 || ga.radius > params_.peg_max_radius ||
+            gb.radius > params_.peg_max_radius ||
+            (ga.centroid - gb.centroid).head<2>().norm() > params_.peg_max_radius)
+          continue;
+        ga.members.insert(ga.members.end(), gb.members.begin(), gb.members.end());
+        std::sort(ga.members.begin(), ga.members.end());
+        describe(ga);
+        groups.erase(groups.begin() + static_cast<std::ptrdiff_t>(b));
+        merged = true;
+      }
+  }
+  // Groups too small to be anything (noise) go; what is left is measured by its area, not by its
+  // number of points (which falls with the square of the distance).
+  groups.erase(std::remove_if(groups.begin(), groups.end(),
+                              [&](const Group& g) { return g.members.size() < 5 || g.area < params_.min_group_area; }),
+               groups.end());
+  // Rings of different colours touching: points of two ring-like groups within the clustering
+  // distance of each other.
+  for (std::size_t a = 0; a < groups.size(); ++a)
+    for (std::size_t b = a + 1; b < groups.size(); ++b) {
+      const Group& ga = groups[a];
+      const Group& gb = groups[b];
+      if (ga.colour < 0 || gb.colour < 0 || ga.colour == gb.colour || ga.peg_like || gb.peg_like) continue;
+      const double reach = ga.radius + gb.radius + params_.cluster_tolerance;
+      if ((ga.centroid - gb.centroid).head<2>().norm() > reach) continue;
+      bool touch = false;
+      const std::size_t sa = (ga.members.size() + 199) / 200, sb = (gb.members.size() + 199) / 200;
+      for (std::size_t i = 0; i < ga.members.size() && !touch; i += sa)
+        for (std::size_t j = 0; j < gb.members.size() && !touch; j += sb)
+          touch = (pts[ga.members[i]].p - pts[gb.members[j]].p).norm() <= params_.cluster_tolerance;
+      if (touch) out.missing |= core::kPerceptRingsTouching;
+    }
 
   auto add_segment = [&](Segment::Kind kind, int colour, const std::vector<int>& members) {
     if (!seg) return;
     Segment s;
     s.kind = kind;
     s.colour = colour;
-    for (const int pi : members) s.pixels.push_back(pix[pi]);
+    for (const int pi : members) s.pixels.push_back(pts[pi].pix);
     seg->segments.push_back(std::move(s));
   };
 
-  // 6. Rings, per colour: ring-like groups, largest first, each merged with the same-colour
+  // 5. Rings, per colour: ring-like groups, largest first, each merged with the same-colour
   //    groups near it (a ring split by an occluder) into a candidate; every candidate is fitted
   //    with the ring's model; the candidate with a good fit and the most points is the ring, the
-  //    others are unknown objects.
+  //    others are unknown objects. A good fit: most points within k sigma of the torus and their
+  //    rms within ring_max_rms plus the noise they carry.
   for (int col = 0; col < core::kColourCount; ++col) {
     const double R = ring_major_[col], r = ring_minor_[col];
     std::vector<int> order;
@@ -313,7 +394,9 @@ core::Percept Perceiver::run(const Frame& frame, const GripperPose* gripper, boo
     struct Candidate {
       std::vector<int> members;
       std::vector<Vec3> points;
+      std::vector<double> sigma;
       TorusFit fit;
+      double noise_rms = 0;
     };
     std::vector<Candidate> cands;
     for (const int seed : order) {
@@ -326,14 +409,22 @@ core::Percept Perceiver::run(const Frame& frame, const GripperPose* gripper, boo
       }
       std::sort(cand.members.begin(), cand.members.end());
       cand.points.reserve(cand.members.size());
-      for (const int pi : cand.members) cand.points.push_back(pts[pi]);
-      cand.fit = fit_torus(cand.points, R, r, params_.fit_axis);
+      double ss = 0;
+      for (const int pi : cand.members) {
+        cand.points.push_back(pts[pi].p);
+        cand.sigma.push_back(pts[pi].sigma);
+        ss += pts[pi].sigma * pts[pi].sigma;
+      }
+      cand.noise_rms = std::sqrt(ss / static_cast<double>(cand.members.size()));
+      cand.fit = fit_torus(cand.points, R, r, params_.fit_axis, cand.sigma, &eye);
       cands.push_back(std::move(cand));
     }
     int best = -1;
     for (int k = 0; k < static_cast<int>(cands.size()); ++k) {
       const auto& c = cands[k];
-      if (!c.fit.ok || c.fit.rms > params_.ring_max_rms) continue;
+      if (!c.fit.ok || c.fit.inlier_fraction < params_.ring_min_inliers ||
+          c.fit.inlier_rms > params_.ring_max_rms + 1.5 * c.noise_rms)
+        continue;
       if (best < 0 || c.points.size() > cands[best].points.size()) best = k;
     }
     for (int k = 0; k < static_cast<int>(cands.size()); ++k) {
@@ -356,13 +447,14 @@ core::Percept Perceiver::run(const Frame& frame, const GripperPose* gripper, boo
     add_segment(Segment::kRing, col, c.members);
   }
 
-  // 7. Pegs (only when not calibrated: calibrated pegs were removed before clustering).
+  // 6. Pegs (only when not calibrated: calibrated pegs were removed before clustering), fitted
+  //    along their rays (fit_peg) standing on the plane.
   for (int col = 0; col < core::kColourCount; ++col) {
     int best = -1;
     for (int gi = 0; gi < static_cast<int>(groups.size()); ++gi) {
       const auto& g = groups[gi];
       if (g.colour != col || !g.peg_like) continue;
-      if (best < 0 || g.members.size() > groups[best].members.size()) best = gi;
+      if (best < 0 || g.area > groups[best].area) best = gi;
     }
     for (int gi = 0; gi < static_cast<int>(groups.size()); ++gi) {
       const auto& g = groups[gi];
@@ -373,8 +465,12 @@ core::Percept Perceiver::run(const Frame& frame, const GripperPose* gripper, boo
         continue;
       }
       std::vector<Vec3> pp;
-      for (const int pi : g.members) pp.push_back(pts[pi]);
-      const PegFit fit = fit_peg(pp, peg_radius_[col], eye);
+      std::vector<double> ps;
+      for (const int pi : g.members) {
+        pp.push_back(pts[pi].p);
+        ps.push_back(pts[pi].sigma);
+      }
+      const PegFit fit = fit_peg(pp, ps, peg_radius_[col], plane_z_at(g.centroid.x(), g.centroid.y()), eye);
       if (!fit.ok) continue;
       out.pegs[col].found = true;
       out.pegs[col].colour = col;
