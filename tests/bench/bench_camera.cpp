@@ -1,11 +1,14 @@
 // Camera stage costs, measured separately: rendering a frame, full point-cloud perception of a
 // frame, and colour tracking of the held ring. Run: ./dev bench, or
 //   build/tests/bench/bench_camera --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+#include <optional>
+
 #include <benchmark/benchmark.h>
 
 #include "surgauto/camera/camera_stage.hpp"
 #include "surgauto/camera/perceiver.hpp"
 #include "surgauto/camera/render.hpp"
+#include "../unit/test_camera_sector.hpp"
 
 using namespace surgauto;
 using namespace surgauto::camera;
@@ -182,5 +185,71 @@ void BM_CameraStage30Hz(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_CameraStage30Hz)->Unit(benchmark::kMillisecond);
+
+
+// Perception over the Monte Carlo sector (test_camera_sector.hpp): 16 cases of seed 1, each a
+// random viewpoint (azimuth +-120 deg, elevation 25-90 deg, 0.5-1.0 m) and layout, rendered with
+// noise at stride 2 as the loop renders them; one perception per iteration, cycling through them.
+void BM_PerceiveSector(benchmark::State& state) {
+  struct Item {
+    Perceiver perceiver;
+    Frame frame;
+    std::optional<GripperPose> gripper;
+  };
+  std::vector<Item> items;
+  for (int i = 0; i < 16; ++i) {
+    const testing::SectorCase c = testing::sector_case(1, i);
+    RenderOptions opt;
+    opt.stride = 2;
+    opt.seed = 100 + i;
+    Item it{Perceiver(c.scene.board), render(c.scene, opt), c.gripper};
+    it.perceiver.calibrate(render(c.calib, opt));
+    items.push_back(std::move(it));
+  }
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const Item& it = items[k];
+    core::Percept p = it.perceiver.perceive(it.frame, it.gripper ? &*it.gripper : nullptr);
+    benchmark::DoNotOptimize(p);
+    k = (k + 1) % items.size();
+  }
+}
+BENCHMARK(BM_PerceiveSector)->Unit(benchmark::kMillisecond);
+
+// Tracking over the sector: 16 cases with a held ring, the window the loop renders around the TCP.
+void BM_TrackSector(benchmark::State& state) {
+  struct Item {
+    Perceiver perceiver;
+    Frame frame;
+    Eigen::Vector3d tcp;
+    int colour;
+  };
+  std::vector<Item> items;
+  for (int i = 0; i < 16; ++i) {
+    const testing::SectorCase c = testing::sector_case(1, i, {}, true);
+    if (!c.gripper) continue;
+    int colour = -1;
+    for (std::size_t k = 0; k < c.state.size(); ++k)
+      if (c.state[k] == testing::RingState::kHeld) colour = static_cast<int>(c.scene.board.rings[k].colour);
+    if (colour < 0) continue;
+    RenderOptions opt;
+    double pu = 0, pv = 0;
+    project(c.scene.board.camera, c.gripper->tcp, pu, pv);
+    opt.roi_u0 = static_cast<int>(pu) - 107;
+    opt.roi_u1 = static_cast<int>(pu) + 108;
+    opt.roi_v0 = static_cast<int>(pv) - 107;
+    opt.roi_v1 = static_cast<int>(pv) + 108;
+    opt.seed = 200 + i;
+    items.push_back({Perceiver(c.scene.board), render(c.scene, opt), c.gripper->tcp, colour});
+  }
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const Item& it = items[k];
+    TrackResult r = it.perceiver.track(it.frame, it.tcp, it.colour);
+    benchmark::DoNotOptimize(r);
+    k = (k + 1) % items.size();
+  }
+}
+BENCHMARK(BM_TrackSector)->Unit(benchmark::kMicrosecond);
 
 }  // namespace

@@ -9,6 +9,7 @@
 // 300 per test), SURGAUTO_CAMERA_SECTOR_FIRST (first case index, to replay one); a failure prints
 // the case (viewpoint and layout) with the line that replays it. The figures in docs/camera.md
 // come from SURGAUTO_CAMERA_SECTOR_CASES=5000.
+#include <array>
 #include <cstdio>
 #include <map>
 
@@ -69,7 +70,10 @@ void check_case(const SectorCase& c, bool noise, Stats& st) {
   const core::Percept cal = perceiver.calibrate(calib);
   const core::Percept p = perceiver.perceive(frame, c.gripper ? &*c.gripper : nullptr);
   ++st.cases;
-  if (p.has(core::kPerceptUnknownObject)) ++st.unknown_flags;
+  if (p.has(core::kPerceptUnknownObject)) {
+    ++st.unknown_flags;
+    if (std::getenv("SURGAUTO_CAMERA_SECTOR_VERBOSE")) std::printf("unknown_object in case %d\n", c.index);
+  }
   const auto& board = c.scene.board;
   // Peg tops from the calibration.
   for (std::size_t k = 0; k < board.pegs.size(); ++k) {
@@ -291,6 +295,56 @@ void run_tracking(bool noise) {
 TEST(CameraSector, TrackingValidWhileHeldAndLostWhenItFallsIdeal) { run_tracking(false); }
 
 TEST(CameraSector, TrackingValidWhileHeldAndLostWhenItFallsWithNoise) { run_tracking(true); }
+
+// Colour of every ring pixel from every viewpoint, with the colour noise, by how obliquely the
+// pixel sees the tube (the renderer shades 0.35 + 0.65 cos(incidence): a grazing pixel has a third
+// of the light of one facing the camera): at least 99.5 % of the pixels of each incidence band
+// classified as the ring's colour, none as another task colour.
+TEST(CameraSector, ColourOfRingPixelsHoldsAtGrazingIncidence) {
+  const SectorRun run;
+  std::array<int, 4> total{}, right{}, wrong{};  // bands of cos(incidence): < 0.25, < 0.5, < 0.75, <= 1
+  const ColourThresholds thresholds;
+  for (int i = run.first; i < run.first + std::max(1, run.count / 4); ++i) {
+    const SectorCase c = sector_case(run.seed, i);
+    RenderOptions ideal = RenderOptions::ideal();
+    ideal.stride = 2;
+    RenderOptions noisy = RenderOptions{};
+    noisy.stride = 2;
+    noisy.seed = case_seed(c.seed, c.index) | 1;
+    noisy.missing_fraction = 0.0;
+    const Frame g = render(c.scene, ideal), f = render(c.scene, noisy);
+    const auto& cam = c.scene.board.camera;
+    const Eigen::Matrix3d rot = cam.base_from_camera.linear();
+    const Eigen::Vector3d eye = cam.base_from_camera.translation();
+    for (std::size_t px = 0; px < g.pixels(); ++px) {
+      if (!g.has_depth(px)) continue;
+      const Eigen::Vector3d p = rot * Eigen::Vector3d(g.xyz[3 * px], g.xyz[3 * px + 1], g.xyz[3 * px + 2]) + eye;
+      for (const auto& ring : c.scene.board.rings) {
+        const Eigen::Vector3d q = p - ring.centre;
+        const Eigen::Vector3d a = ring.axis.normalized();
+        const double h = q.dot(a);
+        const Eigen::Vector3d radial = q - h * a;
+        const double rho = radial.norm();
+        if (std::abs(std::hypot(rho - ring.major_radius, h) - ring.minor_radius) > 2e-5) continue;
+        const Eigen::Vector3d normal = (q - ring.major_radius * radial / rho).normalized();
+        const double cosine = std::abs(normal.dot((p - eye).normalized()));
+        const int band = std::min(3, static_cast<int>(cosine * 4));
+        const int got = classify_colour(f.rgb[3 * px], f.rgb[3 * px + 1], f.rgb[3 * px + 2], thresholds);
+        ++total[band];
+        right[band] += got == static_cast<int>(ring.colour) ? 1 : 0;
+        wrong[band] += got >= 0 && got != static_cast<int>(ring.colour) ? 1 : 0;
+        break;
+      }
+    }
+  }
+  for (int b = 0; b < 4; ++b) {
+    std::printf("cos(incidence) %.2f-%.2f: %d ring pixels, %.3f %% the ring's colour, %d another task colour\n", 0.25 * b,
+                0.25 * (b + 1), total[b], total[b] ? 100.0 * right[b] / total[b] : 0.0, wrong[b]);
+    ASSERT_GT(total[b], 100) << "band " << b;
+    EXPECT_GE(right[b], 0.995 * total[b]) << "band " << b;
+    EXPECT_EQ(wrong[b], 0) << "band " << b;
+  }
+}
 
 // Not a check: prints one case's segments, rings and pegs (SURGAUTO_CAMERA_SECTOR_FIRST picks it;
 // NOISE=1 with the noise model, CALIB=1 the calibration frame), for looking into a failure:

@@ -247,7 +247,8 @@ core::Percept Perceiver::run(const Frame& frame, const GripperPose* gripper, boo
 
   // 3. Object points: a point of a task colour belongs to an object wherever it is (the table has
   //    none, and a ring's lower half is at the table's height: from a low viewpoint that is most of
-  //    what is seen of it); an uncoloured one only when higher than the plane's noise can put it.
+  //    what is seen of it); an uncoloured one only when higher than the plane's noise can put it
+  //    (noise_sigmas + 1 sigma: of some 10^4 table points a few lie beyond 3 sigma, and could cluster).
   //    After calibration, points on the stored pegs go (moved along their ray by up to k sigma
   //    they meet the peg inflated by the margin), so a ring around its peg is not merged with it.
   std::vector<int> obj;
@@ -255,7 +256,7 @@ core::Percept Perceiver::run(const Frame& frame, const GripperPose* gripper, boo
     const Sample& s = pts[i];
     const double d = above_plane(s.p);
     const bool object = s.colour >= 0 ? d > -(params_.plane_threshold + k_sigma * s.sigma)
-                                      : d >= std::max(params_.min_object_height, k_sigma * s.sigma);
+                                      : d >= std::max(params_.min_object_height, (k_sigma + 1) * s.sigma);
     if (!object) {
       if (seg && std::abs(d) <= params_.plane_threshold) seg->table_pixels.push_back(s.pix);
       continue;
@@ -325,7 +326,10 @@ core::Percept Perceiver::run(const Frame& frame, const GripperPose* gripper, boo
       g.height = std::max(g.height, above_plane(pts[pi].p));
       g.radius = std::max(g.radius, (pts[pi].p.head<2>() - g.centroid.head<2>()).norm());
     }
-    g.peg_like = g.colour >= 0 && g.height >= params_.peg_min_height && g.radius <= params_.peg_max_radius;
+    // After calibration the pegs are known (and their points gone): what is left is rings or
+    // unknown, and a piece of a held ring, high and narrow, is not taken for a new peg.
+    g.peg_like = !use_calibration && g.colour >= 0 && g.height >= params_.peg_min_height &&
+                 g.radius <= params_.peg_max_radius;
   };
   for (auto& g : groups) describe(g);
   // A peg seen from above is a cap and a few strips of side, far apart in 3-D: pieces of one colour
