@@ -26,6 +26,11 @@ void rgb_to_hsv(uint8_t r, uint8_t g, uint8_t b, double& hue, double& sat, doubl
 }
 
 int classify_colour(uint8_t r, uint8_t g, uint8_t b, const ColourThresholds& t) noexcept {
+  // Most pixels (the table, the gripper) fail on value or saturation: decide those before the hue,
+  // with the same arithmetic as rgb_to_hsv.
+  const int mx = std::max({r, g, b});
+  const double s0 = mx > 0 ? static_cast<double>(mx - std::min({r, g, b})) / mx : 0.0;
+  if (mx < t.min_value || s0 < t.min_saturation) return -1;
   double h, s, v;
   rgb_to_hsv(r, g, b, h, s, v);
   if (s < t.min_saturation || v < t.min_value) return -1;

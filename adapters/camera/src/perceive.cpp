@@ -34,8 +34,6 @@ void check_frame(const Frame& f) {
 struct Sample {
   Vec3 p;             // base frame
   double depth = 0;   // camera z
-  double sigma = 0;   // sigma of its range along the ray (noise model)
-  double area = 0;    // area it stands for, seen from the camera (stride^2 pixels at its depth), m^2
   std::size_t pix = 0;
   int colour = -1;
 };
@@ -134,21 +132,47 @@ core::Percept Perceiver::run(const Frame& frame, const GripperPose* gripper, boo
     for (const auto& b : gboxes) gradius = std::max(gradius, (b.centre - gcentre).norm() + b.half.norm());
     gradius += params_.self_filter_margin;
   }
-  auto on_gripper = [&](const Vec3& p, double range, double sigma) {
-    const double reach = k_sigma * sigma;
-    if ((p - gcentre).norm() > gradius + reach) return false;
-    const Vec3 d = (p - eye) / range;
-    for (const auto& b : gboxes)
-      if (detail::segment_meets_box(p, d, reach, b, params_.self_filter_margin)) return true;
+  std::array<double, kGripperBoxes> bradius{};  // each box's bounding sphere, with the margin
+  for (int k = 0; k < kGripperBoxes && gripper; ++k) bradius[k] = gboxes[k].half.norm() + params_.self_filter_margin;
+  // The sigma of a sample's range, and the area it stands for (stride^2 pixels at its depth, or a
+  // voxel), seen from the camera.
+  auto sigma_of = [&](const Sample& s) { return noise.sigma_range(s.depth, (s.p - eye).norm()); };
+  auto area_of = [&](const Sample& s) {
+    const double side = std::max(s.depth * stride / focal, voxel ? params_.voxel_leaf : 0.0);
+    return side * side;
+  };
+  // k sigma of a range at this depth, at most (no square roots: the range is at most 1.2 times the
+  // depth within a D415's field of view, sigma_z at most z^2 s / (f B) + step / sqrt(12)).
+  const double fov = std::sqrt(1.0 + std::pow(0.5 * w / focal, 2) + std::pow(0.5 * h / focal, 2));
+  auto reach_bound = [&](double depth) { return k_sigma * fov * (noise.per_z2 * depth * depth + 0.2887 * noise.step); };
+  auto on_gripper = [&](const Vec3& p, double depth) {
+    const double bound = reach_bound(depth);
+    if ((p - gcentre).squaredNorm() > (gradius + bound) * (gradius + bound)) return false;
+    const double m = params_.self_filter_margin;
+    for (int k = 0; k < kGripperBoxes; ++k) {
+      const Box& b = gboxes[k];
+      const double rr = bradius[k] + bound;
+      if ((p - b.centre).squaredNorm() > rr * rr) continue;
+      const Eigen::Array3d l = (b.axes.transpose() * (p - b.centre)).array().abs();
+      if ((l <= b.half.array() + m).all()) return true;        // inside the inflated box
+      if ((l > b.half.array() + m + bound).any()) continue;   // farther than its noise can take it
+      const double range = (p - eye).norm();
+      if (detail::segment_meets_box(p, (p - eye) / range, k_sigma * noise.sigma_range(depth, range), b, m)) return true;
+    }
     return false;
   };
-  auto make_sample = [&](const Vec3& p, double depth, std::size_t pix, const uint8_t* c, int area_stride) {
+  // The gripper's axis-aligned bounds, with the margin and the noise of a point 2 m away (a cheap
+  // first test: most of the board is outside).
+  Vec3 gmin = Vec3::Constant(1e9), gmax = Vec3::Constant(-1e9);
+  for (int k = 0; k < kGripperBoxes && gripper; ++k) {
+    const Vec3 ext = gboxes[k].axes.cwiseAbs() * gboxes[k].half + Vec3::Constant(params_.self_filter_margin + reach_bound(2.0));
+    gmin = gmin.cwiseMin(gboxes[k].centre - ext);
+    gmax = gmax.cwiseMax(gboxes[k].centre + ext);
+  }
+  auto make_sample = [&](const Vec3& p, double depth, std::size_t pix, const uint8_t* c) {
     Sample s;
     s.p = p;
     s.depth = depth;
-    s.sigma = noise.sigma_range(depth, (p - eye).norm());
-    const double side = area_stride * depth / focal;
-    s.area = side * side;
     s.pix = pix;
     s.colour = classify_colour(c[0], c[1], c[2], params_.colours);
     return s;
@@ -165,9 +189,9 @@ core::Percept Perceiver::run(const Frame& frame, const GripperPose* gripper, boo
       ++valid_depth;
       const Vec3 p = rot * Vec3(q[0], q[1], q[2]) + eye;
       if ((p.array() < ws_min_.array()).any() || (p.array() > ws_max_.array()).any()) continue;
-      Sample s = make_sample(p, q[2], i, c, stride);
-      if (gripper && on_gripper(p, (p - eye).norm(), s.sigma)) continue;
-      pts.push_back(s);
+      if (gripper && (p.array() >= gmin.array()).all() && (p.array() <= gmax.array()).all() && on_gripper(p, q[2]))
+        continue;
+      pts.push_back(make_sample(p, q[2], i, c));
     }
   }
   if (voxel && !pts.empty()) {
@@ -199,10 +223,7 @@ core::Percept Perceiver::run(const Frame& frame, const GripperPose* gripper, boo
       const int iu = std::clamp(static_cast<int>(std::lround(pu)), 0, w - 1);
       const int iv = std::clamp(static_cast<int>(std::lround(pv)), 0, h - 1);
       const uint8_t c[3] = {q.r, q.g, q.b};
-      Sample s = make_sample(p, (cam_from_base * p).z(), static_cast<std::size_t>(iv) * w + iu, c, 1);
-      const double side = std::max(s.depth * stride / focal, params_.voxel_leaf);
-      s.area = side * side;
-      pts.push_back(s);
+      pts.push_back(make_sample(p, (cam_from_base * p).z(), static_cast<std::size_t>(iv) * w + iu, c));
     }
   }
   if (coloured * 100 < sampled) out.missing |= core::kPerceptNoColour;
@@ -255,8 +276,10 @@ core::Percept Perceiver::run(const Frame& frame, const GripperPose* gripper, boo
   for (std::size_t i = 0; i < pts.size(); ++i) {
     const Sample& s = pts[i];
     const double d = above_plane(s.p);
-    const bool object = s.colour >= 0 ? d > -(params_.plane_threshold + k_sigma * s.sigma)
-                                      : d >= std::max(params_.min_object_height, (k_sigma + 1) * s.sigma);
+    const bool maybe = s.colour >= 0 || d >= params_.min_object_height;  // (most table points stop here)
+    const double sigma = maybe ? sigma_of(s) : 0.0;
+    const bool object = maybe && (s.colour >= 0 ? d > -(params_.plane_threshold + k_sigma * sigma)
+                                               : d >= (k_sigma + 1) * sigma);
     if (!object) {
       if (seg && std::abs(d) <= params_.plane_threshold) seg->table_pixels.push_back(s.pix);
       continue;
@@ -268,7 +291,8 @@ core::Percept Perceiver::run(const Frame& frame, const GripperPose* gripper, boo
         const auto& pg = pegs_[c];
         if (!pg.found) continue;
         const double m = params_.peg_filter_margin;
-        on_peg = detail::segment_meets_cylinder(s.p, dir, k_sigma * s.sigma, pg.top.x(), pg.top.y(), peg_radius_[c] + m,
+        if ((s.p - pg.top).head<2>().norm() > peg_radius_[c] + m + reach_bound(s.depth)) continue;
+        on_peg = detail::segment_meets_cylinder(s.p, dir, k_sigma * sigma, pg.top.x(), pg.top.y(), peg_radius_[c] + m,
                                                 -1e9, pg.top.z() + m);
       }
     }
@@ -317,7 +341,7 @@ core::Percept Perceiver::run(const Frame& frame, const GripperPose* gripper, boo
     g.area = 0;
     for (const int pi : g.members) {
       g.centroid += pts[pi].p;
-      g.area += pts[pi].area;
+      g.area += area_of(pts[pi]);
     }
     g.centroid /= static_cast<double>(g.members.size());
     g.height = 0;
@@ -416,8 +440,8 @@ core::Percept Perceiver::run(const Frame& frame, const GripperPose* gripper, boo
       double ss = 0;
       for (const int pi : cand.members) {
         cand.points.push_back(pts[pi].p);
-        cand.sigma.push_back(pts[pi].sigma);
-        ss += pts[pi].sigma * pts[pi].sigma;
+        cand.sigma.push_back(sigma_of(pts[pi]));
+        ss += cand.sigma.back() * cand.sigma.back();
       }
       cand.noise_rms = std::sqrt(ss / static_cast<double>(cand.members.size()));
       cand.fit = fit_torus(cand.points, R, r, params_.fit_axis, cand.sigma, &eye);
@@ -472,7 +496,7 @@ core::Percept Perceiver::run(const Frame& frame, const GripperPose* gripper, boo
       std::vector<double> ps;
       for (const int pi : g.members) {
         pp.push_back(pts[pi].p);
-        ps.push_back(pts[pi].sigma);
+        ps.push_back(sigma_of(pts[pi]));
       }
       const PegFit fit = fit_peg(pp, ps, peg_radius_[col], plane_z_at(g.centroid.x(), g.centroid.y()), eye);
       if (!fit.ok) continue;

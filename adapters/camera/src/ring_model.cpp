@@ -39,9 +39,9 @@ double torus_residual_grad(const Vec5& x, const Vec3& p, double R, double r, Vec
   return s - r;
 }
 
-double torus_residual(const Vec5& x, const Vec3& p, double R, double r) {
-  const Vec3 a = axis_of(x);
-  const Vec3 q = p - x.head<3>();
+// The same without the gradient, for a centre c and unit axis a already made.
+double torus_residual(const Vec3& c, const Vec3& a, const Vec3& p, double R, double r) {
+  const Vec3 q = p - c;
   const double h = q.dot(a);
   const double rho = (q - h * a).norm();
   return std::sqrt((rho - R) * (rho - R) + h * h) - r;
@@ -97,16 +97,17 @@ TorusFit fit_torus(const std::vector<Vec3>& all, double R, double r, bool fit_ax
   };
   auto cost = [&](const Vec5& v, int robust) {
     double c = 0;
-    for (std::size_t i = 0; i < pts.size(); ++i) c += loss(torus_residual(v, pts[i], R, r), i, robust);
+    const Vec3 a = axis_of(v);
+    for (std::size_t i = 0; i < pts.size(); ++i) c += loss(torus_residual(v.head<3>(), a, pts[i], R, r), i, robust);
     return c;
   };
   Eigen::MatrixXd J(pts.size(), 5);
   Eigen::VectorXd e(pts.size()), wv(pts.size());
   // Levenberg-Marquardt on the first np parameters (centre; then the axis tilt).
-  auto minimise = [&](Vec5& x, int np, int robust) {
+  auto minimise = [&](Vec5& x, int np, int robust, int max_iterations) {
     double lambda = 1e-3;
     double c0 = cost(x, robust);
-    for (int it = 0; it < 30; ++it) {
+    for (int it = 0; it < max_iterations; ++it) {
       for (std::size_t i = 0; i < pts.size(); ++i) {
         Vec5 grad;
         e[i] = torus_residual_grad(x, pts[i], R, r, &grad);
@@ -171,16 +172,27 @@ TorusFit fit_torus(const std::vector<Vec3>& all, double R, double r, bool fit_ax
       }
     }
   }
+  auto inlier_share = [&](const Vec5& v) {
+    const Vec3 a = axis_of(v);
+    int n = 0;
+    for (std::size_t i = 0; i < pts.size(); ++i) n += std::abs(torus_residual(v.head<3>(), a, pts[i], R, r)) <= 3 * scale[i];
+    return static_cast<double>(n) / static_cast<double>(pts.size());
+  };
   Vec5 x = base;
   double best = std::numeric_limits<double>::infinity();
-  for (Vec5 s : starts) {
-    minimise(s, 3, 0);
+  for (Vec5 s : starts) {  // a few iterations each (the first alone when it fits), then the best on
+    minimise(s, 3, 0, 6);
+    if (best == std::numeric_limits<double>::infinity() && inlier_share(s) >= 0.95) {
+      x = s;
+      break;
+    }
     const double c = cost(s, 1);
     if (c < best) {
       best = c;
       x = s;
     }
   }
+  minimise(x, 3, 0, 30);
   // Along the rays (with the eye known): the noise of a depth camera is along each pixel's ray, and
   // a surface as curved as the tube (radius 5-7 mm) under range noise of 2-5 mm (1-1.4 m away)
   // is pulled toward the camera by a fit of the points' distances to it (a point pushed into the
@@ -194,12 +206,11 @@ TorusFit fit_torus(const std::vector<Vec3>& all, double R, double r, bool fit_ax
   if (eye)
     for (const auto& p : pts) dirs.push_back((p - *eye).normalized());
   constexpr double kLateral = 0.001;
-  auto ray_residual = [&](const Vec5& v, std::size_t i) {
-    const Vec3 a = axis_of(v);
-    const Vec3 q = pts[i] - v.head<3>();
+  auto ray_residual = [&](const Vec3& centre, const Vec3& a, std::size_t i) {
+    const Vec3 q = pts[i] - centre;
     const Vec3 radial = q - q.dot(a) * a;
     const double rho = radial.norm();
-    if (rho < 1e-9) return torus_residual(v, pts[i], R, r) / scale[i];
+    if (rho < 1e-9) return torus_residual(centre, a, pts[i], R, r) / scale[i];
     const Vec3 u = radial / rho;
     const Vec3 tau = a.cross(u);
     const Vec3 pc = q - R * u;  // from the tube's centre circle to the point
@@ -215,19 +226,21 @@ TorusFit fit_torus(const std::vector<Vec3>& all, double R, double r, bool fit_ax
   };
   auto ray_cost = [&](const Vec5& v) {
     double c = 0;
+    const Vec3 a = axis_of(v);
     for (std::size_t i = 0; i < pts.size(); ++i) {
-      const double z = ray_residual(v, i) / kCauchy;
+      const double z = ray_residual(v.head<3>(), a, i) / kCauchy;
       c += kCauchy * kCauchy * std::log1p(z * z);
     }
     return c;
   };
-  Eigen::VectorXd rv(pts.size()), rn(pts.size());
+  Eigen::VectorXd rv(pts.size());
   auto minimise_rays = [&](Vec5& x, int np) {
     double lambda = 1e-3;
     double c0 = ray_cost(x);
-    for (int it = 0; it < 20; ++it) {
+    for (int it = 0; it < 10; ++it) {  // from the converged distance fit: a few steps
+      const Vec3 ax = axis_of(x);
       for (std::size_t i = 0; i < pts.size(); ++i) {
-        rv[i] = ray_residual(x, i);
+        rv[i] = ray_residual(x.head<3>(), ax, i);
         const double z = rv[i] / kCauchy;
         wv[i] = 1.0 / (1.0 + z * z);
       }
@@ -235,7 +248,8 @@ TorusFit fit_torus(const std::vector<Vec3>& all, double R, double r, bool fit_ax
         Vec5 xk = x;
         const double hk = 1e-7;
         xk[k] += hk;
-        for (std::size_t i = 0; i < pts.size(); ++i) J(i, k) = (ray_residual(xk, i) - rv[i]) / hk;
+        const Vec3 ak = axis_of(xk);
+        for (std::size_t i = 0; i < pts.size(); ++i) J(i, k) = (ray_residual(xk.head<3>(), ak, i) - rv[i]) / hk;
       }
       const auto Jn = J.leftCols(np);
       const Eigen::MatrixXd JtJ = Jn.transpose() * wv.asDiagonal() * Jn;
@@ -269,17 +283,20 @@ TorusFit fit_torus(const std::vector<Vec3>& all, double R, double r, bool fit_ax
   auto evidence = [&](const Vec5& v) {
     if (eye) return ray_cost(v);
     double c = 0;
-    for (std::size_t i = 0; i < pts.size(); ++i) c += loss(torus_residual(v, pts[i], R, r), i, 1) / (scale[i] * scale[i]);
+    const Vec3 a = axis_of(v);
+    for (std::size_t i = 0; i < pts.size(); ++i)
+      c += loss(torus_residual(v.head<3>(), a, pts[i], R, r), i, 1) / (scale[i] * scale[i]);
     return c;
   };
   Vec5 flat = x;
-  minimise(flat, 3, 1);
+  minimise(flat, 3, 1, 30);
   if (eye) minimise_rays(flat, 3);
   x = flat;
-  if (fit_axis) {
+  // (Only when the flat fit leaves points off the torus or residuals beyond their noise.)
+  if (fit_axis && (inlier_share(flat) < 0.97 || evidence(flat) > 2.0 * static_cast<double>(pts.size()))) {
     Vec5 tilted = flat;
-    minimise(tilted, 5, 0);
-    minimise(tilted, 5, 1);
+    minimise(tilted, 5, 0, 30);
+    minimise(tilted, 5, 1, 30);
     if (eye) minimise_rays(tilted, 5);
     if (evidence(flat) - evidence(tilted) > kTiltEvidence) x = tilted;
   }
@@ -289,7 +306,7 @@ TorusFit fit_torus(const std::vector<Vec3>& all, double R, double r, bool fit_ax
   double ss = 0, ss_all = 0;
   int inliers = 0;
   for (std::size_t i = 0; i < pts.size(); ++i) {
-    const double ei = torus_residual(x, pts[i], R, r);
+    const double ei = torus_residual(x.head<3>(), out.axis, pts[i], R, r);
     ss_all += ei * ei;
     if (std::abs(ei) > 3 * scale[i]) continue;
     ss += ei * ei;

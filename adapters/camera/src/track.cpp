@@ -86,44 +86,47 @@ TrackResult Perceiver::track_impl(const Frame& frame, const Eigen::Vector3d& tcp
   const double gate = params_.track_depth_gate + k_sigma * noise.sigma_z(tcp_cam.z());
   const Eigen::Matrix3d rot = cam.base_from_camera.linear();
   const Eigen::Vector3d eye = cam.base_from_camera.translation();
-  // near: pixels of the ring's colour within the depth gate of the TCP (or without depth);
-  // far: pixels of the ring's colour with depth beyond it (not on a calibrated peg).
-  // (near: in the TCP's window only; far: in the search box, that window and the one under it.)
-  cv::Mat1b near(svb - sva, sub - sua, uchar(0)), far(svb - sva, sub - sua, uchar(0));
-  for (int v = sva; v < svb; ++v) {
-    uchar* nrow = near.ptr<uchar>(v - sva);
-    uchar* frow = far.ptr<uchar>(v - sva);
-    for (int u = sua; u < sub; ++u) {
-      const bool in_window = u >= ua && u < ub && v >= va && v < vb;
-      const std::size_t i = static_cast<std::size_t>(v) * cam.width + u;
-      const uint8_t* c = &frame.rgb[3 * i];
-      if (classify_colour(c[0], c[1], c[2], params_.colours) != colour) continue;
-      const float* q = &frame.xyz[3 * i];
-      if (!std::isfinite(q[2])) {
-        if (in_window) nrow[u - sua] = 255;  // colour alone
-        continue;
-      }
-      const Eigen::Vector3d p(q[0], q[1], q[2]);
-      if (calibrated_) {  // the peg of the same colour is not the ring
-        const Eigen::Vector3d pb = rot * p + eye;
-        const double range = p.norm();
-        const Eigen::Vector3d dir = (pb - eye) / range;
-        const double spread = k_sigma * noise.sigma_range(p.z(), range);
-        bool on_peg = false;
-        for (int k = 0; k < core::kColourCount && !on_peg; ++k) {
-          const auto& pg = pegs_[k];
-          const double m = params_.peg_filter_margin;
-          on_peg = pg.found && detail::segment_meets_cylinder(pb, dir, spread, pg.top.x(), pg.top.y(),
-                                                              peg_radius_[k] + m, -1e9, pg.top.z() + m);
+  // near: pixels of the ring's colour within the depth gate of the TCP (or without depth), in the
+  // TCP's window; far (looked at only when near holds no blob): pixels of that colour with depth
+  // beyond the gate, in the search box (that window and the one under the TCP). Pixels on a
+  // calibrated peg are neither (the peg of the same colour is not the ring).
+  cv::Mat1b near(vb - va, ub - ua, uchar(0)), far(svb - sva, sub - sua, uchar(0));
+  auto fill = [&](bool far_pass) {
+    const int u_lo = far_pass ? sua : ua, u_hi = far_pass ? sub : ub;
+    const int v_lo = far_pass ? sva : va, v_hi = far_pass ? svb : vb;
+    for (int v = v_lo; v < v_hi; ++v) {
+      uchar* row = far_pass ? far.ptr<uchar>(v - sva) : near.ptr<uchar>(v - va);
+      const int u_off = far_pass ? sua : ua;
+      for (int u = u_lo; u < u_hi; ++u) {
+        const std::size_t i = static_cast<std::size_t>(v) * cam.width + u;
+        const uint8_t* c = &frame.rgb[3 * i];
+        if (classify_colour(c[0], c[1], c[2], params_.colours) != colour) continue;
+        const float* q = &frame.xyz[3 * i];
+        if (!std::isfinite(q[2])) {
+          if (!far_pass) row[u - u_off] = 255;  // colour alone
+          continue;
         }
-        if (on_peg) continue;
+        const Eigen::Vector3d p(q[0], q[1], q[2]);
+        if (((p - tcp_cam).norm() > gate) != far_pass) continue;
+        if (calibrated_) {
+          const Eigen::Vector3d pb = rot * p + eye;
+          const double range = p.norm();
+          const Eigen::Vector3d dir = (pb - eye) / range;
+          const double spread = k_sigma * noise.sigma_range(p.z(), range);
+          bool on_peg = false;
+          for (int k = 0; k < core::kColourCount && !on_peg; ++k) {
+            const auto& pg = pegs_[k];
+            const double m = params_.peg_filter_margin;
+            on_peg = pg.found && detail::segment_meets_cylinder(pb, dir, spread, pg.top.x(), pg.top.y(),
+                                                                peg_radius_[k] + m, -1e9, pg.top.z() + m);
+          }
+          if (on_peg) continue;
+        }
+        row[u - u_off] = 255;
       }
-      if ((p - tcp_cam).norm() > gate)
-        frow[u - sua] = 255;
-      else if (in_window)
-        nrow[u - sua] = 255;
     }
-  }
+  };
+  fill(false);
   // The largest blob of a mask by the area it covers (each pixel (z / f)^2 at its depth, the
   // TCP's without depth), with the sum and count of its 3-D points.
   const double tcp_px_area = (tcp_cam.z() / focal) * (tcp_cam.z() / focal);
@@ -133,13 +136,14 @@ TrackResult Perceiver::track_impl(const Frame& frame, const Eigen::Vector3d& tcp
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
     int with_depth = 0;
   };
-  auto largest = [&](const cv::Mat1b& mask, cv::Mat& labels, cv::Mat& stats, cv::Mat& centroids) {
+  // (The mask's top left pixel is (u_off, v_off).)
+  auto largest = [&](const cv::Mat1b& mask, int u_off, int v_off, cv::Mat& labels, cv::Mat& stats, cv::Mat& centroids) {
     const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
     std::vector<Blob> blobs(n);
-    for (int v = sva; v < svb; ++v) {
-      const int* lab = labels.ptr<int>(v - sva);
-      for (int u = sua; u < sub; ++u) {
-        const int k = lab[u - sua];
+    for (int v = v_off; v < v_off + mask.rows; ++v) {
+      const int* lab = labels.ptr<int>(v - v_off);
+      for (int u = u_off; u < u_off + mask.cols; ++u) {
+        const int k = lab[u - u_off];
         if (k <= 0) continue;
         const float* q = &frame.xyz[3 * (static_cast<std::size_t>(v) * cam.width + u)];
         if (std::isfinite(q[2])) {
@@ -161,13 +165,13 @@ TrackResult Perceiver::track_impl(const Frame& frame, const Eigen::Vector3d& tcp
     return best;
   };
   cv::Mat labels, stats, centroids;
-  const Blob b = largest(near, labels, stats, centroids);
+  const Blob b = largest(near, ua, va, labels, stats, centroids);
   if (b.label >= 0 && b.area >= params_.track_min_blob_area) {
     res.blob = true;
     res.blob_pixels = stats.at<int>(b.label, cv::CC_STAT_AREA);
     res.blob_depth_pixels = b.with_depth;
-    res.blob_u = centroids.at<double>(b.label, 0) + sua;
-    res.blob_v = centroids.at<double>(b.label, 1) + sva;
+    res.blob_u = centroids.at<double>(b.label, 0) + ua;
+    res.blob_v = centroids.at<double>(b.label, 1) + va;
     res.distance_px = std::hypot(res.blob_u - u0, res.blob_v - v0);
     if (b.with_depth > 0) {
       res.blob_centre = cam.base_from_camera * (b.sum / b.with_depth);
@@ -180,8 +184,9 @@ TrackResult Perceiver::track_impl(const Frame& frame, const Eigen::Vector3d& tcp
     return res;
   }
   // No blob where the ring is held. Seen elsewhere (fallen, below): lost.
+  fill(true);
   cv::Mat flabels, fstats, fcentroids;
-  const Blob fb = largest(far, flabels, fstats, fcentroids);
+  const Blob fb = largest(far, sua, sva, flabels, fstats, fcentroids);
   res.seen_elsewhere = fb.label >= 0 && fb.area >= params_.track_min_blob_area;
   if (res.seen_elsewhere) return res;
   // Not seen at all: still held if it can hang at the TCP (flat, its tube between the fingers,
