@@ -348,7 +348,11 @@ core::Percept Perceiver::run(const Frame& frame, const GripperPose* gripper, boo
     g.radius = 0;
     for (const int pi : g.members) {
       g.height = std::max(g.height, above_plane(pts[pi].p));
-      g.radius = std::max(g.radius, (pts[pi].p.head<2>() - g.centroid.head<2>()).norm());
+      // (Less what the range noise can add along the ray's horizontal direction: a far peg's points
+      // scatter by centimetres toward and away from the camera, not across.)
+      const Sample& s = pts[pi];
+      const double along = (s.p - eye).head<2>().norm() / (s.p - eye).norm();
+      g.radius = std::max(g.radius, (s.p.head<2>() - g.centroid.head<2>()).norm() - k_sigma * along * sigma_of(s));
     }
     // After calibration the pegs are known (and their points gone): what is left is rings or
     // unknown, and a piece of a held ring, high and narrow, is not taken for a new peg.
@@ -492,13 +496,39 @@ core::Percept Perceiver::run(const Frame& frame, const GripperPose* gripper, boo
         add_segment(Segment::kUnknown, col, g.members);
         continue;
       }
-      std::vector<Vec3> pp;
-      std::vector<double> ps;
+      std::vector<Vec3> pp, fp;
+      std::vector<double> ps, fs;
+      std::vector<std::size_t> member_pix;
       for (const int pi : g.members) {
         pp.push_back(pts[pi].p);
         ps.push_back(sigma_of(pts[pi]));
+        member_pix.push_back(pts[pi].pix);
       }
-      const PegFit fit = fit_peg(pp, ps, peg_radius_[col], plane_z_at(g.centroid.x(), g.centroid.y()), eye);
+      // The sampled pixels next to the peg's that are not the peg (they saw past it, or something in
+      // front): the fit may not stop the rays of the former.
+      std::sort(member_pix.begin(), member_pix.end());
+      std::vector<std::size_t> free_pix;
+      for (const std::size_t i : member_pix) {
+        const int u = static_cast<int>(i % w), v = static_cast<int>(i / w);
+        for (int dv = -stride; dv <= stride; dv += stride)
+          for (int du = -stride; du <= stride; du += stride) {
+            if (u + du < 0 || v + dv < 0 || u + du >= w || v + dv >= h) continue;
+            const std::size_t j = static_cast<std::size_t>(v + dv) * w + (u + du);
+            if (!std::binary_search(member_pix.begin(), member_pix.end(), j)) free_pix.push_back(j);
+          }
+      }
+      std::sort(free_pix.begin(), free_pix.end());
+      free_pix.erase(std::unique(free_pix.begin(), free_pix.end()), free_pix.end());
+      for (const std::size_t j : free_pix) {
+        const float* q = &frame.xyz[3 * j];
+        if (!std::isfinite(q[2])) continue;
+        Sample s;
+        s.p = rot * Vec3(q[0], q[1], q[2]) + eye;
+        s.depth = q[2];
+        fp.push_back(s.p);
+        fs.push_back(sigma_of(s));
+      }
+      const PegFit fit = fit_peg(pp, ps, peg_radius_[col], plane_z_at(g.centroid.x(), g.centroid.y()), eye, fp, fs);
       if (!fit.ok) continue;
       out.pegs[col].found = true;
       out.pegs[col].colour = col;

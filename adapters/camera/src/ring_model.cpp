@@ -494,7 +494,7 @@ Vec3 nelder_mead(const F& f, const Vec3& x0, double step, int max_evaluations) {
 }  // namespace
 
 PegFit fit_peg(const std::vector<Vec3>& pts, const std::vector<double>& range_sigma, double pr, double base_z,
-               const Vec3& eye) {
+               const Vec3& eye, const std::vector<Vec3>& free_pts, const std::vector<double>& free_sigma) {
   PegFit out;
   if (pts.size() < 5) return out;
   // Rays: unit direction from the eye, measured range, range sigma (at most 400, evenly taken).
@@ -512,6 +512,15 @@ PegFit fit_peg(const std::vector<Vec3>& pts, const std::vector<double>& range_si
     rays.push_back({v / t, t, std::max(s, 2e-4)});
   }
   if (rays.size() < 5) return out;
+  std::vector<Ray> free;  // rays that saw past the peg: the model must not stop them short
+  for (std::size_t i = 0; i < free_pts.size(); ++i) {
+    const Vec3 v = free_pts[i] - eye;
+    const double t = v.norm();
+    if (!(t > 1e-9)) continue;
+    const double s = free_sigma.size() == free_pts.size() ? free_sigma[i] : 0.001;
+    free.push_back({v / t, t, std::max(s, 2e-4)});
+  }
+  constexpr double kFreeSigmas = 3.0;
   // A ray that misses the model: its miss distance on the scale of a pixel's footprint (the ray
   // itself is exact), and its range against the range of its nearest approach, so that the cost
   // is continuous where a ray starts to miss.
@@ -529,6 +538,12 @@ PegFit fit_peg(const std::vector<Vec3>& pts, const std::vector<double>& range_si
       const double range = (r.t - t) / r.s;
       const double lateral = miss > 0 ? miss / kLateral : 0.0;
       c += huber(std::hypot(range, lateral), kHuber);
+    }
+    for (const auto& r : free) {
+      double t = 0, miss = 0;
+      if (!ray_meets_peg(eye, r.d, axis, pr, base_z, x.z(), t, miss)) continue;
+      const double short_by = (r.t - kFreeSigmas * r.s - t) / r.s;
+      if (short_by > 0) c += huber(short_by, kHuber);
     }
     // Above the top of the highest rays nothing in them says where the top is (a top face seen
     // edge-on holds one row of samples, explained nearly as well by the side): of the tops that
@@ -560,7 +575,7 @@ PegFit fit_peg(const std::vector<Vec3>& pts, const std::vector<double>& range_si
 PegFit fit_peg(const std::vector<Vec3>& pts, double pr, const Vec3& eye) {
   double zmin = 1e9;
   for (const auto& p : pts) zmin = std::min(zmin, p.z());
-  return fit_peg(pts, {}, pr, zmin - 1e-6, eye);
+  return fit_peg(pts, {}, pr, zmin - 1e-6, eye, {}, {});
 }
 
 }  // namespace surgauto::camera

@@ -54,8 +54,12 @@ struct PegFit {
 /// side), is unbiased under range noise, and is not pulled by a partly hidden side, unlike a circle
 /// fit of the points in the table plane. Started from the points' moments (Nelder-Mead, which does
 /// not mind the cost's kinks where a ray starts to miss). range_sigma empty: 1 mm for all.
+/// free_pts: points of the pixels next to the peg's that saw past it (range sigma free_sigma): the
+/// model may not stop their rays more than 3 sigma short, which bounds the top from above when
+/// the top face holds few samples.
 PegFit fit_peg(const std::vector<Eigen::Vector3d>& pts, const std::vector<double>& range_sigma, double peg_radius,
-               double base_z, const Eigen::Vector3d& eye);
+               double base_z, const Eigen::Vector3d& eye, const std::vector<Eigen::Vector3d>& free_pts = {},
+               const std::vector<double>& free_sigma = {});
 
 /// The same with 1 mm for every point and the base at the lowest point.
 PegFit fit_peg(const std::vector<Eigen::Vector3d>& pts, double peg_radius, const Eigen::Vector3d& eye);
