@@ -20,6 +20,9 @@ constexpr double kStraightDeceleration = 0.5;
 /// is released as it is.
 constexpr double kSettleAgreement = 0.003;
 constexpr int kSettleSamples = 3;
+/// A DMP that reaches its step limit this close to its goal (held off by a potential) hands over to
+/// the straight approach; further away it is a stop (kStepLimit), m.
+constexpr double kStepLimitReach = 0.05;
 
 bool inside(const Vec3& x, const Vec3& lo, const Vec3& hi) noexcept {
   return (x.array() >= lo.array()).all() && (x.array() <= hi.array()).all();
@@ -44,6 +47,7 @@ const char* phase_name(MotionPhase p) noexcept {
     case MotionPhase::kCorrect: return "correct";
     case MotionPhase::kOpen: return "open";
     case MotionPhase::kHold: return "hold";
+    case MotionPhase::kRetreat: return "retreat";
   }
   return "?";
 }
@@ -62,6 +66,11 @@ void ActionExecutor::reset(const Pose& start) noexcept {
   dmp_done_ = false;
   grasp_offset_ = release_ = Vec3::Zero();
   settle_start_ns_ = 0;
+  release_ns_ = 0;
+  released_ring_ = -1;
+  released_lifted_ = false;
+  release_confirmed_ = false;
+  now_ns_ = 0;
   corrections_ = 0;
   samples_ = 0;
   sample_time_ = -1;
@@ -179,6 +188,7 @@ Status ActionExecutor::start_dmp(DmpRollout* rollout, const Vec3& goal, double t
 Status ActionExecutor::enter(TaskAction action, int8_t ring, const WorldModel& w, const ObstacleField* field,
                              int32_t grasp_failures) noexcept {
   const ControllerSettings& s = config_->settings;
+  const TaskAction was = action_;
   action_ = action;
   ring_ = ring;
   switch (action) {
@@ -211,7 +221,22 @@ Status ActionExecutor::enter(TaskAction action, int8_t ring, const WorldModel& w
       return start_dmp(&carry_, g + Vec3(0, 0, s.motion.prerelease_height), tau, field);
     }
     case TaskAction::kDrop:
+      // The fingers open on the ring they held (carrying) or missed (grasping); the tool then
+      // backs straight up, out of the camera's way and clear of the ring.
+      if (ring >= 0) {
+        released_lifted_ = was == TaskAction::kCarryAndLeave;
+        release_ns_ = now_ns_;
+        released_ring_ = ring;
+      }
+      gripper_ = GripperAction::kOpen;
+      active_ = nullptr;
+      goal_ = desired_.position + Vec3(0, 0, config_->settings.motion.retreat_height);
+      phase_ = MotionPhase::kRetreat;
+      return Status::kOk;
     case TaskAction::kEnd:
+      // Back to the start location: out of the camera's way, so that it sees the last ring placed.
+      gripper_ = GripperAction::kOpen;
+      return start_dmp(&straight_, s.motion.start_position, s.motion.start_tau, field);
     case TaskAction::kStop:
       gripper_ = GripperAction::kOpen;
       phase_ = MotionPhase::kHold;
@@ -258,13 +283,28 @@ Status ActionExecutor::step_dmp(int64_t& left_ns, const ObstacleField* field) no
     dmp_prev_ = dmp_next_;
     const Status s = active_->step(field);
     clamped_mask_ |= active_->clamped_mask();
+    if (s == Status::kStepLimit && (active_->position() - goal_).norm() <= kStepLimitReach) {
+      // Held short of its goal by the potentials (a goal near an obstacle): close enough for the
+      // straight approach to finish.
+      dmp_next_ = active_->position();
+      dmp_done_ = true;
+      continue;
+    }
     if (!is_ok(s)) return s;
     dmp_next_ = active_->position();
     dmp_done_ = active_->converged();
   }
   const double f = static_cast<double>(dmp_time_ns_) / static_cast<double>(kDmpStepNs);
   desired_.position = dmp_prev_ + (dmp_next_ - dmp_prev_) * f;
+  keep_above_table();
   return Status::kOk;
+}
+
+void ActionExecutor::keep_above_table() noexcept {
+  // The fingertips never go lower than they do to grasp: a DMP that dips (a potential pushing
+  // down, a gesture that starts low) is held at that height.
+  const ControllerSettings& s = config_->settings;
+  desired_.position.z() = std::fmax(desired_.position.z(), s.limits.table_height + s.motion.min_grasp_height);
 }
 
 bool ActionExecutor::straight(double dt) noexcept {
@@ -325,6 +365,7 @@ void ActionExecutor::arrive(int64_t now_ns, const WorldModel& w) noexcept {
 
 Status ActionExecutor::advance(int64_t dt_ns, int64_t now_ns, const Pose& setpoint, const Vec3& measured,
                                const WorldModel& w, const ObstacleField* field) noexcept {
+  now_ns_ = now_ns;
   int64_t left = dt_ns;
   if (phase_ == MotionPhase::kDmp) {
     const Status s = step_dmp(left, field);
@@ -336,6 +377,14 @@ Status ActionExecutor::advance(int64_t dt_ns, int64_t now_ns, const Pose& setpoi
     case MotionPhase::kCorrect:
       if (straight(seconds(left)) && aimed(setpoint) && arrived(measured)) arrive(now_ns, w);
       break;
+    case MotionPhase::kRetreat:
+      if (straight(seconds(left))) phase_ = MotionPhase::kHold;
+      break;
+    case MotionPhase::kOpen:
+      // The fingers open and the tool backs straight up, off the ring and out of the camera's way; the
+      // next action starts from wherever this got to.
+      straight(seconds(left));
+      break;
     case MotionPhase::kSettle: {
       // Release when a percept taken after the arm settled shows the ring centred over its peg.
       // Otherwise move by the error seen (at most max_corrections times, at most max_correction):
@@ -344,12 +393,15 @@ Status ActionExecutor::advance(int64_t dt_ns, int64_t now_ns, const Pose& setpoi
       const PlacementSettings& p = config_->settings.placement;
       const int64_t seen = ring_ >= 0 ? w.ring_time(ring_) : -1;
       bool release = now_ns - settle_start_ns_ > p.settle_timeout_ns;
+      bool confirmed = false;  // a fresh percept showed the ring centred over its peg
       if (seen >= settle_start_ns_ + p.settle_ns && seen != sample_time_) {
         sample_time_ = seen;
         const Vec3 e = w.ring_peg_offset(ring_);
         ++samples_;
         if (e.norm() <= p.settle_tolerance || corrections_ >= p.max_corrections) {
           release = true;
+          confirmed = e.norm() <= p.settle_tolerance;
+          sample_error_ = e;
         } else if (samples_ > 1 && (e - sample_error_).norm() <= kSettleAgreement) {
           const Vec3 mean = 0.5 * (e + sample_error_);
           if (mean.norm() < p.max_correction) {
@@ -368,6 +420,13 @@ Status ActionExecutor::advance(int64_t dt_ns, int64_t now_ns, const Pose& setpoi
       if (release) {
         gripper_ = GripperAction::kOpen;
         phase_ = MotionPhase::kOpen;
+        goal_ = desired_.position + Vec3(0, 0, config_->settings.motion.retreat_height);  // up while the fingers open
+        release_ns_ = now_ns;
+        released_ring_ = ring_;
+        released_lifted_ = true;
+        // Released where it should thread onto its peg; not so when the last percept showed it further
+        // off the peg's axis than a threaded ring can be.
+        release_confirmed_ = confirmed || samples_ == 0 || sample_error_.norm() <= config_->settings.perception.on_peg_radius;
       }
       break;
     }

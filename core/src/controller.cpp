@@ -22,6 +22,8 @@ void Controller::reset() noexcept {
   latched_ = Status::kOk;
   sent_gripper_ = GripperAction::kNone;
   unseen_since_ = -1;
+  end_wait_since_ = -1;
+  task_done_ = false;
   last_width_ = 0.0;
   have_width_ = false;
   grasp_attempts_.fill(0);
@@ -50,13 +52,26 @@ void Controller::aim_tool_points() noexcept {
     return;
   }
   const Mat3 r = exec_.desired().orientation.toRotationMatrix();
-  std::array<ControlPoint, 3> p{};
+  std::array<ControlPoint, 4> p{};
+  int n = 3;
   p[1].offset = r * Vec3(0.0, o.hand_half_span, -o.hand_height);
   p[2].offset = r * Vec3(0.0, -o.hand_half_span, -o.hand_height);
   p[1].radius = p[2].radius = o.hand_clearance;
   p[1].lift = p[2].lift = o.hand_radius;
   p[1].gain = p[2].gain = o.hand_gain;
-  field_.set_control_points(p.data(), 3);
+  if (exec_.action() == TaskAction::kCarryAndLeave) {
+    // Carrying: the held ring is a point of the tool too, its centre one grasp offset from the
+    // TCP, as big as the ring; the TCP itself is then only the fingers (the grasping radius). The
+    // paper's carrying radius is for the TCP alone (hand_radius 0).
+    const Vec3 off = exec_.grasp_offset();
+    const double major = std::hypot(off.x(), off.y());
+    p[0].radius = o.grasp_radius;
+    p[3].offset = Vec3(-off.x(), -off.y(), 0.0);
+    p[3].radius = major + config_.settings.task.ring_minor_radius + o.peg_clearance;
+    p[3].lift = config_.settings.task.ring_minor_radius;
+    n = 4;
+  }
+  field_.set_control_points(p.data(), n);
 }
 
 Status Controller::enter(TaskAction action, int8_t ring) noexcept {
@@ -87,7 +102,15 @@ Status Controller::decide(const ControllerInput& in, ControllerOutput& out) noex
   obs.sequence = world_.sequence();
   obs.current_action = exec_.action();
   obs.target_ring = exec_.target_ring();
+  obs.grasp_attempts = grasp_attempts_;
   TaskFacts facts;
+  // After the fingers let a ring go, where it came to rest is what the next decision rests on:
+  // the rules wait (at most ring_not_found_ns) for a percept of it taken after the release began,
+  // rather than decide on where it was seen in the gripper.
+  if (exec_.action() == TaskAction::kCarryAndLeave && exec_.phase() == MotionPhase::kOpen && exec_.target_ring() >= 0 &&
+      !exec_.release_confirmed() && world_.ring_time(exec_.target_ring()) <= exec_.release_time() &&
+      now_ - exec_.release_time() < config_.settings.perception.ring_not_found_ns)
+    return Status::kOk;
   const Status fs = compute_facts(obs, config_.thresholds, facts);
   if (fs != Status::kOk) return fs;
   const Decision d = engine_.evaluate(facts);
@@ -97,13 +120,24 @@ Status Controller::decide(const ControllerInput& in, ControllerOutput& out) noex
 
   // A new action (or a new target ring) starts its motion from the current desired pose.
   if (d.status == Status::kOk && (d.action != exec_.action() || d.target_ring != exec_.target_ring())) {
+    // MoveAndGrasp aims at where the ring is now: it needs a recent sighting (the candidates of a
+    // ring last seen elsewhere, in the gripper say, are no basis for a grasp).
     const bool needs_ring = d.action == TaskAction::kMoveAndGrasp;
-    if (!needs_ring || world_.ring_seen(d.target_ring)) {
+    // The ring the fingers last let go must have been seen since: when they had lifted it, always
+    // (where it was seen last, it was in the air); when they closed on nothing, for a while (the
+    // fingers may have pushed it), then where it was seen before is used.
+    const bool seen_since = d.target_ring != exec_.released_ring() || world_.ring_time(d.target_ring) > exec_.release_time();
+    const bool waited = unseen_since_ >= 0 && now_ - unseen_since_ > config_.settings.perception.ring_not_found_ns;
+    const bool ring_recent = world_.ring_seen(d.target_ring) && (seen_since || (!exec_.released_lifted() && waited));
+    if (!needs_ring || ring_recent) {
       const Status s = enter(d.action, d.target_ring);
       if (s != Status::kOk) return s;
       out.decided_by = d.decided_by;
       out.action_changed = true;
       unseen_since_ = -1;
+      // The rules gave up on a ring (its attempts reached the ontology's maximum): a safe stop
+      // that says so, latched like every other.
+      if (d.action == TaskAction::kStop) return Status::kGraspAttemptsExhausted;
     } else if (unseen_since_ < 0) {
       unseen_since_ = now_;  // wait for perception to find the ring
     } else if (now_ - unseen_since_ > config_.settings.perception.ring_not_found_ns) {
@@ -120,8 +154,30 @@ Status Controller::execute(const ControllerInput& in) noexcept {
   const Status s = exec_.follow_target(world_);
   if (s != Status::kOk) return s;
   aim_tool_points();
-  return exec_.advance(started_ ? in.period_ns : 0, now_, filter_.pose(), in.robot.tcp_position, world_,
-                       world_.pegs_calibrated() ? &field_ : nullptr);
+  const MotionPhase before = exec_.phase();
+  const Status a = exec_.advance(started_ ? in.period_ns : 0, now_, filter_.pose(), in.robot.tcp_position, world_,
+                                 world_.pegs_calibrated() ? &field_ : nullptr);
+  // Released where it threads onto its peg: on its peg, until a percept of it says otherwise (the
+  // hand over it may hide it from the camera until the arm moves on).
+  if (before != MotionPhase::kOpen && exec_.phase() == MotionPhase::kOpen && exec_.release_confirmed())
+    world_.assume_on_peg(exec_.target_ring());
+  return a;
+}
+
+Status Controller::check_done() noexcept {
+  // Done when End is back at the start location and every ring's place was seen, not only
+  // assumed from where it was let go; a place still unseen a while later is a stop with the reason.
+  task_done_ = false;
+  if (exec_.action() != TaskAction::kEnd || exec_.phase() != MotionPhase::kHold) {
+    end_wait_since_ = -1;
+    return Status::kOk;
+  }
+  if (world_.placements_seen()) {
+    task_done_ = true;
+    return Status::kOk;
+  }
+  if (end_wait_since_ < 0) end_wait_since_ = now_;
+  return now_ - end_wait_since_ > config_.settings.perception.ring_not_found_ns ? Status::kPlacementUnseen : Status::kOk;
 }
 
 Status Controller::filter(double dt) noexcept {
@@ -142,7 +198,7 @@ void Controller::write(Status status, ControllerOutput& out) noexcept {
   const TaskAction a = exec_.action();
   const int8_t ring = exec_.target_ring();
   out.time_ns = now_;
-  out.status = status == Status::kOk ? (a == TaskAction::kEnd ? Status::kTaskDone : Status::kOk) : status;
+  out.status = status == Status::kOk ? (task_done_ ? Status::kTaskDone : Status::kOk) : status;
   out.action = a;
   out.target_ring = ring;
   out.target_peg = ring >= 0 ? config_.rules.ring_peg[static_cast<std::size_t>(ring)] : -1;
@@ -203,6 +259,7 @@ Status Controller::step(const ControllerInput& in, ControllerOutput& out) noexce
     Status s = decide(in, out);
     if (s == Status::kOk) s = execute(in);
     if (s == Status::kOk) s = filter(started_ ? seconds(dt_ns) : 0.0);
+    if (s == Status::kOk) s = check_done();
     if (s != Status::kOk) hold = latched_ = s;
   }
   // The one exit for holds: the set-point brakes to rest within the limits.

@@ -37,6 +37,7 @@ ConfigError validate(const ControllerConfig& c) noexcept {
   if (!nonneg(s.motion.prerelease_height)) fail(bad, "motion.prerelease_height", "must be >= 0 m");
   if (!nonneg(s.motion.release_clearance)) fail(bad, "motion.release_clearance", "must be >= 0 m");
   if (!nonneg(s.motion.min_grasp_height)) fail(bad, "motion.min_grasp_height", "must be >= 0 m");
+  if (!nonneg(s.motion.retreat_height)) fail(bad, "motion.retreat_height", "must be >= 0 m");
   if (!is_finite(s.motion.heading_reference)) fail(bad, "motion.heading_reference", "must be finite");
   // Obstacles.
   if (!pos(s.obstacles.grasp_radius)) fail(bad, "obstacles.grasp_radius", "must be > 0 m");
@@ -48,6 +49,7 @@ ConfigError validate(const ControllerConfig& c) noexcept {
   if (!nonneg(s.obstacles.hand_radius)) fail(bad, "obstacles.hand_radius", "must be >= 0 m");
   if (!nonneg(s.obstacles.hand_clearance)) fail(bad, "obstacles.hand_clearance", "must be >= 0 m");
   if (!(s.obstacles.hand_gain >= 0 && s.obstacles.hand_gain <= 1)) fail(bad, "obstacles.hand_gain", "must be 0 .. 1");
+  if (!nonneg(s.obstacles.peg_clearance)) fail(bad, "obstacles.peg_clearance", "must be >= 0 m");
   if (!s.obstacles.potential.valid()) fail(bad, "obstacles.potential", "invalid potential parameters (superquadric.hpp)");
   // Perception.
   if (s.perception.max_percept_age_ns < 1) fail(bad, "perception.max_percept_age_ns", "must be > 0 ns");

@@ -23,6 +23,7 @@ const char* status_name(Status s) noexcept {
     case Status::kRingNotFound: return "ring_not_found";
     case Status::kRingOutOfReach: return "ring_out_of_reach";
     case Status::kGraspAttemptsExhausted: return "grasp_attempts_exhausted";
+    case Status::kPlacementUnseen: return "placement_unseen";
     case Status::kRuleTableInvalid: return "rule_table_invalid";
     case Status::kRuleConflict: return "rule_conflict";
     case Status::kFactsOutOfTable: return "facts_out_of_table";

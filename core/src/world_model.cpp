@@ -41,6 +41,7 @@ void WorldModel::reset() noexcept {
     sequence_[static_cast<std::size_t>(i)] = s_ ? static_cast<int8_t>(s_->task.sequence[static_cast<std::size_t>(i)]) : 0;
   ring_seen_.fill(false);
   ring_on_peg_.fill(false);
+  assumed_.fill(false);
   candidate_count_.fill(0);
   ring_time_.fill(0);
   tracking_valid_ = false;
@@ -71,6 +72,7 @@ Status WorldModel::ingest(const Percept& p, int64_t now_ns, int8_t target_ring) 
     if (!r.found) continue;  // occluded or carried out of view: keep what we knew
     const auto k = static_cast<std::size_t>(i);
     ring_seen_[k] = true;
+    assumed_[k] = false;  // seen: its place rests on this percept now
     ring_time_[k] = p.scene_time_ns;  // when the ring data was perceived (a tracking frame carries older data)
     ring_centre_[k] = r.centre;
     ring_grasp_[k] = r.grasp;

@@ -265,6 +265,17 @@ RunResult run_scenario(const LoopSetup& setup, const Scenario& sc, const RunOpti
       if (!core::is_ok(out.status) && out.status != core::Status::kStalePercept) {
         res.reason = std::string("safe stop: ") + core::status_name(out.status) + " at t = " + at_time(t) + " s during " +
                      core::action_name(out.action);
+        // The stops the task knowledge chose say what they mean.
+        const std::string ring =
+            out.target_ring >= 0
+                ? std::string(scene::colour_name(static_cast<scene::Colour>(cfg.settings.task.ring_colour[static_cast<std::size_t>(out.target_ring)]))) + " ring"
+                : std::string("ring");
+        if (out.status == core::Status::kGraspAttemptsExhausted)
+          res.reason = "safe stop: the " + ring + " cannot be grasped after " + std::to_string(controller.grasp_attempts(out.target_ring)) +
+                       " attempts (the ontology's maximum), at t = " + at_time(t) + " s";
+        if (out.status == core::Status::kRingOutOfReach)
+          res.reason = "safe stop: the " + ring + " is out of reach (no grasp candidate passed the reachability check), at t = " +
+                       at_time(t) + " s";
         break;
       }
     }

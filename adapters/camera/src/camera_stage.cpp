@@ -22,7 +22,11 @@ const core::Percept& CameraStage::step(const Frame& frame, const GripperPose* gr
   full_requested_ = false;
   ++frames_;
   auto full_source = [&]() -> const Frame& { return full_frame ? full_frame() : frame; };
-  if (last_full_) scene_ = perceiver_.perceive(full_source(), gripper);
+  // Until every peg is calibrated (one may have been hidden at the start), a full perception also
+  // calibrates the pegs it sees.
+  if (last_full_)
+    scene_ = perceiver_.calibration_complete() ? perceiver_.perceive(full_source(), gripper)
+                                               : perceiver_.calibrate(full_source(), nullptr, gripper);
   auto compose = [&] {
     percept_ = scene_;
     percept_.time_ns = frame.time_ns;

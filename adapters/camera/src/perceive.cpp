@@ -75,9 +75,12 @@ Perceiver::Perceiver(const scene::Board& board, PerceptionParams params) : param
   if (params_.stride < 0) params_.stride = 0;
 }
 
-core::Percept Perceiver::calibrate(const Frame& frame, Segmentation* segmentation) {
-  core::Percept p = run(frame, nullptr, false, segmentation);
-  pegs_ = p.pegs;
+core::Percept Perceiver::calibrate(const Frame& frame, Segmentation* segmentation, const GripperPose* gripper) {
+  core::Percept p = run(frame, gripper, false, segmentation);
+  // A peg once calibrated stays; one not seen yet (hidden by the arm, say) is taken from this frame.
+  for (int c = 0; c < core::kColourCount; ++c)
+    if (!pegs_[static_cast<std::size_t>(c)].found) pegs_[static_cast<std::size_t>(c)] = p.pegs[static_cast<std::size_t>(c)];
+  p.pegs = pegs_;
   calibrated_ = true;
   p.missing &= ~static_cast<uint32_t>(core::kPerceptPegsNotCalibrated);
   return p;

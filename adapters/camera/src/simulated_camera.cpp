@@ -61,15 +61,10 @@ bool SimulatedCamera::frame(const SceneSnapshot& s, int64_t k, core::Percept& ou
   } else {
     if (tracking) {
       // The window tracking reads around the projected TCP, at full resolution.
+      // What tracking reads (the perceiver says which pixels), at full resolution.
       RenderOptions rw = ro;
-      double pu = 0, pv = 0;
-      if (project(board_.camera, s.gripper.tcp, pu, pv)) {
-        const int half = static_cast<int>(std::ceil(1.5 * stage_.perceiver().params().track_threshold_px)) + 2;
-        rw.roi_u0 = static_cast<int>(pu) - half;
-        rw.roi_u1 = static_cast<int>(pu) + half + 1;
-        rw.roi_v0 = static_cast<int>(pv) - half;
-        rw.roi_v1 = static_cast<int>(pv) + half + 1;
-      } else {
+      if (!stage_.perceiver().tracking_box(board_.camera, s.gripper.tcp, s.track_colour, rw.roi_u0, rw.roi_v0, rw.roi_u1,
+                                           rw.roi_v1)) {
         rw.roi_u0 = rw.roi_v0 = 0;
         rw.roi_u1 = rw.roi_v1 = 1;  // out of view: one pixel, nothing to track
       }

@@ -32,6 +32,28 @@ double Perceiver::track_window_px(const scene::CameraModel& cam, const Eigen::Ve
   return 1.5 * 0.5 * (cam.fx + cam.fy) * params.track_threshold_m / p.z();
 }
 
+bool Perceiver::tracking_box(const scene::CameraModel& cam, const Eigen::Vector3d& tcp, int colour, int& u0, int& v0, int& u1,
+                             int& v1) const {
+  double pu = 0, pv = 0;
+  if (colour < 0 || colour >= core::kColourCount || !tcp.allFinite() || !project(cam, tcp, pu, pv)) return false;
+  const double half = track_window_px(cam, tcp, params_);
+  u0 = std::max(0, static_cast<int>(std::floor(pu - half)));
+  u1 = std::min(cam.width, static_cast<int>(std::ceil(pu + half)) + 1);
+  v0 = std::max(0, static_cast<int>(std::floor(pv - half)));
+  v1 = std::min(cam.height, static_cast<int>(std::ceil(pv + half)) + 1);
+  if (u0 >= u1 || v0 >= v1) return false;
+  const Eigen::Vector3d foot(tcp.x(), tcp.y(), table_height_ + ring_minor_[static_cast<std::size_t>(colour)]);
+  double fu = 0, fv = 0;
+  const double fhalf = track_window_px(cam, foot, params_);
+  if (project(cam, foot, fu, fv) && fhalf > 0) {
+    u0 = std::min(u0, std::max(0, static_cast<int>(std::floor(fu - fhalf))));
+    u1 = std::max(u1, std::min(cam.width, static_cast<int>(std::ceil(fu + fhalf)) + 1));
+    v0 = std::min(v0, std::max(0, static_cast<int>(std::floor(fv - fhalf))));
+    v1 = std::max(v1, std::min(cam.height, static_cast<int>(std::ceil(fv + fhalf)) + 1));
+  }
+  return true;
+}
+
 TrackResult Perceiver::track(const Frame& frame, const Eigen::Vector3d& tcp, int colour) const {
   return track_impl(frame, tcp, nullptr, colour);
 }

@@ -50,8 +50,13 @@ void GraspChecker::update_pegs(const core::Percept& p) {
     b.pegs.push_back(peg);
   }
   if (b.pegs.empty()) return;
+  // The clearance is what the hand keeps from the pegs; the fingertips keep theirs from the table
+  // by the grasp height (3 mm), so the table is lowered by 2 cm for this check.
+  b.table_height -= 0.02;
   world_->set_board(b);
-  ik_ = std::make_unique<IkSolver>(*world_);
+  IkOptions io;
+  io.clearance = options_.clearance;
+  ik_ = std::make_unique<IkSolver>(*world_, io);
   pegs_set_ = true;
 }
 

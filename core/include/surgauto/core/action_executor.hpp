@@ -12,7 +12,8 @@
 //                  -> kDescend -> kSettle (a fresh percept: is the ring centred over its peg?)
 //                  -> kCorrect (move by the error seen, at most max_corrections times) -> kSettle
 //                  ... -> kOpen
-//   Drop, End      kHold, gripper open
+//   Drop           kRetreat (gripper open, straight up by motion.retreat_height) -> kHold
+//   End, Stop      kHold, gripper open
 // While approaching a ring the goal follows it when it moves (the DMP continues to the new
 // goal), except close above it, where the fingers hide it from the camera.
 //
@@ -37,8 +38,9 @@ enum class MotionPhase : int8_t {
   kClose = 4,     ///< at the grasp point, the gripper closing
   kSettle = 5,    ///< at the release point, waiting for a fresh percept of the ring over its peg
   kCorrect = 6,   ///< moving by the error that percept showed
-  kOpen = 7,      ///< releasing: the gripper opening
-  kHold = 8,      ///< holding position (Drop, End, the start reached)
+  kOpen = 7,      ///< releasing: the gripper opening, the tool backing straight up
+  kHold = 8,      ///< holding position (End, Stop, the start reached, a Drop once backed off)
+  kRetreat = 9,   ///< Drop: the fingers open and the tool backs straight up
 };
 const char* phase_name(MotionPhase p) noexcept;
 
@@ -79,6 +81,18 @@ class ActionExecutor {
   const Vec3& motion_start() const noexcept { return motion_start_; }
   bool in_dmp() const noexcept { return phase_ == MotionPhase::kDmp; }
   int32_t corrections() const noexcept { return corrections_; }
+  /// The grasp point minus the ring's centre, as seen before the fingers came close, m.
+  const Vec3& grasp_offset() const noexcept { return grasp_offset_; }
+  /// When the fingers last began to let a ring go (kOpen of CarryAndLeave), ns.
+  int64_t release_time() const noexcept { return release_ns_; }
+  /// The ring it let go then (-1: none yet).
+  int8_t released_ring() const noexcept { return released_ring_; }
+  /// Whether the fingers had lifted that ring (it was carried) or only closed on it and missed.
+  bool released_lifted() const noexcept { return released_lifted_; }
+  /// Whether the ring was let go where it threads onto its peg: centred over it by the release
+  /// point (the peg's calibration and the grasp offset), and no fresh percept while settling showed
+  /// it further off the axis than a threaded ring can be.
+  bool release_confirmed() const noexcept { return release_confirmed_; }
   /// Pegs whose potential surface a DMP stage touched since the last call (and clears it).
   uint32_t take_clamped_mask() noexcept {
     const uint32_t m = clamped_mask_;
@@ -90,6 +104,7 @@ class ActionExecutor {
   Status start_dmp(DmpRollout* rollout, const Vec3& goal, double tau, const ObstacleField* field) noexcept;
   Status step_dmp(int64_t& left_ns, const ObstacleField* field) noexcept;
   bool straight(double dt) noexcept;  ///< moves the desired position toward goal_; true on it
+  void keep_above_table() noexcept;
   bool aimed(const Pose& setpoint) const noexcept;
   bool arrived(const Vec3& measured) const noexcept;
   void arrive(int64_t now_ns, const WorldModel& world) noexcept;
@@ -121,6 +136,11 @@ class ActionExecutor {
   double candidate_angle_ = 0.0;      ///< ... the one at this planar angle around the ring centre
   Vec3 release_ = Vec3::Zero();
   int64_t settle_start_ns_ = 0;
+  int64_t release_ns_ = 0;
+  int8_t released_ring_ = -1;
+  bool released_lifted_ = false;
+  bool release_confirmed_ = false;
+  int64_t now_ns_ = 0;  ///< the clock at the last advance (a Drop entered between ticks takes it)
   int32_t corrections_ = 0;
   int32_t samples_ = 0;            ///< fresh percepts of the ring seen while settling
   int64_t sample_time_ = -1;       ///< scene time of the last one

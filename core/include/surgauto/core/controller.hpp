@@ -106,6 +106,7 @@ class Controller {
   Status decide(const ControllerInput& in, ControllerOutput& out) noexcept;
   Status execute(const ControllerInput& in) noexcept;
   Status filter(double dt) noexcept;
+  Status check_done() noexcept;
   Status enter(TaskAction action, int8_t ring) noexcept;
   void aim_tool_points() noexcept;
   void write(Status status, ControllerOutput& out) noexcept;
@@ -124,6 +125,8 @@ class Controller {
   Status latched_ = Status::kOk;   ///< a safe stop stays until reset()
   GripperAction sent_gripper_ = GripperAction::kNone;  ///< for the gripper event
   int64_t unseen_since_ = -1;      ///< since when the rules want a ring perception has not found
+  int64_t end_wait_since_ = -1;    ///< since when End waits at the start for a ring's place to be seen
+  bool task_done_ = false;
   double last_width_ = 0.0;
   bool have_width_ = false;
   std::array<int32_t, kMaxRings> grasp_attempts_{};  ///< MoveAndGrasp starts per ring

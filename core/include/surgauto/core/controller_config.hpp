@@ -40,6 +40,7 @@ struct MotionSettings {
   double prerelease_height = 0.05;       ///< m: CarryAndLeave's DMP ends this far above the release point
   double release_clearance = 0.015;      ///< m: the ring's bottom this far above its peg's top at release
   double min_grasp_height = 0.008;       ///< m: grasp points are kept at least this far above the table
+  double retreat_height = 0.06;          ///< m: Drop backs the tool straight up this far (off the ring, out of the camera's way)
   /// rad: of the two equivalent finger headings (the fingers are symmetric) the one within a
   /// quarter turn of (azimuth of the target seen from the base + this) is chosen, so the wrist
   /// stays near the middle of its range whatever the direction of the target.
@@ -61,7 +62,8 @@ struct ObstacleSettings {
   double hand_height = 0.063;
   double hand_radius = 0.04;
   double hand_clearance = 0.046;
-  double hand_gain = 0.3;  ///< the hand's forces count this much (a grasp pose next to a peg stays reachable)
+  double hand_gain = 0.3;
+  double peg_clearance = 0.012;  ///< m: a carried ring's rim is kept this far from a peg's axis (peg radius and margin)  ///< the hand's forces count this much (a grasp pose next to a peg stays reachable)
   PotentialParams potential{};
 };
 
@@ -153,6 +155,7 @@ void visit_settings(S& s, V&& v) {
   v("motion.prerelease_height", s.motion.prerelease_height);
   v("motion.release_clearance", s.motion.release_clearance);
   v("motion.min_grasp_height", s.motion.min_grasp_height);
+  v("motion.retreat_height", s.motion.retreat_height);
   v("motion.heading_reference", s.motion.heading_reference);
   v("obstacles.grasp_radius", s.obstacles.grasp_radius);
   v("obstacles.carry_radius", s.obstacles.carry_radius);
@@ -163,6 +166,7 @@ void visit_settings(S& s, V&& v) {
   v("obstacles.hand_radius", s.obstacles.hand_radius);
   v("obstacles.hand_clearance", s.obstacles.hand_clearance);
   v("obstacles.hand_gain", s.obstacles.hand_gain);
+  v("obstacles.peg_clearance", s.obstacles.peg_clearance);
   v("obstacles.potential.kind", s.obstacles.potential.kind);
   v("obstacles.potential.gain", s.obstacles.potential.gain);
   v("obstacles.potential.eta", s.obstacles.potential.eta);

@@ -30,6 +30,7 @@ enum class Status : int32_t {
   kRingNotFound = -11,     ///< the rules chose a ring that perception has not found for 1 s (missing, out of reach)
   kRingOutOfReach = -12,   ///< no grasp candidate of the ring passed the robot's reachability check
   kGraspAttemptsExhausted = -13,  ///< the rules stopped the task: a ring cannot be grasped within the ontology's maximum of attempts
+  kPlacementUnseen = -14,  ///< every ring was let go on its peg, but one was never seen there afterwards (1 s at the start location)
   kRuleTableInvalid = -20,  ///< rules: the compiled rule table fails validation
   kRuleConflict = -21,      ///< rules: two rules of equal priority chose different decisions
   kFactsOutOfTable = -22,   ///< rules: ring count or target ring does not fit the table

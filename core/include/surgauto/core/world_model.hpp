@@ -24,6 +24,17 @@ class WorldModel {
   /// a percept from the future (time > now) or with non-finite numbers; kOk otherwise.
   /// target_ring: the ring the controller works on (its colour is the one tracking must report).
   Status ingest(const Percept& percept, int64_t now_ns, int8_t target_ring) noexcept;
+  /// The controller released the ring centred over its peg (a fresh percept showed it): on its
+  /// peg until the next percept of it says otherwise. Real-time safe.
+  void assume_on_peg(int ring) noexcept {
+    if (ring >= 0 && ring < kMaxRings) ring_on_peg_[static_cast<std::size_t>(ring)] = assumed_[static_cast<std::size_t>(ring)] = true;
+  }
+  /// Every ring's place rests on a percept of it, none on assume_on_peg() alone.
+  bool placements_seen() const noexcept {
+    for (bool a : assumed_)
+      if (a) return false;
+    return true;
+  }
   /// True once, on the ingest() that calibrated the pegs.
   bool pegs_calibrated_now() const noexcept { return calibrated_now_; }
   /// The latest percept is at most max_percept_age_ns old.
@@ -67,6 +78,7 @@ class WorldModel {
   std::array<bool, kMaxRings> ring_seen_{};
   std::array<int64_t, kMaxRings> ring_time_{};
   std::array<bool, kMaxRings> ring_on_peg_{};
+  std::array<bool, kMaxRings> assumed_{};  ///< on its peg by the release, not seen there yet
   bool tracking_valid_ = false;
 };
 

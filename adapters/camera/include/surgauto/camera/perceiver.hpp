@@ -95,7 +95,14 @@ class Perceiver {
 
   /// Perceives a frame and stores the pegs found as the calibration (the paper calibrates the
   /// pegs once at the start). The percept's pegs are those just found.
-  core::Percept calibrate(const Frame& frame, Segmentation* segmentation = nullptr);
+  /// Calling it again adds the pegs a frame shows that the calibration lacks (calibrated ones stay).
+  core::Percept calibrate(const Frame& frame, Segmentation* segmentation = nullptr, const GripperPose* gripper = nullptr);
+  /// Every peg the board expects is calibrated.
+  bool calibration_complete() const noexcept {
+    for (int c = 0; c < core::kColourCount; ++c)
+      if (peg_expected_[static_cast<std::size_t>(c)] && !pegs_[static_cast<std::size_t>(c)].found) return false;
+    return calibrated_;
+  }
 
   /// Perceives a frame. gripper: the robot's gripper pose when known, whose own points are removed
   /// (self-filter). Pegs come from the calibration; without one they are detected in this frame
@@ -126,6 +133,12 @@ class Perceiver {
 
   /// Half-size (px) of the square window around the projected TCP that track() reads: 1.5 times
   /// the threshold distance seen at the TCP's depth (105 px at 0.65 m). 0 when behind the camera.
+  /// The pixels track() reads for a TCP (a box [u0, u1) x [v0, v1), clamped to the image): the
+  /// window around the projected TCP and the one around the point under it on the table (where a
+  /// falling ring goes). False when the TCP does not project into the image. What a simulated
+  /// camera renders for a tracking frame.
+  bool tracking_box(const scene::CameraModel& camera, const Eigen::Vector3d& tcp, int colour, int& u0, int& v0, int& u1,
+                    int& v1) const;
   static double track_window_px(const scene::CameraModel& camera, const Eigen::Vector3d& tcp,
                                 const PerceptionParams& params);
 

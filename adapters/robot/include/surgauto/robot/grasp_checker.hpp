@@ -29,6 +29,9 @@ struct GraspCheckOptions {
   int want_reachable = 4;          ///< stop checking a ring's candidates after this many passed
   double reuse_distance = 0.003;   ///< m
   uint64_t seed = 1;
+  /// m: the arm and hand at the pre-grasp and grasp poses keep this far from the pegs and the table
+  /// (so the DMP's potentials on the hand do not push it off a goal it could reach).
+  double clearance = 0.012;
 };
 
 class GraspChecker {
