@@ -91,7 +91,6 @@ core::ControllerSettings controller_settings(const LoopSetup& setup, const Scena
   for (int c : sc.sequence) opt.sequence.push_back(scene::colour_name(static_cast<scene::Colour>(c)));
   opt.control_period_ns = core::period_of_rate(sc.robot_hz);
   core::ControllerSettings s = config::settings_for_board(setup.knowledge, sc.board, opt, sc.name);
-  if (const char* e = std::getenv("SURGAUTO_DEBUG_HAND")) s.obstacles.hand_radius = std::atof(e);  // TEMPORARY A/B
   return s;
 }
 

@@ -43,7 +43,7 @@ if(TARGET surgauto_knowledge AND TARGET surgauto_robot AND TARGET surgauto_camer
   endforeach()
   add_test(NAME cli.run.bad_rate COMMAND surgauto run --rate 100 --quiet --out ${PROJECT_BINARY_DIR}/cli-run-bad)
   set_tests_properties(cli.run.bad_rate PROPERTIES PASS_REGULAR_EXPRESSION "--rate must be 250 .. 4000 Hz")
-  add_test(NAME montecarlo.smoke COMMAND surgauto montecarlo --episodes 3 --seed 7 --quiet --out ${PROJECT_BINARY_DIR}/mc-smoke)
-  set_tests_properties(montecarlo.smoke PROPERTIES FIXTURES_SETUP mc_smoke)
-  set_tests_properties(montecarlo.smoke PROPERTIES TIMEOUT 600)
+  add_test(NAME montecarlo.tools COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/golden/montecarlo_tools.sh $<TARGET_FILE:surgauto>
+           ${PROJECT_BINARY_DIR}/montecarlo-tools)
+  set_tests_properties(montecarlo.tools PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
 endif()
