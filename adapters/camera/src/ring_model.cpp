@@ -529,6 +529,7 @@ PegFit fit_peg(const std::vector<Vec3>& pts, const std::vector<double>& range_si
   constexpr double kLowest = 0.002;
   double zmax = -1e9;
   for (const auto& p : pts) zmax = std::max(zmax, p.z());
+  bool use_free = false;
   auto cost = [&](const Vec3& x) {
     double c = 0;
     const Eigen::Vector2d axis(x.x(), x.y());
@@ -539,7 +540,8 @@ PegFit fit_peg(const std::vector<Vec3>& pts, const std::vector<double>& range_si
       const double lateral = miss > 0 ? miss / kLateral : 0.0;
       c += huber(std::hypot(range, lateral), kHuber);
     }
-    for (const auto& r : free) {
+    for (std::size_t k = 0; use_free && k < free.size(); ++k) {
+      const Ray& r = free[k];
       double t = 0, miss = 0;
       if (!ray_meets_peg(eye, r.d, axis, pr, base_z, x.z(), t, miss)) continue;
       const double short_by = (r.t - kFreeSigmas * r.s - t) / r.s;
@@ -565,8 +567,13 @@ PegFit fit_peg(const std::vector<Vec3>& pts, const std::vector<double>& range_si
   if (away.norm() > 1e-9) away.normalize();
   Vec3 x(m.x() + M_PI / 4 * pr * away.x(), m.y() + M_PI / 4 * pr * away.y(), band[band.size() / 2]);
   // Nelder-Mead on (x, y, top), restarted with smaller simplices: the cost has kinks (a ray going
-  // from the side to the top face) on which a single run can stall.
+  // from the side to the top face) on which a single run can stall. The rays that saw past the peg
+  // come in only from there (from the rough start they would rather push the top down than the
+  // axis aside).
   for (const double s : {0.003, 0.001, 0.0003, 0.0001}) x = nelder_mead(cost, x, s, 400);
+  use_free = !free.empty();
+  if (use_free)
+    for (const double s : {0.0005, 0.0001}) x = nelder_mead(cost, x, s, 400);
   out.top = x;
   out.ok = out.top.allFinite();
   return out;
