@@ -180,7 +180,9 @@ TrackResult Perceiver::track_impl(const Frame& frame, const Eigen::Vector3d& tcp
       // No depth at all (a failed depth stream): the same distance, seen at the TCP's depth.
       res.distance_m = res.distance_px * tcp_cam.z() / focal;
     }
-    res.valid = res.distance_m <= params_.track_threshold_m;
+    // The paper's distance, or the ring's reach from the fingers (2R + r) when that is more: the far
+    // side of a large ring seen alone lies up to 7.6 cm from the TCP.
+    res.valid = res.distance_m <= std::max(params_.track_threshold_m, 2 * ring_major_[colour] + ring_minor_[colour]);
     return res;
   }
   // No blob where the ring is held. Seen elsewhere (fallen, below): lost.
