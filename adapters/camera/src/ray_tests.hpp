@@ -77,38 +77,3 @@ inline bool segment_meets_cylinder(const Eigen::Vector3d& p, const Eigen::Vector
 }
 
 }  // namespace surgauto::camera::detail
-
-namespace surgauto::camera::detail {
-
-/// Where the ray o + t d (d unit, t > 0) enters the solid vertical cylinder of axis (cx, cy),
-/// radius `radius`, between heights z0 and z1: true and t_in, or false when it does not meet it.
-inline bool ray_enters_cylinder(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double cx, double cy, double radius,
-                                double z0, double z1, double& t_in) {
-  double t0 = 0, t1 = std::numeric_limits<double>::infinity();
-  if (std::abs(d.z()) < 1e-15) {
-    if (o.z() < z0 || o.z() > z1) return false;
-  } else {
-    double ta = (z0 - o.z()) / d.z(), tb = (z1 - o.z()) / d.z();
-    if (ta > tb) std::swap(ta, tb);
-    t0 = std::max(t0, ta);
-    t1 = std::min(t1, tb);
-  }
-  const double ox = o.x() - cx, oy = o.y() - cy;
-  const double a = d.x() * d.x() + d.y() * d.y();
-  const double b = ox * d.x() + oy * d.y();
-  const double c = ox * ox + oy * oy - radius * radius;
-  if (a < 1e-15) {
-    if (c > 0) return false;
-  } else {
-    const double disc = b * b - a * c;
-    if (disc < 0) return false;
-    const double s = std::sqrt(disc);
-    t0 = std::max(t0, (-b - s) / a);
-    t1 = std::min(t1, (-b + s) / a);
-  }
-  if (t0 > t1) return false;
-  t_in = t0;
-  return true;
-}
-
-}  // namespace surgauto::camera::detail

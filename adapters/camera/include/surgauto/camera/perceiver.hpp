@@ -107,7 +107,8 @@ class Perceiver {
   /// finds the largest 8-connected blob of that colour in a window around it (pixels whose 3-D
   /// point is farther than track_depth_gate from the TCP or on a calibrated peg are ignored; so
   /// are blobs covering less than track_min_blob_area at their depth), and judges it in 3-D:
-  /// valid when the mean of its points with depth is within track_threshold_m of the TCP (a blob
+  /// valid when the mean of its points with depth is within track_threshold_m of the TCP (or the
+  /// ring's reach 2R + r, if more; a blob
   /// without any depth, with no depth stream, is judged in the image against the same distance
   /// seen at the TCP's depth). Without a blob: lost when the colour is seen beyond the depth gate
   /// (fallen); else still valid (`hidden`) when a ring can hang at the TCP (flat, its tube between
