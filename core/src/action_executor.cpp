@@ -23,6 +23,10 @@ constexpr int kSettleSamples = 3;
 /// A DMP that reaches its step limit this close to its goal (held off by a potential) hands over to
 /// the straight approach; further away it is a stop (kStepLimit), m.
 constexpr double kStepLimitReach = 0.05;
+/// Phase stopping: the DMP's clock runs at full speed while the set-point lags it by less than
+/// kLagSlow of limits.max_lag, slows linearly above that and stops at kLagStop.
+constexpr double kLagSlow = 0.4;
+constexpr double kLagStop = 0.8;
 
 bool inside(const Vec3& x, const Vec3& lo, const Vec3& hi) noexcept {
   return (x.array() >= lo.array()).all() && (x.array() <= hi.array()).all();
@@ -70,6 +74,7 @@ void ActionExecutor::reset(const Pose& start) noexcept {
   released_ring_ = -1;
   released_lifted_ = false;
   release_confirmed_ = false;
+  looking_ = false;
   now_ns_ = 0;
   corrections_ = 0;
   samples_ = 0;
@@ -185,9 +190,15 @@ Status ActionExecutor::start_dmp(DmpRollout* rollout, const Vec3& goal, double t
   return Status::kOk;
 }
 
+Status ActionExecutor::look_from(const Vec3& position, const ObstacleField* field) noexcept {
+  looking_ = true;
+  return start_dmp(&straight_, position, config_->settings.motion.start_tau, field);
+}
+
 Status ActionExecutor::enter(TaskAction action, int8_t ring, const WorldModel& w, const ObstacleField* field,
                              int32_t grasp_failures) noexcept {
   const ControllerSettings& s = config_->settings;
+  looking_ = false;
   const TaskAction was = action_;
   action_ = action;
   ring_ = ring;
@@ -206,7 +217,7 @@ Status ActionExecutor::enter(TaskAction action, int8_t ring, const WorldModel& w
       aim_at_ring(w, ring);
       grasp_offset_ = grasp_point(w, ring) - w.ring_centre(ring);
       const double tau = s.motion.grasp_tau > 0 ? s.motion.grasp_tau : config_->grasp_dmp.mean_duration;
-      return start_dmp(&grasp_, g + Vec3(0, 0, s.motion.pregrasp_height), tau, field);
+      return start_dmp(&grasp_, pregrasp_goal(w, g), tau, field);
     }
     case TaskAction::kCarryAndLeave: {
       gripper_ = GripperAction::kClose;
@@ -246,6 +257,23 @@ Status ActionExecutor::enter(TaskAction action, int8_t ring, const WorldModel& w
   return Status::kNoAction;
 }
 
+Vec3 ActionExecutor::pregrasp_goal(const WorldModel& w, const Vec3& grasp) const noexcept {
+  // pregrasp_height above the grasp point; but above every peg the hand could touch on the way
+  // down (a peg within the hand's reach of the grasp point: top_margin over its top): the DMP
+  // then ends over the peg's top, and the straight descent goes down beside it, between two poses
+  // the robot-side check found free, instead of the gesture sweeping the hand into it.
+  const ControllerSettings& s = config_->settings;
+  Vec3 g = grasp + Vec3(0, 0, s.motion.pregrasp_height);
+  if (!w.pegs_calibrated()) return g;
+  const ObstacleSettings& o = s.obstacles;
+  const double reach = o.hand_radius > 0 ? o.hand_half_span + o.hand_clearance : o.grasp_radius;
+  for (int i = 0; i < s.task.ring_count; ++i) {
+    const Vec3& top = w.peg_top(i);
+    if (std::hypot(top.x() - grasp.x(), top.y() - grasp.y()) < reach) g.z() = std::fmax(g.z(), top.z() + o.top_margin);
+  }
+  return g;
+}
+
 Status ActionExecutor::follow_target(const WorldModel& w) noexcept {
   // Not once the fingers are close above the ring: there they hide it from the camera, and a fit
   // of what is left of it is no reason to move. Nor for jumps no pushed ring makes.
@@ -254,7 +282,7 @@ Status ActionExecutor::follow_target(const WorldModel& w) noexcept {
   if (phase_ != MotionPhase::kDmp && phase_ != MotionPhase::kApproach) return Status::kOk;
   if ((desired_.position - grasp_point(w, ring_)).norm() < s.perception.freeze_distance) return Status::kOk;
   const Vec3 grasp = grasp_goal(w, ring_);
-  const Vec3 g = grasp + Vec3(0, 0, s.motion.pregrasp_height);
+  const Vec3 g = pregrasp_goal(w, grasp);
   const double jump = (g - goal_).norm();
   if (!(jump > s.perception.goal_update_distance && jump < s.perception.max_goal_jump)) return Status::kOk;
   if (!inside(grasp, s.limits.workspace_min, s.limits.workspace_max)) return Status::kOutOfWorkspace;
@@ -301,10 +329,12 @@ Status ActionExecutor::step_dmp(int64_t& left_ns, const ObstacleField* field) no
 }
 
 void ActionExecutor::keep_above_table() noexcept {
-  // The fingertips never go lower than they do to grasp: a DMP that dips (a potential pushing
-  // down, a gesture that starts low) is held at that height.
+  // A DMP never dips below the lower of its two ends (a gesture scaled to a long move, or a
+  // potential pushing down, would take the fingers into the table: the set-point, held to its
+  // acceleration limits, then overshoots any floor), nor the fingertips lower than they grasp.
   const ControllerSettings& s = config_->settings;
-  desired_.position.z() = std::fmax(desired_.position.z(), s.limits.table_height + s.motion.min_grasp_height);
+  const double floor = std::fmax(std::fmin(motion_start_.z(), goal_.z()), s.limits.table_height + s.motion.min_grasp_height);
+  desired_.position.z() = std::fmax(desired_.position.z(), floor);
 }
 
 bool ActionExecutor::straight(double dt) noexcept {
@@ -331,7 +361,9 @@ bool ActionExecutor::arrived(const Vec3& measured) const noexcept {
 void ActionExecutor::arrive(int64_t now_ns, const WorldModel& w) noexcept {
   switch (phase_) {
     case MotionPhase::kApproach:
-      if (action_ == TaskAction::kMoveAndGrasp && ring_ >= 0) {
+      if (looking_) {
+        phase_ = MotionPhase::kHold;  // where it looks from: the action goes on from here
+      } else       if (action_ == TaskAction::kMoveAndGrasp && ring_ >= 0) {
         phase_ = MotionPhase::kDescend;  // above the ring: now straight down onto the tube
         goal_ = grasp_goal(w, ring_);
       } else if (action_ == TaskAction::kCarryAndLeave) {
@@ -368,6 +400,13 @@ Status ActionExecutor::advance(int64_t dt_ns, int64_t now_ns, const Pose& setpoi
   now_ns_ = now_ns;
   int64_t left = dt_ns;
   if (phase_ == MotionPhase::kDmp) {
+    // Phase stopping (Ijspeert et al. 2013): the DMP's clock slows while the set-point, held to
+    // the speed and acceleration limits, lags behind it (a long move, a potential's push), and
+    // stops at kLagStop of max_lag; the motion then stays within the limits instead of
+    // running ahead into a velocity-limit stop.
+    const double lag = (desired_.position - setpoint.position).norm(), max_lag = config_->settings.limits.max_lag;
+    const double slow = std::clamp((kLagStop * max_lag - lag) / ((kLagStop - kLagSlow) * max_lag), 0.0, 1.0);
+    left = static_cast<int64_t>(std::llround(static_cast<double>(left) * slow));
     const Status s = step_dmp(left, field);
     if (!is_ok(s)) return s;
   }

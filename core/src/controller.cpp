@@ -22,6 +22,9 @@ void Controller::reset() noexcept {
   latched_ = Status::kOk;
   sent_gripper_ = GripperAction::kNone;
   unseen_since_ = -1;
+  awaited_ring_ = -1;
+  looks_ = 0;
+  progress_ns_ = 0;
   end_wait_since_ = -1;
   task_done_ = false;
   last_width_ = 0.0;
@@ -81,6 +84,7 @@ Status Controller::enter(TaskAction action, int8_t ring) noexcept {
     ++grasp_failures_[static_cast<std::size_t>(exec_.target_ring())];
   if (action == TaskAction::kMoveAndGrasp && ring >= 0) ++grasp_attempts_[static_cast<std::size_t>(ring)];
   if (world_.pegs_calibrated()) field_.set_action(static_cast<int>(action));
+  progress_ns_ = now_;
   const Status s = exec_.enter(action, ring, world_, world_.pegs_calibrated() ? &field_ : nullptr,
                                ring >= 0 ? grasp_failures_[static_cast<std::size_t>(ring)] : 0);
   aim_tool_points();
@@ -91,7 +95,8 @@ Status Controller::decide(const ControllerInput& in, ControllerOutput& out) noex
   const TaskSettings& task = config_.settings.task;
   TaskObservation obs;
   obs.ee_position = in.robot.tcp_position;
-  obs.start_position = config_.settings.motion.start_position;
+  // While the tool looks aside, the place it looks from stands in for the start location.
+  obs.start_position = exec_.looking() ? exec_.goal() : config_.settings.motion.start_position;
   obs.gripper_width = in.robot.gripper_width;
   obs.gripper_moving = have_width_ && std::abs(in.robot.gripper_width - last_width_) > 1e-6;
   last_width_ = in.robot.gripper_width;
@@ -129,19 +134,29 @@ Status Controller::decide(const ControllerInput& in, ControllerOutput& out) noex
     const bool seen_since = d.target_ring != exec_.released_ring() || world_.ring_time(d.target_ring) > exec_.release_time();
     const bool waited = unseen_since_ >= 0 && now_ - unseen_since_ > config_.settings.perception.ring_not_found_ns;
     const bool ring_recent = world_.ring_seen(d.target_ring) && (seen_since || (!exec_.released_lifted() && waited));
-    if (!needs_ring || ring_recent) {
+    // No ring is picked up before every peg was seen: a ring in the fingers with nowhere known
+    // to put it is worse than one left on the table.
+    const bool pegs_known = world_.pegs_calibrated();
+    if (!needs_ring || (ring_recent && pegs_known)) {
       const Status s = enter(d.action, d.target_ring);
       if (s != Status::kOk) return s;
       out.decided_by = d.decided_by;
       out.action_changed = true;
       unseen_since_ = -1;
+      awaited_ring_ = -1;
+      looks_ = 0;
       // The rules gave up on a ring (its attempts reached the ontology's maximum): a safe stop
       // that says so, latched like every other.
       if (d.action == TaskAction::kStop) return Status::kGraspAttemptsExhausted;
     } else if (unseen_since_ < 0) {
       unseen_since_ = now_;  // wait for perception to find the ring
+      awaited_ring_ = d.target_ring;
+    } else if (exec_.looking() && exec_.phase() != MotionPhase::kHold) {
+      unseen_since_ = now_;  // the wait starts again once the tool is where it looks from
     } else if (now_ - unseen_since_ > config_.settings.perception.ring_not_found_ns) {
-      return Status::kRingNotFound;
+      // The hand may be what hides it: look from the side (twice), then stop with the reason.
+      if (!look_aside()) return ring_recent && !pegs_known ? Status::kPegNotFound : Status::kRingNotFound;
+      unseen_since_ = now_;
     }
   } else if (exec_.phase() == MotionPhase::kIdle && exec_.action() == TaskAction::kMoveToStart) {
     const Status s = enter(TaskAction::kMoveToStart, -1);
@@ -177,7 +192,25 @@ Status Controller::check_done() noexcept {
     return Status::kOk;
   }
   if (end_wait_since_ < 0) end_wait_since_ = now_;
-  return now_ - end_wait_since_ > config_.settings.perception.ring_not_found_ns ? Status::kPlacementUnseen : Status::kOk;
+  if (now_ - end_wait_since_ <= config_.settings.perception.ring_not_found_ns) return Status::kOk;
+  // The hand at the start may hide a peg: look from the side (twice), then stop with the reason.
+  if (!look_aside()) return Status::kPlacementUnseen;
+  end_wait_since_ = -1;
+  return Status::kOk;
+}
+
+bool Controller::look_aside() noexcept {
+  const MotionSettings& m = config_.settings.motion;
+  if (looks_ >= 2 || m.view_offset.squaredNorm() == 0) return false;
+  // The far side first: away from where the tool is (and hides from the camera) now.
+  const double first = exec_.desired().position.y() > m.start_position.y() ? -1.0 : 1.0;
+  const double side = looks_ == 0 ? first : -first;
+  ++looks_;
+  progress_ns_ = now_;
+  const Vec3 p = m.start_position + Vec3(m.view_offset.x(), side * m.view_offset.y(), m.view_offset.z());
+  if (exec_.look_from(p, world_.pegs_calibrated() ? &field_ : nullptr) != Status::kOk) return false;
+  aim_tool_points();
+  return true;
 }
 
 Status Controller::filter(double dt) noexcept {
@@ -260,6 +293,8 @@ Status Controller::step(const ControllerInput& in, ControllerOutput& out) noexce
     if (s == Status::kOk) s = execute(in);
     if (s == Status::kOk) s = filter(started_ ? seconds(dt_ns) : 0.0);
     if (s == Status::kOk) s = check_done();
+    // No action and no look aside began for stall_timeout_ns: a stop, not an endless wait.
+    if (s == Status::kOk && !task_done_ && now_ - progress_ns_ > config_.settings.task.stall_timeout_ns) s = Status::kNoProgress;
     if (s != Status::kOk) hold = latched_ = s;
   }
   // The one exit for holds: the set-point brakes to rest within the limits.

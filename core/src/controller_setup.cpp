@@ -38,6 +38,7 @@ ConfigError validate(const ControllerConfig& c) noexcept {
   if (!nonneg(s.motion.release_clearance)) fail(bad, "motion.release_clearance", "must be >= 0 m");
   if (!nonneg(s.motion.min_grasp_height)) fail(bad, "motion.min_grasp_height", "must be >= 0 m");
   if (!nonneg(s.motion.retreat_height)) fail(bad, "motion.retreat_height", "must be >= 0 m");
+  if (!finite_vec(s.motion.view_offset)) fail(bad, "motion.view_offset", "must be finite");
   if (!is_finite(s.motion.heading_reference)) fail(bad, "motion.heading_reference", "must be finite");
   // Obstacles.
   if (!pos(s.obstacles.grasp_radius)) fail(bad, "obstacles.grasp_radius", "must be > 0 m");
@@ -79,6 +80,11 @@ ConfigError validate(const ControllerConfig& c) noexcept {
   if (!pos(l.max_angular_acceleration)) fail(bad, "limits.max_angular_acceleration", "must be > 0 rad/s^2");
   if (!pos(l.max_angular_jerk)) fail(bad, "limits.max_angular_jerk", "must be > 0 rad/s^3");
   if (!pos(l.max_lag)) fail(bad, "limits.max_lag", "must be > 0 m");
+  for (const double side : {1.0, -1.0}) {
+    const Vec3 o = s.motion.view_offset, p = s.motion.start_position + Vec3(o.x(), side * o.y(), o.z());
+    if (o.norm() > 0 && !((p.array() >= l.workspace_min.array()).all() && (p.array() <= l.workspace_max.array()).all()))
+      fail(bad, "motion.view_offset", "start_position + (x, +-y, z) must lie inside the workspace");
+  }
   if (l.max_period_ns < s.control_period_ns || l.max_period_ns > 100 * kNsPerMs)
     fail(bad, "limits.max_period_ns", "must be control_period_ns .. 100 ms");
   // Task.
@@ -100,7 +106,10 @@ ConfigError validate(const ControllerConfig& c) noexcept {
     if (c.rules.ring_count != t.ring_count) fail(Status::kFactsOutOfTable, "rules", "the rule table's ring count differs from task.ring_count");
   }
   if (!pos(t.ring_minor_radius)) fail(bad, "task.ring_minor_radius", "must be > 0 m");
+  for (const double R : t.ring_major_radius)
+    if (!(is_finite(R) && R > t.ring_minor_radius && R < 0.5)) fail(bad, "task.ring_major_radius", "must be > task.ring_minor_radius and < 0.5 m");
   if (!pos(t.gripper_open_width)) fail(bad, "task.gripper_open_width", "must be > 0 m");
+  if (t.stall_timeout_ns < kNsPerS) fail(bad, "task.stall_timeout_ns", "must be >= 1 s");
   // The parts from files.
   if (c.grasp_dmp.basis.count() < 2) fail(Status::kNotConfigured, "grasp_dmp", "not a learned DMP (fewer than 2 basis functions)");
   if (c.carry_dmp.basis.count() < 2) fail(Status::kNotConfigured, "carry_dmp", "not a learned DMP (fewer than 2 basis functions)");

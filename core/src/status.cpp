@@ -24,6 +24,8 @@ const char* status_name(Status s) noexcept {
     case Status::kRingOutOfReach: return "ring_out_of_reach";
     case Status::kGraspAttemptsExhausted: return "grasp_attempts_exhausted";
     case Status::kPlacementUnseen: return "placement_unseen";
+    case Status::kPegNotFound: return "peg_not_found";
+    case Status::kNoProgress: return "no_progress";
     case Status::kRuleTableInvalid: return "rule_table_invalid";
     case Status::kRuleConflict: return "rule_conflict";
     case Status::kFactsOutOfTable: return "facts_out_of_table";

@@ -80,7 +80,7 @@ Status WorldModel::ingest(const Percept& p, int64_t now_ns, int8_t target_ring) 
     candidates_[k] = r.candidates;
     if (pegs_calibrated_) {
       const Vec3 d = ring_peg_offset(i);
-      ring_on_peg_[k] = std::hypot(d.x(), d.y()) <= s_->perception.on_peg_radius && r.centre.z() < peg_top_[k].z();
+      ring_on_peg_[k] = std::hypot(d.x(), d.y()) <= s_->task.ring_major_radius[k] && r.centre.z() < peg_top_[k].z();
     }
   }
   if (!sequence_known_) {

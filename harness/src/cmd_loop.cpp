@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_common.hpp"
+#include "distribution.hpp"
 #include "report.hpp"
 #include "scenario.hpp"
 #include "surgauto/session/replay.hpp"
@@ -52,6 +53,10 @@ int cmd_run(const std::string& scenario_path, const std::string& out, const std:
   session::Session session;
   std::vector<std::string> outputs;
   if (!quiet) std::fprintf(stderr, "surgauto run: scenario %s\n", sc.name.c_str());
+  // A layout the camera does not wholly see runs all the same (it is the user's set-up), but it is
+  // said first: a ring or peg out of view ends in a ring_not_found or peg_not_found stop.
+  if (const std::string hidden = out_of_view(sc.board); !hidden.empty())
+    std::fprintf(stderr, "surgauto run: warning: %s: not wholly in the camera image: %s\n", scenario_path.empty() ? "the paper scenario" : scenario_path.c_str(), hidden.c_str());
   const RunResult r = run_scenario(setup, sc, opt, &session, &outputs);
   write_text(out + "/report.json", format_report(sc, setup, r, true));
   const std::string ext = compress ? ".zst" : "";

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "surgauto/camera/frame.hpp"
 #include "surgauto/core/random.hpp"
 
 namespace surgauto::harness {
@@ -72,6 +73,8 @@ bool separated(const scene::Board& b) {
   return true;
 }
 
+bool in_view(const scene::Board& b) { return out_of_view(b).empty(); }
+
 Scenario wide_distribution(uint64_t seed, int index, const FaultRates& rates) {
   core::SplitMix64 g(seed * 0x9E3779B97F4A7C15ull + static_cast<uint64_t>(index) * 0xD1B54A32D192ED03ull + 11);
   Scenario s = paper_scenario();
@@ -87,23 +90,27 @@ Scenario wide_distribution(uint64_t seed, int index, const FaultRates& rates) {
     r.axis = Eigen::Vector3d::UnitZ();
   }
   for (auto& p : s.board.pegs) p.height = g.uniform(0.06, 0.10);
-  // Layout: uniform over the region, by rejection until the separations hold.
+  // The camera on a sector of the hemisphere over the board centre, then the layout uniform over
+  // the region by rejection until the separations hold and every peg and ring is wholly in the
+  // image (a set-up the camera cannot see is not a task: a camera drawn too close for any layout
+  // to fit is drawn again).
+  const Eigen::Vector3d centre(0.5, 0.0, s.board.table_height);
   auto draw = [&](double z) {
     for (;;) {
       const Eigen::Vector3d p(g.uniform(region.x_min, region.x_max), g.uniform(region.y_min, region.y_max), z);
       if (inside(region, p)) return p;
     }
   };
-  for (int attempt = 0; attempt < 100000; ++attempt) {
-    for (auto& p : s.board.pegs) p.base = draw(s.board.table_height);
-    for (auto& r : s.board.rings) r.centre = draw(s.board.table_height + r.minor_radius);
-    if (separated(s.board)) break;
+  for (bool placed = false; !placed;) {
+    const double az = g.uniform(-120.0, 120.0) * kPi / 180.0, el = g.uniform(25.0, 88.0) * kPi / 180.0;
+    const double dist = g.uniform(0.5, 1.0);
+    s.board.camera.look(centre + dist * Eigen::Vector3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el)), centre);
+    for (int attempt = 0; attempt < 2000 && !placed; ++attempt) {
+      for (auto& p : s.board.pegs) p.base = draw(s.board.table_height);
+      for (auto& r : s.board.rings) r.centre = draw(s.board.table_height + r.minor_radius);
+      placed = separated(s.board) && in_view(s.board);
+    }
   }
-  // The camera: a sector of the hemisphere over the board centre.
-  const Eigen::Vector3d centre(0.5, 0.0, s.board.table_height);
-  const double az = g.uniform(-120.0, 120.0) * kPi / 180.0, el = g.uniform(25.0, 88.0) * kPi / 180.0;
-  const double dist = g.uniform(0.5, 1.0);
-  s.board.camera.look(centre + dist * Eigen::Vector3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el)), centre);
   // A random order.
   for (std::size_t i = s.sequence.size(); i > 1; --i) std::swap(s.sequence[i - 1], s.sequence[g.next() % i]);
   // Faults, each drawn on its own.
@@ -126,7 +133,7 @@ Scenario wide_distribution(uint64_t seed, int index, const FaultRates& rates) {
       scene::Board moved = s.board;
       for (auto& r : moved.rings)
         if (static_cast<int>(r.colour) == f.ring) r.centre += Eigen::Vector3d(d * std::cos(a), d * std::sin(a), 0.0);
-      bool ok = separated(moved);
+      bool ok = separated(moved) && in_view(moved);
       for (const auto& r : moved.rings) ok = ok && inside(region, r.centre);
       if (ok) {
         f.by = Eigen::Vector2d(d * std::cos(a), d * std::sin(a));
@@ -171,6 +178,53 @@ std::optional<Distribution> distribution_from_name(const std::string& name) {
 
 Scenario random_scenario(Distribution d, uint64_t seed, int index, const FaultRates& rates) {
   return d == Distribution::kPaper ? paper_distribution(seed, index, rates) : wide_distribution(seed, index, rates);
+}
+
+}  // namespace surgauto::harness
+
+namespace surgauto::harness {
+namespace {
+
+bool pixel_in_view(const scene::CameraModel& cam, const Eigen::Vector3d& p, double margin_px) {
+  double u = 0, v = 0;
+  return camera::project(cam, p, u, v) && u >= margin_px && v >= margin_px && u <= cam.width - 1 - margin_px &&
+         v <= cam.height - 1 - margin_px;
+}
+
+// A ring's outer rim (top and bottom of the tube) about a centre, wholly in the image.
+bool rim_in_view(const scene::CameraModel& cam, const Eigen::Vector3d& c, double major, double minor, double margin_px) {
+  for (double dz : {-minor, minor})
+    for (int k = 0; k < 16; ++k) {
+      const double th = k * kPi / 8, R = major + minor;
+      if (!pixel_in_view(cam, c + Eigen::Vector3d(R * std::cos(th), R * std::sin(th), dz), margin_px)) return false;
+    }
+  return true;
+}
+
+}  // namespace
+
+std::string out_of_view(const scene::Board& b, double margin_px) {
+  std::string what;
+  auto add = [&](const std::string& s) { what += (what.empty() ? "" : ", ") + s; };
+  for (const auto& p : b.pegs) {
+    bool ok = true;
+    for (double dz : {0.0, p.height})
+      for (int k = 0; k < 8 && ok; ++k) {
+        const double th = k * kPi / 4;
+        ok = pixel_in_view(b.camera, p.base + Eigen::Vector3d(p.radius * std::cos(th), p.radius * std::sin(th), dz), margin_px);
+      }
+    if (!ok) add(std::string(scene::colour_name(p.colour)) + " peg");
+    // Where its ring will be: threaded at the foot, or held over the top.
+    for (const auto& r : b.rings) {
+      if (r.colour != p.colour || !ok) continue;
+      if (!rim_in_view(b.camera, p.base + Eigen::Vector3d(0, 0, r.minor_radius), r.major_radius, r.minor_radius, margin_px) ||
+          !rim_in_view(b.camera, p.base + Eigen::Vector3d(0, 0, p.height), r.major_radius, r.minor_radius, margin_px))
+        add(std::string(scene::colour_name(p.colour)) + " ring on its peg");
+    }
+  }
+  for (const auto& r : b.rings)
+    if (!rim_in_view(b.camera, r.centre, r.major_radius, r.minor_radius, margin_px)) add(std::string(scene::colour_name(r.colour)) + " ring");
+  return what;
 }
 
 }  // namespace surgauto::harness

@@ -7,7 +7,8 @@
 //         camera anywhere on a sector of the hemisphere over the board (front, left, right,
 //         above: azimuth -120 .. 120 deg from the far side, elevation 25 .. 88 deg, 0.5 .. 1.0 m
 //         from the board centre, looking at it); ring major radius 3 cm +-15 %, tube 6 mm +-20 %,
-//         peg height 6 .. 10 cm; a random order; faults alone and combined: a drop while
+//         peg height 6 .. 10 cm; every peg and ring wholly in the image (the layout is drawn by
+//         rejection after the camera); a random order; faults alone and combined: a drop while
 //         carrying, a ring moved during the approach, a missed grasp, late or dropped frames.
 //   paper: the earlier distribution (pegs along the far side, rings in the near half, the
 //         paper's camera, drops and moves only).
@@ -40,5 +41,11 @@ struct PlacementRegion {
 /// Episode `index` of the distribution for `seed`: the same (distribution, seed, index, rates),
 /// the same scenario, bit for bit.
 Scenario random_scenario(Distribution d, uint64_t seed, int index, const FaultRates& rates);
+
+/// What of a board the camera does not wholly see, margin_px inside the image: its pegs (foot to
+/// top), its rings where they lie, and each ring where it will be on its peg (at the foot and
+/// over the top), e.g. "green peg, red ring on its peg"; empty when all is in view. The wide
+/// distribution draws only boards that are wholly in view; `surgauto run` warns about others.
+std::string out_of_view(const scene::Board& board, double margin_px = 12.0);
 
 }  // namespace surgauto::harness

@@ -193,10 +193,12 @@ std::string reason_kind(const std::string& reason) {
   }
   const auto paren = r.find(" (t = ");
   if (paren != std::string::npos) r = r.substr(0, paren);
-  // Which ring is not part of the kind.
+  // Which ring or peg is not part of the kind.
   for (const char* c : {"red", "green", "blue", "yellow"}) {
-    const std::string from = std::string("the ") + c + " ring";
-    for (auto p = r.find(from); p != std::string::npos; p = r.find(from)) r.replace(p, from.size(), "a ring");
+    for (const char* what : {" ring", " peg"}) {
+      const std::string from = std::string("the ") + c + what, to = std::string("a") + what;
+      for (auto p = r.find(from); p != std::string::npos; p = r.find(from)) r.replace(p, from.size(), to);
+    }
   }
   while (!r.empty() && (r.back() == ',' || r.back() == ' ')) r.pop_back();
   return r;

@@ -265,16 +265,50 @@ RunResult run_scenario(const LoopSetup& setup, const Scenario& sc, const RunOpti
         res.reason = std::string("safe stop: ") + core::status_name(out.status) + " at t = " + at_time(t) + " s during " +
                      core::action_name(out.action);
         // The stops the task knowledge chose say what they mean.
+        const bool awaited = out.status == core::Status::kRingNotFound || out.status == core::Status::kPegNotFound;
+        const int named = awaited && controller.awaited_ring() >= 0 ? controller.awaited_ring() : out.target_ring;
         const std::string ring =
-            out.target_ring >= 0
-                ? std::string(scene::colour_name(static_cast<scene::Colour>(cfg.settings.task.ring_colour[static_cast<std::size_t>(out.target_ring)]))) + " ring"
-                : std::string("ring");
+            named >= 0 ? std::string(scene::colour_name(static_cast<scene::Colour>(cfg.settings.task.ring_colour[static_cast<std::size_t>(named)]))) + " ring"
+                       : std::string("ring");
         if (out.status == core::Status::kGraspAttemptsExhausted)
           res.reason = "safe stop: the " + ring + " cannot be grasped after " + std::to_string(controller.grasp_attempts(out.target_ring)) +
                        " attempts (the ontology's maximum), at t = " + at_time(t) + " s";
-        if (out.status == core::Status::kRingOutOfReach)
-          res.reason = "safe stop: the " + ring + " is out of reach (no grasp candidate passed the reachability check), at t = " +
-                       at_time(t) + " s";
+        if (out.status == core::Status::kRingOutOfReach) {
+          // A ring that fell around another peg: the hand, closing across the tube, would meet it.
+          std::string around;
+          const int rc = named >= 0 ? cfg.settings.task.ring_colour[static_cast<std::size_t>(named)] : -1;
+          const core::RingPercept* rp = rc >= 0 ? &percept.rings[static_cast<std::size_t>(rc)] : nullptr;
+          for (int i = 0; i < cfg.settings.task.ring_count && rp && rp->found && controller.pegs_calibrated(); ++i) {
+            const core::Vec3 d = rp->centre - controller.peg_top(i);
+            if (i != named && std::hypot(d.x(), d.y()) < cfg.settings.task.ring_major_radius[static_cast<std::size_t>(named)])
+              around = std::string(" (it lies around the ") +
+                       scene::colour_name(static_cast<scene::Colour>(cfg.settings.task.ring_colour[static_cast<std::size_t>(i)])) +
+                       " peg: no top-down grasp clears that peg)";
+          }
+          res.reason = "safe stop: the " + ring + " is out of reach (no grasp candidate passed the reachability check)" + around +
+                       ", at t = " + at_time(t) + " s";
+        }
+        const std::string wait = io::format_double(core::seconds(cfg.settings.perception.ring_not_found_ns));
+        if (out.status == core::Status::kRingNotFound)
+          res.reason = "safe stop: the " + ring + " was not seen for " + wait + " s at each of three places when the rules wanted it (ring_not_found; is it in the camera's view?), at t = " +
+                       at_time(t) + " s during " + core::action_name(out.action);
+        if (out.status == core::Status::kPegNotFound) {
+          std::string missing;
+          for (int i = 0; i < cfg.settings.task.ring_count; ++i) {
+            const int c = cfg.settings.task.ring_colour[static_cast<std::size_t>(i)];
+            if (c >= 0 && c < static_cast<int>(percept.pegs.size()) && !percept.pegs[static_cast<std::size_t>(c)].found)
+              missing = missing.empty() ? std::string(scene::colour_name(static_cast<scene::Colour>(c))) + " peg" : missing;
+          }
+          res.reason = "safe stop: " + (missing.empty() ? std::string("a peg") : "the " + missing) +
+                       " was not seen after looking from the side, and no ring is picked up before every peg was (peg_not_found), at t = " +
+                       at_time(t) + " s during " + core::action_name(out.action);
+        }
+        if (out.status == core::Status::kNoProgress)
+          res.reason = "safe stop: no action began for " + io::format_double(core::seconds(cfg.settings.task.stall_timeout_ns)) +
+                       " s (no_progress), at t = " + at_time(t) + " s during " + core::action_name(out.action);
+        if (out.status == core::Status::kPlacementUnseen)
+          res.reason = "safe stop: every ring was let go over its peg but not every one was seen there within " + wait +
+                       " s at the start location and at two places aside (placement_unseen), at t = " + at_time(t) + " s";
         break;
       }
     }
@@ -407,6 +441,24 @@ RunResult run_scenario(const LoopSetup& setup, const Scenario& sc, const RunOpti
   tm.full_frames = cam.timing().full_frames;
   res.rings_placed = plant.rings_on_pegs();
   res.final_rings = plant.rings();
+  if (opt.pictures && !opt.picture_dir.empty()) {
+    // What the camera sees, and what perception makes of it, when the run ends (camera_view.png
+    // is the first frame): the picture to look at when a run stops.
+    camera::SimScene last;
+    last.board = sc.board;
+    last.board.rings = plant.rings();
+    camera::SceneSnapshot snap;
+    snapshot_of(plant, out.time_ns, core::kColourNone, snap);
+    last.gripper = snap.gripper;
+    camera::RenderOptions ro;
+    ro.seed = sc.camera_seed * 1000003ull + 999999ull;
+    ro.time_ns = out.time_ns;
+    ro.stride = cam.stride();
+    const camera::Frame frame = camera::render(last, ro);
+    camera::Segmentation seg;
+    const core::Percept shown = cam.perceiver().perceive(frame, &snap.gripper, &seg);
+    camera::write_annotated_png(opt.picture_dir + "/camera_final.png", frame, shown, seg);
+  }
   if (out.status == core::Status::kTaskDone) {
     if (res.rings_placed == res.rings) {
       res.success = res.collisions == 0;

@@ -24,7 +24,7 @@ void perturb(T& v) {
   else if constexpr (std::is_enum_v<U>) v = static_cast<U>(static_cast<int>(v) + 1);
   else if constexpr (std::is_integral_v<U>) v = v + 7;
   else if constexpr (std::is_same_v<U, core::Vec3>) v.y() += 1.0 / 3.0;
-  else v[1] += 1;
+  else v[1] += 1;  // ring arrays (ids, lengths)
 }
 
 TEST(Settings, DefaultsRoundTripExactly) {

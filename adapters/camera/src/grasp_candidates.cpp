@@ -63,9 +63,12 @@ void add_grasp_candidates(core::Percept& p, const GraspCandidateParams& prm) {
       items[static_cast<std::size_t>(k)] = {c, hand_clearance(p, s, c.point, c.heading, prm), k};
     }
     // The paper's point first; the others by room, most first (ties: around the circle in order).
-    std::sort(items.begin() + 1, items.begin() + n, [](const Item& a, const Item& b) {
-      return a.room != b.room ? a.room > b.room : a.k < b.k;
-    });
+    // (An insertion sort of at most 8: std::sort's 16-element insertion stage draws a false
+    // -Warray-bounds from GCC 12 on an array this short.)
+    auto before = [](const Item& a, const Item& b) { return a.room != b.room ? a.room > b.room : a.k < b.k; };
+    for (int i = 2; i < n; ++i)
+      for (int j = i; j > 1 && before(items[static_cast<std::size_t>(j)], items[static_cast<std::size_t>(j - 1)]); --j)
+        std::swap(items[static_cast<std::size_t>(j)], items[static_cast<std::size_t>(j - 1)]);
     for (int k = 0; k < n; ++k) r.candidates[static_cast<std::size_t>(k)] = items[static_cast<std::size_t>(k)].c;
     r.candidate_count = n;
   }

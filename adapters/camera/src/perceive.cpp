@@ -49,6 +49,20 @@ struct Group {
   bool peg_like = false;
 };
 
+// Whether a ring's outer rim (centre, axis, reach R + r) or a peg's outline leaves the image, or
+// comes within margin_px of its border: the part cut off biases the fit (a ring seen half at the
+// edge of the image was found 2 cm off its peg), so such an object is not reported.
+bool rim_cut_by_border(const scene::CameraModel& cam, const Vec3& c, const Vec3& axis, double reach, double margin_px) {
+  const Vec3 e1 = axis.unitOrthogonal(), e2 = axis.cross(e1);
+  for (int k = 0; k < 16; ++k) {
+    const double th = k * 3.141592653589793 / 8;
+    double u = 0, v = 0;
+    if (!project(cam, c + reach * (std::cos(th) * e1 + std::sin(th) * e2), u, v)) return true;
+    if (u < margin_px || v < margin_px || u > cam.width - 1 - margin_px || v > cam.height - 1 - margin_px) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 Perceiver::Perceiver(const scene::Board& board, PerceptionParams params) : params_(params) {
@@ -469,6 +483,11 @@ core::Percept Perceiver::run(const Frame& frame, const GripperPose* gripper, boo
     }
     if (best < 0) continue;
     const auto& c = cands[best];
+    if (rim_cut_by_border(cam, c.fit.centre, c.fit.axis, R + r, 2.0 * stride)) {
+      out.missing |= core::kPerceptObjectAtImageEdge;
+      add_segment(Segment::kUnknown, col, c.members);
+      continue;
+    }
     auto& ring = out.rings[col];
     ring.found = true;
     ring.colour = col;
@@ -533,6 +552,12 @@ core::Percept Perceiver::run(const Frame& frame, const GripperPose* gripper, boo
       }
       const PegFit fit = fit_peg(pp, ps, peg_radius_[col], plane_z_at(g.centroid.x(), g.centroid.y()), eye, fp, fs);
       if (!fit.ok) continue;
+      if (rim_cut_by_border(cam, fit.top, Vec3::UnitZ(), peg_radius_[col], 2.0 * stride) ||
+          rim_cut_by_border(cam, Vec3(fit.top.x(), fit.top.y(), plane_z_at(fit.top.x(), fit.top.y())), Vec3::UnitZ(), peg_radius_[col], 2.0 * stride)) {
+        out.missing |= core::kPerceptObjectAtImageEdge;
+        add_segment(Segment::kUnknown, col, g.members);
+        continue;
+      }
       out.pegs[col].found = true;
       out.pegs[col].colour = col;
       out.pegs[col].top = fit.top;

@@ -25,9 +25,9 @@ const char* colour_or_none(int32_t c) {
 std::string percept_flag_names(uint32_t m) {
   static const char* names[] = {"no_depth",      "no_table",     "ring_missing",  "peg_missing",
                                 "unknown_object", "rings_touching", "ring_partial", "tracking_lost",
-                                "no_colour",     "pegs_not_calibrated"};
+                                "no_colour",     "pegs_not_calibrated", "object_at_image_edge"};
   std::string out;
-  for (int b = 0; b < 10; ++b)
+  for (int b = 0; b < 11; ++b)
     if (m & (1u << b)) {
       if (!out.empty()) out += ',';
       out += names[b];

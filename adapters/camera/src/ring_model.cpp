@@ -234,18 +234,18 @@ TorusFit fit_torus(const std::vector<Vec3>& all, double R, double r, bool fit_ax
     return c;
   };
   Eigen::VectorXd rv(pts.size());
-  auto minimise_rays = [&](Vec5& x, int np) {
+  auto minimise_rays = [&](Vec5& sol, int np) {
     double lambda = 1e-3;
-    double c0 = ray_cost(x);
+    double c0 = ray_cost(sol);
     for (int it = 0; it < 10; ++it) {  // from the converged distance fit: a few steps
-      const Vec3 ax = axis_of(x);
+      const Vec3 ax = axis_of(sol);
       for (std::size_t i = 0; i < pts.size(); ++i) {
-        rv[i] = ray_residual(x.head<3>(), ax, i);
+        rv[i] = ray_residual(sol.head<3>(), ax, i);
         const double z = rv[i] / kCauchy;
         wv[i] = 1.0 / (1.0 + z * z);
       }
       for (int k = 0; k < np; ++k) {  // forward differences
-        Vec5 xk = x;
+        Vec5 xk = sol;
         const double hk = 1e-7;
         xk[k] += hk;
         const Vec3 ak = axis_of(xk);
@@ -259,12 +259,12 @@ TorusFit fit_torus(const std::vector<Vec3>& all, double R, double r, bool fit_ax
         Eigen::MatrixXd Am = JtJ;
         Am.diagonal() *= (1.0 + lambda);
         const Eigen::VectorXd dx = Am.ldlt().solve(-g);
-        Vec5 xn = x;
+        Vec5 xn = sol;
         xn.head(np) += dx;
         const double cn = ray_cost(xn);
         if (std::isfinite(cn) && cn < c0) {
           const double gain = c0 - cn;
-          x = xn;
+          sol = xn;
           c0 = cn;
           lambda = std::max(lambda / 3, 1e-9);
           improved = true;

@@ -74,6 +74,9 @@ core::ControllerSettings settings_for_board(const knowledge::CompiledKnowledge& 
   for (const auto& r : board.rings) minor = std::max(minor, r.minor_radius);
   if (peg_height > 0) s.obstacles.peg_height = peg_height;
   if (minor > 0) s.task.ring_minor_radius = minor;
+  for (int i = 0; i < n; ++i)
+    for (const auto& r : board.rings)
+      if (static_cast<int32_t>(r.colour) == s.task.ring_colour[static_cast<std::size_t>(i)]) s.task.ring_major_radius[static_cast<std::size_t>(i)] = r.major_radius;
   return s;
 }
 

@@ -14,6 +14,8 @@ namespace {
 
 template <class T>
 constexpr bool kIsRingArray = std::is_same_v<std::remove_cv_t<T>, std::array<int32_t, core::kMaxRings>>;
+template <class T>
+constexpr bool kIsRingLengths = std::is_same_v<std::remove_cv_t<T>, std::array<double, core::kMaxRings>>;
 
 template <class T>
 void append_value(std::string& out, const T& v) {
@@ -30,7 +32,7 @@ void append_value(std::string& out, const T& v) {
   } else if constexpr (std::is_same_v<U, core::Vec3>) {
     for (int i = 0; i < 3; ++i) append_value(out, v[i]);
   } else {
-    static_assert(kIsRingArray<U>, "a setting of a kind settings_text does not know");
+    static_assert(kIsRingArray<U> || kIsRingLengths<U>, "a setting of a kind settings_text does not know");
     for (const auto x : v) append_value(out, x);
   }
 }
@@ -51,7 +53,7 @@ void read_value(T& v, const Line& line, const std::string& name, const std::stri
   using U = std::remove_cv_t<T>;
   std::size_t want = 1;
   if constexpr (std::is_same_v<U, core::Vec3>) want = 3;
-  if constexpr (kIsRingArray<U>) want = core::kMaxRings;
+  if constexpr (kIsRingArray<U> || kIsRingLengths<U>) want = core::kMaxRings;
   if (line.fields.size() != want)
     throw InputError(name, line.number, 0, key + ": expected " + std::to_string(want) + " value(s), found " +
                                                std::to_string(line.fields.size()));
@@ -77,6 +79,8 @@ void read_value(T& v, const Line& line, const std::string& name, const std::stri
     v = integer(line.fields[0], INT64_MIN, INT64_MAX);
   } else if constexpr (std::is_same_v<U, core::Vec3>) {
     for (int i = 0; i < 3; ++i) v[i] = number(line.fields[static_cast<std::size_t>(i)]);
+  } else if constexpr (kIsRingLengths<U>) {
+    for (std::size_t i = 0; i < v.size(); ++i) v[i] = number(line.fields[i]);
   } else {
     for (std::size_t i = 0; i < v.size(); ++i) v[i] = static_cast<int32_t>(integer(line.fields[i], INT32_MIN, INT32_MAX));
   }

@@ -89,6 +89,12 @@ class ActionExecutor {
   int8_t released_ring() const noexcept { return released_ring_; }
   /// Whether the fingers had lifted that ring (it was carried) or only closed on it and missed.
   bool released_lifted() const noexcept { return released_lifted_; }
+  /// Moves the tool, fingers as they are, straight (the zero-forcing DMP, around the pegs) to a
+  /// place the camera may see past it, keeping the action and its ring: the controller's look
+  /// aside while it waits for a ring or a peg perception has not found (the hand may hide it).
+  /// The motion ends in kHold; the next enter() ends the look.
+  Status look_from(const Vec3& position, const ObstacleField* field) noexcept;
+  bool looking() const noexcept { return looking_; }
   /// Whether the ring was let go where it threads onto its peg: centred over it by the release
   /// point (the peg's calibration and the grasp offset), and no fresh percept while settling showed
   /// it further off the axis than a threaded ring can be.
@@ -109,6 +115,7 @@ class ActionExecutor {
   bool arrived(const Vec3& measured) const noexcept;
   void arrive(int64_t now_ns, const WorldModel& world) noexcept;
   Vec3 grasp_goal(const WorldModel& world, int ring) const noexcept;
+  Vec3 pregrasp_goal(const WorldModel& world, const Vec3& grasp) const noexcept;
   Vec3 release_goal(const WorldModel& world, int ring) const noexcept;
   void aim_at_ring(const WorldModel& world, int ring) noexcept;
   bool select_candidate(const WorldModel& world, int ring, int32_t failures) noexcept;
@@ -139,6 +146,7 @@ class ActionExecutor {
   int64_t release_ns_ = 0;
   int8_t released_ring_ = -1;
   bool released_lifted_ = false;
+  bool looking_ = false;  ///< the motion is a look aside (look_from), not the action's own
   bool release_confirmed_ = false;
   int64_t now_ns_ = 0;  ///< the clock at the last advance (a Drop entered between ticks takes it)
   int32_t corrections_ = 0;

@@ -99,6 +99,9 @@ class Controller {
   const Vec3& motion_start() const noexcept { return exec_.motion_start(); }
   /// How many times MoveAndGrasp started for a ring, and how many of those grasps closed on nothing.
   int32_t grasp_attempts(int ring) const noexcept { return grasp_attempts_[static_cast<std::size_t>(ring)]; }
+  /// The ring the rules want grasped while perception has not found it recently (or its peg is
+  /// unknown), -1 otherwise: what a ring_not_found or peg_not_found stop was waiting for.
+  int8_t awaited_ring() const noexcept { return awaited_ring_; }
   int32_t grasp_failures(int ring) const noexcept { return grasp_failures_[static_cast<std::size_t>(ring)]; }
 
  private:
@@ -108,6 +111,7 @@ class Controller {
   Status filter(double dt) noexcept;
   Status check_done() noexcept;
   Status enter(TaskAction action, int8_t ring) noexcept;
+  bool look_aside() noexcept;  ///< starts the next look aside; false when none is left
   void aim_tool_points() noexcept;
   void write(Status status, ControllerOutput& out) noexcept;
 
@@ -125,6 +129,9 @@ class Controller {
   Status latched_ = Status::kOk;   ///< a safe stop stays until reset()
   GripperAction sent_gripper_ = GripperAction::kNone;  ///< for the gripper event
   int64_t unseen_since_ = -1;      ///< since when the rules want a ring perception has not found
+  int8_t awaited_ring_ = -1;       ///< the ring the rules want while it is awaited (or -1)
+  int32_t looks_ = 0;              ///< looks aside since the last action began (at most 2)
+  int64_t progress_ns_ = 0;        ///< when the last action or look aside began
   int64_t end_wait_since_ = -1;    ///< since when End waits at the start for a ring's place to be seen
   bool task_done_ = false;
   double last_width_ = 0.0;

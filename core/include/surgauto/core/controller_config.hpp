@@ -41,6 +41,10 @@ struct MotionSettings {
   double release_clearance = 0.015;      ///< m: the ring's bottom this far above its peg's top at release
   double min_grasp_height = 0.008;       ///< m: grasp points are kept at least this far above the table
   double retreat_height = 0.06;          ///< m: Drop backs the tool straight up this far (off the ring, out of the camera's way)
+  /// m: where the tool looks from when a ring or peg the rules need stays unseen (the hand may hide
+  /// it): start_position + (x, +y, z), then + (x, -y, z); a wait of ring_not_found_ns at each.
+  /// Zero: no looking aside (the stop comes after the first wait).
+  Vec3 view_offset{-0.10, 0.25, 0.10};
   /// rad: of the two equivalent finger headings (the fingers are symmetric) the one within a
   /// quarter turn of (azimuth of the target seen from the base + this) is chosen, so the wrist
   /// stays near the middle of its range whatever the direction of the target.
@@ -70,7 +74,7 @@ struct ObstacleSettings {
 /// How percepts are fused and trusted.
 struct PerceptionSettings {
   int64_t max_percept_age_ns = 300 * kNsPerMs;  ///< older: hold position until a fresh one (5 Hz full perception)
-  double on_peg_radius = 0.012;          ///< m: ring centre this close to the peg axis (and below its top): on the peg
+  double on_peg_radius = 0.012;          ///< m: at release, the ring centre this close to the peg axis threads it (a ring at rest: task.ring_major_radius)
   double goal_update_distance = 0.003;   ///< m: move the goal when the ring moved more than this
   double max_goal_jump = 0.10;           ///< m: larger apparent moves are perception errors: ignored
   double freeze_distance = 0.06;         ///< m: closer to the grasp point than this the goal stays
@@ -114,7 +118,14 @@ struct TaskSettings {
   std::array<int32_t, kMaxRings> sequence{0, 1, 2, 3};
   bool sequence_from_percept = false;
   double ring_minor_radius = 0.006;   ///< m: tube radius of the rings (the fingers hold the tube's centre)
+  /// m: each ring's major radius (centre of the tube's circle). A ring is on its peg when its centre
+  /// is within this of the peg's axis (and below its top): the middle of the band no flat ring can
+  /// be in (threaded: within R - r - peg radius; beside the peg: beyond R + r + peg radius).
+  std::array<double, kMaxRings> ring_major_radius{0.03, 0.03, 0.03, 0.03};
   double gripper_open_width = 0.08;   ///< m
+  /// A safe stop (kNoProgress) when no action or look aside began for this long: whatever holds
+  /// the task up, it ends in a stop with the reason, never in an endless wait.
+  int64_t stall_timeout_ns = 20 * kNsPerS;
 };
 
 struct ControllerSettings {
@@ -156,6 +167,7 @@ void visit_settings(S& s, V&& v) {
   v("motion.release_clearance", s.motion.release_clearance);
   v("motion.min_grasp_height", s.motion.min_grasp_height);
   v("motion.retreat_height", s.motion.retreat_height);
+  v("motion.view_offset", s.motion.view_offset);
   v("motion.heading_reference", s.motion.heading_reference);
   v("obstacles.grasp_radius", s.obstacles.grasp_radius);
   v("obstacles.carry_radius", s.obstacles.carry_radius);
@@ -202,7 +214,9 @@ void visit_settings(S& s, V&& v) {
   v("task.sequence", s.task.sequence);
   v("task.sequence_from_percept", s.task.sequence_from_percept);
   v("task.ring_minor_radius", s.task.ring_minor_radius);
+  v("task.ring_major_radius", s.task.ring_major_radius);
   v("task.gripper_open_width", s.task.gripper_open_width);
+  v("task.stall_timeout_ns", s.task.stall_timeout_ns);
 }
 
 /// Which setting is wrong, for configure(): the first setting (in visit_settings order) or part of

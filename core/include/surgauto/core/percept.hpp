@@ -33,6 +33,7 @@ enum PerceptFlag : uint32_t {
   kPerceptTrackingLost = 1u << 7,    ///< tracking was asked for and the held ring is not there
   kPerceptNoColour = 1u << 8,        ///< the colour image holds no usable colour
   kPerceptPegsNotCalibrated = 1u << 9,  ///< pegs were never calibrated (pegs[] is empty)
+  kPerceptObjectAtImageEdge = 1u << 10,  ///< a ring or peg runs off the image (not reported: its fit would be off)
 };
 
 /// A place the fingers may take the ring at: a point of the tube's centre circle, with the heading of

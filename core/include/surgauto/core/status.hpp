@@ -31,6 +31,8 @@ enum class Status : int32_t {
   kRingOutOfReach = -12,   ///< no grasp candidate of the ring passed the robot's reachability check
   kGraspAttemptsExhausted = -13,  ///< the rules stopped the task: a ring cannot be grasped within the ontology's maximum of attempts
   kPlacementUnseen = -14,  ///< every ring was let go on its peg, but one was never seen there afterwards (1 s at the start location)
+  kPegNotFound = -15,      ///< a peg was never seen (1 s after the rules wanted a ring grasped): no ring is picked up it could not be placed
+  kNoProgress = -16,       ///< no action or look aside began for task.stall_timeout_ns (20 s): the task is held up
   kRuleTableInvalid = -20,  ///< rules: the compiled rule table fails validation
   kRuleConflict = -21,      ///< rules: two rules of equal priority chose different decisions
   kFactsOutOfTable = -22,   ///< rules: ring count or target ring does not fit the table
