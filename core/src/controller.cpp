@@ -128,12 +128,13 @@ Status Controller::decide(const ControllerInput& in, ControllerOutput& out) noex
     // MoveAndGrasp aims at where the ring is now: it needs a recent sighting (the candidates of a
     // ring last seen elsewhere, in the gripper say, are no basis for a grasp).
     const bool needs_ring = d.action == TaskAction::kMoveAndGrasp;
-    // The ring the fingers last let go must have been seen since: when they had lifted it, always
-    // (where it was seen last, it was in the air); when they closed on nothing, for a while (the
-    // fingers may have pushed it), then where it was seen before is used.
-    const bool seen_since = d.target_ring != exec_.released_ring() || world_.ring_time(d.target_ring) > exec_.release_time();
-    const bool waited = unseen_since_ >= 0 && now_ - unseen_since_ > config_.settings.perception.ring_not_found_ns;
-    const bool ring_recent = world_.ring_seen(d.target_ring) && (seen_since || (!exec_.released_lifted() && waited));
+    // Seen within ring_not_found_ns (a belief older than that, of a ring the hand has hidden since,
+    // say, is no basis for a grasp), and the ring the fingers last let go seen since they did
+    // (where it was seen before, it was in the air or under them).
+    const int64_t seen = world_.ring_time(d.target_ring);
+    const bool seen_since = d.target_ring != exec_.released_ring() || seen > exec_.release_time();
+    const bool ring_recent =
+        world_.ring_seen(d.target_ring) && seen_since && now_ - seen <= config_.settings.perception.ring_not_found_ns;
     // No ring is picked up before every peg was seen: a ring in the fingers with nowhere known
     // to put it is worse than one left on the table.
     const bool pegs_known = world_.pegs_calibrated();

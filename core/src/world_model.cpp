@@ -8,6 +8,9 @@
 namespace surgauto::core {
 namespace {
 
+/// Two full percepts that would take a ring off its peg agree when their centres are this close, m.
+constexpr double kLeaveAgreement = 0.005;
+
 bool percept_finite(const Percept& p) noexcept {
   for (const auto& r : p.rings)
     if (r.found && (!all_finite(r.centre) || !all_finite(r.axis) || !all_finite(r.grasp) || !is_finite(r.fit_rms)))
@@ -44,6 +47,8 @@ void WorldModel::reset() noexcept {
   assumed_.fill(false);
   candidate_count_.fill(0);
   ring_time_.fill(0);
+  leaving_.fill(false);
+  leaving_time_.fill(-1);
   tracking_valid_ = false;
 }
 
@@ -71,6 +76,21 @@ Status WorldModel::ingest(const Percept& p, int64_t now_ns, int8_t target_ring) 
     const RingPercept& r = p.rings[colour(i)];
     if (!r.found) continue;  // occluded or carried out of view: keep what we knew
     const auto k = static_cast<std::size_t>(i);
+    // A ring on its peg is judged off it only on two full percepts in a row that agree, and with
+    // no ring seen in part (a half-hidden ring's fit can land centimetres away, beside its peg).
+    if (pegs_calibrated_ && ring_on_peg_[k] && !on_its_peg(i, r.centre)) {
+      const bool clean = (p.missing & kPerceptRingPartial) == 0u;
+      const bool again = leaving_[k] && p.scene_time_ns != leaving_time_[k] && (r.centre - leaving_centre_[k]).norm() <= kLeaveAgreement;
+      if (!clean || !again) {
+        if (clean && p.scene_time_ns != leaving_time_[k]) {
+          leaving_[k] = true;
+          leaving_centre_[k] = r.centre;
+          leaving_time_[k] = p.scene_time_ns;
+        }
+        continue;
+      }
+    }
+    leaving_[k] = false;
     ring_seen_[k] = true;
     assumed_[k] = false;  // seen: its place rests on this percept now
     ring_time_[k] = p.scene_time_ns;  // when the ring data was perceived (a tracking frame carries older data)
@@ -79,8 +99,7 @@ Status WorldModel::ingest(const Percept& p, int64_t now_ns, int8_t target_ring) 
     candidate_count_[k] = r.candidate_count;
     candidates_[k] = r.candidates;
     if (pegs_calibrated_) {
-      const Vec3 d = ring_peg_offset(i);
-      ring_on_peg_[k] = std::hypot(d.x(), d.y()) <= s_->task.ring_major_radius[k] && r.centre.z() < peg_top_[k].z();
+      ring_on_peg_[k] = on_its_peg(i, r.centre);
     }
   }
   if (!sequence_known_) {
@@ -106,6 +125,12 @@ Status WorldModel::ingest(const Percept& p, int64_t now_ns, int8_t target_ring) 
 
 bool WorldModel::fresh(int64_t now_ns) const noexcept {
   return have_percept_ && now_ns - percept_time_ <= s_->perception.max_percept_age_ns;
+}
+
+bool WorldModel::on_its_peg(int ring, const Vec3& centre) const noexcept {
+  const auto k = static_cast<std::size_t>(ring);
+  return std::hypot(centre.x() - peg_top_[k].x(), centre.y() - peg_top_[k].y()) <= s_->task.ring_major_radius[k] &&
+         centre.z() < peg_top_[k].z();
 }
 
 Vec3 WorldModel::ring_peg_offset(int ring) const noexcept {

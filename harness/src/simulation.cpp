@@ -122,6 +122,8 @@ RunResult run_scenario(const LoopSetup& setup, const Scenario& sc, const RunOpti
   go.pregrasp_height = settings.motion.pregrasp_height;
   go.min_grasp_height = settings.motion.min_grasp_height;
   go.heading_reference = settings.motion.heading_reference;
+  go.release_clearance = settings.motion.release_clearance;
+  go.prerelease_height = settings.motion.prerelease_height;
   go.seed = sc.ik_seed;
   robot::GraspChecker grasp_checker(plant.model(), robot::load_skip_list(robot::default_skip_list_path(), &plant.model()), sc.board,
                                     plant.start_q(), go);

@@ -33,7 +33,11 @@ GraspChecker::GraspChecker(const RobotModel& model, const std::vector<LinkPair>&
 GraspChecker::~GraspChecker() = default;
 
 void GraspChecker::update_pegs(const core::Percept& p) {
-  if (pegs_set_) return;
+  // Perception calibrates the pegs over frames: the world is made again when more are known (and
+  // the answers found without them are forgotten).
+  int found = 0;
+  for (const auto& g : p.pegs) found += g.found ? 1 : 0;
+  if (pegs_set_ && found <= peg_count_) return;
   // The pegs as perception calibrated them (their tops), with the board's peg models; the rings
   // are not obstacles (the fingers go around the one they take).
   scene::Board b = board_;
@@ -48,8 +52,14 @@ void GraspChecker::update_pegs(const core::Percept& p) {
     peg.height = std::max(0.005, g.top.z() - board_.table_height);
     peg.base = core::Vec3(g.top.x(), g.top.y(), board_.table_height);
     b.pegs.push_back(peg);
+    if (g.colour >= 0 && g.colour < core::kMaxPegs) {
+      peg_known_[static_cast<std::size_t>(g.colour)] = true;
+      peg_top_[static_cast<std::size_t>(g.colour)] = g.top;
+    }
   }
   if (b.pegs.empty()) return;
+  peg_count_ = found;
+  for (auto& c : cache_) c.valid = false;
   // The clearance is what the hand keeps from the pegs; the fingertips keep theirs from the table
   // by the grasp height (3 mm), so the table is lowered by 2 cm for this check.
   b.table_height -= 0.02;
@@ -76,7 +86,24 @@ bool GraspChecker::pose_free(const core::Vec3& p, double heading, const Joints& 
   return static_cast<int>(r.status) >= 0;
 }
 
-bool GraspChecker::reachable(const core::Vec3& point, double radial_heading, double& heading_out) {
+bool GraspChecker::placeable(const core::Vec3& offset, int colour, double heading, const Joints& from) {
+  // Holding the ring by this grasp, over its peg: the ring's bottom release_clearance above the
+  // top, the fingers on the tube's centre circle, one tube radius above its bottom.
+  if (colour < 0 || colour >= core::kMaxPegs || !peg_known_[static_cast<std::size_t>(colour)]) return true;  // nothing to check against yet
+  const scene::Ring* ring = nullptr;
+  for (const auto& r : board_.rings)
+    if (static_cast<int>(r.colour) == colour) ring = &r;
+  const double minor = ring ? ring->minor_radius : 0.006;
+  const core::Vec3& top = peg_top_[static_cast<std::size_t>(colour)];
+  const core::Vec3 release(top.x() + offset.x(), top.y() + offset.y(), top.z() + options_.release_clearance + minor);
+  const core::Vec3 pre = release + core::Vec3(0, 0, options_.prerelease_height);
+  Joints q_pre, q_rel;
+  if (!pose_free(pre, heading, from, q_pre)) return false;
+  if (!pose_free(release, heading, q_pre, q_rel)) return false;
+  return ik_->segment_free(q_pre, q_rel, minor);
+}
+
+bool GraspChecker::reachable(const core::Vec3& point, const core::Vec3& centre, int colour, double radial_heading, double& heading_out) {
   core::Vec3 grasp = point;
   grasp.z() = std::fmax(grasp.z(), board_.table_height + options_.min_grasp_height);
   const core::Vec3 pre = grasp + core::Vec3(0, 0, options_.pregrasp_height);
@@ -89,6 +116,7 @@ bool GraspChecker::reachable(const core::Vec3& point, double radial_heading, dou
     if (!pose_free(pre, h, seed_q_, q_pre)) continue;
     if (!pose_free(grasp, h, q_pre, q_grasp)) continue;
     if (!ik_->segment_free(q_pre, q_grasp, options_.finger)) continue;  // the straight descent
+    if (!placeable(point - centre, colour, h, q_grasp)) continue;        // and the place
     heading_out = h;
     return true;
   }
@@ -128,7 +156,7 @@ void GraspChecker::check(core::Percept& p) {
       if (passed >= options_.want_reachable) continue;  // enough: the rest stay unchecked
       double h = g.heading;
       g.checked = true;
-      g.reachable = reachable(g.point, g.heading, h);
+      g.reachable = reachable(g.point, r.centre, s, g.heading, h);
       if (g.reachable) {
         g.heading = h;
         ++passed;

@@ -52,6 +52,8 @@ class WorldModel {
   bool ring_on_peg(int ring) const noexcept { return ring_on_peg_[static_cast<std::size_t>(ring)]; }
   /// Horizontal offset of the ring's centre from its peg's axis, m (valid once calibrated and seen).
   Vec3 ring_peg_offset(int ring) const noexcept;
+  /// Whether a ring centred there is on its own peg (within its major radius of the axis, below the top).
+  bool on_its_peg(int ring, const Vec3& centre) const noexcept;
   /// The grasp candidates perception offered for the ring (in its order), from the latest percept.
   int32_t candidate_count(int ring) const noexcept { return candidate_count_[static_cast<std::size_t>(ring)]; }
   const GraspCandidate& candidate(int ring, int k) const noexcept {
@@ -78,6 +80,10 @@ class WorldModel {
   std::array<bool, kMaxRings> ring_seen_{};
   std::array<int64_t, kMaxRings> ring_time_{};
   std::array<bool, kMaxRings> ring_on_peg_{};
+  // A ring on its peg seen off it once: where and when (scene time), until a second percept agrees.
+  std::array<bool, kMaxRings> leaving_{};
+  std::array<Vec3, kMaxRings> leaving_centre_{};
+  std::array<int64_t, kMaxRings> leaving_time_{};
   std::array<bool, kMaxRings> assumed_{};  ///< on its peg by the release, not seen there yet
   bool tracking_valid_ = false;
 };

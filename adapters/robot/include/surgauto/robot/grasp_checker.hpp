@@ -2,7 +2,9 @@
 // The robot side of choosing where to grasp: for each ring's grasp candidates (perception's, in
 // its order), whether the arm reaches the pre-grasp pose and descends straight to the grasp pose
 // without collision (collision-free IK at both, tool down, the straight joint move between them
-// free), against the table and the pegs as perception calibrated them, fingers open. Of the two
+// free), and, holding the ring there, reaches the place over its peg the same way (the release
+// pose and the one prerelease_height above it: a grasp that leaves the hand against the base or a
+// neighbouring peg at the release is no grasp), against the table and the pegs as perception calibrated them, fingers open. Of the two
 // equivalent finger headings, the one that keeps the wrist near the middle of its range is tried
 // first; the one that passes is written into the candidate. Candidates are checked in order until
 // `want_reachable` passed (the rest stay unchecked). A ring seen again within `reuse_distance` of
@@ -32,6 +34,10 @@ struct GraspCheckOptions {
   /// m: the arm and hand at the pre-grasp and grasp poses keep this far from the pegs and the table
   /// (so the DMP's potentials on the hand do not push it off a goal it could reach).
   double clearance = 0.012;
+  /// The place: the ring's bottom release_clearance above its peg's top (the controller's
+  /// motion.release_clearance), the DMP's end prerelease_height above that (motion.prerelease_height).
+  double release_clearance = 0.015;
+  double prerelease_height = 0.05;
 };
 
 class GraspChecker {
@@ -56,7 +62,8 @@ class GraspChecker {
     std::array<double, core::kMaxGraspCandidates> angle{}, heading{};
     std::array<bool, core::kMaxGraspCandidates> checked{}, reachable{};
   };
-  bool reachable(const core::Vec3& point, double radial_heading, double& heading_out);
+  bool reachable(const core::Vec3& point, const core::Vec3& centre, int colour, double radial_heading, double& heading_out);
+  bool placeable(const core::Vec3& offset, int colour, double heading, const Joints& from);
   bool pose_free(const core::Vec3& p, double heading, const Joints& from, Joints& q);
   void update_pegs(const core::Percept& percept);
 
@@ -68,6 +75,9 @@ class GraspChecker {
   Joints seed_q_;
   RngState rng_;
   bool pegs_set_ = false;
+  int peg_count_ = 0;  ///< pegs in the collision world (perception calibrates them over frames)
+  std::array<bool, core::kMaxPegs> peg_known_{};
+  std::array<core::Vec3, core::kMaxPegs> peg_top_{};
   std::array<Cached, core::kMaxRings> cache_{};
   int64_t ik_checks_ = 0;
 };
