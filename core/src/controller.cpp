@@ -204,8 +204,8 @@ bool Controller::look_aside() noexcept {
   const MotionSettings& m = config_.settings.motion;
   if (looks_ >= 2 || m.view_offset.squaredNorm() == 0) return false;
   // The far side first: away from where the tool is (and hides from the camera) now.
-  const double first = exec_.desired().position.y() > m.start_position.y() ? -1.0 : 1.0;
-  const double side = looks_ == 0 ? first : -first;
+  if (looks_ == 0) look_side_ = exec_.desired().position.y() > m.start_position.y() ? -1.0 : 1.0;
+  const double side = looks_ == 0 ? look_side_ : -look_side_;
   ++looks_;
   progress_ns_ = now_;
   const Vec3 p = m.start_position + Vec3(m.view_offset.x(), side * m.view_offset.y(), m.view_offset.z());

@@ -15,6 +15,7 @@
 #include "setpoint_limits.hpp"
 #include "surgauto/config/controller_files.hpp"
 #include "surgauto/core/controller.hpp"
+#include "surgauto/core/world_model.hpp"
 
 using namespace surgauto;
 using namespace surgauto::core;
@@ -51,6 +52,9 @@ struct World {
   Pose tcp{Vec3(0.40, 0.0, 0.30), tool_down(3.141592653589793)};
   Vec3 grasp_slip = Vec3::Zero();  ///< the ring shifts in the fingers by this as they close
   bool hide_blue = false;
+  bool hide_blue_under_hand = false;  ///< blue hidden while the hand is within 10 cm (in y) of the start
+  bool hide_green_peg = false;
+  bool frozen = false;                ///< the arm does not move (stuck): the TCP stays where it was
   int64_t now = 0;
 
   static int colour_of(int i) { return i == 0 ? kColourRed : i == 1 ? kColourGreen : kColourBlue; }
@@ -60,10 +64,11 @@ struct World {
     p.time_ns = p.scene_time_ns = now;
     for (int i = 0; i < 3; ++i) {
       PegPercept& g = p.pegs[static_cast<std::size_t>(colour_of(i))];
-      g.found = true;
+      g.found = !(i == 1 && hide_green_peg);
       g.colour = colour_of(i);
       g.top = peg_top[static_cast<std::size_t>(i)];
-      if (i == 2 && hide_blue) continue;
+      if (!g.found) g = PegPercept{};
+      if (i == 2 && (hide_blue || (hide_blue_under_hand && std::abs(tcp.position.y()) < 0.10))) continue;
       RingPercept& r = p.rings[static_cast<std::size_t>(colour_of(i))];
       r.found = true;
       r.colour = colour_of(i);
@@ -91,7 +96,7 @@ struct World {
   }
 
   void apply(const ControllerOutput& o, int64_t period_ns) {
-    tcp = o.setpoint;  // a perfect robot: it is where it was sent
+    if (!frozen) tcp = o.setpoint;  // a perfect robot: it is where it was sent
     const double dt = seconds(period_ns);
     if (o.gripper_event == GripperAction::kClose) closing = true;
     if (o.gripper_event == GripperAction::kOpen) {
@@ -228,8 +233,59 @@ TEST(Controller, ARingNeverSeenEndsInASafeStopWithTheReason) {
   r.w.hide_blue = true;  // blue is second in the order
   const Status s = r.run_until(30.0);
   EXPECT_EQ(s, Status::kRingNotFound);
+  EXPECT_EQ(r.c.awaited_ring(), 2) << "the stop names the ring it waited for";
   EXPECT_TRUE(r.w.on_peg(0)) << "the red ring is placed first";
   EXPECT_EQ(r.limits.check(r.c.config().settings.limits), "") << "the stop brakes within the limits";
+  // Before it stopped, it looked from both places beside the start (the hand might have hidden
+  // the ring), and no more.
+  const MotionSettings& m = r.c.config().settings.motion;
+  int visited = 0;
+  for (const double side : {1.0, -1.0}) {
+    const Vec3 p = m.start_position + Vec3(m.view_offset.x(), side * m.view_offset.y(), m.view_offset.z());
+    visited += std::any_of(r.outs.begin(), r.outs.end(), [&](const ControllerOutput& o) { return (o.setpoint.position - p).norm() < 0.005; });
+  }
+  EXPECT_EQ(visited, 2);
+}
+
+TEST(Controller, ARingTheHandHidesIsSoughtFromTheSideAndThenPlaced) {
+  ScriptedRun r;
+  r.w.hide_blue_under_hand = true;  // blue is seen only while the hand is away from the board's middle
+  r.w.ring[2] = Vec3(0.45, 0.0, World::kMinor);
+  const Status s = r.run_until(90.0);
+  EXPECT_EQ(s, Status::kTaskDone) << status_name(s) << " at " << seconds(r.w.now);
+  for (int i = 0; i < 3; ++i) EXPECT_TRUE(r.w.on_peg(i)) << "ring " << i;
+}
+
+TEST(Controller, NoRingIsPickedUpWhileAPegIsUnseen) {
+  ScriptedRun r;
+  r.w.hide_green_peg = true;
+  const Status s = r.run_until(30.0);
+  EXPECT_EQ(s, Status::kPegNotFound) << status_name(s);
+  EXPECT_LT(seconds(r.w.now), 15.0) << "after the looks aside, not at the time limit";
+  EXPECT_TRUE(std::none_of(r.outs.begin(), r.outs.end(), [](const ControllerOutput& o) { return o.gripper == GripperAction::kClose; }))
+      << "the fingers never closed";
+  EXPECT_EQ(r.limits.check(r.c.config().settings.limits), "");
+}
+
+TEST(Controller, AnArmThatNeverArrivesEndsInANoProgressStop) {
+  ScriptedRun r;
+  r.w.frozen = true;  // the set-points go out, the arm stays where it is
+  const Status s = r.run_until(60.0);
+  EXPECT_EQ(s, Status::kNoProgress) << status_name(s);
+  const double stall = seconds(r.c.config().settings.task.stall_timeout_ns);
+  EXPECT_GT(seconds(r.w.now), stall);
+  EXPECT_LT(seconds(r.w.now), stall + 2.0) << "bounded by the stall timeout";
+}
+
+TEST(Controller, ALongMoveStaysWithinTheLimitsWithoutAVelocityStop) {
+  // Rings and pegs at opposite corners: the gestures are scaled to moves twice as long as their
+  // demonstrations; the DMP's clock slows where the set-point (held to the limits) lags it.
+  ScriptedRun r;
+  r.w.ring = {Vec3(0.70, 0.30, World::kMinor), Vec3(0.70, -0.30, World::kMinor), Vec3(0.32, 0.28, World::kMinor)};
+  r.w.peg_top = {Vec3(0.32, -0.28, 0.08), Vec3(0.33, 0.08, 0.08), Vec3(0.70, 0.05, 0.08)};
+  const Status s = r.run_until(90.0);
+  EXPECT_EQ(s, Status::kTaskDone) << status_name(s) << " at " << seconds(r.w.now);
+  EXPECT_EQ(r.limits.check(r.c.config().settings.limits), "");
 }
 
 TEST(Controller, NanRobotStateBrakesAndStaysLatched) {
@@ -310,6 +366,7 @@ TEST(Controller, TicksWithABadPeriodStopTheMotion) {
 TEST(Controller, AGoalOutsideTheWorkspaceStopsWithTheReasonAndTheSetpointStaysInside) {
   ControllerConfig cfg = paper_config();
   cfg.settings.limits.workspace_max.y() = 0.05;  // the red ring's grasp point (y = 0.09) is outside
+  cfg.settings.motion.view_offset = Vec3::Zero();  // its places to look from would be outside too
   ScriptedRun r(cfg);
   const Status s = r.run_until(5.0);
   EXPECT_EQ(s, Status::kOutOfWorkspace);
@@ -353,3 +410,44 @@ TEST(Controller, ConfigurationErrorsNameTheSetting) {
 }
 
 }  // namespace
+
+TEST(WorldModel, ARingOnItsPegIsJudgedOffItOnlyOnTwoAgreeingCleanPercepts) {
+  const ControllerSettings s = paper_config().settings;
+  World world;
+  world.ring[0] = Vec3(world.peg_top[0].x() + 0.004, world.peg_top[0].y(), World::kMinor);  // threaded, a little off the axis
+  auto at = [&](int64_t ms, int64_t scene_ms, const Vec3& shift, uint32_t missing) {
+    Percept p = world.percept(kColourNone);
+    p.time_ns = ms * kNsPerMs;
+    p.scene_time_ns = scene_ms * kNsPerMs;
+    p.rings[kColourRed].centre += shift;
+    p.missing = missing;
+    return p;
+  };
+  const Vec3 off(0.05, 0.0, 0.0);  // beside its peg
+  {
+    WorldModel w;
+    w.configure(s);
+    ASSERT_EQ(w.ingest(at(100, 100, Vec3::Zero(), 0), 100 * kNsPerMs, -1), Status::kOk);
+    EXPECT_TRUE(w.ring_on_peg(0));
+    w.ingest(at(200, 200, off, kPerceptRingPartial), 200 * kNsPerMs, -1);
+    EXPECT_TRUE(w.ring_on_peg(0)) << "a ring seen in part does not leave its peg";
+    w.ingest(at(300, 300, off, 0), 300 * kNsPerMs, -1);
+    EXPECT_TRUE(w.ring_on_peg(0)) << "nor on one clean percept";
+    w.ingest(at(333, 300, off, 0), 333 * kNsPerMs, -1);
+    EXPECT_TRUE(w.ring_on_peg(0)) << "nor on the same frame's data again (a tracking frame)";
+    w.ingest(at(400, 400, off + Vec3(0.002, 0, 0), 0), 400 * kNsPerMs, -1);
+    EXPECT_FALSE(w.ring_on_peg(0)) << "two clean full percepts that agree take it off";
+    EXPECT_NEAR(w.ring_centre(0).x(), world.ring[0].x() + 0.052, 1e-12);
+  }
+  {
+    WorldModel w;
+    w.configure(s);
+    w.ingest(at(100, 100, Vec3::Zero(), 0), 100 * kNsPerMs, -1);
+    w.ingest(at(200, 200, off, 0), 200 * kNsPerMs, -1);
+    w.ingest(at(300, 300, off + Vec3(0.0, 0.02, 0.0), 0), 300 * kNsPerMs, -1);
+    EXPECT_TRUE(w.ring_on_peg(0)) << "two that disagree do not";
+    w.ingest(at(400, 400, Vec3::Zero(), 0), 400 * kNsPerMs, -1);
+    EXPECT_TRUE(w.ring_on_peg(0));
+    EXPECT_NEAR(w.ring_centre(0).x(), world.ring[0].x(), 1e-12) << "seen on it again";
+  }
+}

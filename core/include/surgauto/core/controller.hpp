@@ -131,6 +131,7 @@ class Controller {
   int64_t unseen_since_ = -1;      ///< since when the rules want a ring perception has not found
   int8_t awaited_ring_ = -1;       ///< the ring the rules want while it is awaited (or -1)
   int32_t looks_ = 0;              ///< looks aside since the last action began (at most 2)
+  double look_side_ = 1.0;         ///< the side (+-1 in y) of the first look aside
   int64_t progress_ns_ = 0;        ///< when the last action or look aside began
   int64_t end_wait_since_ = -1;    ///< since when End waits at the start for a ring's place to be seen
   bool task_done_ = false;
