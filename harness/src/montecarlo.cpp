@@ -184,7 +184,7 @@ std::string reason_kind(const std::string& reason) {
   const auto at = r.find(" at t = ");
   if (at != std::string::npos) {
     const auto during = r.find(" during ", at);
-    r = r.substr(0, at) + (during != std::string::npos ? r.substr(during) : "");
+    r = r.substr(0, at > 0 && r[at - 1] == ',' ? at - 1 : at) + (during != std::string::npos ? r.substr(during) : "");
   }
   const auto tl = r.find("time limit of ");
   if (tl != std::string::npos) {
@@ -199,6 +199,12 @@ std::string reason_kind(const std::string& reason) {
       const std::string from = std::string("the ") + c + what, to = std::string("a") + what;
       for (auto p = r.find(from); p != std::string::npos; p = r.find(from)) r.replace(p, from.size(), to);
     }
+  }
+  // Nor how many ticks a contact lasted.
+  const std::string collided = "collided ";
+  if (const auto c = r.find(collided); c != std::string::npos) {
+    const auto e = r.find(" time(s)", c);
+    if (e != std::string::npos) r.replace(c, e + 8 - c, "collided");
   }
   while (!r.empty() && (r.back() == ',' || r.back() == ' ')) r.pop_back();
   return r;

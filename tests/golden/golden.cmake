@@ -6,6 +6,7 @@ if(TARGET surgauto_knowledge AND TARGET surgauto_robot AND TARGET surgauto_camer
   surgauto_add_test(test_golden SOURCES golden/test_golden.cpp LIBS surgauto_harness_lib)
   surgauto_add_test(test_rates SOURCES golden/test_rates.cpp LIBS surgauto_harness_lib)
   surgauto_add_test(test_scenario SOURCES unit/test_scenario.cpp LIBS surgauto_harness_lib)
+  surgauto_add_test(test_montecarlo SOURCES unit/test_montecarlo.cpp LIBS surgauto_harness_lib)
 
   find_package(nlohmann_json 3.10 REQUIRED)
   find_package(yaml-cpp REQUIRED)

@@ -1,0 +1,149 @@
+// The Monte Carlo's distributions and its failure kinds (harness/src/distribution.hpp,
+// montecarlo.hpp): episode k is a function of (distribution, seed, k) alone and reads back from
+// its YAML; the wide distribution keeps what issue 10 asks of it (separations, the reachable
+// region, the camera sector, object sizes) and draws only boards the camera wholly sees (checked
+// here by projecting independently of out_of_view); failure reasons group into kinds without the
+// ring, the peg, the time or a contact count.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "distribution.hpp"
+#include "montecarlo.hpp"
+#include "scenario.hpp"
+
+using namespace surgauto;
+using namespace surgauto::harness;
+
+namespace {
+
+constexpr double kPi = 3.141592653589793;
+
+double planar(const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return (a - b).head<2>().norm(); }
+
+// A pinhole projection of a base-frame point written out here (not camera::project).
+bool pixel(const scene::CameraModel& cam, const Eigen::Vector3d& p, double& u, double& v) {
+  const Eigen::Vector3d c = cam.base_from_camera.inverse() * p;
+  if (c.z() <= 1e-6) return false;
+  u = cam.fx * c.x() / c.z() + cam.cx;
+  v = cam.fy * c.y() / c.z() + cam.cy;
+  return true;
+}
+
+TEST(MonteCarlo, AnEpisodeIsAFunctionOfSeedAndIndexAndReadsBackFromItsYaml) {
+  const FaultRates rates;
+  for (const Distribution d : {Distribution::kWide, Distribution::kPaper})
+    for (int k = 0; k < 20; ++k) {
+      const Scenario a = random_scenario(d, 7, k, rates), b = random_scenario(d, 7, k, rates);
+      EXPECT_EQ(format_scenario(a), format_scenario(b)) << k;
+      EXPECT_EQ(format_scenario(parse_scenario(format_scenario(a), a.name)), format_scenario(a)) << k;
+      EXPECT_NE(format_scenario(a), format_scenario(random_scenario(d, 7, k + 1, rates))) << k;
+      EXPECT_NE(format_scenario(a), format_scenario(random_scenario(d, 8, k, rates))) << k;
+    }
+}
+
+TEST(MonteCarlo, TheWideDistributionHoldsItsPromises) {
+  const FaultRates rates;
+  const PlacementRegion region;
+  const Eigen::Vector3d centre(0.5, 0.0, 0.0);
+  int moved = 0, dropped = 0, missed = 0, frames = 0, combined = 0;
+  double az_min = 1e9, az_max = -1e9, el_min = 1e9, el_max = -1e9;
+  for (int k = 0; k < 300; ++k) {
+    const Scenario s = random_scenario(Distribution::kWide, 3, k, rates);
+    const scene::Board& b = s.board;
+    for (std::size_t i = 0; i < b.pegs.size(); ++i)
+      for (std::size_t j = i + 1; j < b.pegs.size(); ++j) EXPECT_GE(planar(b.pegs[i].base, b.pegs[j].base), 0.08) << k;
+    for (const auto& r : b.rings)
+      for (const auto& p : b.pegs) EXPECT_GE(planar(r.centre, p.base), 0.08) << k;
+    for (std::size_t i = 0; i < b.rings.size(); ++i)
+      for (std::size_t j = i + 1; j < b.rings.size(); ++j) EXPECT_GE(planar(b.rings[i].centre, b.rings[j].centre), 0.07) << k;
+    auto in_region = [&](const Eigen::Vector3d& p) {
+      const double rho = std::hypot(p.x(), p.y());
+      return p.x() >= region.x_min && p.x() <= region.x_max && p.y() >= region.y_min && p.y() <= region.y_max &&
+             rho >= region.r_min && rho <= region.r_max;
+    };
+    for (const auto& p : b.pegs) {
+      EXPECT_TRUE(in_region(p.base)) << k;
+      EXPECT_GE(p.height, 0.06) << k;
+      EXPECT_LE(p.height, 0.10) << k;
+    }
+    for (const auto& r : b.rings) {
+      EXPECT_TRUE(in_region(r.centre)) << k;
+      EXPECT_NEAR(r.major_radius, 0.03, 0.03 * 0.15 + 1e-12) << k;
+      EXPECT_NEAR(r.minor_radius, 0.006, 0.006 * 0.2 + 1e-12) << k;
+      EXPECT_DOUBLE_EQ(r.centre.z(), r.minor_radius) << k;
+    }
+    // The camera: 0.5 .. 1.0 m from the board centre, looking at it, on the sector.
+    const Eigen::Vector3d eye = b.camera.base_from_camera.translation(), d = eye - centre;
+    EXPECT_GE(d.norm(), 0.5 - 1e-9) << k;
+    EXPECT_LE(d.norm(), 1.0 + 1e-9) << k;
+    EXPECT_GT((b.camera.base_from_camera.linear().col(2)).dot(-d.normalized()), 1 - 1e-9) << k << ": looks at the centre";
+    const double az = std::atan2(d.y(), d.x()) * 180 / kPi, el = std::asin(d.z() / d.norm()) * 180 / kPi;
+    az_min = std::min(az_min, az), az_max = std::max(az_max, az), el_min = std::min(el_min, el), el_max = std::max(el_max, el);
+    EXPECT_LE(std::abs(az), 120.0 + 1e-9) << k;
+    EXPECT_GE(el, 25.0 - 1e-9) << k;
+    EXPECT_LE(el, 88.0 + 1e-9) << k;
+    // Wholly in the image, by a projection of our own: every peg's top and foot, every ring's rim.
+    EXPECT_EQ(out_of_view(b), "") << k;
+    for (const auto& p : b.pegs)
+      for (const double z : {0.0, p.height}) {
+        double u = 0, v = 0;
+        ASSERT_TRUE(pixel(b.camera, p.base + Eigen::Vector3d(0, 0, z), u, v)) << k;
+        EXPECT_TRUE(u >= 0 && u <= b.camera.width - 1 && v >= 0 && v <= b.camera.height - 1) << k << " peg at " << u << ", " << v;
+      }
+    for (const auto& r : b.rings)
+      for (int a = 0; a < 12; ++a) {
+        double u = 0, v = 0;
+        const double th = a * kPi / 6;
+        ASSERT_TRUE(pixel(b.camera, r.centre + (r.major_radius + r.minor_radius) * Eigen::Vector3d(std::cos(th), std::sin(th), 0), u, v));
+        EXPECT_TRUE(u >= 0 && u <= b.camera.width - 1 && v >= 0 && v <= b.camera.height - 1) << k << " ring at " << u << ", " << v;
+      }
+    int kinds = 0;
+    for (const auto& f : s.faults) {
+      kinds += f.kind == FaultKind::kMoveRing || f.kind == FaultKind::kDropRing || f.kind == FaultKind::kMissGrasp ||
+               f.kind == FaultKind::kLateFrames || f.kind == FaultKind::kDropFrames;
+      moved += f.kind == FaultKind::kMoveRing;
+      dropped += f.kind == FaultKind::kDropRing;
+      missed += f.kind == FaultKind::kMissGrasp;
+      frames += f.kind == FaultKind::kLateFrames || f.kind == FaultKind::kDropFrames;
+      if (f.kind == FaultKind::kMoveRing) {
+        EXPECT_GE(f.by.norm(), 0.02 - 1e-12) << k;
+        EXPECT_LE(f.by.norm(), 0.04 + 1e-12) << k;
+      }
+    }
+    combined += kinds >= 2;
+  }
+  // Every fault occurs, alone and combined, near its rate; the sector is covered.
+  EXPECT_NEAR(dropped / 300.0, rates.drop, 0.08);
+  EXPECT_GT(moved, 40);  // 0.3, less the draws where no move keeps the separations
+  EXPECT_NEAR(missed / 300.0, rates.miss, 0.06);
+  EXPECT_NEAR(frames / 300.0, rates.frames, 0.06);
+  EXPECT_GT(combined, 30);
+  EXPECT_LT(az_min, -90.0);
+  EXPECT_GT(az_max, 90.0);
+  EXPECT_LT(el_min, 35.0);
+  EXPECT_GT(el_max, 78.0);
+}
+
+TEST(MonteCarlo, OutOfViewNamesWhatTheCameraDoesNotSee) {
+  Scenario s = paper_scenario();
+  EXPECT_EQ(out_of_view(s.board), "");
+  s.board.rings[0].centre.y() = 3.0;  // far off to the side
+  EXPECT_NE(out_of_view(s.board).find(std::string(scene::colour_name(s.board.rings[0].colour)) + " ring"), std::string::npos)
+      << out_of_view(s.board);
+}
+
+TEST(MonteCarlo, FailureKindsLeaveOutTheRingThePegTheTimeAndTheCount) {
+  EXPECT_EQ(reason_kind("safe stop: the green ring was not seen for 1 s when the rules wanted it, at t = 21.967 s during Drop"),
+            "safe stop: a ring was not seen for 1 s when the rules wanted it during Drop");
+  EXPECT_EQ(reason_kind("safe stop: the blue peg was not seen after looking from the side (peg_not_found), at t = 1.001 s during MoveToStart"),
+            "safe stop: a peg was not seen after looking from the side (peg_not_found) during MoveToStart");
+  EXPECT_EQ(reason_kind("all rings placed, but the arm collided 120 time(s)"), "all rings placed, but the arm collided");
+  EXPECT_EQ(reason_kind("time limit of 120 s reached during End"), "time limit during End");
+  EXPECT_EQ(reason_kind("safe stop: the red ring is out of reach (no grasp candidate passed the reachability check) (it lies around the "
+                        "green peg: no top-down grasp clears that peg), at t = 25.482 s"),
+            "safe stop: a ring is out of reach (no grasp candidate passed the reachability check) (it lies around a peg: no top-down "
+            "grasp clears that peg)");
+}
+
+}  // namespace
