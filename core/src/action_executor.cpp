@@ -52,6 +52,7 @@ const char* phase_name(MotionPhase p) noexcept {
     case MotionPhase::kOpen: return "open";
     case MotionPhase::kHold: return "hold";
     case MotionPhase::kRetreat: return "retreat";
+    case MotionPhase::kLift: return "lift";
   }
   return "?";
 }
@@ -190,6 +191,14 @@ Status ActionExecutor::start_dmp(DmpRollout* rollout, const Vec3& goal, double t
   return Status::kOk;
 }
 
+Status ActionExecutor::start_carry(const ObstacleField* field) noexcept {
+  // The DMP ends above the peg, clear of every potential (the target peg's too); the ring then
+  // goes straight down over its peg.
+  const ControllerSettings& s = config_->settings;
+  const double tau = s.motion.carry_tau > 0 ? s.motion.carry_tau : config_->carry_dmp.mean_duration;
+  return start_dmp(&carry_, release_ + Vec3(0, 0, s.motion.prerelease_height), tau, field);
+}
+
 Status ActionExecutor::look_from(const Vec3& position, const ObstacleField* field) noexcept {
   looking_ = true;
   return start_dmp(&straight_, position, config_->settings.motion.start_tau, field);
@@ -226,10 +235,14 @@ Status ActionExecutor::enter(TaskAction action, int8_t ring, const WorldModel& w
       if (!inside(g, s.limits.workspace_min, s.limits.workspace_max)) return Status::kOutOfWorkspace;
       release_ = g;
       corrections_ = 0;
-      const double tau = s.motion.carry_tau > 0 ? s.motion.carry_tau : config_->carry_dmp.mean_duration;
-      // The DMP ends above the peg, clear of every potential (the target peg's too); the ring
-      // then goes straight down over its peg.
-      return start_dmp(&carry_, g + Vec3(0, 0, s.motion.prerelease_height), tau, field);
+      if (s.motion.lift_height > 0) {
+        // First straight up off the table, then the gesture.
+        active_ = nullptr;
+        goal_ = desired_.position + Vec3(0, 0, s.motion.lift_height);
+        phase_ = MotionPhase::kLift;
+        return Status::kOk;
+      }
+      return start_carry(field);
     }
     case TaskAction::kDrop:
       // The fingers open on the ring they held (carrying) or missed (grasping); the tool then
@@ -418,6 +431,9 @@ Status ActionExecutor::advance(int64_t dt_ns, int64_t now_ns, const Pose& setpoi
       break;
     case MotionPhase::kRetreat:
       if (straight(seconds(left))) phase_ = MotionPhase::kHold;
+      break;
+    case MotionPhase::kLift:
+      if (straight(seconds(left)) && arrived(measured)) return start_carry(field);
       break;
     case MotionPhase::kOpen:
       // The fingers open and the tool backs straight up, off the ring and out of the camera's way; the

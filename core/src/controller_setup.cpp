@@ -38,6 +38,7 @@ ConfigError validate(const ControllerConfig& c) noexcept {
   if (!nonneg(s.motion.release_clearance)) fail(bad, "motion.release_clearance", "must be >= 0 m");
   if (!nonneg(s.motion.min_grasp_height)) fail(bad, "motion.min_grasp_height", "must be >= 0 m");
   if (!nonneg(s.motion.retreat_height)) fail(bad, "motion.retreat_height", "must be >= 0 m");
+  if (!nonneg(s.motion.lift_height)) fail(bad, "motion.lift_height", "must be >= 0 m");
   if (!finite_vec(s.motion.view_offset)) fail(bad, "motion.view_offset", "must be finite");
   if (!is_finite(s.motion.heading_reference)) fail(bad, "motion.heading_reference", "must be finite");
   // Obstacles.

@@ -201,7 +201,7 @@ TEST(Controller, FullTaskThroughEveryPhaseInTheScriptedWorld) {
   for (const auto& o : r.outs)
     if (o.target_ring == 0 && (seen.empty() || seen.back() != o.phase)) seen.push_back(o.phase);
   const std::vector<MotionPhase> want = {MotionPhase::kDmp,  MotionPhase::kApproach, MotionPhase::kDescend, MotionPhase::kClose,
-                                         MotionPhase::kDmp,  MotionPhase::kApproach, MotionPhase::kDescend, MotionPhase::kSettle,
+                                         MotionPhase::kLift, MotionPhase::kDmp,  MotionPhase::kApproach, MotionPhase::kDescend, MotionPhase::kSettle,
                                          MotionPhase::kOpen};
   ASSERT_GE(seen.size(), want.size());
   EXPECT_TRUE(std::equal(want.begin(), want.end(), seen.begin())) << "phases of ring 0 differ";

@@ -8,7 +8,9 @@
 //   MoveAndGrasp   kDmp (its gesture, to pregrasp_height above the grasp point) -> kApproach
 //                  (closing the DMP's 5 % tolerance, fingers turned across the tube) -> kDescend
 //                  (straight down onto the tube) -> kClose
-//   CarryAndLeave  kDmp (its gesture, to prerelease_height above the release point) -> kApproach
+//   CarryAndLeave  kLift (straight up by motion.lift_height: a gesture that starts sideways would
+//                  drag the ring over the table) -> kDmp (its gesture, to prerelease_height above
+//                  the release point) -> kApproach
 //                  -> kDescend -> kSettle (a fresh percept: is the ring centred over its peg?)
 //                  -> kCorrect (move by the error seen, at most max_corrections times) -> kSettle
 //                  ... -> kOpen
@@ -41,6 +43,7 @@ enum class MotionPhase : int8_t {
   kOpen = 7,      ///< releasing: the gripper opening, the tool backing straight up
   kHold = 8,      ///< holding position (End, Stop, the start reached, a Drop once backed off)
   kRetreat = 9,   ///< Drop: the fingers open and the tool backs straight up
+  kLift = 10,     ///< CarryAndLeave: the ring lifted straight up off the table before its DMP
 };
 const char* phase_name(MotionPhase p) noexcept;
 
@@ -108,6 +111,7 @@ class ActionExecutor {
 
  private:
   Status start_dmp(DmpRollout* rollout, const Vec3& goal, double tau, const ObstacleField* field) noexcept;
+  Status start_carry(const ObstacleField* field) noexcept;  ///< CarryAndLeave's DMP, to above release_
   Status step_dmp(int64_t& left_ns, const ObstacleField* field) noexcept;
   bool straight(double dt) noexcept;  ///< moves the desired position toward goal_; true on it
   void keep_above_table() noexcept;

@@ -41,6 +41,7 @@ struct MotionSettings {
   double release_clearance = 0.015;      ///< m: the ring's bottom this far above its peg's top at release
   double min_grasp_height = 0.008;       ///< m: grasp points are kept at least this far above the table
   double retreat_height = 0.06;          ///< m: Drop backs the tool straight up this far (off the ring, out of the camera's way)
+  double lift_height = 0.03;             ///< m: CarryAndLeave lifts the ring straight up this far before its DMP (0: none)
   /// m: where the tool looks from when a ring or peg the rules need stays unseen (the hand may hide
   /// it): start_position + (x, +y, z), then + (x, -y, z); a wait of ring_not_found_ns at each.
   /// Zero: no looking aside (the stop comes after the first wait).
@@ -167,6 +168,7 @@ void visit_settings(S& s, V&& v) {
   v("motion.release_clearance", s.motion.release_clearance);
   v("motion.min_grasp_height", s.motion.min_grasp_height);
   v("motion.retreat_height", s.motion.retreat_height);
+  v("motion.lift_height", s.motion.lift_height);
   v("motion.view_offset", s.motion.view_offset);
   v("motion.heading_reference", s.motion.heading_reference);
   v("obstacles.grasp_radius", s.obstacles.grasp_radius);
