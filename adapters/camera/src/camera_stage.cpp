@@ -7,8 +7,8 @@ namespace surgauto::camera {
 CameraStage::CameraStage(const scene::Board& board, PerceptionParams params, int full_every)
     : perceiver_(board, params), full_every_(std::max(1, full_every)) {}
 
-const core::Percept& CameraStage::calibrate(const Frame& frame) {
-  scene_ = perceiver_.calibrate(frame);
+const core::Percept& CameraStage::calibrate(const Frame& frame, const GripperPose* gripper) {
+  scene_ = perceiver_.calibrate(frame, nullptr, gripper);
   percept_ = scene_;
   full_requested_ = false;
   last_full_ = true;

@@ -52,6 +52,32 @@ struct Group {
 // Whether a ring's outer rim (centre, axis, reach R + r) or a peg's outline leaves the image, or
 // comes within margin_px of its border: the part cut off biases the fit (a ring seen half at the
 // edge of the image was found 2 cm off its peg), so such an object is not reported.
+// Whether the gripper's image overlaps a peg's (from the table to 5 cm over the top it was fitted
+// with): the part of the peg behind the hand is missing from the fit, whose top then comes out low.
+bool peg_behind_gripper(const scene::CameraModel& cam, const Vec3& top, double table_z, double radius, const GripperPose& g) {
+  double pu0 = 1e9, pv0 = 1e9, pu1 = -1e9, pv1 = -1e9;
+  for (const double z : {table_z, top.z() + 0.05})
+    for (const double dx : {-radius, radius})
+      for (const double dy : {-radius, radius}) {
+        double u = 0, v = 0;
+        if (!project(cam, Vec3(top.x() + dx, top.y() + dy, z), u, v)) return true;
+        pu0 = std::min(pu0, u), pv0 = std::min(pv0, v), pu1 = std::max(pu1, u), pv1 = std::max(pv1, v);
+      }
+  for (const Box& b : gripper_boxes(g)) {
+    double gu0 = 1e9, gv0 = 1e9, gu1 = -1e9, gv1 = -1e9;
+    for (int k = 0; k < 8; ++k) {
+      const Vec3 corner = b.centre + b.axes * Vec3(k & 1 ? b.half.x() : -b.half.x(), k & 2 ? b.half.y() : -b.half.y(),
+                                                   k & 4 ? b.half.z() : -b.half.z());
+      double u = 0, v = 0;
+      if (!project(cam, corner, u, v)) return true;  // the hand at or behind the camera: trust nothing
+      gu0 = std::min(gu0, u), gv0 = std::min(gv0, v), gu1 = std::max(gu1, u), gv1 = std::max(gv1, v);
+    }
+    constexpr double kMarginPx = 4.0;
+    if (gu0 - kMarginPx <= pu1 && pu0 <= gu1 + kMarginPx && gv0 - kMarginPx <= pv1 && pv0 <= gv1 + kMarginPx) return true;
+  }
+  return false;
+}
+
 bool rim_cut_by_border(const scene::CameraModel& cam, const Vec3& c, const Vec3& axis, double reach, double margin_px) {
   const Vec3 e1 = axis.unitOrthogonal(), e2 = axis.cross(e1);
   for (int k = 0; k < 16; ++k) {
@@ -91,9 +117,14 @@ Perceiver::Perceiver(const scene::Board& board, PerceptionParams params) : param
 
 core::Percept Perceiver::calibrate(const Frame& frame, Segmentation* segmentation, const GripperPose* gripper) {
   core::Percept p = run(frame, gripper, false, segmentation);
-  // A peg once calibrated stays; one not seen yet (hidden by the arm, say) is taken from this frame.
-  for (int c = 0; c < core::kColourCount; ++c)
-    if (!pegs_[static_cast<std::size_t>(c)].found) pegs_[static_cast<std::size_t>(c)] = p.pegs[static_cast<std::size_t>(c)];
+  // A peg once calibrated stays; one not seen yet (hidden by the arm, say) is taken from this frame,
+  // unless the gripper's image overlaps its own (its top may be behind the hand).
+  for (int c = 0; c < core::kColourCount; ++c) {
+    const core::PegPercept& seen = p.pegs[static_cast<std::size_t>(c)];
+    if (pegs_[static_cast<std::size_t>(c)].found || !seen.found) continue;
+    if (gripper && peg_behind_gripper(frame.camera, seen.top, table_height_, peg_radius_[c], *gripper)) continue;
+    pegs_[static_cast<std::size_t>(c)] = seen;
+  }
   p.pegs = pegs_;
   calibrated_ = true;
   p.missing &= ~static_cast<uint32_t>(core::kPerceptPegsNotCalibrated);

@@ -56,7 +56,7 @@ bool SimulatedCamera::frame(const SceneSnapshot& s, int64_t k, core::Percept& ou
     return stride_frame;
   };
   if (!calibrated_) {
-    out = stage_.calibrate(render_stride());
+    out = stage_.calibrate(render_stride(), &s.gripper);
     calibrated_ = true;
   } else {
     if (tracking) {

@@ -96,6 +96,7 @@ bool GraspChecker::placeable(const core::Vec3& offset, int colour, double headin
   const double minor = ring ? ring->minor_radius : 0.006;
   const core::Vec3& top = peg_top_[static_cast<std::size_t>(colour)];
   const core::Vec3 release(top.x() + offset.x(), top.y() + offset.y(), top.z() + options_.release_clearance + minor);
+  if (std::hypot(release.x(), release.y()) < options_.min_reach) return false;
   const core::Vec3 pre = release + core::Vec3(0, 0, options_.prerelease_height);
   Joints q_pre, q_rel;
   if (!pose_free(pre, heading, from, q_pre)) return false;
@@ -106,6 +107,7 @@ bool GraspChecker::placeable(const core::Vec3& offset, int colour, double headin
 bool GraspChecker::reachable(const core::Vec3& point, const core::Vec3& centre, int colour, double radial_heading, double& heading_out) {
   core::Vec3 grasp = point;
   grasp.z() = std::fmax(grasp.z(), board_.table_height + options_.min_grasp_height);
+  if (std::hypot(grasp.x(), grasp.y()) < options_.min_reach) return false;
   const core::Vec3 pre = grasp + core::Vec3(0, 0, options_.pregrasp_height);
   // The heading family that keeps the wrist near the middle of its range first.
   const double ref = planar_angle(grasp) + options_.heading_reference;

@@ -16,7 +16,7 @@ class CameraStage {
   CameraStage(const scene::Board& board, PerceptionParams params = {}, int full_every = 5);
 
   /// Calibrates the pegs on a frame of the board (the start of the task) and perceives it.
-  const core::Percept& calibrate(const Frame& frame);
+  const core::Percept& calibrate(const Frame& frame, const GripperPose* gripper = nullptr);
 
   /// One frame. gripper: the gripper's pose (self-filter; its TCP for tracking), or null.
   /// held_colour: colour id of the ring in the gripper, or core::kColourNone. full_frame, when

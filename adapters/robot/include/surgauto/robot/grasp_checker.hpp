@@ -36,6 +36,9 @@ struct GraspCheckOptions {
   double clearance = 0.012;
   /// The place: the ring's bottom release_clearance above its peg's top (the controller's
   /// motion.release_clearance), the DMP's end prerelease_height above that (motion.prerelease_height).
+  /// m: no grasp or release pose whose TCP is closer than this to the robot's base axis (tool-down
+  /// poses that close fold the arm against its own base: the IK may answer, following there does not).
+  double min_reach = 0.30;
   double release_clearance = 0.015;
   double prerelease_height = 0.05;
 };

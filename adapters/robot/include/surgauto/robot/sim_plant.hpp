@@ -43,7 +43,7 @@ struct PlantOptions {
   /// before it takes new set-points again; without a path the set-point counts as not followed.
   bool plan_blocked_moves = true;
   PlannerOptions planner{};
-  double path_step = 0.05;    ///< rad: a planned segment is followed through targets this far apart
+  double path_step = 0.01;    ///< rad: a planned segment is followed through targets this far apart (the arm, each joint rate-limited on its own, strays from the straight segment by a fraction of this)
   double path_arrive = 0.01;  ///< rad: ... each reached within this before the next
 };
 
