@@ -151,18 +151,20 @@ TEST(CameraSector, RingsAndPegsRightFromAnyViewpointIdeal) { run_cases(false); }
 TEST(CameraSector, RingsAndPegsRightFromAnyViewpointWithNoise) { run_cases(true); }
 
 // Tracking of the held ring over the sector: the gripper carries it 1 cm per frame for 4 frames
-// (the tracking window rendered as the loop renders it: 1.5 x track_threshold_px + 2 around the
-// projected TCP, full resolution), tracking valid on every one; then the ring lies on the table
+// (rendered as the loop renders a tracking frame: the perceiver's tracking_box() at its
+// track_stride, 2 at 640x480 by default; `track_stride` 1 reads every pixel), tracking valid on
+// every one; then the ring lies on the table
 // under where it was held (within 2 cm) and the fingers are closed on nothing: lost on that very
 // frame, whenever the camera can tell, i.e. the ring was in view just before or is in view after
 // (from above, the hand can hide a ring held under it and the same ring fallen straight down;
 // those falls are counted and printed, not failed).
-void run_tracking(bool noise) {
+void run_tracking(bool noise, int track_stride = 0) {
   const SectorRun run;
   int cases = 0, held_frames = 0, held_valid = 0, held_hidden = 0, falls = 0, observable = 0, lost_pose = 0,
       ambiguous_lost_pose = 0, fallen_in_view = 0, lost_in_view = 0, held_in_view_only = 0, lost_held_in_view = 0,
       skipped = 0;
   std::vector<double> dist_held;
+  int read_stride = 0;
   for (int i = run.first; i < run.first + run.count; ++i) {
     const SectorCase c = sector_case(run.seed, i, {}, true);
     std::size_t held = c.scene.board.rings.size();
@@ -176,8 +178,11 @@ void run_tracking(bool noise) {
     const std::string what = case_text(c) + (noise ? "  (noise)\n" : "  (ideal)\n");
     const int colour = static_cast<int>(c.scene.board.rings[held].colour);
     const double R = c.scene.board.rings[held].major_radius;
-    Perceiver perceiver(c.scene.board);
+    PerceptionParams params;
+    params.track_stride = track_stride;
+    Perceiver perceiver(c.scene.board, params);
     const double min_area = perceiver.params().track_min_blob_area;
+    read_stride = perceiver.track_stride(c.scene.board.camera.width);
     RenderOptions copt = noise ? RenderOptions{} : RenderOptions::ideal();
     copt.stride = 2;
     copt.seed = case_seed(c.seed, c.index) | 1;
@@ -187,17 +192,19 @@ void run_tracking(bool noise) {
     const double heading = 2 * M_PI * u01(gen);
     SimScene sim = c.scene;
     GripperPose g = *c.gripper;
-    auto window = [&](const SimScene& s, uint64_t seed) {  // as harness/src/simulation.cpp renders it
+    auto window = [&](const SimScene& s, uint64_t seed) {  // as SimulatedCamera renders it
       RenderOptions o = noise ? RenderOptions{} : RenderOptions::ideal();
       o.seed = seed;
-      double pu = 0, pv = 0;
-      if (project(s.board.camera, g.tcp, pu, pv)) {
-        const int half = static_cast<int>(std::ceil(1.5 * perceiver.params().track_threshold_px)) + 2;
-        o.roi_u0 = static_cast<int>(pu) - half;
-        o.roi_u1 = static_cast<int>(pu) + half + 1;
-        o.roi_v0 = static_cast<int>(pv) - half;
-        o.roi_v1 = static_cast<int>(pv) + half + 1;
+      o.stride = perceiver.track_stride(s.board.camera.width);
+      if (!perceiver.tracking_box(s.board.camera, g.tcp, colour, o.roi_u0, o.roi_v0, o.roi_u1, o.roi_v1)) {
+        o.roi_u0 = o.roi_v0 = 0;
+        o.roi_u1 = o.roi_v1 = 1;
       }
+      return o;
+    };
+    // What a camera could tell is judged on every pixel of the window, whatever tracking reads.
+    auto every_pixel = [](RenderOptions o) {
+      o.stride = 1;
       return o;
     };
     double last_visible = 0;
@@ -213,7 +220,7 @@ void run_tracking(bool noise) {
       const TrackResult r = perceiver.track(wf, g.tcp, colour);
       const TrackResult rg = perceiver.track(wf, g, colour);
       EXPECT_TRUE(rg.valid) << "held, frame " << k << ": tracking with the gripper pose not valid\n" << what;
-      last_visible = ring_visible_area(sim, held, o);
+      last_visible = ring_visible_area(sim, held, every_pixel(o));
       ++held_frames;
       held_valid += r.valid ? 1 : 0;
       held_hidden += r.hidden ? 1 : 0;
@@ -250,8 +257,8 @@ void run_tracking(bool noise) {
     // wherever along the fingers it hung (the pose does not say on which side of them).
     SimScene other = sim;
     other.board.rings[held].centre = held_ring_centre(g, R, +1);
-    const double after = ring_visible_area(fallen, held, o);
-    const double other_side = ring_visible_area(other, held, o);
+    const double after = ring_visible_area(fallen, held, every_pixel(o));
+    const double other_side = ring_visible_area(other, held, every_pixel(o));
     const bool seen_after = after >= 2 * min_area;
     // (Where it was held, enough of it for a few of the 32 probes round it to fall on it.)
     const bool seen_held = last_visible >= 3 * min_area && other_side >= 3 * min_area;
@@ -280,13 +287,13 @@ void run_tracking(bool noise) {
     if (::testing::Test::HasFailure() && run.count > 1 && std::getenv("SURGAUTO_CAMERA_SECTOR_ALL") == nullptr) break;
   }
   const Spread h = spread(dist_held);
-  std::printf("tracking (%s): %d cases (%d without room to hold a ring in view)\n"
+  std::printf("tracking (%s, read every %d px): %d cases (%d without room to hold a ring in view)\n"
               "  held: %d/%d frames valid, %d of them with the ring hidden by the gripper; blob to TCP median %.1f mm, "
               "worst %.1f mm (threshold %.1f mm)\n"
               "  %d falls, %d observable (the fallen ring in view, or the ring in view however it was held):\n"
               "    with the gripper pose: lost at once %d/%d (and %d of the %d others)\n"
               "    TCP only: fallen ring in view: lost at once %d/%d; only the held ring was in view: %d/%d\n",
-              noise ? "noise" : "ideal", cases, skipped, held_valid, held_frames, held_hidden, 1000 * h.median,
+              noise ? "noise" : "ideal", read_stride, cases, skipped, held_valid, held_frames, held_hidden, 1000 * h.median,
               1000 * h.worst, 1000 * PerceptionParams{}.track_threshold_m, falls, observable, lost_pose, observable,
               ambiguous_lost_pose, falls - observable, lost_in_view, fallen_in_view, lost_held_in_view,
               held_in_view_only);
@@ -295,6 +302,9 @@ void run_tracking(bool noise) {
 TEST(CameraSector, TrackingValidWhileHeldAndLostWhenItFallsIdeal) { run_tracking(false); }
 
 TEST(CameraSector, TrackingValidWhileHeldAndLostWhenItFallsWithNoise) { run_tracking(true); }
+
+// The same reading every pixel (the tracking stride of 1 that the loop used before).
+TEST(CameraSector, TrackingValidWhileHeldAndLostWhenItFallsWithNoiseEveryPixel) { run_tracking(true, 1); }
 
 // Colour of every ring pixel from every viewpoint, with the colour noise, by how obliquely the
 // pixel sees the tube (the renderer shades 0.35 + 0.65 cos(incidence): a grazing pixel has a third

@@ -25,14 +25,19 @@ SimScene holding(const scene::Board& board, const GripperPose& g, int colour) {
 
 }  // namespace
 
-TEST(CameraTrack, ValidWhileHeldLostInTheFrameAfterItFalls) {
+// At the default tracking stride (every 2nd pixel at 640x480) and reading every pixel.
+class CameraTrackStride : public ::testing::TestWithParam<int> {};
+
+TEST_P(CameraTrackStride, ValidWhileHeldLostInTheFrameAfterItFalls) {
+  PerceptionParams params;
+  params.track_stride = GetParam();
   std::mt19937_64 gen(42);
   std::uniform_real_distribution<double> ux(0.36, 0.62), uy(-0.15, 0.15), uz(0.10, 0.20), uyaw(-0.6, 0.6),
       ud(-0.02, 0.02);
   int checked = 0;
   for (int trial = 0; trial < 12; ++trial) {
     const scene::Board board = camera::testing::random_board(900 + trial);
-    Perceiver perceiver(board);
+    Perceiver perceiver(board, params);
     perceiver.calibrate(render(SimScene{board, {}, {}}, RenderOptions{}));
     const int colour = trial % 3;
     GripperPose g;
@@ -72,6 +77,8 @@ TEST(CameraTrack, ValidWhileHeldLostInTheFrameAfterItFalls) {
   }
   EXPECT_EQ(checked, 12);
 }
+
+INSTANTIATE_TEST_SUITE_P(DefaultAndEveryPixel, CameraTrackStride, ::testing::Values(0, 1));
 
 TEST(CameraTrack, BlobOutsideThresholdIsLost) {
   // Held ring, but the TCP we are told is 12 cm away: the blob is there, too far in pixels.
@@ -114,4 +121,42 @@ TEST(CameraTrack, WorksWithoutDepth) {
   opt.no_depth = true;
   const Frame f = render(holding(board, g, 2), opt);
   EXPECT_TRUE(Perceiver(board).track(f, g.tcp, 2).valid);
+}
+
+// At a stride, tracking reads only the pixels on its grid inside tracking_box(): a frame holding
+// only those gives the same result as the full frame, and each read pixel stands for stride^2
+// pixels (the blob's area, its pixel count and centroid agree with reading every pixel).
+TEST(CameraTrack, StrideReadsOnlyItsGridAndStandsForTheSkippedPixels) {
+  const scene::Board board = scene::paper_board();
+  GripperPose g;
+  g.tcp = {0.5, 0.05, 0.15};
+  g.opening = 0.012;
+  const SimScene sim = holding(board, g, 0);
+  const Frame full = render(sim, RenderOptions{});
+  PerceptionParams every;
+  every.track_stride = 1;
+  Perceiver p1(board, every), p2(board);
+  p1.calibrate(render(SimScene{board, {}, {}}, RenderOptions{}));
+  p2.calibrate(render(SimScene{board, {}, {}}, RenderOptions{}));
+  ASSERT_EQ(p2.track_stride(board.camera.width), 2);
+  RenderOptions w;
+  ASSERT_TRUE(p2.tracking_box(board.camera, g.tcp, 0, w.roi_u0, w.roi_v0, w.roi_u1, w.roi_v1));
+  w.stride = 2;
+  const Frame part = render(sim, w);
+  for (const bool with_pose : {false, true}) {
+    const TrackResult a = with_pose ? p2.track(full, *sim.gripper, 0) : p2.track(full, g.tcp, 0);
+    const TrackResult b = with_pose ? p2.track(part, *sim.gripper, 0) : p2.track(part, g.tcp, 0);
+    const TrackResult c = with_pose ? p1.track(full, *sim.gripper, 0) : p1.track(full, g.tcp, 0);
+    ASSERT_TRUE(a.blob && a.valid);
+    EXPECT_EQ(a.blob_pixels, b.blob_pixels);
+    EXPECT_EQ(a.blob_u, b.blob_u);
+    EXPECT_EQ(a.blob_v, b.blob_v);
+    EXPECT_EQ(a.distance_m, b.distance_m);
+    ASSERT_TRUE(c.blob && c.valid);
+    EXPECT_NEAR(a.blob_pixels, c.blob_pixels, 0.1 * c.blob_pixels);
+    EXPECT_NEAR(a.blob_u, c.blob_u, 1.0);
+    EXPECT_NEAR(a.blob_v, c.blob_v, 1.0);
+    EXPECT_NEAR(a.distance_m, c.distance_m, 0.002);
+    EXPECT_NEAR(a.blob_depth_pixels * 4, c.blob_depth_pixels, 0.1 * c.blob_depth_pixels);
+  }
 }

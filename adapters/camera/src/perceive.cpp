@@ -87,6 +87,16 @@ Perceiver::Perceiver(const scene::Board& board, PerceptionParams params) : param
   ws_max_ = board.workspace_max + Vec3(reach + 0.005, reach + 0.005, 0);
   table_height_ = board.table_height;
   if (params_.stride < 0) params_.stride = 0;
+  if (params_.track_stride < 0) params_.track_stride = 0;
+}
+
+int Perceiver::stride(int width) const noexcept {
+  if (params_.voxel_leaf > 0) return 1;
+  return params_.stride > 0 ? params_.stride : std::max(1, (width + 160) / 320);
+}
+
+int Perceiver::track_stride(int width) const noexcept {
+  return params_.track_stride > 0 ? params_.track_stride : stride(width);
 }
 
 core::Percept Perceiver::calibrate(const Frame& frame, Segmentation* segmentation, const GripperPose* gripper) {
@@ -116,7 +126,7 @@ core::Percept Perceiver::run(const Frame& frame, const GripperPose* gripper, boo
   const Vec3 eye = cam.base_from_camera.translation();
   const int w = cam.width, h = cam.height;
   const bool voxel = params_.voxel_leaf > 0;
-  const int stride = voxel ? 1 : params_.stride > 0 ? params_.stride : std::max(1, (w + 160) / 320);
+  const int stride = this->stride(w);
   const double focal = 0.5 * (cam.fx + cam.fy);
   const detail::DepthNoise noise{params_.stereo_subpixel / (focal * params_.stereo_baseline), params_.depth_step};
   const double k_sigma = params_.noise_sigmas;

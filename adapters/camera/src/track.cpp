@@ -102,6 +102,13 @@ TrackResult Perceiver::track_impl(const Frame& frame, const Eigen::Vector3d& tcp
       svb = std::max(svb, sva + 1);
     }
   }
+  // What is read: every stride-th pixel (u and v multiples of it), each standing for stride^2
+  // pixels. Grid index g is pixel g * stride; [grid(a), grid(b)) are the read pixels of [a, b).
+  const int stride = track_stride(cam.width);
+  const auto grid = [stride](int b) { return (b + stride - 1) / stride; };  // b >= 0
+  const int gua = grid(ua), gub = grid(ub), gva = grid(va), gvb = grid(vb);
+  const int sgua = grid(sua), sgub = grid(sub), sgva = grid(sva), sgvb = grid(svb);
+  if (gua >= gub || gva >= gvb) return res;  // the window holds no read pixel
 
   const detail::DepthNoise noise{params_.stereo_subpixel / (focal * params_.stereo_baseline), params_.depth_step};
   const double k_sigma = params_.noise_sigmas;
@@ -112,20 +119,22 @@ TrackResult Perceiver::track_impl(const Frame& frame, const Eigen::Vector3d& tcp
   // TCP's window; far (looked at only when near holds no blob): pixels of that colour with depth
   // beyond the gate, in the search box (that window and the one under the TCP). Pixels on a
   // calibrated peg are neither (the peg of the same colour is not the ring).
-  cv::Mat1b near(vb - va, ub - ua, uchar(0)), far(svb - sva, sub - sua, uchar(0));
+  // The masks are on the grid: mask (row, col) is pixel ((g_u0 + col) * stride, (g_v0 + row) * stride).
+  cv::Mat1b near(gvb - gva, gub - gua, uchar(0)), far(sgvb - sgva, sgub - sgua, uchar(0));
   auto fill = [&](bool far_pass) {
-    const int u_lo = far_pass ? sua : ua, u_hi = far_pass ? sub : ub;
-    const int v_lo = far_pass ? sva : va, v_hi = far_pass ? svb : vb;
-    for (int v = v_lo; v < v_hi; ++v) {
-      uchar* row = far_pass ? far.ptr<uchar>(v - sva) : near.ptr<uchar>(v - va);
-      const int u_off = far_pass ? sua : ua;
-      for (int u = u_lo; u < u_hi; ++u) {
+    const int gu_lo = far_pass ? sgua : gua, gu_hi = far_pass ? sgub : gub;
+    const int gv_lo = far_pass ? sgva : gva, gv_hi = far_pass ? sgvb : gvb;
+    for (int gv = gv_lo; gv < gv_hi; ++gv) {
+      uchar* row = far_pass ? far.ptr<uchar>(gv - sgva) : near.ptr<uchar>(gv - gva);
+      const int v = gv * stride;
+      for (int gu = gu_lo; gu < gu_hi; ++gu) {
+        const int u = gu * stride;
         const std::size_t i = static_cast<std::size_t>(v) * cam.width + u;
         const uint8_t* c = &frame.rgb[3 * i];
         if (classify_colour(c[0], c[1], c[2], params_.colours) != colour) continue;
         const float* q = &frame.xyz[3 * i];
         if (!std::isfinite(q[2])) {
-          if (!far_pass) row[u - u_off] = 255;  // colour alone
+          if (!far_pass) row[gu - gu_lo] = 255;  // colour alone
           continue;
         }
         const Eigen::Vector3d p(q[0], q[1], q[2]);
@@ -144,32 +153,34 @@ TrackResult Perceiver::track_impl(const Frame& frame, const Eigen::Vector3d& tcp
           }
           if (on_peg) continue;
         }
-        row[u - u_off] = 255;
+        row[gu - gu_lo] = 255;
       }
     }
   };
   fill(false);
-  // The largest blob of a mask by the area it covers (each pixel (z / f)^2 at its depth, the
-  // TCP's without depth), with the sum and count of its 3-D points.
-  const double tcp_px_area = (tcp_cam.z() / focal) * (tcp_cam.z() / focal);
+  // The largest blob of a mask by the area it covers (each read pixel (stride z / f)^2 at its
+  // depth, the TCP's without depth), with the sum and count of its 3-D points.
+  const double tcp_side = tcp_cam.z() * stride / focal;
+  const double tcp_px_area = tcp_side * tcp_side;
   struct Blob {
     int label = -1;
     double area = 0;
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
     int with_depth = 0;
   };
-  // (The mask's top left pixel is (u_off, v_off).)
-  auto largest = [&](const cv::Mat1b& mask, int u_off, int v_off, cv::Mat& labels, cv::Mat& stats, cv::Mat& centroids) {
+  // (The mask's top left pixel is grid (gu_off, gv_off).)
+  auto largest = [&](const cv::Mat1b& mask, int gu_off, int gv_off, cv::Mat& labels, cv::Mat& stats, cv::Mat& centroids) {
     const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
     std::vector<Blob> blobs(n);
-    for (int v = v_off; v < v_off + mask.rows; ++v) {
-      const int* lab = labels.ptr<int>(v - v_off);
-      for (int u = u_off; u < u_off + mask.cols; ++u) {
-        const int k = lab[u - u_off];
+    for (int row = 0; row < mask.rows; ++row) {
+      const int* lab = labels.ptr<int>(row);
+      const std::size_t v = static_cast<std::size_t>(gv_off + row) * stride;
+      for (int col = 0; col < mask.cols; ++col) {
+        const int k = lab[col];
         if (k <= 0) continue;
-        const float* q = &frame.xyz[3 * (static_cast<std::size_t>(v) * cam.width + u)];
+        const float* q = &frame.xyz[3 * (v * cam.width + static_cast<std::size_t>(gu_off + col) * stride)];
         if (std::isfinite(q[2])) {
-          const double s = q[2] / focal;
+          const double s = q[2] * stride / focal;
           blobs[k].area += s * s;
           blobs[k].sum += Eigen::Vector3d(q[0], q[1], q[2]);
           ++blobs[k].with_depth;
@@ -187,13 +198,13 @@ TrackResult Perceiver::track_impl(const Frame& frame, const Eigen::Vector3d& tcp
     return best;
   };
   cv::Mat labels, stats, centroids;
-  const Blob b = largest(near, ua, va, labels, stats, centroids);
+  const Blob b = largest(near, gua, gva, labels, stats, centroids);
   if (b.label >= 0 && b.area >= params_.track_min_blob_area) {
     res.blob = true;
-    res.blob_pixels = stats.at<int>(b.label, cv::CC_STAT_AREA);
+    res.blob_pixels = stats.at<int>(b.label, cv::CC_STAT_AREA) * stride * stride;
     res.blob_depth_pixels = b.with_depth;
-    res.blob_u = centroids.at<double>(b.label, 0) + ua;
-    res.blob_v = centroids.at<double>(b.label, 1) + va;
+    res.blob_u = (centroids.at<double>(b.label, 0) + gua) * stride;
+    res.blob_v = (centroids.at<double>(b.label, 1) + gva) * stride;
     res.distance_px = std::hypot(res.blob_u - u0, res.blob_v - v0);
     if (b.with_depth > 0) {
       res.blob_centre = cam.base_from_camera * (b.sum / b.with_depth);
@@ -210,15 +221,16 @@ TrackResult Perceiver::track_impl(const Frame& frame, const Eigen::Vector3d& tcp
   // No blob where the ring is held. Seen elsewhere (fallen, below): lost.
   fill(true);
   cv::Mat flabels, fstats, fcentroids;
-  const Blob fb = largest(far, sua, sva, flabels, fstats, fcentroids);
+  const Blob fb = largest(far, sgua, sgva, flabels, fstats, fcentroids);
   res.seen_elsewhere = fb.label >= 0 && fb.area >= params_.track_min_blob_area;
   if (res.seen_elsewhere) return res;
   // Not seen at all: still held if it can hang at the TCP (flat, its tube between the fingers,
   // its centre one major radius along the closing axis, either way) hidden by what is in front of
   // it. Probes on the tube's side facing the camera, round the ring: a probe is hidden when its
-  // pixel shows something nearer (the gripper) or has no depth (nearer than the camera's minimum
-  // range, or not rendered); else it is in view, and empty unless its pixel has the ring's colour;
-  // the ring cannot hang where more than kMaxEmptyProbes are empty.
+  // pixel (the nearest read one) shows something nearer (the gripper) or has no depth (nearer than
+  // the camera's minimum range, or not rendered), or lies outside the search box (not read); else
+  // it is in view, and empty unless its pixel has the ring's colour; the ring cannot hang where
+  // more than kMaxEmptyProbes are empty.
   // With the closing axis unknown (TCP only), every heading is tried.
   const double R = ring_major_[colour], r = ring_minor_[colour];
   auto empty_probes = [&](const Eigen::Vector3d& heading) {
@@ -230,8 +242,9 @@ TrackResult Perceiver::track_impl(const Frame& frame, const Eigen::Vector3d& tcp
       const Eigen::Vector3d probe = core + r * (eye - core).normalized();
       double pu = 0, pv = 0;
       if (!project(cam, probe, pu, pv)) continue;
-      const int iu = static_cast<int>(std::lround(pu)), iv = static_cast<int>(std::lround(pv));
-      if (iu < 0 || iv < 0 || iu >= cam.width || iv >= cam.height) continue;
+      const int iu = static_cast<int>(std::lround(pu / stride)) * stride;
+      const int iv = static_cast<int>(std::lround(pv / stride)) * stride;
+      if (iu < sua || iv < sva || iu >= sub || iv >= svb) continue;  // not read: says nothing
       const std::size_t i = static_cast<std::size_t>(iv) * cam.width + iu;
       const float* q = &frame.xyz[3 * i];
       if (!std::isfinite(q[2])) continue;  // hidden, missing, or not rendered: says nothing

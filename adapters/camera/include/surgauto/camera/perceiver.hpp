@@ -57,6 +57,11 @@ struct PerceptionParams {
   double track_threshold_px = 70.0;   ///< the paper's figure, kept for the window: at 0.65 m track() reads 1.5x this around the TCP (track_window_px)
   double track_depth_gate = 0.08;     ///< blob pixels farther than this from the TCP are ignored, m
   double track_min_blob_area = 6.7e-5;  ///< a blob covering less (m^2, at its depth) is not the ring: 60 px at 0.65 m
+  /// Tracking reads every track_stride-th pixel in u and v (the pixels whose u and v are multiples
+  /// of it, as `stride`); each read pixel stands for track_stride^2 pixels of the blob's area, and
+  /// blobs are 8-connected between read neighbours. 0: the perception stride (width / 320 when
+  /// that is 0; 1 with the voxel grid).
+  int track_stride = 0;
 };
 
 /// What perception made of each group of points, for the annotated picture.
@@ -80,8 +85,8 @@ struct TrackResult {
   double distance_px = 0;         ///< blob centroid to projected TCP, px (informative: the paper's measure)
   double distance_m = 0;          ///< blob's 3-D position (mean of its points with depth) to the TCP, m
   Eigen::Vector3d blob_centre = Eigen::Vector3d::Zero();  ///< that position (base frame)
-  int blob_pixels = 0;
-  int blob_depth_pixels = 0;      ///< of which with depth; 0: judged on the image alone (see track())
+  int blob_pixels = 0;            ///< pixels the blob stands for (read pixels times track_stride^2)
+  int blob_depth_pixels = 0;      ///< read pixels of the blob with depth; 0: judged on the image alone (see track())
   bool seen_elsewhere = false;    ///< no blob near the TCP, but one of the colour beyond the depth gate (fallen)
   int empty_probes = 0;           ///< no blob: fewest probes of a ring hanging at the TCP seen empty (see track())
   bool hidden = false;            ///< valid with no blob: the ring can hang at the TCP hidden by the gripper
@@ -120,7 +125,8 @@ class Perceiver {
   /// seen at the TCP's depth). Without a blob: lost when the colour is seen beyond the depth gate
   /// (fallen); else still valid (`hidden`) when a ring can hang at the TCP (flat, its tube between
   /// the fingers) with at most one of 32 probes round it seen empty (the view reaching beyond it):
-  /// the gripper hides it. Cheap: reads only the window (track_window_px).
+  /// the gripper hides it. Cheap: reads only every track_stride-th pixel of tracking_box() (a probe
+  /// outside it says nothing).
   TrackResult track(const Frame& frame, const Eigen::Vector3d& tcp, int colour) const;
 
   /// The same knowing the gripper's pose: the ring can hang only along the closing axis (either
@@ -142,6 +148,11 @@ class Perceiver {
                     int& v1) const;
   static double track_window_px(const scene::CameraModel& camera, const Eigen::Vector3d& tcp,
                                 const PerceptionParams& params);
+
+  /// The pixel stride perceive() reads a frame of this width at, and the one track() reads at
+  /// (what a simulated camera renders).
+  int stride(int width) const noexcept;
+  int track_stride(int width) const noexcept;
 
   bool calibrated() const noexcept { return calibrated_; }
   const std::array<core::PegPercept, core::kMaxPegs>& pegs() const noexcept { return pegs_; }
