@@ -252,3 +252,42 @@ TEST(CameraRender, WindowAndStrideMatchTheFullFrame) {
     }
   EXPECT_EQ(inside, 43u * 54u);
 }
+
+// render_into() a frame that holds an older render (another scene, seed and window): the pixels of
+// the window and stride get the bits render() gives them, every other pixel is left as it was.
+TEST(CameraRender, RenderIntoAReusedFrameWritesItsPixelsAndLeavesTheOthers) {
+  const SimScene sim = busy_scene();
+  SimScene other = busy_scene();
+  other.gripper->tcp.x() -= 0.1;
+  other.board.rings[1].centre.y() += 0.05;
+  RenderOptions o;
+  o.seed = 7;
+  Frame reused = render(other, o);
+  const Frame before = reused;
+  RenderOptions w;
+  w.seed = 31;
+  w.time_ns = 123;
+  w.roi_u0 = 201;
+  w.roi_u1 = 330;
+  w.roi_v0 = 99;
+  w.roi_v1 = 260;
+  w.stride = 2;
+  render_into(sim, w, reused);
+  const Frame fresh = render(sim, w);
+  EXPECT_EQ(reused.time_ns, 123);
+  for (std::size_t i = 0; i < fresh.pixels(); ++i) {
+    const int u = static_cast<int>(i % fresh.width()), v = static_cast<int>(i / fresh.width());
+    const bool covered = u >= 201 && u < 330 && v >= 99 && v < 260 && u % 2 == 0 && v % 2 == 0;
+    const Frame& want = covered ? fresh : before;
+    ASSERT_EQ(std::memcmp(&want.xyz[3 * i], &reused.xyz[3 * i], 3 * sizeof(float)), 0) << u << "," << v;
+    ASSERT_EQ(std::memcmp(&want.rgb[3 * i], &reused.rgb[3 * i], 3), 0) << u << "," << v;
+  }
+  // Frame::clear puts a window's grid back to no depth and black.
+  reused.clear(201, 99, 330, 260, 2);
+  for (std::size_t i = 0; i < fresh.pixels(); ++i) {
+    const int u = static_cast<int>(i % fresh.width()), v = static_cast<int>(i / fresh.width());
+    if (!(u >= 201 && u < 330 && v >= 99 && v < 260 && u % 2 == 0 && v % 2 == 0)) continue;
+    ASSERT_FALSE(reused.has_depth(i)) << u << "," << v;
+    ASSERT_EQ(reused.rgb[3 * i] + reused.rgb[3 * i + 1] + reused.rgb[3 * i + 2], 0) << u << "," << v;
+  }
+}

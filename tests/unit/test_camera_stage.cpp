@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include "surgauto/camera/camera_stage.hpp"
+#include "surgauto/camera/grasp_candidates.hpp"
+#include "surgauto/camera/simulated_camera.hpp"
 #include "surgauto/camera/percept_json.hpp"
 #include "surgauto/camera/render.hpp"
 
@@ -105,4 +107,77 @@ TEST(CameraStage, NoTrackingWithoutAHeldRing) {
   stage.request_full();
   stage.step(render(board_only, RenderOptions{}), nullptr, core::kColourNone);
   EXPECT_TRUE(stage.last_was_full());
+}
+
+// SimulatedCamera renders only what is read (the stride grid, the tracking box at the tracking
+// stride) into frames it keeps from frame to frame; a CameraStage fed with complete fresh frames
+// of the same seeds gives the same percepts byte for byte: no pixel of an older frame is read.
+// A carry at 2 cm per frame (the window moves), frames without tracking, a fall (the tracking loss
+// re-perceives at once).
+TEST(CameraStage, SimulatedCameraReadsOnlyWhatItRenders) {
+  const scene::Board board = scene::paper_board();
+  const uint64_t seed = 5;
+  const int full_every = 4;
+  SimulatedCamera cam(board, seed, full_every);
+  CameraStage ref(board, PerceptionParams{}, full_every);
+  bool ref_calibrated = false;
+  int tracked = 0, compared = 0;
+  for (int k = 0; k < 16; ++k) {
+    SceneSnapshot snap;
+    snap.time_ns = 33'000'000LL * k;
+    snap.ring_count = static_cast<int>(board.rings.size());
+    for (int r = 0; r < snap.ring_count; ++r) snap.rings[static_cast<std::size_t>(r)] = board.rings[static_cast<std::size_t>(r)];
+    GripperPose g;
+    g.tcp = {0.36 + 0.02 * k, 0.2 - 0.01 * k, 0.14};
+    g.opening = 0.012;
+    auto& ring = snap.rings[0];
+    const int fall_at = 11;
+    if (k >= 2 && k < fall_at) ring.centre = held_ring_centre(g, ring.major_radius, -1);
+    if (k >= fall_at) {
+      GripperPose at = g;
+      at.tcp = {0.36 + 0.02 * fall_at, 0.2 - 0.01 * fall_at, 0.14};
+      ring.centre = held_ring_centre(at, ring.major_radius, -1);
+      ring.centre.z() = ring.minor_radius;
+      g.opening = 0.0;
+    }
+    snap.gripper = g;
+    snap.track_colour = (k >= 2 && k != 6) ? kRed : core::kColourNone;  // frame 6: nothing asked
+    core::Percept got;
+    const bool has = cam.frame(snap, k, got);
+    // The reference: every pixel rendered, into a new frame.
+    SimScene sim;
+    sim.board = board;
+    sim.board.rings.assign(snap.rings.begin(), snap.rings.begin() + snap.ring_count);
+    sim.gripper = g;
+    RenderOptions ro;
+    ro.seed = seed * 1000003ull + static_cast<uint64_t>(k);
+    ro.time_ns = snap.time_ns;
+    const bool tracking = snap.track_colour != core::kColourNone;
+    core::Percept want;
+    bool want_has = true;
+    if (!ref_calibrated) {
+      want = ref.calibrate(render(sim, ro));
+      ref_calibrated = true;
+    } else if (!(ref.full_due() || tracking)) {
+      ref.skip();
+      want_has = false;
+    } else {
+      want = ref.step(render(sim, ro), &g, snap.track_colour);
+    }
+    ASSERT_EQ(has, want_has) << k;
+    if (!has) continue;
+    add_grasp_candidates(want);
+    EXPECT_EQ(percept_json(got), percept_json(want)) << "frame " << k;
+    ++compared;
+    tracked += got.tracked_colour == kRed ? 1 : 0;
+    if (k == fall_at) {
+      EXPECT_FALSE(got.tracking_valid);
+    }
+    if (k >= 2 && k < fall_at && tracking) {
+      EXPECT_TRUE(got.tracking_valid) << k;
+    }
+  }
+  EXPECT_GE(compared, 14);
+  EXPECT_GE(tracked, 12);
+  EXPECT_EQ(cam.track_stride(), 2);
 }

@@ -338,12 +338,21 @@ class Ziggurat {
 }  // namespace
 
 Frame render(const SimScene& scene, const RenderOptions& opt) {
+  Frame frame;
+  render_into(scene, opt, frame);
+  return frame;
+}
+
+void render_into(const SimScene& scene, const RenderOptions& opt, Frame& frame) {
   const auto& cam = scene.board.camera;
   validate_camera(cam);
-  Frame frame;
+  const std::size_t n_pixels = static_cast<std::size_t>(cam.width) * static_cast<std::size_t>(cam.height);
+  if (frame.xyz.size() != 3 * n_pixels || frame.rgb.size() != 3 * n_pixels || frame.width() != cam.width) {
+    frame.resize(cam.width, cam.height);
+  }
   frame.camera = cam;
   frame.time_ns = opt.time_ns;
-  frame.resize(cam.width, cam.height);
+  constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 
   std::vector<Cylinder> pegs;
   for (const auto& p : scene.board.pegs) {
@@ -473,14 +482,20 @@ Frame render(const SimScene& scene, const RenderOptions& opt) {
         if (u >= row_ring_rects[k]->u0 && u <= row_ring_rects[k]->u1) row_rings[k]->intersect(d, hit);
       for (std::size_t k = 0; k < row_boxes.size(); ++k)
         if (u >= row_box_rects[k]->u0 && u <= row_box_rects[k]->u1) row_boxes[k]->intersect(d, hit);
-      if (!(hit.t < kInf)) continue;  // nothing hit: no depth, black, no draws needed
+      float* q = xyz_out + 3 * i;
+      uint8_t* c_out = rgb_out + 3 * i;
+      q[0] = q[1] = q[2] = kNaN;  // until depth is known (the frame may hold an older render)
+      if (!(hit.t < kInf)) {  // nothing hit: no depth, black, no draws needed
+        c_out[0] = c_out[1] = c_out[2] = 0;
+        continue;
+      }
 
       const uint64_t pixel_stream = stream_start + 8 * static_cast<uint64_t>(i) * kGolden;
       const auto draw = [pixel_stream](uint64_t s) { return PixelRng::mix(pixel_stream + s * kGolden); };
       const double shade = 0.35 + 0.65 * std::max(0.0, -hit.normal.dot(d));
       for (int k = 0; k < 3; ++k) {
         const double noise = colour_noise != 0.0 ? colour_noise * zig.normal(draw(kColourDraw + k)) : 0.0;
-        rgb_out[3 * i + k] = to_byte(hit.rgb[k] * shade + noise);
+        c_out[k] = to_byte(hit.rgb[k] * shade + noise);
       }
       if (no_depth) continue;
       if (missing_fraction > 0.0 && static_cast<double>(draw(kMissingDraw) >> 11) * 0x1.0p-53 < missing_fraction)
@@ -489,13 +504,11 @@ Frame render(const SimScene& scene, const RenderOptions& opt) {
       if (depth_noise) z += z * z * depth_sigma_per_z2 * zig.normal(draw(kDepthDraw));
       if (quantise) z = round_positive(z * 1000.0) / 1000.0;
       if (z < min_range) continue;
-      float* q = xyz_out + 3 * i;
       q[0] = static_cast<float>(a * z);
       q[1] = static_cast<float>(b * z);
       q[2] = static_cast<float>(z);
     }
   }
-  return frame;
 }
 
 }  // namespace surgauto::camera

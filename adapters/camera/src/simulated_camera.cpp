@@ -17,16 +17,53 @@ double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock:
 
 SimulatedCamera::SimulatedCamera(const scene::Board& board, uint64_t seed, int full_every, PerceptionParams params)
     : board_(board), seed_(seed), stage_(board, params, full_every) {
-  // The stride perception reads (its "auto" 0 means about 320 columns: perceive.cpp).
-  stride_ = params.stride > 0 ? params.stride : std::max(1, (board.camera.width + 160) / 320);
+  // The strides perception and tracking read at (their "auto" 0 means about 320 columns).
+  stride_ = stage_.perceiver().stride(board.camera.width);
+  track_stride_ = stage_.perceiver().track_stride(board.camera.width);
+  scene_.board = board_;
 }
 
-SimScene SimulatedCamera::scene_of(const SceneSnapshot& s) const {
-  SimScene scene;
-  scene.board = board_;
-  scene.board.rings.assign(s.rings.begin(), s.rings.begin() + s.ring_count);
-  scene.gripper = s.gripper;
-  return scene;
+void SimulatedCamera::set_scene(const SceneSnapshot& s) {
+  scene_.board.rings.assign(s.rings.begin(), s.rings.begin() + s.ring_count);  // (keeps its capacity)
+  scene_.gripper = s.gripper;
+}
+
+const Frame& SimulatedCamera::render_grid(const RenderOptions& ro) {
+  if (!have_grid_) {
+    const auto r0 = Clock::now();
+    RenderOptions rs = ro;
+    rs.stride = stride_;
+    render_into(scene_, rs, grid_);  // the same grid every time: every pixel of it is rewritten
+    have_grid_ = true;
+    timing_.render_s += since(r0);
+    ++timing_.full_frames;
+  }
+  return grid_;
+}
+
+const Frame& SimulatedCamera::render_window(const RenderOptions& ro, const SceneSnapshot& s) {
+  const auto r0 = Clock::now();
+  RenderOptions rw = ro;
+  rw.stride = track_stride_;
+  if (!stage_.perceiver().tracking_box(board_.camera, s.gripper.tcp, s.track_colour, rw.roi_u0, rw.roi_v0, rw.roi_u1,
+                                       rw.roi_v1)) {
+    rw.roi_u0 = rw.roi_v0 = 0;
+    rw.roi_u1 = rw.roi_v1 = 1;  // out of view: one pixel, nothing to track
+  }
+  // What the last tracking frame rendered and this one does not goes back to no depth and black.
+  const auto& [u0, v0, u1, v1] = window_box_;
+  for (int v = v0; v < v1; ++v) {
+    if (v < rw.roi_v0 || v >= rw.roi_v1) {
+      window_.clear(u0, v, u1, v + 1, track_stride_);
+    } else {
+      window_.clear(u0, v, std::min(u1, rw.roi_u0), v + 1, track_stride_);
+      window_.clear(std::max(u0, rw.roi_u1), v, u1, v + 1, track_stride_);
+    }
+  }
+  render_into(scene_, rw, window_);
+  window_box_ = {rw.roi_u0, rw.roi_v0, rw.roi_u1, rw.roi_v1};
+  timing_.render_s += since(r0);
+  return window_;
 }
 
 bool SimulatedCamera::frame(const SceneSnapshot& s, int64_t k, core::Percept& out, Frame* full_out) {
@@ -37,50 +74,29 @@ bool SimulatedCamera::frame(const SceneSnapshot& s, int64_t k, core::Percept& ou
     stage_.skip();
     return false;
   }
-  const SimScene scene = scene_of(s);
+  set_scene(s);
   RenderOptions ro;
   ro.seed = seed_ * 1000003ull + static_cast<uint64_t>(k);
   ro.time_ns = s.time_ns;
-  Frame stride_frame, window;
-  bool have_stride = false;
-  auto render_stride = [&]() -> const Frame& {
-    if (!have_stride) {
-      const auto r0 = Clock::now();
-      RenderOptions rs = ro;
-      rs.stride = stride_;
-      stride_frame = render(scene, rs);
-      have_stride = true;
-      timing_.render_s += since(r0);
-      ++timing_.full_frames;
-    }
-    return stride_frame;
-  };
+  have_grid_ = false;
+  auto full_frame = [&]() -> const Frame& { return render_grid(ro); };
   if (!calibrated_) {
-    out = stage_.calibrate(render_stride());
+    out = stage_.calibrate(render_grid(ro));
     calibrated_ = true;
   } else {
-    if (tracking) {
-      // The window tracking reads around the projected TCP, at full resolution.
-      // What tracking reads (the perceiver says which pixels), at full resolution.
-      RenderOptions rw = ro;
-      if (!stage_.perceiver().tracking_box(board_.camera, s.gripper.tcp, s.track_colour, rw.roi_u0, rw.roi_v0, rw.roi_u1,
-                                           rw.roi_v1)) {
-        rw.roi_u0 = rw.roi_v0 = 0;
-        rw.roi_u1 = rw.roi_v1 = 1;  // out of view: one pixel, nothing to track
-      }
-      const auto r0 = Clock::now();
-      window = render(scene, rw);
-      timing_.render_s += since(r0);
-    }
+    // Tracking reads every track_stride-th pixel of its box: a full frame's grid holds them when
+    // that stride is a multiple of the full frames' (the same bits as a window would get).
+    const Frame* track_frame = nullptr;
+    if (tracking) track_frame = full && track_stride_ % stride_ == 0 ? &render_grid(ro) : &render_window(ro, s);
     const auto p0 = Clock::now();
     const double render_before = timing_.render_s;
-    out = tracking ? stage_.step(window, &s.gripper, s.track_colour, render_stride)
-                   : stage_.step(render_stride(), &s.gripper, core::kColourNone);
+    out = tracking ? stage_.step(*track_frame, &s.gripper, s.track_colour, full_frame)
+                   : stage_.step(render_grid(ro), &s.gripper, core::kColourNone);
     timing_.perceive_s += since(p0) - (timing_.render_s - render_before);
   }
   add_grasp_candidates(out);  // where the fingers may take each ring (geometry; a robot-side check follows)
   ++timing_.frames;
-  if (full_out && have_stride) *full_out = stride_frame;
+  if (full_out && have_grid_) *full_out = grid_;
   return true;
 }
 

@@ -33,6 +33,23 @@ struct Frame {
     xyz.assign(3 * pixels(), std::numeric_limits<float>::quiet_NaN());
     rgb.assign(3 * pixels(), 0);
   }
+  /// Sets the pixels of [u0, u1) x [v0, v1) (clamped to the image) whose u and v are multiples of
+  /// stride to no depth and black, as resize() leaves them.
+  void clear(int u0, int v0, int u1, int v1, int stride = 1) noexcept {
+    stride = stride < 1 ? 1 : stride;
+    const auto first = [stride](int b) { return (b + stride - 1) / stride * stride; };
+    u0 = first(u0 < 0 ? 0 : u0);
+    v0 = first(v0 < 0 ? 0 : v0);
+    u1 = u1 > camera.width ? camera.width : u1;
+    v1 = v1 > camera.height ? camera.height : v1;
+    constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+    for (int v = v0; v < v1; v += stride)
+      for (int u = u0; u < u1; u += stride) {
+        const std::size_t i = static_cast<std::size_t>(v) * static_cast<std::size_t>(camera.width) + static_cast<std::size_t>(u);
+        xyz[3 * i] = xyz[3 * i + 1] = xyz[3 * i + 2] = kNaN;
+        rgb[3 * i] = rgb[3 * i + 1] = rgb[3 * i + 2] = 0;
+      }
+  }
 };
 
 /// Projects a point given in the base frame into the image (pixel centres at integer

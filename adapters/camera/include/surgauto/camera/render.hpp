@@ -54,6 +54,13 @@ struct RenderOptions {
 /// non-finite or impossible camera model.
 Frame render(const SimScene& scene, const RenderOptions& options);
 
+/// The same into a frame the caller keeps (no full-size allocation and fill per frame): a frame
+/// whose arrays do not have the camera's size is first resized (every pixel without depth and
+/// black); then every pixel of the window and stride grid is written (what it renders, or without
+/// depth and black) and the other pixels are left as they were. Those pixels get the bits render()
+/// gives them.
+void render_into(const SimScene& scene, const RenderOptions& options, Frame& frame);
+
 /// Colour of the table surface (neutral, low saturation).
 inline constexpr std::array<unsigned char, 3> kTableRgb{172, 166, 156};
 

@@ -2,9 +2,12 @@
 // The simulated camera of every loop (surgauto run, montecarlo, both examples): the D415 ray-cast
 // renderer feeding the CameraStage (full point-cloud perception on every full_every-th frame and
 // when tracking is lost, colour tracking of the held ring on every frame). Only the pixels a frame
-// is read at are rendered: every stride-th pixel when a full perception runs, the window around
-// the projected TCP when tracking (a rendered pixel has the same bits as in a full render). The
-// first frame calibrates the pegs.
+// is read at are rendered: every stride-th pixel when a full perception runs, every
+// track_stride-th pixel of the tracking box around the projected TCP when tracking (a frame with
+// both renders the stride grid once, which holds the tracking pixels), into two frames kept from
+// frame to frame (no full-size allocation or fill per frame; a rendered pixel has the same bits as
+// in a full render, and a pixel not rendered for this frame holds no depth and black). The first
+// frame calibrates the pegs.
 #include <array>
 #include <cstdint>
 
@@ -45,18 +48,26 @@ class SimulatedCamera {
   const Perceiver& perceiver() const noexcept { return stage_.perceiver(); }
   const CameraStage& stage() const noexcept { return stage_; }
   const CameraTiming& timing() const noexcept { return timing_; }
-  /// The pixel stride of full-perception frames.
+  /// The pixel stride of full-perception frames, and of tracking frames.
   int stride() const noexcept { return stride_; }
+  int track_stride() const noexcept { return track_stride_; }
 
  private:
-  SimScene scene_of(const SceneSnapshot& s) const;
+  void set_scene(const SceneSnapshot& s);
+  const Frame& render_grid(const RenderOptions& ro);
+  const Frame& render_window(const RenderOptions& ro, const SceneSnapshot& s);
 
   scene::Board board_;
   uint64_t seed_;
   CameraStage stage_;
-  int stride_ = 1;
+  int stride_ = 1, track_stride_ = 1;
   bool calibrated_ = false;
   CameraTiming timing_;
+  SimScene scene_;                 // the board with the snapshot's rings and gripper
+  Frame grid_;                     // the stride grid of the last full frame
+  Frame window_;                   // the tracking box of the last tracking frame
+  bool have_grid_ = false;         // grid_ holds this frame's render
+  std::array<int, 4> window_box_{0, 0, 0, 0};  // what window_ holds: u0, v0, u1, v1
 };
 
 }  // namespace surgauto::camera
