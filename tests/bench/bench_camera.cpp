@@ -8,6 +8,7 @@
 #include "surgauto/camera/camera_stage.hpp"
 #include "surgauto/camera/perceiver.hpp"
 #include "surgauto/camera/render.hpp"
+#include "surgauto/camera/simulated_camera.hpp"
 #include "../unit/test_camera_sector.hpp"
 
 using namespace surgauto;
@@ -55,7 +56,7 @@ BENCHMARK(BM_Render)->Arg(640)->Arg(1280)->Unit(benchmark::kMillisecond);
 // for tracking (76 800 and 46 225 rendered pixels).
 void BM_RenderStride2(benchmark::State& state) {
   const SimScene sim = carrying(640);
-  RenderOptions opt;
+  RenderOptions opt = state.range(0) ? RenderOptions::ideal() : RenderOptions{};
   opt.stride = 2;
   for (auto _ : state) {
     ++opt.seed;
@@ -63,7 +64,64 @@ void BM_RenderStride2(benchmark::State& state) {
     benchmark::DoNotOptimize(f.xyz.data());
   }
 }
-BENCHMARK(BM_RenderStride2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RenderStride2)->Arg(0)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RenderStride2)->Name("BM_RenderStride2Ideal")->Arg(1)->Unit(benchmark::kMillisecond);  // no noise: the geometry's share
+
+// The same into a frame kept from one render to the next (what SimulatedCamera does).
+void BM_RenderStride2Into(benchmark::State& state) {
+  const SimScene sim = carrying(640);
+  RenderOptions opt;
+  opt.stride = 2;
+  Frame f;
+  for (auto _ : state) {
+    ++opt.seed;
+    render_into(sim, opt, f);
+    benchmark::DoNotOptimize(f.xyz.data());
+  }
+}
+BENCHMARK(BM_RenderStride2Into)->Unit(benchmark::kMillisecond);
+
+// The same with a RenderCache (the still scene's geometry kept; the gripper and held ring cast
+// anew every frame, and moved a little each frame as in the loop).
+void BM_RenderStride2Cached(benchmark::State& state) {
+  SimScene sim = carrying(640);
+  RenderOptions opt;
+  opt.stride = 2;
+  Frame f;
+  RenderCache cache;
+  const GripperPose g0 = *sim.gripper;
+  int k = 0;
+  for (auto _ : state) {
+    ++opt.seed;
+    sim.gripper->tcp = g0.tcp + Eigen::Vector3d(0.002 * (k % 20), 0, 0);
+    sim.board.rings[0].centre = held_ring_centre(*sim.gripper, sim.board.rings[0].major_radius, -1);
+    ++k;
+    render_into(sim, opt, f, &cache);
+    benchmark::DoNotOptimize(f.xyz.data());
+  }
+}
+BENCHMARK(BM_RenderStride2Cached)->Unit(benchmark::kMillisecond);
+
+// What a tracking frame of the loop renders: Perceiver::tracking_box() (the window at the TCP and
+// the one under it on the table) at the tracking stride, into a kept frame.
+void BM_RenderTrackBox(benchmark::State& state) {
+  const SimScene sim = carrying(640);
+  PerceptionParams params;
+  params.track_stride = static_cast<int>(state.range(0));
+  const Perceiver perceiver(sim.board, params);
+  RenderOptions opt;
+  perceiver.tracking_box(sim.board.camera, sim.gripper->tcp, 0, opt.roi_u0, opt.roi_v0, opt.roi_u1, opt.roi_v1);
+  opt.stride = perceiver.track_stride(640);
+  state.counters["pixels"] = static_cast<double>((opt.roi_u1 - opt.roi_u0) * (opt.roi_v1 - opt.roi_v0)) /
+                             (opt.stride * opt.stride);
+  Frame f;
+  for (auto _ : state) {
+    ++opt.seed;
+    render_into(sim, opt, f);
+    benchmark::DoNotOptimize(f.xyz.data());
+  }
+}
+BENCHMARK(BM_RenderTrackBox)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 void BM_RenderTrackWindow(benchmark::State& state) {
   const SimScene sim = carrying(640);
@@ -150,13 +208,42 @@ BENCHMARK(BM_PerceiveVoxelGrid)->Unit(benchmark::kMillisecond);
 void BM_Track(benchmark::State& state) {
   const SimScene scene = carrying(static_cast<int>(state.range(0)));
   const Frame f = render(scene, RenderOptions{});
-  Perceiver perceiver(scene.board);
+  PerceptionParams params;
+  params.track_stride = static_cast<int>(state.range(1));  // 0: the default (2 at 640, 4 at 1280)
+  Perceiver perceiver(scene.board, params);
   for (auto _ : state) {
     TrackResult r = perceiver.track(f, scene.gripper->tcp, 0);
     benchmark::DoNotOptimize(r);
   }
 }
-BENCHMARK(BM_Track)->Arg(640)->Arg(1280)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Track)->Args({640, 0})->Args({640, 1})->Args({1280, 0})->Args({1280, 1})->Unit(benchmark::kMicrosecond);
+
+// The simulated camera of the loop (SimulatedCamera::frame: render what is read, perceive or
+// track) over a carry of the red ring, full perception on every 6th frame as in paper.yaml; time
+// per frame.
+void BM_SimulatedCamera(benchmark::State& state) {
+  const scene::Board board = board_at(640);
+  SimulatedCamera cam(board, 1, 6);
+  SceneSnapshot snap;
+  snap.ring_count = static_cast<int>(board.rings.size());
+  for (int r = 0; r < snap.ring_count; ++r) snap.rings[static_cast<std::size_t>(r)] = board.rings[static_cast<std::size_t>(r)];
+  int64_t k = 0;
+  core::Percept out;
+  for (auto _ : state) {
+    GripperPose g;
+    g.tcp = {0.40 + 0.004 * static_cast<double>(k % 50), 0.18 - 0.006 * static_cast<double>(k % 50), 0.14};
+    g.opening = 0.012;
+    snap.time_ns = 33'333'333 * k;
+    snap.gripper = g;
+    snap.rings[0].centre = held_ring_centre(g, board.rings[0].major_radius, -1);
+    snap.track_colour = k == 0 ? core::kColourNone : 0;
+    cam.frame(snap, k, out);
+    benchmark::DoNotOptimize(out.tracking_valid);
+    ++k;
+  }
+  state.counters["full_frames"] = static_cast<double>(cam.timing().full_frames);
+}
+BENCHMARK(BM_SimulatedCamera)->Unit(benchmark::kMillisecond);
 
 // The whole camera stage of a 30 Hz loop: full perception every 5th frame, tracking on every
 // frame (CameraStage). Time per frame, averaged over the schedule.

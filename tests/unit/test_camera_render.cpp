@@ -129,7 +129,10 @@ TEST(CameraRender, DepthNoiseQuantisationAndMissingPixels) {
       continue;
     }
     const double z0 = ideal.xyz[3 * i + 2], z = noisy.xyz[3 * i + 2];
-    if (std::abs(z * 1000 - std::round(z * 1000)) > 1e-3) ++off_grid;
+    // Whole millimetres, exactly the float of n / 1000.0 (as a division per pixel gives it).
+    if (std::abs(z * 1000 - std::round(z * 1000)) > 1e-3 ||
+        noisy.xyz[3 * i + 2] != static_cast<float>(std::round(z * 1000) / 1000.0))
+      ++off_grid;
     // Expected variance: stereo noise plus uniform quantisation (1 mm^2 / 12).
     const double sigma = z0 * z0 * opt.subpixel / (focal * opt.baseline);
     sum2 += (z - z0) * (z - z0) / (sigma * sigma + 1e-6 / 12);
@@ -290,4 +293,44 @@ TEST(CameraRender, RenderIntoAReusedFrameWritesItsPixelsAndLeavesTheOthers) {
     ASSERT_FALSE(reused.has_depth(i)) << u << "," << v;
     ASSERT_EQ(reused.rgb[3 * i] + reused.rgb[3 * i + 1] + reused.rgb[3 * i + 2], 0) << u << "," << v;
   }
+}
+
+// RenderCache: a sequence of frames rendered with the cache has the bits of the same frames
+// rendered without it: the gripper and the ring it holds moving every frame, another ring moved
+// once, a ring gone and back, stride-grid frames and windows at that stride taking turns on one
+// cache, with and without noise, then another camera.
+TEST(CameraRender, CacheGivesTheBitsOfRenderingAnew) {
+  SimScene sim = busy_scene();
+  RenderCache cache;
+  Frame reused_grid, reused_window;
+  int compared = 0;
+  for (int k = 0; k < 14; ++k) {
+    sim.gripper->tcp = Eigen::Vector3d(0.40 + 0.015 * k, 0.15 - 0.01 * k, 0.12);
+    sim.board.rings[0].centre = held_ring_centre(*sim.gripper, sim.board.rings[0].major_radius, -1);
+    if (k == 4) sim.board.rings[1].centre += Eigen::Vector3d(0.03, -0.02, 0);
+    if (k == 6) sim.board.rings.pop_back();
+    if (k == 8) sim.board.rings.push_back(busy_scene().board.rings.back());
+    if (k == 11) sim.board.camera.look(Eigen::Vector3d(0.9, 0.2, 0.6), Eigen::Vector3d(0.5, 0.0, 0.0));
+    RenderOptions o = k % 3 == 2 ? RenderOptions::ideal() : RenderOptions{};
+    o.seed = 100 + k;
+    o.stride = 2;
+    const bool window = k % 2 == 1;
+    if (window) {
+      double pu = 0, pv = 0;
+      ASSERT_TRUE(project(sim.board.camera, sim.gripper->tcp, pu, pv));
+      o.roi_u0 = static_cast<int>(pu) - 90;
+      o.roi_u1 = static_cast<int>(pu) + 91;
+      o.roi_v0 = static_cast<int>(pv) - 60;
+      o.roi_v1 = static_cast<int>(pv) + 121;
+    }
+    Frame& got = window ? reused_window : reused_grid;
+    if (window) got = Frame{};  // (a window frame starts clean here: only the cache is under test)
+    render_into(sim, o, got, &cache);
+    const Frame want = render(sim, o);
+    ASSERT_EQ(got.xyz.size(), want.xyz.size());
+    ASSERT_EQ(std::memcmp(got.xyz.data(), want.xyz.data(), want.xyz.size() * sizeof(float)), 0) << "frame " << k;
+    ASSERT_EQ(std::memcmp(got.rgb.data(), want.rgb.data(), want.rgb.size()), 0) << "frame " << k;
+    ++compared;
+  }
+  EXPECT_EQ(compared, 14);
 }

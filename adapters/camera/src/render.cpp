@@ -335,15 +335,46 @@ class Ziggurat {
   std::array<double, kLayers + 1> x_{}, f_{};
 };
 
+// A ring as the renderer traces it: its frame (rows u, w, axis) and its screen rectangle.
+Torus torus_of(const scene::Ring& r) {
+  const Vec3 a = r.axis.normalized();
+  Vec3 u = a.unitOrthogonal();
+  const Vec3 w = a.cross(u);
+  Eigen::Matrix3d m;
+  m.row(0) = u.transpose();
+  m.row(1) = w.transpose();
+  m.row(2) = a.transpose();
+  return {r.centre, m, r.major_radius, r.minor_radius, scene::colour_rgb(r.colour)};
+}
+Rect torus_rect(const scene::CameraModel& cam, const Torus& r) {
+  return intersection(screen_rect(cam, r.centre, r.major + r.minor),
+                      box_screen_rect(cam, r.centre, r.local_from_base.transpose(),
+                                      Vec3(r.major + r.minor + 1e-6, r.major + r.minor + 1e-6, r.minor + 1e-6)));
+}
+
+bool same_camera(const scene::CameraModel& a, const scene::CameraModel& b) {
+  return a.width == b.width && a.height == b.height && a.fx == b.fx && a.fy == b.fy && a.cx == b.cx && a.cy == b.cy &&
+         a.base_from_camera.matrix() == b.base_from_camera.matrix();
+}
+bool same_peg(const scene::Peg& a, const scene::Peg& b) {
+  return a.colour == b.colour && a.base == b.base && a.radius == b.radius && a.height == b.height;
+}
+bool same_ring(const scene::Ring& a, const scene::Ring& b) {
+  return a.colour == b.colour && a.centre == b.centre && a.axis == b.axis && a.major_radius == b.major_radius &&
+         a.minor_radius == b.minor_radius;
+}
+
 }  // namespace
 
 Frame render(const SimScene& scene, const RenderOptions& opt) {
   Frame frame;
-  render_into(scene, opt, frame);
+  render_into(scene, opt, frame, nullptr);
   return frame;
 }
 
-void render_into(const SimScene& scene, const RenderOptions& opt, Frame& frame) {
+void render_into(const SimScene& scene, const RenderOptions& opt, Frame& frame) { render_into(scene, opt, frame, nullptr); }
+
+void render_into(const SimScene& scene, const RenderOptions& opt, Frame& frame, RenderCache* cache) {
   const auto& cam = scene.board.camera;
   validate_camera(cam);
   const std::size_t n_pixels = static_cast<std::size_t>(cam.width) * static_cast<std::size_t>(cam.height);
@@ -361,16 +392,7 @@ void render_into(const SimScene& scene, const RenderOptions& opt, Frame& frame) 
                     std::sqrt(p.radius * p.radius + p.height * p.height / 4) + 1e-6});
   }
   std::vector<Torus> rings;
-  for (const auto& r : scene.board.rings) {
-    const Vec3 a = r.axis.normalized();
-    Vec3 u = a.unitOrthogonal();
-    const Vec3 w = a.cross(u);
-    Eigen::Matrix3d m;
-    m.row(0) = u.transpose();
-    m.row(1) = w.transpose();
-    m.row(2) = a.transpose();
-    rings.push_back({r.centre, m, r.major_radius, r.minor_radius, scene::colour_rgb(r.colour)});
-  }
+  for (const auto& r : scene.board.rings) rings.push_back(torus_of(r));
   std::vector<OrientedBox> boxes;
   if (scene.gripper)
     for (const auto& b : gripper_boxes(*scene.gripper)) boxes.push_back({b, b.half.norm() + 1e-6});
@@ -394,14 +416,53 @@ void render_into(const SimScene& scene, const RenderOptions& opt, Frame& frame) 
         screen_rect(cam, p.bs_centre, p.bs_radius),
         box_screen_rect(cam, p.bs_centre, Eigen::Matrix3d::Identity(),
                         Vec3(p.radius + 1e-6, p.radius + 1e-6, p.height / 2 + 1e-6))));
-  for (const auto& r : rings)
-    ring_rects.push_back(intersection(
-        screen_rect(cam, r.centre, r.major + r.minor),
-        box_screen_rect(cam, r.centre, r.local_from_base.transpose(),
-                        Vec3(r.major + r.minor + 1e-6, r.major + r.minor + 1e-6, r.minor + 1e-6))));
+  for (const auto& r : rings) ring_rects.push_back(torus_rect(cam, r));
   for (const auto& b : boxes)
     box_rects.push_back(intersection(screen_rect(cam, b.box.centre, b.bs_radius),
                                      box_screen_rect(cam, b.box.centre, b.box.axes, b.box.half + Vec3::Constant(1e-6))));
+  const int su = std::max(1, opt.stride);
+  // The cache: start over when what it was made for changed; forget the pixels of the rings that
+  // moved, appeared or went (their old and new rectangles).
+  if (cache) {
+    RenderCache& k = *cache;
+    const bool same = k.primed_ && k.stride_ == su && same_camera(k.camera_, cam) &&
+                      k.table_height_ == scene.board.table_height && k.pegs_.size() == scene.board.pegs.size() &&
+                      std::equal(k.pegs_.begin(), k.pegs_.end(), scene.board.pegs.begin(), same_peg);
+    const int grid_w = (cam.width + su - 1) / su, grid_h = (cam.height + su - 1) / su;
+    if (!same) {
+      k.primed_ = true;
+      k.stride_ = su;
+      k.grid_w_ = grid_w;
+      k.camera_ = cam;
+      k.table_height_ = scene.board.table_height;
+      k.pegs_ = scene.board.pegs;
+      k.state_.assign(static_cast<std::size_t>(grid_w) * grid_h, 0);
+      k.z_.resize(k.state_.size());
+      k.shade_.resize(k.state_.size());
+      k.rgb_.resize(k.state_.size());
+    } else {
+      auto forget = [&](const Rect& r) {
+        const int g_u0 = std::max(0, (r.u0 + su - 1) / su), g_u1 = std::min(grid_w - 1, r.u1 / su);
+        const int g_v0 = std::max(0, (r.v0 + su - 1) / su), g_v1 = std::min(grid_h - 1, r.v1 / su);
+        for (int gv = g_v0; gv <= g_v1; ++gv)
+          for (int gu = g_u0; gu <= g_u1; ++gu) k.state_[static_cast<std::size_t>(gv) * grid_w + gu] = 0;
+      };
+      const std::size_t n = std::max(k.rings_.size(), scene.board.rings.size());
+      for (std::size_t j = 0; j < n; ++j) {
+        const bool had = j < k.rings_.size(), has = j < scene.board.rings.size();
+        if (had && has && same_ring(k.rings_[j], scene.board.rings[j])) continue;
+        if (had) forget(torus_rect(cam, torus_of(k.rings_[j])));
+        if (has) forget(ring_rects[j]);
+      }
+    }
+    k.rings_ = scene.board.rings;
+  }
+  uint8_t* const cache_state = cache ? cache->state_.data() : nullptr;
+  double* const cache_z = cache ? cache->z_.data() : nullptr;
+  double* const cache_shade = cache ? cache->shade_.data() : nullptr;
+  std::array<uint8_t, 3>* const cache_rgb = cache ? cache->rgb_.data() : nullptr;
+  const std::size_t cache_w = cache ? static_cast<std::size_t>(cache->grid_w_) : 0;
+
   const Eigen::Matrix3d rot = cam.base_from_camera.linear();
   const double table = scene.board.table_height;
   const double focal = 0.5 * (cam.fx + cam.fy);
@@ -416,7 +477,6 @@ void render_into(const SimScene& scene, const RenderOptions& opt, Frame& frame) 
   float* const xyz_out = frame.xyz.data();
 
   const bool roi = opt.roi_u1 > opt.roi_u0 && opt.roi_v1 > opt.roi_v0;
-  const int su = std::max(1, opt.stride);
   const auto first_on_grid = [su](int b) { return (b + su - 1) / su * su; };  // b >= 0
   const int u_begin = first_on_grid(roi ? std::clamp(opt.roi_u0, 0, cam.width) : 0);
   const int u_end = roi ? std::clamp(opt.roi_u1, 0, cam.width) : cam.width;
@@ -461,46 +521,71 @@ void render_into(const SimScene& scene, const RenderOptions& opt, Frame& frame) 
     for (std::size_t k = 0; k < boxes.size(); ++k)
       if (v >= box_rects[k].v0 && v <= box_rects[k].v1) row_boxes.push_back(&boxes[k]), row_box_rects.push_back(&box_rects[k]);
 
+    const std::size_t cache_row = cache ? static_cast<std::size_t>(v / su) * cache_w : 0;
     for (int u = u_begin; u < u_end; u += su) {
       const std::size_t i = static_cast<std::size_t>(v) * cam.width + u;
       const std::size_t c = static_cast<std::size_t>(u - u_begin);
       const double a = col_a[c];
-      const double d_norm = std::sqrt(a * a + b2_1);
-      const Vec3 d = (col_dir[c] + row_dir) * (1.0 / d_norm);
-      Hit hit;
-      if (d.z() < 0) {
-        const double t = (table - eye.z()) / d.z();
-        if (t > 0) {
-          hit.t = t;
-          hit.normal = Vec3::UnitZ();
-          hit.rgb = kTableRgb;
+      // The noise-free geometry: whether the ray hits, depth along the optical axis, shade, paint.
+      bool moving = false;  // the gripper or an extra object may be here: not from the cache
+      for (std::size_t k = 0; k < row_boxes.size(); ++k) moving = moving || (u >= row_box_rects[k]->u0 && u <= row_box_rects[k]->u1);
+      const std::size_t gi = cache_row + static_cast<std::size_t>(u / su);
+      bool hits;
+      double z_hit, shade;
+      std::array<unsigned char, 3> paint;
+      if (cache && !moving && cache_state[gi] != 0) {
+        hits = cache_state[gi] == 2;
+        z_hit = cache_z[gi];
+        shade = cache_shade[gi];
+        paint = cache_rgb[gi];
+      } else {
+        const double d_norm = std::sqrt(a * a + b2_1);
+        const Vec3 d = (col_dir[c] + row_dir) * (1.0 / d_norm);
+        Hit hit;
+        if (d.z() < 0) {
+          const double t = (table - eye.z()) / d.z();
+          if (t > 0) {
+            hit.t = t;
+            hit.normal = Vec3::UnitZ();
+            hit.rgb = kTableRgb;
+          }
+        }
+        for (std::size_t k = 0; k < row_pegs.size(); ++k)
+          if (u >= row_peg_rects[k]->u0 && u <= row_peg_rects[k]->u1) row_pegs[k]->intersect(eye, d, hit);
+        for (std::size_t k = 0; k < row_rings.size(); ++k)
+          if (u >= row_ring_rects[k]->u0 && u <= row_ring_rects[k]->u1) row_rings[k]->intersect(d, hit);
+        if (moving)
+          for (std::size_t k = 0; k < row_boxes.size(); ++k)
+            if (u >= row_box_rects[k]->u0 && u <= row_box_rects[k]->u1) row_boxes[k]->intersect(d, hit);
+        hits = hit.t < kInf;
+        z_hit = hits ? hit.t / d_norm : 0.0;
+        shade = hits ? 0.35 + 0.65 * std::max(0.0, -hit.normal.dot(d)) : 0.0;
+        paint = hit.rgb;
+        if (cache && !moving) {
+          cache_state[gi] = hits ? 2 : 1;
+          cache_z[gi] = z_hit;
+          cache_shade[gi] = shade;
+          cache_rgb[gi] = paint;
         }
       }
-      for (std::size_t k = 0; k < row_pegs.size(); ++k)
-        if (u >= row_peg_rects[k]->u0 && u <= row_peg_rects[k]->u1) row_pegs[k]->intersect(eye, d, hit);
-      for (std::size_t k = 0; k < row_rings.size(); ++k)
-        if (u >= row_ring_rects[k]->u0 && u <= row_ring_rects[k]->u1) row_rings[k]->intersect(d, hit);
-      for (std::size_t k = 0; k < row_boxes.size(); ++k)
-        if (u >= row_box_rects[k]->u0 && u <= row_box_rects[k]->u1) row_boxes[k]->intersect(d, hit);
       float* q = xyz_out + 3 * i;
       uint8_t* c_out = rgb_out + 3 * i;
       q[0] = q[1] = q[2] = kNaN;  // until depth is known (the frame may hold an older render)
-      if (!(hit.t < kInf)) {  // nothing hit: no depth, black, no draws needed
+      if (!hits) {  // nothing hit: no depth, black, no draws needed
         c_out[0] = c_out[1] = c_out[2] = 0;
         continue;
       }
 
       const uint64_t pixel_stream = stream_start + 8 * static_cast<uint64_t>(i) * kGolden;
       const auto draw = [pixel_stream](uint64_t s) { return PixelRng::mix(pixel_stream + s * kGolden); };
-      const double shade = 0.35 + 0.65 * std::max(0.0, -hit.normal.dot(d));
       for (int k = 0; k < 3; ++k) {
         const double noise = colour_noise != 0.0 ? colour_noise * zig.normal(draw(kColourDraw + k)) : 0.0;
-        c_out[k] = to_byte(hit.rgb[k] * shade + noise);
+        c_out[k] = to_byte(paint[k] * shade + noise);
       }
       if (no_depth) continue;
       if (missing_fraction > 0.0 && static_cast<double>(draw(kMissingDraw) >> 11) * 0x1.0p-53 < missing_fraction)
         continue;
-      double z = hit.t / d_norm;  // depth along the optical axis
+      double z = z_hit;  // depth along the optical axis
       if (depth_noise) z += z * z * depth_sigma_per_z2 * zig.normal(draw(kDepthDraw));
       if (quantise) z = round_positive(z * 1000.0) / 1000.0;
       if (z < min_range) continue;

@@ -33,7 +33,7 @@ const Frame& SimulatedCamera::render_grid(const RenderOptions& ro) {
     const auto r0 = Clock::now();
     RenderOptions rs = ro;
     rs.stride = stride_;
-    render_into(scene_, rs, grid_);  // the same grid every time: every pixel of it is rewritten
+    render_into(scene_, rs, grid_, &grid_cache_);  // the same grid every time: every pixel of it is rewritten
     have_grid_ = true;
     timing_.render_s += since(r0);
     ++timing_.full_frames;
@@ -60,7 +60,7 @@ const Frame& SimulatedCamera::render_window(const RenderOptions& ro, const Scene
       window_.clear(std::max(u0, rw.roi_u1), v, u1, v + 1, track_stride_);
     }
   }
-  render_into(scene_, rw, window_);
+  render_into(scene_, rw, window_, track_stride_ == stride_ ? &grid_cache_ : &window_cache_);
   window_box_ = {rw.roi_u0, rw.roi_v0, rw.roi_u1, rw.roi_v1};
   timing_.render_s += since(r0);
   return window_;

@@ -5,6 +5,7 @@
 // noise sigma_z = z^2 s / (f B), 1 mm quantisation, missing pixels, minimum range) and colour noise,
 // all drawn from a counter-based generator keyed by (seed, pixel): a frame is reproducible bit for
 // bit and does not depend on the order pixels are visited.
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -60,6 +61,33 @@ Frame render(const SimScene& scene, const RenderOptions& options);
 /// depth and black) and the other pixels are left as they were. Those pixels get the bits render()
 /// gives them.
 void render_into(const SimScene& scene, const RenderOptions& options, Frame& frame);
+
+/// What render_into() keeps from one frame to the next of one camera looking at a mostly still
+/// scene: per pixel of one stride grid, the noise-free geometry (whether the ray hits, the depth
+/// along the optical axis, shade and paint colour) of the table, pegs and rings. A pixel inside the
+/// screen rectangle of the gripper or an extra object is cast anew every frame; one of a ring that
+/// moved, appeared or went (its old and new rectangles) is cast anew once; a change of camera,
+/// table, pegs or stride starts over. The noise is drawn every frame, so a frame has the bits it has
+/// without the cache.
+class RenderCache {
+ public:
+  RenderCache() = default;
+
+ private:
+  friend void render_into(const SimScene&, const RenderOptions&, Frame&, RenderCache*);
+  bool primed_ = false;
+  int stride_ = 0, grid_w_ = 0;
+  scene::CameraModel camera_;
+  double table_height_ = 0;
+  std::vector<scene::Peg> pegs_;
+  std::vector<scene::Ring> rings_;
+  std::vector<uint8_t> state_;             // per grid pixel: 0 not known, 1 hits nothing, 2 hits
+  std::vector<double> z_, shade_;          // of a pixel that hits
+  std::vector<std::array<uint8_t, 3>> rgb_;
+};
+
+/// render_into() keeping the still scene's geometry in `cache` (null: none): the same bits.
+void render_into(const SimScene& scene, const RenderOptions& options, Frame& frame, RenderCache* cache);
 
 /// Colour of the table surface (neutral, low saturation).
 inline constexpr std::array<unsigned char, 3> kTableRgb{172, 166, 156};

@@ -6,8 +6,9 @@
 // track_stride-th pixel of the tracking box around the projected TCP when tracking (a frame with
 // both renders the stride grid once, which holds the tracking pixels), into two frames kept from
 // frame to frame (no full-size allocation or fill per frame; a rendered pixel has the same bits as
-// in a full render, and a pixel not rendered for this frame holds no depth and black). The first
-// frame calibrates the pegs.
+// in a full render, and a pixel not rendered for this frame holds no depth and black). The
+// geometry of what stands still is kept between frames (RenderCache). The first frame calibrates
+// the pegs.
 #include <array>
 #include <cstdint>
 
@@ -66,6 +67,7 @@ class SimulatedCamera {
   SimScene scene_;                 // the board with the snapshot's rings and gripper
   Frame grid_;                     // the stride grid of the last full frame
   Frame window_;                   // the tracking box of the last tracking frame
+  RenderCache grid_cache_, window_cache_;  // the still scene's geometry (one for both at one stride)
   bool have_grid_ = false;         // grid_ holds this frame's render
   std::array<int, 4> window_box_{0, 0, 0, 0};  // what window_ holds: u0, v0, u1, v1
 };
