@@ -38,6 +38,18 @@ struct Sample {
   int colour = -1;
 };
 
+// What run() reuses from one frame to the next on a thread (a frame's samples are some 10^4-10^5
+// points: made anew, their arrays were a few MB of allocation and page faults per frame).
+struct Scratch {
+  std::vector<Sample> pts;
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud{new pcl::PointCloud<pcl::PointXYZ>};
+  std::vector<int> obj, idx;
+};
+Scratch& scratch() {
+  thread_local Scratch s;
+  return s;
+}
+
 // A cluster of points of one colour.
 struct Group {
   int colour = -1;
@@ -147,7 +159,9 @@ core::Percept Perceiver::run(const Frame& frame, const GripperPose* gripper, boo
   //    (widened by a ring's reach), without the gripper's own points: a point is the gripper's when,
   //    moved along its ray by up to k sigma of its range, it meets a gripper box inflated by the
   //    margin (the range noise at 1 m is 2.4 mm, more than a fixed margin can cover).
-  std::vector<Sample> pts;
+  Scratch& scr = scratch();
+  std::vector<Sample>& pts = scr.pts;
+  pts.clear();
   pts.reserve(static_cast<std::size_t>(w / stride + 1) * (h / stride + 1));
   std::array<Box, kGripperBoxes> gboxes;
   Vec3 gcentre = Vec3::Zero();
@@ -261,7 +275,7 @@ core::Percept Perceiver::run(const Frame& frame, const GripperPose* gripper, boo
   }
 
   // 2. RANSAC plane (perpendicular to base z within 15 degrees) on an even subset.
-  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+  const pcl::PointCloud<pcl::PointXYZ>::Ptr& cloud = scr.cloud;
   cloud->resize(pts.size());
   for (std::size_t i = 0; i < pts.size(); ++i)
     (*cloud)[i] = pcl::PointXYZ(static_cast<float>(pts[i].p.x()), static_cast<float>(pts[i].p.y()),
@@ -299,7 +313,8 @@ core::Percept Perceiver::run(const Frame& frame, const GripperPose* gripper, boo
   //    (noise_sigmas + 1 sigma: of some 10^4 table points a few lie beyond 3 sigma, and could cluster).
   //    After calibration, points on the stored pegs go (moved along their ray by up to k sigma
   //    they meet the peg inflated by the margin), so a ring around its peg is not merged with it.
-  std::vector<int> obj;
+  std::vector<int>& obj = scr.obj;
+  obj.clear();
   for (std::size_t i = 0; i < pts.size(); ++i) {
     const Sample& s = pts[i];
     const double d = above_plane(s.p);
@@ -332,7 +347,8 @@ core::Percept Perceiver::run(const Frame& frame, const GripperPose* gripper, boo
   //    seen at a grazing angle (a peg's side seen from above).
   std::vector<Group> groups;
   for (int col = -1; col < core::kColourCount; ++col) {
-    std::vector<int> idx;
+    std::vector<int>& idx = scr.idx;
+    idx.clear();
     double far = 0;
     for (const int i : obj)
       if (pts[i].colour == col) {
