@@ -156,7 +156,7 @@ TEST(CameraStage, SimulatedCameraReadsOnlyWhatItRenders) {
     core::Percept want;
     bool want_has = true;
     if (!ref_calibrated) {
-      want = ref.calibrate(render(sim, ro));
+      want = ref.calibrate(render(sim, ro), &g);
       ref_calibrated = true;
     } else if (!(ref.full_due() || tracking)) {
       ref.skip();
@@ -180,4 +180,35 @@ TEST(CameraStage, SimulatedCameraReadsOnlyWhatItRenders) {
   EXPECT_GE(compared, 14);
   EXPECT_GE(tracked, 12);
   EXPECT_EQ(cam.track_stride(), 2);
+}
+
+// Pegs are calibrated with the gripper in view, unless its image overlaps a peg's (the top may be
+// behind the hand). Under a camera 0.62 m over the board, the arm's column above a hand at 0.4 m
+// reaches above the camera: that part hides nothing and must not make every peg "behind the hand"
+// (it did: every peg was refused, the percept still said none was missing, and the loop stopped
+// with peg_not_found on a board it saw whole).
+TEST(CameraStage, OverheadCameraCalibratesPegsBesideTheArmAndRefusesThoseUnderIt) {
+  SimScene sim;
+  sim.board = scene::paper_board();
+  sim.board.pegs[0].base = {0.398, -0.015, 0.0};
+  sim.board.pegs[1].base = {0.326, -0.130, 0.0};
+  sim.board.pegs[2].base = {0.519, 0.081, 0.0};
+  sim.board.camera.look({0.437, 0.166, 0.621}, {0.5, 0.0, 0.0});
+  for (const auto& [tcp, hidden] : std::vector<std::pair<Eigen::Vector3d, int>>{
+           {{0.30, -0.25, 0.40}, -1}, {{0.30, 0.25, 0.40}, -1}, {{0.398, -0.015, 0.30}, 0}}) {
+    GripperPose g;
+    g.tcp = tcp;
+    g.opening = 0.08;
+    sim.gripper = g;
+    RenderOptions ro;
+    ro.seed = 5;
+    CameraStage stage(sim.board, PerceptionParams{}, 6);
+    const core::Percept& p = stage.calibrate(render(sim, ro), &g);
+    // Beside the pegs: every peg. Over one (the hand 0.2 m across may hide a neighbour too): not that one.
+    for (int k = 0; k < 3; ++k) {
+      const auto c = static_cast<std::size_t>(sim.board.pegs[static_cast<std::size_t>(k)].colour);
+      if (hidden < 0 || k == hidden) EXPECT_EQ(p.pegs[c].found, hidden < 0) << "gripper at " << tcp.transpose() << ", peg " << k;
+    }
+    EXPECT_EQ((p.missing & core::kPerceptPegMissing) != 0, hidden >= 0) << tcp.transpose();
+  }
 }

@@ -75,15 +75,33 @@ bool peg_behind_gripper(const scene::CameraModel& cam, const Vec3& top, double t
         if (!project(cam, Vec3(top.x() + dx, top.y() + dy, z), u, v)) return true;
         pu0 = std::min(pu0, u), pv0 = std::min(pv0, v), pu1 = std::max(pu1, u), pv1 = std::max(pv1, v);
       }
+  // The part of each box in front of the camera (its edges clipped at a near plane: the arm's
+  // column over a hand under an overhead camera reaches above the camera), projected.
+  const auto cam_from_base = cam.base_from_camera.inverse();
+  constexpr double kNear = 1e-3;
   for (const Box& b : gripper_boxes(g)) {
     double gu0 = 1e9, gv0 = 1e9, gu1 = -1e9, gv1 = -1e9;
-    for (int k = 0; k < 8; ++k) {
-      const Vec3 corner = b.centre + b.axes * Vec3(k & 1 ? b.half.x() : -b.half.x(), k & 2 ? b.half.y() : -b.half.y(),
-                                                   k & 4 ? b.half.z() : -b.half.z());
-      double u = 0, v = 0;
-      if (!project(cam, corner, u, v)) return true;  // the hand at or behind the camera: trust nothing
+    bool any = false;
+    auto add = [&](const Vec3& q) {
+      const double u = cam.fx * q.x() / q.z() + cam.cx, v = cam.fy * q.y() / q.z() + cam.cy;
       gu0 = std::min(gu0, u), gv0 = std::min(gv0, v), gu1 = std::max(gu1, u), gv1 = std::max(gv1, v);
-    }
+      any = true;
+    };
+    std::array<Vec3, 8> c;
+    for (int k = 0; k < 8; ++k)
+      c[static_cast<std::size_t>(k)] =
+          cam_from_base * (b.centre + b.axes * Vec3(k & 1 ? b.half.x() : -b.half.x(), k & 2 ? b.half.y() : -b.half.y(),
+                                                    k & 4 ? b.half.z() : -b.half.z()));
+    for (const Vec3& q : c)
+      if (q.z() > kNear) add(q);
+    for (int k = 0; k < 8; ++k)
+      for (const int bit : {1, 2, 4}) {
+        if (k & bit) continue;  // each edge once, from its corner with the bit clear
+        const Vec3& a = c[static_cast<std::size_t>(k)];
+        const Vec3& e = c[static_cast<std::size_t>(k | bit)];
+        if ((a.z() > kNear) != (e.z() > kNear)) add(a + (kNear - a.z()) / (e.z() - a.z()) * (e - a));
+      }
+    if (!any) continue;  // wholly behind the camera: it hides nothing
     constexpr double kMarginPx = 4.0;
     if (gu0 - kMarginPx <= pu1 && pu0 <= gu1 + kMarginPx && gv0 - kMarginPx <= pv1 && pv0 <= gv1 + kMarginPx) return true;
   }
@@ -148,6 +166,11 @@ core::Percept Perceiver::calibrate(const Frame& frame, Segmentation* segmentatio
     pegs_[static_cast<std::size_t>(c)] = seen;
   }
   p.pegs = pegs_;
+  // The flag says what the percept reports: a peg seen but not taken (behind the hand) is missing.
+  p.missing &= ~static_cast<uint32_t>(core::kPerceptPegMissing);
+  for (int c = 0; c < core::kColourCount; ++c)
+    if (peg_expected_[static_cast<std::size_t>(c)] && !pegs_[static_cast<std::size_t>(c)].found)
+      p.missing |= core::kPerceptPegMissing;
   calibrated_ = true;
   p.missing &= ~static_cast<uint32_t>(core::kPerceptPegsNotCalibrated);
   return p;
@@ -287,7 +310,7 @@ core::Percept Perceiver::run(const Frame& frame, const GripperPose* gripper, boo
     grid.setInputCloud(full);
     grid.filter(down);
     pts.clear();
-    const Eigen::Isometry3d cam_from_base = cam.base_from_camera.inverse();
+    const auto cam_from_base = cam.base_from_camera.inverse();
     for (const auto& q : down) {
       const Vec3 p(q.x, q.y, q.z);
       double pu = 0, pv = 0;
