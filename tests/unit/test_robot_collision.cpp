@@ -75,6 +75,8 @@ TEST(RobotCollision, FingersAboveTheTableMatchTheClosedForm) {
   EXPECT_FALSE(r2.free);
   EXPECT_FALSE(w.is_free(q2, 0.04));
   EXPECT_EQ(w.body_name(r2.body_b), "table");
+  // Its depth (box into box, no EPA: the shortest separating move found, here straight up).
+  EXPECT_NEAR(r2.min_distance, -0.002, 2e-5);
 }
 
 TEST(RobotCollision, HandAbovePegMatchesTheClosedForm) {

@@ -90,6 +90,7 @@ CollisionWorld::CollisionWorld(const RobotModel& model, const std::vector<LinkPa
     b.shape = s;
     b.geometry = make_geometry(s, b.bound);
     // Capsules and boxes are centred on their shape origin, so the bound is about that origin.
+    make_core(b);
     bodies_.push_back(std::move(b));
   }
   robot_bodies_ = static_cast<int>(bodies_.size());
@@ -153,6 +154,7 @@ void CollisionWorld::attach_ring(const Eigen::Isometry3d& tcp_from_ring, double 
     b.shape.radius = c.radius;
     b.shape.length = c.length;
     b.bound = c.radius + 0.5 * c.length;
+    make_core(b);
     bodies_.push_back(std::move(b));
   }
   holding_ = true;
@@ -229,23 +231,78 @@ double CollisionWorld::lower_bound(const Pair& p) const noexcept {
   return (poses_[p.a].translation() - poses_[p.b].translation()).norm() - a.bound - b.bound;
 }
 
+void CollisionWorld::make_core(Body& b) {
+  if (b.shape.type == ShapeType::kCapsule) {
+    b.core = std::make_shared<fcl::Capsuled>(0.0, b.shape.length);
+    b.core_radius = b.shape.radius;
+  } else if (b.shape.type == ShapeType::kSphere) {
+    b.core = std::make_shared<fcl::Sphered>(0.0);
+    b.core_radius = b.shape.radius;
+  }
+}
+
 double CollisionWorld::distance(const Pair& p, bool signed_depth) const noexcept {
-  // Unsigned first: capsule-capsule takes FCL's closed form (no allocation); GJK pairs make two
-  // small libccd objects. Only an overlapping pair pays for the signed (EPA) penetration depth.
+  // Unsigned: capsule-capsule takes FCL's closed form (no allocation); GJK pairs make two small
+  // libccd objects. Only an overlapping pair pays for its depth.
   fcl::DistanceRequestd request;
   request.enable_signed_distance = false;
   request.enable_nearest_points = false;
   fcl::DistanceResultd result;
-  const auto* ga = bodies_[p.a].geometry.get();
-  const auto* gb = bodies_[p.b].geometry.get();
-  fcl::distance(ga, poses_[p.a], gb, poses_[p.b], request, result);
+  fcl::distance(bodies_[p.a].geometry.get(), poses_[p.a], bodies_[p.b].geometry.get(), poses_[p.b], request, result);
   if (result.min_distance > 0) return result.min_distance;
   if (!signed_depth) return 0.0;  // overlapping or touching; the depth is not asked for
-  request.enable_signed_distance = true;
-  result.clear();
-  fcl::distance(ga, poses_[p.a], gb, poses_[p.b], request, result);
-  // EPA can return 0 or a tiny positive value at contact: an overlap is never reported as free.
-  return std::min(result.min_distance, 0.0);
+  return penetration_depth(p);
+}
+
+double CollisionWorld::penetration_depth(const Pair& p) const noexcept {
+  // Not FCL's signed distance: its libccd EPA aborts on an assertion for some overlaps (FCL 0.7,
+  // ComputeVisiblePatch, fcl#322; a Monte Carlo episode hit it) and its own solver has no
+  // capsule-cylinder pair. A sphere-swept body is its core grown by a radius, so for a convex pair
+  // depth = radii - distance of the cores (exact while the cores are apart; once they overlap, at
+  // least the radii). Two bodies with no core (box, cylinder): the shortest separating move found
+  // by bisection along a few directions (an upper bound on the depth).
+  const Body& a = bodies_[p.a];
+  const Body& b = bodies_[p.b];
+  fcl::DistanceRequestd request;
+  request.enable_signed_distance = false;
+  request.enable_nearest_points = false;
+  auto unsigned_distance = [&](const fcl::CollisionGeometry<double>* ga, const Eigen::Isometry3d& pa,
+                               const fcl::CollisionGeometry<double>* gb, const Eigen::Isometry3d& pb) {
+    fcl::DistanceResultd r;
+    fcl::distance(ga, pa, gb, pb, request, r);
+    return std::max(r.min_distance, 0.0);
+  };
+  if (a.core || b.core) {
+    const double radii = a.core_radius + b.core_radius;
+    const double d = unsigned_distance(a.core ? a.core.get() : a.geometry.get(), poses_[p.a],
+                                       b.core ? b.core.get() : b.geometry.get(), poses_[p.b]);
+    return std::min(d - radii, -1e-12);  // an overlap is never reported as free
+  }
+  // The shortest of the separating moves along the centre line and the base axes (the table is
+  // left upwards, a box beside a peg sideways): each one separates, so each bounds the depth.
+  Eigen::Vector3d centre_line = poses_[p.a].translation() - poses_[p.b].translation();
+  centre_line = centre_line.norm() > 1e-9 ? centre_line.normalized() : Eigen::Vector3d::UnitZ();
+  const std::array<Eigen::Vector3d, 7> dirs{centre_line,          Eigen::Vector3d::UnitZ(), -Eigen::Vector3d::UnitZ(),
+                                            Eigen::Vector3d::UnitX(), -Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(),
+                                            -Eigen::Vector3d::UnitY()};
+  double best = 8.0;
+  for (const Eigen::Vector3d& n : dirs) {
+    auto free_at = [&](double t) {
+      Eigen::Isometry3d moved = poses_[p.a];
+      moved.translation() += t * n;
+      return unsigned_distance(a.geometry.get(), moved, b.geometry.get(), poses_[p.b]) > 0;
+    };
+    if (!free_at(best)) continue;  // this way separates no sooner than the best so far
+    double lo = 0, hi = 1e-3;
+    while (hi < best && !free_at(hi)) lo = hi, hi *= 2;
+    hi = std::min(hi, best);
+    for (int k = 0; k < 24; ++k) {
+      const double mid = 0.5 * (lo + hi);
+      (free_at(mid) ? hi : lo) = mid;
+    }
+    best = std::min(best, hi);
+  }
+  return -std::max(best, 1e-12);
 }
 
 CollisionReport CollisionWorld::check(const Joints& q, double finger) const noexcept {
@@ -279,7 +336,7 @@ bool CollisionWorld::is_free(const Joints& q, double finger, double margin) cons
   if (!place(q, finger)) return false;
   for (const Pair& p : pairs_) {
     if (lower_bound(p) >= margin) continue;
-    if (!(distance(p) > margin)) return false;
+    if (!(distance(p, false) > margin)) return false;
   }
   return true;
 }

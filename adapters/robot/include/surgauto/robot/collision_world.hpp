@@ -143,6 +143,10 @@ class CollisionWorld {
     CollisionShape shape;  // robot bodies; type and size only for pegs and ring capsules
     Eigen::Isometry3d fixed = Eigen::Isometry3d::Identity();      // world pose (obstacles) or tcp_from_body (ring)
     double bound = 0;                                             // bounding sphere radius about the origin
+    // A sphere-swept body (capsule, sphere) is its core (segment, point) grown by core_radius: an
+    // overlap's depth is core_radius less the core's distance, with no EPA (set-up makes it).
+    std::shared_ptr<fcl::CollisionGeometry<double>> core;
+    double core_radius = 0;
   };
   struct Pair {
     int a, b;
@@ -157,9 +161,11 @@ class CollisionWorld {
   // Poses of every body at (q, finger) into poses_; returns false on non-finite input.
   bool place(const Joints& q, double finger) const noexcept;
   double lower_bound(const Pair& p) const noexcept;
-  // FCL distance; overlapping pairs give their (EPA) depth as a negative value, or 0 when
-  // !signed_depth.
+  // FCL distance; overlapping pairs give their depth as a negative value (penetration_depth), or 0
+  // when !signed_depth.
   double distance(const Pair& p, bool signed_depth = true) const noexcept;
+  double penetration_depth(const Pair& p) const noexcept;
+  static void make_core(Body& b);
 
   // Segment check scratch: one pair still to certify on a piece, with its distances at the ends.
   struct SegmentItem {
