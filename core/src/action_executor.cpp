@@ -69,7 +69,7 @@ void ActionExecutor::reset(const Pose& start) noexcept {
   dmp_time_ns_ = 0;
   dmp_prev_ = dmp_next_ = start.position;
   dmp_done_ = false;
-  grasp_offset_ = release_ = Vec3::Zero();
+  grasp_offset_ = release_ = grasp_target_ = Vec3::Zero();
   settle_start_ns_ = 0;
   release_ns_ = 0;
   released_ring_ = -1;
@@ -225,6 +225,7 @@ Status ActionExecutor::enter(TaskAction action, int8_t ring, const WorldModel& w
       if (!inside(g, s.limits.workspace_min, s.limits.workspace_max)) return Status::kOutOfWorkspace;
       aim_at_ring(w, ring);
       grasp_offset_ = grasp_point(w, ring) - w.ring_centre(ring);
+      grasp_target_ = g;
       const double tau = s.motion.grasp_tau > 0 ? s.motion.grasp_tau : config_->grasp_dmp.mean_duration;
       return start_dmp(&grasp_, pregrasp_goal(w, g), tau, field);
     }
@@ -294,6 +295,10 @@ Status ActionExecutor::follow_target(const WorldModel& w) noexcept {
   if (action_ != TaskAction::kMoveAndGrasp || ring_ < 0) return Status::kOk;
   if (phase_ != MotionPhase::kDmp && phase_ != MotionPhase::kApproach) return Status::kOk;
   if ((desired_.position - grasp_point(w, ring_)).norm() < s.perception.freeze_distance) return Status::kOk;
+  // Nor on a percept that saw a ring in part: the hand coming over a ring hides some of it, and
+  // the fit of the rest landed 5 cm off (the grasp then went to the wrong side of the tube, and
+  // the ring was let go beside its peg).
+  if (!w.ring_seen_whole(ring_)) return Status::kOk;
   const Vec3 grasp = grasp_goal(w, ring_);
   const Vec3 g = pregrasp_goal(w, grasp);
   const double jump = (g - goal_).norm();
@@ -302,6 +307,7 @@ Status ActionExecutor::follow_target(const WorldModel& w) noexcept {
   goal_ = g;
   aim_at_ring(w, ring_);
   grasp_offset_ = grasp_point(w, ring_) - w.ring_centre(ring_);
+  grasp_target_ = grasp;
   if (phase_ == MotionPhase::kDmp) {
     active_->set_goal(g);
     dmp_done_ = active_->converged();
@@ -336,17 +342,22 @@ Status ActionExecutor::step_dmp(int64_t& left_ns, const ObstacleField* field) no
     dmp_done_ = active_->converged();
   }
   const double f = static_cast<double>(dmp_time_ns_) / static_cast<double>(kDmpStepNs);
+  const double before = desired_.position.z();
   desired_.position = dmp_prev_ + (dmp_next_ - dmp_prev_) * f;
-  keep_above_table();
+  keep_above_table(before);
   return Status::kOk;
 }
 
-void ActionExecutor::keep_above_table() noexcept {
+void ActionExecutor::keep_above_table(double before_z) noexcept {
   // A DMP never dips below the lower of its two ends (a gesture scaled to a long move, or a
   // potential pushing down, would take the fingers into the table: the set-point, held to its
   // acceleration limits, then overshoots any floor), nor the fingertips lower than they grasp.
   const ControllerSettings& s = config_->settings;
-  const double floor = std::fmax(std::fmin(motion_start_.z(), goal_.z()), s.limits.table_height + s.motion.min_grasp_height);
+  // A floor that rose under the tool (a goal raised over a peg mid-gesture) holds it where it is
+  // rather than lifting it there in one tick (a 5 cm jump, then a velocity-limit stop): the DMP
+  // climbs to its new goal by itself.
+  const double ends = std::fmin(std::fmin(motion_start_.z(), goal_.z()), before_z);
+  const double floor = std::fmax(ends, s.limits.table_height + s.motion.min_grasp_height);
   desired_.position.z() = std::fmax(desired_.position.z(), floor);
 }
 
@@ -371,14 +382,18 @@ bool ActionExecutor::arrived(const Vec3& measured) const noexcept {
   return (measured - goal_).norm() <= config_->settings.motion.arrive_tolerance;
 }
 
-void ActionExecutor::arrive(int64_t now_ns, const WorldModel& w) noexcept {
+void ActionExecutor::arrive(int64_t now_ns) noexcept {
   switch (phase_) {
     case MotionPhase::kApproach:
       if (looking_) {
         phase_ = MotionPhase::kHold;  // where it looks from: the action goes on from here
       } else       if (action_ == TaskAction::kMoveAndGrasp && ring_ >= 0) {
         phase_ = MotionPhase::kDescend;  // above the ring: now straight down onto the tube
-        goal_ = grasp_goal(w, ring_);
+        // Onto the point the pre-grasp was set over, not one recomputed here: the hand above the
+        // ring hides part of it (the freeze distance), and a fit of the rest, or another candidate
+        // matched to it, put the fingers on the far side of the tube (the ring, held where it was
+        // not believed to be, was let go 5 cm beside its peg).
+        goal_ = grasp_target_;
       } else if (action_ == TaskAction::kCarryAndLeave) {
         phase_ = MotionPhase::kDescend;  // above the peg: now straight down to the release point
         goal_ = release_;
@@ -427,7 +442,7 @@ Status ActionExecutor::advance(int64_t dt_ns, int64_t now_ns, const Pose& setpoi
     case MotionPhase::kApproach:
     case MotionPhase::kDescend:
     case MotionPhase::kCorrect:
-      if (straight(seconds(left)) && aimed(setpoint) && arrived(measured)) arrive(now_ns, w);
+      if (straight(seconds(left)) && aimed(setpoint) && arrived(measured)) arrive(now_ns);
       break;
     case MotionPhase::kRetreat:
       if (straight(seconds(left))) phase_ = MotionPhase::kHold;

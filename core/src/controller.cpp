@@ -133,8 +133,10 @@ Status Controller::decide(const ControllerInput& in, ControllerOutput& out) noex
     // (where it was seen before, it was in the air or under them).
     const int64_t seen = world_.ring_time(d.target_ring);
     const bool seen_since = d.target_ring != exec_.released_ring() || seen > exec_.release_time();
-    const bool ring_recent =
-        world_.ring_seen(d.target_ring) && seen_since && now_ - seen <= config_.settings.perception.ring_not_found_ns;
+    // And seen whole: a fit of the part the hand (back over it after a Drop, say) leaves in view
+    // landed 2-5 cm off, and the grasp offset taken from it put the ring down beside its peg.
+    const bool ring_recent = world_.ring_seen(d.target_ring) && world_.ring_seen_whole(d.target_ring) && seen_since &&
+                             now_ - seen <= config_.settings.perception.ring_not_found_ns;
     // No ring is picked up before every peg was seen: a ring in the fingers with nowhere known
     // to put it is worse than one left on the table.
     const bool pegs_known = world_.pegs_calibrated();
@@ -221,10 +223,11 @@ Status Controller::filter(double dt) noexcept {
   const Vec3 margin(l.setpoint_margin, l.setpoint_margin, 0.0);
   if (!inside(d.position, l.workspace_min - margin, l.workspace_max + Vec3::Constant(l.setpoint_margin)))
     return Status::kOutOfWorkspace;
-  filter_.track(d, dt);
   // The set-point follows at most max_speed: a DMP running further ahead (a potential's push)
-  // stops the motion rather than being followed late.
+  // stops the motion rather than being followed late (checked before the set-point moves: the
+  // stopping tick moves it once, by the brake).
   if (exec_.in_dmp() && (d.position - filter_.pose().position).norm() > l.max_lag) return Status::kVelocityLimit;
+  filter_.track(d, dt);
   return Status::kOk;
 }
 
@@ -292,10 +295,11 @@ Status Controller::step(const ControllerInput& in, ControllerOutput& out) noexce
   if (hold == Status::kOk) {
     Status s = decide(in, out);
     if (s == Status::kOk) s = execute(in);
-    if (s == Status::kOk) s = filter(started_ ? seconds(dt_ns) : 0.0);
     if (s == Status::kOk) s = check_done();
     // No action and no look aside began for stall_timeout_ns: a stop, not an endless wait.
     if (s == Status::kOk && !task_done_ && now_ - progress_ns_ > config_.settings.task.stall_timeout_ns) s = Status::kNoProgress;
+    // Last, and only when nothing stops: a stopping tick moves the set-point once, by the brake.
+    if (s == Status::kOk) s = filter(started_ ? seconds(dt_ns) : 0.0);
     if (s != Status::kOk) hold = latched_ = s;
   }
   // The one exit for holds: the set-point brakes to rest within the limits.

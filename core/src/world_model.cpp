@@ -47,6 +47,7 @@ void WorldModel::reset() noexcept {
   assumed_.fill(false);
   candidate_count_.fill(0);
   ring_time_.fill(0);
+  ring_whole_.fill(false);
   leaving_.fill(false);
   leaving_time_.fill(-1);
   tracking_valid_ = false;
@@ -77,9 +78,9 @@ Status WorldModel::ingest(const Percept& p, int64_t now_ns, int8_t target_ring) 
     if (!r.found) continue;  // occluded or carried out of view: keep what we knew
     const auto k = static_cast<std::size_t>(i);
     // A ring on its peg is judged off it only on two full percepts in a row that agree, and with
-    // no ring seen in part (a half-hidden ring's fit can land centimetres away, beside its peg).
+    // the ring not seen in part (a half-hidden ring's fit can land centimetres away, beside its peg).
     if (pegs_calibrated_ && ring_on_peg_[k] && !on_its_peg(i, r.centre)) {
-      const bool clean = (p.missing & kPerceptRingPartial) == 0u;
+      const bool clean = !r.partial;
       const bool again = leaving_[k] && p.scene_time_ns != leaving_time_[k] && (r.centre - leaving_centre_[k]).norm() <= kLeaveAgreement;
       if (!clean || !again) {
         if (clean && p.scene_time_ns != leaving_time_[k]) {
@@ -94,6 +95,7 @@ Status WorldModel::ingest(const Percept& p, int64_t now_ns, int8_t target_ring) 
     ring_seen_[k] = true;
     assumed_[k] = false;  // seen: its place rests on this percept now
     ring_time_[k] = p.scene_time_ns;  // when the ring data was perceived (a tracking frame carries older data)
+    ring_whole_[k] = !r.partial;
     ring_centre_[k] = r.centre;
     ring_grasp_[k] = r.grasp;
     candidate_count_[k] = r.candidate_count;

@@ -207,7 +207,9 @@ TEST(CameraStage, OverheadCameraCalibratesPegsBesideTheArmAndRefusesThoseUnderIt
     // Beside the pegs: every peg. Over one (the hand 0.2 m across may hide a neighbour too): not that one.
     for (int k = 0; k < 3; ++k) {
       const auto c = static_cast<std::size_t>(sim.board.pegs[static_cast<std::size_t>(k)].colour);
-      if (hidden < 0 || k == hidden) EXPECT_EQ(p.pegs[c].found, hidden < 0) << "gripper at " << tcp.transpose() << ", peg " << k;
+      if (hidden < 0 || k == hidden) {
+        EXPECT_EQ(p.pegs[c].found, hidden < 0) << "gripper at " << tcp.transpose() << ", peg " << k;
+      }
     }
     EXPECT_EQ((p.missing & core::kPerceptPegMissing) != 0, hidden >= 0) << tcp.transpose();
   }

@@ -55,6 +55,7 @@ struct World {
   bool hide_blue_under_hand = false;  ///< blue hidden while the hand is within 10 cm (in y) of the start
   bool hide_green_peg = false;
   bool frozen = false;                ///< the arm does not move (stuck): the TCP stays where it was
+  bool misfit_under_hand = false;     ///< a ring the hand is over is seen in part, its fit 3 cm off
   int64_t now = 0;
 
   static int colour_of(int i) { return i == 0 ? kColourRed : i == 1 ? kColourGreen : kColourBlue; }
@@ -74,6 +75,11 @@ struct World {
       r.colour = colour_of(i);
       r.centre = ring[static_cast<std::size_t>(i)];
       r.axis = Vec3::UnitZ();
+      const Vec3 d = tcp.position - r.centre;
+      if (misfit_under_hand && held != i && std::hypot(d.x(), d.y()) < 0.08 && d.z() > 0.015) {
+        r.partial = true;
+        r.centre.x() += 0.03;
+      }
       // The paper's grasp point: the point of the centre circle nearest the robot's x axis (where
       // the circle crosses it, the crossing nearer the robot).
       const Vec3 c = r.centre;
@@ -288,6 +294,49 @@ TEST(Controller, ALongMoveStaysWithinTheLimitsWithoutAVelocityStop) {
   EXPECT_EQ(r.limits.check(r.c.config().settings.limits), "");
 }
 
+
+TEST(Controller, AGoalRaisedOverAPegMidGestureIsClimbedToNotJumpedTo) {
+  // The red ring is pushed while the gesture is low on its way to it, so that its grasp point
+  // comes within the hand's reach of the red peg: the pre-grasp is then raised over the peg's top,
+  // above where the tool already is. The tool climbs there with the DMP; lifted there in one tick
+  // (the floor "never below the lower end" rising under it), the set-point lagged 5 cm and the
+  // task stopped with velocity_limit (a Monte Carlo episode did).
+  ScriptedRun r;
+  r.w.peg_top[0] = Vec3(0.42, 0.19, 0.11);  // a tall peg: the raised pre-grasp is 9.4 cm higher
+  bool pushed = false;
+  double lowest_before_push = 1.0;
+  const Status s = r.run_until(90.0, [&] {
+    const ControllerOutput& o = r.out;
+    if (!pushed && o.action == TaskAction::kMoveAndGrasp && o.target_ring == 0 && o.phase == MotionPhase::kDmp) {
+      lowest_before_push = std::min(lowest_before_push, o.setpoint.position.z());
+      if (o.setpoint.position.z() < 0.075) {
+        r.w.ring[0].y() += 0.01;  // grasp point 10 cm from the peg, then 9 cm: inside the hand's reach (9.6 cm)
+        pushed = true;
+      }
+    }
+    return false;
+  });
+  EXPECT_TRUE(pushed) << "the gesture went no lower than " << lowest_before_push;
+  EXPECT_EQ(s, Status::kTaskDone) << status_name(s) << " at " << seconds(r.w.now);
+  EXPECT_EQ(r.limits.check(r.c.config().settings.limits), "");
+}
+
+TEST(Controller, APartFitOfARingUnderTheHandMovesNoGrasp) {
+  // Whenever the hand is over a ring, perception sees it in part and its fit lands 3 cm off.
+  // The grasp goes where the ring was seen whole: the pre-grasp ignores the part fits, and the
+  // descent goes onto the point the pre-grasp was set over (recomputed there from a part fit, the
+  // fingers closed beside the tube; in the simulator, on its far side, and the ring was let go
+  // 5 cm beside its peg).
+  ScriptedRun r;
+  r.w.misfit_under_hand = true;
+  const Status s = r.run_until(90.0);
+  EXPECT_EQ(s, Status::kTaskDone) << status_name(s) << " at " << seconds(r.w.now);
+  for (int i = 0; i < 3; ++i) EXPECT_TRUE(r.w.on_peg(i)) << "ring " << i;
+  int closes = 0;
+  for (const auto& o : r.outs) closes += o.gripper_event == GripperAction::kClose;
+  EXPECT_EQ(closes, 3) << "one grasp per ring, none missed";
+}
+
 TEST(Controller, NanRobotStateBrakesAndStaysLatched) {
   ScriptedRun r;
   r.run_until(1.0);
@@ -421,6 +470,7 @@ TEST(WorldModel, ARingOnItsPegIsJudgedOffItOnlyOnTwoAgreeingCleanPercepts) {
     p.scene_time_ns = scene_ms * kNsPerMs;
     p.rings[kColourRed].centre += shift;
     p.missing = missing;
+    p.rings[kColourRed].partial = (missing & kPerceptRingPartial) != 0u;
     return p;
   };
   const Vec3 off(0.05, 0.0, 0.0);  // beside its peg

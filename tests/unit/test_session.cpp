@@ -8,6 +8,7 @@
 #include "surgauto/io/settings_text.hpp"
 #include "surgauto/session/replay.hpp"
 #include "surgauto/session/session.hpp"
+#include <sstream>
 
 using namespace surgauto;
 
@@ -27,8 +28,8 @@ void expect_error(const std::string& text, const std::string& where, const std::
 }
 
 TEST(Session, MalformedFilesNameTheLine) {
-  expect_error("not a session\n", "bad.txt:1:", "surgauto-session 2");
-  expect_error("surgauto-session 1\n", "bad.txt:1:", "surgauto-session 2");  // an older version, said so
+  expect_error("not a session\n", "bad.txt:1:", "surgauto-session 3");
+  expect_error("surgauto-session 1\n", "bad.txt:1:", "surgauto-session 3");  // an older version, said so
   const std::string h = "surgauto-session 2\n";
   expect_error(h + "T 0 0 -1 0.1 0.2 0.3 1 0 0 0 0.08\n", "bad.txt:2:", "grasped");
   expect_error(h + "T 5 0 -1 0.1 0.2 0.3 1 0 0 0 0.08 0\nT 4 1 -1 0.1 0.2 0.3 1 0 0 0 0.08 0\n", "bad.txt:3:", "runs backwards");
@@ -45,6 +46,7 @@ TEST(Session, RoundTripsAndMapsTicksToInputs) {
   p.scene_time_ns = 0;
   p.rings[1].found = true;
   p.rings[1].centre = core::Vec3(0.4, 0.1, 0.006);
+  p.rings[1].partial = true;
   s.percepts.push_back(p);
   core::ControllerInput in;
   in.period_ns = 500000;
@@ -62,6 +64,28 @@ TEST(Session, RoundTripsAndMapsTicksToInputs) {
   EXPECT_EQ(again.robot.tcp_orientation.coeffs(), in.robot.tcp_orientation.coeffs());
   EXPECT_EQ(again.percept.time_ns, 33333333);
   EXPECT_TRUE(again.percept.rings[1].found);
+  EXPECT_TRUE(again.percept.rings[1].partial);
+  EXPECT_FALSE(again.percept.rings[0].partial);
+  // A version 2 session (no partial field: one fewer per ring slot) reads with the flag false.
+  std::string v2 = text.substr(0, text.find('\n') + 1);
+  EXPECT_EQ(v2, "surgauto-session 3\n");
+  v2 = "surgauto-session 2\n" + text.substr(v2.size());
+  {
+    const std::size_t b = v2.find("\nP "), e = v2.find('\n', b + 1);
+    std::vector<std::string> f;
+    std::istringstream in_line(v2.substr(b + 1, e - b - 1));
+    for (std::string w; in_line >> w;) f.push_back(w);
+    // Per ring slot: found colour c3 a3 g3 points fit_rms partial count, then the candidates.
+    const std::size_t slot = 2 + 3 * 3 + 2 + 1 + 1 + 6 * core::kMaxGraspCandidates;
+    for (int r = core::kMaxRings - 1; r >= 0; --r) f.erase(f.begin() + static_cast<long>(8 + r * slot + 13));  // after "P" and 7 header fields
+    std::string line;
+    for (const auto& w : f) line += (line.empty() ? "" : " ") + w;
+    v2 = v2.substr(0, b + 1) + line + v2.substr(e);
+  }
+  const session::Session old = session::parse_session(v2, "v2");
+  EXPECT_TRUE(old.percepts[0].rings[1].found);
+  EXPECT_FALSE(old.percepts[0].rings[1].partial);
+  EXPECT_EQ(old.percepts[0].rings[1].centre, p.rings[1].centre);
 }
 
 TEST(ConfigFromFiles, BuildsTheConfigurationARecordedSessionHolds) {

@@ -576,8 +576,8 @@ core::Percept Perceiver::run(const Frame& frame, const GripperPose* gripper, boo
     ring.grasp = grasp_point(c.fit.centre, c.fit.axis, R);
     ring.points = static_cast<int32_t>(c.points.size());
     ring.fit_rms = c.fit.rms;
-    if (angular_coverage(c.points, c.fit.centre, c.fit.axis) < params_.partial_coverage)
-      out.missing |= core::kPerceptRingPartial;
+    ring.partial = angular_coverage(c.points, c.fit.centre, c.fit.axis) < params_.partial_coverage;
+    if (ring.partial) out.missing |= core::kPerceptRingPartial;
     add_segment(Segment::kRing, col, c.members);
   }
 

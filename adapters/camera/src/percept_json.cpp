@@ -55,6 +55,7 @@ std::string percept_json(const core::Percept& p) {
     vec(out, r.grasp);
     out += ", \"points\": " + std::to_string(r.points) + ", \"fit_rms\": ";
     io::append_double(out, r.fit_rms);
+    if (r.partial) out += ", \"partial\": true";
     out += '}';
   }
   out += first ? "],\n  \"pegs\": [" : "\n  ],\n  \"pegs\": [";

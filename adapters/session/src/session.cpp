@@ -74,7 +74,7 @@ std::vector<std::string> split(const std::string& line) {
 }  // namespace
 
 std::string format_session(const Session& s) {
-  std::string out = "surgauto-session 2\n";
+  std::string out = "surgauto-session 3\n";
   for (const auto& [name, text] : s.blobs) out += "blob " + name + " " + std::to_string(text.size()) + "\n" + text + "\n";
   for (std::size_t k = 0; k < s.percepts.size(); ++k) {
     const core::Percept& p = s.percepts[k];
@@ -94,6 +94,7 @@ std::string format_session(const Session& s) {
       for (int i = 0; i < 3; ++i) put(out, r.grasp[i]);
       put(out, static_cast<int64_t>(r.points));
       put(out, r.fit_rms);
+      put(out, static_cast<int64_t>(r.partial));
       put(out, static_cast<int64_t>(r.candidate_count));
       for (const auto& c : r.candidates) {
         for (int i = 0; i < 3; ++i) put(out, c.point[i]);
@@ -140,8 +141,11 @@ Session parse_session(const std::string& text, const std::string& name) {
     return true;
   };
   std::string line;
-  if (!next_line(line) || line != "surgauto-session 2")
-    throw io::InputError(name, 1, 1, "not a surgauto session of this version (expected the header 'surgauto-session 2')");
+  // Version 3 added the ring's partial flag after fit_rms; version 2 sessions read with it false.
+  const bool has_line = next_line(line);
+  if (!has_line || (line != "surgauto-session 3" && line != "surgauto-session 2"))
+    throw io::InputError(name, 1, 1, "not a surgauto session of this version (expected the header 'surgauto-session 3', or 2)");
+  const bool v3 = line == "surgauto-session 3";
   int64_t last_time = -1;
   bool first_tick = true;
   while (next_line(line)) {
@@ -176,6 +180,7 @@ Session parse_session(const std::string& text, const std::string& name) {
         r.grasp = f.vec("ring grasp");
         r.points = static_cast<int32_t>(f.integer("ring points"));
         r.fit_rms = f.num("ring fit_rms");
+        if (v3) r.partial = f.integer("ring partial") != 0;
         r.candidate_count = static_cast<int32_t>(f.integer("ring candidate_count"));
         if (r.candidate_count < 0 || r.candidate_count > core::kMaxGraspCandidates) f.fail("ring candidate_count out of range");
         for (auto& c : r.candidates) {

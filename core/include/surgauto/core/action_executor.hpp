@@ -114,10 +114,10 @@ class ActionExecutor {
   Status start_carry(const ObstacleField* field) noexcept;  ///< CarryAndLeave's DMP, to above release_
   Status step_dmp(int64_t& left_ns, const ObstacleField* field) noexcept;
   bool straight(double dt) noexcept;  ///< moves the desired position toward goal_; true on it
-  void keep_above_table() noexcept;
+  void keep_above_table(double before_z) noexcept;  // before_z: the desired height before this step
   bool aimed(const Pose& setpoint) const noexcept;
   bool arrived(const Vec3& measured) const noexcept;
-  void arrive(int64_t now_ns, const WorldModel& world) noexcept;
+  void arrive(int64_t now_ns) noexcept;
   Vec3 grasp_goal(const WorldModel& world, int ring) const noexcept;
   Vec3 pregrasp_goal(const WorldModel& world, const Vec3& grasp) const noexcept;
   Vec3 release_goal(const WorldModel& world, int ring) const noexcept;
@@ -143,6 +143,7 @@ class ActionExecutor {
   Vec3 dmp_prev_ = Vec3::Zero(), dmp_next_ = Vec3::Zero();
   bool dmp_done_ = false;
   Vec3 grasp_offset_ = Vec3::Zero();  ///< grasp point minus ring centre, seen from afar
+  Vec3 grasp_target_ = Vec3::Zero();  ///< the grasp point the pre-grasp was set over (with grasp_offset_)
   bool use_candidate_ = false;        ///< the grasp point is one of perception's candidates
   double candidate_angle_ = 0.0;      ///< ... the one at this planar angle around the ring centre
   Vec3 release_ = Vec3::Zero();

@@ -55,6 +55,7 @@ struct RingPercept {
   Vec3 grasp = Vec3::Zero();   ///< grasp point on the tube's centre circle (paper's rule)
   int32_t points = 0;          ///< cloud points the fit used
   double fit_rms = 0.0;        ///< rms distance of those points to the fitted torus surface, m
+  bool partial = false;         ///< seen in part (its points cover too little of its circle): the fit may be cm off
   int32_t candidate_count = 0; ///< grasp candidates offered (0: only `grasp`)
   std::array<GraspCandidate, kMaxGraspCandidates> candidates{};
 };

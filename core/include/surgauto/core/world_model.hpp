@@ -49,6 +49,8 @@ class WorldModel {
   const Vec3& ring_grasp(int ring) const noexcept { return ring_grasp_[static_cast<std::size_t>(ring)]; }
   /// Time of the frame the ring was last perceived in (Percept::scene_time_ns), ns.
   int64_t ring_time(int ring) const noexcept { return ring_time_[static_cast<std::size_t>(ring)]; }
+  /// The ring's latest data came from a sighting of it whole (RingPercept::partial unset).
+  bool ring_seen_whole(int ring) const noexcept { return ring_whole_[static_cast<std::size_t>(ring)]; }
   bool ring_on_peg(int ring) const noexcept { return ring_on_peg_[static_cast<std::size_t>(ring)]; }
   /// Horizontal offset of the ring's centre from its peg's axis, m (valid once calibrated and seen).
   Vec3 ring_peg_offset(int ring) const noexcept;
@@ -79,6 +81,7 @@ class WorldModel {
   std::array<int32_t, kMaxRings> candidate_count_{};
   std::array<bool, kMaxRings> ring_seen_{};
   std::array<int64_t, kMaxRings> ring_time_{};
+  std::array<bool, kMaxRings> ring_whole_{};
   std::array<bool, kMaxRings> ring_on_peg_{};
   // A ring on its peg seen off it once: where and when (scene time), until a second percept agrees.
   std::array<bool, kMaxRings> leaving_{};

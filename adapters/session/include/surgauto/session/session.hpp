@@ -3,11 +3,11 @@
 // round-trip exactly, so that a replay through a fresh core is a bit-for-bit check.
 //
 // Session file (README.md, "Formats"), one record per line:
-//   surgauto-session 2
+//   surgauto-session 3      (version 2, without <partial>, is read too)
 //   blob <name> <bytes>\n<bytes of text>   the DMP files, the ontology, the controller settings
 //                                          (io::format_settings: every setting that reaches the core)
 //   P <index> <time_ns> <scene_time_ns> <missing> <tracked_colour> <tracking_valid> <distance_px>
-//     then kMaxRings ring slots: <found> <colour> cx cy cz ax ay az gx gy gz <points> <fit_rms>
+//     then kMaxRings ring slots: <found> <colour> cx cy cz ax ay az gx gy gz <points> <fit_rms> <partial>
 //       <candidate count> and kMaxGraspCandidates times: px py pz heading <checked> <reachable>
 //     then kMaxPegs peg slots:   <found> <colour> tx ty tz
 //   T <time_ns> <period_ns> <percept index> <tcp x y z> <tcp qw qx qy qz> <gripper width> <grasped>
