@@ -382,12 +382,42 @@ bool ActionExecutor::arrived(const Vec3& measured) const noexcept {
   return (measured - goal_).norm() <= config_->settings.motion.arrive_tolerance;
 }
 
-void ActionExecutor::arrive(int64_t now_ns) noexcept {
+bool ActionExecutor::reaim(const WorldModel& w) noexcept {
+  for (int k = 0; k < w.candidate_count(ring_); ++k) {
+    const GraspCandidate& c = w.candidate(ring_, k);
+    if (!(c.checked && c.reachable)) continue;
+    use_candidate_ = true;
+    candidate_angle_ = planar_angle(c.point - w.ring_centre(ring_));
+    const Vec3 grasp = grasp_goal(w, ring_);
+    const Vec3 pre = pregrasp_goal(w, grasp);
+    goal_ = Vec3(pre.x(), pre.y(), std::fmax(pre.z(), desired_.position.z()));
+    grasp_target_ = grasp;
+    grasp_offset_ = grasp_point(w, ring_) - w.ring_centre(ring_);
+    aim_at_ring(w, ring_);
+    phase_ = MotionPhase::kApproach;  // over at this height, turning to the new heading; then down
+    return true;
+  }
+  return false;
+}
+
+void ActionExecutor::arrive(int64_t now_ns, const WorldModel& w) noexcept {
   switch (phase_) {
     case MotionPhase::kApproach:
       if (looking_) {
         phase_ = MotionPhase::kHold;  // where it looks from: the action goes on from here
       } else       if (action_ == TaskAction::kMoveAndGrasp && ring_ >= 0) {
+        // The robot-side check found the point the pre-grasp was set over unreachable since (its
+        // ring moved, and the check of the new place came after the goal froze): not down onto it
+        // (the hand went into a peg), but over to the first candidate that passed, at no lower
+        // height, then down; none passed: out of reach.
+        const GraspCandidate* c = matched_candidate(w, ring_);
+        if (c && c->checked && !c->reachable && w.ring_seen_whole(ring_)) {
+          if (!reaim(w)) {
+            reaim_failed_ = true;
+            break;
+          }
+          break;
+        }
         phase_ = MotionPhase::kDescend;  // above the ring: now straight down onto the tube
         // Onto the point the pre-grasp was set over, not one recomputed here: the hand above the
         // ring hides part of it (the freeze distance), and a fit of the rest, or another candidate
@@ -442,7 +472,12 @@ Status ActionExecutor::advance(int64_t dt_ns, int64_t now_ns, const Pose& setpoi
     case MotionPhase::kApproach:
     case MotionPhase::kDescend:
     case MotionPhase::kCorrect:
-      if (straight(seconds(left)) && aimed(setpoint) && arrived(measured)) arrive(now_ns);
+      if (straight(seconds(left)) && aimed(setpoint) && arrived(measured)) arrive(now_ns, w);
+      if (reaim_failed_) {
+        reaim_failed_ = false;
+        phase_ = MotionPhase::kHold;
+        return Status::kRingOutOfReach;
+      }
       break;
     case MotionPhase::kRetreat:
       if (straight(seconds(left))) phase_ = MotionPhase::kHold;

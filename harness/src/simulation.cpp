@@ -277,15 +277,18 @@ RunResult run_scenario(const LoopSetup& setup, const Scenario& sc, const RunOpti
                        " attempts (the ontology's maximum), at t = " + at_time(t) + " s";
         if (out.status == core::Status::kRingOutOfReach) {
           // A ring that fell around another peg: the hand, closing across the tube, would meet it.
+          // Or beside one: within the 8 cm the wide distribution keeps between rings and pegs.
+          constexpr double kBesidePeg = 0.08;
           std::string around;
           const int rc = named >= 0 ? cfg.settings.task.ring_colour[static_cast<std::size_t>(named)] : -1;
           const core::RingPercept* rp = rc >= 0 ? &percept.rings[static_cast<std::size_t>(rc)] : nullptr;
           for (int i = 0; i < cfg.settings.task.ring_count && rp && rp->found && controller.pegs_calibrated(); ++i) {
             const core::Vec3 d = rp->centre - controller.peg_top(i);
+            const std::string peg = scene::colour_name(static_cast<scene::Colour>(cfg.settings.task.ring_colour[static_cast<std::size_t>(i)]));
             if (i != named && std::hypot(d.x(), d.y()) < cfg.settings.task.ring_major_radius[static_cast<std::size_t>(named)])
-              around = std::string(" (it lies around the ") +
-                       scene::colour_name(static_cast<scene::Colour>(cfg.settings.task.ring_colour[static_cast<std::size_t>(i)])) +
-                       " peg: no top-down grasp clears that peg)";
+              around = " (it lies around the " + peg + " peg: no top-down grasp clears that peg)";
+            else if (around.empty() && std::hypot(d.x(), d.y()) < kBesidePeg)
+              around = " (it lies beside the " + peg + " peg: the hand, closing across the tube, cannot come down without meeting that peg)";
           }
           res.reason = "safe stop: the " + ring + " is out of reach (no grasp candidate passed the reachability check)" + around +
                        ", at t = " + at_time(t) + " s";

@@ -117,7 +117,9 @@ class ActionExecutor {
   void keep_above_table(double before_z) noexcept;  // before_z: the desired height before this step
   bool aimed(const Pose& setpoint) const noexcept;
   bool arrived(const Vec3& measured) const noexcept;
-  void arrive(int64_t now_ns) noexcept;
+  void arrive(int64_t now_ns, const WorldModel& world) noexcept;
+  // Over to the first candidate the robot-side check passed, at no lower height (arrive()).
+  bool reaim(const WorldModel& w) noexcept;
   Vec3 grasp_goal(const WorldModel& world, int ring) const noexcept;
   Vec3 pregrasp_goal(const WorldModel& world, const Vec3& grasp) const noexcept;
   Vec3 release_goal(const WorldModel& world, int ring) const noexcept;
@@ -144,6 +146,7 @@ class ActionExecutor {
   bool dmp_done_ = false;
   Vec3 grasp_offset_ = Vec3::Zero();  ///< grasp point minus ring centre, seen from afar
   Vec3 grasp_target_ = Vec3::Zero();  ///< the grasp point the pre-grasp was set over (with grasp_offset_)
+  bool reaim_failed_ = false;         ///< no candidate passed when the pre-grasp was reached
   bool use_candidate_ = false;        ///< the grasp point is one of perception's candidates
   double candidate_angle_ = 0.0;      ///< ... the one at this planar angle around the ring centre
   Vec3 release_ = Vec3::Zero();
