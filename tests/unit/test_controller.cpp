@@ -56,6 +56,8 @@ struct World {
   bool hide_green_peg = false;
   bool frozen = false;                ///< the arm does not move (stuck): the TCP stays where it was
   bool misfit_under_hand = false;     ///< a ring the hand is over is seen in part, its fit 3 cm off
+  bool red_candidates = false;        ///< red offered with two candidates: its near and far side
+  bool red_near_blocked = false;      ///< ... the near one found unreachable by the robot-side check
   int64_t now = 0;
 
   static int colour_of(int i) { return i == 0 ? kColourRed : i == 1 ? kColourGreen : kColourBlue; }
@@ -85,6 +87,11 @@ struct World {
       const Vec3 c = r.centre;
       r.grasp = std::abs(c.y()) < kMajor ? Vec3(c.x() - std::sqrt(kMajor * kMajor - c.y() * c.y()), 0.0, c.z())
                                          : Vec3(c.x(), c.y() - std::copysign(kMajor, c.y()), c.z());
+      if (i == 0 && red_candidates) {
+        r.candidate_count = 2;
+        r.candidates[0] = {c - Vec3(0, kMajor, 0), 3.141592653589793, true, !red_near_blocked};
+        r.candidates[1] = {c + Vec3(0, kMajor, 0), 0.0, true, true};
+      }
     }
     p.tracked_colour = track_colour;
     p.tracking_valid = track_colour != kColourNone && held >= 0 && colour_of(held) == track_colour;
@@ -335,6 +342,31 @@ TEST(Controller, APartFitOfARingUnderTheHandMovesNoGrasp) {
   int closes = 0;
   for (const auto& o : r.outs) closes += o.gripper_event == GripperAction::kClose;
   EXPECT_EQ(closes, 3) << "one grasp per ring, none missed";
+}
+
+TEST(Controller, APreGraspWhosePointTurnedUnreachableGoesOverToOneThatPassed) {
+  // Red is offered at its near and far side, both passed by the robot-side check; once the tool
+  // is on its straight approach to the near one's pre-grasp, the check finds the near one
+  // unreachable (its ring moved, say, and the hand would meet a peg there). The fingers must
+  // close on the far side, not go down where the check said no.
+  ScriptedRun r;
+  r.w.red_candidates = true;
+  double close_y = 0;
+  bool closed = false;
+  const Status s = r.run_until(90.0, [&] {
+    const ControllerOutput& o = r.out;
+    if (o.action == TaskAction::kMoveAndGrasp && o.target_ring == 0 && o.phase == MotionPhase::kApproach) r.w.red_near_blocked = true;
+    if (!closed && o.target_ring == 0 && o.gripper_event == GripperAction::kClose) {
+      closed = true;
+      close_y = o.setpoint.position.y();
+    }
+    return false;
+  });
+  EXPECT_EQ(s, Status::kTaskDone) << status_name(s) << " at " << seconds(r.w.now);
+  EXPECT_TRUE(r.w.red_near_blocked);
+  ASSERT_TRUE(closed);
+  EXPECT_NEAR(close_y, 0.12 + World::kMajor, 0.003) << "closed on the far side (y 0.15), not the near one (0.09)";
+  EXPECT_EQ(r.limits.check(r.c.config().settings.limits), "");
 }
 
 TEST(Controller, NanRobotStateBrakesAndStaysLatched) {
