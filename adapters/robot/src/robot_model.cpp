@@ -330,7 +330,10 @@ RobotModel parse_robot_model(const std::string& xml, const std::string& name,
   model.flange_from_tcp = places.at(tcp->name).a;
 
   // Shapes, in a fixed order (the file's link order would do, but sort by name for stability).
-  for (const auto& [lname, place] : places) {
+  for (const auto& entry : places) {
+    // Not a structured binding: clang (before 16) cannot capture one in the lambda below.
+    const std::string& lname = entry.first;
+    const auto& place = entry.second;
     urdf::LinkConstSharedPtr link = urdf->getLink(lname);
     add_link_shapes(*link, place, name, lines, model);
     auto check_mesh = [&](const urdf::GeometrySharedPtr& g) {
