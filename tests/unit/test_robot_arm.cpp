@@ -341,3 +341,40 @@ TEST(RobotArm, MoveRingOnlyWhenLyingOnTheBoard) {
 }
 
 }  // namespace
+
+TEST(RobotArm, AFarTargetIsApproachedOnTheStraightJointSegment) {
+  // From rest, a target 1.2 rad away at the wrist and less elsewhere: the IK certified the straight
+  // joint segment to it free, so the arm must stay on it (each joint on its own, the hand left it
+  // by 13 cm and met a peg). On it: q - q0 parallel to the target's offset, at every millisecond.
+  robot::SimulatedArm arm(kin(), board(), kReady);
+  robot::Joints far = kReady;
+  far[6] -= 1.2;
+  far[5] += 0.3;
+  far[0] += 0.15;
+  const robot::Joints d = far - kReady;
+  ASSERT_EQ(arm.command(to_command(far)), robot::RobotStatus::kOk);
+  double worst = 0;
+  for (int t = 0; t < 4000; ++t) {
+    arm.step(1 * kMs);
+    const robot::Joints e = arm.q() - kReady;
+    const double along = e.dot(d) / d.squaredNorm();
+    worst = std::max(worst, (e - along * d).cwiseAbs().maxCoeff());
+  }
+  // Within a milliradian (the discrete braking of the joints leaves 0.3 mrad), against 50 mrad and
+  // more each joint on its own (below).
+  EXPECT_LT(worst, 1e-3) << "largest joint distance from the segment, rad";
+  for (int i = 0; i < 7; ++i) EXPECT_EQ(arm.q()[i], far[i]) << i;
+  // Each joint on its own (synchronisation off), the same move leaves the segment.
+  robot::ArmOptions own;
+  own.synchronize_above = 1e9;
+  robot::SimulatedArm free_arm(kin(), board(), kReady, own);
+  ASSERT_EQ(free_arm.command(to_command(far)), robot::RobotStatus::kOk);
+  double strayed = 0;
+  for (int t = 0; t < 4000; ++t) {
+    free_arm.step(1 * kMs);
+    const robot::Joints e = free_arm.q() - kReady;
+    const double along = e.dot(d) / d.squaredNorm();
+    strayed = std::max(strayed, (e - along * d).cwiseAbs().maxCoeff());
+  }
+  EXPECT_GT(strayed, 0.05);
+}

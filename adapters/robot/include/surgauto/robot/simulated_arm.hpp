@@ -27,6 +27,10 @@ struct ArmOptions {
   Joints max_acceleration = (Joints() << 16.5, 8.25, 13.75, 13.75, 16.5, 22.0, 22.0).finished();
   double acceleration_scale = 0.8;
   double velocity_scale = 0.9;           ///< fraction of the URDF velocity limits used
+  /// rad: a target further than this from the arm is approached on the straight joint segment to
+  /// it (every joint's speed in proportion to its error, the slowest setting the pace), as the
+  /// robot-side IK certified that segment; nearer targets, each joint on its own.
+  double synchronize_above = 0.1;
   double finger_speed = 0.1;             ///< rate of change of the gripper width, m/s
   double max_width = 0.08;               ///< fully open, m
   /// The fingers catch a ring's tube when, as they close to the tube's thickness, the tube lies
@@ -74,6 +78,7 @@ class SimulatedArm final : public RobotInterface {
   scene::Board board_;
   std::vector<scene::Ring> rings_;
   Joints q_, dq_, target_;
+  bool synchronized_ = false;  // the target was far when given: every joint in proportion (tick())
   double width_ = 0.08, width_target_ = 0.08;
   bool closing_ = false, stalled_ = false;
   int held_ = -1;
