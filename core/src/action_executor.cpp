@@ -342,13 +342,13 @@ Status ActionExecutor::step_dmp(int64_t& left_ns, const ObstacleField* field) no
     dmp_done_ = active_->converged();
   }
   const double f = static_cast<double>(dmp_time_ns_) / static_cast<double>(kDmpStepNs);
-  const double before = desired_.position.z();
+  const Vec3 before = desired_.position;
   desired_.position = dmp_prev_ + (dmp_next_ - dmp_prev_) * f;
   keep_above_table(before);
   return Status::kOk;
 }
 
-void ActionExecutor::keep_above_table(double before_z) noexcept {
+void ActionExecutor::keep_above_table(const Vec3& before) noexcept {
   // A DMP never dips below the lower of its two ends (a gesture scaled to a long move, or a
   // potential pushing down, would take the fingers into the table: the set-point, held to its
   // acceleration limits, then overshoots any floor), nor the fingertips lower than they grasp.
@@ -356,9 +356,15 @@ void ActionExecutor::keep_above_table(double before_z) noexcept {
   // A floor that rose under the tool (a goal raised over a peg mid-gesture) holds it where it is
   // rather than lifting it there in one tick (a 5 cm jump, then a velocity-limit stop): the DMP
   // climbs to its new goal by itself.
-  const double ends = std::fmin(std::fmin(motion_start_.z(), goal_.z()), before_z);
+  const double ends = std::fmin(std::fmin(motion_start_.z(), goal_.z()), before.z());
   const double floor = std::fmax(ends, s.limits.table_height + s.motion.min_grasp_height);
   desired_.position.z() = std::fmax(desired_.position.z(), floor);
+  // Nor does it leave the workspace: a gesture started from a look aside (high, near the robot)
+  // overshot its top, and the filter's check stopped the task with out_of_workspace. Goals outside
+  // it are refused when set; a gesture on its way between two inside runs along its boundary (one
+  // that began outside, the robot started there, is not pulled in by more than it moves).
+  const Vec3 lo = s.limits.workspace_min.cwiseMin(before), hi = s.limits.workspace_max.cwiseMax(before);
+  desired_.position = desired_.position.cwiseMax(lo).cwiseMin(hi);
 }
 
 bool ActionExecutor::straight(double dt) noexcept {

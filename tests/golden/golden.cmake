@@ -44,6 +44,13 @@ if(TARGET surgauto_knowledge AND TARGET surgauto_robot AND TARGET surgauto_camer
   endforeach()
   add_test(NAME cli.run.bad_rate COMMAND surgauto run --rate 100 --quiet --out ${PROJECT_BINARY_DIR}/cli-run-bad)
   set_tests_properties(cli.run.bad_rate PROPERTIES PASS_REGULAR_EXPRESSION "--rate must be 250 .. 4000 Hz")
+  # Wide-distribution Monte Carlo episodes that failed before a fix (each file says which): they
+  # must complete, collision-free, closed loop.
+  file(GLOB regressions ${PROJECT_SOURCE_DIR}/fixtures/scenarios/regressions/*.yaml)
+  foreach(f ${regressions})
+    get_filename_component(n ${f} NAME_WE)
+    add_test(NAME regression.${n} COMMAND surgauto run ${f} --quiet --out ${PROJECT_BINARY_DIR}/regression-${n})
+  endforeach()
   add_test(NAME montecarlo.tools COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/golden/montecarlo_tools.sh $<TARGET_FILE:surgauto>
            ${PROJECT_BINARY_DIR}/montecarlo-tools)
   set_tests_properties(montecarlo.tools PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)

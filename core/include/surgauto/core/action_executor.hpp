@@ -114,7 +114,7 @@ class ActionExecutor {
   Status start_carry(const ObstacleField* field) noexcept;  ///< CarryAndLeave's DMP, to above release_
   Status step_dmp(int64_t& left_ns, const ObstacleField* field) noexcept;
   bool straight(double dt) noexcept;  ///< moves the desired position toward goal_; true on it
-  void keep_above_table(double before_z) noexcept;  // before_z: the desired height before this step
+  void keep_above_table(const Vec3& before) noexcept;  // before: the desired position before this step
   bool aimed(const Pose& setpoint) const noexcept;
   bool arrived(const Vec3& measured) const noexcept;
   void arrive(int64_t now_ns, const WorldModel& world) noexcept;
