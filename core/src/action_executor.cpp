@@ -223,9 +223,7 @@ Status ActionExecutor::enter(TaskAction action, int8_t ring, const WorldModel& w
       if (!select_candidate(w, ring, grasp_failures)) return Status::kRingOutOfReach;
       const Vec3 g = grasp_goal(w, ring);
       if (!inside(g, s.limits.workspace_min, s.limits.workspace_max)) return Status::kOutOfWorkspace;
-      aim_at_ring(w, ring);
-      grasp_offset_ = grasp_point(w, ring) - w.ring_centre(ring);
-      grasp_target_ = g;
+      take_grasp(w, g);
       const double tau = s.motion.grasp_tau > 0 ? s.motion.grasp_tau : config_->grasp_dmp.mean_duration;
       return start_dmp(&grasp_, pregrasp_goal(w, g), tau, field);
     }
@@ -305,9 +303,7 @@ Status ActionExecutor::follow_target(const WorldModel& w) noexcept {
   if (!(jump > s.perception.goal_update_distance && jump < s.perception.max_goal_jump)) return Status::kOk;
   if (!inside(grasp, s.limits.workspace_min, s.limits.workspace_max)) return Status::kOutOfWorkspace;
   goal_ = g;
-  aim_at_ring(w, ring_);
-  grasp_offset_ = grasp_point(w, ring_) - w.ring_centre(ring_);
-  grasp_target_ = grasp;
+  take_grasp(w, grasp);
   if (phase_ == MotionPhase::kDmp) {
     active_->set_goal(g);
     dmp_done_ = active_->converged();
@@ -344,11 +340,11 @@ Status ActionExecutor::step_dmp(int64_t& left_ns, const ObstacleField* field) no
   const double f = static_cast<double>(dmp_time_ns_) / static_cast<double>(kDmpStepNs);
   const Vec3 before = desired_.position;
   desired_.position = dmp_prev_ + (dmp_next_ - dmp_prev_) * f;
-  keep_above_table(before);
+  keep_in_bounds(before);
   return Status::kOk;
 }
 
-void ActionExecutor::keep_above_table(const Vec3& before) noexcept {
+void ActionExecutor::keep_in_bounds(const Vec3& before) noexcept {
   // A DMP never dips below the lower of its two ends (a gesture scaled to a long move, or a
   // potential pushing down, would take the fingers into the table: the set-point, held to its
   // acceleration limits, then overshoots any floor), nor the fingertips lower than they grasp.
@@ -388,6 +384,12 @@ bool ActionExecutor::arrived(const Vec3& measured) const noexcept {
   return (measured - goal_).norm() <= config_->settings.motion.arrive_tolerance;
 }
 
+void ActionExecutor::take_grasp(const WorldModel& w, const Vec3& grasp) noexcept {
+  aim_at_ring(w, ring_);
+  grasp_offset_ = grasp_point(w, ring_) - w.ring_centre(ring_);
+  grasp_target_ = grasp;
+}
+
 bool ActionExecutor::reaim(const WorldModel& w) noexcept {
   for (int k = 0; k < w.candidate_count(ring_); ++k) {
     const GraspCandidate& c = w.candidate(ring_, k);
@@ -397,33 +399,25 @@ bool ActionExecutor::reaim(const WorldModel& w) noexcept {
     const Vec3 grasp = grasp_goal(w, ring_);
     const Vec3 pre = pregrasp_goal(w, grasp);
     goal_ = Vec3(pre.x(), pre.y(), std::fmax(pre.z(), desired_.position.z()));
-    grasp_target_ = grasp;
-    grasp_offset_ = grasp_point(w, ring_) - w.ring_centre(ring_);
-    aim_at_ring(w, ring_);
+    take_grasp(w, grasp);
     phase_ = MotionPhase::kApproach;  // over at this height, turning to the new heading; then down
     return true;
   }
   return false;
 }
 
-void ActionExecutor::arrive(int64_t now_ns, const WorldModel& w) noexcept {
+Status ActionExecutor::arrive(int64_t now_ns, const WorldModel& w) noexcept {
   switch (phase_) {
     case MotionPhase::kApproach:
       if (looking_) {
         phase_ = MotionPhase::kHold;  // where it looks from: the action goes on from here
-      } else       if (action_ == TaskAction::kMoveAndGrasp && ring_ >= 0) {
+      } else if (action_ == TaskAction::kMoveAndGrasp && ring_ >= 0) {
         // The robot-side check found the point the pre-grasp was set over unreachable since (its
         // ring moved, and the check of the new place came after the goal froze): not down onto it
         // (the hand went into a peg), but over to the first candidate that passed, at no lower
         // height, then down; none passed: out of reach.
         const GraspCandidate* c = matched_candidate(w, ring_);
-        if (c && c->checked && !c->reachable && w.ring_seen_whole(ring_)) {
-          if (!reaim(w)) {
-            reaim_failed_ = true;
-            break;
-          }
-          break;
-        }
+        if (c && c->checked && !c->reachable && w.ring_seen_whole(ring_)) return reaim(w) ? Status::kOk : Status::kRingOutOfReach;
         phase_ = MotionPhase::kDescend;  // above the ring: now straight down onto the tube
         // Onto the point the pre-grasp was set over, not one recomputed here: the hand above the
         // ring hides part of it (the freeze distance), and a fit of the rest, or another candidate
@@ -457,6 +451,7 @@ void ActionExecutor::arrive(int64_t now_ns, const WorldModel& w) noexcept {
     default:
       break;
   }
+  return Status::kOk;
 }
 
 Status ActionExecutor::advance(int64_t dt_ns, int64_t now_ns, const Pose& setpoint, const Vec3& measured,
@@ -478,11 +473,12 @@ Status ActionExecutor::advance(int64_t dt_ns, int64_t now_ns, const Pose& setpoi
     case MotionPhase::kApproach:
     case MotionPhase::kDescend:
     case MotionPhase::kCorrect:
-      if (straight(seconds(left)) && aimed(setpoint) && arrived(measured)) arrive(now_ns, w);
-      if (reaim_failed_) {
-        reaim_failed_ = false;
-        phase_ = MotionPhase::kHold;
-        return Status::kRingOutOfReach;
+      if (straight(seconds(left)) && aimed(setpoint) && arrived(measured)) {
+        const Status a = arrive(now_ns, w);
+        if (a != Status::kOk) {
+          phase_ = MotionPhase::kHold;
+          return a;
+        }
       }
       break;
     case MotionPhase::kRetreat:

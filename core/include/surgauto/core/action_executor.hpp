@@ -114,12 +114,16 @@ class ActionExecutor {
   Status start_carry(const ObstacleField* field) noexcept;  ///< CarryAndLeave's DMP, to above release_
   Status step_dmp(int64_t& left_ns, const ObstacleField* field) noexcept;
   bool straight(double dt) noexcept;  ///< moves the desired position toward goal_; true on it
-  void keep_above_table(const Vec3& before) noexcept;  // before: the desired position before this step
+  // A DMP step stays above its floor and inside the workspace; before: the desired position before it.
+  void keep_in_bounds(const Vec3& before) noexcept;
   bool aimed(const Pose& setpoint) const noexcept;
   bool arrived(const Vec3& measured) const noexcept;
-  void arrive(int64_t now_ns, const WorldModel& world) noexcept;
+  // The next phase on arriving; kRingOutOfReach when no grasp candidate is left to re-aim at.
+  Status arrive(int64_t now_ns, const WorldModel& world) noexcept;
   // Over to the first candidate the robot-side check passed, at no lower height (arrive()).
   bool reaim(const WorldModel& w) noexcept;
+  // The grasp point the pre-grasp is set over: the fingers aimed at it, its offset from the ring.
+  void take_grasp(const WorldModel& w, const Vec3& grasp) noexcept;
   Vec3 grasp_goal(const WorldModel& world, int ring) const noexcept;
   Vec3 pregrasp_goal(const WorldModel& world, const Vec3& grasp) const noexcept;
   Vec3 release_goal(const WorldModel& world, int ring) const noexcept;
@@ -146,7 +150,6 @@ class ActionExecutor {
   bool dmp_done_ = false;
   Vec3 grasp_offset_ = Vec3::Zero();  ///< grasp point minus ring centre, seen from afar
   Vec3 grasp_target_ = Vec3::Zero();  ///< the grasp point the pre-grasp was set over (with grasp_offset_)
-  bool reaim_failed_ = false;         ///< no candidate passed when the pre-grasp was reached
   bool use_candidate_ = false;        ///< the grasp point is one of perception's candidates
   double candidate_angle_ = 0.0;      ///< ... the one at this planar angle around the ring centre
   Vec3 release_ = Vec3::Zero();
