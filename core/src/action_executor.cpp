@@ -463,8 +463,14 @@ Status ActionExecutor::advance(int64_t dt_ns, int64_t now_ns, const Pose& setpoi
     // the speed and acceleration limits, lags behind it (a long move, a potential's push), and
     // stops at kLagStop of max_lag; the motion then stays within the limits instead of
     // running ahead into a velocity-limit stop.
-    const double lag = (desired_.position - setpoint.position).norm(), max_lag = config_->settings.limits.max_lag;
-    const double slow = std::clamp((kLagStop * max_lag - lag) / ((kLagStop - kLagSlow) * max_lag), 0.0, 1.0);
+    // The same on the robot's side (Ijspeert's phase stopping proper, on the measured pose): an
+    // arm trailing its set-point by centimetres takes a path of its own, joint-space straight
+    // rather than the gesture's (a hand cut the corner into a peg 3 cm behind a fast descent).
+    const LimitSettings& l = config_->settings.limits;
+    const double lag = (desired_.position - setpoint.position).norm(), max_lag = l.max_lag;
+    const double trail = (measured - setpoint.position).norm();
+    const double slow = std::fmin(std::clamp((kLagStop * max_lag - lag) / ((kLagStop - kLagSlow) * max_lag), 0.0, 1.0),
+                                  std::clamp((l.robot_lag_stop - trail) / (l.robot_lag_stop - l.robot_lag_slow), 0.0, 1.0));
     left = static_cast<int64_t>(std::llround(static_cast<double>(left) * slow));
     const Status s = step_dmp(left, field);
     if (!is_ok(s)) return s;

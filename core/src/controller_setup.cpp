@@ -81,6 +81,8 @@ ConfigError validate(const ControllerConfig& c) noexcept {
   if (!pos(l.max_angular_acceleration)) fail(bad, "limits.max_angular_acceleration", "must be > 0 rad/s^2");
   if (!pos(l.max_angular_jerk)) fail(bad, "limits.max_angular_jerk", "must be > 0 rad/s^3");
   if (!pos(l.max_lag)) fail(bad, "limits.max_lag", "must be > 0 m");
+  if (!pos(l.robot_lag_slow)) fail(bad, "limits.robot_lag_slow", "must be > 0 m");
+  if (!(l.robot_lag_stop > l.robot_lag_slow)) fail(bad, "limits.robot_lag_stop", "must be > limits.robot_lag_slow");
   for (const double side : {1.0, -1.0}) {
     const Vec3 o = s.motion.view_offset, p = s.motion.start_position + Vec3(o.x(), side * o.y(), o.z());
     if (o.norm() > 0 && !((p.array() >= l.workspace_min.array()).all() && (p.array() <= l.workspace_max.array()).all()))

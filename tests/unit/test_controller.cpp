@@ -55,6 +55,7 @@ struct World {
   bool hide_blue_under_hand = false;  ///< blue hidden while the hand is within 10 cm (in y) of the start
   bool hide_green_peg = false;
   bool frozen = false;                ///< the arm does not move (stuck): the TCP stays where it was
+  double arm_speed = 0.0;             ///< > 0: the TCP follows the set-point at most this fast, m/s (a sluggish arm)
   bool misfit_under_hand = false;     ///< a ring the hand is over is seen in part, its fit 3 cm off
   bool red_candidates = false;        ///< red offered with two candidates: its near and far side
   bool red_near_blocked = false;      ///< ... the near one found unreachable by the robot-side check
@@ -109,8 +110,15 @@ struct World {
   }
 
   void apply(const ControllerOutput& o, int64_t period_ns) {
-    if (!frozen) tcp = o.setpoint;  // a perfect robot: it is where it was sent
     const double dt = seconds(period_ns);
+    if (!frozen && arm_speed > 0) {  // a sluggish robot: toward the set-point at arm_speed
+      const Vec3 d = o.setpoint.position - tcp.position;
+      const double step = arm_speed * dt;
+      tcp.position += d.norm() <= step ? d : Vec3(d * (step / d.norm()));
+      tcp.orientation = o.setpoint.orientation;
+    } else if (!frozen) {
+      tcp = o.setpoint;  // a perfect robot: it is where it was sent
+    }
     if (o.gripper_event == GripperAction::kClose) closing = true;
     if (o.gripper_event == GripperAction::kOpen) {
       closing = false;
@@ -288,6 +296,24 @@ TEST(Controller, AnArmThatNeverArrivesEndsInANoProgressStop) {
   const double stall = seconds(r.c.config().settings.task.stall_timeout_ns);
   EXPECT_GT(seconds(r.w.now), stall);
   EXPECT_LT(seconds(r.w.now), stall + 2.0) << "bounded by the stall timeout";
+}
+
+TEST(Controller, AGestureWaitsForAnArmThatTrailsItsSetpoint) {
+  // An arm at a fifth of the set-point's top speed: the gestures' clocks slow while it trails
+  // (phase stopping on the measured pose), so it trails a gesture by at most robot_lag_stop plus
+  // the set-point's braking distance, and the task still completes. Without it the set-point ran
+  // 16.5 cm ahead (with: 4.2 cm).
+  ScriptedRun r;
+  r.w.arm_speed = 0.1;
+  double worst = 0;
+  const Status s = r.run_until(180.0, [&] {
+    if (r.out.phase == MotionPhase::kDmp) worst = std::max(worst, (r.out.setpoint.position - r.w.tcp.position).norm());
+    return false;
+  });
+  EXPECT_EQ(s, Status::kTaskDone) << status_name(s) << " at " << seconds(r.w.now);
+  const LimitSettings& l = r.c.config().settings.limits;
+  EXPECT_GT(worst, l.robot_lag_slow) << "the arm did trail";
+  EXPECT_LT(worst, l.robot_lag_stop + l.max_speed * l.max_speed / (2 * l.max_acceleration)) << worst;
 }
 
 TEST(Controller, ALongMoveStaysWithinTheLimitsWithoutAVelocityStop) {

@@ -149,6 +149,40 @@ TEST(RobotIk, WarmStartStaysNear) {
   }
 }
 
+TEST(RobotIk, AHintLandsWhereTheWarmStartCannotAndKeepsTheAnswersTogether) {
+  // The arm trails far behind its targets (the warm start, three short DLS steps from it, cannot
+  // land): each answer continues from the previous one, the hint, instead of from whichever
+  // random start lands nearest (the answers then jumped up to 0.6 rad from one 1 ms tick to the next).
+  robot::IkOptions opt;
+  opt.max_iterations = 3;
+  const robot::IkSolver ik(world(), opt);
+  const robot::IkSolver full(world());
+  const Eigen::Vector3d p0(0.45, 0.05, 0.30);
+  robot::IkRequest req;
+  req.mode = robot::IkTarget::kPose;
+  req.q_current = kReady;
+  req.target = down_at(p0, 0.3);
+  const robot::IkResult first = full.solve(req);  // the answer the arm is heading for
+  ASSERT_EQ(first.status, robot::IkStatus::kSolved);
+  req.q_current = kReady;
+  req.q_current[0] += 1.2;  // far behind: beyond 3 x max_step of DLS
+  req.q_current[6] -= 1.2;
+  req.has_hint = true;
+  req.q_hint = first.q;
+  robot::Joints previous = first.q;
+  for (int i = 1; i <= 50; ++i) {
+    req.target = down_at(p0 + Eigen::Vector3d(0.001 * i, -0.001 * i, 0), 0.3 + 0.002 * i);
+    const robot::IkResult r = ik.solve(req);
+    ASSERT_EQ(r.status, robot::IkStatus::kSolved) << i;
+    EXPECT_EQ(r.starts, 2) << i << ": the warm start failed and the hint landed";
+    EXPECT_LT((r.q - previous).cwiseAbs().maxCoeff(), 0.02) << i;
+    expect_valid_answer(req, r, ik);
+    previous = r.q;
+    req.q_hint = r.q;
+    req.rng = r.rng;
+  }
+}
+
 TEST(RobotIk, UnreachableReportsWithinTheBound) {
   robot::IkOptions opt;
   const robot::IkSolver ik(world(), opt);

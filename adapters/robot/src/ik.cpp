@@ -131,12 +131,18 @@ IkResult IkSolver::solve(const IkRequest& req) const noexcept {
   Attempt nearest_unreached = best;
   double nearest_error = std::numeric_limits<double>::infinity();
 
-  const int total = 1 + std::max(0, options_.max_samples);
+  // Start 0: the current configuration; start 1: the hint (skipped without one); then samples.
+  const bool hint = req.has_hint && req.q_hint.allFinite();
+  const int total = 2 + std::max(0, options_.max_samples);
   for (int k = 0; k < total; ++k) {
     Joints start;
+    if (k == 1 && !hint) continue;
+    const int sample = k - 1;  // 1-based index of a sampled start
     if (k == 0) {
       start = q0;
-    } else if (k <= options_.local_samples) {
+    } else if (k == 1) {
+      start = req.q_hint;
+    } else if (sample <= options_.local_samples) {
       for (int i = 0; i < kJoints; ++i)
         start[i] = q0[i] + options_.local_radius * (2.0 * next_unit(out.rng) - 1.0);
     } else {
@@ -168,7 +174,7 @@ IkResult IkSolver::solve(const IkRequest& req) const noexcept {
       have_free = true;
       have_free_segment = seg;
     }
-    if (k == 0 && seg) break;  // the warm start landed cleanly: nearest in practice, done
+    if (k <= 1 && seg) break;  // the warm start or the hint landed cleanly: done
   }
 
   if (!have_converged) best = nearest_unreached;

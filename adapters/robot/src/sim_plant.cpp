@@ -41,6 +41,8 @@ void SimPlant::init(const Eigen::Vector3d& start) {
   world_->set_board(board_);
   ik_ = std::make_unique<IkSolver>(*world_, options_.ik);
   planner_ = std::make_unique<JointPlanner>(*world_, options_.planner);
+  // A far answer's straight path, densified, fits without allocating: 2 pi on a joint at path_step.
+  path_.reserve(static_cast<std::size_t>(std::ceil(2.0 * 3.141592653589793 / options_.path_step)) + 16);
   rng_.s = options_.ik_seed * 0x9E3779B97F4A7C15ull + 1;
   // The start configuration: tool straight down at the start position, found from the Panda's
   // ready pose (the heading is what the nearest answer gives).
@@ -67,12 +69,17 @@ bool SimPlant::acceptable(const IkResult& r, const Joints& q_current) const noex
   return r.status == IkStatus::kSolved || (static_cast<int>(r.status) >= 0 && jump <= options_.max_joint_jump);
 }
 
-IkResult SimPlant::solve_pose(const core::Pose& setpoint, const Joints& q_current, double finger) noexcept {
+IkResult SimPlant::solve_pose(const core::Pose& setpoint, const Joints& q_current, double finger,
+                              const Joints* hint) noexcept {
   IkRequest req;
   req.target = target_of(setpoint);
   req.mode = IkTarget::kPose;
   req.q_current = q_current;
   req.finger = finger;
+  if (hint != nullptr) {
+    req.has_hint = true;
+    req.q_hint = *hint;
+  }
   req.rng = rng_;
   const IkResult r = ik_->solve(req);
   rng_ = r.rng;
@@ -96,17 +103,17 @@ bool SimPlant::plan_around(const Joints& to) noexcept {
   }
   if (static_cast<int>(p.status) < 0 || p.waypoints.size() < 2) return false;
   ++plans_;
-  // Densified: the arm moves each joint on its own toward a target, so closely spaced targets
-  // keep it on the certified straight pieces.
   path_.clear();
-  for (std::size_t k = 1; k < p.waypoints.size(); ++k) {
-    const Joints& a = p.waypoints[k - 1];
-    const Joints& b = p.waypoints[k];
-    const int n = std::max(1, static_cast<int>(std::ceil((b - a).cwiseAbs().maxCoeff() / options_.path_step)));
-    for (int i = 1; i <= n; ++i) path_.push_back(a + (b - a) * (static_cast<double>(i) / n));
-  }
+  for (std::size_t k = 1; k < p.waypoints.size(); ++k) add_to_path(p.waypoints[k - 1], p.waypoints[k]);
   path_next_ = 0;
   return true;
+}
+
+void SimPlant::add_to_path(const Joints& a, const Joints& b) noexcept {
+  // Densified: the arm moves each joint on its own toward a target, so closely spaced targets
+  // keep it on the certified straight pieces.
+  const int n = std::max(1, static_cast<int>(std::ceil((b - a).cwiseAbs().maxCoeff() / options_.path_step)));
+  for (int i = 1; i <= n; ++i) path_.push_back(a + (b - a) * (static_cast<double>(i) / n));
 }
 
 IkOutcome SimPlant::command(const core::Pose& setpoint, core::GripperAction gripper_event, double width) noexcept {
@@ -124,7 +131,11 @@ IkOutcome SimPlant::command(const core::Pose& setpoint, core::GripperAction grip
   }
   if (!have_setpoint_ || !same(setpoint, last_setpoint_)) {
     o.changed = true;
-    const IkResult r = solve_pose(setpoint, arm_->q(), 0.5 * arm_->state().gripper_width);
+    // The answer the arm is moving to, while the last set-point was solved: the next answer
+    // continues from it rather than from whichever random start lands nearest.
+    const bool continuing = have_setpoint_ && ik_fail_run_ == 0;
+    const IkResult r = solve_pose(setpoint, arm_->q(), 0.5 * arm_->state().gripper_width,
+                                  continuing ? &q_target_ : nullptr);
     o.status = r.status;
     o.solved = acceptable(r, arm_->q());
     if (!o.solved && static_cast<int>(r.status) >= 0 && plan_around(r.q)) {
@@ -141,6 +152,18 @@ IkOutcome SimPlant::command(const core::Pose& setpoint, core::GripperAction grip
       const CollisionReport c = world_->check(r.q, 0.5 * arm_->state().gripper_width);
       if (!c.free && c.body_a >= 0 && c.body_b >= 0) obstruction_ = world_->body_name(c.body_a) + " against " + world_->body_name(c.body_b);
       else obstruction_ = r.status == IkStatus::kSegmentBlocked ? "the straight joint move" : "";
+    }
+    if (o.solved && (r.q - arm_->q()).cwiseAbs().maxCoeff() > options_.follow_above) {
+      // A far answer: followed along the segment that was checked, before any new set-point.
+      path_.clear();
+      add_to_path(arm_->q(), r.q);
+      path_next_ = 0;
+      ik_fail_run_ = 0;
+      last_setpoint_ = setpoint;
+      have_setpoint_ = false;
+      q_target_ = path_[path_next_];
+      command_joints(q_target_, gripper_event, width);
+      return o;
     }
     if (o.solved) {
       q_target_ = r.q;

@@ -104,6 +104,11 @@ struct LimitSettings {
   double max_angular_acceleration = 10.0;   ///< rad/s^2
   double max_angular_jerk = 1000.0;         ///< rad/s^3
   double max_lag = 0.05;                    ///< m: a DMP this far ahead of the limited set-point stops the motion
+  /// m: phase stopping on the robot. While the measured tool trails the set-point by more than
+  /// robot_lag_slow, the gesture's clock slows (linearly), and it stops at robot_lag_stop: the
+  /// arm's own path, off the set-point's while it trails, stays near the one the potentials shaped.
+  double robot_lag_slow = 0.02;
+  double robot_lag_stop = 0.05;
   /// The longest tick accepted: a longer gap since the last tick (many missed cycles) is invalid
   /// input and stops the motion.
   int64_t max_period_ns = 20 * kNsPerMs;
@@ -210,6 +215,8 @@ void visit_settings(S& s, V&& v) {
   v("limits.max_angular_acceleration", s.limits.max_angular_acceleration);
   v("limits.max_angular_jerk", s.limits.max_angular_jerk);
   v("limits.max_lag", s.limits.max_lag);
+  v("limits.robot_lag_slow", s.limits.robot_lag_slow);
+  v("limits.robot_lag_stop", s.limits.robot_lag_stop);
   v("limits.max_period_ns", s.limits.max_period_ns);
   v("task.ring_count", s.task.ring_count);
   v("task.ring_colour", s.task.ring_colour);

@@ -3,11 +3,15 @@
 //
 // solve(): first refine from the current configuration (the warm start the closed loop hits
 // every 10 ms); if that lands, is collision-free and the straight joint-space segment to it is
-// free, it is the answer. Otherwise up to max_samples starts are drawn from the explicit
+// free, it is the answer. Next, when the request carries a hint (the answer to the previous,
+// nearby target), refine from it and take it on the same terms: the answers then stay on one of
+// the arm's redundant solutions from tick to tick instead of jumping between the nearest of each
+// tick's random samples (the arm chasing such jumps left every segment the IK had checked).
+// Otherwise up to max_samples starts are drawn from the explicit
 // generator state (some near the current configuration, the rest uniform within the soft
 // limits), each refined by DLS clamped to the soft limits; of the converged collision-free
 // results the one nearest to the current configuration wins (segment-free ones first).
-// Bounded work: at most (1 + max_samples) * max_iterations DLS iterations and as many
+// Bounded work: at most (2 + max_samples) * max_iterations DLS iterations and as many
 // collision queries; never loops on its own. Same request (including the generator state)
 // gives the same bytes out.
 #include <cstdint>
@@ -61,6 +65,9 @@ struct IkRequest {
   Joints q_current = Joints::Zero();
   double finger = 0.04;  ///< one finger's opening (gripper width / 2), m
   RngState rng;
+  /// The answer to the previous target, when it was taken (continuity); has_hint false: none.
+  bool has_hint = false;
+  Joints q_hint = Joints::Zero();
 };
 
 struct IkResult {

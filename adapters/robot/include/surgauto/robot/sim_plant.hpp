@@ -45,6 +45,11 @@ struct PlantOptions {
   PlannerOptions planner{};
   double path_step = 0.01;    ///< rad: a planned segment is followed through targets this far apart (the arm, each joint rate-limited on its own, strays from the straight segment by a fraction of this)
   double path_arrive = 0.01;  ///< rad: ... each reached within this before the next
+  /// rad: an answer this far from the arm (checked free on the straight segment from where the arm
+  /// is) is followed like a planned path, through targets path_step apart, new set-points waiting
+  /// until the arm is there: chasing far answers that change every tick, the arm swept through
+  /// configurations no check had seen (a 4.8 rad jump, then the hand against a peg).
+  double follow_above = 0.25;
 };
 
 /// What command() made of a set-point.
@@ -129,7 +134,10 @@ class SimPlant {
  private:
   void init(const Eigen::Vector3d& start);
   void sync_held_ring() noexcept;
-  IkResult solve_pose(const core::Pose& setpoint, const Joints& q_current, double finger) noexcept;
+  /// hint: the answer the arm is heading for (its previous target), nullptr for none.
+  void add_to_path(const Joints& a, const Joints& b) noexcept;  ///< appends a..b in path_step targets
+  IkResult solve_pose(const core::Pose& setpoint, const Joints& q_current, double finger,
+                      const Joints* hint = nullptr) noexcept;
   bool acceptable(const IkResult& r, const Joints& q_current) const noexcept;
 
   scene::Board board_;
