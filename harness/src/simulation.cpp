@@ -446,6 +446,18 @@ RunResult run_scenario(const LoopSetup& setup, const Scenario& sc, const RunOpti
   tm.full_frames = cam.timing().full_frames;
   res.rings_placed = plant.rings_on_pegs();
   res.final_rings = plant.rings();
+  if (session) {
+    // The simulator's verdict, recorded with the inputs: the board as the run left it.
+    session::Verdict v;
+    v.final_status = out.status;
+    v.rings_placed = res.rings_placed;
+    v.collisions = res.collisions;
+    for (std::size_t i = 0; i < plant.rings().size(); ++i) {
+      const scene::Ring& r = plant.rings()[i];
+      v.rings.push_back({static_cast<int32_t>(r.colour), r.centre, r.axis, plant.ring_placed(static_cast<int>(i))});
+    }
+    session->verdict = v;
+  }
   if (opt.pictures && !opt.picture_dir.empty()) {
     // What the camera sees, and what perception makes of it, when the run ends (camera_view.png
     // is the first frame): the picture to look at when a run stops.

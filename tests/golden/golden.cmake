@@ -2,15 +2,15 @@
 # control rates, recorded sessions replayed bit for bit, set-point limits over every run, and the
 # same replay built at -O0 compared byte for byte with the -O2 program.
 if(TARGET surgauto_knowledge AND TARGET surgauto_robot AND TARGET surgauto_camera)
+  find_package(nlohmann_json 3.10 REQUIRED)
+  find_package(yaml-cpp REQUIRED)
+  find_package(tinyxml2 REQUIRED)
   surgauto_add_test(test_protocol SOURCES golden/test_protocol.cpp LIBS surgauto_harness_lib)
-  surgauto_add_test(test_golden SOURCES golden/test_golden.cpp LIBS surgauto_harness_lib)
+  surgauto_add_test(test_golden SOURCES golden/test_golden.cpp LIBS surgauto_harness_lib yaml-cpp)
   surgauto_add_test(test_rates SOURCES golden/test_rates.cpp LIBS surgauto_harness_lib)
   surgauto_add_test(test_scenario SOURCES unit/test_scenario.cpp LIBS surgauto_harness_lib)
   surgauto_add_test(test_montecarlo SOURCES unit/test_montecarlo.cpp LIBS surgauto_harness_lib)
 
-  find_package(nlohmann_json 3.10 REQUIRED)
-  find_package(yaml-cpp REQUIRED)
-  find_package(tinyxml2 REQUIRED)
   # The -O0 replay: every library the replay uses (core, io, scene, knowledge, config, session) is
   # compiled into the executable at -O0 from its sources, so no -O2 object takes part.
   set(_o0_sources ${PROJECT_SOURCE_DIR}/tests/golden/replay_main.cpp)

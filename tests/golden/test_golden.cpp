@@ -1,13 +1,18 @@
 // Golden sessions: each recorded session replays through a fresh core bit for bit; each golden is
-// regenerated from its scenario and must give the same bytes AND a run the simulator judges a
-// success (every ring threaded on its peg, no collision), so a golden can never bless a failed
-// run; the same scenario twice gives the same bytes; the core's tick allocates nothing over whole
-// recorded runs; every setting that reaches the core is in the session.
+// regenerated from its scenario and must give the same bytes AND a success by the simulator's
+// verdict, which the session records (final ring poses, rings placed, collisions, final status)
+// and which this test judges by its own geometry from the board file (golden_verdict.hpp: every
+// ring threaded on its colour's peg and at rest on the board, no collision, task done), so a
+// golden can never bless a failed run; a verdict of a failed run is rejected; the same scenario
+// twice gives the same bytes; the core's tick allocates nothing over whole recorded runs; every
+// setting that reaches the core is in the session.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 
 #include "alloc_guard.hpp"
+#include "golden_verdict.hpp"
 #include "scenario.hpp"
 #include "simulation.hpp"
 #include "surgauto/io/input_error.hpp"
@@ -18,10 +23,12 @@
 using namespace surgauto;
 using namespace surgauto::harness;
 using session::Session;
+namespace st = surgauto::testing;
 
 namespace {
 
 std::string fixture(const std::string& name) { return std::string(SURGAUTO_FIXTURES_DIR) + "/sessions/" + name; }
+std::string scenario(const std::string& name) { return std::string(SURGAUTO_FIXTURES_DIR) + "/scenarios/" + name + ".yaml"; }
 
 std::vector<std::string> lines(const std::string& text) {
   std::vector<std::string> out;
@@ -56,20 +63,76 @@ TEST_P(Golden, RegeneratedFromItsScenarioGivesTheSameBytesAndASuccess) {
   // The regeneration command (fixtures/sessions/README.md):
   //   surgauto run fixtures/scenarios/<name>.yaml --out DIR --compress --quiet
   const std::string name = GetParam();
-  const Scenario sc = load_scenario(std::string(SURGAUTO_FIXTURES_DIR) + "/scenarios/" + name + ".yaml");
+  const Scenario sc = load_scenario(scenario(name));
   Session s;
   std::vector<std::string> out;
   const RunResult r = run_scenario(setup(), sc, RunOptions{}, &s, &out);
-  // The simulator's verdict, independent of the core's opinion.
+  // The simulator's verdict, independent of the core's opinion, as it reports it ...
   EXPECT_TRUE(r.success) << name << ": " << r.reason;
   EXPECT_EQ(r.rings_placed, r.rings);
   EXPECT_EQ(r.collisions, 0) << r.first_collision;
+  // ... and as the session records it, judged by the test's own geometry.
+  const auto problems = st::verdict_problems(s, st::read_board_geometry(scenario(name)));
+  EXPECT_TRUE(problems.empty()) << name << ": " << st::joined(problems);
   EXPECT_EQ(session::format_session(s), session::read_text(fixture(name + ".session.txt.zst")))
       << name << ": the recorded session changed; if on purpose, regenerate it (fixtures/sessions/README.md)";
   const session::OutputDiff d = session::compare_outputs(out, session::read_text(fixture(name + ".outputs.txt.zst")));
   EXPECT_EQ(d.line, 0u) << name << ": " << d.message;
 }
+
+TEST_P(Golden, CheckedInVerdictIsASuccessByTheBoardGeometry) {
+  const std::string name = GetParam();
+  const Session s = session::parse_session(session::read_text(fixture(name + ".session.txt.zst")), name);
+  ASSERT_TRUE(s.verdict.has_value()) << name << ": a golden session must record the simulator's verdict (version 4)";
+  const auto problems = st::verdict_problems(s, st::read_board_geometry(scenario(name)));
+  EXPECT_TRUE(problems.empty()) << name << ": " << st::joined(problems);
+}
 INSTANTIATE_TEST_SUITE_P(Sessions, Golden, ::testing::Values("paper", "drop", "moved"));
+
+TEST(GoldenVerdict, ARingOffItsPegACollisionOrAnUnfinishedTaskIsRejected) {
+  // The check that backs the goldens must be able to fail: the paper golden's verdict, changed
+  // one way at a time and written through the session format, is rejected each time.
+  const Session golden = session::parse_session(session::read_text(fixture("paper.session.txt.zst")), "paper");
+  ASSERT_TRUE(golden.verdict.has_value());
+  const st::BoardGeometry board = st::read_board_geometry(scenario("paper"));
+  ASSERT_TRUE(st::verdict_problems(golden, board).empty());
+  auto judged = [&](const std::function<void(session::Verdict&)>& change) {
+    Session s = golden;
+    change(*s.verdict);
+    return st::verdict_problems(session::parse_session(session::format_session(s), "changed"), board);
+  };
+  // A ring centred within the peg's radius (6 mm) of its axis is on it; 7 mm off is not.
+  auto to_peg_offset = [&](session::Verdict& v, double dx) {
+    v.rings[0].centre.x() = board.pegs[0].x + dx;  // ring 0 and peg 0: both red on the paper board
+    v.rings[0].centre.y() = board.pegs[0].y;
+  };
+  ASSERT_EQ(st::colour_word(golden.verdict->rings[0].colour), board.pegs[0].colour);
+  EXPECT_TRUE(judged([&](session::Verdict& v) { to_peg_offset(v, 0.005); }).empty());
+  EXPECT_FALSE(judged([&](session::Verdict& v) { to_peg_offset(v, 0.007); }).empty());
+  // Off its peg although the simulator's flag says on: the geometry decides.
+  EXPECT_FALSE(judged([](session::Verdict& v) { v.rings[1].centre.x() += 0.05; }).empty());
+  // On its peg but lying on the peg's top (not at rest on the board), or tilted.
+  EXPECT_FALSE(judged([](session::Verdict& v) { v.rings[2].centre.z() += 0.08; }).empty());
+  EXPECT_FALSE(judged([](session::Verdict& v) { v.rings[2].axis = core::Vec3(0.0, 0.6, 0.8); }).empty());
+  // On the peg of another colour: swap two rings' colours.
+  EXPECT_FALSE(judged([](session::Verdict& v) { std::swap(v.rings[0].colour, v.rings[1].colour); }).empty());
+  // The simulator counted it off its peg.
+  EXPECT_FALSE(judged([](session::Verdict& v) { v.rings[1].on_peg = false; }).empty());
+  EXPECT_FALSE(judged([](session::Verdict& v) { v.rings_placed = 2; }).empty());
+  // A ring missing from the verdict.
+  EXPECT_FALSE(judged([](session::Verdict& v) {
+    v.rings.pop_back();
+    v.rings_placed = 2;
+  }).empty());
+  // One contact.
+  EXPECT_FALSE(judged([](session::Verdict& v) { v.collisions = 1; }).empty());
+  // The task not complete.
+  EXPECT_FALSE(judged([](session::Verdict& v) { v.final_status = core::Status::kPlacementUnseen; }).empty());
+  // No verdict at all (a version 3 session).
+  Session none = golden;
+  none.verdict.reset();
+  EXPECT_FALSE(st::verdict_problems(none, board).empty());
+}
 
 TEST(Replay, TickLoopAllocatesNothingOverEveryGoldenSession) {
   if (!surgauto::testing::AllocGuard::active()) GTEST_SKIP() << "allocation counting is off under sanitizers";

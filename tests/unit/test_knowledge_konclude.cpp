@@ -1,17 +1,26 @@
-// Cross-check against an independent reasoner. Konclude (Debian package konclude) realizes an
-// ontology made of the shipped TBox and rules plus 1,200 random situations written as OWL/XML
-// individuals (grasp attempts exhausted or not, current action Stop included); the classes it
-// infers for each situation (the action chosen, Stop included, the target ring, the derived
-// ReadyForNextRing) must equal what the engine's fired rules concluded.
+// Cross-check against an independent reasoner and an oracle. Konclude (Debian package konclude)
+// realizes an ontology made of the shipped TBox and rules plus random situations written as
+// OWL/XML individuals (1,200 by default, SURGAUTO_KONCLUDE_SITUATIONS=N for a long run, in calls
+// of 2,000; grasp attempts exhausted or not, current action Stop included); the classes it infers
+// for each situation (the action chosen, Stop included, the target ring, the derived
+// ReadyForNextRing) must equal what the engine's fired rules concluded. For the situations made
+// from observations, an oracle written here by hand from the paper's rules as the ontology states
+// them (not calling core or the knowledge adapter) gives the next ring (from the sequence and the
+// on-peg facts) and the priority choice (which action, and which ring, wins when several rules
+// fire); core's next-ring fact, core's decision and Konclude's inferences taken by priority must
+// all equal it.
 // Konclude traps handled here: always -w 2 and a timeout (it can hang otherwise), and any
 // "{error}" line fails the test (its exit code is 0 even when parsing failed).
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <tinyxml2.h>
@@ -52,7 +61,7 @@ std::string read_text(const std::string& path) {
 }
 
 std::string konclude_command(const std::string& what, const std::string& in, const std::string& out) {
-  std::string c = "timeout 120 " + std::string(konclude()) + " " + what + " -w 2 -i '" + in + "'";
+  std::string c = "timeout 300 " + std::string(konclude()) + " " + what + " -w 2 -i '" + in + "'";
   if (!out.empty()) c += " -o '" + out + "'";
   return c;
 }
@@ -102,25 +111,120 @@ TEST(KnowledgeKonclude, KoncludeReportsParseFailuresAsErrorLines) {
   EXPECT_NE(r.output.find("{error}"), std::string::npos) << r.output;
 }
 
-TEST(KnowledgeKonclude, InferredClassesMatchTheEngineOn1200RandomSituations) {
-  constexpr int kFromObservations = 1000;  // consistent facts, through the predicates
-  constexpr int kArbitrary = 200;          // arbitrary fact vectors (several next rings, ...)
+// --- The oracle: the ontology's rules written out by hand ---------------------------------------
+// From the paper's Rules 1-5 (section III-B-1) as fixtures/ontology/peg_and_ring.owx states them
+// (docs/knowledge.md, the rule table), on the raw observation: neither core's predicates nor the
+// engine nor the knowledge adapter take part. The thresholds are the ontology's datatype
+// restrictions, the maximum of grasp attempts its maxGraspAttempts.
+constexpr double kOracleAtStart = 0.005;  // AtInitialConfiguration: distanceToStart <= 5 mm
+constexpr double kOracleOpen = 0.07;      // OpenGripper: gripperWidth >= 70 mm
+constexpr double kOracleOnRing = 0.004;   // GripperOnRing: [4 mm, 70 mm); EmptyGripper: < 4 mm
+constexpr int kOracleMaxAttempts = 4;     // maxGraspAttempts of the task individual
+
+struct Choice {
+  TaskAction action = TaskAction::kMoveToStart;
+  int target = -1;
+  bool kept = false;  // no action rule fired: the current action and target continue
+  bool operator==(const Choice& o) const { return action == o.action && target == o.target && kept == o.kept; }
+};
+
+std::string to_text(const Choice& c) {
+  return std::string(core::action_name(c.action)) + " ring " + std::to_string(c.target) + (c.kept ? " (kept)" : "");
+}
+
+/// The next ring: the first ring of the perceived sequence that is not on its peg (-1: none).
+int oracle_next_ring(const std::array<int8_t, 3>& sequence, const std::array<bool, 3>& on_peg) {
+  for (int8_t r : sequence)
+    if (!on_peg[static_cast<std::size_t>(r)]) return r;
+  return -1;
+}
+
+Choice oracle(const core::TaskObservation& o) {
+  const TaskAction a = o.current_action;
+  const int t = o.target_ring;
+  const double w = o.gripper_width;
+  const bool at_start = (o.ee_position - o.start_position).norm() <= kOracleAtStart;
+  const bool open = w >= kOracleOpen, on_ring = w >= kOracleOnRing && w < kOracleOpen, empty = w < kOracleOnRing;
+  const std::array<bool, 3> on_peg = {o.ring_on_peg[0], o.ring_on_peg[1], o.ring_on_peg[2]};
+  const bool all_placed = on_peg[0] && on_peg[1] && on_peg[2];
+  const int next = oracle_next_ring({o.sequence[0], o.sequence[1], o.sequence[2]}, on_peg);
+  const bool next_exhausted = next >= 0 && o.grasp_attempts[static_cast<std::size_t>(next)] >= kOracleMaxAttempts;
+  const bool target_on_peg = t >= 0 && on_peg[static_cast<std::size_t>(t)];
+  // ReadyForNextRing: rule-1-start, rule-4-ring-left, rule-5-replan.
+  const bool ready = (a == TaskAction::kMoveToStart && at_start && open) ||
+                     (a == TaskAction::kCarryAndLeave && open && target_on_peg && !all_placed) || (a == TaskAction::kDrop && open);
+  // The action rules that hold, each with its surgautoPriority; the highest wins.
+  struct Candidate {
+    int priority;
+    TaskAction action;
+    int target;  // -1: the rule names no ring (the current target stays)
+  };
+  std::vector<Candidate> c;
+  if (ready && open && next >= 0) c.push_back({20, TaskAction::kMoveAndGrasp, next});                    // rule-2
+  if (ready && next_exhausted) c.push_back({25, TaskAction::kStop, next});                               // rule-6
+  if (a == TaskAction::kMoveAndGrasp && on_ring && !o.gripper_moving) c.push_back({30, TaskAction::kCarryAndLeave, -1});  // rule-3
+  if (a == TaskAction::kMoveAndGrasp && empty && !o.gripper_moving) c.push_back({40, TaskAction::kDrop, -1});  // rule-3-grasp-failed
+  if (a == TaskAction::kCarryAndLeave && open && all_placed) c.push_back({10, TaskAction::kEnd, -1});     // rule-4-end-of-task
+  if (a == TaskAction::kCarryAndLeave && open && t >= 0 && !target_on_peg) c.push_back({50, TaskAction::kDrop, -1});  // rule-5, tracked or not
+  if (a == TaskAction::kCarryAndLeave && empty) c.push_back({45, TaskAction::kDrop, -1});                 // rule-5-ring-slipped
+  if (ready && all_placed) c.push_back({15, TaskAction::kEnd, -1});                                       // rule-4-nothing-left
+  if (a == TaskAction::kEnd && !all_placed) c.push_back({5, TaskAction::kMoveToStart, -1});               // rule-1-restart
+  Choice out{a, t, true};
+  int best = -1;
+  for (const auto& x : c)
+    if (x.priority > best) {
+      best = x.priority;
+      out = {x.action, x.target >= 0 ? x.target : t, false};
+    }
+  return out;
+}
+
+/// Konclude has no priorities: it infers every action whose rule holds. Each action's rules lie in
+/// one priority band that no other action's overlaps (MoveToStart 5, End 10-15, MoveAndGrasp 20,
+/// Stop 25, CarryAndLeave 30, Drop 40-50), so the priority choice among its inferences is the
+/// action of the highest band.
+constexpr int kActionBand[core::kTaskActionCount] = {5, 20, 30, 50, 15, 25};
+
+// --- Situations ---------------------------------------------------------------------------------
+struct Situation {
+  core::TaskFacts facts;
+  double width = 0.0, distance = 0.0;
+  bool observed = false;  // made from an observation: the oracle applies
+  core::TaskObservation o;
+};
+
+/// How many situations: SURGAUTO_KONCLUDE_SITUATIONS (the long run, e.g. 10000), else 1,200.
+int situation_count() {
+  const char* env = std::getenv("SURGAUTO_KONCLUDE_SITUATIONS");
+  if (!env || !*env) return 1200;
+  char* end = nullptr;
+  const long n = std::strtol(env, &end, 10);
+  if (*end != '\0' || n < 12 || n > 1000000) {
+    ADD_FAILURE() << "SURGAUTO_KONCLUDE_SITUATIONS must be an integer in 12 .. 1000000, not '" << env << "'";
+    return 1200;
+  }
+  return static_cast<int>(n);
+}
+
+TEST(KnowledgeKonclude, InferredClassesAndChoicesMatchTheEngineAndTheOracleOnRandomSituations) {
+  const int total = situation_count();
+  const int from_observations = total - total / 6;  // consistent facts, through the predicates (1,000 of 1,200)
+  constexpr int kBatch = 2000;                      // situations per Konclude call
   const auto e = st::shipped_engine();
   const auto& k = st::shipped();
+  ASSERT_EQ(k.thresholds.max_grasp_attempts, kOracleMaxAttempts) << "the oracle was written for maxGraspAttempts 4";
   int ready_fact = -1;
   for (std::size_t f = 0; f < k.fact_names.size(); ++f)
     if (k.fact_names[f] == "ReadyForNextRing(task)") ready_fact = static_cast<int>(f);
   ASSERT_GE(ready_fact, 0);
 
   Rng rng{20261212};
-  std::ostringstream abox;
-  std::vector<Expected> expected;
-  const char* action_ind[core::kTaskActionCount] = {"move_to_start", "move_and_grasp", "carry_and_leave", "drop", "end_of_task", "stop_task"};
-  std::array<int, core::kTaskActionCount> chosen{};
-  for (int n = 0; n < kFromObservations + kArbitrary; ++n) {
-    core::TaskFacts facts;
-    double width = 0.0, distance = 0.0;
-    if (n < kFromObservations) {
+  std::vector<Situation> situations;
+  situations.reserve(static_cast<std::size_t>(total));
+  for (int n = 0; n < total; ++n) {
+    Situation x;
+    core::TaskFacts& facts = x.facts;
+    if (n < from_observations) {
       std::array<int8_t, 3> seq = {0, 1, 2};
       for (int i = 2; i > 0; --i) std::swap(seq[static_cast<std::size_t>(i)], seq[static_cast<std::size_t>(rng.below(i + 1))]);
       const auto current = static_cast<TaskAction>(rng.below(core::kTaskActionCount));
@@ -143,8 +247,10 @@ TEST(KnowledgeKonclude, InferredClassesMatchTheEngineOn1200RandomSituations) {
       o.gripper_width = widths[rng.below(8)];
       o.start_position = core::Vec3::Zero();
       o.ee_position = core::Vec3(distances[rng.below(6)], 0.0, 0.0);
-      width = o.gripper_width;
-      distance = (o.ee_position - o.start_position).norm();
+      x.width = o.gripper_width;
+      x.distance = (o.ee_position - o.start_position).norm();
+      x.observed = true;
+      x.o = o;
       ASSERT_EQ(core::compute_facts(o, k.thresholds, facts), core::Status::kOk);
     } else {
       facts.ring_count = 3;
@@ -153,8 +259,8 @@ TEST(KnowledgeKonclude, InferredClassesMatchTheEngineOn1200RandomSituations) {
         facts.bits.set(f, rng.coin());
       // One width can only be open, on a ring or empty; the numbers realize the bits.
       if (facts.bits.test(core::kFactGripperOpen)) facts.bits.set(core::kFactGripperHoldsRing, false);
-      width = facts.bits.test(core::kFactGripperOpen) ? 0.08 : (facts.bits.test(core::kFactGripperHoldsRing) ? 0.01 : 0.001);
-      distance = facts.bits.test(core::kFactEeAtStart) ? 0.002 : 0.1;
+      x.width = facts.bits.test(core::kFactGripperOpen) ? 0.08 : (facts.bits.test(core::kFactGripperHoldsRing) ? 0.01 : 0.001);
+      x.distance = facts.bits.test(core::kFactEeAtStart) ? 0.002 : 0.1;
       for (int r = 0; r < 3; ++r) {
         facts.bits.set(core::kFactRingOnPeg + r, rng.coin());
         facts.bits.set(core::kFactNextRing + r, rng.coin());
@@ -165,107 +271,166 @@ TEST(KnowledgeKonclude, InferredClassesMatchTheEngineOn1200RandomSituations) {
       facts.target_ring = static_cast<int8_t>(rng.below(4) - 1);
       if (facts.target_ring >= 0) facts.bits.set(core::kFactTargetRing + facts.target_ring);
     }
-    const core::Decision d = e.evaluate(facts);
-    ASSERT_TRUE(d.status == core::Status::kOk || d.status == core::Status::kActionKept || d.status == core::Status::kRuleConflict);
-
-    Expected x;
-    x.classes = {"Task"};
-    for (int i = 0; i < d.fired_count; ++i) {
-      const auto& r = k.table.rules[d.fired[static_cast<std::size_t>(i)]];
-      if (r.action >= 0) x.classes.insert(kChoose[r.action]);
-      if (r.target_ring >= 0) x.targets.insert(r.target_ring);
-    }
-    if (d.facts.test(ready_fact)) x.classes.insert("ReadyForNextRing");
-    if (x.classes.count("ChoosesEnd")) x.classes.insert("FinalState");
-    if (x.classes.count("ReadyForNextRing")) x.classes.insert("TransitionState");
-    if (x.classes.count("FinalState") || x.classes.count("TransitionState")) x.classes.insert("State");
-    // The engine's single decision is one of the actions the reasoner infers.
-    if (d.status == core::Status::kOk) {
-      EXPECT_TRUE(x.classes.count(kChoose[static_cast<int>(d.action)]));
-      ++chosen[static_cast<std::size_t>(d.action)];
-    }
-    expected.push_back(x);
-
-    // The situation as individuals: s<n> (the task), g<n>, e<n>, s<n>_r<i>.
-    const std::string s = "#s" + std::to_string(n), g = "#g" + std::to_string(n), ee = "#e" + std::to_string(n);
-    const auto ind = [](const std::string& iri) { return "<NamedIndividual IRI=\"" + iri + "\"/>"; };
-    const auto fact = [&](const char* prop, const std::string& who, int f) {
-      abox << "<DataPropertyAssertion><DataProperty IRI=\"#" << prop << "\"/>" << ind(who) << boolean(facts.bits.test(f))
-           << "</DataPropertyAssertion>\n";
-    };
-    for (const std::string& i : {s, g, ee}) abox << "<Declaration>" << ind(i) << "</Declaration>\n";
-    abox << "<ClassAssertion><Class IRI=\"#Task\"/>" << ind(s) << "</ClassAssertion>\n"
-         << "<ClassAssertion><Class IRI=\"#Gripper\"/>" << ind(g) << "</ClassAssertion>\n"
-         << "<ClassAssertion><Class IRI=\"#EndEffector\"/>" << ind(ee) << "</ClassAssertion>\n"
-         << "<ObjectPropertyAssertion><ObjectProperty IRI=\"#hasGripper\"/>" << ind(s) << ind(g) << "</ObjectPropertyAssertion>\n"
-         << "<ObjectPropertyAssertion><ObjectProperty IRI=\"#hasEndEffector\"/>" << ind(s) << ind(ee) << "</ObjectPropertyAssertion>\n"
-         << "<ObjectPropertyAssertion><ObjectProperty IRI=\"#hasCurrentAction\"/>" << ind(s)
-         << ind(std::string("#") + action_ind[static_cast<int>(facts.current_action)]) << "</ObjectPropertyAssertion>\n";
-    const auto number = [&](const char* prop, const std::string& who, double v) {
-      char buf[40];
-      std::snprintf(buf, sizeof buf, "%.17g", v);
-      abox << "<DataPropertyAssertion><DataProperty IRI=\"#" << prop << "\"/>" << ind(who)
-           << "<Literal datatypeIRI=\"http://www.w3.org/2001/XMLSchema#double\">" << buf << "</Literal></DataPropertyAssertion>\n";
-    };
-    number("distanceToStart", ee, distance);
-    number("gripperWidth", g, width);
-    fact("gripperMoving", g, core::kFactGripperMoving);
-    fact("trackingValid", s, core::kFactTrackingValid);
-    fact("allRingsPlaced", s, core::kFactAllRingsPlaced);
-    for (int r = 0; r < 3; ++r) {
-      const std::string ri = s + "_r" + std::to_string(r);
-      abox << "<Declaration>" << ind(ri) << "</Declaration>\n<ClassAssertion><Class IRI=\"#Ring\"/>" << ind(ri) << "</ClassAssertion>\n"
-           << "<ObjectPropertyAssertion><ObjectProperty IRI=\"#hasRing\"/>" << ind(s) << ind(ri) << "</ObjectPropertyAssertion>\n";
-      fact("ringOnPeg", ri, core::kFactRingOnPeg + r);
-      fact("graspAttemptsExhausted", ri, core::kFactRingExhausted + r);
-      if (facts.bits.test(core::kFactNextRing + r))
-        abox << "<ObjectPropertyAssertion><ObjectProperty IRI=\"#isNextRing\"/>" << ind(s) << ind(ri) << "</ObjectPropertyAssertion>\n";
-      if (facts.bits.test(core::kFactTargetRing + r))
-        abox << "<ObjectPropertyAssertion><ObjectProperty IRI=\"#hasTargetRing\"/>" << ind(s) << ind(ri) << "</ObjectPropertyAssertion>\n";
-    }
+    situations.push_back(x);
   }
-  for (int a = 0; a < core::kTaskActionCount; ++a) EXPECT_GT(chosen[static_cast<std::size_t>(a)], 0) << "action " << a << " never chosen";
 
-  std::string text = read_text(st::shipped_ontology_path());
-  const std::size_t end = text.rfind("</Ontology>");
-  ASSERT_NE(end, std::string::npos);
-  text.insert(end, abox.str());
-  const std::string in = std::string(SURGAUTO_BINARY_DIR) + "/konclude_situations.owx";
-  const std::string out = std::string(SURGAUTO_BINARY_DIR) + "/konclude_situations.realized.owx";
-  std::ofstream(in) << text;
-  std::remove(out.c_str());
-  const RunResult r = run(konclude_command("realization", in, out));
-  expect_no_error_lines(r);
+  const char* action_ind[core::kTaskActionCount] = {"move_to_start", "move_and_grasp", "carry_and_leave", "drop", "end_of_task", "stop_task"};
+  const std::string tbox = read_text(st::shipped_ontology_path());
+  const std::size_t tbox_end = tbox.rfind("</Ontology>");
+  ASSERT_NE(tbox_end, std::string::npos);
+  std::array<int, core::kTaskActionCount> chosen{}, oracle_chosen{};
+  int class_mismatches = 0, choice_mismatches = 0, oracle_core = 0, oracle_konclude = 0, next_ring_agree = 0, calls = 0;
+  for (int b0 = 0; b0 < total; b0 += kBatch) {
+    const int b1 = std::min(total, b0 + kBatch);
+    std::ostringstream abox;
+    std::vector<Expected> expected;
+    std::vector<core::Decision> decisions;
+    for (int n = b0; n < b1; ++n) {
+      const Situation& x = situations[static_cast<std::size_t>(n)];
+      const core::TaskFacts& facts = x.facts;
+      const core::Decision d = e.evaluate(facts);
+      ASSERT_TRUE(d.status == core::Status::kOk || d.status == core::Status::kActionKept || d.status == core::Status::kRuleConflict);
+      decisions.push_back(d);
 
-  // Konclude's answer: ClassAssertion(class, individual) for every inferred type.
-  tinyxml2::XMLDocument doc;
-  ASSERT_EQ(doc.LoadFile(out.c_str()), tinyxml2::XML_SUCCESS) << r.output;
-  std::map<std::string, std::set<std::string>> types;
-  for (const auto* a = doc.RootElement()->FirstChildElement("ClassAssertion"); a; a = a->NextSiblingElement("ClassAssertion")) {
-    const auto* c = a->FirstChildElement("Class");
-    const auto* i = a->FirstChildElement("NamedIndividual");
-    if (c && i) types[knowledge::short_name(i->Attribute("IRI"))].insert(knowledge::short_name(c->Attribute("IRI")));
-  }
-  int mismatches = 0;
-  for (int n = 0; n < kFromObservations + kArbitrary; ++n) {
-    const std::string s = std::string("s").append(std::to_string(n));
-    std::set<std::string> got = types[s];
-    got.erase("Thing");
-    got.erase("Process");
-    std::set<int> got_targets;
-    for (int ring = 0; ring < 3; ++ring)
-      if (types[s + "_r" + std::to_string(ring)].count("NextTargetRing")) got_targets.insert(ring);
-    if (got != expected[static_cast<std::size_t>(n)].classes || got_targets != expected[static_cast<std::size_t>(n)].targets) {
-      if (++mismatches <= 5) {
-        std::string a, b;
-        for (const auto& c : got) a += c + " ";
-        for (const auto& c : expected[static_cast<std::size_t>(n)].classes) b += c + " ";
-        ADD_FAILURE() << "situation " << s << ": Konclude infers {" << a << "} targets " << got_targets.size()
-                      << ", the engine {" << b << "} targets " << expected[static_cast<std::size_t>(n)].targets.size();
+      Expected ex;
+      ex.classes = {"Task"};
+      for (int i = 0; i < d.fired_count; ++i) {
+        const auto& r = k.table.rules[d.fired[static_cast<std::size_t>(i)]];
+        if (r.action >= 0) ex.classes.insert(kChoose[r.action]);
+        if (r.target_ring >= 0) ex.targets.insert(r.target_ring);
+      }
+      if (d.facts.test(ready_fact)) ex.classes.insert("ReadyForNextRing");
+      if (ex.classes.count("ChoosesEnd")) ex.classes.insert("FinalState");
+      if (ex.classes.count("ReadyForNextRing")) ex.classes.insert("TransitionState");
+      if (ex.classes.count("FinalState") || ex.classes.count("TransitionState")) ex.classes.insert("State");
+      // The engine's single decision is one of the actions the reasoner infers.
+      if (d.status == core::Status::kOk) {
+        EXPECT_TRUE(ex.classes.count(kChoose[static_cast<int>(d.action)]));
+        ++chosen[static_cast<std::size_t>(d.action)];
+      }
+      expected.push_back(ex);
+
+      // The situation as individuals: s<n> (the task), g<n>, e<n>, s<n>_r<i>.
+      const std::string s = "#s" + std::to_string(n), g = "#g" + std::to_string(n), ee = "#e" + std::to_string(n);
+      const auto ind = [](const std::string& iri) { return "<NamedIndividual IRI=\"" + iri + "\"/>"; };
+      const auto fact = [&](const char* prop, const std::string& who, int f) {
+        abox << "<DataPropertyAssertion><DataProperty IRI=\"#" << prop << "\"/>" << ind(who) << boolean(facts.bits.test(f))
+             << "</DataPropertyAssertion>\n";
+      };
+      for (const std::string& i : {s, g, ee}) abox << "<Declaration>" << ind(i) << "</Declaration>\n";
+      abox << "<ClassAssertion><Class IRI=\"#Task\"/>" << ind(s) << "</ClassAssertion>\n"
+           << "<ClassAssertion><Class IRI=\"#Gripper\"/>" << ind(g) << "</ClassAssertion>\n"
+           << "<ClassAssertion><Class IRI=\"#EndEffector\"/>" << ind(ee) << "</ClassAssertion>\n"
+           << "<ObjectPropertyAssertion><ObjectProperty IRI=\"#hasGripper\"/>" << ind(s) << ind(g) << "</ObjectPropertyAssertion>\n"
+           << "<ObjectPropertyAssertion><ObjectProperty IRI=\"#hasEndEffector\"/>" << ind(s) << ind(ee) << "</ObjectPropertyAssertion>\n"
+           << "<ObjectPropertyAssertion><ObjectProperty IRI=\"#hasCurrentAction\"/>" << ind(s)
+           << ind(std::string("#") + action_ind[static_cast<int>(facts.current_action)]) << "</ObjectPropertyAssertion>\n";
+      const auto number = [&](const char* prop, const std::string& who, double v) {
+        char buf[40];
+        std::snprintf(buf, sizeof buf, "%.17g", v);
+        abox << "<DataPropertyAssertion><DataProperty IRI=\"#" << prop << "\"/>" << ind(who)
+             << "<Literal datatypeIRI=\"http://www.w3.org/2001/XMLSchema#double\">" << buf << "</Literal></DataPropertyAssertion>\n";
+      };
+      number("distanceToStart", ee, x.distance);
+      number("gripperWidth", g, x.width);
+      fact("gripperMoving", g, core::kFactGripperMoving);
+      fact("trackingValid", s, core::kFactTrackingValid);
+      fact("allRingsPlaced", s, core::kFactAllRingsPlaced);
+      for (int r = 0; r < 3; ++r) {
+        const std::string ri = s + "_r" + std::to_string(r);
+        abox << "<Declaration>" << ind(ri) << "</Declaration>\n<ClassAssertion><Class IRI=\"#Ring\"/>" << ind(ri) << "</ClassAssertion>\n"
+             << "<ObjectPropertyAssertion><ObjectProperty IRI=\"#hasRing\"/>" << ind(s) << ind(ri) << "</ObjectPropertyAssertion>\n";
+        fact("ringOnPeg", ri, core::kFactRingOnPeg + r);
+        fact("graspAttemptsExhausted", ri, core::kFactRingExhausted + r);
+        if (facts.bits.test(core::kFactNextRing + r))
+          abox << "<ObjectPropertyAssertion><ObjectProperty IRI=\"#isNextRing\"/>" << ind(s) << ind(ri) << "</ObjectPropertyAssertion>\n";
+        if (facts.bits.test(core::kFactTargetRing + r))
+          abox << "<ObjectPropertyAssertion><ObjectProperty IRI=\"#hasTargetRing\"/>" << ind(s) << ind(ri) << "</ObjectPropertyAssertion>\n";
       }
     }
+
+    std::string text = tbox;
+    text.insert(tbox_end, abox.str());
+    const std::string tag = b0 == 0 ? "" : "_" + std::to_string(b0 / kBatch);
+    const std::string in = std::string(SURGAUTO_BINARY_DIR) + "/konclude_situations" + tag + ".owx";
+    const std::string out = std::string(SURGAUTO_BINARY_DIR) + "/konclude_situations" + tag + ".realized.owx";
+    std::ofstream(in) << text;
+    std::remove(out.c_str());
+    const RunResult r = run(konclude_command("realization", in, out));
+    ++calls;
+    expect_no_error_lines(r);
+
+    // Konclude's answer: ClassAssertion(class, individual) for every inferred type.
+    tinyxml2::XMLDocument doc;
+    ASSERT_EQ(doc.LoadFile(out.c_str()), tinyxml2::XML_SUCCESS) << r.output;
+    std::map<std::string, std::set<std::string>> types;
+    for (const auto* a = doc.RootElement()->FirstChildElement("ClassAssertion"); a; a = a->NextSiblingElement("ClassAssertion")) {
+      const auto* c = a->FirstChildElement("Class");
+      const auto* i = a->FirstChildElement("NamedIndividual");
+      if (c && i) types[knowledge::short_name(i->Attribute("IRI"))].insert(knowledge::short_name(c->Attribute("IRI")));
+    }
+    for (int n = b0; n < b1; ++n) {
+      const Situation& x = situations[static_cast<std::size_t>(n)];
+      const Expected& ex = expected[static_cast<std::size_t>(n - b0)];
+      const core::Decision& d = decisions[static_cast<std::size_t>(n - b0)];
+      const std::string s = std::string("s").append(std::to_string(n));
+      std::set<std::string> got = types[s];
+      got.erase("Thing");
+      got.erase("Process");
+      std::set<int> got_targets;
+      for (int ring = 0; ring < 3; ++ring)
+        if (types[s + "_r" + std::to_string(ring)].count("NextTargetRing")) got_targets.insert(ring);
+      if (got != ex.classes || got_targets != ex.targets) {
+        if (++class_mismatches <= 5) {
+          std::string a, b;
+          for (const auto& c : got) a += c + " ";
+          for (const auto& c : ex.classes) b += c + " ";
+          ADD_FAILURE() << "situation " << s << ": Konclude infers {" << a << "} targets " << got_targets.size()
+                        << ", the engine {" << b << "} targets " << ex.targets.size();
+        }
+      }
+      if (!x.observed) continue;
+
+      // The next ring: the oracle's (from the sequence and the on-peg facts) is the one core's
+      // predicates marked, and no other.
+      const int next = oracle_next_ring({x.o.sequence[0], x.o.sequence[1], x.o.sequence[2]},
+                                        {x.o.ring_on_peg[0], x.o.ring_on_peg[1], x.o.ring_on_peg[2]});
+      bool next_agrees = true;
+      for (int ring = 0; ring < 3; ++ring) next_agrees = next_agrees && x.facts.bits.test(core::kFactNextRing + ring) == (ring == next);
+      next_ring_agree += next_agrees;
+      EXPECT_TRUE(next_agrees) << "situation " << s << ": the oracle's next ring is " << next;
+
+      // The choice three ways: core's engine, Konclude's inferences by priority band, the oracle.
+      const Choice want = oracle(x.o);
+      ++oracle_chosen[static_cast<std::size_t>(want.action)];
+      ASSERT_NE(d.status, core::Status::kRuleConflict) << s;
+      const Choice by_core{d.action, d.target_ring, d.status == core::Status::kActionKept};
+      Choice by_konclude{x.o.current_action, x.o.target_ring, true};
+      int band = -1;
+      for (int a = 0; a < core::kTaskActionCount; ++a)
+        if (got.count(kChoose[a]) && kActionBand[a] > band) {
+          band = kActionBand[a];
+          by_konclude = {static_cast<TaskAction>(a), x.o.target_ring, false};
+        }
+      if (!by_konclude.kept && (by_konclude.action == TaskAction::kMoveAndGrasp || by_konclude.action == TaskAction::kStop))
+        by_konclude.target = got_targets.size() == 1 ? *got_targets.begin() : -2;
+      oracle_core += by_core == want;
+      oracle_konclude += by_konclude == want;
+      if (!(by_core == want && by_konclude == want) && ++choice_mismatches <= 5)
+        ADD_FAILURE() << "situation " << s << ": the oracle chooses " << to_text(want) << ", core " << to_text(by_core) << ", Konclude "
+                      << to_text(by_konclude);
+    }
   }
-  EXPECT_EQ(mismatches, 0);
+  for (int a = 0; a < core::kTaskActionCount; ++a) {
+    EXPECT_GT(chosen[static_cast<std::size_t>(a)], 0) << "action " << a << " never chosen";
+    EXPECT_GT(oracle_chosen[static_cast<std::size_t>(a)], 0) << "the oracle never chose action " << a;
+  }
+  EXPECT_EQ(class_mismatches, 0);
+  EXPECT_EQ(choice_mismatches, 0);
+  std::printf("Konclude cross-check: %d situations (%d from observations) in %d Konclude call(s); inferred classes differ on %d; "
+              "next ring as the oracle's on %d of %d; choice: oracle = core on %d, oracle = Konclude on %d of %d\n",
+              total, from_observations, calls, class_mismatches, next_ring_agree, from_observations, oracle_core, oracle_konclude,
+              from_observations);
 }
 
 }  // namespace

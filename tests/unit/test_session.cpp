@@ -28,8 +28,8 @@ void expect_error(const std::string& text, const std::string& where, const std::
 }
 
 TEST(Session, MalformedFilesNameTheLine) {
-  expect_error("not a session\n", "bad.txt:1:", "surgauto-session 3");
-  expect_error("surgauto-session 1\n", "bad.txt:1:", "surgauto-session 3");  // an older version, said so
+  expect_error("not a session\n", "bad.txt:1:", "surgauto-session 4");
+  expect_error("surgauto-session 1\n", "bad.txt:1:", "surgauto-session 4");  // an older version, said so
   const std::string h = "surgauto-session 2\n";
   expect_error(h + "T 0 0 -1 0.1 0.2 0.3 1 0 0 0 0.08\n", "bad.txt:2:", "grasped");
   expect_error(h + "T 5 0 -1 0.1 0.2 0.3 1 0 0 0 0.08 0\nT 4 1 -1 0.1 0.2 0.3 1 0 0 0 0.08 0\n", "bad.txt:3:", "runs backwards");
@@ -68,7 +68,7 @@ TEST(Session, RoundTripsAndMapsTicksToInputs) {
   EXPECT_FALSE(again.percept.rings[0].partial);
   // A version 2 session (no partial field: one fewer per ring slot) reads with the flag false.
   std::string v2 = text.substr(0, text.find('\n') + 1);
-  EXPECT_EQ(v2, "surgauto-session 3\n");
+  EXPECT_EQ(v2, "surgauto-session 4\n");
   v2 = "surgauto-session 2\n" + text.substr(v2.size());
   {
     const std::size_t b = v2.find("\nP "), e = v2.find('\n', b + 1);
@@ -86,6 +86,56 @@ TEST(Session, RoundTripsAndMapsTicksToInputs) {
   EXPECT_TRUE(old.percepts[0].rings[1].found);
   EXPECT_FALSE(old.percepts[0].rings[1].partial);
   EXPECT_EQ(old.percepts[0].rings[1].centre, p.rings[1].centre);
+}
+
+TEST(Session, VersionFourCarriesTheVerdictAndReadsOlderVersionsWithout) {
+  session::Session s;
+  s.blobs["settings"] = "x 1\n";
+  core::ControllerInput in;
+  in.robot.tcp_orientation = core::tool_down(0.0);
+  s.ticks.push_back(session::tick_of(in, 0, -1));
+  const std::string v3_body = session::format_session(s).substr(std::string("surgauto-session 4\n").size());
+  session::Verdict v;
+  v.final_status = core::Status::kTaskDone;
+  v.rings_placed = 1;
+  v.collisions = 0;
+  v.rings.push_back({core::kColourRed, core::Vec3(0.42, 0.25, 0.006), core::Vec3::UnitZ(), true});
+  v.rings.push_back({core::kColourBlue, core::Vec3(0.1 + 0.2, -1.0 / 3.0, 0.006), core::Vec3(0.0, 0.6, 0.8), false});
+  s.verdict = v;
+  const std::string text = session::format_session(s);
+  EXPECT_EQ(text.rfind("surgauto-session 4\n", 0), 0u);
+  EXPECT_NE(text.find("\nV task_done 1 0 2\nR 0 "), std::string::npos) << text;
+  const session::Session back = session::parse_session(text, "s");
+  EXPECT_EQ(session::format_session(back), text);  // round trip, numbers exact
+  ASSERT_TRUE(back.verdict.has_value());
+  EXPECT_EQ(back.verdict->final_status, core::Status::kTaskDone);
+  ASSERT_EQ(back.verdict->rings.size(), 2u);
+  EXPECT_EQ(back.verdict->rings[1].centre, v.rings[1].centre);
+  EXPECT_EQ(back.verdict->rings[1].axis, v.rings[1].axis);
+  EXPECT_FALSE(back.verdict->rings[1].on_peg);
+  // Versions 3 and 2 read with no verdict; a verdict in them is an error.
+  for (const char* h : {"surgauto-session 3\n", "surgauto-session 2\n"}) {
+    const session::Session old = session::parse_session(h + v3_body, "old");
+    EXPECT_FALSE(old.verdict.has_value());
+    EXPECT_EQ(old.ticks.size(), 1u);
+  }
+  const std::string trailer = text.substr(text.find("\nV ") + 1);
+  expect_error("surgauto-session 3\n" + trailer, "bad.txt:2:", "version 3 session has no verdict");
+  // Malformed verdicts name their line.
+  const std::string h = "surgauto-session 4\n";
+  expect_error(h + "V done 0 0 0\n", "bad.txt:2:", "not a status name");
+  expect_error(h + "V unknown 0 0 0\n", "bad.txt:2:", "not a status name");
+  expect_error(h + "V task_done 2 0 1\nR 0 0 0 0 0 0 1 1\n", "bad.txt:2:", "rings placed out of range");
+  expect_error(h + "V task_done 0 -1 0\n", "bad.txt:2:", "collisions out of range");
+  expect_error(h + "V task_done 0 0 9\n", "bad.txt:2:", "ring count out of range");
+  expect_error(h + "V task_done 1 0 2\nR 0 0 0 0 0 0 1 1\n", "bad.txt:2:", "announces 2 ring record(s)");
+  expect_error(h + "V task_done 1 0 1\nR 0 0 0 0 0 0 1 1\nR 1 0 0 0 0 0 1 1\n", "bad.txt:4:", "more verdict ring records");
+  expect_error(h + "V task_done 1 0 1\nR 0 0 0 0 0 0 1 2\n", "bad.txt:3:", "expected 0 or 1");
+  expect_error(h + "V task_done 1 0 1\nR 7 0 0 0 0 0 1 1\n", "bad.txt:3:", "ring colour out of range");
+  expect_error(h + "V task_done 1 0 1\nR 0 0 0 0 0 0 1\n", "bad.txt:3:", "record ends early");
+  expect_error(h + "R 0 0 0 0 0 0 1 1\n", "bad.txt:2:", "before the verdict");
+  expect_error(h + "V task_done 0 0 0\nV task_done 0 0 0\n", "bad.txt:3:", "after the verdict");
+  expect_error(h + "V task_done 0 0 0\nT 0 0 -1 0.1 0.2 0.3 1 0 0 0 0.08 0\n", "bad.txt:3:", "after the verdict");
 }
 
 TEST(ConfigFromFiles, BuildsTheConfigurationARecordedSessionHolds) {

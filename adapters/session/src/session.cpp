@@ -74,7 +74,7 @@ std::vector<std::string> split(const std::string& line) {
 }  // namespace
 
 std::string format_session(const Session& s) {
-  std::string out = "surgauto-session 3\n";
+  std::string out = "surgauto-session 4\n";
   for (const auto& [name, text] : s.blobs) out += "blob " + name + " " + std::to_string(text.size()) + "\n" + text + "\n";
   for (std::size_t k = 0; k < s.percepts.size(); ++k) {
     const core::Percept& p = s.percepts[k];
@@ -124,6 +124,23 @@ std::string format_session(const Session& s) {
     put(out, static_cast<int64_t>(t.grasped));
     out += '\n';
   }
+  if (s.verdict) {
+    const Verdict& v = *s.verdict;
+    out += "V ";
+    out += core::status_name(v.final_status);
+    put(out, static_cast<int64_t>(v.rings_placed));
+    put(out, static_cast<int64_t>(v.collisions));
+    put(out, static_cast<int64_t>(v.rings.size()));
+    out += '\n';
+    for (const auto& r : v.rings) {
+      out += "R";
+      put(out, static_cast<int64_t>(r.colour));
+      for (int i = 0; i < 3; ++i) put(out, r.centre[i]);
+      for (int i = 0; i < 3; ++i) put(out, r.axis[i]);
+      put(out, static_cast<int64_t>(r.on_peg));
+      out += '\n';
+    }
+  }
   return out;
 }
 
@@ -141,17 +158,24 @@ Session parse_session(const std::string& text, const std::string& name) {
     return true;
   };
   std::string line;
-  // Version 3 added the ring's partial flag after fit_rms; version 2 sessions read with it false.
+  // Version 4 added the verdict trailer (V, R); version 3 the ring's partial flag after fit_rms
+  // (version 2 sessions read with it false). Older versions have no verdict.
   const bool has_line = next_line(line);
-  if (!has_line || (line != "surgauto-session 3" && line != "surgauto-session 2"))
-    throw io::InputError(name, 1, 1, "not a surgauto session of this version (expected the header 'surgauto-session 3', or 2)");
-  const bool v3 = line == "surgauto-session 3";
+  if (!has_line || (line != "surgauto-session 4" && line != "surgauto-session 3" && line != "surgauto-session 2"))
+    throw io::InputError(name, 1, 1, "not a surgauto session of this version (expected the header 'surgauto-session 4', or 3 or 2)");
+  const int version = line.back() - '0';
+  const bool v3 = version >= 3;
   int64_t last_time = -1;
   bool first_tick = true;
+  int64_t verdict_line = 0;       // line of the V record, 0: none yet
+  std::size_t rings_expected = 0; // R records the V record announced
   while (next_line(line)) {
     if (line.empty()) continue;
     Fields f{name, line_no, split(line)};
+    if (f.f.empty()) continue;  // a line of spaces only
     const std::string& kind = f.f[0];
+    if (verdict_line != 0 && kind != "R")
+      f.fail("record '" + kind + "' after the verdict (the V and R records end a session)");
     if (kind == "blob") {
       const std::string blob = f.next("blob name");
       const int64_t n = f.integer("blob size");
@@ -216,10 +240,53 @@ Session parse_session(const std::string& text, const std::string& name) {
       t.grasped = f.integer("grasped") != 0;
       f.done();
       s.ticks.push_back(t);
+    } else if (kind == "V") {
+      if (version < 4) f.fail("a version " + std::to_string(version) + " session has no verdict record (V is version 4)");
+      if (s.verdict) f.fail("a second verdict record");
+      Verdict v;
+      const std::string status = f.next("final status");
+      bool known = false;
+      for (int32_t c = -64; c <= 64 && !known; ++c)
+        if (status == core::status_name(static_cast<core::Status>(c))) {
+          v.final_status = static_cast<core::Status>(c);
+          known = true;
+        }
+      if (!known || status == "unknown") f.fail("final status: '" + status + "' is not a status name");
+      const int64_t placed = f.integer("rings placed");
+      const int64_t collisions = f.integer("collisions");
+      const int64_t count = f.integer("ring count");
+      f.done();
+      if (count < 0 || count > core::kMaxRings) f.fail("ring count out of range (0 .. " + std::to_string(core::kMaxRings) + ")");
+      if (placed < 0 || placed > count) f.fail("rings placed out of range (0 .. the ring count)");
+      if (collisions < 0 || collisions > INT32_MAX) f.fail("collisions out of range");
+      v.rings_placed = static_cast<int32_t>(placed);
+      v.collisions = static_cast<int32_t>(collisions);
+      s.verdict = v;
+      verdict_line = line_no;
+      rings_expected = static_cast<std::size_t>(count);
+    } else if (kind == "R") {
+      if (!s.verdict) f.fail("a verdict ring record before the verdict (V)");
+      if (s.verdict->rings.size() >= rings_expected)
+        f.fail("more verdict ring records than the verdict's ring count " + std::to_string(rings_expected));
+      VerdictRing r;
+      const int64_t colour = f.integer("ring colour");
+      if (colour < 0 || colour >= core::kColourCount) f.fail("ring colour out of range");
+      r.colour = static_cast<int32_t>(colour);
+      r.centre = f.vec("ring centre");
+      r.axis = f.vec("ring axis");
+      const int64_t on = f.integer("ring on its peg");
+      if (on != 0 && on != 1) f.fail("ring on its peg: expected 0 or 1");
+      r.on_peg = on == 1;
+      f.done();
+      s.verdict->rings.push_back(r);
     } else {
-      f.fail("unknown record '" + kind + "' (expected blob, P or T)");
+      f.fail("unknown record '" + kind + "' (expected blob, P, T, V or R)");
     }
   }
+  if (s.verdict && s.verdict->rings.size() != rings_expected)
+    throw io::InputError(name, verdict_line, 0,
+                         "the verdict announces " + std::to_string(rings_expected) + " ring record(s), the file ends after " +
+                             std::to_string(s.verdict->rings.size()));
   return s;
 }
 

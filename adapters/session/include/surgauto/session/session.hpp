@@ -3,7 +3,7 @@
 // round-trip exactly, so that a replay through a fresh core is a bit-for-bit check.
 //
 // Session file (README.md, "Formats"), one record per line:
-//   surgauto-session 3      (version 2, without <partial>, is read too)
+//   surgauto-session 4      (3, without the verdict, and 2, also without <partial>, are read too)
 //   blob <name> <bytes>\n<bytes of text>   the DMP files, the ontology, the controller settings
 //                                          (io::format_settings: every setting that reaches the core)
 //   P <index> <time_ns> <scene_time_ns> <missing> <tracked_colour> <tracking_valid> <distance_px>
@@ -11,11 +11,17 @@
 //       <candidate count> and kMaxGraspCandidates times: px py pz heading <checked> <reachable>
 //     then kMaxPegs peg slots:   <found> <colour> tx ty tz
 //   T <time_ns> <period_ns> <percept index> <tcp x y z> <tcp qw qx qy qz> <gripper width> <grasped>
+//   V <final status> <rings placed> <collisions> <ring count>   the simulator's verdict, after every T
+//   R <colour> cx cy cz ax ay az <on its peg>                     ring count times, right after V
 // The time of a T record is the controller's clock at that tick (the sum of the periods after
 // the first); a replay feeds period_ns and checks the clock it gets.
+// The verdict (optional, last) is what the simulator saw when the run ended, not the core's
+// belief: the final ring poses of the simulated board, which rings it counted threaded on the
+// peg of their colour, and the arm and hand contacts it counted. Replay does not read it.
 // Output file: one line per tick (format_output()). Files ending in .zst are zstd-compressed.
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -33,10 +39,27 @@ struct SessionTick {
   bool grasped = false;
 };
 
+/// One ring of the simulated board when the run ended.
+struct VerdictRing {
+  int32_t colour = 0;                     ///< core colour id (kColourRed ...)
+  core::Vec3 centre = core::Vec3::Zero(); ///< centre of the torus, m
+  core::Vec3 axis = core::Vec3::UnitZ();  ///< unit axis
+  bool on_peg = false;                    ///< threaded on the peg of its colour, by the board geometry
+};
+
+/// The simulator's verdict on a recorded run (version 4).
+struct Verdict {
+  core::Status final_status = core::Status::kOk;  ///< the core's last status
+  int32_t rings_placed = 0;                       ///< rings the simulator counted on their pegs
+  int32_t collisions = 0;                         ///< arm / hand / held-ring contacts the simulator counted
+  std::vector<VerdictRing> rings;                 ///< every ring of the board, in board order
+};
+
 struct Session {
   std::map<std::string, std::string> blobs;  ///< "MoveAndGrasp.dmp.json", "CarryAndLeave.dmp.json", "ontology.owx", "settings"
   std::vector<core::Percept> percepts;
   std::vector<SessionTick> ticks;
+  std::optional<Verdict> verdict;            ///< absent in version 2 and 3 files
 };
 
 std::string format_session(const Session& s);
