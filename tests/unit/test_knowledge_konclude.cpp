@@ -1,7 +1,7 @@
 // Cross-check against an independent reasoner and an oracle. Konclude (Debian package konclude)
 // realizes an ontology made of the shipped TBox and rules plus random situations written as
 // OWL/XML individuals (1,200 by default, SURGAUTO_KONCLUDE_SITUATIONS=N for a long run, in calls
-// of 2,000; grasp attempts exhausted or not, current action Stop included); the classes it infers
+// of 1,200; grasp attempts exhausted or not, current action Stop included); the classes it infers
 // for each situation (the action chosen, Stop included, the target ring, the derived
 // ReadyForNextRing) must equal what the engine's fired rules concluded. For the situations made
 // from observations, an oracle written here by hand from the paper's rules as the ontology states
@@ -61,7 +61,7 @@ std::string read_text(const std::string& path) {
 }
 
 std::string konclude_command(const std::string& what, const std::string& in, const std::string& out) {
-  std::string c = "timeout 300 " + std::string(konclude()) + " " + what + " -w 2 -i '" + in + "'";
+  std::string c = "timeout 600 " + std::string(konclude()) + " " + what + " -w 2 -i '" + in + "'";
   if (!out.empty()) c += " -o '" + out + "'";
   return c;
 }
@@ -209,7 +209,7 @@ int situation_count() {
 TEST(KnowledgeKonclude, InferredClassesAndChoicesMatchTheEngineAndTheOracleOnRandomSituations) {
   const int total = situation_count();
   const int from_observations = total - total / 6;  // consistent facts, through the predicates (1,000 of 1,200)
-  constexpr int kBatch = 2000;                      // situations per Konclude call
+  constexpr int kBatch = 1200;                      // situations per Konclude call (2,000 took over 300 s under load)
   const auto e = st::shipped_engine();
   const auto& k = st::shipped();
   ASSERT_EQ(k.thresholds.max_grasp_attempts, kOracleMaxAttempts) << "the oracle was written for maxGraspAttempts 4";
