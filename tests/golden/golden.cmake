@@ -27,6 +27,9 @@ if(TARGET surgauto_knowledge AND TARGET surgauto_robot AND TARGET surgauto_camer
   endforeach()
   target_link_libraries(surgauto_replay_O0 PRIVATE surgauto::fp_rules Eigen3::Eigen SUNDIALS::arkode_shared
                         SUNDIALS::nvecserial_shared tinyxml2::tinyxml2 yaml-cpp nlohmann_json::nlohmann_json PkgConfig::ZSTD)
+  # -O0 comes after the build type's -O3 on each compile line (the last -O wins, gcc and clang); the
+  # link line holds no library of ours, only these objects and system libraries (checked in
+  # build/tests/CMakeFiles/surgauto_replay_O0.dir/{flags.make,link.txt}).
   target_compile_options(surgauto_replay_O0 PRIVATE -O0)
   foreach(name paper drop moved)
     add_test(NAME replay.O0_vs_O2.${name}

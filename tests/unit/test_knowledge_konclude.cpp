@@ -125,6 +125,7 @@ struct Choice {
   TaskAction action = TaskAction::kMoveToStart;
   int target = -1;
   bool kept = false;  // no action rule fired: the current action and target continue
+  int rules = 0;      // action rules that held (not compared: several means a priority choice)
   bool operator==(const Choice& o) const { return action == o.action && target == o.target && kept == o.kept; }
 };
 
@@ -169,12 +170,12 @@ Choice oracle(const core::TaskObservation& o) {
   if (a == TaskAction::kCarryAndLeave && empty) c.push_back({45, TaskAction::kDrop, -1});                 // rule-5-ring-slipped
   if (ready && all_placed) c.push_back({15, TaskAction::kEnd, -1});                                       // rule-4-nothing-left
   if (a == TaskAction::kEnd && !all_placed) c.push_back({5, TaskAction::kMoveToStart, -1});               // rule-1-restart
-  Choice out{a, t, true};
+  Choice out{a, t, true, static_cast<int>(c.size())};
   int best = -1;
   for (const auto& x : c)
     if (x.priority > best) {
       best = x.priority;
-      out = {x.action, x.target >= 0 ? x.target : t, false};
+      out = {x.action, x.target >= 0 ? x.target : t, false, out.rules};
     }
   return out;
 }
@@ -279,7 +280,7 @@ TEST(KnowledgeKonclude, InferredClassesAndChoicesMatchTheEngineAndTheOracleOnRan
   const std::size_t tbox_end = tbox.rfind("</Ontology>");
   ASSERT_NE(tbox_end, std::string::npos);
   std::array<int, core::kTaskActionCount> chosen{}, oracle_chosen{};
-  int class_mismatches = 0, choice_mismatches = 0, oracle_core = 0, oracle_konclude = 0, next_ring_agree = 0, calls = 0;
+  int class_mismatches = 0, choice_mismatches = 0, oracle_core = 0, oracle_konclude = 0, next_ring_agree = 0, calls = 0, contested = 0;
   for (int b0 = 0; b0 < total; b0 += kBatch) {
     const int b1 = std::min(total, b0 + kBatch);
     std::ostringstream abox;
@@ -403,6 +404,7 @@ TEST(KnowledgeKonclude, InferredClassesAndChoicesMatchTheEngineAndTheOracleOnRan
       // The choice three ways: core's engine, Konclude's inferences by priority band, the oracle.
       const Choice want = oracle(x.o);
       ++oracle_chosen[static_cast<std::size_t>(want.action)];
+      contested += want.rules >= 2;
       ASSERT_NE(d.status, core::Status::kRuleConflict) << s;
       const Choice by_core{d.action, d.target_ring, d.status == core::Status::kActionKept};
       Choice by_konclude{x.o.current_action, x.o.target_ring, true};
@@ -428,8 +430,8 @@ TEST(KnowledgeKonclude, InferredClassesAndChoicesMatchTheEngineAndTheOracleOnRan
   EXPECT_EQ(class_mismatches, 0);
   EXPECT_EQ(choice_mismatches, 0);
   std::printf("Konclude cross-check: %d situations (%d from observations) in %d Konclude call(s); inferred classes differ on %d; "
-              "next ring as the oracle's on %d of %d; choice: oracle = core on %d, oracle = Konclude on %d of %d\n",
-              total, from_observations, calls, class_mismatches, next_ring_agree, from_observations, oracle_core, oracle_konclude,
+              "next ring as the oracle's on %d of %d; choice (several action rules held in %d): oracle = core on %d, oracle = Konclude on %d of %d\n",
+              total, from_observations, calls, class_mismatches, next_ring_agree, from_observations, contested, oracle_core, oracle_konclude,
               from_observations);
 }
 

@@ -128,6 +128,7 @@ TEST(Session, VersionFourCarriesTheVerdictAndReadsOlderVersionsWithout) {
   expect_error(h + "V task_done 2 0 1\nR 0 0 0 0 0 0 1 1\n", "bad.txt:2:", "rings placed out of range");
   expect_error(h + "V task_done 0 -1 0\n", "bad.txt:2:", "collisions out of range");
   expect_error(h + "V task_done 0 0 9\n", "bad.txt:2:", "ring count out of range");
+  expect_error(h + "V task_done 0 1e300 0\n", "bad.txt:2:", "integer out of range");
   expect_error(h + "V task_done 1 0 2\nR 0 0 0 0 0 0 1 1\n", "bad.txt:2:", "announces 2 ring record(s)");
   expect_error(h + "V task_done 1 0 1\nR 0 0 0 0 0 0 1 1\nR 1 0 0 0 0 0 1 1\n", "bad.txt:4:", "more verdict ring records");
   expect_error(h + "V task_done 1 0 1\nR 0 0 0 0 0 0 1 2\n", "bad.txt:3:", "expected 0 or 1");

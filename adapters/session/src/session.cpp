@@ -1,5 +1,6 @@
 #include "surgauto/session/session.hpp"
 
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -46,6 +47,7 @@ struct Fields {
   }
   int64_t integer(const char* what) {
     const double v = num(what);
+    if (!(std::abs(v) <= 9.0e18)) fail(std::string(what) + ": integer out of range");  // before the cast, which would be undefined
     if (v != static_cast<double>(static_cast<int64_t>(v))) fail(std::string(what) + ": expected an integer");
     return static_cast<int64_t>(v);
   }
