@@ -185,6 +185,11 @@ TEST(Replay, SameScenarioTwiceSameBytesAndRecordReplayAgree) {
   const Session parsed = session::parse_session(session::format_session(a), "a");
   EXPECT_EQ(session::format_session(parsed), session::format_session(a));  // decode-encode round trip
   EXPECT_EQ(session::replay_session(parsed), oa);
+  // A run cut short is a failed run, and its recorded verdict says so.
+  ASSERT_TRUE(parsed.verdict.has_value());
+  EXPECT_NE(parsed.verdict->final_status, core::Status::kTaskDone);
+  EXPECT_LT(parsed.verdict->rings_placed, 3);
+  EXPECT_FALSE(st::verdict_problems(parsed, st::read_board_geometry(scenario("paper"))).empty());
 }
 
 TEST(Replay, TheSessionRecordsEverySettingThatReachedTheCore) {
