@@ -14,3 +14,8 @@ if(TARGET surgauto_robot)
     add_dependencies(test_robot_cli surgauto)
   endif()
 endif()
+
+# Collision meshes and tool links (issue 12): a mesh model of the Panda written at test time.
+if(TARGET surgauto_robot)
+  surgauto_add_test(test_robot_mesh SOURCES unit/test_robot_mesh.cpp support/mesh_model.cpp LIBS surgauto::robot surgauto::scene)
+endif()

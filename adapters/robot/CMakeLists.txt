@@ -1,10 +1,12 @@
-# surgauto::robot: the Panda from the project's URDF (urdfdom), kinematics, the FCL collision
+# surgauto::robot: the Panda from a URDF (urdfdom; collision meshes read with assimp), kinematics, the FCL collision
 # world with its certified swept-segment check, collision-free IK by seeded sampling + DLS, the
 # joint-space planner (OMPL RRT-Connect), and the simulated arm with its gripper.
 find_package(urdfdom REQUIRED)
 find_package(fcl REQUIRED)
 find_package(tinyxml2 REQUIRED)
 find_package(console_bridge REQUIRED)
+# Collision meshes (STL, COLLADA, OBJ ...): Debian libassimp-dev.
+find_package(assimp REQUIRED)
 # OMPL (Debian libompl-dev) ships a config that sets variables, not a target. Its include list
 # also holds /usr/include, which as -isystem would reorder the C library headers: left out.
 find_package(ompl REQUIRED)
@@ -13,6 +15,7 @@ list(REMOVE_ITEM SURGAUTO_OMPL_INCLUDE_DIRS /usr/include)
 
 add_library(surgauto_robot
   src/robot_model.cpp
+  src/mesh.cpp
   src/kinematics.cpp
   src/collision_world.cpp
   src/collision_segment.cpp
@@ -31,7 +34,7 @@ target_include_directories(surgauto_robot PUBLIC
 target_include_directories(surgauto_robot SYSTEM PRIVATE ${SURGAUTO_OMPL_INCLUDE_DIRS})
 target_link_libraries(surgauto_robot
   PUBLIC surgauto::core surgauto::io surgauto::scene Eigen3::Eigen
-  PRIVATE fcl urdfdom::urdfdom_model tinyxml2::tinyxml2 console_bridge::console_bridge ${OMPL_LIBRARIES}
+  PRIVATE fcl assimp::assimp urdfdom::urdfdom_model tinyxml2::tinyxml2 console_bridge::console_bridge ${OMPL_LIBRARIES}
           $<BUILD_INTERFACE:surgauto_warnings>)
 # Where the fixtures (the default URDF) are when SURGAUTO_FIXTURES_DIR is not set at run time.
 target_compile_definitions(surgauto_robot PRIVATE SURGAUTO_FIXTURES_DIR="${PROJECT_SOURCE_DIR}/fixtures")

@@ -38,8 +38,10 @@ void make_dir(const std::string& d) {
 }
 
 int cmd_run(const std::string& scenario_path, const std::string& out, const std::string& fixtures, bool quiet,
-            bool compress, int rate) {
+            bool compress, int rate, const RobotFlags& robot_flags) {
   Scenario sc = scenario_path.empty() ? paper_scenario() : load_scenario(scenario_path);
+  apply_robot_flags(robot_flags, sc.robot);  // flags over the scenario's robot: keys
+  if (!sc.robot.is_default()) print_model_warnings("run", load_robot(sc.robot, fixtures_dir(fixtures)));
   if (rate != 0) {
     if (rate < 250 || rate > 4000) throw UsageError("--rate must be 250 .. 4000 Hz");
     sc.robot_hz = rate;
@@ -116,7 +118,10 @@ void parse_shard(const std::string& text, int& shard, int& shards) {
   shards = static_cast<int>(n);
 }
 
-int cmd_montecarlo(MonteCarloOptions o, const std::string& distribution, const std::string& shard, const std::string& fixtures) {
+int cmd_montecarlo(MonteCarloOptions o, const std::string& distribution, const std::string& shard, const std::string& fixtures,
+                   const RobotFlags& robot_flags) {
+  apply_robot_flags(robot_flags, o.robot);
+  if (!o.robot.is_default()) print_model_warnings("montecarlo", load_robot(o.robot, fixtures_dir(fixtures)));
   if (o.episodes < 1 || o.episodes > 1000000) throw UsageError("--episodes must be in 1..1000000");
   for (double p : {o.faults.drop, o.faults.move, o.faults.miss, o.faults.frames})
     if (!(p >= 0 && p <= 1)) throw UsageError("fault probabilities must be in [0, 1]");
@@ -154,13 +159,15 @@ void register_loop_commands(CLI::App& app) {
     static std::string scenario, out = "out/run", fixtures;
     static bool quiet = false, compress = false;
     static int rate = 0;
+    static RobotFlags robot_flags;
     c->add_option("scenario", scenario, "scenario YAML (default: the paper's layout)");
     c->add_option("--rate", rate, "control rate in Hz, 250 .. 4000 (default: the scenario's rates.robot_hz, 1000)");
     c->add_option("--out", out, "output directory (default out/run)");
     c->add_option("--fixtures", fixtures, "fixtures directory (default: the source tree's)");
     c->add_flag("--quiet", quiet, "no progress line");
     c->add_flag("--compress", compress, "write session and outputs zstd-compressed (.zst)");
-    c->callback([] { command_exit_code() = run_guarded("run", [] { return cmd_run(scenario, out, fixtures, quiet, compress, rate); }); });
+    add_robot_flags(c, robot_flags);
+    c->callback([] { command_exit_code() = run_guarded("run", [] { return cmd_run(scenario, out, fixtures, quiet, compress, rate, robot_flags); }); });
   }
   {
     auto* c = app.add_subcommand("replay", "Feed a recorded session through a fresh core; --check compares with golden outputs");
@@ -176,6 +183,7 @@ void register_loop_commands(CLI::App& app) {
     static MonteCarloOptions o;
     static std::string distribution = "wide", shard, fixtures;
     static bool no_failures = false;
+    static RobotFlags robot_flags;
     o.out = "out/montecarlo";
     c->add_option("--episodes", o.episodes, "episodes (default 1000)");
     c->add_option("--seed", o.seed, "seed (default 1)");
@@ -191,9 +199,10 @@ void register_loop_commands(CLI::App& app) {
     c->add_flag("--no-failures", no_failures, "do not write the scenario and session of failed episodes");
     c->add_option("--fixtures", fixtures, "fixtures directory");
     c->add_flag("--quiet", o.quiet, "no progress bar");
+    add_robot_flags(c, robot_flags);
     c->callback([] {
       o.write_failures = !no_failures;
-      command_exit_code() = run_guarded("montecarlo", [] { return cmd_montecarlo(o, distribution, shard, fixtures); });
+      command_exit_code() = run_guarded("montecarlo", [] { return cmd_montecarlo(o, distribution, shard, fixtures, robot_flags); });
     });
   }
   {

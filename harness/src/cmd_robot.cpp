@@ -6,6 +6,7 @@
 #include <string>
 
 #include "cli_common.hpp"
+#include "robot_options.hpp"
 #include "surgauto/io/number_format.hpp"
 #include "surgauto/robot/collision_world.hpp"
 #include "surgauto/robot/ik.hpp"
@@ -18,20 +19,18 @@ namespace {
 
 struct RobotFiles {
   std::string fixtures;  // --fixtures, else SURGAUTO_FIXTURES_DIR (environment, then compiled in)
-  std::string urdf;      // --urdf, else <fixtures>/robots/panda/panda.urdf
-  std::string skip;      // --skip, else self_collision_skip.txt beside the default URDF
+  RobotFlags flags;      // --urdf, --skip, --base-link, --tcp-link, --tcp-offset, --package-path
+  RobotDescription robot;
 };
 
 void add_file_options(CLI::App* cmd, RobotFiles& f) {
   cmd->add_option("--fixtures", f.fixtures, "fixtures directory (default: $SURGAUTO_FIXTURES_DIR or the source tree's)");
-  cmd->add_option("--urdf", f.urdf, "robot model (default: <fixtures>/robots/panda/panda.urdf)");
-  cmd->add_option("--skip", f.skip, "self-collision skip list (default: beside the default URDF)");
+  add_robot_flags(cmd, f.flags);
 }
 
-void resolve(RobotFiles& f) {
-  const std::string dir = f.fixtures.empty() ? robot::default_fixtures_dir() : f.fixtures;
-  if (f.urdf.empty()) f.urdf = dir + "/robots/panda/panda.urdf";
-  if (f.skip.empty()) f.skip = dir + "/robots/panda/self_collision_skip.txt";
+std::string resolve(RobotFiles& f) {
+  apply_robot_flags(f.flags, f.robot);
+  return f.fixtures.empty() ? robot::default_fixtures_dir() : f.fixtures;
 }
 
 robot::Joints to_joints(const std::vector<double>& v) {
@@ -71,8 +70,9 @@ void register_robot_commands(CLI::App& app) {
   add_file_options(fk, *fk_files);
   fk->callback([fk_files, fk_joints] {
     command_exit_code() = run_guarded("fk", [&] {
-      resolve(*fk_files);
-      const robot::RobotModel model = robot::load_robot_model(fk_files->urdf);
+      const std::string dir = resolve(*fk_files);
+      const robot::RobotModel model = load_robot(fk_files->robot, dir);
+      print_model_warnings("fk", model);
       const robot::Kinematics kin(model);
       const robot::Joints q = to_joints(parse_list("--joints", *fk_joints, robot::kJoints));
       print_pose(kin.tcp(q));
@@ -103,9 +103,10 @@ void register_robot_commands(CLI::App& app) {
   add_file_options(ik, a->files);
   ik->callback([a] {
     command_exit_code() = run_guarded("ik", [&] {
-      resolve(a->files);
-      const robot::RobotModel model = robot::load_robot_model(a->files.urdf);
-      const auto skip = robot::load_skip_list(a->files.skip, &model);
+      const std::string dir = resolve(a->files);
+      const robot::RobotModel model = load_robot(a->files.robot, dir);
+      print_model_warnings("ik", model);
+      const auto skip = load_robot_skip(a->files.robot, model, dir);
       robot::CollisionWorld world(model, skip);
       if (!a->obstacles.empty()) world.set_board(scene::load_board(a->obstacles));
       if (!(a->width >= 0 && a->width <= 2 * model.finger_max))

@@ -211,9 +211,13 @@ std::string reason_kind(const std::string& reason) {
 }
 
 json run_parameters(const MonteCarloOptions& o) {
-  return {{"format", "surgauto-montecarlo"}, {"version", 1}, {"episodes", o.episodes}, {"seed", o.seed},
-          {"distribution", distribution_name(o.distribution)},
-          {"faults", {{"drop", o.faults.drop}, {"move", o.faults.move}, {"miss", o.faults.miss}, {"frames", o.faults.frames}}}};
+  json p = {{"format", "surgauto-montecarlo"}, {"version", 1}, {"episodes", o.episodes}, {"seed", o.seed},
+            {"distribution", distribution_name(o.distribution)},
+            {"faults", {{"drop", o.faults.drop}, {"move", o.faults.move}, {"miss", o.faults.miss}, {"frames", o.faults.frames}}}};
+  if (!o.robot.is_default())  // only when given: run.json of a default run stays as it was
+    p["robot"] = {{"urdf", o.robot.urdf}, {"skip", o.robot.skip}, {"base_link", o.robot.base_link},
+                  {"tcp_link", o.robot.tcp_link}, {"tcp_offset", o.robot.tcp_offset}, {"package_path", o.robot.package_paths}};
+  return p;
 }
 
 json episode_record(int index, const Scenario& sc, const RunResult& r) {
@@ -368,7 +372,8 @@ MonteCarloReport run_montecarlo(const LoopSetup& setup, const MonteCarloOptions&
       const std::size_t i = next.fetch_add(1);
       if (i >= todo.size()) break;
       const int k = todo[i];
-      const Scenario sc = random_scenario(o.distribution, o.seed, k, o.faults);
+      Scenario sc = random_scenario(o.distribution, o.seed, k, o.faults);
+      sc.robot = o.robot;
       RunOptions ro;
       ro.cancel = cancel;
       session::Session session;

@@ -36,6 +36,7 @@ struct MonteCarloOptions {
   bool resume = false;        ///< continue the run in `out` (same parameters)
   bool quiet = false;
   bool write_failures = true; ///< scenario + session of every failed episode
+  RobotDescription robot;     ///< the robot of every episode (--urdf, --tcp-link ...)
 };
 
 struct MonteCarloReport {

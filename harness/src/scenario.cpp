@@ -72,6 +72,51 @@ Fault parse_fault(const YAML::Node& f, const Ctx& ctx) {
   return out;
 }
 
+// The `robot:` mapping: paths relative to the scenario file; the links are checked by loading the
+// URDF (its error, then, names the scenario line too).
+RobotDescription parse_robot(const YAML::Node& r, const Ctx& ctx, const std::string& name) {
+  ctx.keys(r, "robot", {"urdf", "skip", "base_link", "tcp_link", "tcp_offset", "package_path"});
+  const std::filesystem::path dir = std::filesystem::path(name).parent_path();
+  auto path = [&](const YAML::Node& n, const std::string& key) {
+    if (!n.IsScalar() || n.Scalar().empty()) ctx.fail(n, key + ": expected a path");
+    const std::filesystem::path p(n.Scalar());
+    return (p.is_relative() ? std::filesystem::absolute(dir / p) : p).lexically_normal().string();
+  };
+  auto link = [&](const YAML::Node& n, const std::string& key) {
+    if (!n.IsScalar() || n.Scalar().empty()) ctx.fail(n, key + ": expected a link name");
+    return n.Scalar();
+  };
+  RobotDescription d;
+  if (r["urdf"]) d.urdf = path(r["urdf"], "robot.urdf");
+  if (r["skip"]) d.skip = path(r["skip"], "robot.skip");
+  if (r["base_link"]) d.base_link = link(r["base_link"], "robot.base_link");
+  if (r["tcp_link"]) d.tcp_link = link(r["tcp_link"], "robot.tcp_link");
+  if (const auto o = r["tcp_offset"]) {
+    if (!o.IsSequence()) ctx.fail(o, "robot.tcp_offset: expected [x, y, z] or [x, y, z, qw, qx, qy, qz]");
+    std::vector<double> v;
+    for (const auto& x : o) v.push_back(ctx.number(x, "robot.tcp_offset"));
+    Eigen::Isometry3d t;
+    std::string why;
+    if (!robot::tcp_offset_from(v, t, why)) ctx.fail(o, "robot.tcp_offset: " + why);
+    d.tcp_offset = v;
+  }
+  if (const auto p = r["package_path"]) {
+    if (p.IsScalar()) {
+      d.package_paths.push_back(path(p, "robot.package_path"));
+    } else {
+      if (!p.IsSequence()) ctx.fail(p, "robot.package_path: expected a path or a list of paths");
+      for (const auto& x : p) d.package_paths.push_back(path(x, "robot.package_path"));
+    }
+  }
+  try {
+    const robot::RobotModel model = load_robot(d, robot::default_fixtures_dir());
+    (void)load_robot_skip(d, model, robot::default_fixtures_dir());
+  } catch (const io::InputError& e) {
+    ctx.fail(r, std::string("robot: ") + e.what());
+  }
+  return d;
+}
+
 }  // namespace
 
 Scenario paper_scenario() {
@@ -92,7 +137,7 @@ Scenario parse_scenario(const std::string& text, const std::string& name) {
   }
   const Ctx ctx{name};
   if (!root.IsMap()) ctx.fail(root, "expected a mapping at the top level");
-  ctx.keys(root, "scenario", {"board", "sequence", "rates", "seeds", "time_limit", "perception", "faults"});
+  ctx.keys(root, "scenario", {"board", "sequence", "rates", "seeds", "time_limit", "perception", "faults", "robot"});
   if (!root["board"]) ctx.fail(root, "scenario: needs a board");
   Scenario s;
   s.name = std::filesystem::path(name).stem().string();
@@ -137,6 +182,7 @@ Scenario parse_scenario(const std::string& text, const std::string& name) {
     if (!fs.IsSequence()) ctx.fail(fs, "faults: expected a list");
     for (const auto& f : fs) s.faults.push_back(parse_fault(f, ctx));
   }
+  if (const auto r = root["robot"]) s.robot = parse_robot(r, ctx, name);
   return s;
 }
 
@@ -166,6 +212,32 @@ std::string format_scenario(const Scenario& s) {
   out += "seeds: {camera: " + std::to_string(s.camera_seed) + ", ik: " + std::to_string(s.ik_seed) + "}\n";
   out += "time_limit: " + num(s.time_limit) + "\n";
   out += "perception: {full_every: " + std::to_string(s.full_perception_every) + "}\n";
+  if (!s.robot.is_default()) {
+    auto quoted = [](const std::string& text) {
+      std::string q = "\"";
+      for (char c : text) {
+        if (c == '"' || c == '\\') q += '\\';
+        q += c;
+      }
+      return q + "\"";
+    };
+    const RobotDescription& r = s.robot;
+    out += "robot:\n";
+    if (!r.urdf.empty()) out += "  urdf: " + quoted(r.urdf) + "\n";
+    if (!r.skip.empty()) out += "  skip: " + quoted(r.skip) + "\n";
+    out += "  base_link: " + quoted(r.base_link) + "\n";
+    out += "  tcp_link: " + quoted(r.tcp_link) + "\n";
+    if (!r.tcp_offset.empty()) {
+      out += "  tcp_offset: [";
+      for (std::size_t i = 0; i < r.tcp_offset.size(); ++i) out += (i ? ", " : "") + num(r.tcp_offset[i]);
+      out += "]\n";
+    }
+    if (!r.package_paths.empty()) {
+      out += "  package_path: [";
+      for (std::size_t i = 0; i < r.package_paths.size(); ++i) out += (i ? ", " : "") + quoted(r.package_paths[i]);
+      out += "]\n";
+    }
+  }
   if (!s.faults.empty()) out += "faults:\n";
   for (const Fault& f : s.faults) {
     std::string line;

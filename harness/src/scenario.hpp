@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "robot_options.hpp"
 #include "surgauto/scene/board.hpp"
 
 namespace surgauto::harness {
@@ -44,6 +45,9 @@ struct Scenario {
   double time_limit = 90.0;  ///< s of simulated time
   int full_perception_every = 6;  ///< full point-cloud perception on every n-th frame (5 Hz at 30 Hz; others: tracking)
   std::vector<Fault> faults;
+  /// The robot (`robot:` urdf, skip, base_link, tcp_link, tcp_offset, package_path; paths relative
+  /// to the scenario file, held absolute); the project's Panda when not given.
+  RobotDescription robot;
 };
 
 /// The paper's default: fixtures/scenes/paper.yaml's board, sequence red, blue, green.

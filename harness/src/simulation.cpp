@@ -114,7 +114,18 @@ RunResult run_scenario(const LoopSetup& setup, const Scenario& sc, const RunOpti
   // The plant and the camera.
   robot::PlantOptions po;
   po.ik_seed = sc.ik_seed;
-  robot::SimPlant plant(sc.board, settings.motion.start_position, po);
+  // The project's Panda, or the scenario's robot description.
+  std::unique_ptr<robot::SimPlant> plant_owner;
+  std::vector<robot::LinkPair> skip;
+  if (sc.robot.is_default()) {
+    plant_owner = std::make_unique<robot::SimPlant>(sc.board, settings.motion.start_position, po);
+    skip = robot::load_skip_list(robot::default_skip_list_path(), &plant_owner->model());
+  } else {
+    const robot::RobotModel model = load_robot(sc.robot, setup.fixtures_dir);
+    skip = load_robot_skip(sc.robot, model, setup.fixtures_dir);
+    plant_owner = std::make_unique<robot::SimPlant>(model, skip, sc.board, settings.motion.start_position, po);
+  }
+  robot::SimPlant& plant = *plant_owner;
   camera::SimulatedCamera cam(sc.board, sc.camera_seed, sc.full_perception_every);
   const PegClearance clearance(plant.model(), sc.board);
   // The robot side of choosing where to grasp: which of perception's candidates the arm reaches.
@@ -125,7 +136,7 @@ RunResult run_scenario(const LoopSetup& setup, const Scenario& sc, const RunOpti
   go.release_clearance = settings.motion.release_clearance;
   go.prerelease_height = settings.motion.prerelease_height;
   go.seed = sc.ik_seed;
-  robot::GraspChecker grasp_checker(plant.model(), robot::load_skip_list(robot::default_skip_list_path(), &plant.model()), sc.board,
+  robot::GraspChecker grasp_checker(plant.model(), skip, sc.board,
                                     plant.start_q(), go);
   res.peg_clearance.fill(INFINITY);
   res.min_clearance = INFINITY;

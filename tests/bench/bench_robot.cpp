@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "mesh_model.hpp"
 #include "surgauto/robot/ik.hpp"
 #include "surgauto/robot/joint_planner.hpp"
 #include "surgauto/scene/board.hpp"
@@ -250,5 +251,91 @@ void BM_PlanAroundPeg(benchmark::State& state, double margin) {
 }
 BENCHMARK_CAPTURE(BM_PlanAroundPeg, margin_0, 0.0)->DenseRange(1, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_PlanAroundPeg, margin_5mm, 0.005)->DenseRange(1, 4)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+// ---- collision meshes against capsules -------------------------------------------------------
+// The same Panda with every capsule tessellated (tests/support/mesh_model.hpp: 48 meridians x 12
+// bands per cap, 1,130 triangles and 578 vertices a capsule; finger boxes as meshes), checked as
+// convex hulls (the default) or as triangles, against the capsule model: one full query, one
+// free-or-not query, and the certified segment check.
+namespace {
+
+struct MeshSetup {
+  int segments, bands;
+  testing::MeshModel files;
+  robot::RobotModel model;
+  std::vector<robot::LinkPair> skip;
+  robot::CollisionWorld hull, triangles;
+  static robot::WorldOptions as(robot::MeshCollision how) {
+    robot::WorldOptions o;
+    o.mesh_collision = how;
+    return o;
+  }
+  MeshSetup(int n, int m)
+      : segments(n), bands(m),
+        files(testing::write_mesh_model(std::string(SURGAUTO_BINARY_DIR) + "/bench_meshes_" + std::to_string(n), {n, m, false})),
+        model(robot::load_robot_model(files.urdf)),
+        skip(robot::load_skip_list(robot::default_skip_list_path(), &model)),
+        hull(model, skip, as(robot::MeshCollision::kConvexHull)),
+        triangles(model, skip, as(robot::MeshCollision::kTriangles)) {
+    hull.set_board(setup().board);
+    triangles.set_board(setup().board);
+  }
+};
+MeshSetup& mesh_setup(int segments) {
+  static MeshSetup coarse(16, 4), fine(48, 12);
+  return segments == 16 ? coarse : fine;
+}
+
+// model: 0 capsules, 1 mesh hulls, 2 mesh triangles; state.range(0): meridians (16 or 48).
+const robot::CollisionWorld& world_of(int model, int segments) {
+  if (model == 0) return setup().world;
+  return model == 1 ? mesh_setup(segments).hull : mesh_setup(segments).triangles;
+}
+
+void BM_MeshCheck(benchmark::State& state, int model, bool near_table) {
+  const robot::CollisionWorld& w = world_of(model, static_cast<int>(state.range(0)));
+  const robot::Joints q = near_table ? solve_from(task_points()[2], kReady) : kReady;
+  int pairs = 0;
+  for (auto _ : state) {
+    const robot::CollisionReport r = w.check(q, 0.04);
+    pairs = r.pairs_checked;
+    benchmark::DoNotOptimize(r.min_distance);
+  }
+  state.counters["narrow_phase_pairs"] = pairs;
+  state.counters["min_distance_mm"] = 1000 * w.check(q, 0.04).min_distance;
+}
+BENCHMARK_CAPTURE(BM_MeshCheck, capsules_ready, 0, false)->Arg(48);
+BENCHMARK_CAPTURE(BM_MeshCheck, hulls_ready, 1, false)->Arg(16)->Arg(48);
+BENCHMARK_CAPTURE(BM_MeshCheck, triangles_ready, 2, false)->Arg(16)->Arg(48);
+BENCHMARK_CAPTURE(BM_MeshCheck, capsules_at_grasp, 0, true)->Arg(48);
+BENCHMARK_CAPTURE(BM_MeshCheck, hulls_at_grasp, 1, true)->Arg(16)->Arg(48);
+BENCHMARK_CAPTURE(BM_MeshCheck, triangles_at_grasp, 2, true)->Arg(16)->Arg(48);
+
+void BM_MeshIsFree(benchmark::State& state, int model) {
+  const robot::CollisionWorld& w = world_of(model, static_cast<int>(state.range(0)));
+  const robot::Joints q = solve_from(task_points()[2], kReady);
+  for (auto _ : state) benchmark::DoNotOptimize(w.is_free(q, 0.04, 0.01));
+}
+BENCHMARK_CAPTURE(BM_MeshIsFree, capsules, 0)->Arg(48);
+BENCHMARK_CAPTURE(BM_MeshIsFree, hulls, 1)->Arg(16)->Arg(48);
+BENCHMARK_CAPTURE(BM_MeshIsFree, triangles, 2)->Arg(16)->Arg(48);
+
+void BM_MeshSegment(benchmark::State& state, int model) {
+  const robot::CollisionWorld& w = world_of(model, static_cast<int>(state.range(0)));
+  const robot::Joints q0 = solve_from(task_points()[0], kReady), q1 = solve_from(task_points()[2], q0);
+  robot::SegmentReport r;
+  for (auto _ : state) {
+    r = w.check_segment(q0, q1, 0.04);
+    benchmark::DoNotOptimize(r.min_distance);
+  }
+  state.counters["free"] = r.free;
+  state.counters["configurations"] = r.configurations;
+  state.counters["narrow_phase_pairs"] = r.pairs_checked;
+}
+BENCHMARK_CAPTURE(BM_MeshSegment, capsules, 0)->Arg(48);
+BENCHMARK_CAPTURE(BM_MeshSegment, hulls, 1)->Arg(16)->Arg(48);
+BENCHMARK_CAPTURE(BM_MeshSegment, triangles, 2)->Arg(16)->Arg(48);
 
 }  // namespace

@@ -11,7 +11,8 @@
 //
 // Axis distance of a body b in moving frame m (joint j carries it when j < m):
 //   j = m - 1: the body is rigid in joint j's own frame: the largest distance of its extreme
-//              points (capsule ends + radius, box corners, ...) from the axis, exactly;
+//              points (capsule ends + radius, box corners, a mesh's bounding box corners) from
+//              the axis, exactly (for a mesh: a bound);
 //   j < m - 1: |origin_{j+1} off joint j's axis| + sum_{k=j+2}^{m-1} |origin_k| + max |p| in
 //              frame m (the chain from joint j's frame, each later offset turned any way).
 // Fingers: the extreme points at both ends of [0, finger_max] (a point's distance is convex in
@@ -62,6 +63,12 @@ int shape_balls(const CollisionShape& s, const Eigen::Isometry3d& pose, Ball* ou
         out[n++] = {pose * corner, 0.0};
       }
       return n;
+    }
+    case ShapeType::kMesh: {  // the corners of its bounding box (their hull holds the mesh)
+      const Eigen::Vector3d lo = s.mesh->lower, hi = s.mesh->upper;
+      for (int k = 0; k < 8; ++k)
+        out[k] = {pose * Eigen::Vector3d((k & 1) ? hi.x() : lo.x(), (k & 2) ? hi.y() : lo.y(), (k & 4) ? hi.z() : lo.z()), 0.0};
+      return 8;
     }
   }
   return 0;
@@ -125,6 +132,18 @@ void CollisionWorld::compute_reach() {
         h.radius = s.radius;
       } else if (s.type == ShapeType::kSphere) {
         h.radius = s.radius;
+      } else if (s.type == ShapeType::kMesh) {
+        // Along the bounding box's longest side through its centre; the radius is the farthest
+        // vertex from that segment (a distance to a segment is convex: the hull of the vertices
+        // is inside too).
+        const Eigen::Vector3d lo = s.mesh->lower, hi = s.mesh->upper;
+        int k = 0;
+        (hi - lo).maxCoeff(&k);
+        h.centre = 0.5 * (lo + hi);
+        h.off_centre = true;
+        h.half[k] = 0.5 * (hi[k] - lo[k]);
+        const Eigen::Vector3d a = h.centre - h.half, e = h.centre + h.half;
+        for (const Eigen::Vector3d& v : s.mesh->vertices) h.radius = std::max(h.radius, segment_distance(v, v, a, e));
       } else {  // a box: along its longest side, radius the half diagonal across it
         h.box_half = 0.5 * s.box_size;
         int k = 0;
@@ -190,7 +209,8 @@ void CollisionWorld::place_hulls() const noexcept {
   for (std::size_t i = 0; i < bodies_.size(); ++i) {
     if (bodies_[i].kind == Kind::kTable) continue;
     const Eigen::Vector3d h = poses_[i].linear() * body_hull_[i].half;
-    seg_ends_[i] = {poses_[i].translation() - h, poses_[i].translation() + h};
+    const Eigen::Vector3d c = body_hull_[i].off_centre ? Eigen::Vector3d(poses_[i] * body_hull_[i].centre) : poses_[i].translation();
+    seg_ends_[i] = {c - h, c + h};
   }
 }
 

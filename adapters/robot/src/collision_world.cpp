@@ -5,8 +5,11 @@
 #include <limits>
 #include <stdexcept>
 
+#include <fcl/math/bv/OBBRSS.h>
 #include <fcl/narrowphase/distance.h>
+#include <fcl/geometry/bvh/BVH_model.h>
 #include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/convex.h>
 #include <fcl/geometry/shape/capsule.h>
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/sphere.h>
@@ -18,7 +21,36 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-std::shared_ptr<fcl::CollisionGeometry<double>> make_geometry(const CollisionShape& s, double& bound) {
+std::shared_ptr<fcl::CollisionGeometry<double>> make_mesh_geometry(const MeshData& m, MeshCollision how) {
+  if (how == MeshCollision::kTriangles) {
+    auto bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+    std::vector<fcl::Triangle> tris;
+    tris.reserve(m.triangles.size());
+    for (const auto& t : m.triangles)
+      tris.emplace_back(static_cast<std::size_t>(t[0]), static_cast<std::size_t>(t[1]), static_cast<std::size_t>(t[2]));
+    bvh->beginModel(static_cast<int>(tris.size()), static_cast<int>(m.vertices.size()));
+    bvh->addSubModel(m.vertices, tris);
+    bvh->endModel();
+    bvh->computeLocalAABB();
+    return bvh;
+  }
+  // GJK works on the convex hull of the vertices. A convex mesh gets its faces, so FCL's support
+  // function walks the edges (when the faces close up; else it searches every vertex); a
+  // non-convex one gets none, so every vertex is searched (an edge walk would stop at a local
+  // maximum).
+  auto vertices = std::make_shared<const std::vector<Eigen::Vector3d>>(m.vertices);
+  auto faces = std::make_shared<std::vector<int>>();
+  if (m.convex) {
+    faces->reserve(4 * m.triangles.size());
+    for (const auto& t : m.triangles) faces->insert(faces->end(), {3, t[0], t[1], t[2]});
+  }
+  const int face_count = m.convex ? static_cast<int>(m.triangles.size()) : 0;
+  auto convex = std::make_shared<fcl::Convexd>(vertices, face_count, faces);
+  convex->computeLocalAABB();
+  return convex;
+}
+
+std::shared_ptr<fcl::CollisionGeometry<double>> make_geometry(const CollisionShape& s, MeshCollision how, double& bound) {
   switch (s.type) {
     case ShapeType::kCapsule:
       bound = s.radius + 0.5 * s.length;
@@ -32,6 +64,12 @@ std::shared_ptr<fcl::CollisionGeometry<double>> make_geometry(const CollisionSha
     case ShapeType::kCylinder:
       bound = std::hypot(s.radius, 0.5 * s.length);
       return std::make_shared<fcl::Cylinderd>(s.radius, s.length);
+    case ShapeType::kMesh: {  // about the bounding box centre (the body's centre)
+      const Eigen::Vector3d c = 0.5 * (s.mesh->lower + s.mesh->upper);
+      bound = 0;
+      for (const Eigen::Vector3d& v : s.mesh->vertices) bound = std::max(bound, (v - c).norm());
+      return make_mesh_geometry(*s.mesh, how);
+    }
   }
   return nullptr;
 }
@@ -88,8 +126,13 @@ CollisionWorld::CollisionWorld(const RobotModel& model, const std::vector<LinkPa
     b.kind = Kind::kRobot;
     b.link = link_index(s.link);
     b.shape = s;
-    b.geometry = make_geometry(s, b.bound);
-    // Capsules and boxes are centred on their shape origin, so the bound is about that origin.
+    b.geometry = make_geometry(s, options_.mesh_collision, b.bound);
+    // Capsules and boxes are centred on their shape origin, so the bound is about that origin; a
+    // mesh's is about its bounding box centre.
+    if (s.type == ShapeType::kMesh) {
+      b.centre = 0.5 * (s.mesh->lower + s.mesh->upper);
+      b.off_centre = true;
+    }
     make_core(b);
     bodies_.push_back(std::move(b));
   }
@@ -226,9 +269,9 @@ double CollisionWorld::lower_bound(const Pair& p) const noexcept {
   const Body& b = bodies_[p.b];
   if (b.kind == Kind::kTable) {
     const double top = b.fixed.translation().z() + 0.5 * options_.table_thickness;
-    return poses_[p.a].translation().z() - a.bound - top;
+    return centre_of(p.a).z() - a.bound - top;
   }
-  return (poses_[p.a].translation() - poses_[p.b].translation()).norm() - a.bound - b.bound;
+  return (centre_of(p.a) - centre_of(p.b)).norm() - a.bound - b.bound;
 }
 
 void CollisionWorld::make_core(Body& b) {
@@ -259,8 +302,10 @@ double CollisionWorld::penetration_depth(const Pair& p) const noexcept {
   // ComputeVisiblePatch, fcl#322; a Monte Carlo episode hit it) and its own solver has no
   // capsule-cylinder pair. A sphere-swept body is its core grown by a radius, so for a convex pair
   // depth = radii - distance of the cores (exact while the cores are apart; once they overlap, at
-  // least the radii). Two bodies with no core (box, cylinder): the shortest separating move found
-  // by bisection along a few directions (an upper bound on the depth).
+  // least the radii). Two bodies with no core (box, cylinder, mesh): the shortest separating move
+  // found by bisection along a few directions (an upper bound on the depth). A mesh is its convex
+  // hull here (MeshCollision::kConvexHull), a solid; as triangles (kTriangles) "separated" means
+  // no triangle meets the other body, which a body wholly inside also is.
   const Body& a = bodies_[p.a];
   const Body& b = bodies_[p.b];
   fcl::DistanceRequestd request;

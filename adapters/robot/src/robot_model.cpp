@@ -1,10 +1,13 @@
 #include "surgauto/robot/robot_model.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <sstream>
 
 #include <console_bridge/console.h>
@@ -21,6 +24,13 @@ namespace fs = std::filesystem;
 // Line numbers of <link>, <joint> and <collision> elements (urdfdom does not keep them).
 struct Lines {
   std::map<std::string, int64_t> link, joint, collision;  // collision key: link + "/" + name
+  // Per link, the lines of its <collision> and <visual> elements in file order (urdfdom keeps
+  // that order; unnamed elements are common in URDFs from xacro).
+  std::map<std::string, std::vector<int64_t>> collisions, visuals;
+  int64_t nth(const std::map<std::string, std::vector<int64_t>>& m, const std::string& l, std::size_t k) const {
+    auto it = m.find(l);
+    return it == m.end() || k >= it->second.size() ? of_link(l) : it->second[k];
+  }
   int64_t of_link(const std::string& n) const { auto it = link.find(n); return it == link.end() ? 0 : it->second; }
   int64_t of_joint(const std::string& n) const { auto it = joint.find(n); return it == joint.end() ? 0 : it->second; }
   int64_t of_collision(const std::string& l, const std::string& c) const {
@@ -64,7 +74,10 @@ Lines pre_parse(const std::string& xml, const std::string& name) {
     for (auto* c = l->FirstChildElement("collision"); c; c = c->NextSiblingElement("collision")) {
       const char* cn = c->Attribute("name");
       if (cn) lines.collision[std::string(ln) + "/" + cn] = c->GetLineNum();
+      lines.collisions[ln].push_back(c->GetLineNum());
     }
+    for (auto* v = l->FirstChildElement("visual"); v; v = v->NextSiblingElement("visual"))
+      lines.visuals[ln].push_back(v->GetLineNum());
   }
   for (auto* j = robot->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
     const char* jn = j->Attribute("name");
@@ -95,8 +108,11 @@ Eigen::Isometry3d to_iso(const urdf::Pose& p) {
   return t;
 }
 
-// Resolves a mesh reference against the URDF's directory; empty when not found.
-std::string resolve_mesh(const std::string& ref, const std::string& base_dir) {
+// Resolves a mesh reference (relative to the URDF's directory, absolute, file:// or package://);
+// empty when not found. package://NAME/REST: each search directory D as D/NAME/REST, or D/REST
+// when D is named NAME; then the URDF's directory and its parents the same way; then
+// $ROS_PACKAGE_PATH.
+std::string resolve_mesh(const std::string& ref, const std::string& base_dir, const std::vector<std::string>& package_paths) {
   std::string s = ref;
   if (s.rfind("file://", 0) == 0) s = s.substr(7);
   if (s.rfind("package://", 0) == 0) {
@@ -105,16 +121,29 @@ std::string resolve_mesh(const std::string& ref, const std::string& base_dir) {
     if (slash == std::string::npos) return {};
     const std::string pkg = rest.substr(0, slash), inner = rest.substr(slash + 1);
     std::error_code ec;
+    auto in = [&](const fs::path& d) -> std::string {
+      if (d.filename() == pkg && fs::is_regular_file(d / inner, ec)) return (d / inner).lexically_normal().string();
+      if (fs::is_regular_file(d / pkg / inner, ec)) return (d / pkg / inner).lexically_normal().string();
+      return {};
+    };
+    for (const std::string& d : package_paths)
+      if (std::string hit = in(fs::path(d)); !hit.empty()) return hit;
     for (fs::path d = fs::absolute(base_dir.empty() ? "." : base_dir, ec); !d.empty(); d = d.parent_path()) {
-      if (d.filename() == pkg && fs::exists(d / inner)) return (d / inner).string();
-      if (fs::exists(d / pkg / inner)) return (d / pkg / inner).string();
+      if (std::string hit = in(d); !hit.empty()) return hit;
       if (d == d.parent_path()) break;
+    }
+    if (const char* env = std::getenv("ROS_PACKAGE_PATH"); env && *env) {
+      std::stringstream dirs(env);
+      for (std::string d; std::getline(dirs, d, ':');)
+        if (!d.empty())
+          if (std::string hit = in(fs::path(d)); !hit.empty()) return hit;
     }
     return {};
   }
   fs::path p(s);
   if (p.is_relative()) p = fs::path(base_dir.empty() ? "." : base_dir) / p;
-  return fs::exists(p) ? p.lexically_normal().string() : std::string();
+  std::error_code ec;
+  return fs::is_regular_file(p, ec) ? p.lexically_normal().string() : std::string();
 }
 
 struct Place {  // where a link sits: see CollisionShape
@@ -131,8 +160,16 @@ struct Piece {
   bool used = false;
 };
 
+// What reading collision meshes needs: where to look, and the meshes read so far (a file used
+// twice at the same scale is read once).
+struct MeshContext {
+  std::string base_dir;
+  const std::vector<std::string>* package_paths;
+  std::map<std::pair<std::string, std::array<double, 3>>, std::shared_ptr<const MeshData>> cache;
+};
+
 void add_link_shapes(const urdf::Link& link, const Place& place, const std::string& name,
-                     const Lines& lines, RobotModel& model) {
+                     const Lines& lines, MeshContext& meshes, RobotModel& model) {
   std::vector<Piece> cylinders, spheres;
   auto make = [&](ShapeType type, const std::string& cname, const Eigen::Isometry3d& pose) {
     CollisionShape s;
@@ -149,25 +186,47 @@ void add_link_shapes(const urdf::Link& link, const Place& place, const std::stri
     }
     return s;
   };
-  for (const auto& c : link.collision_array) {
+  for (std::size_t k = 0; k < link.collision_array.size(); ++k) {
+    const auto& c = link.collision_array[k];
     if (!c || !c->geometry) continue;
     const Eigen::Isometry3d pose = to_iso(c->origin);
-    const int64_t line = lines.of_collision(link.name, c->name);
+    const int64_t line = lines.nth(lines.collisions, link.name, k);
+    const std::string cname = c->name.empty() ? "collision" + std::to_string(k) : c->name;
     switch (c->geometry->type) {
       case urdf::Geometry::CYLINDER: cylinders.push_back({c.get(), pose}); break;
       case urdf::Geometry::SPHERE: spheres.push_back({c.get(), pose}); break;
       case urdf::Geometry::BOX: {
         const auto& box = static_cast<const urdf::Box&>(*c->geometry);
-        CollisionShape s = make(ShapeType::kBox, c->name, pose);
+        CollisionShape s = make(ShapeType::kBox, cname, pose);
         s.box_size = Eigen::Vector3d(box.dim.x, box.dim.y, box.dim.z);
         if (!(s.box_size.minCoeff() > 0))
           throw io::InputError(name, line, 0, "link '" + link.name + "': box with a non-positive side");
         model.shapes.push_back(s);
         break;
       }
-      case urdf::Geometry::MESH:
-        throw io::InputError(name, line, 0, "link '" + link.name +
-                             "': collision meshes are not supported (use capsule triples or boxes)");
+      case urdf::Geometry::MESH: {
+        const auto& mesh = static_cast<const urdf::Mesh&>(*c->geometry);
+        const std::string resolved = resolve_mesh(mesh.filename, meshes.base_dir, *meshes.package_paths);
+        if (resolved.empty())
+          throw io::InputError(name, line, 0, "link '" + link.name + "': collision mesh '" + mesh.filename +
+                               "' not found (relative to " + (meshes.base_dir.empty() ? "." : meshes.base_dir) +
+                               ", or package:// in the package path, the URDF's directory and its parents, $ROS_PACKAGE_PATH)");
+        const std::array<double, 3> scale{mesh.scale.x, mesh.scale.y, mesh.scale.z};
+        std::shared_ptr<const MeshData>& data = meshes.cache[{resolved, scale}];
+        if (!data) {
+          try {
+            data = std::make_shared<const MeshData>(read_mesh(resolved, Eigen::Vector3d(scale[0], scale[1], scale[2])));
+          } catch (const io::InputError& e) {
+            throw io::InputError(name, line, 0, "link '" + link.name + "': collision mesh '" + mesh.filename +
+                                 "' does not read: " + e.what());
+          }
+        }
+        CollisionShape s = make(ShapeType::kMesh, cname, pose);
+        s.mesh = data;
+        model.shapes.push_back(s);
+        model.meshes.push_back(resolved);
+        break;
+      }
     }
   }
   constexpr double kTol = 1e-6;
@@ -231,8 +290,21 @@ RobotModel parse_robot_model(const std::string& xml, const std::string& name,
 
   urdf::LinkConstSharedPtr base = urdf->getLink(options.base_link);
   urdf::LinkConstSharedPtr tcp = urdf->getLink(options.tcp_link);
-  if (!base) throw io::InputError(name, 0, 0, "expected a base link named '" + options.base_link + "'");
-  if (!tcp) throw io::InputError(name, 0, 0, "expected a tool centre point link named '" + options.tcp_link + "'");
+  if (!base || !tcp) {
+    std::vector<urdf::LinkSharedPtr> links;
+    urdf->getLinks(links);
+    std::vector<std::string> names;
+    for (const auto& l : links) names.push_back(l->name);
+    std::sort(names.begin(), names.end());
+    std::string list;
+    for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+    if (!base)
+      throw io::InputError(name, 0, 0, "no link named '" + options.base_link +
+                           "' for the base (--base-link, robot.base_link); the links are: " + list);
+    throw io::InputError(name, 0, 0, "no link named '" + options.tcp_link +
+                         "' for the tool centre point (--tcp-link, robot.tcp_link; a franka_ros Panda: --tcp-link "
+                         "panda_hand --tcp-offset 0,0,0.1034); the links are: " + list);
+  }
 
   // The chain: walk up from the tool centre point to the base.
   std::vector<urdf::JointConstSharedPtr> chain;
@@ -328,24 +400,32 @@ RobotModel parse_robot_model(const std::string& xml, const std::string& name,
     }
   }
   model.flange_from_tcp = places.at(tcp->name).a;
+  // The offset only when given: a product with the identity could still turn a -0 into +0.
+  if (!(options.tcp_offset.matrix().array() == Eigen::Matrix4d::Identity().array()).all()) {
+    if (!options.tcp_offset.matrix().allFinite())
+      throw io::InputError(name, 0, 0, "the tool centre point offset is not finite");
+    model.flange_from_tcp = model.flange_from_tcp * options.tcp_offset;
+  }
 
   // Shapes, in a fixed order (the file's link order would do, but sort by name for stability).
+  MeshContext meshes{base_dir, &options.package_paths, {}};
   for (const auto& entry : places) {
-    // Not a structured binding: clang (before 16) cannot capture one in the lambda below.
     const std::string& lname = entry.first;
     const auto& place = entry.second;
     urdf::LinkConstSharedPtr link = urdf->getLink(lname);
-    add_link_shapes(*link, place, name, lines, model);
-    auto check_mesh = [&](const urdf::GeometrySharedPtr& g) {
-      if (!g || g->type != urdf::Geometry::MESH) return;
-      const auto& mesh = static_cast<const urdf::Mesh&>(*g);
-      const std::string resolved = resolve_mesh(mesh.filename, base_dir);
+    add_link_shapes(*link, place, name, lines, meshes, model);
+    // Visual meshes are not used: one that does not resolve is a warning.
+    for (std::size_t k = 0; k < link->visual_array.size(); ++k) {
+      const auto& v = link->visual_array[k];
+      if (!v || !v->geometry || v->geometry->type != urdf::Geometry::MESH) continue;
+      const auto& mesh = static_cast<const urdf::Mesh&>(*v->geometry);
+      const std::string resolved = resolve_mesh(mesh.filename, base_dir, options.package_paths);
       if (resolved.empty())
-        throw io::InputError(name, lines.of_link(lname), 0, "link '" + lname + "': mesh '" +
-                             mesh.filename + "' not found (relative to " + base_dir + " or as package://)");
-      model.meshes.push_back(resolved);
-    };
-    for (const auto& v : link->visual_array) if (v) check_mesh(v->geometry);
+        model.warnings.push_back(name + ":" + std::to_string(lines.nth(lines.visuals, lname, k)) + ": link '" + lname +
+                                 "': visual mesh '" + mesh.filename + "' not found (not used: only collision geometry counts)");
+      else
+        model.meshes.push_back(resolved);
+    }
   }
   return model;
 }

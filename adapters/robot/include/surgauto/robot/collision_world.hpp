@@ -23,7 +23,18 @@ template <typename S> class CollisionGeometry;
 
 namespace surgauto::robot {
 
+/// How a collision mesh is checked (measured in docs/robot.md, "Collision meshes").
+enum class MeshCollision : int {
+  /// The convex hull of its vertices (fcl::Convex, GJK): a solid, so a body wholly inside reads as
+  /// an overlap; conservative for a non-convex mesh (the hull holds it).
+  kConvexHull = 0,
+  /// The triangles themselves (fcl::BVHModel<OBBRSS>): exact for a non-convex mesh, but a surface:
+  /// a body wholly inside it reads as apart.
+  kTriangles = 1,
+};
+
 struct WorldOptions {
+  MeshCollision mesh_collision = MeshCollision::kConvexHull;
   /// Links mounted on the table (their height never changes): not checked against it.
   std::vector<std::string> table_exempt_links{"panda_link0", "panda_link1"};
   /// Links the held ring touches by design (not checked against the ring).
@@ -142,7 +153,9 @@ class CollisionWorld {
     std::shared_ptr<fcl::CollisionGeometry<double>> geometry;
     CollisionShape shape;  // robot bodies; type and size only for pegs and ring capsules
     Eigen::Isometry3d fixed = Eigen::Isometry3d::Identity();      // world pose (obstacles) or tcp_from_body (ring)
-    double bound = 0;                                             // bounding sphere radius about the origin
+    double bound = 0;                                             // bounding sphere radius about centre
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();             // in the shape frame (meshes; else the origin)
+    bool off_centre = false;                                      // centre is not the shape origin
     // A sphere-swept body (capsule, sphere) is its core (segment, point) grown by core_radius: an
     // overlap's depth is core_radius less the core's distance, with no EPA (set-up makes it).
     std::shared_ptr<fcl::CollisionGeometry<double>> core;
@@ -161,6 +174,9 @@ class CollisionWorld {
   // Poses of every body at (q, finger) into poses_; returns false on non-finite input.
   bool place(const Joints& q, double finger) const noexcept;
   double lower_bound(const Pair& p) const noexcept;
+  Eigen::Vector3d centre_of(int body) const noexcept {
+    return bodies_[body].off_centre ? Eigen::Vector3d(poses_[body] * bodies_[body].centre) : poses_[body].translation();
+  }
   // FCL distance; overlapping pairs give their depth as a negative value (penetration_depth), or 0
   // when !signed_depth.
   double distance(const Pair& p, bool signed_depth = true) const noexcept;
@@ -176,9 +192,11 @@ class CollisionWorld {
     double a, b;
     int depth, count;
   };
-  // A capsule enclosing a body: segment -half .. +half in the shape frame, radius; boxes keep
+  // A capsule enclosing a body: segment centre -half .. centre +half in the shape frame, radius; boxes keep
   // their half sides (the table bound uses the corners).
   struct Hull {
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();  // segment midpoint in the shape frame (meshes)
+    bool off_centre = false;
     Eigen::Vector3d half = Eigen::Vector3d::Zero();
     double radius = 0;
     Eigen::Vector3d box_half = Eigen::Vector3d::Zero();

@@ -3,6 +3,7 @@
 // centre point, joint limits, the finger joints, and the collision shapes of every link.
 // Set-up only: loading allocates and throws io::InputError on a bad file.
 #include <array>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -25,7 +26,16 @@ struct JointSpec {
   double max_velocity = 0;                ///< rad/s
 };
 
-enum class ShapeType : int { kCapsule = 0, kBox = 1, kSphere = 2, kCylinder = 3 };
+enum class ShapeType : int { kCapsule = 0, kBox = 1, kSphere = 2, kCylinder = 3, kMesh = 4 };
+
+/// A collision mesh as read (assimp): triangles in the shape frame, the URDF scale applied.
+struct MeshData {
+  std::string file;  ///< resolved path
+  std::vector<Eigen::Vector3d> vertices;
+  std::vector<std::array<int, 3>> triangles;
+  Eigen::Vector3d lower = Eigen::Vector3d::Zero(), upper = Eigen::Vector3d::Zero();  ///< bounding box
+  bool convex = false;  ///< every vertex on one side of every triangle's plane (within 1e-7 of its size)
+};
 
 /// One collision shape. Its pose in the base frame is
 ///   frame(moving_frame) * frame_from_slide * Trans(slide_axis * finger_position) * slide_from_shape
@@ -42,6 +52,7 @@ struct CollisionShape {
   double radius = 0;                                    ///< capsule, sphere, cylinder
   double length = 0;                                    ///< capsule: between sphere centres
   Eigen::Vector3d box_size = Eigen::Vector3d::Zero();  ///< box: full side lengths
+  std::shared_ptr<const MeshData> mesh;                ///< mesh: its triangles (shared, read once)
 };
 
 struct RobotModel {
@@ -56,17 +67,28 @@ struct RobotModel {
   std::vector<CollisionShape> shapes;
   /// Mesh files named by visual or collision elements, resolved to existing paths.
   std::vector<std::string> meshes;
+  /// What loading let pass with a note (a visual mesh that does not resolve: only collision
+  /// geometry is used), one line each, "file:line: ...".
+  std::vector<std::string> warnings;
 };
 
 struct LoadOptions {
   std::string base_link = "panda_link0";
   std::string tcp_link = "panda_hand_tcp";
+  /// tcp_link frame to the tool centre point (identity: the link itself is the tool).
+  Eigen::Isometry3d tcp_offset = Eigen::Isometry3d::Identity();
+  /// Directories searched for package://NAME/... before the URDF's own directory and its
+  /// parents: DIR/NAME/... or, when DIR is itself named NAME, DIR/...; then $ROS_PACKAGE_PATH.
+  std::vector<std::string> package_paths;
 };
 
 /// Loads and checks a URDF: it must parse, hold a chain of exactly 7 revolute joints (with
 /// limits) from base_link to tcp_link, and every cylinder must be flanked by two spheres of the
-/// same radius at its ends (a capsule triple). Mesh paths (relative or package://) are resolved;
-/// a missing mesh or a mesh used for collision is an error. Throws io::InputError.
+/// same radius at its ends (a capsule triple). Collision meshes (STL, DAE, OBJ, whatever assimp
+/// reads) are read with their <mesh scale>; paths are relative to the URDF's directory, absolute,
+/// file:// or package:// (LoadOptions::package_paths). A collision mesh that does not resolve or
+/// does not read is an error naming the URDF line; a visual mesh that does not resolve is a
+/// warning (RobotModel::warnings). Throws io::InputError.
 RobotModel load_robot_model(const std::string& path, const LoadOptions& options = {});
 
 /// Same from text; `name` is used in messages, `base_dir` resolves relative mesh paths.
@@ -81,6 +103,15 @@ struct LinkPair {
 /// Reads a skip list: one pair of link names a line, '#' comments. Throws io::InputError
 /// (file:line) on a malformed line or, when `model` is given, an unknown link name.
 std::vector<LinkPair> load_skip_list(const std::string& path, const RobotModel* model = nullptr);
+
+/// Reads a mesh file with assimp into triangles, every vertex scaled by `scale` (per axis). COLLADA
+/// files keep their unit but not their up axis (as ROS tools show them). Throws io::InputError
+/// naming the mesh file when it does not read, holds no triangle or a non-finite vertex.
+MeshData read_mesh(const std::string& path, const Eigen::Vector3d& scale = Eigen::Vector3d::Ones());
+
+/// A tool offset from 3 numbers (x, y, z; m) or 7 (x, y, z, qw, qx, qy, qz): false with `why` set
+/// when a number is not finite, the count is wrong or the quaternion is not unit (within 1e-6).
+bool tcp_offset_from(const std::vector<double>& values, Eigen::Isometry3d& out, std::string& why);
 
 /// The fixture directory compiled in (SURGAUTO_FIXTURES_DIR) or the SURGAUTO_FIXTURES_DIR
 /// environment variable when set.
