@@ -1,6 +1,7 @@
 // URDF loading: the fixture's figures, and clear errors for malformed models.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdint>
@@ -177,12 +178,18 @@ TEST(RobotModel, MeshPathsResolveOrFail) {
   const robot::RobotModel m2 = robot::parse_robot_model(replaced(fixture_text(), "<link name=\"panda_hand\">", visual_rel),
                                                         "m.urdf", (root / "my_pkg" / "urdf").string());
   ASSERT_EQ(m2.meshes.size(), 1u);
-  // Missing mesh.
+  // A missing visual mesh is a warning naming its line (only collision geometry is used).
   const std::string visual_missing =
       "<link name=\"panda_hand\">\n    <visual><geometry><mesh filename=\"package://my_pkg/meshes/nope.stl\"/></geometry></visual>";
-  const std::string msg = error_of(replaced(fixture_text(), "<link name=\"panda_hand\">", visual_missing),
-                                   (root / "my_pkg" / "urdf").string());
-  EXPECT_NE(msg.find("not found"), std::string::npos) << msg;
+  const std::string with_missing = replaced(fixture_text(), "<link name=\"panda_hand\">", visual_missing);
+  EXPECT_EQ(error_of(with_missing, (root / "my_pkg" / "urdf").string()), "");
+  const robot::RobotModel m3 = robot::parse_robot_model(with_missing, "m.urdf", (root / "my_pkg" / "urdf").string());
+  ASSERT_EQ(m3.warnings.size(), 1u);
+  const int line = 1 + static_cast<int>(std::count(with_missing.begin(), with_missing.begin() +
+                                                   static_cast<std::ptrdiff_t>(with_missing.find("<visual>")), '\n'));
+  EXPECT_EQ(m3.warnings[0].rfind("m.urdf:" + std::to_string(line) + ": ", 0), 0u) << m3.warnings[0];
+  EXPECT_NE(m3.warnings[0].find("not found"), std::string::npos) << m3.warnings[0];
+  EXPECT_TRUE(m3.meshes.empty());
   fs::remove_all(root);
 }
 
