@@ -64,8 +64,16 @@ int shape_balls(const CollisionShape& s, const Eigen::Isometry3d& pose, Ball* ou
       }
       return n;
     }
-    case ShapeType::kMesh: {  // the corners of its bounding box (their hull holds the mesh)
-      const Eigen::Vector3d lo = s.mesh->lower, hi = s.mesh->upper;
+    case ShapeType::kMesh: {  // its enclosing capsule or the corners of its bounding box, the smaller
+      const MeshData& m = *s.mesh;
+      const Eigen::Vector3d lo = m.lower, hi = m.upper;
+      const double capsule = 3.14159265358979323846 * m.capsule_radius * m.capsule_radius *
+                             ((m.capsule_b - m.capsule_a).norm() + 4.0 / 3.0 * m.capsule_radius);
+      if (capsule <= (hi - lo).prod()) {
+        out[0] = {pose * m.capsule_a, m.capsule_radius};
+        out[1] = {pose * m.capsule_b, m.capsule_radius};
+        return 2;
+      }
       for (int k = 0; k < 8; ++k)
         out[k] = {pose * Eigen::Vector3d((k & 1) ? hi.x() : lo.x(), (k & 2) ? hi.y() : lo.y(), (k & 4) ? hi.z() : lo.z()), 0.0};
       return 8;
@@ -133,17 +141,12 @@ void CollisionWorld::compute_reach() {
       } else if (s.type == ShapeType::kSphere) {
         h.radius = s.radius;
       } else if (s.type == ShapeType::kMesh) {
-        // Along the bounding box's longest side through its centre; the radius is the farthest
-        // vertex from that segment (a distance to a segment is convex: the hull of the vertices
-        // is inside too).
-        const Eigen::Vector3d lo = s.mesh->lower, hi = s.mesh->upper;
-        int k = 0;
-        (hi - lo).maxCoeff(&k);
-        h.centre = 0.5 * (lo + hi);
+        // The mesh's enclosing capsule (read_mesh: every vertex within its radius, and as a
+        // distance to a segment is convex, the hull of the vertices too).
+        h.centre = 0.5 * (s.mesh->capsule_a + s.mesh->capsule_b);
         h.off_centre = true;
-        h.half[k] = 0.5 * (hi[k] - lo[k]);
-        const Eigen::Vector3d a = h.centre - h.half, e = h.centre + h.half;
-        for (const Eigen::Vector3d& v : s.mesh->vertices) h.radius = std::max(h.radius, segment_distance(v, v, a, e));
+        h.half = 0.5 * (s.mesh->capsule_b - s.mesh->capsule_a);
+        h.radius = s.mesh->capsule_radius;
       } else {  // a box: along its longest side, radius the half diagonal across it
         h.box_half = 0.5 * s.box_size;
         int k = 0;

@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <string>
 #include <utility>
@@ -90,6 +91,36 @@ MeshData read_mesh(const std::string& path, const Eigen::Vector3d& scale) {
   for (const Eigen::Vector3d& v : out.vertices) {
     out.lower = out.lower.cwiseMin(v);
     out.upper = out.upper.cwiseMax(v);
+  }
+  // The enclosing capsule: along the box's longest side through its centre, the segment shortened
+  // at both ends by s; of nine s from 0 to the smaller half side across, the smallest volume.
+  {
+    int k = 0;
+    const Eigen::Vector3d half = 0.5 * (out.upper - out.lower), centre = 0.5 * (out.upper + out.lower);
+    half.maxCoeff(&k);
+    double across = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < 3; ++i)
+      if (i != k) across = std::min(across, half[i]);
+    double best = std::numeric_limits<double>::infinity();
+    for (int step = 0; step <= 8; ++step) {
+      const double s = std::min(across, half[k]) * step / 8.0;
+      Eigen::Vector3d a = centre, b = centre;
+      a[k] -= half[k] - s;
+      b[k] += half[k] - s;
+      const Eigen::Vector3d d = b - a;
+      double radius = 0;
+      for (const Eigen::Vector3d& v : out.vertices) {
+        const double t = d.squaredNorm() > 0 ? std::clamp((v - a).dot(d) / d.squaredNorm(), 0.0, 1.0) : 0.0;
+        radius = std::max(radius, (v - (a + t * d)).norm());
+      }
+      const double volume = radius * radius * (d.norm() + 4.0 / 3.0 * radius);
+      if (volume < best) {
+        best = volume;
+        out.capsule_a = a;
+        out.capsule_b = b;
+        out.capsule_radius = radius;
+      }
+    }
   }
   // Convex: every vertex on one side of every triangle's plane (within a rounding tolerance).
   const double tol = 1e-7 * (out.upper - out.lower).norm() + 1e-12;

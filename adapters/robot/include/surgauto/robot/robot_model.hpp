@@ -35,6 +35,10 @@ struct MeshData {
   std::vector<std::array<int, 3>> triangles;
   Eigen::Vector3d lower = Eigen::Vector3d::Zero(), upper = Eigen::Vector3d::Zero();  ///< bounding box
   bool convex = false;  ///< every vertex on one side of every triangle's plane (within 1e-7 of its size)
+  /// An enclosing capsule: segment capsule_a - capsule_b (along the bounding box's longest side),
+  /// every vertex within capsule_radius of it (so the hull of the vertices too).
+  Eigen::Vector3d capsule_a = Eigen::Vector3d::Zero(), capsule_b = Eigen::Vector3d::Zero();
+  double capsule_radius = 0;
 };
 
 /// One collision shape. Its pose in the base frame is
