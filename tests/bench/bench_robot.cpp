@@ -256,7 +256,8 @@ BENCHMARK_CAPTURE(BM_PlanAroundPeg, margin_5mm, 0.005)->DenseRange(1, 4)->Unit(b
 
 // ---- collision meshes against capsules -------------------------------------------------------
 // The same Panda with every capsule tessellated (tests/support/mesh_model.hpp: 48 meridians x 12
-// bands per cap, 1,130 triangles and 578 vertices a capsule; finger boxes as meshes), checked as
+// bands per cap: 1,154 vertices and 2,304 triangles a capsule; 16 x 4: 130 and 256; finger boxes
+// as meshes), checked as
 // convex hulls (the default) or as triangles, against the capsule model: one full query, one
 // free-or-not query, and the certified segment check.
 namespace {
