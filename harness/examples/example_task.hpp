@@ -4,6 +4,7 @@
 // loader (config::settings_for_board + config::config_from_texts). The robot and the camera are
 // the one simulated plant every loop uses: robot::SimPlant and camera::SimulatedCamera; on a real
 // robot they are libfranka / the hardware interface plus the camera driver.
+#include <memory>
 #include <string>
 
 #include "scenario.hpp"
@@ -34,6 +35,15 @@ inline robot::PlantOptions plant_options(const TaskSetup& t) {
   robot::PlantOptions o;
   o.ik_seed = t.scenario.ik_seed;
   return o;
+}
+
+/// The plant of the scenario's robot (`robot:` keys; the project's Panda without them).
+inline std::unique_ptr<robot::SimPlant> make_plant(const TaskSetup& t) {
+  const Eigen::Vector3d start = t.config.settings.motion.start_position;
+  if (t.scenario.robot.is_default()) return std::make_unique<robot::SimPlant>(t.scenario.board, start, plant_options(t));
+  const robot::RobotModel model = harness::load_robot(t.scenario.robot, t.loop.fixtures_dir);
+  return std::make_unique<robot::SimPlant>(model, harness::load_robot_skip(t.scenario.robot, model, t.loop.fixtures_dir),
+                                           t.scenario.board, start, plant_options(t));
 }
 
 }  // namespace surgauto::examples

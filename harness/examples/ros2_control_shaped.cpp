@@ -46,7 +46,7 @@ using namespace examples;  // the interface names and indices
 class SimHardware {
  public:
   void on_configure(const examples::TaskSetup& task) {
-    plant_ = std::make_unique<robot::SimPlant>(task.scenario.board, task.config.settings.motion.start_position, examples::plant_options(task));
+    plant_ = examples::make_plant(task);
     read(Time{}, Duration{});
     for (int i = 0; i < 7; ++i) command_[static_cast<std::size_t>(i)] = state_[static_cast<std::size_t>(i)];  // hold where it is
     command_[kCWidth] = 0.08;
