@@ -9,6 +9,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <unistd.h>
+
 namespace surgauto::testing {
 namespace {
 
@@ -217,6 +219,23 @@ MeshModel write_mesh_model(const std::string& dir, const MeshModelOptions& o) {
   model.package_root = root.string();
   std::ofstream(model.urdf) << urdf.str();
   return model;
+}
+
+}  // namespace surgauto::testing
+
+namespace surgauto::testing {
+
+const std::string& process_dir(const std::string& parent) {
+  struct Owned {
+    std::string path;
+    ~Owned() {
+      std::error_code ec;
+      fs::remove_all(path, ec);
+    }
+  };
+  static const Owned dir{parent + "/" + std::to_string(static_cast<long>(getpid()))};
+  fs::create_directories(dir.path);
+  return dir.path;
 }
 
 }  // namespace surgauto::testing

@@ -59,3 +59,9 @@ struct MeshModel {
 MeshModel write_mesh_model(const std::string& dir, const MeshModelOptions& options = {});
 
 }  // namespace surgauto::testing
+
+namespace surgauto::testing {
+/// A directory of its own for this process under `parent` (CTest runs each test of a binary as its
+/// own process, in parallel: each writes its models apart), removed when the process ends.
+const std::string& process_dir(const std::string& parent);
+}  // namespace surgauto::testing

@@ -29,7 +29,7 @@ namespace fs = std::filesystem;
 // GJK's distance tolerance plus the float32 rounding of the STL vertices.
 constexpr double kTolerance = 2e-6;
 
-const std::string kDir = std::string(SURGAUTO_BINARY_DIR) + "/test_meshes";
+const std::string kDir = surgauto::testing::process_dir(std::string(SURGAUTO_BINARY_DIR) + "/test_meshes");
 
 const surgauto::testing::MeshModel& mesh_files() {
   static const surgauto::testing::MeshModel m = surgauto::testing::write_mesh_model(kDir + "/panda_mesh");
@@ -194,6 +194,33 @@ TEST(RobotMesh, ConvexHullSeesABodyWhollyInside) {
   EXPECT_LT(mesh.check(q, 0.04).min_distance, 0);
   EXPECT_FALSE(mesh.is_free(q, 0.04));
   EXPECT_GT(triangles.check(q, 0.04).min_distance, 0);  // why the hull is the default
+}
+
+TEST(RobotMesh, MeshFingersOverAndIntoTheTableMatchTheClosedForm) {
+  // As test_robot_collision's box fingers, with the fingers as OBJ and COLLADA boxes: 15 mm above
+  // the table, then 2 mm into it (the depth without EPA: the shortest separating move, upwards).
+  robot::CollisionWorld free_space(capsules(), skip());
+  const robot::IkSolver ik(free_space);
+  auto reach = [&](const Eigen::Vector3d& p) {
+    robot::IkRequest req;
+    req.target.setIdentity();
+    req.target.linear() = Eigen::Vector3d(1, -1, -1).asDiagonal();
+    req.target.translation() = p;
+    req.q_current = (robot::Joints() << 0, -0.785, 0, -2.356, 0, 1.571, 0.785).finished();
+    const robot::IkResult r = ik.solve(req);
+    EXPECT_LT(r.position_error, 1e-5);
+    return r.q;
+  };
+  robot::CollisionWorld mesh(meshes(), skip());
+  mesh.set_board(board());
+  const robot::CollisionReport r = mesh.check(reach({0.5, 0.0, 0.02}), 0.04);
+  EXPECT_NEAR(r.min_distance, 0.015, 2e-5);
+  EXPECT_EQ(mesh.body_name(r.body_b), "table");
+  const robot::Joints q2 = reach({0.5, 0.0, 0.003});
+  const robot::CollisionReport r2 = mesh.check(q2, 0.04);
+  EXPECT_FALSE(mesh.is_free(q2, 0.04));
+  EXPECT_EQ(mesh.body_name(r2.body_b), "table");
+  EXPECT_NEAR(r2.min_distance, -0.002, 2e-5);
 }
 
 TEST(RobotMesh, CertifiedSegmentsAreFreeAllAlong) {

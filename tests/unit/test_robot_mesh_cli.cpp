@@ -34,7 +34,7 @@ CliRun run(const std::string& args) {
 }
 
 const std::string kFix = SURGAUTO_FIXTURES_DIR;
-const std::string kDir = std::string(SURGAUTO_BINARY_DIR) + "/test_meshes_cli";
+const std::string kDir = surgauto::testing::process_dir(std::string(SURGAUTO_BINARY_DIR) + "/test_meshes_cli");
 
 const surgauto::testing::MeshModel& franka() {
   static const surgauto::testing::MeshModel m = [] {

@@ -23,7 +23,7 @@ std::string paper_text() {
 }
 
 TEST(ScenarioRobot, KeysRoundTripWithAbsolutePaths) {
-  const std::string dir = std::string(SURGAUTO_BINARY_DIR) + "/test_scenario_robot";
+  const std::string dir = surgauto::testing::process_dir(std::string(SURGAUTO_BINARY_DIR) + "/test_scenario_robot");
   surgauto::testing::MeshModelOptions o;
   o.franka_like = true;
   const surgauto::testing::MeshModel m = surgauto::testing::write_mesh_model(dir + "/models", o);
