@@ -11,7 +11,8 @@
 //
 // Axis distance of a body b in moving frame m (joint j carries it when j < m):
 //   j = m - 1: the body is rigid in joint j's own frame: the largest distance of its extreme
-//              points (capsule ends + radius, box corners, ...) from the axis, exactly;
+//              points (capsule ends + radius, box corners, a mesh's bounding box corners) from
+//              the axis, exactly (for a mesh: a bound);
 //   j < m - 1: |origin_{j+1} off joint j's axis| + sum_{k=j+2}^{m-1} |origin_k| + max |p| in
 //              frame m (the chain from joint j's frame, each later offset turned any way).
 // Fingers: the extreme points at both ends of [0, finger_max] (a point's distance is convex in
@@ -62,6 +63,20 @@ int shape_balls(const CollisionShape& s, const Eigen::Isometry3d& pose, Ball* ou
         out[n++] = {pose * corner, 0.0};
       }
       return n;
+    }
+    case ShapeType::kMesh: {  // its enclosing capsule or the corners of its bounding box, the smaller
+      const MeshData& m = *s.mesh;
+      const Eigen::Vector3d lo = m.lower, hi = m.upper;
+      const double capsule = 3.14159265358979323846 * m.capsule_radius * m.capsule_radius *
+                             ((m.capsule_b - m.capsule_a).norm() + 4.0 / 3.0 * m.capsule_radius);
+      if (capsule <= (hi - lo).prod()) {
+        out[0] = {pose * m.capsule_a, m.capsule_radius};
+        out[1] = {pose * m.capsule_b, m.capsule_radius};
+        return 2;
+      }
+      for (int k = 0; k < 8; ++k)
+        out[k] = {pose * Eigen::Vector3d((k & 1) ? hi.x() : lo.x(), (k & 2) ? hi.y() : lo.y(), (k & 4) ? hi.z() : lo.z()), 0.0};
+      return 8;
     }
   }
   return 0;
@@ -125,6 +140,13 @@ void CollisionWorld::compute_reach() {
         h.radius = s.radius;
       } else if (s.type == ShapeType::kSphere) {
         h.radius = s.radius;
+      } else if (s.type == ShapeType::kMesh) {
+        // The mesh's enclosing capsule (read_mesh: every vertex within its radius, and as a
+        // distance to a segment is convex, the hull of the vertices too).
+        h.centre = 0.5 * (s.mesh->capsule_a + s.mesh->capsule_b);
+        h.off_centre = true;
+        h.half = 0.5 * (s.mesh->capsule_b - s.mesh->capsule_a);
+        h.radius = s.mesh->capsule_radius;
       } else {  // a box: along its longest side, radius the half diagonal across it
         h.box_half = 0.5 * s.box_size;
         int k = 0;
@@ -190,7 +212,8 @@ void CollisionWorld::place_hulls() const noexcept {
   for (std::size_t i = 0; i < bodies_.size(); ++i) {
     if (bodies_[i].kind == Kind::kTable) continue;
     const Eigen::Vector3d h = poses_[i].linear() * body_hull_[i].half;
-    seg_ends_[i] = {poses_[i].translation() - h, poses_[i].translation() + h};
+    const Eigen::Vector3d c = body_hull_[i].off_centre ? Eigen::Vector3d(poses_[i] * body_hull_[i].centre) : poses_[i].translation();
+    seg_ends_[i] = {c - h, c + h};
   }
 }
 
