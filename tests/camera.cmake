@@ -34,3 +34,15 @@ if(TARGET surgauto_camera AND TARGET surgauto)
            $<TARGET_FILE:surgauto> ${_cam_out}/paper)
   set_tests_properties(camera.cli.bad_colour PROPERTIES DEPENDS camera.cli.render PASS_REGULAR_EXPRESSION "usage error: --track: 'purple'")
 endif()
+
+# Fuzz targets of the frame decoders (tests/fuzz/fuzz.cmake: libFuzzer with -DSURGAUTO_FUZZ=ON and
+# clang, else a replay CTest <name>.replay).
+include(${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz.cmake)
+if(TARGET surgauto_camera)
+  surgauto_add_fuzz(fuzz_pcd SOURCES fuzz/fuzz_pcd.cpp LIBS surgauto::camera
+    CORPUS ${SURGAUTO_FIXTURES_DIR}/fuzz/pcd MUTATIONS 20000 DICT ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/dict/pcd.dict)
+  surgauto_add_fuzz(fuzz_png SOURCES fuzz/fuzz_png.cpp LIBS surgauto::camera
+    CORPUS ${SURGAUTO_FIXTURES_DIR}/fuzz/png MUTATIONS 20000 DICT ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/dict/png.dict)
+  surgauto_add_fuzz(fuzz_camera_json SOURCES fuzz/fuzz_camera_json.cpp LIBS surgauto::camera
+    CORPUS ${SURGAUTO_FIXTURES_DIR}/fuzz/camera_json MUTATIONS 20000 DICT ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/dict/camera_json.dict)
+endif()

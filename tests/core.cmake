@@ -13,3 +13,41 @@ if(SURGAUTO_NM AND NOT SURGAUTO_SANITIZE)
   add_test(NAME core.symbols COMMAND ${CMAKE_COMMAND} -DNM=${SURGAUTO_NM} -DLIB=$<TARGET_FILE:surgauto_core>
            -P ${CMAKE_CURRENT_SOURCE_DIR}/core_symbols.cmake)
 endif()
+
+# Fuzz targets (tests/fuzz/fuzz.cmake: libFuzzer with -DSURGAUTO_FUZZ=ON and clang, else a replay
+# CTest <name>.replay): the io decoders, the session files, the board, and Controller::step.
+include(${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz.cmake)
+set(_dict ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/dict)
+surgauto_add_fuzz(fuzz_settings SOURCES fuzz/fuzz_settings.cpp LIBS surgauto::io
+  CORPUS ${SURGAUTO_FIXTURES_DIR}/fuzz/settings MUTATIONS 20000 DICT ${_dict}/settings.dict)
+surgauto_add_fuzz(fuzz_dmp SOURCES fuzz/fuzz_dmp.cpp LIBS surgauto::io
+  CORPUS ${SURGAUTO_FIXTURES_DIR}/dmps/MoveAndGrasp.dmp.json ${SURGAUTO_FIXTURES_DIR}/dmps/CarryAndLeave.dmp.json
+  ${SURGAUTO_FIXTURES_DIR}/fuzz/dmp MUTATIONS 20000 DICT ${_dict}/dmp.dict)
+surgauto_add_fuzz(fuzz_demo_csv SOURCES fuzz/fuzz_demo_csv.cpp LIBS surgauto::io
+  CORPUS ${SURGAUTO_FIXTURES_DIR}/demos/MoveAndGrasp/demo_01.csv ${SURGAUTO_FIXTURES_DIR}/demos/CarryAndLeave/demo_01.csv
+  ${SURGAUTO_FIXTURES_DIR}/fuzz/demo_csv MUTATIONS 20000 DICT ${_dict}/demo_csv.dict)
+if(TARGET surgauto_scene)
+  surgauto_add_fuzz(fuzz_board SOURCES fuzz/fuzz_board.cpp LIBS surgauto::scene
+    CORPUS ${SURGAUTO_FIXTURES_DIR}/scenes/paper.yaml ${SURGAUTO_FIXTURES_DIR}/scenarios/drop.yaml
+    ${SURGAUTO_FIXTURES_DIR}/fuzz/board MUTATIONS 10000
+    DICT ${_dict}/yaml.dict)
+endif()
+if(TARGET surgauto_session)
+  surgauto_add_fuzz(fuzz_session SOURCES fuzz/fuzz_session.cpp LIBS surgauto::session
+    CORPUS ${SURGAUTO_FIXTURES_DIR}/fuzz/session MUTATIONS 3000 DICT ${_dict}/session.dict)
+  surgauto_add_fuzz(fuzz_session_zst SOURCES fuzz/fuzz_session.cpp LIBS surgauto::session
+    CORPUS ${SURGAUTO_FIXTURES_DIR}/fuzz/session_zst MUTATIONS 3000 DICT ${_dict}/session_zst.dict)
+  target_compile_definitions(fuzz_session_zst PRIVATE SURGAUTO_FUZZ_ZSTD=1)
+endif()
+if(TARGET surgauto_config)
+  # Allocations in step(): the AllocGuard of tests/support in a plain build; under libFuzzer
+  # (AddressSanitizer owns malloc) the sanitizer's malloc hook counts them instead.
+  if(SURGAUTO_FUZZ AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    set(_controller_libs surgauto::config)
+  else()
+    set(_controller_libs surgauto::config surgauto_test_support)
+  endif()
+  surgauto_add_fuzz(fuzz_controller SOURCES fuzz/fuzz_controller.cpp LIBS ${_controller_libs}
+    CORPUS ${SURGAUTO_FIXTURES_DIR}/fuzz/controller MUTATIONS 2000)
+  target_include_directories(fuzz_controller PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+endif()

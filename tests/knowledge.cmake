@@ -25,3 +25,8 @@ if(TARGET surgauto_knowledge AND TARGET surgauto)
   target_compile_definitions(test_knowledge_cli PRIVATE SURGAUTO_CLI="$<TARGET_FILE:surgauto>")
   add_dependencies(test_knowledge_cli surgauto)
 endif()
+if(TARGET surgauto_knowledge)
+  surgauto_add_fuzz(fuzz_situations SOURCES fuzz/fuzz_situations.cpp LIBS surgauto::knowledge
+    CORPUS ${SURGAUTO_FIXTURES_DIR}/rules/paper_situations.json ${SURGAUTO_FIXTURES_DIR}/fuzz/situations
+    MUTATIONS 20000 DICT ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/dict/situations.dict)
+endif()

@@ -14,3 +14,14 @@ if(TARGET surgauto_robot)
     add_dependencies(test_robot_cli surgauto)
   endif()
 endif()
+
+# Fuzz targets of the robot's files: the URDF and the self-collision skip list.
+include(${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz.cmake)
+if(TARGET surgauto_robot)
+  surgauto_add_fuzz(fuzz_urdf SOURCES fuzz/fuzz_urdf.cpp LIBS surgauto::robot
+    CORPUS ${SURGAUTO_FIXTURES_DIR}/robots/panda/panda.urdf ${SURGAUTO_FIXTURES_DIR}/fuzz/urdf
+    MUTATIONS 3000 DICT ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/dict/urdf.dict)
+  surgauto_add_fuzz(fuzz_skip_list SOURCES fuzz/fuzz_skip_list.cpp LIBS surgauto::robot
+    CORPUS ${SURGAUTO_FIXTURES_DIR}/robots/panda/self_collision_skip.txt MUTATIONS 20000
+    DICT ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/dict/skip_list.dict)
+endif()

@@ -83,7 +83,9 @@ Scenario paper_scenario() {
   return s;
 }
 
-Scenario parse_scenario(const std::string& text, const std::string& name) {
+namespace {
+
+Scenario parse_scenario_yaml(const std::string& text, const std::string& name) {
   YAML::Node root;
   try {
     root = YAML::Load(text);
@@ -91,7 +93,9 @@ Scenario parse_scenario(const std::string& text, const std::string& name) {
     throw io::InputError(name, e.mark.line + 1, e.mark.column + 1, "YAML syntax: " + e.msg);
   }
   const Ctx ctx{name};
-  if (!root.IsMap()) ctx.fail(root, "expected a mapping at the top level");
+  if (!root.IsMap())  // an empty document has no mark: its top level is line 1
+    throw io::InputError(name, root.Mark().line >= 0 ? root.Mark().line + 1 : 1, root.Mark().column >= 0 ? root.Mark().column + 1 : 1,
+                         "expected a mapping at the top level");
   ctx.keys(root, "scenario", {"board", "sequence", "rates", "seeds", "time_limit", "perception", "faults"});
   if (!root["board"]) ctx.fail(root, "scenario: needs a board");
   Scenario s;
@@ -138,6 +142,17 @@ Scenario parse_scenario(const std::string& text, const std::string& name) {
     for (const auto& f : fs) s.faults.push_back(parse_fault(f, ctx));
   }
   return s;
+}
+
+}  // namespace
+
+Scenario parse_scenario(const std::string& text, const std::string& name) {
+  try {
+    return parse_scenario_yaml(text, name);
+  } catch (const YAML::Exception& e) {  // e.g. a key that is not a scalar
+    throw io::InputError(name, e.mark.line >= 0 ? e.mark.line + 1 : 0, e.mark.column >= 0 ? e.mark.column + 1 : 0,
+                         "YAML: " + e.msg);
+  }
 }
 
 Scenario load_scenario(const std::string& path) {

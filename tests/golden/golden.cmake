@@ -7,6 +7,13 @@ if(TARGET surgauto_knowledge AND TARGET surgauto_robot AND TARGET surgauto_camer
   surgauto_add_test(test_rates SOURCES golden/test_rates.cpp LIBS surgauto_harness_lib)
   surgauto_add_test(test_scenario SOURCES unit/test_scenario.cpp LIBS surgauto_harness_lib)
   surgauto_add_test(test_montecarlo SOURCES unit/test_montecarlo.cpp LIBS surgauto_harness_lib)
+  # The scenario decoder fuzzed (tests/fuzz/fuzz.cmake).
+  include(${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz.cmake)
+  surgauto_add_fuzz(fuzz_scenario SOURCES ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_scenario.cpp LIBS surgauto_harness_lib
+    CORPUS ${SURGAUTO_FIXTURES_DIR}/scenarios/paper.yaml ${SURGAUTO_FIXTURES_DIR}/scenarios/drop.yaml
+    ${SURGAUTO_FIXTURES_DIR}/scenarios/moved.yaml ${SURGAUTO_FIXTURES_DIR}/scenarios/regressions
+    ${SURGAUTO_FIXTURES_DIR}/fuzz/scenario MUTATIONS 5000
+    DICT ${PROJECT_SOURCE_DIR}/tests/fuzz/dict/yaml.dict)
 
   find_package(nlohmann_json 3.10 REQUIRED)
   find_package(yaml-cpp REQUIRED)

@@ -120,6 +120,10 @@ TEST(DmpJson, RejectsUnknownKeysWrongVersionAndBadValues) {
   expect_error([&] { io::parse_dmp("[1,2]", "g.json"); }, "g.json:", "expected a JSON object");
   expect_error([&] { io::parse_dmp(replace(good, "\"format\": \"surgauto.dmp\"", "\"format\": \"other\""), "g.json"); }, "g.json:",
                "'format'");
+  // A number beyond a double is nlohmann's out_of_range, not a parse_error: still an InputError,
+  // placed on the line of the number (found by fuzz_dmp).
+  expect_error([&] { io::parse_dmp(replace(good, "\"alpha\": 3.0", "\"alpha\": 1e999"), "g.json"); }, "g.json:2:",
+               "number overflow parsing '1e999'");
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include "surgauto/io/settings_text.hpp"
 #include "surgauto/session/replay.hpp"
 #include "surgauto/session/session.hpp"
+#include <fstream>
 #include <sstream>
 
 using namespace surgauto;
@@ -36,6 +37,34 @@ TEST(Session, MalformedFilesNameTheLine) {
   expect_error(h + "T 0 0 7 0.1 0.2 0.3 1 0 0 0 0.08 0\n", "bad.txt:2:", "unknown percept index");
   expect_error(h + "blob a 100\nshort\n", "bad.txt:2:", "runs past the end");
   expect_error(h + "X 1 2\n", "bad.txt:2:", "unknown record 'X'");
+  // Found by fuzz_session: a line of spaces, an integer beyond int64 (its cast was undefined),
+  // a percept index beyond int32.
+  expect_error(h + "   \n", "bad.txt:2:", "a line of spaces");
+  expect_error(h + "T 1e300 0 -1 0.1 0.2 0.3 1 0 0 0 0.08 0\n", "bad.txt:2:", "time_ns: expected an integer");
+  expect_error(h + "T 0 0 4294967295 0.1 0.2 0.3 1 0 0 0 0.08 0\n", "bad.txt:2:", "percept index: 4294967295 is out of range");
+}
+
+TEST(Session, ZstdTextIsCheckedAgainstItsDeclaredSize) {
+  const std::string text = "surgauto-session 3\n";
+  const std::string path = std::string(SURGAUTO_BINARY_DIR) + "/test_session_decode.txt.zst";
+  session::write_text(path, text);
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string z = ss.str();
+  EXPECT_EQ(session::decode_text(z, "a.txt.zst"), text);
+  EXPECT_EQ(session::decode_text(z, "a.txt"), z);  // not .zst: the bytes as they are
+  auto error_of = [](const std::string& bytes) {
+    try {
+      session::decode_text(bytes, "a.txt.zst");
+    } catch (const io::InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(error_of(z.substr(0, z.size() - 2)).find("a.txt.zst: zstd:"), std::string::npos);  // truncated
+  EXPECT_NE(error_of(z + "x").find("a.txt.zst: zstd:"), std::string::npos) << error_of(z + "x");   // trailing bytes
+  EXPECT_NE(error_of("plain").find("a.txt.zst: not a zstd frame"), std::string::npos);
 }
 
 TEST(Session, RoundTripsAndMapsTicksToInputs) {

@@ -185,6 +185,7 @@ PcdCloud parse_pcd(const std::string& bytes, const std::string& name) {
     auto& f = fields[k];
     f.offset = offset;
     offset += f.size * f.count;
+    if (offset > (1 << 20)) fail_header("a point of more than 1 MiB (SIZE x COUNT summed over the fields)");  // and no int overflow
     values_per_point += f.count;
     int* slot = f.name == "x" ? &ix : f.name == "y" ? &iy : f.name == "z" ? &iz
               : (f.name == "rgb" || f.name == "rgba") ? &ic : nullptr;
@@ -338,8 +339,8 @@ void parse_camera_json(const std::string& text, const std::string& name, scene::
       }
     }
     throw InputError(name, line, col, std::string("JSON syntax: ") + e.what());
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(name, 0, 0, std::string("JSON: ") + e.what());
+  } catch (const nlohmann::json::exception& e) {  // out_of_range: a number beyond a double, no offset given
+    throw InputError(name, io::line_of(text, io::quoted_token(e.what())), 0, std::string("JSON: ") + e.what());
   }
   auto fail = [&](const std::string& what) -> void { throw InputError(name, 0, 0, what); };
   if (!j.is_object()) fail("expected a JSON object");
@@ -405,10 +406,28 @@ void write_png(const std::string& path, int width, int height, const std::vector
   if (!cv::imwrite(path, img)) throw std::runtime_error(path + ": cannot write PNG");
 }
 
-std::vector<uint8_t> read_png(const std::string& path, int& width, int& height) {
-  if (!std::filesystem::exists(path)) throw InputError(path, 0, 0, "cannot open file");
-  const cv::Mat img = cv::imread(path, cv::IMREAD_COLOR);
-  if (img.empty() || img.type() != CV_8UC3) throw InputError(path, 0, 0, "not a readable 8-bit colour image (PNG expected)");
+std::vector<uint8_t> decode_png(const std::string& bytes, const std::string& name, int& width, int& height) {
+  // The size from the IHDR chunk is checked before decoding allocates for it.
+  static const char kSignature[8] = {'\x89', 'P', 'N', 'G', '\r', '\n', '\x1a', '\n'};
+  if (bytes.size() < 24 || bytes.compare(0, 8, kSignature, 8) != 0 || bytes.compare(12, 4, "IHDR") != 0)
+    throw InputError(name, 0, 0, "not a PNG file (no PNG signature and IHDR chunk)");
+  auto be32 = [&](std::size_t at) {
+    uint32_t v = 0;
+    for (std::size_t k = 0; k < 4; ++k) v = (v << 8) | static_cast<unsigned char>(bytes[at + k]);
+    return v;
+  };
+  const uint32_t w = be32(16), h = be32(20);
+  if (w < 1 || h < 1 || w > 8192 || h > 8192)
+    throw InputError(name, 0, 0, "PNG IHDR: " + std::to_string(w) + "x" + std::to_string(h) +
+                                     " (width and height must be 1..8192)");
+  cv::Mat img;
+  try {
+    const cv::Mat raw(1, static_cast<int>(bytes.size()), CV_8UC1, const_cast<char*>(bytes.data()));
+    img = cv::imdecode(raw, cv::IMREAD_COLOR);
+  } catch (const cv::Exception& e) {
+    throw InputError(name, 0, 0, std::string("PNG: ") + e.what());
+  }
+  if (img.empty() || img.type() != CV_8UC3) throw InputError(name, 0, 0, "not a readable 8-bit colour image (PNG expected)");
   width = img.cols;
   height = img.rows;
   std::vector<uint8_t> rgb(static_cast<std::size_t>(width) * height * 3);
@@ -421,6 +440,10 @@ std::vector<uint8_t> read_png(const std::string& path, int& width, int& height) 
       d[2] = p[0];
     }
   return rgb;
+}
+
+std::vector<uint8_t> read_png(const std::string& path, int& width, int& height) {
+  return decode_png(slurp(path), path, width, height);
 }
 
 void write_frame(const std::string& dir, const Frame& frame, PcdEncoding encoding) {

@@ -74,6 +74,8 @@ DmpFile parse_dmp(const std::string& text, const std::string& name) {
       if (text[i] == '\n') { ++line; col = 1; } else { ++col; }
     }
     throw InputError(name, line, col, std::string("not valid JSON: ") + e.what());
+  } catch (const json::exception& e) {  // out_of_range: a number beyond a double, no offset given
+    throw InputError(name, io::line_of(text, io::quoted_token(e.what())), 0, std::string("not valid JSON: ") + e.what());
   }
   const Reader r{name};
   if (!j.is_object()) r.fail("expected a JSON object");

@@ -32,6 +32,8 @@ std::vector<Situation> parse_situations(const std::string& text, const std::stri
     const auto colon = what.find("syntax error");
     throw io::InputError(file, line_at(text, e.byte > 0 ? e.byte - 1 : 0), 0,
                          "not valid JSON: " + (colon == std::string::npos ? what : what.substr(colon)));
+  } catch (const json::exception& e) {  // out_of_range: a number beyond a double, no offset given
+    throw io::InputError(file, io::line_of(text, io::quoted_token(e.what())), 0, std::string("not valid JSON: ") + e.what());
   }
   const auto fail = [&](const std::string& where, const std::string& what) -> void {
     throw io::InputError(file, 0, 0, where + ": " + what);

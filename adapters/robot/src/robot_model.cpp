@@ -359,9 +359,16 @@ RobotModel load_robot_model(const std::string& path, const LoadOptions& options)
 }
 
 std::vector<LinkPair> load_skip_list(const std::string& path, const RobotModel* model) {
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw io::InputError(path, 0, 0, "cannot open the self-collision skip list");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse_skip_list(ss.str(), path, model);
+}
+
+std::vector<LinkPair> parse_skip_list(const std::string& text, const std::string& name, const RobotModel* model) {
   std::vector<LinkPair> pairs;
+  std::istringstream in(text);
   std::string line;
   int64_t number = 0;
   while (std::getline(in, line)) {
@@ -372,13 +379,13 @@ std::vector<LinkPair> load_skip_list(const std::string& path, const RobotModel* 
     std::string a, b, extra;
     if (!(fields >> a)) continue;
     if (!(fields >> b) || (fields >> extra))
-      throw io::InputError(path, number, 0, "expected two link names separated by spaces");
+      throw io::InputError(name, number, 0, "expected two link names separated by spaces");
     if (model) {
       for (const std::string* n : {&a, &b}) {
         bool known = false;
         for (const auto& s : model->shapes) known = known || s.link == *n;
         if (!known)
-          throw io::InputError(path, number, 0, "link '" + *n + "' has no collision shape in " + model->source);
+          throw io::InputError(name, number, 0, "link '" + *n + "' has no collision shape in " + model->source);
       }
     }
     pairs.push_back({a, b});

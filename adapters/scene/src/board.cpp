@@ -173,9 +173,16 @@ Board parse_board(const std::string& yaml_text, const std::string& name) {
     throw io::InputError(name, e.mark.line + 1, e.mark.column + 1, "YAML syntax: " + e.msg);
   }
   const Ctx ctx{name};
-  if (!root.IsMap()) ctx.fail(root, "expected a mapping at the top level");
-  if (root["board"]) return parse_node(root["board"], ctx);
-  return parse_node(root, ctx);
+  if (!root.IsMap())  // an empty document has no mark: its top level is line 1
+    throw io::InputError(name, root.Mark().line >= 0 ? root.Mark().line + 1 : 1, root.Mark().column >= 0 ? root.Mark().column + 1 : 1,
+                         "expected a mapping at the top level");
+  try {
+    if (root["board"]) return parse_node(root["board"], ctx);
+    return parse_node(root, ctx);
+  } catch (const YAML::Exception& e) {  // e.g. a key that is not a scalar
+    throw io::InputError(name, e.mark.line >= 0 ? e.mark.line + 1 : 0, e.mark.column >= 0 ? e.mark.column + 1 : 0,
+                         "YAML: " + e.msg);
+  }
 }
 
 Board load_board(const std::string& path) {

@@ -1,6 +1,10 @@
 #include "surgauto/session/session.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <cstring>
+#include <memory>
 #include <fstream>
 #include <sstream>
 
@@ -46,8 +50,14 @@ struct Fields {
   }
   int64_t integer(const char* what) {
     const double v = num(what);
-    if (v != static_cast<double>(static_cast<int64_t>(v))) fail(std::string(what) + ": expected an integer");
+    // In range before the cast (a cast of a double outside int64_t is undefined).
+    if (!(v >= -9.2e18 && v <= 9.2e18) || v != std::floor(v)) fail(std::string(what) + ": expected an integer");
     return static_cast<int64_t>(v);
+  }
+  int32_t int32(const char* what) {
+    const int64_t v = integer(what);
+    if (v < INT32_MIN || v > INT32_MAX) fail(std::string(what) + ": " + std::to_string(v) + " is out of range");
+    return static_cast<int32_t>(v);
   }
   core::Vec3 vec(const char* what) {
     const double a = num(what), b = num(what), c = num(what);
@@ -151,6 +161,7 @@ Session parse_session(const std::string& text, const std::string& name) {
   while (next_line(line)) {
     if (line.empty()) continue;
     Fields f{name, line_no, split(line)};
+    if (f.f.empty()) f.fail("a line of spaces (expected a blob, P or T record)");
     const std::string& kind = f.f[0];
     if (kind == "blob") {
       const std::string blob = f.next("blob name");
@@ -168,20 +179,24 @@ Session parse_session(const std::string& text, const std::string& name) {
       core::Percept p;
       p.time_ns = f.integer("time_ns");
       p.scene_time_ns = f.integer("scene_time_ns");
-      p.missing = static_cast<uint32_t>(f.integer("missing"));
-      p.tracked_colour = static_cast<int32_t>(f.integer("tracked_colour"));
+      {
+        const int64_t m = f.integer("missing");
+        if (m < 0 || m > static_cast<int64_t>(UINT32_MAX)) f.fail("missing: " + std::to_string(m) + " is not a 32-bit flag set");
+        p.missing = static_cast<uint32_t>(m);
+      }
+      p.tracked_colour = f.int32("tracked_colour");
       p.tracking_valid = f.integer("tracking_valid") != 0;
       p.tracking_distance_px = f.num("tracking_distance_px");
       for (auto& r : p.rings) {
         r.found = f.integer("ring found") != 0;
-        r.colour = static_cast<int32_t>(f.integer("ring colour"));
+        r.colour = f.int32("ring colour");
         r.centre = f.vec("ring centre");
         r.axis = f.vec("ring axis");
         r.grasp = f.vec("ring grasp");
-        r.points = static_cast<int32_t>(f.integer("ring points"));
+        r.points = f.int32("ring points");
         r.fit_rms = f.num("ring fit_rms");
         if (v3) r.partial = f.integer("ring partial") != 0;
-        r.candidate_count = static_cast<int32_t>(f.integer("ring candidate_count"));
+        r.candidate_count = f.int32("ring candidate_count");
         if (r.candidate_count < 0 || r.candidate_count > core::kMaxGraspCandidates) f.fail("ring candidate_count out of range");
         for (auto& c : r.candidates) {
           c.point = f.vec("candidate point");
@@ -192,7 +207,7 @@ Session parse_session(const std::string& text, const std::string& name) {
       }
       for (auto& g : p.pegs) {
         g.found = f.integer("peg found") != 0;
-        g.colour = static_cast<int32_t>(f.integer("peg colour"));
+        g.colour = f.int32("peg colour");
         g.top = f.vec("peg top");
       }
       f.done();
@@ -205,7 +220,7 @@ Session parse_session(const std::string& text, const std::string& name) {
         f.fail("time " + std::to_string(t.time_ns) + " ns runs backwards (the previous tick was at " + std::to_string(last_time) + " ns)");
       last_time = t.time_ns;
       first_tick = false;
-      t.percept = static_cast<int32_t>(f.integer("percept index"));
+      t.percept = f.int32("percept index");
       if (t.percept >= static_cast<int32_t>(s.percepts.size()) || t.percept < -1) f.fail("unknown percept index");
       t.tcp = f.vec("tcp");
       {
@@ -288,20 +303,43 @@ const std::vector<std::string>& output_field_names() {
   return names;
 }
 
+std::string decode_text(const std::string& data, const std::string& name) {
+  if (!ends_with(name, ".zst")) return data;
+  // Streamed, so that what is allocated follows what the frame really holds, not the size its
+  // header claims.
+  constexpr std::size_t kMaxText = std::size_t{1} << 31;
+  const unsigned long long declared = ZSTD_getFrameContentSize(data.data(), data.size());
+  if (declared == ZSTD_CONTENTSIZE_ERROR || declared == ZSTD_CONTENTSIZE_UNKNOWN || declared > kMaxText)
+    throw io::InputError(name, 0, 0, "not a zstd frame with a known size");
+  const std::unique_ptr<ZSTD_DCtx, std::size_t (*)(ZSTD_DCtx*)> d(ZSTD_createDCtx(), ZSTD_freeDCtx);
+  if (!d) throw std::bad_alloc();
+  std::string out;
+  out.reserve(std::min<std::size_t>(static_cast<std::size_t>(declared), std::size_t{1} << 26));
+  std::string chunk(ZSTD_DStreamOutSize(), '\0');
+  ZSTD_inBuffer in{data.data(), data.size(), 0};
+  for (;;) {
+    ZSTD_outBuffer o{chunk.data(), chunk.size(), 0};
+    const std::size_t r = ZSTD_decompressStream(d.get(), &o, &in);
+    if (ZSTD_isError(r)) throw io::InputError(name, 0, 0, std::string("zstd: ") + ZSTD_getErrorName(r));
+    if (out.size() + o.pos > declared)
+      throw io::InputError(name, 0, 0, "zstd: the frame holds more than the " + std::to_string(declared) + " bytes it declares");
+    out.append(chunk.data(), o.pos);
+    if (r == 0) break;
+    if (in.pos == in.size && o.pos < o.size) throw io::InputError(name, 0, 0, "zstd: the frame is truncated");
+  }
+  if (in.pos != in.size) throw io::InputError(name, 0, 0, "zstd: data after the end of the frame");
+  if (out.size() != declared)
+    throw io::InputError(name, 0, 0, "zstd: the frame holds " + std::to_string(out.size()) + " bytes, its header declares " +
+                                         std::to_string(declared));
+  return out;
+}
+
 std::string read_text(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw io::InputError(path, 0, 0, "cannot open file");
   std::stringstream ss;
   ss << in.rdbuf();
-  std::string data = ss.str();
-  if (!ends_with(path, ".zst")) return data;
-  const unsigned long long size = ZSTD_getFrameContentSize(data.data(), data.size());
-  if (size == ZSTD_CONTENTSIZE_ERROR || size == ZSTD_CONTENTSIZE_UNKNOWN || size > (1ull << 31))
-    throw io::InputError(path, 0, 0, "not a zstd frame with a known size");
-  std::string out(size, '\0');
-  const std::size_t got = ZSTD_decompress(out.data(), out.size(), data.data(), data.size());
-  if (ZSTD_isError(got) || got != size) throw io::InputError(path, 0, 0, std::string("zstd: ") + ZSTD_getErrorName(got));
-  return out;
+  return decode_text(ss.str(), path);
 }
 
 void write_text(const std::string& path, const std::string& text) {

@@ -40,5 +40,7 @@ Frame read_frame(const std::string& dir);
 /// Writes / reads an 8-bit RGB PNG (OpenCV imgcodecs).
 void write_png(const std::string& path, int width, int height, const std::vector<uint8_t>& rgb);
 std::vector<uint8_t> read_png(const std::string& path, int& width, int& height);
+/// Decodes PNG bytes (`name` for messages); width and height 1..8192, checked before decoding.
+std::vector<uint8_t> decode_png(const std::string& bytes, const std::string& name, int& width, int& height);
 
 }  // namespace surgauto::camera

@@ -21,4 +21,11 @@ class InputError : public std::runtime_error {
   int64_t column_;
 };
 
+/// The 1-based line of the first occurrence of `token` in `text`; 0 when it is empty or absent.
+int64_t line_of(const std::string& text, const std::string& token);
+
+/// The token a JSON reader's message quotes ('...'), e.g. the number of nlohmann's "number
+/// overflow parsing '1e999'" (which carries no byte offset); "" when there is none.
+std::string quoted_token(const std::string& message);
+
 }  // namespace surgauto::io

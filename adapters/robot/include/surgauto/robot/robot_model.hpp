@@ -81,6 +81,8 @@ struct LinkPair {
 /// Reads a skip list: one pair of link names a line, '#' comments. Throws io::InputError
 /// (file:line) on a malformed line or, when `model` is given, an unknown link name.
 std::vector<LinkPair> load_skip_list(const std::string& path, const RobotModel* model = nullptr);
+/// Same from text (`name` is used in messages).
+std::vector<LinkPair> parse_skip_list(const std::string& text, const std::string& name, const RobotModel* model = nullptr);
 
 /// The fixture directory compiled in (SURGAUTO_FIXTURES_DIR) or the SURGAUTO_FIXTURES_DIR
 /// environment variable when set.

@@ -57,6 +57,9 @@ const std::vector<std::string>& output_field_names();
 
 /// Reads a file (zstd-decompressed when it ends in .zst); throws io::InputError.
 std::string read_text(const std::string& path);
+/// The text of a file's bytes: zstd-decompressed when `name` ends in .zst (one frame of a known
+/// size, at most 2 GiB), else as is; throws io::InputError naming `name`.
+std::string decode_text(const std::string& bytes, const std::string& name);
 /// Writes a file (zstd level 19 when it ends in .zst); throws io::InputError.
 void write_text(const std::string& path, const std::string& text);
 
