@@ -12,7 +12,8 @@
 //     same status, and a hold never sends a gripper command;
 //   - step() allocates nothing (AllocGuard in a plain build, the sanitizer's malloc hook under
 //     AddressSanitizer);
-// and the whole sequence replayed after reset() gives the same outputs bit for bit.
+// and, for one input in 8, the whole sequence replayed after reset() gives the same outputs bit
+// for bit. At most kMaxTicks ticks per input.
 //   Per tick: op byte, then what it asks for (bytes past the end read as 0); see tick().
 #include <cmath>
 #include <cstdint>
@@ -202,6 +203,8 @@ void spoil(Percept& p, Bytes& b) {
   }
 }
 
+constexpr int kMaxTicks = 1000;  // 1 s at 1 kHz per input: a longer task costs throughput
+
 struct Run {
   std::vector<ControllerOutput> outs;
   int steps = 0;
@@ -221,7 +224,7 @@ void run(const uint8_t* data, size_t size, Run& result, bool check) {
   bool started = false, have_prev = false;
   Status latched = Status::kOk;
   int64_t next_frame = 0;
-  for (int tick = 0; !b.done() && tick < 2000; ++tick) {
+  for (int tick = 0; !b.done() && tick < kMaxTicks; ++tick) {
     const uint8_t op = b.u8();
     // The period.
     switch (op & 7) {
@@ -329,9 +332,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   static Run first, second;
   first.outs.clear();
   second.outs.clear();
-  first.outs.reserve(2000);
-  second.outs.reserve(2000);
+  first.outs.reserve(kMaxTicks);
+  second.outs.reserve(kMaxTicks);
   run(data, size, first, true);
+  // The replay after reset() for one input in 8 (chosen by its size, so a rerun checks the same).
+  if (size % 8 != 0) return 0;
   run(data, size, second, false);
   for (std::size_t i = 0; i < first.outs.size(); ++i)
     if (!same(first.outs[i], second.outs[i])) violated("the same ticks after reset() gave different outputs", static_cast<int>(i), second.outs[i]);

@@ -129,6 +129,20 @@ TEST(RobotModel, JointWithoutLimitsIsRejectedWithItsLine) {
   }
 }
 
+TEST(RobotModel, JointsThatAreNotATreeAreRejectedWithTheLine) {
+  // Found by fuzz_urdf: urdfdom builds a cycle of shared pointers and leaks it.
+  const std::string head = "<robot name=\"x\">\n<link name=\"a\"/>\n<link name=\"b\"/>\n";
+  const std::string j = "<joint name=\"j%\" type=\"fixed\"><parent link=\"P\"/><child link=\"C\"/></joint>\n";
+  auto joint = [&](const char* n, const char* p, const char* c) {
+    return replaced(replaced(replaced(j, "%", n), "P", p), "C", c);
+  };
+  EXPECT_EQ(error_of(head + joint("1", "a", "a") + "</robot>").rfind("bad.urdf:4: joint 'j1': link 'a' is its own parent", 0), 0u)
+      << error_of(head + joint("1", "a", "a") + "</robot>");
+  EXPECT_NE(error_of(head + joint("1", "a", "b") + joint("2", "b", "a") + "</robot>").find("the joints form a cycle"), std::string::npos);
+  EXPECT_NE(error_of(head + joint("1", "a", "b") + joint("2", "a", "b") + "</robot>").find("bad.urdf:5: joint 'j2': link 'b' already has a parent"),
+            std::string::npos);
+}
+
 TEST(RobotModel, MissingChainIsRejected) {
   // joint 4 made fixed: six revolute joints left.
   std::string xml = fixture_text();

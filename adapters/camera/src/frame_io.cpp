@@ -410,7 +410,7 @@ std::vector<uint8_t> decode_png(const std::string& bytes, const std::string& nam
   // The size from the IHDR chunk is checked before decoding allocates for it.
   static const char kSignature[8] = {'\x89', 'P', 'N', 'G', '\r', '\n', '\x1a', '\n'};
   if (bytes.size() < 24 || bytes.compare(0, 8, kSignature, 8) != 0 || bytes.compare(12, 4, "IHDR") != 0)
-    throw InputError(name, 0, 0, "not a PNG file (no PNG signature and IHDR chunk)");
+    throw InputError(name, 0, 0, "not a readable PNG file (no PNG signature and IHDR chunk)");
   auto be32 = [&](std::size_t at) {
     uint32_t v = 0;
     for (std::size_t k = 0; k < 4; ++k) v = (v << 8) | static_cast<unsigned char>(bytes[at + k]);

@@ -84,6 +84,30 @@ Lines pre_parse(const std::string& xml, const std::string& name) {
                                "joint '" + std::string(jn) + "': <limit> needs a finite '" + attr + "'");
     }
   }
+  // The joints must form a tree: urdfdom links a cycle with shared pointers that are never freed.
+  std::map<std::string, std::string> parent_of;  // child link -> parent link
+  for (auto* j = robot->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
+    const tinyxml2::XMLElement* pe = j->FirstChildElement("parent");
+    const tinyxml2::XMLElement* ce = j->FirstChildElement("child");
+    const char* parent = pe ? pe->Attribute("link") : nullptr;
+    const char* child = ce ? ce->Attribute("link") : nullptr;
+    if (parent == nullptr || child == nullptr) continue;  // urdfdom says which is missing
+    const std::string jn = j->Attribute("name");
+    if (std::string(parent) == child)
+      throw io::InputError(name, j->GetLineNum(), 0, "joint '" + jn + "': link '" + child + "' is its own parent");
+    if (!parent_of.emplace(child, parent).second)
+      throw io::InputError(name, j->GetLineNum(), 0, "joint '" + jn + "': link '" + child + "' already has a parent");
+  }
+  for (const auto& [start, first_parent] : parent_of) {
+    (void)first_parent;
+    std::string at = start;
+    for (std::size_t steps = 0; parent_of.count(at); ++steps) {
+      at = parent_of.at(at);
+      if (at == start || steps > parent_of.size())
+        throw io::InputError(name, lines.link.count(start) ? lines.link.at(start) : 0, 0,
+                             "the joints form a cycle through link '" + start + "'");
+    }
+  }
   return lines;
 }
 
