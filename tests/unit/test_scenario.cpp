@@ -43,6 +43,18 @@ TEST(Scenario, BadFilesNameFileLineAndKey) {
   expect_scenario_error("board: [1, 2\n", "s.yaml:", "YAML syntax");
 }
 
+TEST(Scenario, AnyFileThatParsesFormatsToAFixedPoint) {
+  // Found by fuzz_scenario: an axis normalised on every read moved by an ulp per round trip.
+  const std::string b = std::string(kBoard) + "sequence: [blue, red]\n";
+  const std::string tilted = b.substr(0, b.find("centre: [0.4, 0.1]}")) + "centre: [0.4, 0.1], axis: [0, 1, 1]}" +
+                             b.substr(b.find("centre: [0.4, 0.1]}") + 19);
+  const std::string once = format_scenario(parse_scenario(tilted, "s.yaml"));
+  EXPECT_EQ(format_scenario(parse_scenario(once, "s.yaml")), once);
+  // Errors other than syntax (a key that is not a scalar) are InputErrors too, with the line.
+  expect_scenario_error(b + "rates: {[1]: 2}\n", "s.yaml:5:", "");
+  expect_scenario_error("", "s.yaml:1:", "expected a mapping at the top level");
+}
+
 TEST(Scenario, MissedCyclesParse) {
   const Scenario s = parse_scenario(std::string(kBoard) + "faults:\n  - {type: missed_cycles, from: 1, to: 2, every: 5, length: 2}\n", "s.yaml");
   ASSERT_EQ(s.faults.size(), 1u);

@@ -126,7 +126,9 @@ Board parse_node(const YAML::Node& root, const Ctx& ctx) {
       if (r["axis"]) {
         ring.axis = ctx.vec(r["axis"], "ring.axis", false, 0);
         if (ring.axis.norm() < 1e-9) ctx.fail(r["axis"], "ring.axis: must not be zero");
-        ring.axis.normalize();
+        // An axis of unit length to rounding is kept as written: normalising it again may move
+        // it by an ulp, and format_board() would not read back bit for bit (found by fuzz_scenario).
+        if (std::abs(ring.axis.norm() - 1.0) > 1e-12) ring.axis.normalize();
       }
       for (const auto& q : b.rings)
         if (q.colour == ring.colour) ctx.fail(r, std::string("ring: a second ") + colour_name(ring.colour) + " ring");
