@@ -138,9 +138,9 @@ Board parse_node(const YAML::Node& root, const Ctx& ctx) {
   if (const auto cam = root["camera"]) {
     ctx.keys(cam, "camera", {"width", "height", "fx", "fy", "cx", "cy", "eye", "target"});
     auto& c = b.camera;
-    if (cam["width"]) c.width = static_cast<int>(ctx.positive(cam["width"], "camera.width"));
-    if (cam["height"]) c.height = static_cast<int>(ctx.positive(cam["height"], "camera.height"));
-    if (c.width > 8192 || c.height > 8192) ctx.fail(cam, "camera: width and height must be at most 8192");
+    // Whole pixels, 1 .. 8192, checked before the cast (found by fuzz_board: a cast of 4.8e73 to int).
+    if (cam["width"]) c.width = ctx.integer(cam["width"], "camera.width", 1, 8192);
+    if (cam["height"]) c.height = ctx.integer(cam["height"], "camera.height", 1, 8192);
     // Intrinsics scale with resolution unless given.
     const double scale = c.width / 640.0;
     c.fx = c.fy = 615.0 * scale;
