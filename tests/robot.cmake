@@ -27,3 +27,14 @@ endif()
 if(TARGET surgauto_robot AND TARGET surgauto_harness_lib AND TARGET surgauto_camera AND TARGET surgauto_knowledge)
   surgauto_add_test(test_scenario_robot SOURCES unit/test_scenario_robot.cpp support/mesh_model.cpp LIBS surgauto_harness_lib)
 endif()
+
+# Fuzz targets of the robot's files: the URDF and the self-collision skip list.
+include(${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz.cmake)
+if(TARGET surgauto_robot)
+  surgauto_add_fuzz(fuzz_urdf SOURCES fuzz/fuzz_urdf.cpp LIBS surgauto::robot
+    CORPUS ${SURGAUTO_FIXTURES_DIR}/robots/panda/panda.urdf ${SURGAUTO_FIXTURES_DIR}/fuzz/urdf
+    MUTATIONS 3000 DICT ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/dict/urdf.dict)
+  surgauto_add_fuzz(fuzz_skip_list SOURCES fuzz/fuzz_skip_list.cpp LIBS surgauto::robot
+    CORPUS ${SURGAUTO_FIXTURES_DIR}/robots/panda/self_collision_skip.txt MUTATIONS 20000
+    DICT ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/dict/skip_list.dict)
+endif()

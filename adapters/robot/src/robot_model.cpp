@@ -97,6 +97,30 @@ Lines pre_parse(const std::string& xml, const std::string& name) {
                                "joint '" + std::string(jn) + "': <limit> needs a finite '" + attr + "'");
     }
   }
+  // The joints must form a tree: urdfdom links a cycle with shared pointers that are never freed.
+  std::map<std::string, std::string> parent_of;  // child link -> parent link
+  for (auto* j = robot->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
+    const tinyxml2::XMLElement* pe = j->FirstChildElement("parent");
+    const tinyxml2::XMLElement* ce = j->FirstChildElement("child");
+    const char* parent = pe ? pe->Attribute("link") : nullptr;
+    const char* child = ce ? ce->Attribute("link") : nullptr;
+    if (parent == nullptr || child == nullptr) continue;  // urdfdom says which is missing
+    const std::string jn = j->Attribute("name");
+    if (std::string(parent) == child)
+      throw io::InputError(name, j->GetLineNum(), 0, "joint '" + jn + "': link '" + child + "' is its own parent");
+    if (!parent_of.emplace(child, parent).second)
+      throw io::InputError(name, j->GetLineNum(), 0, "joint '" + jn + "': link '" + child + "' already has a parent");
+  }
+  for (const auto& [start, first_parent] : parent_of) {
+    (void)first_parent;
+    std::string at = start;
+    for (std::size_t steps = 0; parent_of.count(at); ++steps) {
+      at = parent_of.at(at);
+      if (at == start || steps > parent_of.size())
+        throw io::InputError(name, lines.link.count(start) ? lines.link.at(start) : 0, 0,
+                             "the joints form a cycle through link '" + start + "'");
+    }
+  }
   return lines;
 }
 
@@ -439,9 +463,16 @@ RobotModel load_robot_model(const std::string& path, const LoadOptions& options)
 }
 
 std::vector<LinkPair> load_skip_list(const std::string& path, const RobotModel* model) {
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw io::InputError(path, 0, 0, "cannot open the self-collision skip list");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse_skip_list(ss.str(), path, model);
+}
+
+std::vector<LinkPair> parse_skip_list(const std::string& text, const std::string& name, const RobotModel* model) {
   std::vector<LinkPair> pairs;
+  std::istringstream in(text);
   std::string line;
   int64_t number = 0;
   while (std::getline(in, line)) {
@@ -452,13 +483,13 @@ std::vector<LinkPair> load_skip_list(const std::string& path, const RobotModel* 
     std::string a, b, extra;
     if (!(fields >> a)) continue;
     if (!(fields >> b) || (fields >> extra))
-      throw io::InputError(path, number, 0, "expected two link names separated by spaces");
+      throw io::InputError(name, number, 0, "expected two link names separated by spaces");
     if (model) {
       for (const std::string* n : {&a, &b}) {
         bool known = false;
         for (const auto& s : model->shapes) known = known || s.link == *n;
         if (!known)
-          throw io::InputError(path, number, 0, "link '" + *n + "' has no collision shape in " + model->source);
+          throw io::InputError(name, number, 0, "link '" + *n + "' has no collision shape in " + model->source);
       }
     }
     pairs.push_back({a, b});

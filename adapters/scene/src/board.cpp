@@ -126,7 +126,9 @@ Board parse_node(const YAML::Node& root, const Ctx& ctx) {
       if (r["axis"]) {
         ring.axis = ctx.vec(r["axis"], "ring.axis", false, 0);
         if (ring.axis.norm() < 1e-9) ctx.fail(r["axis"], "ring.axis: must not be zero");
-        ring.axis.normalize();
+        // An axis of unit length to rounding is kept as written: normalising it again may move
+        // it by an ulp, and format_board() would not read back bit for bit (found by fuzz_scenario).
+        if (std::abs(ring.axis.norm() - 1.0) > 1e-12) ring.axis.normalize();
       }
       for (const auto& q : b.rings)
         if (q.colour == ring.colour) ctx.fail(r, std::string("ring: a second ") + colour_name(ring.colour) + " ring");
@@ -136,9 +138,9 @@ Board parse_node(const YAML::Node& root, const Ctx& ctx) {
   if (const auto cam = root["camera"]) {
     ctx.keys(cam, "camera", {"width", "height", "fx", "fy", "cx", "cy", "eye", "target"});
     auto& c = b.camera;
-    if (cam["width"]) c.width = static_cast<int>(ctx.positive(cam["width"], "camera.width"));
-    if (cam["height"]) c.height = static_cast<int>(ctx.positive(cam["height"], "camera.height"));
-    if (c.width > 8192 || c.height > 8192) ctx.fail(cam, "camera: width and height must be at most 8192");
+    // Whole pixels, 1 .. 8192, checked before the cast (found by fuzz_board: a cast of 4.8e73 to int).
+    if (cam["width"]) c.width = ctx.integer(cam["width"], "camera.width", 1, 8192);
+    if (cam["height"]) c.height = ctx.integer(cam["height"], "camera.height", 1, 8192);
     // Intrinsics scale with resolution unless given.
     const double scale = c.width / 640.0;
     c.fx = c.fy = 615.0 * scale;
@@ -173,9 +175,16 @@ Board parse_board(const std::string& yaml_text, const std::string& name) {
     throw io::InputError(name, e.mark.line + 1, e.mark.column + 1, "YAML syntax: " + e.msg);
   }
   const Ctx ctx{name};
-  if (!root.IsMap()) ctx.fail(root, "expected a mapping at the top level");
-  if (root["board"]) return parse_node(root["board"], ctx);
-  return parse_node(root, ctx);
+  if (!root.IsMap())  // an empty document has no mark: its top level is line 1
+    throw io::InputError(name, root.Mark().line >= 0 ? root.Mark().line + 1 : 1, root.Mark().column >= 0 ? root.Mark().column + 1 : 1,
+                         "expected a mapping at the top level");
+  try {
+    if (root["board"]) return parse_node(root["board"], ctx);
+    return parse_node(root, ctx);
+  } catch (const YAML::Exception& e) {  // e.g. a key that is not a scalar
+    throw io::InputError(name, e.mark.line >= 0 ? e.mark.line + 1 : 0, e.mark.column >= 0 ? e.mark.column + 1 : 0,
+                         "YAML: " + e.msg);
+  }
 }
 
 Board load_board(const std::string& path) {

@@ -107,6 +107,8 @@ struct LinkPair {
 /// Reads a skip list: one pair of link names a line, '#' comments. Throws io::InputError
 /// (file:line) on a malformed line or, when `model` is given, an unknown link name.
 std::vector<LinkPair> load_skip_list(const std::string& path, const RobotModel* model = nullptr);
+/// Same from text (`name` is used in messages).
+std::vector<LinkPair> parse_skip_list(const std::string& text, const std::string& name, const RobotModel* model = nullptr);
 
 /// Reads a mesh file with assimp into triangles, every vertex scaled by `scale` (per axis). COLLADA
 /// files keep their unit but not their up axis (as ROS tools show them). Throws io::InputError
