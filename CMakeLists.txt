@@ -15,6 +15,8 @@ option(SURGAUTO_WITH_ROBOT "Build the robot adapter (urdfdom, FCL)" ON)
 option(SURGAUTO_WITH_CAMERA "Build the camera adapter (PCL, OpenCV)" ON)
 option(SURGAUTO_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 option(SURGAUTO_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+option(SURGAUTO_TSAN "Build with ThreadSanitizer" OFF)
+option(SURGAUTO_WERROR "Treat warnings in surgauto's own code as errors (the clang build of ./dev test)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -28,10 +30,7 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 include(GNUInstallDirs)
 include(cmake/SurgautoFloatingPoint.cmake)
 
-if(SURGAUTO_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-  add_link_options(-fsanitize=address,undefined)
-endif()
+include(cmake/SurgautoSanitizers.cmake)
 
 # ---------------------------------------------------------------------------------------------
 # Dependencies of core: Eigen and SUNDIALS (ARKODE + serial N_Vector) only.
@@ -51,6 +50,7 @@ if(SURGAUTO_BUILD_TESTS OR SURGAUTO_BUILD_BENCHMARKS OR SURGAUTO_FUZZ)
   enable_testing()
   add_subdirectory(tests)
 endif()
+surgauto_link_sanitizer_defaults(${PROJECT_SOURCE_DIR})
 
 # ---------------------------------------------------------------------------------------------
 # Install and export: find_package(surgauto [COMPONENTS ...]) from another project.

@@ -15,6 +15,9 @@ target_compile_options(surgauto_fp_rules INTERFACE
 add_library(surgauto_warnings INTERFACE)
 target_compile_options(surgauto_warnings INTERFACE
   $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor>)
+if(SURGAUTO_WERROR)
+  target_compile_options(surgauto_warnings INTERFACE $<$<COMPILE_LANGUAGE:CXX>:-Werror>)
+endif()
 if(SURGAUTO_INSTALL)
   install(TARGETS surgauto_fp_rules EXPORT surgautoTargets)
 endif()

@@ -9,7 +9,7 @@ packages=(
   libfcl-dev liburdfdom-dev liburdfdom-headers-dev libompl-dev
   libopencv-dev libpcl-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libcli11-dev nlohmann-json3-dev libyaml-cpp-dev libtinyxml2-dev libzstd-dev
+  libcli11-dev nlohmann-json3-dev libyaml-cpp-dev libtinyxml2-dev libzstd-dev zstd
   konclude clang libclang-rt-14-dev parallel
 )
 

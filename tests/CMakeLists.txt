@@ -5,7 +5,7 @@ find_package(GTest REQUIRED)
 # Test support: the scoped heap-allocation guard (replaces malloc/free for the test binary).
 add_library(surgauto_test_support OBJECT support/alloc_guard.cpp)
 target_include_directories(surgauto_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
-if(SURGAUTO_SANITIZE)
+if(SURGAUTO_SANITIZED)
   target_compile_definitions(surgauto_test_support PUBLIC SURGAUTO_SANITIZED=1)
 endif()
 
@@ -22,6 +22,9 @@ function(surgauto_add_test name)
 endfunction()
 
 if(SURGAUTO_BUILD_TESTS)
+  # The allocation guard counts what it claims to (skipped under sanitizers, where it is off).
+  find_package(Threads REQUIRED)
+  surgauto_add_test(test_alloc_guard SOURCES unit/test_alloc_guard.cpp LIBS Threads::Threads)
   include(${CMAKE_CURRENT_SOURCE_DIR}/motion.cmake)
   include(${CMAKE_CURRENT_SOURCE_DIR}/core.cmake)
   foreach(area knowledge robot camera)
@@ -30,6 +33,7 @@ if(SURGAUTO_BUILD_TESTS)
     endif()
   endforeach()
   include(${CMAKE_CURRENT_SOURCE_DIR}/golden/golden.cmake)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/golden/determinism.cmake)
 endif()
 
 if(SURGAUTO_BUILD_BENCHMARKS)

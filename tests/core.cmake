@@ -9,7 +9,7 @@ if(TARGET surgauto_config AND TARGET surgauto_session)
   surgauto_add_test(test_session SOURCES unit/test_session.cpp LIBS surgauto::config surgauto::session)
 endif()
 find_program(SURGAUTO_NM NAMES nm)
-if(SURGAUTO_NM AND NOT SURGAUTO_SANITIZE)
+if(SURGAUTO_NM AND NOT SURGAUTO_SANITIZED)
   add_test(NAME core.symbols COMMAND ${CMAKE_COMMAND} -DNM=${SURGAUTO_NM} -DLIB=$<TARGET_FILE:surgauto_core>
            -P ${CMAKE_CURRENT_SOURCE_DIR}/core_symbols.cmake)
 endif()

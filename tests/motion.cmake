@@ -8,6 +8,15 @@ surgauto_add_test(test_cli_motion SOURCES unit/test_cli_motion.cpp LIBS surgauto
 target_compile_definitions(test_cli_motion PRIVATE SURGAUTO_EXE="$<TARGET_FILE:surgauto>")
 add_dependencies(test_cli_motion surgauto)
 # find_package(surgauto) from another project, against the installed tree.
+# The consumer is built with the same compilers (and, in a sanitized build, links the sanitizer runtimes
+# the installed libraries need).
+set(_consumer_link "")
+if(SURGAUTO_SANITIZE)
+  set(_consumer_link "-fsanitize=address,undefined")
+elseif(SURGAUTO_TSAN)
+  set(_consumer_link "-fsanitize=thread")
+endif()
 add_test(NAME install.consumer COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+         "-DC_COMPILER=${CMAKE_C_COMPILER}" "-DCXX_COMPILER=${CMAKE_CXX_COMPILER}" "-DLINK_FLAGS=${_consumer_link}"
          -DWORK_DIR=${PROJECT_BINARY_DIR}/consumer-test -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
 set_tests_properties(install.consumer PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)

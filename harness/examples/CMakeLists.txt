@@ -40,7 +40,7 @@ if(SURGAUTO_BUILD_TESTS)
   target_include_directories(test_examples PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
   target_link_libraries(test_examples PRIVATE surgauto_examples_sim Threads::Threads GTest::gtest GTest::gtest_main surgauto_warnings)
   target_compile_definitions(test_examples PRIVATE SURGAUTO_FIXTURES_DIR="${PROJECT_SOURCE_DIR}/fixtures")
-  if(SURGAUTO_SANITIZE)
+  if(SURGAUTO_SANITIZED)
     target_compile_definitions(test_examples PRIVATE SURGAUTO_SANITIZED=1)
   endif()
   file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/examples_unit_tests.cmake CONTENT

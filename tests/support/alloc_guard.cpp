@@ -1,5 +1,6 @@
 #include "alloc_guard.hpp"
 
+#include <atomic>
 #include <cstddef>
 
 #ifndef SURGAUTO_SANITIZED
@@ -9,13 +10,18 @@ void* __libc_calloc(size_t n, size_t size);
 void* __libc_realloc(void* p, size_t size);
 void __libc_free(void* p);
 void* __libc_memalign(size_t alignment, size_t size);
+void* __libc_valloc(size_t size);
+void* __libc_pvalloc(size_t size);
 }
 
 namespace {
-thread_local int64_t t_allocations = 0;
-thread_local int t_depth = 0;
+// Process-wide: an allocation on any thread counts while any guard is alive. Plain atomics
+// (lock-free, no allocation of their own), so they are safe to touch from inside malloc.
+std::atomic<int64_t> g_allocations{0};
+std::atomic<int> g_guards{0};
+static_assert(std::atomic<int64_t>::is_always_lock_free && std::atomic<int>::is_always_lock_free);
 inline void count() noexcept {
-  if (t_depth > 0) ++t_allocations;
+  if (g_guards.load(std::memory_order_relaxed) > 0) g_allocations.fetch_add(1, std::memory_order_relaxed);
 }
 }  // namespace
 
@@ -31,6 +37,12 @@ void* calloc(size_t n, size_t size) {
 void* realloc(void* p, size_t size) {
   count();
   return __libc_realloc(p, size);
+}
+void* reallocarray(void* p, size_t n, size_t size) {
+  count();
+  size_t bytes = 0;
+  if (__builtin_mul_overflow(n, size, &bytes)) return nullptr;  // glibc sets ENOMEM; callers see null
+  return __libc_realloc(p, bytes);
 }
 void free(void* p) { __libc_free(p); }
 void* memalign(size_t alignment, size_t size) {
@@ -48,12 +60,23 @@ int posix_memalign(void** out, size_t alignment, size_t size) {
   *out = p;
   return 0;
 }
+void* valloc(size_t size) {
+  count();
+  return __libc_valloc(size);
+}
+void* pvalloc(size_t size) {
+  count();
+  return __libc_pvalloc(size);
+}
 }
 
 namespace surgauto::testing {
-AllocGuard::AllocGuard() noexcept : start_(t_allocations) { ++t_depth; }
-AllocGuard::~AllocGuard() { --t_depth; }
-int64_t AllocGuard::allocations() const noexcept { return t_allocations - start_; }
+AllocGuard::AllocGuard() noexcept {
+  g_guards.fetch_add(1, std::memory_order_seq_cst);
+  start_ = g_allocations.load(std::memory_order_seq_cst);
+}
+AllocGuard::~AllocGuard() { g_guards.fetch_sub(1, std::memory_order_seq_cst); }
+int64_t AllocGuard::allocations() const noexcept { return g_allocations.load(std::memory_order_seq_cst) - start_; }
 bool AllocGuard::active() noexcept { return true; }
 }  // namespace surgauto::testing
 

@@ -1,7 +1,8 @@
 #pragma once
 // A scoped heap-allocation counter for tests (after Drake's LimitMalloc). The test binary's
-// malloc/calloc/realloc/free (and so operator new/delete) are replaced by thin wrappers that
-// count calls made on this thread while a guard is alive:
+// malloc, calloc, realloc, reallocarray, memalign, aligned_alloc, posix_memalign, valloc, pvalloc
+// and free (and so operator new/delete) are replaced by thin wrappers that count every call made
+// on any thread while at least one guard is alive:
 //
 //   surgauto::testing::AllocGuard guard;
 //   for (...) rollout.step();
@@ -20,7 +21,7 @@ class AllocGuard {
   AllocGuard(const AllocGuard&) = delete;
   AllocGuard& operator=(const AllocGuard&) = delete;
 
-  /// Heap allocations (malloc, calloc, realloc, operator new) on this thread since construction.
+  /// Heap allocations by any thread of the process since construction.
   int64_t allocations() const noexcept;
   /// Whether counting works in this build (false under sanitizers).
   static bool active() noexcept;
