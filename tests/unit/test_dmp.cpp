@@ -301,7 +301,7 @@ TEST(DmpRollout, SteppingAllocatesNothing) {
 
 TEST(DmpRollout, GuardSeesAllocations) {
   // The guard itself must be able to fail: configure() allocates (SUNDIALS set-up).
-  if (!surgauto::testing::AllocGuard::active()) GTEST_SKIP();
+  if (!surgauto::testing::AllocGuard::active()) GTEST_SKIP() << "allocation counting is off under sanitizers";
   const DmpModel m = zero_model();
   DmpRollout r;
   surgauto::testing::AllocGuard guard;

@@ -216,7 +216,7 @@ TEST(RobotArm, TwoArmsSameCommandsSameBytes) {
 }
 
 TEST(RobotArm, NoAllocationPerStep) {
-  if (!surgauto::testing::AllocGuard::active()) GTEST_SKIP();
+  if (!surgauto::testing::AllocGuard::active()) GTEST_SKIP() << "allocation counting is off under sanitizers";
   robot::SimulatedArm arm(kin(), board(), kReady);
   const core::RobotCommand c = to_command(joints_for({0.5, -0.1, 0.05}, kReady), core::GripperAction::kClose);
   robot::RobotInterface& robot_if = arm;  // through the interface a real adapter implements

@@ -160,7 +160,7 @@ TEST(RobotCollision, NonFiniteIsNotFree) {
 }
 
 TEST(RobotCollision, NoAllocationPerQueryAfterTheFirst) {
-  if (!surgauto::testing::AllocGuard::active()) GTEST_SKIP();
+  if (!surgauto::testing::AllocGuard::active()) GTEST_SKIP() << "allocation counting is off under sanitizers";
   const robot::CollisionWorld w = make_world();
   (void)w.check(kReady, 0.04);
   robot::Joints q = kReady;
@@ -171,8 +171,8 @@ TEST(RobotCollision, NoAllocationPerQueryAfterTheFirst) {
     free += w.check(q, 0.04).free;
     free += w.is_free(q, 0.04);
   }
-  // FCL's generic distance() may allocate internally; record rather than demand.
-  RecordProperty("allocations_per_query", std::to_string(guard.allocations() / 100.0));
+  // 100 queries after the first (which may set up FCL's tables): not one allocation.
+  EXPECT_EQ(guard.allocations(), 0);
   EXPECT_EQ(free, 100);
 }
 

@@ -343,7 +343,7 @@ TEST(RobotSegment, HeldRingEnlargesTheReachAndDetachRestoresIt) {
 }
 
 TEST(RobotSegment, NoAllocationPerCheck) {
-  if (!surgauto::testing::AllocGuard::active()) GTEST_SKIP();
+  if (!surgauto::testing::AllocGuard::active()) GTEST_SKIP() << "allocation counting is off under sanitizers";
   // Capsules only (fingers skipped, no obstacles): FCL's closed form, nothing allocates at all.
   std::vector<robot::LinkPair> skip = robot::load_skip_list(robot::default_skip_list_path(), &model());
   for (const char* finger : {"panda_leftfinger", "panda_rightfinger"})
@@ -364,6 +364,7 @@ TEST(RobotSegment, NoAllocationPerCheck) {
     EXPECT_EQ(guard.allocations(), 0);
   }
   EXPECT_EQ(free, 50);
+  EXPECT_GE(configurations, 100);  // both ends of every segment at least
   // With the board: FCL's GJK (boxes, pegs, table) makes small objects per distance call.
   const robot::CollisionWorld w = make_world();
   const robot::Joints a = beside_red_peg(-0.3);
