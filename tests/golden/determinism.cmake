@@ -17,7 +17,7 @@ if(TARGET surgauto)
                        -DSCENARIO=${SURGAUTO_FIXTURES_DIR}/scenarios/${n}.yaml
                        -DGOLDEN=${SURGAUTO_FIXTURES_DIR}/sessions/${n} -DWORK=${PROJECT_BINARY_DIR}/compilers-run-${n}
                        -P ${CMAKE_CURRENT_LIST_DIR}/run_matches_golden.cmake)
-      set_tests_properties(compilers.run.${n} PROPERTIES TIMEOUT 900)
+      set_tests_properties(compilers.run.${n} PROPERTIES TIMEOUT 1800)  # about 15 min under ASan on a loaded 2-core machine
     endif()
   endforeach()
 endif()
