@@ -67,8 +67,8 @@ install(EXPORT surgautoTargets NAMESPACE surgauto:: DESTINATION ${CMAKE_INSTALL_
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/surgautoConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/surgautoConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/surgauto)
-# The fixtures a consumer needs to configure a Controller from files (the ontology, DMPs, boards,
+# The fixtures a consumer needs to configure a Controller from files (each task folder: ontology, DMPs, boards,
 # scenarios, robot model and the recorded sessions with their golden outputs).
-install(DIRECTORY fixtures/ontology fixtures/dmps fixtures/scenes fixtures/scenarios fixtures/robots fixtures/sessions
+install(DIRECTORY fixtures/tasks fixtures/robots
         DESTINATION ${CMAKE_INSTALL_DATADIR}/surgauto/fixtures)
 endif()

@@ -5,7 +5,7 @@
 set -euo pipefail
 exe=$1
 out=$2
-scenario=${3:-fixtures/scenarios/paper.yaml}
+scenario=${3:-fixtures/tasks/peg_and_ring/scenarios/paper.yaml}
 cd "$(dirname "$0")/.."
 mkdir -p "$out"
 
@@ -15,7 +15,7 @@ status=0
 
 # 2. The CarryAndLeave DMP against its 15 (synthetic) demonstrations, adapted to a new start and
 #    goal with the green peg in the way at the 8 cm carrying radius (the paper's Fig. 6).
-"$exe" plot --dmp fixtures/dmps/CarryAndLeave.dmp.json --demo-dir fixtures/demos/CarryAndLeave \
+"$exe" plot --dmp fixtures/tasks/peg_and_ring/dmps/CarryAndLeave.dmp.json --demo-dir fixtures/tasks/peg_and_ring/demos/CarryAndLeave \
   --start 0.42,-0.03,0.012 --goal 0.62,-0.25,0.11 --peg 0.60,-0.12,0.08 --peg 0.42,0.25,0.08 \
   --out "$out/dmp_fig6.png" >/dev/null
 

@@ -13,14 +13,14 @@ endif()
 # The CLI: render a frame, perceive it (JSON + picture), and the documented exit codes on bad input.
 if(TARGET surgauto_camera AND TARGET surgauto)
   set(_cam_out ${PROJECT_BINARY_DIR}/camera-cli)
-  add_test(NAME camera.cli.render COMMAND surgauto render --scene ${SURGAUTO_FIXTURES_DIR}/scenes/paper.yaml
+  add_test(NAME camera.cli.render COMMAND surgauto render --scene ${SURGAUTO_FIXTURES_DIR}/tasks/peg_and_ring/scenes/paper.yaml
            --out ${_cam_out}/paper --seed 3 --time-ns 250000000)
   add_test(NAME camera.cli.perceive COMMAND surgauto perceive --frame ${_cam_out}/paper
            --out ${_cam_out}/paper.json --picture ${_cam_out}/paper.png)
   set_tests_properties(camera.cli.perceive PROPERTIES DEPENDS camera.cli.render
     PASS_REGULAR_EXPRESSION "ring red .*ring green .*ring blue .*peg  red .*missing: nothing")
   add_test(NAME camera.cli.track COMMAND sh -c "\"$0\" render --scene \"$1\" --out \"$2\" --gripper 0.5,0.0,0.15 --hold red && \"$0\" perceive --frame \"$2\" --track red --tcp 0.5,0.0,0.15 --gripper 0.5,0.0,0.15 --opening 0.012"
-           $<TARGET_FILE:surgauto> ${SURGAUTO_FIXTURES_DIR}/scenes/paper.yaml ${_cam_out}/held)
+           $<TARGET_FILE:surgauto> ${SURGAUTO_FIXTURES_DIR}/tasks/peg_and_ring/scenes/paper.yaml ${_cam_out}/held)
   set_tests_properties(camera.cli.track PROPERTIES PASS_REGULAR_EXPRESSION "tracking red: valid")
   # Exit code 3 (bad input) with one line naming the file.
   add_test(NAME camera.cli.missing_frame COMMAND sh -c "\"$0\" perceive --frame /nonexistent/frame 2>&1; test $? -eq 3"

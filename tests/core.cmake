@@ -21,14 +21,14 @@ set(_dict ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/dict)
 surgauto_add_fuzz(fuzz_settings SOURCES fuzz/fuzz_settings.cpp LIBS surgauto::io
   CORPUS ${SURGAUTO_FIXTURES_DIR}/fuzz/settings MUTATIONS 20000 DICT ${_dict}/settings.dict)
 surgauto_add_fuzz(fuzz_dmp SOURCES fuzz/fuzz_dmp.cpp LIBS surgauto::io
-  CORPUS ${SURGAUTO_FIXTURES_DIR}/dmps/MoveAndGrasp.dmp.json ${SURGAUTO_FIXTURES_DIR}/dmps/CarryAndLeave.dmp.json
+  CORPUS ${SURGAUTO_FIXTURES_DIR}/tasks/peg_and_ring/dmps/MoveAndGrasp.dmp.json ${SURGAUTO_FIXTURES_DIR}/tasks/peg_and_ring/dmps/CarryAndLeave.dmp.json
   ${SURGAUTO_FIXTURES_DIR}/fuzz/dmp MUTATIONS 20000 DICT ${_dict}/dmp.dict)
 surgauto_add_fuzz(fuzz_demo_csv SOURCES fuzz/fuzz_demo_csv.cpp LIBS surgauto::io
-  CORPUS ${SURGAUTO_FIXTURES_DIR}/demos/MoveAndGrasp/demo_01.csv ${SURGAUTO_FIXTURES_DIR}/demos/CarryAndLeave/demo_01.csv
+  CORPUS ${SURGAUTO_FIXTURES_DIR}/tasks/peg_and_ring/demos/MoveAndGrasp/demo_01.csv ${SURGAUTO_FIXTURES_DIR}/tasks/peg_and_ring/demos/CarryAndLeave/demo_01.csv
   ${SURGAUTO_FIXTURES_DIR}/fuzz/demo_csv MUTATIONS 20000 DICT ${_dict}/demo_csv.dict)
 if(TARGET surgauto_scene)
   surgauto_add_fuzz(fuzz_board SOURCES fuzz/fuzz_board.cpp LIBS surgauto::scene
-    CORPUS ${SURGAUTO_FIXTURES_DIR}/scenes/paper.yaml ${SURGAUTO_FIXTURES_DIR}/scenarios/drop.yaml
+    CORPUS ${SURGAUTO_FIXTURES_DIR}/tasks/peg_and_ring/scenes/paper.yaml ${SURGAUTO_FIXTURES_DIR}/tasks/peg_and_ring/scenarios/drop.yaml
     ${SURGAUTO_FIXTURES_DIR}/fuzz/board MUTATIONS 10000
     DICT ${_dict}/yaml.dict)
 endif()

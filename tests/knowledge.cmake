@@ -17,7 +17,7 @@ if(TARGET surgauto_knowledge)
   surgauto_add_fuzz(fuzz_rules SOURCES fuzz/fuzz_rules.cpp LIBS surgauto::knowledge
     CORPUS ${SURGAUTO_FIXTURES_DIR}/fuzz/rules MUTATIONS 200000)
   surgauto_add_fuzz(fuzz_ontology SOURCES fuzz/fuzz_ontology.cpp LIBS surgauto::knowledge
-    CORPUS ${SURGAUTO_FIXTURES_DIR}/fuzz/ontology ${SURGAUTO_FIXTURES_DIR}/ontology/peg_and_ring.owx
+    CORPUS ${SURGAUTO_FIXTURES_DIR}/fuzz/ontology ${SURGAUTO_FIXTURES_DIR}/tasks/peg_and_ring/ontology.owx
     MUTATIONS 20000 DICT ${SURGAUTO_FIXTURES_DIR}/fuzz/ontology.dict)
 endif()
 if(TARGET surgauto_knowledge AND TARGET surgauto)
@@ -27,10 +27,14 @@ if(TARGET surgauto_knowledge AND TARGET surgauto)
 endif()
 if(TARGET surgauto_knowledge)
   surgauto_add_fuzz(fuzz_situations SOURCES fuzz/fuzz_situations.cpp LIBS surgauto::knowledge
-    CORPUS ${SURGAUTO_FIXTURES_DIR}/rules/paper_situations.json ${SURGAUTO_FIXTURES_DIR}/fuzz/situations
+    CORPUS ${SURGAUTO_FIXTURES_DIR}/tasks/peg_and_ring/rules/paper_situations.json ${SURGAUTO_FIXTURES_DIR}/fuzz/situations
     MUTATIONS 20000 DICT ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/dict/situations.dict)
 endif()
 if(TARGET surgauto_knowledge)
   # The clingo cross-check (Debian package gringo; skips with a message when clingo is missing).
   surgauto_add_test(test_knowledge_asp SOURCES unit/test_knowledge_asp.cpp LIBS surgauto::knowledge)
+endif()
+if(TARGET surgauto_config)
+  # Tasks are data: every task folder configures a controller; the generic sources name no task.
+  surgauto_add_test(test_task_folders SOURCES unit/test_task_folders.cpp LIBS surgauto::config)
 endif()

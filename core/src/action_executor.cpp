@@ -64,7 +64,8 @@ const char* phase_name(MotionPhase p) noexcept {
 }
 
 void ActionExecutor::reset(const Pose& start) noexcept {
-  action_ = TaskAction::kMoveToStart;
+  action_ = config_ ? config_->rules.initial_action : ActionId{0};
+  motion_ = ActionMotion::kToStart;
   ring_ = -1;
   phase_ = MotionPhase::kIdle;
   gripper_ = GripperAction::kOpen;
@@ -207,8 +208,19 @@ Status ActionExecutor::start_carry(const ObstacleField* field) noexcept {
   // The DMP ends above the peg, clear of every potential (the target peg's too); the ring then
   // goes straight down over its peg.
   const ControllerSettings& s = config_->settings;
-  const double tau = s.motion.carry_tau > 0 ? s.motion.carry_tau : config_->carry_dmp.mean_duration;
-  return start_dmp(&carry_, release_ + Vec3(0, 0, s.motion.prerelease_height), tau, field);
+  const double tau = s.motion.carry_tau > 0 ? s.motion.carry_tau : gesture_duration();
+  return start_dmp(gesture_rollout(), release_ + Vec3(0, 0, s.motion.prerelease_height), tau, field);
+}
+
+DmpRollout* ActionExecutor::gesture_rollout() noexcept {
+  const int g = config_->rules.actions[static_cast<std::size_t>(action_)].gesture;
+  return g >= 0 && g < config_->gesture_count ? &gestures_[static_cast<std::size_t>(g)] : &straight_;
+}
+
+double ActionExecutor::gesture_duration() const noexcept {
+  const int g = config_->rules.actions[static_cast<std::size_t>(action_)].gesture;
+  return g >= 0 && g < config_->gesture_count ? config_->gestures[static_cast<std::size_t>(g)].mean_duration
+                                              : config_->settings.motion.start_tau;
 }
 
 Status ActionExecutor::look_from(const Vec3& position, const ObstacleField* field) noexcept {
@@ -216,30 +228,32 @@ Status ActionExecutor::look_from(const Vec3& position, const ObstacleField* fiel
   return start_dmp(&straight_, position, config_->settings.motion.start_tau, field);
 }
 
-Status ActionExecutor::enter(TaskAction action, int8_t ring, const WorldModel& w, const ObstacleField* field,
+Status ActionExecutor::enter(ActionId action, int8_t ring, const WorldModel& w, const ObstacleField* field,
                              int32_t grasp_failures) noexcept {
   const ControllerSettings& s = config_->settings;
+  if (action < 0 || action >= config_->rules.action_count) return Status::kNoAction;
   looking_ = false;
-  const TaskAction was = action_;
+  const ActionMotion was = motion_;
   action_ = action;
+  motion_ = config_->rules.actions[static_cast<std::size_t>(action)].motion;
   ring_ = ring;
-  switch (action) {
-    case TaskAction::kMoveToStart:
+  switch (motion_) {
+    case ActionMotion::kToStart:
       gripper_ = GripperAction::kOpen;
       heading_ = choose_heading(s.motion.start_heading, s.motion.start_position);
       desired_.orientation = tool_down(heading_);
       return start_dmp(&straight_, s.motion.start_position, s.motion.start_tau, field);
-    case TaskAction::kMoveAndGrasp: {
+    case ActionMotion::kGrasp: {
       gripper_ = GripperAction::kOpen;
       if (ring < 0 || !w.ring_seen(ring)) return Status::kNoAction;
       if (!select_candidate(w, ring, grasp_failures)) return Status::kRingOutOfReach;
       const Vec3 g = grasp_goal(w, ring);
       if (!inside(g, s.limits.workspace_min, s.limits.workspace_max)) return Status::kOutOfWorkspace;
       take_grasp(w, g);
-      const double tau = s.motion.grasp_tau > 0 ? s.motion.grasp_tau : config_->grasp_dmp.mean_duration;
-      return start_dmp(&grasp_, pregrasp_goal(w, g), tau, field);
+      const double tau = s.motion.grasp_tau > 0 ? s.motion.grasp_tau : gesture_duration();
+      return start_dmp(gesture_rollout(), pregrasp_goal(w, g), tau, field);
     }
-    case TaskAction::kCarryAndLeave: {
+    case ActionMotion::kPlace: {
       gripper_ = GripperAction::kClose;
       if (ring < 0 || !w.pegs_calibrated()) return Status::kNoAction;
       const Vec3 g = release_goal(w, ring);
@@ -255,11 +269,11 @@ Status ActionExecutor::enter(TaskAction action, int8_t ring, const WorldModel& w
       }
       return start_carry(field);
     }
-    case TaskAction::kDrop:
+    case ActionMotion::kRelease:
       // The fingers open on the ring they held (carrying) or missed (grasping); the tool then
       // backs straight up, out of the camera's way and clear of the ring.
       if (ring >= 0) {
-        released_lifted_ = was == TaskAction::kCarryAndLeave;
+        released_lifted_ = was == ActionMotion::kPlace;
         release_ns_ = now_ns_;
         released_ring_ = ring;
       }
@@ -268,11 +282,11 @@ Status ActionExecutor::enter(TaskAction action, int8_t ring, const WorldModel& w
       goal_ = desired_.position + Vec3(0, 0, config_->settings.motion.retreat_height);
       phase_ = MotionPhase::kRetreat;
       return Status::kOk;
-    case TaskAction::kEnd:
+    case ActionMotion::kFinish:
       // Back to the start location: out of the camera's way, so that it sees the last ring placed.
       gripper_ = GripperAction::kOpen;
       return start_dmp(&straight_, s.motion.start_position, s.motion.start_tau, field);
-    case TaskAction::kStop:
+    case ActionMotion::kAbort:
       gripper_ = GripperAction::kOpen;
       phase_ = MotionPhase::kHold;
       active_ = nullptr;
@@ -290,7 +304,7 @@ Vec3 ActionExecutor::pregrasp_goal(const WorldModel& w, const Vec3& grasp) const
   Vec3 g = grasp + Vec3(0, 0, s.motion.pregrasp_height);
   if (!w.pegs_calibrated()) return g;
   const ObstacleSettings& o = s.obstacles;
-  const double reach = o.hand_radius > 0 ? o.hand_half_span + o.hand_clearance : o.grasp_radius;
+  const double reach = o.hand_radius > 0 ? o.hand_half_span + o.hand_clearance : o.finger_radius;
   for (int i = 0; i < s.task.ring_count; ++i) {
     const Vec3& top = w.peg_top(i);
     if (std::hypot(top.x() - grasp.x(), top.y() - grasp.y()) < reach) g.z() = std::fmax(g.z(), top.z() + o.top_margin);
@@ -302,7 +316,7 @@ Status ActionExecutor::follow_target(const WorldModel& w) noexcept {
   // Not once the fingers are close above the ring: there they hide it from the camera, and a fit
   // of what is left of it is no reason to move. Nor for jumps no pushed ring makes.
   const ControllerSettings& s = config_->settings;
-  if (action_ != TaskAction::kMoveAndGrasp || ring_ < 0) return Status::kOk;
+  if (motion_ != ActionMotion::kGrasp || ring_ < 0) return Status::kOk;
   if (phase_ != MotionPhase::kDmp && phase_ != MotionPhase::kApproach) return Status::kOk;
   if ((desired_.position - grasp_point(w, ring_)).norm() < s.perception.freeze_distance) return Status::kOk;
   // Nor on a percept that saw a ring in part: the hand coming over a ring hides some of it, and
@@ -436,7 +450,7 @@ Status ActionExecutor::arrive(int64_t now_ns, const WorldModel& w) noexcept {
     case MotionPhase::kApproach:
       if (looking_) {
         phase_ = MotionPhase::kHold;  // where it looks from: the action goes on from here
-      } else if (action_ == TaskAction::kMoveAndGrasp && ring_ >= 0) {
+      } else if (motion_ == ActionMotion::kGrasp && ring_ >= 0) {
         // The robot-side check found the point the pre-grasp was set over unreachable since (its
         // ring moved, and the check of the new place came after the goal froze): not down onto it
         // (the hand went into a peg), but over to the first candidate that passed, at no lower
@@ -453,7 +467,7 @@ Status ActionExecutor::arrive(int64_t now_ns, const WorldModel& w) noexcept {
         // matched to it, put the fingers on the far side of the tube (the ring, held where it was
         // not believed to be, was let go 5 cm beside its peg).
         goal_ = grasp_target_;
-      } else if (action_ == TaskAction::kCarryAndLeave) {
+      } else if (motion_ == ActionMotion::kPlace) {
         phase_ = MotionPhase::kDescend;  // above the peg: now straight down to the release point
         goal_ = release_;
       } else {
@@ -461,10 +475,10 @@ Status ActionExecutor::arrive(int64_t now_ns, const WorldModel& w) noexcept {
       }
       break;
     case MotionPhase::kDescend:
-      if (action_ == TaskAction::kMoveAndGrasp) {
+      if (motion_ == ActionMotion::kGrasp) {
         phase_ = MotionPhase::kClose;
         gripper_ = GripperAction::kClose;
-      } else if (action_ == TaskAction::kCarryAndLeave) {
+      } else if (motion_ == ActionMotion::kPlace) {
         phase_ = MotionPhase::kSettle;
         settle_start_ns_ = now_ns;
         samples_ = 0;

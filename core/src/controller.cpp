@@ -62,13 +62,13 @@ void Controller::aim_tool_points() noexcept {
   p[1].radius = p[2].radius = o.hand_clearance;
   p[1].lift = p[2].lift = o.hand_radius;
   p[1].gain = p[2].gain = o.hand_gain;
-  if (exec_.action() == TaskAction::kCarryAndLeave) {
+  if (exec_.motion() == ActionMotion::kPlace) {
     // Carrying: the held ring is a point of the tool too, its centre one grasp offset from the
     // TCP, as big as the ring; the TCP itself is then only the fingers (the grasping radius). The
     // paper's carrying radius is for the TCP alone (hand_radius 0).
     const Vec3 off = exec_.grasp_offset();
     const double major = std::hypot(off.x(), off.y());
-    p[0].radius = o.grasp_radius;
+    p[0].radius = o.finger_radius;
     p[3].offset = Vec3(-off.x(), -off.y(), 0.0);
     p[3].radius = major + config_.settings.task.ring_minor_radius + o.peg_clearance;
     p[3].lift = config_.settings.task.ring_minor_radius;
@@ -77,12 +77,13 @@ void Controller::aim_tool_points() noexcept {
   field_.set_control_points(p.data(), n);
 }
 
-Status Controller::enter(TaskAction action, int8_t ring) noexcept {
-  // The attempts per ring: every MoveAndGrasp start counts (the rules bound them); a Drop right
-  // after MoveAndGrasp is a grasp that closed on nothing: the next grasp takes the next candidate.
-  if (action == TaskAction::kDrop && exec_.action() == TaskAction::kMoveAndGrasp && exec_.target_ring() >= 0)
+Status Controller::enter(ActionId action, int8_t ring) noexcept {
+  // The attempts per ring: every start of a grasp counts (the rules bound them); a release right
+  // after a grasp is a grasp that closed on nothing: the next grasp takes the next candidate.
+  const ActionMotion m = motion_of(action);
+  if (m == ActionMotion::kRelease && exec_.motion() == ActionMotion::kGrasp && exec_.target_ring() >= 0)
     ++grasp_failures_[static_cast<std::size_t>(exec_.target_ring())];
-  if (action == TaskAction::kMoveAndGrasp && ring >= 0) ++grasp_attempts_[static_cast<std::size_t>(ring)];
+  if (m == ActionMotion::kGrasp && ring >= 0) ++grasp_attempts_[static_cast<std::size_t>(ring)];
   if (world_.pegs_calibrated()) field_.set_action(static_cast<int>(action));
   progress_ns_ = now_;
   const Status s = exec_.enter(action, ring, world_, world_.pegs_calibrated() ? &field_ : nullptr,
@@ -106,13 +107,14 @@ Status Controller::decide(const ControllerInput& in, ControllerOutput& out) noex
   for (int i = 0; i < task.ring_count; ++i) obs.ring_on_peg[static_cast<std::size_t>(i)] = world_.ring_on_peg(i);
   obs.sequence = world_.sequence();
   obs.current_action = exec_.action();
+  obs.targeted_actions = targeted_;
   obs.target_ring = exec_.target_ring();
   obs.grasp_attempts = grasp_attempts_;
   TaskFacts facts;
   // After the fingers let a ring go, where it came to rest is what the next decision rests on:
   // the rules wait (at most ring_not_found_ns) for a percept of it taken after the release began,
   // rather than decide on where it was seen in the gripper.
-  if (exec_.action() == TaskAction::kCarryAndLeave && exec_.phase() == MotionPhase::kOpen && exec_.target_ring() >= 0 &&
+  if (exec_.motion() == ActionMotion::kPlace && exec_.phase() == MotionPhase::kOpen && exec_.target_ring() >= 0 &&
       !exec_.release_confirmed() && world_.ring_time(exec_.target_ring()) <= exec_.release_time() &&
       now_ - exec_.release_time() < config_.settings.perception.ring_not_found_ns)
     return Status::kOk;
@@ -125,15 +127,15 @@ Status Controller::decide(const ControllerInput& in, ControllerOutput& out) noex
 
   // A new action (or a new target ring) starts its motion from the current desired pose.
   if (d.status == Status::kOk && (d.action != exec_.action() || d.target_ring != exec_.target_ring())) {
-    // MoveAndGrasp aims at where the ring is now: it needs a recent sighting (the candidates of a
+    // A grasp aims at where the ring is now: it needs a recent sighting (the candidates of a
     // ring last seen elsewhere, in the gripper say, are no basis for a grasp).
-    const bool needs_ring = d.action == TaskAction::kMoveAndGrasp;
+    const bool needs_ring = motion_of(d.action) == ActionMotion::kGrasp;
     // Seen within ring_not_found_ns (a belief older than that, of a ring the hand has hidden since,
     // say, is no basis for a grasp), and the ring the fingers last let go seen since they did
     // (where it was seen before, it was in the air or under them).
     const int64_t seen = world_.ring_time(d.target_ring);
     const bool seen_since = d.target_ring != exec_.released_ring() || seen > exec_.release_time();
-    // And seen whole: a fit of the part the hand (back over it after a Drop, say) leaves in view
+    // And seen whole: a fit of the part the hand (back over it after a release, say) leaves in view
     // landed 2-5 cm off, and the grasp offset taken from it put the ring down beside its peg.
     const bool ring_recent = world_.ring_seen(d.target_ring) && world_.ring_seen_whole(d.target_ring) && seen_since &&
                              now_ - seen <= config_.settings.perception.ring_not_found_ns;
@@ -150,7 +152,7 @@ Status Controller::decide(const ControllerInput& in, ControllerOutput& out) noex
       looks_ = 0;
       // The rules gave up on a ring (its attempts reached the ontology's maximum): a safe stop
       // that says so, latched like every other.
-      if (d.action == TaskAction::kStop) return Status::kGraspAttemptsExhausted;
+      if (motion_of(d.action) == ActionMotion::kAbort) return Status::kGraspAttemptsExhausted;
     } else if (unseen_since_ < 0) {
       unseen_since_ = now_;  // wait for perception to find the ring
       awaited_ring_ = d.target_ring;
@@ -161,8 +163,8 @@ Status Controller::decide(const ControllerInput& in, ControllerOutput& out) noex
       if (!look_aside()) return ring_recent && !pegs_known ? Status::kPegNotFound : Status::kRingNotFound;
       unseen_since_ = now_;
     }
-  } else if (exec_.phase() == MotionPhase::kIdle && exec_.action() == TaskAction::kMoveToStart) {
-    const Status s = enter(TaskAction::kMoveToStart, -1);
+  } else if (exec_.phase() == MotionPhase::kIdle && exec_.action() == config_.rules.initial_action) {
+    const Status s = enter(config_.rules.initial_action, -1);
     if (s != Status::kOk) return s;
   }
   return Status::kOk;
@@ -184,10 +186,10 @@ Status Controller::execute(const ControllerInput& in) noexcept {
 }
 
 Status Controller::check_done() noexcept {
-  // Done when End is back at the start location and every ring's place was seen, not only
+  // Done when a finish is back at the start location and every ring's place was seen, not only
   // assumed from where it was let go; a place still unseen a while later is a stop with the reason.
   task_done_ = false;
-  if (exec_.action() != TaskAction::kEnd || exec_.phase() != MotionPhase::kHold) {
+  if (exec_.motion() != ActionMotion::kFinish || exec_.phase() != MotionPhase::kHold) {
     end_wait_since_ = -1;
     return Status::kOk;
   }
@@ -233,7 +235,7 @@ Status Controller::filter(double dt) noexcept {
 }
 
 void Controller::write(Status status, ControllerOutput& out) noexcept {
-  const TaskAction a = exec_.action();
+  const ActionId a = exec_.action();
   const int8_t ring = exec_.target_ring();
   out.time_ns = now_;
   out.status = status == Status::kOk ? (task_done_ ? Status::kTaskDone : Status::kOk) : status;
@@ -249,7 +251,7 @@ void Controller::write(Status status, ControllerOutput& out) noexcept {
   out.gripper_event = out.gripper != sent_gripper_ ? out.gripper : GripperAction::kNone;
   if (out.gripper_event != GripperAction::kNone) sent_gripper_ = out.gripper;
   out.gripper_width = config_.settings.task.gripper_open_width;
-  out.track_colour = a == TaskAction::kCarryAndLeave && ring >= 0
+  out.track_colour = exec_.motion() == ActionMotion::kPlace && ring >= 0
                          ? config_.settings.task.ring_colour[static_cast<std::size_t>(ring)]
                          : kColourNone;
   out.clamped_mask = exec_.take_clamped_mask();

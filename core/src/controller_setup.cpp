@@ -42,8 +42,7 @@ ConfigError validate(const ControllerConfig& c) noexcept {
   if (!finite_vec(s.motion.view_offset)) fail(bad, "motion.view_offset", "must be finite");
   if (!is_finite(s.motion.heading_reference)) fail(bad, "motion.heading_reference", "must be finite");
   // Obstacles.
-  if (!pos(s.obstacles.grasp_radius)) fail(bad, "obstacles.grasp_radius", "must be > 0 m");
-  if (!pos(s.obstacles.carry_radius)) fail(bad, "obstacles.carry_radius", "must be > 0 m");
+  if (!pos(s.obstacles.finger_radius)) fail(bad, "obstacles.finger_radius", "must be > 0 m");
   if (!pos(s.obstacles.peg_height)) fail(bad, "obstacles.peg_height", "must be > 0 m");
   if (!nonneg(s.obstacles.top_margin)) fail(bad, "obstacles.top_margin", "must be >= 0 m");
   if (!nonneg(s.obstacles.hand_half_span)) fail(bad, "obstacles.hand_half_span", "must be >= 0 m");
@@ -94,17 +93,21 @@ ConfigError validate(const ControllerConfig& c) noexcept {
   const TaskSettings& t = s.task;
   if (t.ring_count < 1 || t.ring_count > kMaxRings) fail(Status::kCapacityExceeded, "task.ring_count", "must be 1 .. kMaxRings (4)");
   else {
-    bool colours_ok = true, sequence_ok = true;
+    bool colours_ok = true, sequence_ok = true, pegs_ok = true;
     std::array<bool, kMaxRings> seen{};
     for (int i = 0; i < t.ring_count; ++i) {
       const int32_t col = t.ring_colour[static_cast<std::size_t>(i)];
       colours_ok = colours_ok && col >= 0 && col < kColourCount;
       for (int j = 0; j < i; ++j) colours_ok = colours_ok && t.ring_colour[static_cast<std::size_t>(j)] != col;
+      const int32_t pc = t.peg_colour[static_cast<std::size_t>(i)];
+      pegs_ok = pegs_ok && pc >= 0 && pc < kColourCount;
+      for (int j = 0; j < i; ++j) pegs_ok = pegs_ok && t.peg_colour[static_cast<std::size_t>(j)] != pc;
       const int32_t r = t.sequence[static_cast<std::size_t>(i)];
       sequence_ok = sequence_ok && r >= 0 && r < t.ring_count && !seen[static_cast<std::size_t>(r)];
       if (r >= 0 && r < kMaxRings) seen[static_cast<std::size_t>(r)] = true;
     }
     if (!colours_ok) fail(bad, "task.ring_colour", "must be distinct colour ids 0 .. 3, one per ring");
+    if (!pegs_ok) fail(bad, "task.peg_colour", "must be distinct colour ids 0 .. 3, one peg per ring");
     if (!sequence_ok) fail(bad, "task.sequence", "must be a permutation of the ring indices 0 .. ring_count-1");
     if (c.rules.ring_count != t.ring_count) fail(Status::kFactsOutOfTable, "rules", "the rule table's ring count differs from task.ring_count");
   }
@@ -114,12 +117,18 @@ ConfigError validate(const ControllerConfig& c) noexcept {
   if (!pos(t.gripper_open_width)) fail(bad, "task.gripper_open_width", "must be > 0 m");
   if (t.stall_timeout_ns < kNsPerS) fail(bad, "task.stall_timeout_ns", "must be >= 1 s");
   // The parts from files.
-  if (c.grasp_dmp.basis.count() < 2) fail(Status::kNotConfigured, "grasp_dmp", "not a learned DMP (fewer than 2 basis functions)");
-  if (c.carry_dmp.basis.count() < 2) fail(Status::kNotConfigured, "carry_dmp", "not a learned DMP (fewer than 2 basis functions)");
+  if (c.gesture_count < 0 || c.gesture_count > kMaxGestures) fail(Status::kCapacityExceeded, "gestures", "must be 0 .. kMaxGestures (4)");
+  for (int g = 0; g < c.gesture_count && g < kMaxGestures; ++g)
+    if (c.gestures[static_cast<std::size_t>(g)].basis.count() < 2)
+      fail(Status::kNotConfigured, "gestures", "not a learned DMP (fewer than 2 basis functions)");
   if (e.status == Status::kOk) {
     const Status r = validate(c.rules);
     if (r != Status::kOk) fail(r, "rules", "the compiled rule table fails validation");
   }
+  if (e.status == Status::kOk)
+    for (int a = 0; a < c.rules.action_count; ++a)
+      if (c.rules.actions[static_cast<std::size_t>(a)].gesture >= c.gesture_count)
+        fail(Status::kNotConfigured, "gestures", "an action of the rules uses a gesture that is not given");
   return e;
 }
 
@@ -128,11 +137,13 @@ Status ActionExecutor::configure(const ControllerConfig& c) {
   RolloutConfig rc;
   rc.dt = seconds(kDmpStepNs);
   rc.max_duration_factor = kDmpMaxDurationFactor;
-  Status s = grasp_.configure(c.grasp_dmp, rc);
-  if (s == Status::kOk) s = carry_.configure(c.carry_dmp, rc);
+  Status s = Status::kOk;
+  for (int g = 0; g < c.gesture_count && s == Status::kOk; ++g)
+    s = gestures_[static_cast<std::size_t>(g)].configure(c.gestures[static_cast<std::size_t>(g)], rc);
   if (s != Status::kOk) return s;
   DmpModel straight;
-  DmpParams sp = c.grasp_dmp.params;
+  // The straight motion has the first gesture's parameters (K, D, alpha, dt), or the paper's.
+  DmpParams sp = c.gesture_count > 0 ? c.gestures[0].params : DmpParams{};
   sp.basis_count = 2;
   s = straight.configure(sp);  // zero forcing: a critically damped straight movement
   if (s == Status::kOk) s = straight_.configure(straight, rc);
@@ -151,11 +162,12 @@ Status Controller::configure(const ControllerConfig& config) {
     error_ = ConfigError{s, "rules", "the rule engine rejected the table"};
     return s;
   }
-  world_.configure(config_.settings);
+  targeted_ = targeted_actions(config_.rules);
+  world_.configure(config_.settings, config_.rules);
   filter_.configure(config_.settings.limits);
   s = exec_.configure(config_);
   if (s != Status::kOk) {
-    error_ = ConfigError{s, "grasp_dmp", "a DMP rollout could not be set up (SUNDIALS)"};
+    error_ = ConfigError{s, "gestures", "a DMP rollout could not be set up (SUNDIALS)"};
     return s;
   }
   if (field_.set_params(config_.settings.obstacles.potential) != Status::kOk) {

@@ -14,19 +14,20 @@ Status RuleEngine::configure(const RuleTable& table) noexcept {
 
 Decision RuleEngine::evaluate(const TaskFacts& facts) const noexcept {
   Decision d;
-  d.action = is_valid(facts.current_action) ? facts.current_action : TaskAction::kMoveToStart;
+  const bool action_ok = facts.current_action >= 0 && facts.current_action < table_.action_count;
+  d.action = action_ok ? facts.current_action : table_.initial_action;
   d.target_ring = facts.target_ring;
   d.facts = facts.bits;
   const auto keep = [&](Status s) noexcept {
     d.decided_by = -1;
     d.target_peg = (d.target_ring >= 0 && d.target_ring < table_.ring_count)
                        ? table_.ring_peg[static_cast<std::size_t>(d.target_ring)] : int8_t{-1};
-    d.open_gripper = table_.opens_gripper[static_cast<std::size_t>(d.action)];
+    d.open_gripper = table_.actions[static_cast<std::size_t>(d.action)].opens_gripper;
     d.status = s;
     return d;
   };
   if (!configured_) return keep(Status::kNotConfigured);
-  if (!is_valid(facts.current_action) || facts.ring_count != table_.ring_count ||
+  if (!action_ok || facts.ring_count != table_.ring_count ||
       facts.target_ring < -1 || facts.target_ring >= table_.ring_count) {
     d.target_ring = -1;
     return keep(Status::kFactsOutOfTable);
@@ -53,7 +54,7 @@ Decision RuleEngine::evaluate(const TaskFacts& facts) const noexcept {
   if (tie) return keep(Status::kRuleConflict);
   if (best < 0) return keep(Status::kActionKept);
   const CompiledRule& b = table_.rules[static_cast<std::size_t>(best)];
-  d.action = static_cast<TaskAction>(b.action);
+  d.action = b.action;
   if (b.target_ring >= 0) d.target_ring = b.target_ring;
   const Decision kept = keep(Status::kOk);
   Decision out = kept;

@@ -33,7 +33,7 @@ Status validate(const TaskObservation& o) noexcept {
     return Status::kInvalidInput;
   if (o.gripper_width < 0.0) return Status::kInvalidInput;
   if (o.ring_count < 1 || o.ring_count > kMaxRings) return Status::kInvalidInput;
-  if (!is_valid(o.current_action)) return Status::kInvalidInput;
+  if (o.current_action < 0 || o.current_action >= kMaxActions) return Status::kInvalidInput;
   std::array<bool, kMaxRings> seen{};
   for (int i = 0; i < o.ring_count; ++i) {
     const int r = o.sequence[static_cast<std::size_t>(i)];
@@ -43,8 +43,7 @@ Status validate(const TaskObservation& o) noexcept {
   for (int r = 0; r < o.ring_count; ++r)
     if (o.grasp_attempts[static_cast<std::size_t>(r)] < 0) return Status::kInvalidInput;
   if (o.target_ring < -1 || o.target_ring >= o.ring_count) return Status::kInvalidInput;
-  const bool needs_target = o.current_action == TaskAction::kMoveAndGrasp ||
-                            o.current_action == TaskAction::kCarryAndLeave;
+  const bool needs_target = ((o.targeted_actions >> o.current_action) & 1u) != 0;
   if (needs_target && o.target_ring < 0) return Status::kInvalidInput;
   return Status::kOk;
 }
@@ -70,7 +69,7 @@ Status compute_facts(const TaskObservation& o, const FactThresholds& t, TaskFact
   const int next = next_ring(o);
   if (next >= 0) f.set(kFactNextRing + next);
   if (o.target_ring >= 0) f.set(kFactTargetRing + o.target_ring);
-  f.set(kFactCurrentAction + static_cast<int>(o.current_action));
+  f.set(kFactCurrentAction + o.current_action);
   out.current_action = o.current_action;
   out.target_ring = o.target_ring;
   out.ring_count = static_cast<int8_t>(o.ring_count);

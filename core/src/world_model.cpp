@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "surgauto/core/task_action.hpp"
+#include "surgauto/core/action_spec.hpp"
 
 namespace surgauto::core {
 namespace {
@@ -30,7 +30,8 @@ bool percept_finite(const Percept& p) noexcept {
 
 }  // namespace
 
-void WorldModel::configure(const ControllerSettings& settings) noexcept {
+void WorldModel::configure(const ControllerSettings& settings, const RuleTable& rules) noexcept {
+  actions_ = &rules;
   s_ = &settings;
   reset();
 }
@@ -64,12 +65,14 @@ Status WorldModel::ingest(const Percept& p, int64_t now_ns, int8_t target_ring) 
   const TaskSettings& task = s_->task;
   const int n = task.ring_count;
   auto colour = [&](int i) { return static_cast<std::size_t>(task.ring_colour[static_cast<std::size_t>(i)]); };
-  // Pegs are calibrated once, from the first percept that shows every peg of the task.
+  auto peg_colour = [&](int i) { return static_cast<std::size_t>(task.peg_colour[static_cast<std::size_t>(i)]); };
+  // Pegs are calibrated once, from the first percept that shows every peg of the task (ring i's
+  // target peg, by its colour).
   if (!pegs_calibrated_) {
     bool all = true;
-    for (int i = 0; i < n; ++i) all = all && p.pegs[colour(i)].found;
+    for (int i = 0; i < n; ++i) all = all && p.pegs[peg_colour(i)].found;
     if (all) {
-      for (int i = 0; i < n; ++i) peg_top_[static_cast<std::size_t>(i)] = p.pegs[colour(i)].top;
+      for (int i = 0; i < n; ++i) peg_top_[static_cast<std::size_t>(i)] = p.pegs[peg_colour(i)].top;
       pegs_calibrated_ = calibrated_now_ = true;
     }
   }
@@ -146,9 +149,11 @@ Status WorldModel::peg_obstacles(ObstacleField& field) const noexcept {
   for (int i = 0; i < s_->task.ring_count; ++i) {
     Obstacle ob;
     const Vec3 base = peg_top_[static_cast<std::size_t>(i)] - Vec3(0, 0, o.peg_height);
-    ob.shape = peg_superquadric(base, o.peg_height, o.grasp_radius, o.top_margin);
-    ob.radius_by_action.fill(o.grasp_radius);
-    ob.radius_by_action[static_cast<std::size_t>(TaskAction::kCarryAndLeave)] = o.carry_radius;
+    ob.shape = peg_superquadric(base, o.peg_height, o.finger_radius, o.top_margin);
+    // Each action's own radius (the ontology's data:obstacle_radius).
+    for (int a = 0; a < kMaxActions; ++a)
+      ob.radius_by_action[static_cast<std::size_t>(a)] =
+          a < actions_->action_count ? actions_->actions[static_cast<std::size_t>(a)].obstacle_radius : o.finger_radius;
     const Status s = field.add(ob);
     if (s != Status::kOk) return s;
   }

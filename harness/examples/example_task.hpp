@@ -25,7 +25,7 @@ struct TaskSetup {
 /// io::InputError naming the file at fault.
 inline TaskSetup load_task(const std::string& fixtures_dir, const std::string& scenario_path) {
   TaskSetup t;
-  t.loop = harness::load_setup(fixtures_dir);
+  t.loop = harness::load_setup(harness::default_task_dir(fixtures_dir), fixtures_dir);
   t.scenario = scenario_path.empty() ? harness::paper_scenario() : harness::load_scenario(scenario_path);
   t.config = harness::controller_config(t.loop, t.scenario);
   return t;

@@ -211,7 +211,7 @@ int usage(const char* msg) {
 
 int main(int argc, char** argv) {
   double seconds = 0;  // 0: to the end of the task (or the scenario's time limit)
-  std::string scenario_path = std::string(SURGAUTO_FIXTURES_DIR) + "/scenarios/paper.yaml";
+  std::string scenario_path = std::string(SURGAUTO_FIXTURES_DIR) + "/tasks/peg_and_ring/scenarios/paper.yaml";
   std::string fixtures = SURGAUTO_FIXTURES_DIR;
   int64_t inject_nan_at = -1;
   bool ik_on_loop = false;
@@ -288,7 +288,7 @@ int main(int argc, char** argv) {
     std::printf("ran %lld ms in %lld cycles; deadline misses: %lld commands late (> 1 ms after their deadline), %lld deadlines skipped;\n  final status %s, action %s; rings on their pegs %d of %d; "
                 "IK calls %lld, IK failures %d\n",
                 static_cast<long long>(res.ticks), static_cast<long long>(res.cycles), static_cast<long long>(res.late), static_cast<long long>(res.skipped),
-                core::status_name(out.status), core::action_name(out.action), plant.rings_on_pegs(), static_cast<int>(plant.rings().size()),
+                core::status_name(out.status), task.loop.action_name(out.action).c_str(), plant.rings_on_pegs(), static_cast<int>(plant.rings().size()),
                 static_cast<long long>(plant.ik_calls()), plant.ik_failures());
     std::printf("latency (microseconds):\n");
     res.wake_ns.print("wake-up after deadline");

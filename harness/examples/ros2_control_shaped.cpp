@@ -102,7 +102,7 @@ int usage(const char* msg) {
 
 int main(int argc, char** argv) {
   double seconds = 0;
-  std::string scenario_path = std::string(SURGAUTO_FIXTURES_DIR) + "/scenarios/paper.yaml";
+  std::string scenario_path = std::string(SURGAUTO_FIXTURES_DIR) + "/tasks/peg_and_ring/scenarios/paper.yaml";
   std::string fixtures = SURGAUTO_FIXTURES_DIR;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -168,7 +168,7 @@ int main(int argc, char** argv) {
     robot::SimPlant& plant = hardware.plant();
     const int ring_count = static_cast<int>(plant.rings().size());
     std::printf("ran %.3f s; final status %s, action %s; rings on their pegs %d of %d\n", core::seconds(out.time_ns),
-                core::status_name(out.status), core::action_name(out.action), plant.rings_on_pegs(), ring_count);
+                core::status_name(out.status), controller.task().loop.action_name(out.action).c_str(), plant.rings_on_pegs(), ring_count);
     std::printf("latency (microseconds):\n");
     update_ns.print("update(time, period)");
     if (out.status == core::Status::kTaskDone) {

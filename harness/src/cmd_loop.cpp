@@ -30,6 +30,10 @@ using session::read_text;
 using session::write_text;
 
 std::string fixtures_dir(const std::string& given) { return given.empty() ? robot::default_fixtures_dir() : given; }
+// The task folder: --task, else fixtures/tasks/peg_and_ring (the shipped task).
+std::string task_dir(const std::string& given, const std::string& fixtures) {
+  return given.empty() ? default_task_dir(fixtures_dir(fixtures)) : given;
+}
 
 void make_dir(const std::string& d) {
   std::error_code ec;
@@ -37,7 +41,7 @@ void make_dir(const std::string& d) {
   if (ec) throw io::InputError(d, 0, 0, "cannot create directory: " + ec.message());
 }
 
-int cmd_run(const std::string& scenario_path, const std::string& out, const std::string& fixtures, bool quiet,
+int cmd_run(const std::string& scenario_path, const std::string& out, const std::string& fixtures, const std::string& task, bool quiet,
             bool compress, int rate, const RobotFlags& robot_flags, const std::vector<std::string>& sets) {
   Scenario sc = scenario_path.empty() ? paper_scenario() : load_scenario(scenario_path);
   for (const std::string& t : sets) sc.settings.push_back(parse_setting_override(t));  // over the scenario's settings:
@@ -51,7 +55,7 @@ int cmd_run(const std::string& scenario_path, const std::string& out, const std:
     if (rate < 250 || rate > 4000) throw UsageError("--rate must be 250 .. 4000 Hz");
     sc.robot_hz = rate;
   }
-  const LoopSetup setup = load_setup(fixtures_dir(fixtures));
+  const LoopSetup setup = load_setup(task_dir(task, fixtures), fixtures_dir(fixtures));
   make_dir(out);
   RunOptions opt;
   opt.quiet = quiet;
@@ -124,7 +128,7 @@ void parse_shard(const std::string& text, int& shard, int& shards) {
 }
 
 int cmd_montecarlo(MonteCarloOptions o, const std::string& distribution, const std::string& shard, const std::string& fixtures,
-                   const RobotFlags& robot_flags) {
+                   const std::string& task, const RobotFlags& robot_flags) {
   apply_robot_flags(robot_flags, o.robot);
   if (!o.robot.is_default()) print_model_warnings("montecarlo", load_robot(o.robot, fixtures_dir(fixtures)));
   if (o.episodes < 1 || o.episodes > 1000000) throw UsageError("--episodes must be in 1..1000000");
@@ -135,7 +139,7 @@ int cmd_montecarlo(MonteCarloOptions o, const std::string& distribution, const s
   if (!d) throw UsageError("--distribution must be wide or paper");
   o.distribution = *d;
   if (!shard.empty()) parse_shard(shard, o.shard, o.shards);
-  const LoopSetup setup = load_setup(fixtures_dir(fixtures));
+  const LoopSetup setup = load_setup(task_dir(task, fixtures), fixtures_dir(fixtures));
   g_interrupted.store(false);
   const auto previous = std::signal(SIGINT, on_interrupt);
   const MonteCarloReport r = run_montecarlo(setup, o, &g_interrupted);
@@ -161,7 +165,7 @@ int cmd_merge(const std::vector<std::string>& dirs, const std::string& out) {
 void register_loop_commands(CLI::App& app) {
   {
     auto* c = app.add_subcommand("run", "Run a scenario closed-loop in simulation; write report, session and pictures");
-    static std::string scenario, out = "out/run", fixtures;
+    static std::string scenario, out = "out/run", fixtures, task;
     static bool quiet = false, compress = false;
     static int rate = 0;
     static RobotFlags robot_flags;
@@ -171,10 +175,11 @@ void register_loop_commands(CLI::App& app) {
     c->add_option("--rate", rate, "control rate in Hz, 250 .. 4000 (default: the scenario's rates.robot_hz, 1000)");
     c->add_option("--out", out, "output directory (default out/run)");
     c->add_option("--fixtures", fixtures, "fixtures directory (default: the source tree's)");
+    c->add_option("--task", task, "task folder: ontology.owx, dmps/ (default: FIXTURES/tasks/peg_and_ring)");
     c->add_flag("--quiet", quiet, "no progress line");
     c->add_flag("--compress", compress, "write session and outputs zstd-compressed (.zst)");
     add_robot_flags(c, robot_flags);
-    c->callback([] { command_exit_code() = run_guarded("run", [] { return cmd_run(scenario, out, fixtures, quiet, compress, rate, robot_flags, sets); }); });
+    c->callback([] { command_exit_code() = run_guarded("run", [] { return cmd_run(scenario, out, fixtures, task, quiet, compress, rate, robot_flags, sets); }); });
   }
   {
     auto* c = app.add_subcommand("replay", "Feed a recorded session through a fresh core; --check compares with golden outputs");
@@ -188,7 +193,7 @@ void register_loop_commands(CLI::App& app) {
     auto* c = app.add_subcommand("montecarlo",
                                  "Randomised layouts, viewpoints, objects, orders and faults on every core; JSON lines, summary, picture");
     static MonteCarloOptions o;
-    static std::string distribution = "wide", shard, fixtures;
+    static std::string distribution = "wide", shard, fixtures, task;
     static bool no_failures = false;
     static RobotFlags robot_flags;
     static std::vector<std::string> sets;
@@ -207,6 +212,7 @@ void register_loop_commands(CLI::App& app) {
     c->add_flag("--resume", o.resume, "continue the run in --out where it stopped (same parameters)");
     c->add_flag("--no-failures", no_failures, "do not write the scenario and session of failed episodes");
     c->add_option("--fixtures", fixtures, "fixtures directory");
+    c->add_option("--task", task, "task folder: ontology.owx, dmps/ (default: FIXTURES/tasks/peg_and_ring)");
     c->add_flag("--quiet", o.quiet, "no progress bar");
     add_robot_flags(c, robot_flags);
     c->callback([] {
@@ -218,7 +224,7 @@ void register_loop_commands(CLI::App& app) {
           core::ControllerSettings check{};
           apply_settings(o.settings, check, "--set");
         }
-        return cmd_montecarlo(o, distribution, shard, fixtures, robot_flags);
+        return cmd_montecarlo(o, distribution, shard, fixtures, task, robot_flags);
       });
     });
   }

@@ -74,9 +74,10 @@ int cmd_rules_export_asp(const std::string& ontology, const std::string& program
 
 void register_rules_commands(CLI::App& app) {
   auto* c = app.add_subcommand("rules", "Evaluate the task rules of an ontology on situations, or check an ontology");
-  static std::string ontology, situations, check, export_asp, export_asp_facts;
+  static std::string ontology, task, situations, check, export_asp, export_asp_facts;
   static bool explain = false;
   c->add_option("--ontology", ontology, "the ontology (OWL/XML .owx with SWRL rules)");
+  c->add_option("--task", task, "a task folder: its ontology.owx stands for --ontology");
   c->add_option("--situations", situations, "situations to evaluate (JSON, see docs/knowledge.md)");
   c->add_flag("--explain", explain, "print each decision and the rules that fired in words instead of JSON");
   c->add_option("--check", check, "validate this ontology and print its size");
@@ -84,6 +85,10 @@ void register_rules_commands(CLI::App& app) {
   c->add_option("--export-asp-facts", export_asp_facts, "write the --situations as ASP facts for that program to this file");
   c->callback([] {
     command_exit_code() = run_guarded("rules", [] {
+      if (!task.empty()) {
+        if (!ontology.empty()) throw UsageError("give --task DIR or --ontology F.owx, not both");
+        ontology = task + "/ontology.owx";
+      }
       if (!check.empty()) {
         if (!ontology.empty() || !situations.empty() || explain || !export_asp.empty() || !export_asp_facts.empty())
           throw UsageError("--check takes only the ontology file");

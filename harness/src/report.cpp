@@ -57,7 +57,7 @@ std::string format_report(const Scenario& sc, const LoopSetup& setup, const RunR
                      {"faults_applied", r.faults_applied}};
   json tl = json::array();
   for (const auto& e : r.timeline) {
-    json x = {{"t_s", core::seconds(e.time_ns)}, {"action", core::action_name(e.action)}, {"status", e.status}};
+    json x = {{"t_s", core::seconds(e.time_ns)}, {"action", setup.action_name(e.action)}, {"status", e.status}};
     if (e.target_ring >= 0 && e.target_ring < static_cast<int>(setup.ring_names().size())) x["ring"] = setup.ring_names()[static_cast<std::size_t>(e.target_ring)];
     x["rule"] = e.rule.empty() ? json(nullptr) : json(e.rule);
     tl.push_back(x);
@@ -98,25 +98,25 @@ std::string format_report(const Scenario& sc, const LoopSetup& setup, const RunR
 }
 
 void write_pictures(const std::string& dir, const Scenario& sc, const LoopSetup& setup, const RunResult& r) {
-  // Trajectories (the paper's Fig. 5, lower row): MoveAndGrasp black, CarryAndLeave in the ring's colour.
+  // Trajectories (the paper's Fig. 5, lower row): grasp motions black, place motions in the ring's colour.
   std::vector<PlotSeries> series;
   std::vector<PlotMarker> markers;
   bool first_grasp = true, first_carry = true;
   for (const auto& s : r.segments) {
-    if (s.action != core::TaskAction::kMoveAndGrasp && s.action != core::TaskAction::kCarryAndLeave) continue;
+    if (s.motion != core::ActionMotion::kGrasp && s.motion != core::ActionMotion::kPlace) continue;
     if (s.setpoints.size() < 2) continue;
     PlotSeries p;
     p.points = s.setpoints;
     p.thickness = 2;
     const int colour = ring_colour_id(setup, s.ring);
-    if (s.action == core::TaskAction::kMoveAndGrasp) {
+    if (s.motion == core::ActionMotion::kGrasp) {
       p.colour = cv::Scalar(20, 20, 20);
       p.dashed = false;
-      p.label = first_grasp ? "MoveAndGrasp" : "";
+      p.label = first_grasp ? setup.action_name(s.action) : "";
       first_grasp = false;
     } else {
       p.colour = bgr(colour);
-      p.label = first_carry ? "CarryAndLeave (ring colour)" : "";
+      p.label = first_carry ? setup.action_name(s.action) + " (ring colour)" : "";
       first_carry = false;
     }
     series.push_back(p);

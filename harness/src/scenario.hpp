@@ -67,7 +67,7 @@ void apply_settings(const std::vector<SettingOverride>& overrides, core::Control
 /// "name=value" (a command line's --set; a vector's numbers separated by commas or spaces).
 SettingOverride parse_setting_override(const std::string& text);
 
-/// The paper's default: fixtures/scenes/paper.yaml's board, sequence red, blue, green.
+/// The paper's default: fixtures/tasks/peg_and_ring/scenes/paper.yaml's board, sequence red, blue, green.
 Scenario paper_scenario();
 Scenario load_scenario(const std::string& path);
 Scenario parse_scenario(const std::string& yaml_text, const std::string& name);

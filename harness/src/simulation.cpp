@@ -73,18 +73,31 @@ void snapshot_of(const robot::SimPlant& plant, int64_t time_ns, int32_t track_co
   snap.track_colour = track_colour;
 }
 
-LoopSetup load_setup(const std::string& fixtures_dir, const std::string& ontology, const std::string& grasp_dmp,
-                     const std::string& carry_dmp) {
+std::string default_task_dir(const std::string& fixtures_dir) { return fixtures_dir + "/tasks/peg_and_ring"; }
+
+LoopSetup load_setup(const std::string& task_dir, const std::string& fixtures_dir) {
   LoopSetup s;
   s.fixtures_dir = fixtures_dir;
-  s.texts.grasp_dmp = config::read_file(grasp_dmp.empty() ? fixtures_dir + "/dmps/MoveAndGrasp.dmp.json" : grasp_dmp);
-  s.texts.carry_dmp = config::read_file(carry_dmp.empty() ? fixtures_dir + "/dmps/CarryAndLeave.dmp.json" : carry_dmp);
-  const std::string onto_path = ontology.empty() ? fixtures_dir + "/ontology/peg_and_ring.owx" : ontology;
-  s.texts.ontology = config::read_file(onto_path);
-  s.texts.ontology_name = onto_path;
-  s.knowledge = knowledge::compile_rules(knowledge::read_ontology_text(s.texts.ontology, onto_path));
+  s.task_dir = task_dir;
+  s.texts = config::read_controller_texts(task_dir + "/ontology.owx", task_dir + "/dmps");
+  s.knowledge = knowledge::compile_rules(knowledge::read_ontology_text(s.texts.ontology, s.texts.ontology_name));
   return s;
 }
+
+core::ActionMotion motion_of(const core::ControllerConfig& c, core::ActionId a) {
+  return a >= 0 && a < c.rules.action_count ? c.rules.actions[static_cast<std::size_t>(a)].motion : core::ActionMotion::kAbort;
+}
+
+namespace {
+// The mean duration of the gesture of the first action that runs `motion` (0 when none has one).
+double gesture_duration(const core::ControllerConfig& c, core::ActionMotion motion) {
+  for (int a = 0; a < c.rules.action_count; ++a) {
+    const core::ActionSpec& x = c.rules.actions[static_cast<std::size_t>(a)];
+    if (x.motion == motion && x.gesture >= 0) return c.gestures[static_cast<std::size_t>(x.gesture)].mean_duration;
+  }
+  return 0.0;
+}
+}  // namespace
 
 core::ControllerSettings controller_settings(const LoopSetup& setup, const Scenario& sc) {
   config::TaskOptions opt;
@@ -99,13 +112,33 @@ core::ControllerConfig controller_config(const LoopSetup& setup, const Scenario&
   return config::config_from_texts(setup.texts, controller_settings(setup, sc));
 }
 
-RunResult run_scenario(const LoopSetup& setup, const Scenario& sc, const RunOptions& opt, session::Session* session,
+void apply_task_goals(Scenario& sc, const core::ControllerSettings& s) {
+  for (scene::Ring& r : sc.board.rings) {
+    int i = -1;
+    for (int k = 0; k < s.task.ring_count; ++k)
+      if (s.task.ring_colour[static_cast<std::size_t>(k)] == static_cast<int32_t>(r.colour)) i = k;
+    if (i < 0) continue;  // settings_for_board refused a ring the task does not have
+    const auto want = static_cast<scene::Colour>(s.task.peg_colour[static_cast<std::size_t>(i)]);
+    if (r.target && *r.target != want)
+      throw io::InputError(sc.name, 0, 0, std::string("the ") + scene::colour_name(r.colour) + " ring's target is the " +
+                                              scene::colour_name(*r.target) + " peg, but the task's ontology puts it on the " +
+                                              scene::colour_name(want) + " peg (hasTargetPeg)");
+    r.target = want;
+  }
+}
+
+RunResult run_scenario(const LoopSetup& setup, const Scenario& scenario, const RunOptions& opt, session::Session* session,
                        std::vector<std::string>* outputs) {
   const auto wall0 = Clock::now();
   RunResult res;
   StageTiming& tm = res.timing;
-  const core::ControllerSettings settings = controller_settings(setup, sc);
+  const core::ControllerSettings settings = controller_settings(setup, scenario);
+  // The board's rings go where the task says (the simulator judges by that).
+  Scenario sc = scenario;
+  apply_task_goals(sc, settings);
   const core::ControllerConfig cfg = config::config_from_texts(setup.texts, settings);
+  const double grasp_duration = gesture_duration(cfg, core::ActionMotion::kGrasp);
+  const double carry_duration = gesture_duration(cfg, core::ActionMotion::kPlace);
   core::Controller controller;
   if (controller.configure(cfg) != core::Status::kOk)
     throw io::InputError(sc.name, 0, 0, std::string("controller configuration rejected: ") + controller.config_error().field +
@@ -166,7 +199,7 @@ RunResult run_scenario(const LoopSetup& setup, const Scenario& sc, const RunOpti
   core::ControllerInput in;
   core::ControllerOutput out;
   int64_t action_start = 0, pending_period = 0, cycle = 0;
-  core::TaskAction prev_action = core::TaskAction::kMoveToStart;
+  core::ActionId prev_action = cfg.rules.initial_action;
   int prev_ring = -2;
   std::vector<int64_t> grasp_start(static_cast<std::size_t>(core::kMaxRings), -1);
   std::vector<bool> placed(plant.rings().size(), false);
@@ -237,7 +270,7 @@ RunResult run_scenario(const LoopSetup& setup, const Scenario& sc, const RunOpti
       ++tm.core_ticks;
       ++res.ticks;
       if (session) session->ticks.push_back(session::tick_of(in, out.time_ns, have_percept ? percept_index : -1));
-      if (outputs) outputs->push_back(session::format_output(out));
+      if (outputs) outputs->push_back(session::format_output(out, setup.knowledge.action_names));
       first = false;
 
       // Timeline and segments.
@@ -248,13 +281,13 @@ RunResult run_scenario(const LoopSetup& setup, const Scenario& sc, const RunOpti
                                                                                             : std::string(),
                         core::status_name(out.status)};
         res.timeline.push_back(e);
-        if (out.action == core::TaskAction::kDrop) ++res.drops;
-        if (out.action == core::TaskAction::kMoveAndGrasp && out.target_ring >= 0) {
+        if (motion_of(cfg, out.action) == core::ActionMotion::kRelease) ++res.drops;
+        if (motion_of(cfg, out.action) == core::ActionMotion::kGrasp && out.target_ring >= 0) {
           const auto r = static_cast<std::size_t>(out.target_ring);
           if (grasp_start[r] < 0) grasp_start[r] = t;
           if (++grasps[r] > 1) ++res.regrasps;
         }
-        res.segments.push_back(RunResult::Segment{out.action, out.target_ring, {}, controller.motion_goal()});
+        res.segments.push_back(RunResult::Segment{out.action, motion_of(cfg, out.action), out.target_ring, {}, controller.motion_goal()});
         prev_action = out.action;
         prev_ring = out.target_ring;
         action_start = t;
@@ -277,7 +310,7 @@ RunResult run_scenario(const LoopSetup& setup, const Scenario& sc, const RunOpti
       }
       if (!core::is_ok(out.status) && out.status != core::Status::kStalePercept) {
         res.reason = std::string("safe stop: ") + core::status_name(out.status) + " at t = " + at_time(t) + " s during " +
-                     core::action_name(out.action);
+                     setup.action_name(out.action);
         // The stops the task knowledge chose say what they mean.
         const bool awaited = out.status == core::Status::kRingNotFound || out.status == core::Status::kPegNotFound;
         const int named = awaited && controller.awaited_ring() >= 0 ? controller.awaited_ring() : out.target_ring;
@@ -296,7 +329,7 @@ RunResult run_scenario(const LoopSetup& setup, const Scenario& sc, const RunOpti
           const core::RingPercept* rp = rc >= 0 ? &percept.rings[static_cast<std::size_t>(rc)] : nullptr;
           for (int i = 0; i < cfg.settings.task.ring_count && rp && rp->found && controller.pegs_calibrated(); ++i) {
             const core::Vec3 d = rp->centre - controller.peg_top(i);
-            const std::string peg = scene::colour_name(static_cast<scene::Colour>(cfg.settings.task.ring_colour[static_cast<std::size_t>(i)]));
+            const std::string peg = scene::colour_name(static_cast<scene::Colour>(cfg.settings.task.peg_colour[static_cast<std::size_t>(i)]));
             if (i != named && std::hypot(d.x(), d.y()) < cfg.settings.task.ring_major_radius[static_cast<std::size_t>(named)])
               around = " (it lies around the " + peg + " peg: no top-down grasp clears that peg)";
             else if (around.empty() && std::hypot(d.x(), d.y()) < kBesidePeg)
@@ -308,21 +341,21 @@ RunResult run_scenario(const LoopSetup& setup, const Scenario& sc, const RunOpti
         const std::string wait = io::format_double(core::seconds(cfg.settings.perception.ring_not_found_ns));
         if (out.status == core::Status::kRingNotFound)
           res.reason = "safe stop: the " + ring + " was not seen for " + wait + " s at each of three places when the rules wanted it (ring_not_found; is it in the camera's view?), at t = " +
-                       at_time(t) + " s during " + core::action_name(out.action);
+                       at_time(t) + " s during " + setup.action_name(out.action);
         if (out.status == core::Status::kPegNotFound) {
           std::string missing;
           for (int i = 0; i < cfg.settings.task.ring_count; ++i) {
-            const int c = cfg.settings.task.ring_colour[static_cast<std::size_t>(i)];
+            const int c = cfg.settings.task.peg_colour[static_cast<std::size_t>(i)];
             if (c >= 0 && c < static_cast<int>(percept.pegs.size()) && !percept.pegs[static_cast<std::size_t>(c)].found)
               missing = missing.empty() ? std::string(scene::colour_name(static_cast<scene::Colour>(c))) + " peg" : missing;
           }
           res.reason = "safe stop: " + (missing.empty() ? std::string("a peg") : "the " + missing) +
                        " was not seen after looking from the side, and no ring is picked up before every peg was (peg_not_found), at t = " +
-                       at_time(t) + " s during " + core::action_name(out.action);
+                       at_time(t) + " s during " + setup.action_name(out.action);
         }
         if (out.status == core::Status::kNoProgress)
           res.reason = "safe stop: no action began for " + io::format_double(core::seconds(cfg.settings.task.stall_timeout_ns)) +
-                       " s (no_progress), at t = " + at_time(t) + " s during " + core::action_name(out.action);
+                       " s (no_progress), at t = " + at_time(t) + " s during " + setup.action_name(out.action);
         if (out.status == core::Status::kPlacementUnseen)
           res.reason = "safe stop: every ring was let go over its peg but not every one was seen there within " + wait +
                        " s at the start location and at two places aside (placement_unseen), at t = " + at_time(t) + " s";
@@ -339,8 +372,8 @@ RunResult run_scenario(const LoopSetup& setup, const Scenario& sc, const RunOpti
       const double since = core::seconds(t - action_start);
       const bool at_due = f.at >= 0 && t <= std::llround(f.at * 1e9) && std::llround(f.at * 1e9) < t + period;
       if (f.kind == FaultKind::kDropRing) {
-        const bool carrying = out.action == core::TaskAction::kCarryAndLeave && plant.held_ring() >= 0 && ring_ok;
-        const bool due = f.at >= 0 ? at_due : (carrying && since >= f.carry_fraction * cfg.carry_dmp.mean_duration);
+        const bool carrying = motion_of(cfg, out.action) == core::ActionMotion::kPlace && plant.held_ring() >= 0 && ring_ok;
+        const bool due = f.at >= 0 ? at_due : (carrying && since >= f.carry_fraction * carry_duration);
         if (due && carrying) {
           plant.drop_ring();
           --fault_left[fi];
@@ -348,9 +381,9 @@ RunResult run_scenario(const LoopSetup& setup, const Scenario& sc, const RunOpti
           res.fault_marks.push_back({t, "ring dropped"});
         }
       } else if (f.kind == FaultKind::kMoveRing) {
-        const bool approaching = out.action == core::TaskAction::kMoveAndGrasp && ring_ok && out.target_ring >= 0 &&
+        const bool approaching = motion_of(cfg, out.action) == core::ActionMotion::kGrasp && ring_ok && out.target_ring >= 0 &&
                                  out.phase == core::MotionPhase::kDmp;
-        const bool due = f.at >= 0 ? at_due : (approaching && since >= f.approach_fraction * cfg.grasp_dmp.mean_duration);
+        const bool due = f.at >= 0 ? at_due : (approaching && since >= f.approach_fraction * grasp_duration);
         const int colour = f.ring >= 0 ? f.ring : target_colour;
         if (due && colour >= 0) {
           const int idx = ring_index_of_colour(colour);
@@ -368,7 +401,7 @@ RunResult run_scenario(const LoopSetup& setup, const Scenario& sc, const RunOpti
         }
       } else if (f.kind == FaultKind::kMissGrasp) {
         // The ring slides away just as the fingers start to close.
-        if (out.action == core::TaskAction::kMoveAndGrasp && out.gripper_event == core::GripperAction::kClose && ring_ok &&
+        if (motion_of(cfg, out.action) == core::ActionMotion::kGrasp && out.gripper_event == core::GripperAction::kClose && ring_ok &&
             target_colour >= 0) {
           const int idx = ring_index_of_colour(target_colour);
           const scene::Ring& r = plant.rings()[static_cast<std::size_t>(idx)];
@@ -394,7 +427,7 @@ RunResult run_scenario(const LoopSetup& setup, const Scenario& sc, const RunOpti
       res.reason = std::string("the arm cannot follow the set-point (IK: ") +
                    (static_cast<int>(ik.status) >= 0 ? "only far configurations" : robot::ik_status_name(ik.status)) +
                    (plant.obstruction().empty() ? "" : ", " + plant.obstruction()) + ") at t = " + at_time(t) + " s during " +
-                   core::action_name(out.action) + " " + core::phase_name(out.phase);
+                   setup.action_name(out.action) + " " + core::phase_name(out.phase);
       break;
     }
     const auto i1 = Clock::now();
@@ -438,7 +471,7 @@ RunResult run_scenario(const LoopSetup& setup, const Scenario& sc, const RunOpti
     }
     tm.arm += seconds_since(i1);
     if (!opt.quiet && t % core::kNsPerS < period) {
-      std::fprintf(stderr, "\r  t = %5.1f s  %-14s ring %-6s  frames %lld   ", core::seconds(t), core::action_name(out.action),
+      std::fprintf(stderr, "\r  t = %5.1f s  %-14s ring %-6s  frames %lld   ", core::seconds(t), setup.action_name(out.action).c_str(),
                    out.target_ring >= 0
                        ? scene::colour_name(static_cast<scene::Colour>(cfg.settings.task.ring_colour[static_cast<std::size_t>(out.target_ring)]))
                        : "-",
@@ -498,7 +531,7 @@ RunResult run_scenario(const LoopSetup& setup, const Scenario& sc, const RunOpti
                    " rings are on their pegs";
     }
   } else if (res.reason.empty()) {
-    res.reason = "time limit of " + io::format_double(sc.time_limit) + " s reached during " + core::action_name(out.action);
+    res.reason = "time limit of " + io::format_double(sc.time_limit) + " s reached during " + setup.action_name(out.action);
   }
   tm.total = seconds_since(wall0);
   return res;

@@ -18,16 +18,23 @@ namespace surgauto::harness {
 
 /// Everything loaded once and shared by runs (the Monte Carlo reuses it).
 struct LoopSetup {
-  std::string fixtures_dir;
-  config::ControllerTexts texts;        ///< the DMP files and the ontology
+  std::string fixtures_dir;             ///< the fixtures (robot descriptions)
+  std::string task_dir;                 ///< the task's folder (ontology.owx, dmps/, ...)
+  config::ControllerTexts texts;        ///< the ontology and the DMP of every gesture it names
   knowledge::CompiledKnowledge knowledge;
+  /// The name of an action (its ontology class), for reports and messages.
+  const std::string& action_name(core::ActionId a) const { return knowledge::action_name(knowledge, a); }
   const std::vector<std::string>& rule_names() const noexcept { return knowledge.rule_names; }
   const std::vector<std::string>& ring_names() const noexcept { return knowledge.ring_names; }
 };
 
-/// Loads fixtures/dmps/*.dmp.json and fixtures/ontology/peg_and_ring.owx (or the given files).
-LoopSetup load_setup(const std::string& fixtures_dir, const std::string& ontology = "", const std::string& grasp_dmp = "",
-                     const std::string& carry_dmp = "");
+/// The shipped task's folder under a fixtures directory: fixtures_dir + "/tasks/peg_and_ring".
+std::string default_task_dir(const std::string& fixtures_dir);
+/// Loads a task: task_dir/ontology.owx and task_dir/dmps/<gesture>.dmp.json for every gesture
+/// its actions name. fixtures_dir: where the robot descriptions are (robots/panda/).
+LoopSetup load_setup(const std::string& task_dir, const std::string& fixtures_dir);
+/// The motion an action of the configuration runs (kAbort for an index outside the table).
+core::ActionMotion motion_of(const core::ControllerConfig& config, core::ActionId action);
 /// The controller settings for a scenario: its board and sequence (config::settings_for_board),
 /// its control rate.
 core::ControllerSettings controller_settings(const LoopSetup& setup, const Scenario& scenario);
@@ -35,7 +42,7 @@ core::ControllerConfig controller_config(const LoopSetup& setup, const Scenario&
 
 struct TimelineEntry {
   int64_t time_ns;
-  core::TaskAction action;
+  core::ActionId action;
   int target_ring;
   std::string rule;    ///< rule that chose it
   std::string status;  ///< controller status
@@ -69,7 +76,8 @@ struct RunResult {
   StageTiming timing;
   // For pictures.
   struct Segment {
-    core::TaskAction action;
+    core::ActionId action;
+    core::ActionMotion motion;
     int ring;
     std::vector<core::Vec3> setpoints;
     core::Vec3 goal;
@@ -85,6 +93,11 @@ struct RunOptions {
   bool pictures = false;        ///< keep the first frame for the camera picture
   std::string picture_dir;      ///< write the camera picture of the first full frame here
 };
+
+/// Sets every board ring's target peg (scene::Ring::target) to the one the task's ontology gives
+/// it (settings.task.peg_colour); throws io::InputError naming the scenario when a ring's target
+/// in the file says otherwise.
+void apply_task_goals(Scenario& scenario, const core::ControllerSettings& settings);
 
 /// Runs a scenario to the end (task done, safe stop, or time limit); fills *session and
 /// *outputs when given.

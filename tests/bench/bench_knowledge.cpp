@@ -14,7 +14,7 @@ using namespace surgauto;
 
 namespace {
 
-const char* kOwx = SURGAUTO_FIXTURES_DIR "/ontology/peg_and_ring.owx";
+const char* kOwx = SURGAUTO_FIXTURES_DIR "/tasks/peg_and_ring/ontology.owx";
 
 void BM_LoadGroundCompile(benchmark::State& state) {
   for (auto _ : state) {
@@ -44,7 +44,7 @@ std::array<core::TaskObservation, 16> observations() {
     o.ring_count = 3;
     o.sequence = {1, 0, 2, 0};
     for (int r = 0; r < 3; ++r) o.ring_on_peg[static_cast<std::size_t>(r)] = (i >> r) & 1;
-    o.current_action = static_cast<core::TaskAction>(i % core::kTaskActionCount);
+    o.current_action = static_cast<core::ActionId>(i % 6)  /* the shipped task's six actions */;
     o.target_ring = static_cast<int8_t>(i % 3);
   }
   return out;

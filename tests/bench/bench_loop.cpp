@@ -1,5 +1,5 @@
 // The core's tick, Controller::step, fed the inputs of a whole recorded session
-// (fixtures/sessions/paper.session.txt.zst: the paper's task, 3 rings, every tick at 1 kHz).
+// (fixtures/tasks/peg_and_ring/sessions/paper.session.txt.zst: the paper's task, 3 rings, every tick at 1 kHz).
 //
 //   BM_SessionTick   -- every tick of the session timed on its own (manual time: the sum of the
 //                       step times); counters give the per-tick distribution over all iterations:
@@ -47,12 +47,12 @@ Recorded record(int hz) {
       // 1 kHz: the golden session; other rates: the same task recorded closed loop at that rate.
       session::Session s;
       if (hz == 1000) {
-        const std::string path = std::string(SURGAUTO_FIXTURES_DIR) + "/sessions/paper.session.txt.zst";
+        const std::string path = std::string(SURGAUTO_FIXTURES_DIR) + "/tasks/peg_and_ring/sessions/paper.session.txt.zst";
         s = session::parse_session(session::read_text(path), path);
       } else {
-        harness::Scenario sc = harness::load_scenario(std::string(SURGAUTO_FIXTURES_DIR) + "/scenarios/paper.yaml");
+        harness::Scenario sc = harness::load_scenario(std::string(SURGAUTO_FIXTURES_DIR) + "/tasks/peg_and_ring/scenarios/paper.yaml");
         sc.robot_hz = hz;
-        harness::run_scenario(harness::load_setup(SURGAUTO_FIXTURES_DIR), sc, harness::RunOptions{}, &s);
+        harness::run_scenario(harness::load_setup(harness::default_task_dir(SURGAUTO_FIXTURES_DIR), SURGAUTO_FIXTURES_DIR), sc, harness::RunOptions{}, &s);
       }
       x.config = session::controller_config_from_session(s);
       x.inputs.resize(s.ticks.size());

@@ -23,7 +23,7 @@ const robot::Joints kReady = (robot::Joints() << 0, -0.785398163397448, 0, -2.35
 
 struct Setup {
   robot::RobotModel model = robot::load_robot_model(robot::default_urdf_path());
-  scene::Board board = scene::load_board(robot::default_fixtures_dir() + "/scenes/paper.yaml");
+  scene::Board board = scene::load_board(robot::default_fixtures_dir() + "/tasks/peg_and_ring/scenes/paper.yaml");
   robot::CollisionWorld world{model, robot::load_skip_list(robot::default_skip_list_path(), &model)};
   Setup() { world.set_board(board); }
 };

@@ -18,22 +18,23 @@ int main() {
     config::TaskOptions opt;
     opt.sequence = {"red", "blue", "green"};
     const core::ControllerConfig cfg = config::load_controller_config(
-        fx + "/ontology/peg_and_ring.owx", fx + "/dmps/MoveAndGrasp.dmp.json", fx + "/dmps/CarryAndLeave.dmp.json",
-        fx + "/scenarios/paper.yaml", opt);
+        fx + "/tasks/peg_and_ring/ontology.owx", fx + "/tasks/peg_and_ring/dmps",
+        fx + "/tasks/peg_and_ring/scenarios/paper.yaml", opt);
     core::Controller controller;
     if (controller.configure(cfg) != core::Status::kOk) {
       std::fprintf(stderr, "consumer: configuration rejected: %s: %s\n", controller.config_error().field,
                    controller.config_error().reason);
       return 2;
     }
-    const session::Session s = session::parse_session(session::read_text(fx + "/sessions/paper.session.txt.zst"), "paper");
+    const session::Session s = session::parse_session(session::read_text(fx + "/tasks/peg_and_ring/sessions/paper.session.txt.zst"), "paper");
+    const std::vector<std::string> action_names = session::session_action_names(s);
     std::vector<std::string> lines;
     core::ControllerOutput out;
     for (const auto& t : s.ticks) {
       controller.step(session::input_of(s, t), out);
-      lines.push_back(session::format_output(out));
+      lines.push_back(session::format_output(out, action_names));
     }
-    const session::OutputDiff d = session::compare_outputs(lines, session::read_text(fx + "/sessions/paper.outputs.txt.zst"));
+    const session::OutputDiff d = session::compare_outputs(lines, session::read_text(fx + "/tasks/peg_and_ring/sessions/paper.outputs.txt.zst"));
     if (d.line != 0) {
       std::fprintf(stderr, "consumer: the outputs %s\n", d.message.c_str());
       return 3;

@@ -84,10 +84,9 @@ const ControllerConfig& paper_config() {
   static const ControllerConfig c = [] {
     config::TaskOptions opt;
     opt.sequence = {"red", "blue", "green"};
-    return config::load_controller_config(SURGAUTO_FIXTURES_DIR "/ontology/peg_and_ring.owx",
-                                          SURGAUTO_FIXTURES_DIR "/dmps/MoveAndGrasp.dmp.json",
-                                          SURGAUTO_FIXTURES_DIR "/dmps/CarryAndLeave.dmp.json",
-                                          SURGAUTO_FIXTURES_DIR "/scenes/paper.yaml", opt);
+    return config::load_controller_config(SURGAUTO_FIXTURES_DIR "/tasks/peg_and_ring/ontology.owx",
+                                          SURGAUTO_FIXTURES_DIR "/tasks/peg_and_ring/dmps",
+                                          SURGAUTO_FIXTURES_DIR "/tasks/peg_and_ring/scenes/paper.yaml", opt);
   }();
   return c;
 }

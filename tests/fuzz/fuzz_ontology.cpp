@@ -30,7 +30,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     core::TaskFacts f;
     f.ring_count = static_cast<int8_t>(k.table.ring_count);
     const core::Decision d = e.evaluate(f);
-    if (!core::is_valid(d.action)) std::abort();
+    if (d.action < 0 || d.action >= k.table.action_count) std::abort();
     // The ASP export of any compiled table: every line of it outside a comment is a program
     // line (no ontology text can leak out of a comment), one rule head per ground rule.
     const std::string program = knowledge::asp_program(k, "fuzz.owx");

@@ -21,9 +21,14 @@ namespace {
 
 const knowledge::CompiledKnowledge& compiled() {
   static const knowledge::CompiledKnowledge k =
-      knowledge::load_knowledge(SURGAUTO_FIXTURES_DIR "/ontology/peg_and_ring.owx");
+      knowledge::load_knowledge(SURGAUTO_FIXTURES_DIR "/tasks/peg_and_ring/ontology.owx");
   return k;
 }
+
+// The shipped task's actions by index (the order of its ontology's hasMotion assertions; checked
+// against the compiled names on the first input).
+enum Act : int8_t { kMoveToStart = 0, kMoveAndGrasp = 1, kCarryAndLeave = 2, kDrop = 3, kEnd = 4, kStop = 5 };
+constexpr int kActionCount = 6;
 
 [[noreturn]] void violated(const char* what, int tick) {
   std::fprintf(stderr, "fuzz_rules: invariant violated at tick %d: %s\n", tick, what);
@@ -36,6 +41,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   static const core::RuleEngine engine = [] {
     core::RuleEngine e;
     if (e.configure(compiled().table) != core::Status::kOk) std::abort();
+    const char* names[kActionCount] = {"MoveToStart", "MoveAndGrasp", "CarryAndLeave", "Drop", "End", "Stop"};
+    if (compiled().table.action_count != kActionCount) std::abort();
+    for (int a = 0; a < kActionCount; ++a)
+      if (knowledge::action_index(compiled(), names[a]) != a) std::abort();
     return e;
   }();
   const auto& k = compiled();
@@ -43,8 +52,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   static const int8_t kPerms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
   core::TaskObservation o;
   o.ring_count = 3;
+  o.targeted_actions = core::targeted_actions(k.table);
   for (int i = 0; i < 3; ++i) o.sequence[static_cast<std::size_t>(i)] = kPerms[data[0] % 6][i];
-  o.current_action = static_cast<core::TaskAction>(data[1] % core::kTaskActionCount);
+  o.current_action = static_cast<core::ActionId>(data[1] % kActionCount);
   o.start_position = core::Vec3(0.4, 0.0, 0.3);
   const core::FactThresholds th = k.thresholds;
   int tick = 0;
@@ -55,7 +65,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     o.tracking_valid = flags & 4;
     o.gripper_width = 0.1 * width / 255.0;
     for (int r = 0; r < 3; ++r) o.ring_on_peg[static_cast<std::size_t>(r)] = pegs & (1u << r);
-    if (flags & 8) o.current_action = static_cast<core::TaskAction>(over % 8);  // may be invalid
+    if (flags & 8) o.current_action = static_cast<core::ActionId>(over % 8);  // may be invalid
     if (flags & 16) o.target_ring = static_cast<int8_t>(static_cast<int>(over >> 4) % 5 - 1);  // may be out of range
     if (flags & 32) o.ring_count = 1 + (over & 7);  // may not match the table
     if (flags & 64) o.grasp_attempts[static_cast<std::size_t>(over & 3)] = (pegs >> 3) - 1;  // may be negative
@@ -65,7 +75,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (!core::is_ok(fs)) {
       if (fs != core::Status::kInvalidInput) violated("compute_facts returned an unexpected status", tick);
       if (core::validate(o) == core::Status::kOk) violated("facts failed for a valid observation", tick);
-      o.current_action = core::TaskAction::kMoveToStart;  // the controller's safe fallback
+      o.current_action = Act::kMoveToStart;  // the controller's safe fallback
       o.target_ring = -1;
       for (auto& a : o.grasp_attempts) a = a < 0 ? 0 : a;
       o.ring_count = 3;
@@ -73,40 +83,44 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     }
     const core::Decision d = engine.evaluate(f);
     if (d.status == core::Status::kFactsOutOfTable) {
-      if (f.ring_count == k.table.ring_count) violated("facts out of table with a matching ring count", tick);
+      // Only a ring count or a current action the table does not have (the core's range is wider:
+      // kMaxActions) takes the facts out of it.
+      if (f.ring_count == k.table.ring_count && f.current_action < k.table.action_count)
+        violated("facts out of table with a matching ring count and action", tick);
       o.ring_count = 3;
+      o.current_action = Act::kMoveToStart;  // the controller's safe fallback
       continue;
     }
     if (d.status != core::Status::kOk && d.status != core::Status::kActionKept) violated("unexpected status", tick);
-    if (!core::is_valid(d.action)) violated("invalid action", tick);
+    if (d.action < 0 || d.action >= k.table.action_count) violated("invalid action", tick);
     if (d.fired_count < 0 || d.fired_count > k.table.rule_count) violated("fired count out of range", tick);
     const bool holds = core::gripper_holds_ring(o, th);
     bool all = true;
     for (int r = 0; r < 3; ++r) all = all && o.ring_on_peg[static_cast<std::size_t>(r)];
-    if (d.action == core::TaskAction::kCarryAndLeave && !holds) violated("CarryAndLeave without a ring in the gripper", tick);
-    if (d.action == core::TaskAction::kEnd && !all) violated("End with a ring off its peg", tick);
-    if (d.action == core::TaskAction::kDrop && !d.open_gripper) violated("Drop without opening the gripper", tick);
+    if (d.action == Act::kCarryAndLeave && !holds) violated("CarryAndLeave without a ring in the gripper", tick);
+    if (d.action == Act::kEnd && !all) violated("End with a ring off its peg", tick);
+    if (d.action == Act::kDrop && !d.open_gripper) violated("Drop without opening the gripper", tick);
     if (d.target_ring < -1 || d.target_ring >= 3) violated("target ring out of range", tick);
     // Bounded retries: a Move and Grasp the rules choose never aims at an exhausted ring; Stop is
     // chosen exactly when the task is ready for a ring and the next ring is exhausted, aims at that
     // ring and opens the gripper; once current, Stop is kept.
     const bool fresh = d.decided_by >= 0;
     const int next = core::next_ring(o);
-    if (fresh && d.action == core::TaskAction::kMoveAndGrasp && core::ring_attempts_exhausted(o, th, d.target_ring))
+    if (fresh && d.action == Act::kMoveAndGrasp && core::ring_attempts_exhausted(o, th, d.target_ring))
       violated("MoveAndGrasp aimed at a ring whose grasp attempts are used up", tick);
     const bool ready = core::gripper_open(o, th) &&
-                       ((o.current_action == core::TaskAction::kMoveToStart && core::ee_at_start(o, th)) ||
-                        o.current_action == core::TaskAction::kDrop ||
-                        (o.current_action == core::TaskAction::kCarryAndLeave && o.target_ring >= 0 &&
+                       ((o.current_action == Act::kMoveToStart && core::ee_at_start(o, th)) ||
+                        o.current_action == Act::kDrop ||
+                        (o.current_action == Act::kCarryAndLeave && o.target_ring >= 0 &&
                          o.ring_on_peg[static_cast<std::size_t>(o.target_ring)] && !all));
     const bool must_stop = ready && next >= 0 && core::ring_attempts_exhausted(o, th, next);
-    if ((fresh && d.action == core::TaskAction::kStop) != must_stop)
+    if ((fresh && d.action == Act::kStop) != must_stop)
       violated("Stop chosen other than exactly when ready and the next ring is exhausted", tick);
     if (must_stop && d.target_ring != next) violated("Stop not aimed at the exhausted next ring", tick);
-    if (d.action == core::TaskAction::kStop && !d.open_gripper) violated("Stop without opening the gripper", tick);
-    if (o.current_action == core::TaskAction::kStop && (d.action != core::TaskAction::kStop || fresh))
+    if (d.action == Act::kStop && !d.open_gripper) violated("Stop without opening the gripper", tick);
+    if (o.current_action == Act::kStop && (d.action != Act::kStop || fresh))
       violated("a rule left Stop", tick);
-    if (fresh && d.action == core::TaskAction::kMoveAndGrasp && d.target_ring >= 0) {
+    if (fresh && d.action == Act::kMoveAndGrasp && d.target_ring >= 0) {
       int32_t& a = o.grasp_attempts[static_cast<std::size_t>(d.target_ring)];
       if (a < 1000000) ++a;  // the controller counts every start of Move and Grasp for a ring
     }

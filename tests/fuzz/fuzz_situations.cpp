@@ -12,7 +12,7 @@
 using namespace surgauto;
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  static const knowledge::CompiledKnowledge k = knowledge::load_knowledge(SURGAUTO_FIXTURES_DIR "/ontology/peg_and_ring.owx");
+  static const knowledge::CompiledKnowledge k = knowledge::load_knowledge(SURGAUTO_FIXTURES_DIR "/tasks/peg_and_ring/ontology.owx");
   static const core::RuleEngine engine = [] {
     core::RuleEngine e;
     if (e.configure(k.table) != core::Status::kOk) std::abort();
@@ -22,7 +22,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   fuzz::expect_decoded_or_input_error("fuzz_situations", "fuzz.json", fuzz::Place::kLineOrField, [&] {
     for (const auto& s : knowledge::parse_situations(text, "fuzz.json", k)) {
       const core::Decision d = engine.evaluate(s.facts);
-      if (core::is_ok(d.status) && !core::is_valid(d.action)) fuzz::violated("fuzz_situations", "an ok decision with an invalid action");
+      if (core::is_ok(d.status) && (d.action < 0 || d.action >= k.table.action_count)) fuzz::violated("fuzz_situations", "an ok decision with an invalid action");
       if (d.fired_count < 0 || d.fired_count > k.table.rule_count) fuzz::violated("fuzz_situations", "fired count out of range");
     }
   });

@@ -14,8 +14,8 @@ if(TARGET surgauto_knowledge AND TARGET surgauto_robot AND TARGET surgauto_camer
   # The scenario decoder fuzzed (tests/fuzz/fuzz.cmake).
   include(${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz.cmake)
   surgauto_add_fuzz(fuzz_scenario SOURCES ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_scenario.cpp LIBS surgauto_harness_lib
-    CORPUS ${SURGAUTO_FIXTURES_DIR}/scenarios/paper.yaml ${SURGAUTO_FIXTURES_DIR}/scenarios/drop.yaml
-    ${SURGAUTO_FIXTURES_DIR}/scenarios/moved.yaml ${SURGAUTO_FIXTURES_DIR}/scenarios/regressions
+    CORPUS ${SURGAUTO_FIXTURES_DIR}/tasks/peg_and_ring/scenarios/paper.yaml ${SURGAUTO_FIXTURES_DIR}/tasks/peg_and_ring/scenarios/drop.yaml
+    ${SURGAUTO_FIXTURES_DIR}/tasks/peg_and_ring/scenarios/moved.yaml ${SURGAUTO_FIXTURES_DIR}/tasks/peg_and_ring/scenarios/regressions
     ${SURGAUTO_FIXTURES_DIR}/fuzz/scenario MUTATIONS 5000
     DICT ${PROJECT_SOURCE_DIR}/tests/fuzz/dict/yaml.dict)
 
@@ -39,11 +39,15 @@ if(TARGET surgauto_knowledge AND TARGET surgauto_robot AND TARGET surgauto_camer
   # link line holds no library of ours, only these objects and system libraries (checked in
   # build/tests/CMakeFiles/surgauto_replay_O0.dir/{flags.make,link.txt}).
   target_compile_options(surgauto_replay_O0 PRIVATE -O0)
-  foreach(name paper drop moved)
+  # Every task's recorded sessions (fixtures/tasks/<task>/sessions).
+  file(GLOB _golden_sessions ${SURGAUTO_FIXTURES_DIR}/tasks/*/sessions/*.session.txt.zst)
+  foreach(s ${_golden_sessions})
+    get_filename_component(name ${s} NAME)
+    string(REPLACE ".session.txt.zst" "" name ${name})
+    get_filename_component(dir ${s} DIRECTORY)
     add_test(NAME replay.O0_vs_O2.${name}
              COMMAND ${CMAKE_COMMAND} -DO0=$<TARGET_FILE:surgauto_replay_O0> -DO2=$<TARGET_FILE:surgauto>
-                     -DSESSION=${SURGAUTO_FIXTURES_DIR}/sessions/${name}.session.txt.zst
-                     -DGOLDEN=${SURGAUTO_FIXTURES_DIR}/sessions/${name}.outputs.txt.zst
+                     -DSESSION=${s} -DGOLDEN=${dir}/${name}.outputs.txt.zst
                      -DWORK=${PROJECT_BINARY_DIR}/replay-${name} -P ${CMAKE_CURRENT_SOURCE_DIR}/golden/compare_replays.cmake)
   endforeach()
 
@@ -57,10 +61,14 @@ if(TARGET surgauto_knowledge AND TARGET surgauto_robot AND TARGET surgauto_camer
   set_tests_properties(cli.run.bad_rate PROPERTIES PASS_REGULAR_EXPRESSION "--rate must be 250 .. 4000 Hz")
   # Wide-distribution Monte Carlo episodes that failed before a fix (each file says which): they
   # must complete, collision-free, closed loop.
-  file(GLOB regressions ${PROJECT_SOURCE_DIR}/fixtures/scenarios/regressions/*.yaml)
+  # Every task's (fixtures/tasks/<task>/scenarios/regressions/), run with its task folder.
+  file(GLOB regressions ${PROJECT_SOURCE_DIR}/fixtures/tasks/*/scenarios/regressions/*.yaml)
   foreach(f ${regressions})
     get_filename_component(n ${f} NAME_WE)
-    add_test(NAME regression.${n} COMMAND surgauto run ${f} --quiet --out ${PROJECT_BINARY_DIR}/regression-${n})
+    get_filename_component(task ${f} DIRECTORY)
+    get_filename_component(task ${task} DIRECTORY)
+    get_filename_component(task ${task} DIRECTORY)
+    add_test(NAME regression.${n} COMMAND surgauto run ${f} --task ${task} --quiet --out ${PROJECT_BINARY_DIR}/regression-${n})
   endforeach()
   add_test(NAME montecarlo.tools COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/golden/montecarlo_tools.sh $<TARGET_FILE:surgauto>
            ${PROJECT_BINARY_DIR}/montecarlo-tools)

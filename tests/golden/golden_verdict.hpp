@@ -1,7 +1,7 @@
 #pragma once
 // The test's own judgement of a recorded verdict (session version 4), independent of the
 // simulator's and the core's code: the board is read from the scenario file with yaml-cpp, and
-// every ring must lie on the peg of its colour by plain geometry (its centre within the peg's
+// every ring must lie on its target peg (the file's `target`, else the peg of its colour) by plain geometry (its centre within the peg's
 // radius of the peg's axis, the ring flat and at rest on the board), with no collision and the
 // task complete. An empty list of problems is a success.
 #include <cmath>
@@ -23,6 +23,7 @@ struct BoardGeometry {
   struct Ring {
     std::string colour;
     double major_radius = 0, minor_radius = 0;
+    std::string target;  ///< the colour of the peg it is to end on
   };
   double table_height = 0;
   std::vector<Peg> pegs;
@@ -38,7 +39,8 @@ inline BoardGeometry read_board_geometry(const std::string& scenario_path) {
     g.pegs.push_back({p["colour"].as<std::string>(), p["base"][0].as<double>(), p["base"][1].as<double>(),
                       p["radius"].as<double>(), p["height"].as<double>()});
   for (const auto& r : board["rings"])
-    g.rings.push_back({r["colour"].as<std::string>(), r["major_radius"].as<double>(), r["minor_radius"].as<double>()});
+    g.rings.push_back({r["colour"].as<std::string>(), r["major_radius"].as<double>(), r["minor_radius"].as<double>(),
+                       r["target"] ? r["target"].as<std::string>() : r["colour"].as<std::string>()});
   return g;
 }
 
@@ -48,7 +50,7 @@ inline std::string colour_word(int32_t colour) {
   return colour >= 0 && colour < 4 ? names[colour] : "?";
 }
 
-/// What is wrong with a run by its recorded verdict; empty: every ring on its own colour's peg,
+/// What is wrong with a run by its recorded verdict; empty: every ring on its target peg,
 /// no collision, task complete.
 inline std::vector<std::string> verdict_problems(const session::Session& s, const BoardGeometry& board) {
   std::vector<std::string> bad;
@@ -70,10 +72,10 @@ inline std::vector<std::string> verdict_problems(const session::Session& s, cons
     const std::string c = colour_word(r.colour);
     const BoardGeometry::Peg* peg = nullptr;
     const BoardGeometry::Ring* shape = nullptr;
-    for (const auto& p : board.pegs)
-      if (p.colour == c) peg = &p;
     for (const auto& b : board.rings)
       if (b.colour == c) shape = &b;
+    for (const auto& p : board.pegs)
+      if (shape && p.colour == shape->target) peg = &p;
     if (!peg || !shape) {
       bad.push_back("no " + c + " peg or ring on the board");
       continue;

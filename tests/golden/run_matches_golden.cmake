@@ -1,8 +1,8 @@
-# Runs SCENARIO closed loop with EXE (surgauto run --out WORK --quiet) and compares the session and
+# Runs SCENARIO closed loop with EXE (surgauto run --task TASK --out WORK --quiet) and compares the session and
 # outputs it writes byte for byte with the golden GOLDEN.session.txt.zst and GOLDEN.outputs.txt.zst
 # (decompressed with ZSTD: the texts are compared, not the compressor's bytes).
 file(REMOVE_RECURSE ${WORK})
-execute_process(COMMAND ${EXE} run ${SCENARIO} --out ${WORK} --quiet RESULT_VARIABLE r)
+execute_process(COMMAND ${EXE} run ${SCENARIO} --task ${TASK} --out ${WORK} --quiet RESULT_VARIABLE r)
 if(NOT r EQUAL 0)
   message(FATAL_ERROR "surgauto run ${SCENARIO} failed (${r})")
 endif()

@@ -9,7 +9,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cctype>
 #include <functional>
+#include <map>
 
 #include "alloc_guard.hpp"
 #include "golden_verdict.hpp"
@@ -27,8 +29,17 @@ namespace st = surgauto::testing;
 
 namespace {
 
-std::string fixture(const std::string& name) { return std::string(SURGAUTO_FIXTURES_DIR) + "/sessions/" + name; }
-std::string scenario(const std::string& name) { return std::string(SURGAUTO_FIXTURES_DIR) + "/scenarios/" + name + ".yaml"; }
+// A golden: "<task>/<name>", the session fixtures/tasks/<task>/sessions/<name>.* of the scenario
+// fixtures/tasks/<task>/scenarios/<name>.yaml.
+std::string task_of(const std::string& golden) { return golden.substr(0, golden.find('/')); }
+std::string name_of(const std::string& golden) { return golden.substr(golden.find('/') + 1); }
+std::string task_dir(const std::string& golden) { return std::string(SURGAUTO_FIXTURES_DIR) + "/tasks/" + task_of(golden); }
+std::string fixture(const std::string& golden, const std::string& suffix) {
+  return task_dir(golden) + "/sessions/" + name_of(golden) + suffix;
+}
+std::string scenario(const std::string& golden) { return task_dir(golden) + "/scenarios/" + name_of(golden) + ".yaml"; }
+const char* const kGoldens[] = {"peg_and_ring/paper", "peg_and_ring/drop", "peg_and_ring/moved",
+                                "ring_rotation/rotation", "ring_rotation/rotation-drop", "ring_rotation/rotation-moved"};
 
 std::vector<std::string> lines(const std::string& text) {
   std::vector<std::string> out;
@@ -42,17 +53,20 @@ std::vector<std::string> lines(const std::string& text) {
   return out;
 }
 
-const LoopSetup& setup() {
-  static const LoopSetup s = load_setup(SURGAUTO_FIXTURES_DIR);
-  return s;
+const LoopSetup& setup(const std::string& golden = "peg_and_ring/paper") {
+  static std::map<std::string, LoopSetup> loaded;
+  const std::string t = task_of(golden);
+  auto it = loaded.find(t);
+  if (it == loaded.end()) it = loaded.emplace(t, load_setup(task_dir(golden), SURGAUTO_FIXTURES_DIR)).first;
+  return it->second;
 }
 
 class Golden : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(Golden, RecordedSessionReplaysBitForBit) {
   const std::string name = GetParam();
-  const Session s = session::parse_session(session::read_text(fixture(name + ".session.txt.zst")), name);
-  const std::string golden = session::read_text(fixture(name + ".outputs.txt.zst"));
+  const Session s = session::parse_session(session::read_text(fixture(name, ".session.txt.zst")), name);
+  const std::string golden = session::read_text(fixture(name, ".outputs.txt.zst"));
   const auto replayed = session::replay_session(s);
   const session::OutputDiff d = session::compare_outputs(replayed, golden);
   EXPECT_EQ(d.line, 0u) << name << ": " << d.message;
@@ -60,13 +74,13 @@ TEST_P(Golden, RecordedSessionReplaysBitForBit) {
 }
 
 TEST_P(Golden, RegeneratedFromItsScenarioGivesTheSameBytesAndASuccess) {
-  // The regeneration command (fixtures/sessions/README.md):
-  //   surgauto run fixtures/scenarios/<name>.yaml --out DIR --compress --quiet
+  // The regeneration command (fixtures/tasks/peg_and_ring/sessions/README.md):
+  //   surgauto run fixtures/tasks/peg_and_ring/scenarios/<name>.yaml --out DIR --compress --quiet
   const std::string name = GetParam();
   const Scenario sc = load_scenario(scenario(name));
   Session s;
   std::vector<std::string> out;
-  const RunResult r = run_scenario(setup(), sc, RunOptions{}, &s, &out);
+  const RunResult r = run_scenario(setup(name), sc, RunOptions{}, &s, &out);
   // The simulator's verdict, independent of the core's opinion, as it reports it ...
   EXPECT_TRUE(r.success) << name << ": " << r.reason;
   EXPECT_EQ(r.rings_placed, r.rings);
@@ -74,27 +88,31 @@ TEST_P(Golden, RegeneratedFromItsScenarioGivesTheSameBytesAndASuccess) {
   // ... and as the session records it, judged by the test's own geometry.
   const auto problems = st::verdict_problems(s, st::read_board_geometry(scenario(name)));
   EXPECT_TRUE(problems.empty()) << name << ": " << st::joined(problems);
-  EXPECT_EQ(session::format_session(s), session::read_text(fixture(name + ".session.txt.zst")))
-      << name << ": the recorded session changed; if on purpose, regenerate it (fixtures/sessions/README.md)";
-  const session::OutputDiff d = session::compare_outputs(out, session::read_text(fixture(name + ".outputs.txt.zst")));
+  EXPECT_EQ(session::format_session(s), session::read_text(fixture(name, ".session.txt.zst")))
+      << name << ": the recorded session changed; if on purpose, regenerate it (fixtures/tasks/peg_and_ring/sessions/README.md)";
+  const session::OutputDiff d = session::compare_outputs(out, session::read_text(fixture(name, ".outputs.txt.zst")));
   EXPECT_EQ(d.line, 0u) << name << ": " << d.message;
 }
 
 TEST_P(Golden, CheckedInVerdictIsASuccessByTheBoardGeometry) {
   const std::string name = GetParam();
-  const Session s = session::parse_session(session::read_text(fixture(name + ".session.txt.zst")), name);
+  const Session s = session::parse_session(session::read_text(fixture(name, ".session.txt.zst")), name);
   ASSERT_TRUE(s.verdict.has_value()) << name << ": a golden session must record the simulator's verdict (version 4)";
   const auto problems = st::verdict_problems(s, st::read_board_geometry(scenario(name)));
   EXPECT_TRUE(problems.empty()) << name << ": " << st::joined(problems);
 }
-INSTANTIATE_TEST_SUITE_P(Sessions, Golden, ::testing::Values("paper", "drop", "moved"));
+INSTANTIATE_TEST_SUITE_P(Sessions, Golden, ::testing::ValuesIn(kGoldens), [](const ::testing::TestParamInfo<const char*>& i) {
+  std::string n = i.param;
+  for (char& c : n) c = std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+  return n;
+});
 
 TEST(GoldenVerdict, ARingOffItsPegACollisionOrAnUnfinishedTaskIsRejected) {
   // The check that backs the goldens must be able to fail: the paper golden's verdict, changed
   // one way at a time and written through the session format, is rejected each time.
-  const Session golden = session::parse_session(session::read_text(fixture("paper.session.txt.zst")), "paper");
+  const Session golden = session::parse_session(session::read_text(fixture("peg_and_ring/paper", ".session.txt.zst")), "paper");
   ASSERT_TRUE(golden.verdict.has_value());
-  const st::BoardGeometry board = st::read_board_geometry(scenario("paper"));
+  const st::BoardGeometry board = st::read_board_geometry(scenario("peg_and_ring/paper"));
   ASSERT_TRUE(st::verdict_problems(golden, board).empty());
   auto judged = [&](const std::function<void(session::Verdict&)>& change) {
     Session s = golden;
@@ -134,10 +152,25 @@ TEST(GoldenVerdict, ARingOffItsPegACollisionOrAnUnfinishedTaskIsRejected) {
   EXPECT_FALSE(st::verdict_problems(none, board).empty());
 }
 
+TEST(GoldenVerdict, InTheRotationTaskARingOnThePegOfItsOwnColourIsOffItsTarget) {
+  // The ring-rotation task's goals are its board's `target`s: its golden passes, and the same
+  // verdict with the red ring moved onto the red peg (its own colour, not its target) does not.
+  const std::string g = "ring_rotation/rotation";
+  const Session golden = session::parse_session(session::read_text(fixture(g, ".session.txt.zst")), g);
+  const st::BoardGeometry board = st::read_board_geometry(scenario(g));
+  ASSERT_TRUE(st::verdict_problems(golden, board).empty()) << st::joined(st::verdict_problems(golden, board));
+  Session s = golden;
+  for (auto& r : s.verdict->rings)
+    if (st::colour_word(r.colour) == "red")
+      for (const auto& p : board.pegs)
+        if (p.colour == "red") r.centre = core::Vec3(p.x, p.y, r.centre.z());
+  EXPECT_FALSE(st::verdict_problems(s, board).empty());
+}
+
 TEST(Replay, TickLoopAllocatesNothingOverEveryGoldenSession) {
   if (!surgauto::testing::AllocGuard::active()) GTEST_SKIP() << "allocation counting is off under sanitizers";
-  for (const char* name : {"paper", "drop", "moved"}) {
-    const Session s = session::parse_session(session::read_text(fixture(std::string(name) + ".session.txt.zst")), name);
+  for (const char* name : kGoldens) {
+    const Session s = session::parse_session(session::read_text(fixture(name, ".session.txt.zst")), name);
     core::Controller c;
     ASSERT_EQ(c.configure(session::controller_config_from_session(s)), core::Status::kOk);
     std::vector<core::ControllerInput> inputs;
@@ -174,7 +207,7 @@ TEST(Replay, AllocationGuardCanFail) {
 }
 
 TEST(Replay, SameScenarioTwiceSameBytesAndRecordReplayAgree) {
-  Scenario sc = load_scenario(std::string(SURGAUTO_FIXTURES_DIR) + "/scenarios/paper.yaml");
+  Scenario sc = load_scenario(std::string(SURGAUTO_FIXTURES_DIR) + "/tasks/peg_and_ring/scenarios/paper.yaml");
   sc.time_limit = 6.0;  // a prefix of the task is enough to compare
   Session a, b;
   std::vector<std::string> oa, ob;
@@ -189,13 +222,13 @@ TEST(Replay, SameScenarioTwiceSameBytesAndRecordReplayAgree) {
   ASSERT_TRUE(parsed.verdict.has_value());
   EXPECT_NE(parsed.verdict->final_status, core::Status::kTaskDone);
   EXPECT_LT(parsed.verdict->rings_placed, 3);
-  EXPECT_FALSE(st::verdict_problems(parsed, st::read_board_geometry(scenario("paper"))).empty());
+  EXPECT_FALSE(st::verdict_problems(parsed, st::read_board_geometry(scenario("peg_and_ring/paper"))).empty());
 }
 
 TEST(Replay, TheSessionRecordsEverySettingThatReachedTheCore) {
   // The session's settings blob is exactly the configuration the run used: a changed default
   // shows up as a changed session header.
-  const Scenario sc = load_scenario(std::string(SURGAUTO_FIXTURES_DIR) + "/scenarios/paper.yaml");
+  const Scenario sc = load_scenario(std::string(SURGAUTO_FIXTURES_DIR) + "/tasks/peg_and_ring/scenarios/paper.yaml");
   Scenario shorter = sc;
   shorter.time_limit = 1.0;
   Session s;

@@ -1,4 +1,4 @@
-// Every recorded golden session (fixtures/sessions/*.session.txt.zst, found at run time, so a new
+// Every recorded golden session (fixtures/tasks/*/sessions/*.session.txt.zst, found at run time, so a new
 // golden is covered without editing this file) through a fresh core with the allocation guard
 // alive from the first tick to the last: no tick allocates, on any thread, and neither does
 // reset(). The outputs stepped under the guard are then checked against the golden outputs, so the
@@ -18,13 +18,17 @@ using namespace surgauto;
 
 namespace {
 
+// Every task's sessions: "<task>/<name>" for fixtures/tasks/<task>/sessions/<name>.session.txt.zst.
 std::vector<std::string> golden_sessions() {
   std::vector<std::string> names;
   const std::string suffix = ".session.txt.zst";
-  for (const auto& e : std::filesystem::directory_iterator(std::string(SURGAUTO_FIXTURES_DIR) + "/sessions")) {
-    const std::string f = e.path().filename().string();
-    if (f.size() > suffix.size() && f.compare(f.size() - suffix.size(), suffix.size(), suffix) == 0)
-      names.push_back(f.substr(0, f.size() - suffix.size()));
+  for (const auto& task : std::filesystem::directory_iterator(std::string(SURGAUTO_FIXTURES_DIR) + "/tasks")) {
+    if (!std::filesystem::is_directory(task.path() / "sessions")) continue;
+    for (const auto& e : std::filesystem::directory_iterator(task.path() / "sessions")) {
+      const std::string f = e.path().filename().string();
+      if (f.size() > suffix.size() && f.compare(f.size() - suffix.size(), suffix.size(), suffix) == 0)
+        names.push_back(task.path().filename().string() + "/" + f.substr(0, f.size() - suffix.size()));
+    }
   }
   std::sort(names.begin(), names.end());
   return names;
@@ -64,7 +68,7 @@ Pass guarded_pass(core::Controller& c, const std::vector<core::ControllerInput>&
 TEST(GoldenAlloc, EveryGoldenSessionIsFound) {
   const std::vector<std::string> names = golden_sessions();
   EXPECT_GE(names.size(), 3u);
-  for (const char* n : {"paper", "drop", "moved"})
+  for (const char* n : {"peg_and_ring/paper", "peg_and_ring/drop", "peg_and_ring/moved"})
     EXPECT_NE(std::find(names.begin(), names.end(), n), names.end()) << n;
 }
 
@@ -72,9 +76,11 @@ TEST(GoldenAlloc, NoTickOfAnyGoldenSessionAllocates) {
   if (!surgauto::testing::AllocGuard::active()) GTEST_SKIP() << "allocation counting is off under sanitizers";
   for (const std::string& name : golden_sessions()) {
     SCOPED_TRACE(name);
-    const std::string dir = std::string(SURGAUTO_FIXTURES_DIR) + "/sessions/";
-    const session::Session s = session::parse_session(session::read_text(dir + name + ".session.txt.zst"), name);
-    const std::string golden = session::read_text(dir + name + ".outputs.txt.zst");
+    const std::string task = name.substr(0, name.find('/')), file = name.substr(name.find('/') + 1);
+    const std::string dir = std::string(SURGAUTO_FIXTURES_DIR) + "/tasks/" + task + "/sessions/";
+    const session::Session s = session::parse_session(session::read_text(dir + file + ".session.txt.zst"), name);
+    const std::string golden = session::read_text(dir + file + ".outputs.txt.zst");
+    const std::vector<std::string> action_names = session::session_action_names(s);
     ASSERT_FALSE(s.ticks.empty());
     // Set-up (may allocate): configure, the inputs decoded, the outputs' storage.
     core::Controller c;
@@ -91,7 +97,7 @@ TEST(GoldenAlloc, NoTickOfAnyGoldenSessionAllocates) {
       EXPECT_EQ(p.first_allocating_tick, -1);
       std::vector<std::string> lines;
       lines.reserve(outs.size());
-      for (const auto& o : outs) lines.push_back(session::format_output(o));
+      for (const auto& o : outs) lines.push_back(session::format_output(o, action_names));
       const session::OutputDiff d = session::compare_outputs(lines, golden);
       EXPECT_EQ(d.line, 0u) << (after_reset ? "after reset(): " : "") << d.message;
     }

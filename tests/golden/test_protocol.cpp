@@ -18,12 +18,12 @@ using namespace surgauto::harness;
 namespace {
 
 const LoopSetup& setup() {
-  static const LoopSetup s = load_setup(SURGAUTO_FIXTURES_DIR);
+  static const LoopSetup s = load_setup(harness::default_task_dir(SURGAUTO_FIXTURES_DIR), SURGAUTO_FIXTURES_DIR);
   return s;
 }
 
 Scenario base(bool mirrored) {
-  Scenario s = load_scenario(std::string(SURGAUTO_FIXTURES_DIR) + "/scenarios/paper.yaml");
+  Scenario s = load_scenario(std::string(SURGAUTO_FIXTURES_DIR) + "/tasks/peg_and_ring/scenarios/paper.yaml");
   if (mirrored) {
     for (auto& r : s.board.rings) r.centre.y() = -r.centre.y();
     for (auto& p : s.board.pegs) p.base.y() = -p.base.y();

@@ -18,7 +18,7 @@ using namespace surgauto::harness;
 namespace {
 
 const LoopSetup& setup() {
-  static const LoopSetup s = load_setup(SURGAUTO_FIXTURES_DIR);
+  static const LoopSetup s = load_setup(harness::default_task_dir(SURGAUTO_FIXTURES_DIR), SURGAUTO_FIXTURES_DIR);
   return s;
 }
 
@@ -29,7 +29,7 @@ struct RateRun {
 };
 
 RateRun run_at(int hz, const std::vector<Fault>& faults = {}) {
-  Scenario sc = load_scenario(std::string(SURGAUTO_FIXTURES_DIR) + "/scenarios/paper.yaml");
+  Scenario sc = load_scenario(std::string(SURGAUTO_FIXTURES_DIR) + "/tasks/peg_and_ring/scenarios/paper.yaml");
   sc.robot_hz = hz;
   sc.faults = faults;
   std::vector<std::string> out;

@@ -22,14 +22,16 @@ using namespace surgauto::core;
 
 namespace {
 
+/// The shipped ontology's grasp action (its second; KnowledgeLoader checks the order).
+constexpr ActionId kMoveAndGrasp = 1;
+
 std::string fx(const std::string& p) { return std::string(SURGAUTO_FIXTURES_DIR) + "/" + p; }
 
 ControllerConfig paper_config() {
   static const ControllerConfig c = [] {
     config::TaskOptions opt;
     opt.sequence = {"red", "blue", "green"};
-    return config::load_controller_config(fx("ontology/peg_and_ring.owx"), fx("dmps/MoveAndGrasp.dmp.json"),
-                                          fx("dmps/CarryAndLeave.dmp.json"), fx("scenes/paper.yaml"), opt);
+    return config::load_controller_config(fx("tasks/peg_and_ring/ontology.owx"), fx("tasks/peg_and_ring/dmps"), fx("tasks/peg_and_ring/scenes/paper.yaml"), opt);
   }();
   return c;
 }
@@ -361,7 +363,7 @@ TEST(Controller, AGoalRaisedOverAPegMidGestureIsClimbedToNotJumpedTo) {
   double lowest_before_push = 1.0;
   const Status s = r.run_until(90.0, [&] {
     const ControllerOutput& o = r.out;
-    if (!pushed && o.action == TaskAction::kMoveAndGrasp && o.target_ring == 0 && o.phase == MotionPhase::kDmp) {
+    if (!pushed && o.action == kMoveAndGrasp && o.target_ring == 0 && o.phase == MotionPhase::kDmp) {
       lowest_before_push = std::min(lowest_before_push, o.setpoint.position.z());
       if (o.setpoint.position.z() < 0.075) {
         r.w.ring[0].y() += 0.01;  // grasp point 10 cm from the peg, then 9 cm: inside the hand's reach (9.6 cm)
@@ -402,7 +404,7 @@ TEST(Controller, APreGraspWhosePointTurnedUnreachableGoesOverToOneThatPassed) {
   bool closed = false;
   const Status s = r.run_until(90.0, [&] {
     const ControllerOutput& o = r.out;
-    if (o.action == TaskAction::kMoveAndGrasp && o.target_ring == 0 && o.phase == MotionPhase::kApproach) r.w.red_near_blocked = true;
+    if (o.action == kMoveAndGrasp && o.target_ring == 0 && o.phase == MotionPhase::kApproach) r.w.red_near_blocked = true;
     if (!closed && o.target_ring == 0 && o.gripper_event == GripperAction::kClose) {
       closed = true;
       close_y = o.setpoint.position.y();
@@ -540,7 +542,9 @@ TEST(Controller, ConfigurationErrorsNameTheSetting) {
 }  // namespace
 
 TEST(WorldModel, ARingOnItsPegIsJudgedOffItOnlyOnTwoAgreeingCleanPercepts) {
-  const ControllerSettings s = paper_config().settings;
+  const ControllerConfig cfg = paper_config();
+  const ControllerSettings& s = cfg.settings;
+  const RuleTable& rules = cfg.rules;
   World world;
   world.ring[0] = Vec3(world.peg_top[0].x() + 0.004, world.peg_top[0].y(), World::kMinor);  // threaded, a little off the axis
   auto at = [&](int64_t ms, int64_t scene_ms, const Vec3& shift, uint32_t missing) {
@@ -555,7 +559,7 @@ TEST(WorldModel, ARingOnItsPegIsJudgedOffItOnlyOnTwoAgreeingCleanPercepts) {
   const Vec3 off(0.05, 0.0, 0.0);  // beside its peg
   {
     WorldModel w;
-    w.configure(s);
+    w.configure(s, rules);
     ASSERT_EQ(w.ingest(at(100, 100, Vec3::Zero(), 0), 100 * kNsPerMs, -1), Status::kOk);
     EXPECT_TRUE(w.ring_on_peg(0));
     w.ingest(at(200, 200, off, kPerceptRingPartial), 200 * kNsPerMs, -1);
@@ -570,7 +574,7 @@ TEST(WorldModel, ARingOnItsPegIsJudgedOffItOnlyOnTwoAgreeingCleanPercepts) {
   }
   {
     WorldModel w;
-    w.configure(s);
+    w.configure(s, rules);
     w.ingest(at(100, 100, Vec3::Zero(), 0), 100 * kNsPerMs, -1);
     w.ingest(at(200, 200, off, 0), 200 * kNsPerMs, -1);
     w.ingest(at(300, 300, off + Vec3(0.0, 0.02, 0.0), 0), 300 * kNsPerMs, -1);

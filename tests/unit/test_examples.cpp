@@ -26,13 +26,14 @@ using examples::TripleBuffer;
 std::vector<std::string> bare_core(const session::Session& s, core::Quat (*convert)(const core::Quat&)) {
   core::Controller c;
   EXPECT_EQ(c.configure(session::controller_config_from_session(s)), core::Status::kOk);
+  const std::vector<std::string> action_names = session::session_action_names(s);
   std::vector<std::string> out;
   core::ControllerOutput o;
   for (const auto& t : s.ticks) {
     core::ControllerInput in = session::input_of(s, t);
     in.robot.tcp_orientation = convert(in.robot.tcp_orientation);
     c.step(in, o);
-    out.push_back(session::format_output(o));
+    out.push_back(session::format_output(o, action_names));
   }
   return out;
 }
@@ -109,8 +110,9 @@ TEST(TripleBuffer, ReadAndPublishDoNotAllocate) {
 // The recorded paper session through the callback: the same outputs as the core called directly
 // (the callback adds nothing), finite commands, and no heap allocation in any tick.
 TEST(CoreCallback, ReplaysThePaperSessionLikeTheBareCoreWithoutAllocating) {
-  const std::string path = std::string(SURGAUTO_FIXTURES_DIR) + "/sessions/paper.session.txt.zst";
+  const std::string path = std::string(SURGAUTO_FIXTURES_DIR) + "/tasks/peg_and_ring/sessions/paper.session.txt.zst";
   const session::Session s = session::parse_session(session::read_text(path), path);
+  const std::vector<std::string> action_names = session::session_action_names(s);
   const core::ControllerConfig cfg = session::controller_config_from_session(s);
   const std::vector<std::string> expected = bare_core(s, via_franka);
   ASSERT_EQ(expected.size(), s.ticks.size());
@@ -154,7 +156,7 @@ TEST(CoreCallback, ReplaysThePaperSessionLikeTheBareCoreWithoutAllocating) {
                       : outs[i].gripper_event == core::GripperAction::kOpen ? franka_shaped::GripperCommand::kOpen
                                                                             : franka_shaped::GripperCommand::kNone;
     ASSERT_EQ(cmd.gripper, want);
-    ASSERT_EQ(session::format_output(outs[i]), expected[i]) << "time " << s.ticks[i].time_ns;
+    ASSERT_EQ(session::format_output(outs[i], action_names), expected[i]) << "time " << s.ticks[i].time_ns;
   }
   EXPECT_EQ(outs.back().status, core::Status::kTaskDone);
   EXPECT_EQ(finished_at, s.ticks.back().time_ns);  // motion_finished exactly when the task is done
@@ -168,8 +170,9 @@ namespace {
 // the bare core's outputs, finite commands, zero heap allocations in update().
 TEST(SurgautoController, UpdateReplaysThePaperSessionWithoutAllocating) {
   using namespace ros2_shaped;
-  const std::string path = std::string(SURGAUTO_FIXTURES_DIR) + "/sessions/paper.session.txt.zst";
+  const std::string path = std::string(SURGAUTO_FIXTURES_DIR) + "/tasks/peg_and_ring/sessions/paper.session.txt.zst";
   const session::Session s = session::parse_session(session::read_text(path), path);
+  const std::vector<std::string> action_names = session::session_action_names(s);
   const std::vector<std::string> expected = bare_core(s, via_pose_msg);
 
   examples::SurgautoController controller;
@@ -210,7 +213,7 @@ TEST(SurgautoController, UpdateReplaysThePaperSessionWithoutAllocating) {
     }
   }
   for (std::size_t i = 0; i < s.ticks.size(); ++i) {
-    ASSERT_EQ(session::format_output(outs[i]), expected[i]) << "time " << s.ticks[i].time_ns;
+    ASSERT_EQ(session::format_output(outs[i], action_names), expected[i]) << "time " << s.ticks[i].time_ns;
     ASSERT_EQ(results[i], return_type::OK) << "time " << s.ticks[i].time_ns;
     for (double v : commands[i]) ASSERT_TRUE(std::isfinite(v)) << "time " << s.ticks[i].time_ns;
     const core::PoseMsg m = core::to_pose_msg(outs[i].setpoint);

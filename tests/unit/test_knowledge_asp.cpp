@@ -80,7 +80,7 @@ AspDecision expected_of(const core::Decision& d, const knowledge::CompiledKnowle
   e.status = d.status == core::Status::kOk ? "ok" : d.status == core::Status::kActionKept ? "kept"
              : d.status == core::Status::kRuleConflict                                 ? "conflict"
                                                                                        : core::status_name(d.status);
-  e.action = knowledge::asp_action_term(d.action);
+  e.action = knowledge::asp_action_term(k, d.action);
   const auto name_or_none = [](int i, const std::vector<std::string>& names) {
     return i >= 0 && static_cast<std::size_t>(i) < names.size() ? names[static_cast<std::size_t>(i)] : std::string("none");
   };
@@ -221,9 +221,11 @@ Comparison compare(const knowledge::CompiledKnowledge& k, const std::vector<st::
   return c;
 }
 
-const std::vector<st::RandomSituation>& konclude_situations() {
-  static const std::vector<st::RandomSituation> s = st::random_situations(st::situation_count(), st::shipped());
-  return s;
+const std::vector<st::RandomSituation>& konclude_situations(const std::string& task = "peg_and_ring") {
+  static std::map<std::string, std::vector<st::RandomSituation>> made;
+  auto it = made.find(task);
+  if (it == made.end()) it = made.emplace(task, st::random_situations(st::situation_count(), st::task_knowledge(task))).first;
+  return it->second;
 }
 
 // --- The program as written ---------------------------------------------------------------------
@@ -234,7 +236,7 @@ TEST(KnowledgeAsp, ProgramNamesEveryRuleAndGroundsWithOneAnswerSet) {
   const std::string program = knowledge::asp_program(k, st::shipped_ontology_path());
   for (int i = 0; i < k.table.rule_count; ++i) {
     const std::string& name = k.rule_names[static_cast<std::size_t>(i)];
-    EXPECT_NE(program.find("% Rule " + std::to_string(i) + ": " + name + " (SWRL rule at peg_and_ring.owx line "), std::string::npos)
+    EXPECT_NE(program.find("% Rule " + std::to_string(i) + ": " + name + " (SWRL rule at ontology.owx line "), std::string::npos)
         << name;
     EXPECT_NE(program.find("fired(S, " + std::to_string(i) + ") :- situation(S)"), std::string::npos) << name;
   }
@@ -267,10 +269,13 @@ TEST(KnowledgeAsp, EachSituationHasExactlyOneAnswerSet) {
   EXPECT_NE(r.output.find("Models       : 1\n"), std::string::npos) << r.output;
 }
 
-TEST(KnowledgeAsp, DecisionsMatchTheEngineOnTheKoncludeSituations) {
+class AspTask : public ::testing::TestWithParam<const char*> {};
+INSTANTIATE_TEST_SUITE_P(Tasks, AspTask, ::testing::ValuesIn(st::kTasks));
+
+TEST_P(AspTask, DecisionsMatchTheEngineOnTheKoncludeSituations) {
   SKIP_WITHOUT_CLINGO();
-  const auto& situations = konclude_situations();
-  const Comparison c = compare(st::shipped(), situations, "shipped");
+  const auto& situations = konclude_situations(GetParam());
+  const Comparison c = compare(st::task_knowledge(GetParam()), situations, GetParam());
   EXPECT_EQ(c.agree, c.situations) << c.first_mismatches;
   EXPECT_EQ(c.situations, static_cast<int>(situations.size()));
   EXPECT_GT(c.contested, 0) << "no situation had two action rules firing: the priority choice went unchecked";
@@ -391,11 +396,11 @@ TEST(KnowledgeAsp, ConflictsAndTieBreaksMatchTheEngineOnAlteredTables) {
   knowledge::CompiledKnowledge tied = st::shipped();
   int move_priority = -1;
   for (int i = 0; i < tied.table.rule_count; ++i)
-    if (tied.table.rules[static_cast<std::size_t>(i)].action == static_cast<int8_t>(core::TaskAction::kMoveAndGrasp))
+    if (tied.table.rules[static_cast<std::size_t>(i)].action == static_cast<int8_t>(st::TaskAction::kMoveAndGrasp))
       move_priority = tied.table.rules[static_cast<std::size_t>(i)].priority;
   ASSERT_GE(move_priority, 0);
   for (int i = 0; i < tied.table.rule_count; ++i)
-    if (tied.table.rules[static_cast<std::size_t>(i)].action == static_cast<int8_t>(core::TaskAction::kStop))
+    if (tied.table.rules[static_cast<std::size_t>(i)].action == static_cast<int8_t>(st::TaskAction::kStop))
       tied.table.rules[static_cast<std::size_t>(i)].priority = static_cast<int16_t>(move_priority);
   const Comparison conflict = compare(tied, situations, "conflict");
   EXPECT_GT(conflict.conflicts, 0) << "the altered table gave no conflict";
@@ -459,7 +464,7 @@ TEST(KnowledgeAsp, FactTermsAreDistinctAndReadable) {
   EXPECT_EQ(static_cast<int>(terms.size()), k.table.fact_count);
   EXPECT_EQ(knowledge::asp_fact_term(k, core::kFactGripperOpen), "gripper_open");
   EXPECT_EQ(knowledge::asp_fact_term(k, core::kFactRingOnPeg + knowledge::ring_index(k, "ring_red")), "ring_on_peg(ring_red)");
-  EXPECT_EQ(knowledge::asp_action_term(core::TaskAction::kCarryAndLeave), "carryAndLeave");
+  EXPECT_EQ(knowledge::asp_action_term(st::shipped(), st::TaskAction::kCarryAndLeave), "carryAndLeave");
   bool ready = false;
   for (const auto& t : terms) ready = ready || t == "readyForNextRing(task)";
   EXPECT_TRUE(ready);

@@ -1,4 +1,4 @@
-// `surgauto rules`: decisions on the hand-written situations of fixtures/rules (each expected
+// `surgauto rules`: decisions on the hand-written situations of fixtures/tasks/peg_and_ring/rules (each expected
 // action worked out by hand from Rules 1-5 as the ontology states them), --explain, --check,
 // and the documented exit codes with one clear line for bad input.
 #include <unistd.h>
@@ -38,8 +38,8 @@ CliRun run(const std::string& args) {
   return r;
 }
 
-const std::string kOwx = SURGAUTO_FIXTURES_DIR "/ontology/peg_and_ring.owx";
-const std::string kSituations = SURGAUTO_FIXTURES_DIR "/rules/paper_situations.json";
+const std::string kOwx = SURGAUTO_FIXTURES_DIR "/tasks/peg_and_ring/ontology.owx";
+const std::string kSituations = SURGAUTO_FIXTURES_DIR "/tasks/peg_and_ring/rules/paper_situations.json";
 
 TEST(KnowledgeCli, DecisionsOnThePaperSituations) {
   const CliRun r = run("rules --ontology " + kOwx + " --situations " + kSituations);
@@ -109,7 +109,7 @@ TEST(KnowledgeCli, ExportAspGivesClingoTheSameDecisions) {
   EXPECT_NE(r.out.find("wrote " + facts + ": 11 situations"), std::string::npos) << r.out;
   std::ifstream in(program);
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  EXPECT_NE(text.find("% Rule 0: rule-1-start (SWRL rule at peg_and_ring.owx line "), std::string::npos) << text.substr(0, 2000);
+  EXPECT_NE(text.find("% Rule 0: rule-1-start (SWRL rule at ontology.owx line "), std::string::npos) << text.substr(0, 2000);
   if (access("/usr/bin/clingo", X_OK) != 0) GTEST_SKIP() << "clingo not installed (Debian package gringo): the files were written, not run";
   const CliRun decided = run("rules --ontology " + kOwx + " --situations " + kSituations);
   CliRun asp;

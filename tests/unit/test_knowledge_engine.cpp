@@ -10,7 +10,7 @@
 
 using namespace surgauto;
 namespace st = surgauto::testing;
-using core::TaskAction;
+using surgauto::testing::TaskAction;
 using st::Grip;
 using st::observation;
 
@@ -28,10 +28,10 @@ TEST(KnowledgeRules, ShippedOntologyCompiles) {
   // Rules over ?r ground once per ring; the others once: 8 + 3 * 5 (ring-left, replan-at-failure,
   // released-off-peg, move-and-grasp, attempts-exhausted).
   EXPECT_EQ(k.table.rule_count, 23);
-  EXPECT_TRUE(k.table.opens_gripper[static_cast<int>(TaskAction::kDrop)]);
-  EXPECT_FALSE(k.table.opens_gripper[static_cast<int>(TaskAction::kCarryAndLeave)]);
-  EXPECT_TRUE(k.table.opens_gripper[static_cast<int>(TaskAction::kStop)]);
-  EXPECT_EQ(k.action_names[static_cast<int>(TaskAction::kStop)], "stop_task");
+  EXPECT_TRUE(k.table.actions[TaskAction::kDrop].opens_gripper);
+  EXPECT_FALSE(k.table.actions[TaskAction::kCarryAndLeave].opens_gripper);
+  EXPECT_TRUE(k.table.actions[TaskAction::kStop].opens_gripper);
+  EXPECT_EQ(k.action_individuals[static_cast<int>(TaskAction::kStop)], "stop_task");
   // The rule added for Stop comes after the older ones: their table indices (recorded in sessions)
   // are unchanged.
   EXPECT_EQ(k.rule_names[20], "rule-6-attempts-exhausted[ring_red]");
@@ -142,7 +142,7 @@ TEST(KnowledgeRules, ConflictOfRules4And5ResolvedByRingOnPeg) {
 
 TEST(KnowledgeRules, PriorityBreaksATieAndEqualPriorityIsAConflict) {
   // A hand-made table: two action rules on the same fact.
-  core::RuleTable t;
+  core::RuleTable t = st::table_with_shipped_actions();
   t.ring_count = 1;
   t.fact_count = core::kFirstDerivedFact;
   t.rule_count = 2;
@@ -219,9 +219,9 @@ std::vector<std::string> run_world(World w, int fail_grasp_of, int drop_ring, in
     EXPECT_TRUE(core::is_ok(d.status)) << core::status_name(d.status);
     if (d.decided_by >= 0 && d.action == TaskAction::kMoveAndGrasp) ++w.attempts[static_cast<std::size_t>(d.target_ring)];
     if (d.action != w.current || d.target_ring != w.target)
-      trace.push_back(std::string(core::action_name(d.action)) +
+      trace.push_back(std::string(st::action_name(d.action)) +
                       (d.target_ring >= 0 ? ":" + st::shipped().ring_names[static_cast<std::size_t>(d.target_ring)] : ""));
-    w.current = d.action;
+    w.current = static_cast<TaskAction>(d.action);
     w.target = d.target_ring;
     // The world's response to the action (what the controller and the scene would do).
     switch (d.action) {
@@ -373,11 +373,10 @@ TEST(KnowledgeRules, AttemptsExhaustedIsAPredicateOfTheCountAndTheMaximum) {
 }
 
 TEST(KnowledgeRules, AHandMadeTableWithStopEvaluates) {
-  core::RuleTable t;
+  core::RuleTable t = st::table_with_shipped_actions();
   t.ring_count = 2;
   t.ring_peg = {1, 0, 0, 0};
   t.fact_count = core::kFirstDerivedFact;
-  t.opens_gripper[static_cast<int>(TaskAction::kStop)] = true;
   t.rule_count = 1;
   t.rules[0].require.set(core::kFactRingExhausted + 1);
   t.rules[0].action = static_cast<int8_t>(TaskAction::kStop);
@@ -393,7 +392,7 @@ TEST(KnowledgeRules, AHandMadeTableWithStopEvaluates) {
   EXPECT_EQ(d.target_ring, 1);
   EXPECT_EQ(d.target_peg, 0);
   EXPECT_TRUE(d.open_gripper);
-  t.rules[0].action = static_cast<int8_t>(core::kTaskActionCount);  // no such action
+  t.rules[0].action = static_cast<int8_t>(st::kTaskActionCount);  // no such action
   EXPECT_EQ(e.configure(t), core::Status::kRuleTableInvalid);
 }
 
@@ -417,7 +416,7 @@ TEST(KnowledgeRules, ZeroAllocationsPerEvaluation) {
 TEST(KnowledgeRules, TwoRunsGiveIdenticalDecisions) {
   const auto a = st::shipped_engine();
   const auto b = st::shipped_engine();
-  for (int c = 0; c < core::kTaskActionCount; ++c)
+  for (int c = 0; c < st::kTaskActionCount; ++c)
     for (int g = 0; g < 3; ++g)
       for (int peg = 0; peg < 8; ++peg) {
         const auto o = observation(static_cast<TaskAction>(c), 1, static_cast<Grip>(g), peg & 1,

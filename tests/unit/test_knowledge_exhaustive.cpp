@@ -10,17 +10,20 @@
 
 using namespace surgauto;
 namespace st = surgauto::testing;
-using core::TaskAction;
+using surgauto::testing::TaskAction;
 
-TEST(KnowledgeExhaustive, SafetyInvariantsHoldForEveryInput) {
-  const auto e = st::shipped_engine();
-  const auto& k = st::shipped();
+class ExhaustiveTask : public ::testing::TestWithParam<const char*> {};
+INSTANTIATE_TEST_SUITE_P(Tasks, ExhaustiveTask, ::testing::ValuesIn(st::kTasks));
+
+TEST_P(ExhaustiveTask, SafetyInvariantsHoldForEveryInput) {
+  const auto e = st::task_engine(GetParam());
+  const auto& k = st::task_knowledge(GetParam());
   const int max_attempts = k.thresholds.max_grasp_attempts;
   std::array<int8_t, 3> seq = {0, 1, 2};
   int cases = 0, decided = 0, stops = 0;
-  std::array<int, core::kTaskActionCount> chosen{}, chosen_by_a_rule{};
+  std::array<int, st::kTaskActionCount> chosen{}, chosen_by_a_rule{};
   do {
-    for (int c = 0; c < core::kTaskActionCount; ++c)
+    for (int c = 0; c < st::kTaskActionCount; ++c)
       for (int target = -1; target < 3; ++target)
         for (int grip = 0; grip < 3; ++grip)
           for (int bits = 0; bits < (1 << 9); ++bits) {
@@ -35,11 +38,11 @@ TEST(KnowledgeExhaustive, SafetyInvariantsHoldForEveryInput) {
               o.grasp_attempts[static_cast<std::size_t>(r)] = exhausted[static_cast<std::size_t>(r)] ? max_attempts : max_attempts - 1;
             const auto d = st::decide(e, o);
             ++cases;
-            const std::string where = st::to_text(d) + " from current " + core::action_name(current) + " target " +
+            const std::string where = st::to_text(d) + " from current " + st::action_name(current) + " target " +
                                       std::to_string(target) + " grip " + std::to_string(grip) + " bits " + std::to_string(bits);
             // Exactly one action: a valid action and no tie between different decisions.
             ASSERT_TRUE(d.status == core::Status::kOk || d.status == core::Status::kActionKept) << where;
-            ASSERT_TRUE(core::is_valid(d.action)) << where;
+            ASSERT_TRUE(d.action >= 0 && d.action < k.table.action_count) << where;
             int top = -100000;
             for (int i = 0; i < d.fired_count; ++i) {
               const auto& r = k.table.rules[d.fired[static_cast<std::size_t>(i)]];
@@ -110,8 +113,8 @@ TEST(KnowledgeExhaustive, SafetyInvariantsHoldForEveryInput) {
   EXPECT_EQ(cases, 6 * (4 * 4 + 2 * 3) * 3 * 512);
   EXPECT_GT(decided, 0);
   EXPECT_GT(stops, 0);
-  for (int a = 0; a < core::kTaskActionCount; ++a) {
+  for (int a = 0; a < st::kTaskActionCount; ++a) {
     EXPECT_GT(chosen[static_cast<std::size_t>(a)], 0) << a;
-    EXPECT_GT(chosen_by_a_rule[static_cast<std::size_t>(a)], 0) << core::action_name(static_cast<TaskAction>(a));
+    EXPECT_GT(chosen_by_a_rule[static_cast<std::size_t>(a)], 0) << st::action_name(static_cast<TaskAction>(a));
   }
 }

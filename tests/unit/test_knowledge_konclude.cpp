@@ -31,7 +31,7 @@
 
 using namespace surgauto;
 namespace st = surgauto::testing;
-using core::TaskAction;
+using surgauto::testing::TaskAction;
 
 namespace {
 
@@ -66,15 +66,18 @@ struct Expected {
   std::set<int> targets;          // rings classified NextTargetRing
 };
 
-const char* kChoose[core::kTaskActionCount] = {"ChoosesMoveToStart", "ChoosesMoveAndGrasp", "ChoosesCarryAndLeave",
+const char* kChoose[st::kTaskActionCount] = {"ChoosesMoveToStart", "ChoosesMoveAndGrasp", "ChoosesCarryAndLeave",
                                                "ChoosesDrop", "ChoosesEnd", "ChoosesStop"};
 
 std::string boolean(bool b) {
   return std::string("<Literal datatypeIRI=\"http://www.w3.org/2001/XMLSchema#boolean\">") + (b ? "true" : "false") + "</Literal>";
 }
 
-TEST(KnowledgeKonclude, ShippedOntologyIsConsistent) {
-  const RunResult r = run(konclude_command("consistency", st::shipped_ontology_path(), ""));
+class KoncludeTask : public ::testing::TestWithParam<const char*> {};
+INSTANTIATE_TEST_SUITE_P(Tasks, KoncludeTask, ::testing::ValuesIn(st::kTasks));
+
+TEST_P(KoncludeTask, OntologyIsConsistent) {
+  const RunResult r = run(konclude_command("consistency", st::task_ontology_path(GetParam()), ""));
   expect_no_error_lines(r);
   EXPECT_NE(r.output.find("is consistent"), std::string::npos) << r.output;
 }
@@ -89,7 +92,7 @@ TEST(KnowledgeKonclude, KoncludeReportsParseFailuresAsErrorLines) {
 }
 
 // --- The oracle: the ontology's rules written out by hand ---------------------------------------
-// From the paper's Rules 1-5 (section III-B-1) as fixtures/ontology/peg_and_ring.owx states them
+// From the paper's Rules 1-5 (section III-B-1) as fixtures/tasks/peg_and_ring/ontology.owx states them
 // (docs/knowledge.md, the rule table), on the raw observation: neither core's predicates nor the
 // engine nor the knowledge adapter take part. The thresholds are the ontology's datatype
 // restrictions, the maximum of grasp attempts its maxGraspAttempts.
@@ -107,7 +110,7 @@ struct Choice {
 };
 
 std::string to_text(const Choice& c) {
-  return std::string(core::action_name(c.action)) + " ring " + std::to_string(c.target) + (c.kept ? " (kept)" : "");
+  return std::string(st::action_name(c.action)) + " ring " + std::to_string(c.target) + (c.kept ? " (kept)" : "");
 }
 
 /// The next ring: the first ring of the perceived sequence that is not on its peg (-1: none).
@@ -118,7 +121,7 @@ int oracle_next_ring(const std::array<int8_t, 3>& sequence, const std::array<boo
 }
 
 Choice oracle(const core::TaskObservation& o) {
-  const TaskAction a = o.current_action;
+  const auto a = static_cast<TaskAction>(o.current_action);
   const int t = o.target_ring;
   const double w = o.gripper_width;
   const bool at_start = (o.ee_position - o.start_position).norm() <= kOracleAtStart;
@@ -161,14 +164,14 @@ Choice oracle(const core::TaskObservation& o) {
 /// one priority band that no other action's overlaps (MoveToStart 5, End 10-15, MoveAndGrasp 20,
 /// Stop 25, CarryAndLeave 30, Drop 40-50), so the priority choice among its inferences is the
 /// action of the highest band.
-constexpr int kActionBand[core::kTaskActionCount] = {5, 20, 30, 50, 15, 25};
+constexpr int kActionBand[st::kTaskActionCount] = {5, 20, 30, 50, 15, 25};
 
-TEST(KnowledgeKonclude, InferredClassesAndChoicesMatchTheEngineAndTheOracleOnRandomSituations) {
+TEST_P(KoncludeTask, InferredClassesAndChoicesMatchTheEngineAndTheOracleOnRandomSituations) {
   const int total = st::situation_count();
   const int from_observations = total - total / 6;  // consistent facts, through the predicates (1,000 of 1,200)
   constexpr int kBatch = 1200;                      // situations per Konclude call (2,000 took over 300 s under load)
-  const auto e = st::shipped_engine();
-  const auto& k = st::shipped();
+  const auto e = st::task_engine(GetParam());
+  const auto& k = st::task_knowledge(GetParam());
   ASSERT_EQ(k.thresholds.max_grasp_attempts, kOracleMaxAttempts) << "the oracle was written for maxGraspAttempts 4";
   int ready_fact = -1;
   for (std::size_t f = 0; f < k.fact_names.size(); ++f)
@@ -177,11 +180,11 @@ TEST(KnowledgeKonclude, InferredClassesAndChoicesMatchTheEngineAndTheOracleOnRan
 
   const std::vector<st::RandomSituation> situations = st::random_situations(total, k);
 
-  const char* action_ind[core::kTaskActionCount] = {"move_to_start", "move_and_grasp", "carry_and_leave", "drop", "end_of_task", "stop_task"};
-  const std::string tbox = read_text(st::shipped_ontology_path());
+  const char* action_ind[st::kTaskActionCount] = {"move_to_start", "move_and_grasp", "carry_and_leave", "drop", "end_of_task", "stop_task"};
+  const std::string tbox = read_text(st::task_ontology_path(GetParam()));
   const std::size_t tbox_end = tbox.rfind("</Ontology>");
   ASSERT_NE(tbox_end, std::string::npos);
-  std::array<int, core::kTaskActionCount> chosen{}, oracle_chosen{};
+  std::array<int, st::kTaskActionCount> chosen{}, oracle_chosen{};
   int class_mismatches = 0, choice_mismatches = 0, oracle_core = 0, oracle_konclude = 0, next_ring_agree = 0, calls = 0, contested = 0;
   for (int b0 = 0; b0 < total; b0 += kBatch) {
     const int b1 = std::min(total, b0 + kBatch);
@@ -254,7 +257,8 @@ TEST(KnowledgeKonclude, InferredClassesAndChoicesMatchTheEngineAndTheOracleOnRan
 
     std::string text = tbox;
     text.insert(tbox_end, abox.str());
-    const std::string tag = b0 == 0 ? "" : "_" + std::to_string(b0 / kBatch);
+    // One file per task and batch: the tasks' runs may go side by side (ctest -j).
+    const std::string tag = std::string("_") + GetParam() + (b0 == 0 ? "" : "_" + std::to_string(b0 / kBatch));
     const std::string in = std::string(SURGAUTO_BINARY_DIR) + "/konclude_situations" + tag + ".owx";
     const std::string out = std::string(SURGAUTO_BINARY_DIR) + "/konclude_situations" + tag + ".realized.owx";
     std::ofstream(in) << text;
@@ -308,10 +312,10 @@ TEST(KnowledgeKonclude, InferredClassesAndChoicesMatchTheEngineAndTheOracleOnRan
       ++oracle_chosen[static_cast<std::size_t>(want.action)];
       contested += want.rules >= 2;
       ASSERT_NE(d.status, core::Status::kRuleConflict) << s;
-      const Choice by_core{d.action, d.target_ring, d.status == core::Status::kActionKept};
-      Choice by_konclude{x.o.current_action, x.o.target_ring, true};
+      const Choice by_core{static_cast<TaskAction>(d.action), d.target_ring, d.status == core::Status::kActionKept};
+      Choice by_konclude{static_cast<TaskAction>(x.o.current_action), x.o.target_ring, true};
       int band = -1;
-      for (int a = 0; a < core::kTaskActionCount; ++a)
+      for (int a = 0; a < st::kTaskActionCount; ++a)
         if (got.count(kChoose[a]) && kActionBand[a] > band) {
           band = kActionBand[a];
           by_konclude = {static_cast<TaskAction>(a), x.o.target_ring, false};
@@ -325,7 +329,7 @@ TEST(KnowledgeKonclude, InferredClassesAndChoicesMatchTheEngineAndTheOracleOnRan
                       << to_text(by_konclude);
     }
   }
-  for (int a = 0; a < core::kTaskActionCount; ++a) {
+  for (int a = 0; a < st::kTaskActionCount; ++a) {
     EXPECT_GT(chosen[static_cast<std::size_t>(a)], 0) << "action " << a << " never chosen";
     EXPECT_GT(oracle_chosen[static_cast<std::size_t>(a)], 0) << "the oracle never chose action " << a;
   }

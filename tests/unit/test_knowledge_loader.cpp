@@ -234,7 +234,7 @@ TEST(KnowledgeLoader, TheAttemptsRolesLoad) {
   ASSERT_GT(k.fact_names.size(), static_cast<std::size_t>(core::kFactRingExhausted + 2));
   EXPECT_EQ(k.fact_names[core::kFactRingExhausted + 0], "attempts_exhausted(ring_red)");
   EXPECT_EQ(k.fact_names[core::kFactRingExhausted + 2], "attempts_exhausted(ring_blue)");
-  EXPECT_EQ(k.fact_names[core::kFactCurrentAction + static_cast<int>(core::TaskAction::kStop)], "current_action(stop_task)");
+  EXPECT_EQ(k.fact_names[core::kFactCurrentAction + static_cast<int>(st::TaskAction::kStop)], "current_action(stop_task)");
   // The maximum is data: the loader follows the file.
   EXPECT_EQ(knowledge::compile_rules(knowledge::read_ontology_text(with_max("2"), "t.owx")).thresholds.max_grasp_attempts, 2);
   EXPECT_EQ(knowledge::compile_rules(knowledge::read_ontology_text(with_max("+7", "positiveInteger"), "t.owx"))
@@ -319,19 +319,96 @@ TEST(KnowledgeLoader, TaskDataInARuleBodyIsTestedFromTheAssertions) {
   EXPECT_EQ(grounds, 1);  // only ring_red's target peg is peg_red
 }
 
-TEST(KnowledgeLoader, AnOntologyWithoutStopStillLoads) {
-  // Written before Stop existed (as in older recorded sessions): no Stop individual, no rule that
-  // chooses it. Stop then holds with the gripper open.
-  std::string text = without_rule(shipped_text(), "rule-6-attempts-exhausted");
-  text = replace(text, "<ClassAssertion><Class IRI=\"#Stop\"/><NamedIndividual IRI=\"#stop_task\"/></ClassAssertion>", "");
+TEST(KnowledgeLoader, ShippedActionsHaveTheirMotionsInTheirOrder) {
+  // The actions are data: each individual with a hasMotion value, in the order of those
+  // assertions, with the motion, gesture, obstacle radius and gripper command the file gives.
+  const auto& k = st::shipped();
+  ASSERT_EQ(k.table.action_count, st::kTaskActionCount);
+  const char* names[] = {"MoveToStart", "MoveAndGrasp", "CarryAndLeave", "Drop", "End", "Stop"};
+  const char* individuals[] = {"move_to_start", "move_and_grasp", "carry_and_leave", "drop", "end_of_task", "stop_task"};
+  const core::ActionMotion motions[] = {core::ActionMotion::kToStart, core::ActionMotion::kGrasp, core::ActionMotion::kPlace,
+                                        core::ActionMotion::kRelease, core::ActionMotion::kFinish, core::ActionMotion::kAbort};
+  const double radii[] = {0.03, 0.03, 0.08, 0.03, 0.03, 0.03};  // the paper: 3 cm moving to grasp, 8 cm carrying
+  const bool opens[] = {true, true, false, true, true, true};
+  for (int a = 0; a < st::kTaskActionCount; ++a) {
+    const core::ActionSpec& x = k.table.actions[static_cast<std::size_t>(a)];
+    EXPECT_EQ(k.action_names[static_cast<std::size_t>(a)], names[a]);
+    EXPECT_EQ(k.action_individuals[static_cast<std::size_t>(a)], individuals[a]);
+    EXPECT_EQ(knowledge::action_index(k, names[a]), a);
+    EXPECT_EQ(knowledge::action_index(k, individuals[a]), a);
+    EXPECT_EQ(x.motion, motions[a]) << names[a];
+    EXPECT_EQ(x.obstacle_radius, radii[a]) << names[a];
+    EXPECT_EQ(x.opens_gripper, opens[a]) << names[a];
+  }
+  EXPECT_EQ(k.table.initial_action, st::kMoveToStart);
+  ASSERT_EQ(k.gesture_names, (std::vector<std::string>{"MoveAndGrasp", "CarryAndLeave"}));
+  EXPECT_EQ(k.table.actions[st::kMoveAndGrasp].gesture, 0);
+  EXPECT_EQ(k.table.actions[st::kCarryAndLeave].gesture, 1);
+  EXPECT_EQ(k.table.actions[st::kMoveToStart].gesture, core::kNoGesture);
+  EXPECT_EQ(k.table.actions[st::kDrop].gesture, core::kNoGesture);
+  EXPECT_EQ(core::targeted_actions(k.table), (1u << st::kMoveAndGrasp) | (1u << st::kCarryAndLeave));
+  EXPECT_EQ(knowledge::action_index(k, "Fly"), -1);
+  EXPECT_EQ(knowledge::action_name(k, 9), "?");
+}
+
+TEST(KnowledgeLoader, AnOntologyWithoutStopLoads) {
+  // Stop is a task's choice: without its rule and its hasMotion value the task has five actions.
+  const std::string motion = "<DataPropertyAssertion><DataProperty IRI=\"#hasMotion\"/><NamedIndividual IRI=\"#stop_task\"/>"
+                             "<Literal datatypeIRI=\"http://www.w3.org/2001/XMLSchema#string\">abort</Literal></DataPropertyAssertion>";
+  ASSERT_NE(shipped_text().find(motion), std::string::npos);
+  const std::string text = replace(without_rule(shipped_text(), "rule-6-attempts-exhausted"), motion, "");
   const auto k = knowledge::compile_rules(knowledge::read_ontology_text(text, "t.owx"));
   EXPECT_EQ(k.table.rule_count, 20);
-  EXPECT_EQ(k.action_names[static_cast<int>(core::TaskAction::kStop)], "");
-  EXPECT_TRUE(k.table.opens_gripper[static_cast<int>(core::TaskAction::kStop)]);
-  EXPECT_EQ(k.fact_names[core::kFactCurrentAction + static_cast<int>(core::TaskAction::kStop)], "current_action(Stop)");
-  // A rule that names stop_task then fails: it is not an action individual.
-  const std::string with_rule = replace(shipped_text(), "<ClassAssertion><Class IRI=\"#Stop\"/><NamedIndividual IRI=\"#stop_task\"/></ClassAssertion>", "");
+  EXPECT_EQ(k.table.action_count, 5);
+  EXPECT_EQ(knowledge::action_index(k, "Stop"), -1);
+  // A rule that names stop_task then fails: without a motion it is not an action individual.
+  const std::string with_rule = replace(shipped_text(), motion, "");
   EXPECT_NE(load_error(with_rule).find("stop_task is not an action individual"), std::string::npos) << load_error(with_rule);
+}
+
+TEST(KnowledgeLoader, ActionDataErrorsNameTheLine) {
+  const std::string x = "http://www.w3.org/2001/XMLSchema#";
+  const auto motion_of = [&](const std::string& ind, const std::string& m) {
+    return "<DataPropertyAssertion><DataProperty IRI=\"#hasMotion\"/><NamedIndividual IRI=\"#" + ind +
+           "\"/><Literal datatypeIRI=\"" + x + "string\">" + m + "</Literal></DataPropertyAssertion>";
+  };
+  const auto radius_of = [&](const std::string& ind, const std::string& r) {
+    return "<DataPropertyAssertion><DataProperty IRI=\"#obstacleRadius\"/><NamedIndividual IRI=\"#" + ind +
+           "\"/><Literal datatypeIRI=\"" + x + "double\">" + r + "</Literal></DataPropertyAssertion>";
+  };
+  const auto gesture_of = [&](const std::string& ind, const std::string& g) {
+    return "<DataPropertyAssertion><DataProperty IRI=\"#hasGesture\"/><NamedIndividual IRI=\"#" + ind +
+           "\"/><Literal datatypeIRI=\"" + x + "string\">" + g + "</Literal></DataPropertyAssertion>";
+  };
+  const std::string base = shipped_text();
+  ASSERT_NE(base.find(motion_of("drop", "release")), std::string::npos);
+  ASSERT_NE(base.find(radius_of("carry_and_leave", "0.08")), std::string::npos);
+  ASSERT_NE(base.find(gesture_of("move_and_grasp", "MoveAndGrasp")), std::string::npos);
+  // An unknown motion.
+  std::string t = replace(base, motion_of("drop", "release"), motion_of("drop", "fly"));
+  std::string e = load_error(t);
+  EXPECT_NE(e.find(":" + std::to_string(line_of(t, ">fly<")) + ": hasMotion of drop is 'fly': the core's motions are"), std::string::npos) << e;
+  // A radius that is not a positive number of metres, or none.
+  t = replace(base, radius_of("carry_and_leave", "0.08"), radius_of("carry_and_leave", "-0.08"));
+  e = load_error(t);
+  EXPECT_NE(e.find(":" + std::to_string(line_of(t, ">-0.08<")) + ": obstacleRadius of carry_and_leave must be a number of metres"), std::string::npos) << e;
+  t = replace(base, radius_of("carry_and_leave", "0.08"), "");
+  EXPECT_NE(load_error(t).find("action carry_and_leave has no obstacleRadius value (metres)"), std::string::npos) << load_error(t);
+  // A gesture on a motion that has none, or one that cannot be a file name.
+  t = replace(base, motion_of("drop", "release"), motion_of("drop", "release") + gesture_of("drop", "MoveAndGrasp"));
+  e = load_error(t);
+  EXPECT_NE(e.find("action drop runs the motion release, which uses no gesture (only grasp and place do)"), std::string::npos) << e;
+  t = replace(base, gesture_of("move_and_grasp", "MoveAndGrasp"), gesture_of("move_and_grasp", "../grasp"));
+  e = load_error(t);
+  EXPECT_NE(e.find(":" + std::to_string(line_of(t, ">../grasp<")) + ": hasGesture of move_and_grasp is '../grasp': a gesture name is"), std::string::npos) << e;
+  // No to_start action: nowhere to begin.
+  t = replace(base, motion_of("move_to_start", "to_start"), motion_of("move_to_start", "finish"));
+  EXPECT_NE(load_error(t).find("no action has the motion to_start"), std::string::npos) << load_error(t);
+  // A grasp and a place that name the same gesture share one DMP.
+  t = replace(base, gesture_of("carry_and_leave", "CarryAndLeave"), gesture_of("carry_and_leave", "MoveAndGrasp"));
+  const auto k = knowledge::compile_rules(knowledge::read_ontology_text(t, "t.owx"));
+  EXPECT_EQ(k.gesture_names, std::vector<std::string>{"MoveAndGrasp"});
+  EXPECT_EQ(k.table.actions[st::kCarryAndLeave].gesture, 0);
 }
 
 }  // namespace

@@ -46,7 +46,7 @@ inline int situation_count() {
 
 /// The first `total` situations of seed 20261212, made for the compiled ontology `k`.
 inline std::vector<RandomSituation> random_situations(int total, const knowledge::CompiledKnowledge& k) {
-  using core::TaskAction;
+  using surgauto::testing::TaskAction;
   namespace st = surgauto::testing;
   const int from_observations = total - total / 6;  // consistent facts, through the predicates (1,000 of 1,200)
   Rng rng{core::SplitMix64(20261212)};
@@ -58,7 +58,7 @@ inline std::vector<RandomSituation> random_situations(int total, const knowledge
     if (n < from_observations) {
       std::array<int8_t, 3> seq = {0, 1, 2};
       for (int i = 2; i > 0; --i) std::swap(seq[static_cast<std::size_t>(i)], seq[static_cast<std::size_t>(rng.below(i + 1))]);
-      const auto current = static_cast<TaskAction>(rng.below(core::kTaskActionCount));
+      const auto current = static_cast<TaskAction>(rng.below(kTaskActionCount));
       const bool needs = current == TaskAction::kMoveAndGrasp || current == TaskAction::kCarryAndLeave;
       const int target = needs ? rng.below(3) : rng.below(4) - 1;
       const bool tracking = rng.coin();
@@ -97,7 +97,7 @@ inline std::vector<RandomSituation> random_situations(int total, const knowledge
         facts.bits.set(core::kFactNextRing + r, rng.coin());
         facts.bits.set(core::kFactRingExhausted + r, rng.coin());
       }
-      facts.current_action = static_cast<TaskAction>(rng.below(core::kTaskActionCount));
+      facts.current_action = static_cast<TaskAction>(rng.below(kTaskActionCount));
       facts.bits.set(core::kFactCurrentAction + static_cast<int>(facts.current_action));
       facts.target_ring = static_cast<int8_t>(rng.below(4) - 1);
       if (facts.target_ring >= 0) facts.bits.set(core::kFactTargetRing + facts.target_ring);

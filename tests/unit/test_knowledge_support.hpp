@@ -1,6 +1,7 @@
 #pragma once
 // Shared helpers of the knowledge tests: the shipped ontology compiled once, and observations
 // built from a few words.
+#include <map>
 #include <string>
 
 #include "surgauto/core/rule_engine.hpp"
@@ -9,17 +10,58 @@
 
 namespace surgauto::testing {
 
-inline const char* shipped_ontology_path() { return SURGAUTO_FIXTURES_DIR "/ontology/peg_and_ring.owx"; }
+inline const char* shipped_ontology_path() { return SURGAUTO_FIXTURES_DIR "/tasks/peg_and_ring/ontology.owx"; }
 
 inline const knowledge::CompiledKnowledge& shipped() {
   static const knowledge::CompiledKnowledge k = knowledge::load_knowledge(shipped_ontology_path());
   return k;
 }
 
+/// The tasks whose ontologies the cross-checks run on (fixtures/tasks/<task>/ontology.owx); both
+/// have peg-and-ring's actions and rules (the second, ring_rotation, other goals).
+inline const char* const kTasks[] = {"peg_and_ring", "ring_rotation"};
+inline std::string task_ontology_path(const std::string& task) { return SURGAUTO_FIXTURES_DIR "/tasks/" + task + "/ontology.owx"; }
+inline const knowledge::CompiledKnowledge& task_knowledge(const std::string& task) {
+  static std::map<std::string, knowledge::CompiledKnowledge> loaded;
+  auto it = loaded.find(task);
+  if (it == loaded.end()) it = loaded.emplace(task, knowledge::load_knowledge(task_ontology_path(task))).first;
+  return it->second;
+}
+inline core::RuleEngine task_engine(const std::string& task) {
+  core::RuleEngine e;
+  (void)e.configure(task_knowledge(task).table);
+  return e;
+}
+
 inline core::RuleEngine shipped_engine() {
   core::RuleEngine e;
   (void)e.configure(shipped().table);
   return e;
+}
+
+/// The shipped task's actions by index: the order of its ontology's hasMotion assertions
+/// (KnowledgeLoader.ShippedActionsHaveTheirMotionsInTheirOrder checks each against the compiled
+/// ontology). The core knows none of them by name.
+enum TaskAction : int8_t {
+  kMoveToStart = 0,
+  kMoveAndGrasp = 1,
+  kCarryAndLeave = 2,
+  kDrop = 3,
+  kEnd = 4,
+  kStop = 5,
+};
+inline constexpr int kTaskActionCount = 6;
+
+/// The shipped ontology's name of an action ("MoveAndGrasp").
+inline const char* action_name(int a) { return knowledge::action_name(shipped(), static_cast<core::ActionId>(a)).c_str(); }
+
+/// An empty hand-made table with the shipped task's actions (tests fill its rules).
+inline core::RuleTable table_with_shipped_actions() {
+  core::RuleTable t;
+  t.action_count = shipped().table.action_count;
+  t.actions = shipped().table.actions;
+  t.initial_action = shipped().table.initial_action;
+  return t;
 }
 
 enum class Grip { kOpen, kHolding, kEmpty };
@@ -34,7 +76,7 @@ inline double grip_width(Grip g) {
 }
 
 /// Three rings in the perceived order green, red, blue unless told otherwise.
-inline core::TaskObservation observation(core::TaskAction current, int target, Grip grip, bool tracking,
+inline core::TaskObservation observation(TaskAction current, int target, Grip grip, bool tracking,
                                          std::array<bool, 3> on_peg, bool at_start = false,
                                          bool moving = false, std::array<int8_t, 3> sequence = {1, 0, 2}) {
   core::TaskObservation o;
@@ -49,6 +91,7 @@ inline core::TaskObservation observation(core::TaskAction current, int target, G
     o.sequence[static_cast<std::size_t>(i)] = sequence[static_cast<std::size_t>(i)];
   }
   o.current_action = current;
+  o.targeted_actions = core::targeted_actions(shipped().table);
   o.target_ring = static_cast<int8_t>(target);
   return o;
 }
@@ -77,7 +120,7 @@ inline bool fired(const core::Decision& d, const std::string& name) {
 
 /// One line of text holding every field of a decision (for determinism and golden checks).
 inline std::string to_text(const core::Decision& d) {
-  std::string s = std::string(core::action_name(d.action)) + " t" + std::to_string(d.target_ring) + " p" +
+  std::string s = std::string(action_name(d.action)) + " t" + std::to_string(d.target_ring) + " p" +
                   std::to_string(d.target_peg) + " o" + std::to_string(d.open_gripper) + " by" +
                   std::to_string(d.decided_by) + " " + core::status_name(d.status) + " fired";
   for (int i = 0; i < d.fired_count; ++i) s.append(" ").append(std::to_string(d.fired[static_cast<std::size_t>(i)]));

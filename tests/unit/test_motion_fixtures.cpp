@@ -1,4 +1,4 @@
-// The committed demonstrations and DMPs (fixtures/demos, fixtures/dmps): regenerating them gives
+// The committed demonstrations and DMPs (fixtures/tasks/peg_and_ring/demos, fixtures/tasks/peg_and_ring/dmps): regenerating them gives
 // the same bytes, and each learned DMP, replayed for a demonstration's own start, goal and
 // duration (position) and its own start and goal pose (orientation), stays near that
 // demonstration (an independent check that the fixture is sensible, not just that it is
@@ -45,14 +45,14 @@ core::Pose pose_at(const io::Demonstration& d, int k) {
 }
 
 TEST(MotionFixtures, DemonstrationsRegenerateBitForBit) {
-  // The files' bytes, comments included (the command in fixtures/demos/README.md).
-  const std::string cmd = "surgauto demos --gesture both --count 15 --seed 1 --rate 100 --out fixtures/demos";
+  // The files' bytes, comments included (the command in fixtures/tasks/peg_and_ring/demos/README.md).
+  const std::string cmd = "surgauto demos --gesture both --count 15 --seed 1 --rate 100 --out fixtures/tasks/peg_and_ring/demos";
   for (int g = 0; g < 2; ++g) {
     harness::DemoOptions opt;
     for (int i = 0; i < 15; ++i) {
       const auto d = harness::generate_demonstration(gesture(g), i, opt);
       char name[64];
-      std::snprintf(name, sizeof name, "/demos/%s/demo_%02d.csv", kGestures[g], i + 1);
+      std::snprintf(name, sizeof name, "/tasks/peg_and_ring/demos/%s/demo_%02d.csv", kGestures[g], i + 1);
       const auto committed = io::read_demonstration(std::string(SURGAUTO_FIXTURES_DIR) + name);
       ASSERT_EQ(committed.t, d.t) << name;
       ASSERT_EQ(committed.x, d.x) << name;
@@ -104,7 +104,7 @@ TEST(MotionFixtures, TheWristMotionIsTheOnePromised) {
 
 TEST(MotionFixtures, LearningFromTheDemonstrationsGivesTheCommittedDmps) {
   for (const char* g : kGestures) {
-    const auto demos = harness::read_demonstrations({}, std::string(SURGAUTO_FIXTURES_DIR) + "/demos/" + g);
+    const auto demos = harness::read_demonstrations({}, std::string(SURGAUTO_FIXTURES_DIR) + "/tasks/peg_and_ring/demos/" + g);
     ASSERT_EQ(demos.size(), 15u);
     std::vector<core::DemonstrationView> views;
     for (const auto& d : demos) views.push_back(d.view());
@@ -118,14 +118,14 @@ TEST(MotionFixtures, LearningFromTheDemonstrationsGivesTheCommittedDmps) {
     EXPECT_TRUE(f.model.has_orientation) << g;
     f.fit_rms = rep.fit_rms;
     f.orientation_fit_rms = rep.orientation_fit_rms;
-    EXPECT_EQ(io::format_dmp(f), slurp(std::string(SURGAUTO_FIXTURES_DIR) + "/dmps/" + g + ".dmp.json")) << g;
+    EXPECT_EQ(io::format_dmp(f), slurp(std::string(SURGAUTO_FIXTURES_DIR) + "/tasks/peg_and_ring/dmps/" + g + ".dmp.json")) << g;
   }
 }
 
 TEST(MotionFixtures, LearnedDmpsStayCloseToEveryDemonstration) {
   for (const char* g : kGestures) {
-    const auto file = io::read_dmp(std::string(SURGAUTO_FIXTURES_DIR) + "/dmps/" + g + ".dmp.json");
-    const auto demos = harness::read_demonstrations({}, std::string(SURGAUTO_FIXTURES_DIR) + "/demos/" + g);
+    const auto file = io::read_dmp(std::string(SURGAUTO_FIXTURES_DIR) + "/tasks/peg_and_ring/dmps/" + g + ".dmp.json");
+    const auto demos = harness::read_demonstrations({}, std::string(SURGAUTO_FIXTURES_DIR) + "/tasks/peg_and_ring/demos/" + g);
     core::DmpRollout r;
     ASSERT_EQ(r.configure(file.model), core::Status::kOk);
     double worst_rms = 0;
@@ -196,9 +196,9 @@ TEST(MotionFixtures, LearnedDmpsFollowEveryDemonstrationsOrientation) {
   // and 7.97, the turns' timing averaged away); bounds 6 and 5 degrees.
   const double bound_deg[] = {6.0, 5.0};
   for (int g = 0; g < 2; ++g) {
-    const auto file = io::read_dmp(std::string(SURGAUTO_FIXTURES_DIR) + "/dmps/" + kGestures[g] + ".dmp.json");
+    const auto file = io::read_dmp(std::string(SURGAUTO_FIXTURES_DIR) + "/tasks/peg_and_ring/dmps/" + kGestures[g] + ".dmp.json");
     ASSERT_TRUE(file.model.has_orientation) << kGestures[g];
-    const auto demos = harness::read_demonstrations({}, std::string(SURGAUTO_FIXTURES_DIR) + "/demos/" + kGestures[g]);
+    const auto demos = harness::read_demonstrations({}, std::string(SURGAUTO_FIXTURES_DIR) + "/tasks/peg_and_ring/demos/" + kGestures[g]);
     double worst = 0, worst_final = -1, worst_pos = 0;
     for (const auto& d : demos) {
       const OrientationFit fit = replay_orientation(file.model, d);
@@ -223,7 +223,7 @@ TEST(MotionFixtures, EachDemonstrationLearnedAloneIsReproduced) {
   // Measured (worst over the 15 of each gesture, gcc Release): MoveAndGrasp 0.022 degrees,
   // CarryAndLeave 0.002; bound 0.1 degrees.
   for (int g = 0; g < 2; ++g) {
-    const auto demos = harness::read_demonstrations({}, std::string(SURGAUTO_FIXTURES_DIR) + "/demos/" + kGestures[g]);
+    const auto demos = harness::read_demonstrations({}, std::string(SURGAUTO_FIXTURES_DIR) + "/tasks/peg_and_ring/demos/" + kGestures[g]);
     double worst = 0;
     for (const auto& d : demos) {
       core::DmpModel m;

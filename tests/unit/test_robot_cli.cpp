@@ -24,12 +24,12 @@ TEST(RobotCli, FkAtZero) {
 }
 
 TEST(RobotCli, IkSolvesAndPrints) {
-  const CliRun r = run("ik --pose 0.5,0,0.1 --seed 3 --obstacles " + kFix + "/scenes/paper.yaml");
+  const CliRun r = run("ik --pose 0.5,0,0.1 --seed 3 --obstacles " + kFix + "/tasks/peg_and_ring/scenes/paper.yaml");
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("status: solved"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("joints: "), std::string::npos);
   EXPECT_NE(r.out.find("clearance_m: "), std::string::npos);
-  const CliRun again = run("ik --pose 0.5,0,0.1 --seed 3 --obstacles " + kFix + "/scenes/paper.yaml");
+  const CliRun again = run("ik --pose 0.5,0,0.1 --seed 3 --obstacles " + kFix + "/tasks/peg_and_ring/scenes/paper.yaml");
   EXPECT_EQ(r.out, again.out);
 }
 

@@ -25,7 +25,7 @@ const robot::RobotModel& model() {
 
 robot::CollisionWorld make_world() {
   robot::CollisionWorld w(model(), robot::load_skip_list(robot::default_skip_list_path(), &model()));
-  w.set_board(scene::load_board(std::string(SURGAUTO_FIXTURES_DIR) + "/scenes/paper.yaml"));
+  w.set_board(scene::load_board(std::string(SURGAUTO_FIXTURES_DIR) + "/tasks/peg_and_ring/scenes/paper.yaml"));
   return w;
 }
 

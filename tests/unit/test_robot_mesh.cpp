@@ -48,7 +48,7 @@ const std::vector<robot::LinkPair>& skip() {
   return s;
 }
 const scene::Board& board() {
-  static const scene::Board b = scene::load_board(std::string(SURGAUTO_FIXTURES_DIR) + "/scenes/paper.yaml");
+  static const scene::Board b = scene::load_board(std::string(SURGAUTO_FIXTURES_DIR) + "/tasks/peg_and_ring/scenes/paper.yaml");
   return b;
 }
 

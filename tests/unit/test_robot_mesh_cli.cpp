@@ -47,7 +47,7 @@ std::string lines_with(const std::string& out, const std::string& key) {
 }
 
 std::string paper_with(const std::string& robot_block) {
-  std::ifstream in(kFix + "/scenes/paper.yaml");
+  std::ifstream in(kFix + "/tasks/peg_and_ring/scenes/paper.yaml");
   std::ostringstream s;
   s << in.rdbuf() << robot_block;
   return s.str();
@@ -98,7 +98,7 @@ TEST(RobotMeshCli, BadRobotFlagsNameTheFlag) {
 }
 
 TEST(RobotMeshCli, IkWithTheMeshModel) {
-  const CliRun r = run("ik --pose 0.5,0,0.1 --seed 3 --obstacles " + kFix + "/scenes/paper.yaml --urdf " + tessellated().urdf);
+  const CliRun r = run("ik --pose 0.5,0,0.1 --seed 3 --obstacles " + kFix + "/tasks/peg_and_ring/scenes/paper.yaml --urdf " + tessellated().urdf);
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("status: solved"), std::string::npos) << r.out;
 }
@@ -115,7 +115,7 @@ TEST(RobotMeshCli, ClosedLoopWithTheMeshModelPlacesEveryRing) {
   EXPECT_NE(r.out.find("success (3/3 rings"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find(" 0 collision(s)"), std::string::npos) << r.out;
   // The tessellated model through --urdf.
-  const CliRun m = run("run " + kFix + "/scenes/paper.yaml --quiet --out " + kDir + "/run_mesh --urdf " + tessellated().urdf);
+  const CliRun m = run("run " + kFix + "/tasks/peg_and_ring/scenes/paper.yaml --quiet --out " + kDir + "/run_mesh --urdf " + tessellated().urdf);
   EXPECT_EQ(m.code, 0) << m.out;
   EXPECT_NE(m.out.find("success (3/3 rings"), std::string::npos) << m.out;
 }

@@ -25,7 +25,7 @@ const robot::RobotModel& model() {
   return m;
 }
 const scene::Board& board() {
-  static const scene::Board b = scene::load_board(std::string(SURGAUTO_FIXTURES_DIR) + "/scenes/paper.yaml");
+  static const scene::Board b = scene::load_board(std::string(SURGAUTO_FIXTURES_DIR) + "/tasks/peg_and_ring/scenes/paper.yaml");
   return b;
 }
 robot::CollisionWorld make_world() {

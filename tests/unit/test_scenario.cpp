@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "scenario.hpp"
+#include "simulation.hpp"
 #include "surgauto/io/input_error.hpp"
 
 using namespace surgauto;
@@ -64,3 +65,37 @@ TEST(Scenario, MissedCyclesParse) {
 }
 
 }  // namespace
+
+TEST(Scenario, RingTargetsComeFromTheTaskAndAContraryOneIsRefused) {
+  // The simulator judges a ring by its target peg: a ring without `target` takes the task's
+  // (settings.task.peg_colour, from the ontology's hasTargetPeg); one that says otherwise is an
+  // error naming the scenario, the ring and both pegs.
+  Scenario sc = paper_scenario();
+  core::ControllerSettings s;
+  s.task.ring_count = 3;
+  s.task.ring_colour = {core::kColourRed, core::kColourGreen, core::kColourBlue, core::kColourYellow};
+  s.task.peg_colour = {core::kColourGreen, core::kColourBlue, core::kColourRed, core::kColourYellow};
+  Scenario filled = sc;
+  apply_task_goals(filled, s);
+  for (const scene::Ring& r : filled.board.rings) {
+    ASSERT_TRUE(r.target.has_value());
+    const scene::Colour want = r.colour == scene::Colour::kRed ? scene::Colour::kGreen
+                               : r.colour == scene::Colour::kGreen ? scene::Colour::kBlue : scene::Colour::kRed;
+    EXPECT_EQ(*r.target, want) << scene::colour_name(r.colour);
+  }
+  // The same targets again are accepted; a contrary one is not.
+  EXPECT_NO_THROW(apply_task_goals(filled, s));
+  Scenario contrary = sc;
+  for (scene::Ring& r : contrary.board.rings)
+    if (r.colour == scene::Colour::kRed) r.target = scene::Colour::kRed;
+  try {
+    apply_task_goals(contrary, s);
+    FAIL() << "a contrary target was accepted";
+  } catch (const io::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("the red ring's target is the red peg, but the task's ontology puts it on the green peg"),
+              std::string::npos) << e.what();
+  }
+  // A board ring's target is written back and read again.
+  const std::string text = scene::format_board(filled.board);
+  EXPECT_NE(text.find("target: green"), std::string::npos) << text;
+}

@@ -16,7 +16,7 @@ using namespace surgauto;
 namespace fs = std::filesystem;
 
 std::string paper_text() {
-  std::ifstream in(std::string(SURGAUTO_FIXTURES_DIR) + "/scenes/paper.yaml");
+  std::ifstream in(std::string(SURGAUTO_FIXTURES_DIR) + "/tasks/peg_and_ring/scenes/paper.yaml");
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();

@@ -15,7 +15,7 @@ namespace {
 using namespace surgauto;
 
 std::string paper_text() {
-  std::ifstream in(std::string(SURGAUTO_FIXTURES_DIR) + "/scenes/paper.yaml");
+  std::ifstream in(std::string(SURGAUTO_FIXTURES_DIR) + "/tasks/peg_and_ring/scenes/paper.yaml");
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();

@@ -174,9 +174,9 @@ TEST(ConfigFromFiles, BuildsTheConfigurationARecordedSessionHolds) {
   config::TaskOptions opt;
   opt.sequence = {"red", "blue", "green"};
   const core::ControllerConfig c = config::load_controller_config(
-      fx("ontology/peg_and_ring.owx"), fx("dmps/MoveAndGrasp.dmp.json"), fx("dmps/CarryAndLeave.dmp.json"),
-      fx("scenarios/paper.yaml"), opt);
-  const session::Session s = session::parse_session(session::read_text(fx("sessions/paper.session.txt.zst")), "paper");
+      fx("tasks/peg_and_ring/ontology.owx"), fx("tasks/peg_and_ring/dmps"),
+      fx("tasks/peg_and_ring/scenarios/paper.yaml"), opt);
+  const session::Session s = session::parse_session(session::read_text(fx("tasks/peg_and_ring/sessions/paper.session.txt.zst")), "paper");
   EXPECT_EQ(io::format_settings(c.settings), s.blobs.at("settings"));
   // Ring colours come from the ontology's hasColor: ring 0 red, 1 green, 2 blue.
   EXPECT_EQ(c.settings.task.ring_colour[0], core::kColourRed);
@@ -188,7 +188,7 @@ TEST(ConfigFromFiles, BuildsTheConfigurationARecordedSessionHolds) {
 
 TEST(ConfigFromFiles, WithoutASequenceTheOrderComesFromPerception) {
   const core::ControllerConfig c = config::load_controller_config(
-      fx("ontology/peg_and_ring.owx"), fx("dmps/MoveAndGrasp.dmp.json"), fx("dmps/CarryAndLeave.dmp.json"), fx("scenes/paper.yaml"));
+      fx("tasks/peg_and_ring/ontology.owx"), fx("tasks/peg_and_ring/dmps"), fx("tasks/peg_and_ring/scenes/paper.yaml"));
   EXPECT_TRUE(c.settings.task.sequence_from_percept);
 }
 
@@ -196,7 +196,7 @@ TEST(ConfigFromFiles, BadInputNamesTheFile) {
   auto load = [](const std::string& onto, const std::string& board, std::vector<std::string> seq) {
     config::TaskOptions opt;
     opt.sequence = std::move(seq);
-    return config::load_controller_config(onto, fx("dmps/MoveAndGrasp.dmp.json"), fx("dmps/CarryAndLeave.dmp.json"), board, opt);
+    return config::load_controller_config(onto, fx("tasks/peg_and_ring/dmps"), board, opt);
   };
   auto expect_msg = [&](const std::string& onto, const std::string& board, std::vector<std::string> seq, const std::string& what) {
     try {
@@ -206,9 +206,9 @@ TEST(ConfigFromFiles, BadInputNamesTheFile) {
       EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
     }
   };
-  expect_msg(fx("ontology/missing.owx"), fx("scenes/paper.yaml"), {}, "missing.owx: cannot open file");
-  expect_msg(fx("ontology/peg_and_ring.owx"), fx("scenes/paper.yaml"), {"red", "purple", "blue"}, "names 'purple'");
-  expect_msg(fx("ontology/peg_and_ring.owx"), fx("scenes/paper.yaml"), {"red"}, "names 1 rings, the task has 3");
+  expect_msg(fx("ontology/missing.owx"), fx("tasks/peg_and_ring/scenes/paper.yaml"), {}, "missing.owx: cannot open file");
+  expect_msg(fx("tasks/peg_and_ring/ontology.owx"), fx("tasks/peg_and_ring/scenes/paper.yaml"), {"red", "purple", "blue"}, "names 'purple'");
+  expect_msg(fx("tasks/peg_and_ring/ontology.owx"), fx("tasks/peg_and_ring/scenes/paper.yaml"), {"red"}, "names 1 rings, the task has 3");
 }
 
 }  // namespace

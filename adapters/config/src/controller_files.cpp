@@ -36,6 +36,16 @@ core::ControllerSettings settings_for_board(const knowledge::CompiledKnowledge& 
     if (!c) throw io::InputError(board_name, 0, 0, "ring " + k.ring_names[static_cast<std::size_t>(i)] + " has colour '" + cname +
                                                        "', which perception does not know (red, green, blue, yellow)");
     s.task.ring_colour[static_cast<std::size_t>(i)] = static_cast<int32_t>(*c);
+    // Its target peg (hasTargetPeg), reported by the peg's colour.
+    const int peg = k.table.ring_peg[static_cast<std::size_t>(i)];
+    const std::string pname = peg >= 0 && peg < static_cast<int>(k.peg_colours.size()) ? k.peg_colours[static_cast<std::size_t>(peg)] : "";
+    const std::string peg_name = peg >= 0 && peg < static_cast<int>(k.peg_names.size()) ? k.peg_names[static_cast<std::size_t>(peg)] : "?";
+    if (pname.empty())
+      throw io::InputError(board_name, 0, 0, "the ontology gives peg " + peg_name + " no colour (the data:colour property, e.g. hasColor)");
+    const auto pc = scene::colour_from_name(pname);
+    if (!pc) throw io::InputError(board_name, 0, 0, "peg " + peg_name + " has colour '" + pname +
+                                                      "', which perception does not know (red, green, blue, yellow)");
+    s.task.peg_colour[static_cast<std::size_t>(i)] = static_cast<int32_t>(*pc);
   }
   // The board's rings, when it lists them (a simulated board), are the ontology's.
   if (!board.rings.empty()) {
@@ -47,9 +57,9 @@ core::ControllerSettings settings_for_board(const knowledge::CompiledKnowledge& 
         throw io::InputError(board_name, 0, 0, std::string("the board has a ") + scene::colour_name(r.colour) + " ring, the ontology none");
   }
   for (int i = 0; i < n; ++i)
-    if (!scene::peg_of_colour(board, static_cast<scene::Colour>(s.task.ring_colour[static_cast<std::size_t>(i)])))
+    if (!scene::peg_of_colour(board, static_cast<scene::Colour>(s.task.peg_colour[static_cast<std::size_t>(i)])))
       throw io::InputError(board_name, 0, 0, std::string("the board has no ") +
-                                                 scene::colour_name(static_cast<scene::Colour>(s.task.ring_colour[static_cast<std::size_t>(i)])) + " peg");
+                                                 scene::colour_name(static_cast<scene::Colour>(s.task.peg_colour[static_cast<std::size_t>(i)])) + " peg");
   if (options.sequence.empty()) {
     s.task.sequence_from_percept = true;
     for (int i = 0; i < core::kMaxRings; ++i) s.task.sequence[static_cast<std::size_t>(i)] = i;
@@ -80,11 +90,33 @@ core::ControllerSettings settings_for_board(const knowledge::CompiledKnowledge& 
   return s;
 }
 
+std::string gesture_file(const std::string& dmp_dir, const std::string& name) { return dmp_dir + "/" + name + ".dmp.json"; }
+
+ControllerTexts read_controller_texts(const std::string& ontology_path, const std::string& dmp_dir) {
+  ControllerTexts t;
+  t.ontology = read_file(ontology_path);
+  t.ontology_name = ontology_path;
+  const auto k = knowledge::compile_rules(knowledge::read_ontology_text(t.ontology, t.ontology_name));
+  for (const std::string& g : k.gesture_names) {
+    const std::string path = gesture_file(dmp_dir, g);
+    t.gestures[g] = read_file(path);
+    t.gesture_files[g] = path;
+  }
+  return t;
+}
+
 core::ControllerConfig config_from_texts(const ControllerTexts& t, const core::ControllerSettings& settings) {
   core::ControllerConfig c;
-  c.grasp_dmp = io::parse_dmp(t.grasp_dmp, t.grasp_name).model;
-  c.carry_dmp = io::parse_dmp(t.carry_dmp, t.carry_name).model;
   const auto k = knowledge::compile_rules(knowledge::read_ontology_text(t.ontology, t.ontology_name));
+  for (std::size_t g = 0; g < k.gesture_names.size(); ++g) {
+    const std::string& name = k.gesture_names[g];
+    const auto it = t.gestures.find(name);
+    if (it == t.gestures.end())
+      throw io::InputError(t.ontology_name, 0, 0, "the ontology's gesture '" + name + "' has no DMP (" + name + ".dmp.json)");
+    const auto f = t.gesture_files.find(name);
+    c.gestures[g] = io::parse_dmp(it->second, f != t.gesture_files.end() ? f->second : name + ".dmp.json").model;
+  }
+  c.gesture_count = static_cast<int32_t>(k.gesture_names.size());
   c.rules = k.table;
   c.thresholds = k.thresholds;  // the fact thresholds come from the ontology's datatype restrictions
   c.settings = settings;
@@ -95,16 +127,9 @@ core::ControllerConfig config_from_texts(const ControllerTexts& t, const std::st
   return config_from_texts(t, io::parse_settings(settings_text, "settings"));
 }
 
-core::ControllerConfig load_controller_config(const std::string& ontology_path, const std::string& grasp_dmp_path,
-                                              const std::string& carry_dmp_path, const std::string& board_path,
-                                              const TaskOptions& options) {
-  ControllerTexts t;
-  t.ontology = read_file(ontology_path);
-  t.ontology_name = ontology_path;
-  t.grasp_dmp = read_file(grasp_dmp_path);
-  t.grasp_name = grasp_dmp_path;
-  t.carry_dmp = read_file(carry_dmp_path);
-  t.carry_name = carry_dmp_path;
+core::ControllerConfig load_controller_config(const std::string& ontology_path, const std::string& dmp_dir,
+                                              const std::string& board_path, const TaskOptions& options) {
+  const ControllerTexts t = read_controller_texts(ontology_path, dmp_dir);
   const auto k = knowledge::compile_rules(knowledge::read_ontology_text(t.ontology, t.ontology_name));
   const scene::Board board = scene::load_board(board_path);
   return config_from_texts(t, settings_for_board(k, board, options, board_path));

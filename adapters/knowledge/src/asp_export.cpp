@@ -163,7 +163,7 @@ decision(S, St, A, R, P, G, I) :- status(S, St), chosen(S, A, R), peg_of(S, P), 
 
 }  // namespace
 
-std::string asp_action_term(core::TaskAction a) { return identifier(core::action_name(a)); }
+std::string asp_action_term(const CompiledKnowledge& k, core::ActionId a) { return identifier(action_name(k, a)); }
 
 std::string asp_fact_term(const CompiledKnowledge& k, int fact) {
   if (fact < 0 || fact >= k.table.fact_count) return "f(" + std::to_string(fact) + ")";
@@ -198,12 +198,13 @@ std::string asp_program(const CompiledKnowledge& k, const std::string& source) {
       o << "  % colour " << one_line(k.ring_colours[static_cast<std::size_t>(r)]);
     o << "\n";
   }
-  for (int a = 0; a < core::kTaskActionCount; ++a) {
-    const auto action = static_cast<core::TaskAction>(a);
-    o << "action(" << asp_action_term(action) << ").";
-    if (t.opens_gripper[static_cast<std::size_t>(a)]) o << " opens_gripper(" << asp_action_term(action) << ").";
-    const std::string& ind = k.action_names[static_cast<std::size_t>(a)];
-    o << "  % " << (ind.empty() ? std::string("(no individual in the ontology)") : "individual " + one_line(ind)) << "\n";
+  for (int a = 0; a < t.action_count; ++a) {
+    const auto action = static_cast<core::ActionId>(a);
+    const core::ActionSpec& spec = t.actions[static_cast<std::size_t>(a)];
+    o << "action(" << asp_action_term(k, action) << ").";
+    if (spec.opens_gripper) o << " opens_gripper(" << asp_action_term(k, action) << ").";
+    const std::string& ind = static_cast<std::size_t>(a) < k.action_individuals.size() ? k.action_individuals[static_cast<std::size_t>(a)] : "";
+    o << "  % individual " << one_line(ind) << ", motion " << core::motion_name(spec.motion) << "\n";
   }
 
   o << "\n% The input predicates, declared so that the program alone (no situation) grounds without a message.\n"
@@ -227,7 +228,7 @@ std::string asp_program(const CompiledKnowledge& k, const std::string& source) {
     for (int f = 0; f < t.fact_count; ++f)
       if (r.derive.test(f)) o << "holds(S, " << terms[static_cast<std::size_t>(f)] << ") :- fired(S, " << i << ").\n";
     if (r.action >= 0)
-      o << "chooses(" << i << ", " << asp_action_term(static_cast<core::TaskAction>(r.action)) << ", "
+      o << "chooses(" << i << ", " << asp_action_term(k, r.action) << ", "
         << (r.target_ring >= 0 ? ring_term(k, r.target_ring) : std::string("keep")) << "). priority(" << i << ", " << r.priority
         << ").\n";
   }
@@ -241,7 +242,7 @@ std::string asp_situation_facts(const CompiledKnowledge& k, int index, const std
   std::string o = "situation(" + s + "). situation_name(" + s + ", " + quoted(name) + ").\n";
   for (int i = 0; i < k.table.fact_count; ++i)  // observed facts (and any derived one given, as the engine takes it)
     if (f.bits.test(i)) o += "holds(" + s + ", " + terms[static_cast<std::size_t>(i)] + "). ";
-  o += "current(" + s + ", " + asp_action_term(f.current_action) + "). target(" + s + ", " + ring_term(k, f.target_ring) + ").\n";
+  o += "current(" + s + ", " + asp_action_term(k, f.current_action) + "). target(" + s + ", " + ring_term(k, f.target_ring) + ").\n";
   return o;
 }
 

@@ -38,7 +38,7 @@ std::string rule_name(const CompiledKnowledge& k, int i) {
 }  // namespace
 
 std::string decision_json(const std::string& name, const core::Decision& d, const CompiledKnowledge& k) {
-  std::string o = "{\"name\": " + json_string(name) + ", \"action\": " + json_string(core::action_name(d.action));
+  std::string o = "{\"name\": " + json_string(name) + ", \"action\": " + json_string(action_name(k, d.action));
   o += ", \"target_ring\": " + (d.target_ring >= 0 ? json_string(ring_name(k, d.target_ring)) : std::string("null"));
   o += ", \"target_peg\": " + (d.target_peg >= 0 ? json_string(peg_name(k, d.target_peg)) : std::string("null"));
   o += std::string(", \"open_gripper\": ") + (d.open_gripper ? "true" : "false");
@@ -50,10 +50,12 @@ std::string decision_json(const std::string& name, const core::Decision& d, cons
 }
 
 std::string decision_words(const std::string& name, const core::Decision& d, const CompiledKnowledge& k) {
-  std::string o = name + ": " + core::action_name(d.action);
+  std::string o = name + ": " + action_name(k, d.action);
   if (d.target_ring >= 0) {
     o.append(" ").append(ring_name(k, d.target_ring));
-    if (d.action != core::TaskAction::kStop) o.append(" to ").append(peg_name(k, d.target_peg));  // Stop names the ring only
+    const bool aborts = d.action >= 0 && d.action < k.table.action_count &&
+                        k.table.actions[static_cast<std::size_t>(d.action)].motion == core::ActionMotion::kAbort;
+    if (!aborts) o.append(" to ").append(peg_name(k, d.target_peg));  // a stop names the ring only
   }
   o += d.open_gripper ? " (gripper open)" : " (gripper closed)";
   if (!core::is_ok(d.status)) o += std::string(" -- error: ") + core::status_name(d.status);

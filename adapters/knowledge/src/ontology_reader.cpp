@@ -349,7 +349,7 @@ class Reader {
     const std::string n = local(e);
     const int line = e->GetLineNum();
     if (n == "BuiltInAtom")
-      fail(line, "SWRL built-in atoms are not allowed (reasoners such as Konclude drop them): "
+      fail(line, "SWRL built-in atoms are not allowed (reasoners such as Konclude ignore them): "
                  "write comparisons as datatype restrictions or observed facts");
     const auto v = operands(e);
     Atom a;

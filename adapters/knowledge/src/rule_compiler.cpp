@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <functional>
 #include <map>
 #include <set>
@@ -42,11 +43,15 @@ constexpr ObservedRole kObservedRoles[] = {
     {"current_action", Observed::kCurrentAction, core::kFactCurrentAction, EntityKind::kObjectProperty},
 };
 
-enum class Role { kNone, kObserved, kDecideAction, kDecideTarget, kOpensGripper, kTargetPeg, kColour, kMaxGraspAttempts };
+enum class Role {
+  kNone, kObserved, kDecideAction, kDecideTarget, kOpensGripper, kTargetPeg, kColour, kMaxGraspAttempts,
+  kMotion, kGesture, kObstacleRadius
+};
 // Roles of static task data: read from the assertions, never concluded by a rule; a rule body
 // may test them like any other asserted property.
 bool is_task_data(Role r) {
-  return r == Role::kOpensGripper || r == Role::kTargetPeg || r == Role::kColour || r == Role::kMaxGraspAttempts;
+  return r == Role::kOpensGripper || r == Role::kTargetPeg || r == Role::kColour || r == Role::kMaxGraspAttempts ||
+         r == Role::kMotion || r == Role::kGesture || r == Role::kObstacleRadius;
 }
 
 constexpr const char* kXsdNs = "http://www.w3.org/2001/XMLSchema#";
@@ -175,6 +180,18 @@ class Compiler {
         role = Role::kColour;
         want = EntityKind::kObjectProperty;
         colour_prop_ = a.subject;
+      } else if (a.value == "data:motion") {
+        role = Role::kMotion;
+        want = EntityKind::kDataProperty;
+        motion_prop_ = a.subject;
+      } else if (a.value == "data:gesture") {
+        role = Role::kGesture;
+        want = EntityKind::kDataProperty;
+        gesture_prop_ = a.subject;
+      } else if (a.value == "data:obstacle_radius") {
+        role = Role::kObstacleRadius;
+        want = EntityKind::kDataProperty;
+        radius_prop_ = a.subject;
       } else if (a.value == "data:max_grasp_attempts") {
         role = Role::kMaxGraspAttempts;
         want = EntityKind::kDataProperty;
@@ -190,6 +207,8 @@ class Compiler {
     }
     if (opens_gripper_prop_.empty()) fail(0, "no data property has surgautoRole 'data:opens_gripper'");
     if (target_peg_prop_.empty()) fail(0, "no object property has surgautoRole 'data:target_peg'");
+    if (motion_prop_.empty()) fail(0, "no data property has surgautoRole 'data:motion' (what each action runs)");
+    if (radius_prop_.empty()) fail(0, "no data property has surgautoRole 'data:obstacle_radius'");
   }
   Role role(const std::string& iri) const {
     const auto it = role_.find(iri);
@@ -301,8 +320,28 @@ class Compiler {
       for (const std::string& p : closure(super_props_, a.property)) links_.insert({p, a.subject, a.object});
     for (const DataAssertion& a : o_.data_assertions) values_.insert({a.property, a.subject, a.datatype + "|" + a.literal});
 
-    // Rings and pegs in the order of their class assertions; actions by their class.
-    const char* action_classes[core::kTaskActionCount] = {"MoveToStart", "MoveAndGrasp", "CarryAndLeave", "Drop", "End", "Stop"};
+    // Actions: the individuals with a data:motion value, in the order of those assertions.
+    for (const DataAssertion& d : o_.data_assertions) {
+      if (d.property != motion_prop_) continue;
+      if (action_.count(d.subject)) fail(d.line, short_name(d.subject) + " has two " + short_name(motion_prop_) + " values");
+      if (static_cast<int>(actions_.size()) >= core::kMaxActions)
+        fail(d.line, "more actions than core's capacity kMaxActions = " + std::to_string(core::kMaxActions));
+      core::ActionSpec spec;
+      bool known = false;
+      for (int m = 0; m < core::kActionMotionCount; ++m)
+        if (d.literal == core::motion_name(static_cast<core::ActionMotion>(m))) {
+          spec.motion = static_cast<core::ActionMotion>(m);
+          known = true;
+        }
+      if (!known)
+        fail(d.line, short_name(motion_prop_) + " of " + short_name(d.subject) + " is '" + d.literal +
+                         "': the core's motions are to_start, grasp, place, release, finish and abort");
+      action_[d.subject] = static_cast<int>(actions_.size());
+      actions_.push_back(d.subject);
+      action_line_.push_back(d.line);
+      table_.actions[actions_.size() - 1] = spec;
+    }
+    // Rings and pegs in the order of their class assertions.
     for (const ClassAssertion& a : o_.class_assertions) {
       const auto& t = types_[a.individual];
       const auto has = [&](const char* n) {
@@ -317,14 +356,8 @@ class Compiler {
         peg_[a.individual] = static_cast<int>(pegs_.size());
         pegs_.push_back(a.individual);
       }
-      for (int k = 0; k < core::kTaskActionCount; ++k) {
-        if (!has(action_classes[k]) || action_.count(a.individual)) continue;
-        if (!actions_[static_cast<std::size_t>(k)].empty() && actions_[static_cast<std::size_t>(k)] != a.individual)
-          fail(a.line, std::string("two individuals of action class ") + action_classes[k] + ": " +
-                           short_name(actions_[static_cast<std::size_t>(k)]) + " and " + short_name(a.individual));
-        actions_[static_cast<std::size_t>(k)] = a.individual;
-        action_[a.individual] = k;
-      }
+      // An action's name is the class it is first asserted in (MoveAndGrasp for move_and_grasp).
+      if (action_.count(a.individual) && !action_class_.count(a.individual)) action_class_[a.individual] = short_name(a.cls);
     }
     if (rings_.empty()) fail(0, "no individual of class Ring");
     if (static_cast<int>(rings_.size()) > core::kMaxRings)
@@ -332,11 +365,12 @@ class Compiler {
            "more rings than core's capacity kMaxRings = " + std::to_string(core::kMaxRings));
     if (static_cast<int>(pegs_.size()) > core::kMaxPegs)
       fail(0, "more pegs than core's capacity kMaxPegs = " + std::to_string(core::kMaxPegs));
-    // Stop is optional: an ontology without it (written before it existed, such as the ones
-    // recorded in older sessions) has no rule that can choose it.
-    for (int k = 0; k < core::kTaskActionCount; ++k)
-      if (actions_[static_cast<std::size_t>(k)].empty() && k != static_cast<int>(core::TaskAction::kStop))
-        fail(0, std::string("no individual of action class ") + action_classes[k]);
+    if (actions_.empty()) fail(0, "no action: no individual has a " + short_name(motion_prop_) + " value");
+    table_.action_count = static_cast<int32_t>(actions_.size());
+    table_.initial_action = -1;
+    for (std::size_t k = 0; k < actions_.size() && table_.initial_action < 0; ++k)
+      if (table_.actions[k].motion == core::ActionMotion::kToStart) table_.initial_action = static_cast<int8_t>(k);
+    if (table_.initial_action < 0) fail(action_line_[0], "no action has the motion to_start (the task starts in the first one that has)");
     for (std::size_t r = 0; r < rings_.size(); ++r) {
       int peg = -1;
       for (const auto& l : links_)
@@ -347,24 +381,69 @@ class Compiler {
       if (peg < 0) fail(ring_line_[r], short_name(rings_[r]) + " has no target peg (" + short_name(target_peg_prop_) + ")");
       table_.ring_peg[r] = static_cast<int8_t>(peg);
     }
-    for (int k = 0; k < core::kTaskActionCount; ++k) {
-      const std::string& a = actions_[static_cast<std::size_t>(k)];
-      if (a.empty()) {  // no Stop individual: stopping holds with the gripper open, as Drop and End do
-        table_.opens_gripper[static_cast<std::size_t>(k)] = true;
-        continue;
-      }
+    for (std::size_t k = 0; k < actions_.size(); ++k) {
+      const std::string& a = actions_[k];
+      core::ActionSpec& spec = table_.actions[k];
+      const int line = action_line_[k];
+      // The gripper command (xsd:boolean, required).
       int v = -1;
-      for (const auto& d : values_)
-        if (std::get<0>(d) == opens_gripper_prop_ && std::get<1>(d) == a) {
-          const std::string& lit = std::get<2>(d);
-          const std::string prefix = std::string(kXsdBoolean) + "|";
-          if (lit == prefix + "true" || lit == prefix + "1") v = 1;
-          else if (lit == prefix + "false" || lit == prefix + "0") v = 0;
-          else fail(0, short_name(opens_gripper_prop_) + " of " + short_name(a) + " must be an xsd:boolean");
+      for (const DataAssertion& d : o_.data_assertions)
+        if (d.property == opens_gripper_prop_ && d.subject == a) {
+          if (d.datatype == kXsdBoolean && (d.literal == "true" || d.literal == "1")) v = 1;
+          else if (d.datatype == kXsdBoolean && (d.literal == "false" || d.literal == "0")) v = 0;
+          else fail(d.line, short_name(opens_gripper_prop_) + " of " + short_name(a) + " must be an xsd:boolean");
         }
-      if (v < 0) fail(0, "action " + short_name(a) + " has no " + short_name(opens_gripper_prop_) + " value");
-      table_.opens_gripper[static_cast<std::size_t>(k)] = v == 1;
+      if (v < 0) fail(line, "action " + short_name(a) + " has no " + short_name(opens_gripper_prop_) + " value");
+      spec.opens_gripper = v == 1;
+      // The obstacle radius while it runs (xsd:double, metres, required).
+      bool radius = false;
+      for (const DataAssertion& d : o_.data_assertions)
+        if (d.property == radius_prop_ && d.subject == a) {
+          double r = 0.0;
+          if (!parse_metres(d, r))
+            fail(d.line, short_name(radius_prop_) + " of " + short_name(a) + " must be a number of metres in (0, 1], found '" +
+                             d.literal + "'");
+          spec.obstacle_radius = r;
+          radius = true;
+        }
+      if (!radius) fail(line, "action " + short_name(a) + " has no " + short_name(radius_prop_) + " value (metres)");
+      // The learned gesture (optional: without one a grasp or place moves by the straight DMP).
+      for (const DataAssertion& d : o_.data_assertions) {
+        if (gesture_prop_.empty() || d.property != gesture_prop_ || d.subject != a) continue;
+        if (!core::is_targeted(spec.motion))
+          fail(d.line, "action " + short_name(a) + " runs the motion " + core::motion_name(spec.motion) +
+                           ", which uses no gesture (only grasp and place do)");
+        if (spec.gesture >= 0) fail(d.line, "action " + short_name(a) + " has two " + short_name(gesture_prop_) + " values");
+        if (!is_gesture_name(d.literal))
+          fail(d.line, short_name(gesture_prop_) + " of " + short_name(a) + " is '" + d.literal +
+                           "': a gesture name is letters, digits, '_' and '-' (the file dmps/<name>.dmp.json)");
+        const auto it = std::find(gestures_.begin(), gestures_.end(), d.literal);
+        if (it == gestures_.end()) {
+          if (static_cast<int>(gestures_.size()) >= core::kMaxGestures)
+            fail(d.line, "more gestures than core's capacity kMaxGestures = " + std::to_string(core::kMaxGestures));
+          gestures_.push_back(d.literal);
+        }
+        spec.gesture = static_cast<int8_t>(std::find(gestures_.begin(), gestures_.end(), d.literal) - gestures_.begin());
+      }
     }
+  }
+
+  static bool is_gesture_name(const std::string& n) {
+    if (n.empty() || n.size() > 64) return false;
+    return std::all_of(n.begin(), n.end(), [](char c) {
+      return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-';
+    });
+  }
+  static bool parse_metres(const DataAssertion& d, double& out) {
+    const std::string t = d.datatype;
+    if (t != std::string(kXsdNs) + "double" && t != std::string(kXsdNs) + "decimal" && t != std::string(kXsdNs) + "float")
+      return false;
+    char* end = nullptr;
+    const double v = std::strtod(d.literal.c_str(), &end);
+    if (d.literal.empty() || end != d.literal.c_str() + d.literal.size() || !std::isfinite(v) || !(v > 0.0) || v > 1.0)
+      return false;
+    out = v;
+    return true;
   }
 
   // The maximum of grasp attempts per ring: the integer value of the data:max_grasp_attempts
@@ -722,18 +801,26 @@ class Compiler {
         if (!colour_prop_.empty() && std::get<0>(l) == colour_prop_ && std::get<1>(l) == r) colour = short_name(std::get<2>(l));
       k.ring_colours.push_back(colour);
     }
-    for (const std::string& p : pegs_) k.peg_names.push_back(short_name(p));
-    for (int a = 0; a < core::kTaskActionCount; ++a)
-      k.action_names[static_cast<std::size_t>(a)] = short_name(actions_[static_cast<std::size_t>(a)]);
+    for (const std::string& p : pegs_) {
+      k.peg_names.push_back(short_name(p));
+      std::string colour;  // the peg's colour, as for a ring
+      for (const auto& l : links_)
+        if (!colour_prop_.empty() && std::get<0>(l) == colour_prop_ && std::get<1>(l) == p) colour = short_name(std::get<2>(l));
+      k.peg_colours.push_back(colour);
+    }
+    for (const std::string& a : actions_) {
+      k.action_individuals.push_back(short_name(a));
+      const auto c = action_class_.find(a);
+      k.action_names.push_back(c != action_class_.end() ? c->second : short_name(a));
+    }
+    k.gesture_names = gestures_;
     k.fact_names.assign(static_cast<std::size_t>(k.table.fact_count), "");
     const auto put = [&](int f, const std::string& s) { k.fact_names[static_cast<std::size_t>(f)] = s; };
     for (const ObservedRole& r : kObservedRoles) {
       if (r.kind == Observed::kScalar) put(r.fact, r.name);
       else if (r.kind == Observed::kCurrentAction)
-        for (int a = 0; a < core::kTaskActionCount; ++a) {
-          const std::string& n = k.action_names[static_cast<std::size_t>(a)];
-          put(r.fact + a, std::string(r.name) + "(" + (n.empty() ? core::action_name(static_cast<core::TaskAction>(a)) : n) + ")");
-        }
+        for (std::size_t a = 0; a < k.action_individuals.size(); ++a)
+          put(r.fact + static_cast<int>(a), std::string(r.name) + "(" + k.action_individuals[a] + ")");
       else
         for (std::size_t i = 0; i < rings_.size(); ++i) put(r.fact + static_cast<int>(i), std::string(r.name) + "(" + k.ring_names[i] + ")");
     }
@@ -750,13 +837,17 @@ class Compiler {
   std::map<std::string, std::vector<std::pair<const ObservedRole*, bool>>> observed_class_;
   core::FactThresholds thresholds_{};
   std::string opens_gripper_prop_, target_peg_prop_, colour_prop_, max_attempts_prop_;
+  std::string motion_prop_, gesture_prop_, radius_prop_;
   std::map<std::string, std::set<std::string>> supers_, super_props_;
   std::map<std::string, std::set<std::string>> types_;
   std::set<std::tuple<std::string, std::string, std::string>> links_, values_;
   std::map<std::string, int> ring_, peg_, action_;
   std::vector<std::string> rings_, pegs_;
   std::vector<int> ring_line_;
-  std::array<std::string, core::kTaskActionCount> actions_{};
+  std::vector<std::string> actions_;  ///< action individuals by index
+  std::vector<int> action_line_;
+  std::map<std::string, std::string> action_class_;
+  std::vector<std::string> gestures_;
   std::set<std::string> derived_;
   std::map<std::string, int> derived_index_;
   std::map<int, std::string> derived_names_;
@@ -770,6 +861,17 @@ class Compiler {
 CompiledKnowledge compile_rules(const Ontology& ontology) { return Compiler(ontology).run(); }
 
 CompiledKnowledge load_knowledge(const std::string& path) { return compile_rules(read_ontology_file(path)); }
+
+const std::string& action_name(const CompiledKnowledge& k, core::ActionId a) {
+  static const std::string unknown = "?";
+  return a >= 0 && static_cast<std::size_t>(a) < k.action_names.size() ? k.action_names[static_cast<std::size_t>(a)] : unknown;
+}
+
+int action_index(const CompiledKnowledge& k, const std::string& name) {
+  for (std::size_t i = 0; i < k.action_names.size(); ++i)
+    if (k.action_names[i] == name || k.action_individuals[i] == name) return static_cast<int>(i);
+  return -1;
+}
 
 int ring_index(const CompiledKnowledge& k, const std::string& name) {
   for (std::size_t i = 0; i < k.ring_names.size(); ++i)

@@ -68,16 +68,12 @@ std::vector<Situation> parse_situations(const std::string& text, const std::stri
     };
     core::TaskFacts& f = sit.facts;
     f.ring_count = static_cast<int8_t>(rings);
-    // Current action: the paper's name (MoveToStart, ...) or the ontology's individual.
+    // Current action: its name (the class, MoveToStart, ...) or the ontology's individual.
     if (!s.contains("current_action") || !s["current_action"].is_string()) fail(where, "\"current_action\" (a string) is required");
     const std::string act = s["current_action"].get<std::string>();
-    int a = -1;
-    for (int i = 0; i < core::kTaskActionCount; ++i)
-      if (act == core::action_name(static_cast<core::TaskAction>(i)) ||
-          (!k.action_names[static_cast<std::size_t>(i)].empty() && act == k.action_names[static_cast<std::size_t>(i)]))
-        a = i;
+    const int a = action_index(k, act);
     if (a < 0) fail(where, "unknown current_action '" + act + "'");
-    f.current_action = static_cast<core::TaskAction>(a);
+    f.current_action = static_cast<core::ActionId>(a);
     f.bits.set(core::kFactCurrentAction + a);
     if (s.contains("target_ring") && !s["target_ring"].is_null()) {
       f.target_ring = static_cast<int8_t>(ring(s["target_ring"], "target_ring"));

@@ -115,10 +115,11 @@ Board parse_node(const YAML::Node& root, const Ctx& ctx) {
   if (rings) {
     if (!rings.IsSequence()) ctx.fail(rings, "rings: expected a list");
     for (const auto& r : rings) {
-      ctx.keys(r, "ring", {"colour", "centre", "axis", "major_radius", "minor_radius"});
+      ctx.keys(r, "ring", {"colour", "centre", "axis", "major_radius", "minor_radius", "target"});
       Ring ring;
       if (!r["colour"] || !r["centre"]) ctx.fail(r, "ring: needs colour and centre");
       ring.colour = ctx.colour(r["colour"], "ring.colour");
+      if (r["target"]) ring.target = ctx.colour(r["target"], "ring.target");
       if (r["major_radius"]) ring.major_radius = ctx.positive(r["major_radius"], "ring.major_radius");
       if (r["minor_radius"]) ring.minor_radius = ctx.positive(r["minor_radius"], "ring.minor_radius");
       if (ring.minor_radius >= ring.major_radius) ctx.fail(r, "ring: minor_radius must be below major_radius");
@@ -212,7 +213,7 @@ bool ring_threaded_on(const Ring& r, const Peg& p) noexcept {
 }
 
 bool ring_on_its_peg(const Ring& ring, const Board& board) noexcept {
-  const Peg* p = peg_of_colour(board, ring.colour);
+  const Peg* p = peg_of_colour(board, ring.goal());
   return p != nullptr && ring_threaded_on(ring, *p);
 }
 
@@ -250,7 +251,8 @@ std::string format_board(const Board& b) {
   out += "  rings:\n";
   for (const auto& r : b.rings)
     out += std::string("    - {colour: ") + colour_name(r.colour) + ", centre: " + vec(r.centre) + ", axis: " + vec(r.axis) +
-           ", major_radius: " + num(r.major_radius) + ", minor_radius: " + num(r.minor_radius) + "}\n";
+           ", major_radius: " + num(r.major_radius) + ", minor_radius: " + num(r.minor_radius) +
+           (r.target ? std::string(", target: ") + colour_name(*r.target) : std::string()) + "}\n";
   const CameraModel& c = b.camera;
   out += "  camera: {width: " + std::to_string(c.width) + ", height: " + std::to_string(c.height) + ", fx: " + num(c.fx) +
          ", fy: " + num(c.fy) + ", cx: " + num(c.cx) + ", cy: " + num(c.cy) + ", eye: " + vec(c.eye) + ", target: " + vec(c.target) +

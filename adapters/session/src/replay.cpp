@@ -3,28 +3,51 @@
 
 #include "surgauto/io/input_error.hpp"
 #include "surgauto/io/settings_text.hpp"
+#include "surgauto/knowledge/ontology_reader.hpp"
+#include "surgauto/knowledge/rule_compiler.hpp"
 
 namespace surgauto::session {
 
+namespace {
+constexpr const char* kDmpSuffix = ".dmp.json";
+bool is_gesture_blob(const std::string& key) {
+  const std::string suffix = kDmpSuffix;
+  return key.size() > suffix.size() && key.compare(key.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+}  // namespace
+
 void put_config_blobs(Session& s, const config::ControllerTexts& t, const core::ControllerSettings& settings) {
-  s.blobs["MoveAndGrasp.dmp.json"] = t.grasp_dmp;
-  s.blobs["CarryAndLeave.dmp.json"] = t.carry_dmp;
+  for (const auto& [name, text] : t.gestures) s.blobs[name + kDmpSuffix] = text;
   s.blobs["ontology.owx"] = t.ontology;
   s.blobs["settings"] = io::format_settings(settings);
 }
 
-core::ControllerConfig controller_config_from_session(const Session& s) {
-  for (const char* k : {"MoveAndGrasp.dmp.json", "CarryAndLeave.dmp.json", "ontology.owx", "settings"})
+config::ControllerTexts controller_texts_from_session(const Session& s) {
+  for (const char* k : {"ontology.owx", "settings"})
     if (!s.blobs.count(k)) throw io::InputError("session", 0, 0, std::string("the session has no '") + k + "' blob");
   config::ControllerTexts t;
-  t.grasp_dmp = s.blobs.at("MoveAndGrasp.dmp.json");
-  t.carry_dmp = s.blobs.at("CarryAndLeave.dmp.json");
   t.ontology = s.blobs.at("ontology.owx");
-  return config::config_from_texts(t, s.blobs.at("settings"));
+  for (const auto& [key, text] : s.blobs)
+    if (is_gesture_blob(key)) {
+      const std::string name = key.substr(0, key.size() - std::string(kDmpSuffix).size());
+      t.gestures[name] = text;
+      t.gesture_files[name] = "session blob '" + key + "'";
+    }
+  return t;
+}
+
+core::ControllerConfig controller_config_from_session(const Session& s) {
+  return config::config_from_texts(controller_texts_from_session(s), s.blobs.at("settings"));
+}
+
+std::vector<std::string> session_action_names(const Session& s) {
+  const config::ControllerTexts t = controller_texts_from_session(s);
+  return knowledge::compile_rules(knowledge::read_ontology_text(t.ontology, "session blob 'ontology.owx'")).action_names;
 }
 
 std::vector<std::string> replay_session(const Session& session) {
   const core::ControllerConfig cfg = controller_config_from_session(session);
+  const std::vector<std::string> actions = session_action_names(session);
   core::Controller controller;
   const core::Status s = controller.configure(cfg);
   if (s != core::Status::kOk)
@@ -35,7 +58,7 @@ std::vector<std::string> replay_session(const Session& session) {
   core::ControllerOutput o;
   for (const auto& t : session.ticks) {
     controller.step(input_of(session, t), o);
-    out.push_back(format_output(o));
+    out.push_back(format_output(o, actions));
   }
   return out;
 }

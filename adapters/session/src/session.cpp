@@ -328,12 +328,14 @@ SessionTick tick_of(const core::ControllerInput& in, int64_t time_ns, int32_t pe
   return t;
 }
 
-std::string format_output(const core::ControllerOutput& o) {
+std::string format_output(const core::ControllerOutput& o, const std::vector<std::string>& action_names) {
   std::string out = std::to_string(o.time_ns);
   out += ' ';
   out += core::status_name(o.status);
   out += ' ';
-  out += core::action_name(o.action);
+  out += o.action >= 0 && static_cast<std::size_t>(o.action) < action_names.size()
+             ? action_names[static_cast<std::size_t>(o.action)]
+             : "action" + std::to_string(static_cast<int>(o.action));
   put(out, static_cast<int64_t>(o.target_ring));
   put(out, static_cast<int64_t>(o.target_peg));
   put(out, static_cast<int64_t>(o.phase));

@@ -1,36 +1,39 @@
 #pragma once
 // Runs the motion of the action the rules chose, phase by phase (MotionPhase), and says what the
-// gripper should do. The desired pose it produces is continuous in time (every motion starts
-// where the last one's desired pose is); the safety filter downstream limits how the set-point
-// follows it.
+// gripper should do. The action's ActionSpec (from the ontology) says which motion of the
+// repertoire below it runs, with which learned gesture. The desired pose it produces is continuous
+// in time (every motion starts where the last one's desired pose is); the safety filter downstream
+// limits how the set-point follows it.
 //
 // Every kDmp motion moves the whole pose: the position and the fingers' orientation by the gesture's
 // quaternion DMP (its learned wrist motion; the zero-forcing one turns by the attractor alone),
 // from the orientation the robot was last sent to the motion's heading.
 //
-//   MoveToStart    kDmp (straight, zero forcing) -> kApproach -> kHold
-//   MoveAndGrasp   kDmp (its gesture, to pregrasp_height above the grasp point) -> kApproach
-//                  (closing the DMP's 5 % tolerance, the fingers' last turn across the tube) -> kDescend
-//                  (straight down onto the tube) -> kClose
-//   CarryAndLeave  kLift (straight up by motion.lift_height: a gesture that starts sideways would
-//                  drag the ring over the table) -> kDmp (its gesture, to prerelease_height above
-//                  the release point) -> kApproach
-//                  -> kDescend -> kSettle (a fresh percept: is the ring centred over its peg?)
-//                  -> kCorrect (move by the error seen, at most max_corrections times) -> kSettle
-//                  ... -> kOpen
-//   Drop           kRetreat (gripper open, straight up by motion.retreat_height) -> kHold
-//   End, Stop      kHold, gripper open
-// While approaching a ring the goal follows it when it moves (the DMP continues to the new
-// goal), except close above it, where the fingers hide it from the camera.
+//   to_start   kDmp (straight, zero forcing) -> kApproach -> kHold
+//   grasp      kDmp (its gesture, to pregrasp_height above the grasp point) -> kApproach
+//              (closing the DMP's 5 % tolerance, the fingers' last turn across the tube) -> kDescend
+//              (straight down onto the tube) -> kClose
+//   place      kLift (straight up by motion.lift_height: a gesture that starts sideways would
+//              drag the ring over the table) -> kDmp (its gesture, to prerelease_height above
+//              the release point) -> kApproach
+//              -> kDescend -> kSettle (a fresh percept: is the ring centred over its peg?)
+//              -> kCorrect (move by the error seen, at most max_corrections times) -> kSettle
+//              ... -> kOpen
+//   release    kRetreat (gripper open, straight up by motion.retreat_height) -> kHold
+//   finish     kDmp (straight, to the start location) -> kApproach -> kHold, gripper open
+//   abort      kHold, gripper open
+// While a grasp approaches its ring the goal follows it when it moves (the DMP continues to the
+// new goal), except close above it, where the fingers hide it from the camera.
 //
 // enter(), follow_target() and advance() are real-time safe: no allocation, no I/O, no throw.
+#include <array>
 #include <cstdint>
 
 #include "surgauto/core/controller_config.hpp"
 #include "surgauto/core/dmp_rollout.hpp"
 #include "surgauto/core/pose.hpp"
 #include "surgauto/core/robot_state.hpp"
-#include "surgauto/core/task_action.hpp"
+#include "surgauto/core/action_spec.hpp"
 #include "surgauto/core/world_model.hpp"
 
 namespace surgauto::core {
@@ -45,9 +48,9 @@ enum class MotionPhase : int8_t {
   kSettle = 5,    ///< at the release point, waiting for a fresh percept of the ring over its peg
   kCorrect = 6,   ///< moving by the error that percept showed
   kOpen = 7,      ///< releasing: the gripper opening, the tool backing straight up
-  kHold = 8,      ///< holding position (End, Stop, the start reached, a Drop once backed off)
-  kRetreat = 9,   ///< Drop: the fingers open and the tool backs straight up
-  kLift = 10,     ///< CarryAndLeave: the ring lifted straight up off the table before its DMP
+  kHold = 8,      ///< holding position (finish, abort, the start reached, a release once backed off)
+  kRetreat = 9,   ///< release: the fingers open and the tool backs straight up
+  kLift = 10,     ///< place: the ring lifted straight up off the table before its DMP
 };
 const char* phase_name(MotionPhase p) noexcept;
 
@@ -57,18 +60,19 @@ class ActionExecutor {
   ActionExecutor(const ActionExecutor&) = delete;
   ActionExecutor& operator=(const ActionExecutor&) = delete;
 
-  /// Set-up (allocates: SUNDIALS memory of the three rollouts). The configuration is kept by
+  /// Set-up (allocates: SUNDIALS memory of the gestures' rollouts and the straight one). The configuration is kept by
   /// reference and must outlive the executor.
   Status configure(const ControllerConfig& config);
   /// Idle at `start` (the measured pose). Real-time safe.
   void reset(const Pose& start) noexcept;
 
-  /// Starts the motion of `action` aimed at `ring` from the current desired pose. kOk, or the
-  /// reason it cannot start (kNoAction: no ring to aim at; kOutOfWorkspace: its goal is outside).
-  /// grasp_failures: how many grasps of `ring` closed on nothing so far: MoveAndGrasp takes the next
+  /// Starts the motion of `action` (an index into the rules' actions) aimed at `ring` from the
+  /// current desired pose. kOk, or the reason it cannot start (kNoAction: no ring to aim at, or no
+  /// such action; kOutOfWorkspace: its goal is outside).
+  /// grasp_failures: how many grasps of `ring` closed on nothing so far: a grasp takes the next
   /// usable grasp candidate (the first when 0); kRingOutOfReach when the ring has candidates but
   /// the robot-side check passed none.
-  Status enter(TaskAction action, int8_t ring, const WorldModel& world, const ObstacleField* field,
+  Status enter(ActionId action, int8_t ring, const WorldModel& world, const ObstacleField* field,
                int32_t grasp_failures = 0) noexcept;
   /// While approaching a ring: moves the goal when perception shows the ring moved.
   /// kOutOfWorkspace when it moved out of the workspace.
@@ -79,7 +83,9 @@ class ActionExecutor {
   Status advance(int64_t dt_ns, int64_t now_ns, const Pose& setpoint, const Pose& measured, const WorldModel& world,
                  const ObstacleField* field) noexcept;
 
-  TaskAction action() const noexcept { return action_; }
+  ActionId action() const noexcept { return action_; }
+  /// The motion the current action runs (its ActionSpec's).
+  ActionMotion motion() const noexcept { return motion_; }
   int8_t target_ring() const noexcept { return ring_; }
   MotionPhase phase() const noexcept { return phase_; }
   const Pose& desired() const noexcept { return desired_; }
@@ -91,7 +97,7 @@ class ActionExecutor {
   int32_t corrections() const noexcept { return corrections_; }
   /// The grasp point minus the ring's centre, as seen before the fingers came close, m.
   const Vec3& grasp_offset() const noexcept { return grasp_offset_; }
-  /// When the fingers last began to let a ring go (kOpen of CarryAndLeave), ns.
+  /// When the fingers last began to let a ring go (kOpen of a place motion), ns.
   int64_t release_time() const noexcept { return release_ns_; }
   /// The ring it let go then (-1: none yet).
   int8_t released_ring() const noexcept { return released_ring_; }
@@ -116,7 +122,9 @@ class ActionExecutor {
 
  private:
   Status start_dmp(DmpRollout* rollout, const Vec3& goal, double tau, const ObstacleField* field) noexcept;
-  Status start_carry(const ObstacleField* field) noexcept;  ///< CarryAndLeave's DMP, to above release_
+  Status start_carry(const ObstacleField* field) noexcept;  ///< the place motion's DMP, to above release_
+  DmpRollout* gesture_rollout() noexcept;  ///< the current action's gesture (or the straight one)
+  double gesture_duration() const noexcept;  ///< its mean duration, s
   Status step_dmp(int64_t& left_ns, const ObstacleField* field) noexcept;
   bool straight(double dt) noexcept;  ///< moves the desired position toward goal_; true on it
   // A DMP step stays above its floor and inside the workspace; before: the desired position before it.
@@ -140,10 +148,12 @@ class ActionExecutor {
   double choose_heading(double axis_heading, const Vec3& target) const noexcept;
 
   const ControllerConfig* config_ = nullptr;
-  DmpRollout grasp_, carry_, straight_;
+  std::array<DmpRollout, kMaxGestures> gestures_;
+  DmpRollout straight_;
   DmpRollout* active_ = nullptr;
 
-  TaskAction action_ = TaskAction::kMoveToStart;
+  ActionId action_ = 0;
+  ActionMotion motion_ = ActionMotion::kToStart;
   int8_t ring_ = -1;
   MotionPhase phase_ = MotionPhase::kIdle;
   GripperAction gripper_ = GripperAction::kOpen;
@@ -169,7 +179,7 @@ class ActionExecutor {
   bool released_lifted_ = false;
   bool looking_ = false;  ///< the motion is a look aside (look_from), not the action's own
   bool release_confirmed_ = false;
-  int64_t now_ns_ = 0;  ///< the clock at the last advance (a Drop entered between ticks takes it)
+  int64_t now_ns_ = 0;  ///< the clock at the last advance (a release entered between ticks takes it)
   int32_t corrections_ = 0;
   int32_t samples_ = 0;            ///< fresh percepts of the ring seen while settling
   int64_t sample_time_ = -1;       ///< scene time of the last one

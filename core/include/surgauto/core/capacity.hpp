@@ -9,6 +9,7 @@ inline constexpr int kDims = 3;          ///< Cartesian dimensions of a DMP (x, 
 inline constexpr int kMaxBasis = 100;    ///< Gaussian basis functions of one forcing term
 inline constexpr int kMaxObstacles = 16; ///< superquadric obstacles in one field
 inline constexpr int kMaxActions = 8;    ///< actions of a task (per-action obstacle radii)
+inline constexpr int kMaxGestures = 4;   ///< learned gestures (DMPs) of a task
 inline constexpr int kMaxRings = 4;      ///< rings on the board
 inline constexpr int kMaxPegs = 4;       ///< pegs on the board
 inline constexpr int kJoints = 7;        ///< joints of the arm (Panda)

@@ -49,7 +49,7 @@ struct ControllerInput {
 struct ControllerOutput {
   int64_t time_ns = 0;                     ///< the controller's clock at this tick
   Status status = Status::kNotConfigured;  ///< kOk, kTaskDone, kStalePercept (holding), or an error (safe stop)
-  TaskAction action = TaskAction::kMoveToStart;
+  ActionId action = 0;                     ///< index into the rules' actions (names: the ontology's)
   int8_t target_ring = -1;
   int8_t target_peg = -1;
   MotionPhase phase = MotionPhase::kIdle;
@@ -81,7 +81,7 @@ class Controller {
   /// config_error() says which setting or part and why.
   Status configure(const ControllerConfig& config);
   const ConfigError& config_error() const noexcept { return error_; }
-  /// Back to the initial state (MoveToStart, nothing perceived, clock at 0). Real-time safe.
+  /// Back to the initial state (the rules' initial action, nothing perceived, clock at 0). Real-time safe.
   void reset() noexcept;
   /// One tick. Real-time safe: no allocation, no I/O, no throw; output always finite.
   Status step(const ControllerInput& in, ControllerOutput& out) noexcept;
@@ -97,7 +97,7 @@ class Controller {
   const Vec3& peg_top(int ring) const noexcept { return world_.peg_top(ring); }
   const Vec3& motion_goal() const noexcept { return exec_.goal(); }
   const Vec3& motion_start() const noexcept { return exec_.motion_start(); }
-  /// How many times MoveAndGrasp started for a ring, and how many of those grasps closed on nothing.
+  /// How many times a grasp started for a ring, and how many of those grasps closed on nothing.
   int32_t grasp_attempts(int ring) const noexcept { return grasp_attempts_[static_cast<std::size_t>(ring)]; }
   /// The ring the rules want grasped while perception has not found it recently (or its peg is
   /// unknown), -1 otherwise: what a ring_not_found or peg_not_found stop was waiting for.
@@ -110,7 +110,11 @@ class Controller {
   Status execute(const ControllerInput& in) noexcept;
   Status filter(double dt) noexcept;
   Status check_done() noexcept;
-  Status enter(TaskAction action, int8_t ring) noexcept;
+  Status enter(ActionId action, int8_t ring) noexcept;
+  ActionMotion motion_of(ActionId a) const noexcept {
+    return a >= 0 && a < config_.rules.action_count ? config_.rules.actions[static_cast<std::size_t>(a)].motion
+                                                    : ActionMotion::kAbort;
+  }
   bool look_aside() noexcept;  ///< starts the next look aside; false when none is left
   void aim_tool_points() noexcept;
   void write(Status status, ControllerOutput& out) noexcept;
@@ -133,11 +137,12 @@ class Controller {
   int32_t looks_ = 0;              ///< looks aside since the last action began (at most 2)
   double look_side_ = 1.0;         ///< the side (+-1 in y) of the first look aside
   int64_t progress_ns_ = 0;        ///< when the last action or look aside began
-  int64_t end_wait_since_ = -1;    ///< since when End waits at the start for a ring's place to be seen
+  int64_t end_wait_since_ = -1;    ///< since when a finish waits at the start for a ring's place to be seen
   bool task_done_ = false;
+  uint32_t targeted_ = 0;          ///< targeted_actions(config_.rules), from configure()
   double last_width_ = 0.0;
   bool have_width_ = false;
-  std::array<int32_t, kMaxRings> grasp_attempts_{};  ///< MoveAndGrasp starts per ring
+  std::array<int32_t, kMaxRings> grasp_attempts_{};  ///< grasp starts per ring
   std::array<int32_t, kMaxRings> grasp_failures_{};  ///< grasps per ring that closed on nothing
 };
 

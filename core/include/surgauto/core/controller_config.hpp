@@ -1,5 +1,5 @@
 #pragma once
-// What configure() takes: the two learned gestures, the compiled rules, the fact thresholds (both
+// What configure() takes: the task's learned gestures, the compiled rules (with its actions), the fact thresholds (both
 // from the ontology) and the settings, grouped by the part of the controller that reads them.
 // Every setting is listed once in visit_settings(), which the session writer, the reader and the
 // tests walk: a session records every setting that reaches the core, so a changed default shows
@@ -30,18 +30,18 @@ inline constexpr double kDmpMaxDurationFactor = 6.0;
 struct MotionSettings {
   Vec3 start_position{0.40, 0.0, 0.30};  ///< the standard location above the board, m
   double start_heading = 3.141592653589793;  ///< finger heading at the start location, rad
-  double start_tau = 1.5;                ///< s: MoveToStart (a straight, zero-forcing DMP)
-  double grasp_tau = 0.0;                ///< s: DMP time scale of MoveAndGrasp (0: the gesture's mean duration)
-  double carry_tau = 0.0;                ///< s: likewise for CarryAndLeave
+  double start_tau = 1.5;                ///< s: the to_start and finish motions (a straight, zero-forcing DMP)
+  double grasp_tau = 0.0;                ///< s: DMP time scale of a grasp motion (0: its gesture's mean duration)
+  double carry_tau = 0.0;                ///< s: likewise for a place motion (carrying the object)
   double approach_speed = 0.05;          ///< m/s: straight final approach and descent after a DMP
   double arrive_tolerance = 0.004;       ///< m: the measured TCP this close to a goal counts as arrived
   double aim_tolerance = 0.01;           ///< rad: the set-point orientation this close to its target counts as aimed
-  double pregrasp_height = 0.03;         ///< m: MoveAndGrasp's DMP ends this far above the grasp point
-  double prerelease_height = 0.05;       ///< m: CarryAndLeave's DMP ends this far above the release point
+  double pregrasp_height = 0.03;         ///< m: a grasp motion's DMP ends this far above the grasp point
+  double prerelease_height = 0.05;       ///< m: a place motion's DMP ends this far above the release point
   double release_clearance = 0.015;      ///< m: the ring's bottom this far above its peg's top at release
   double min_grasp_height = 0.008;       ///< m: grasp points are kept at least this far above the table
-  double retreat_height = 0.06;          ///< m: Drop backs the tool straight up this far (off the ring, out of the camera's way)
-  double lift_height = 0.03;             ///< m: CarryAndLeave lifts the ring straight up this far before its DMP (0: none)
+  double retreat_height = 0.06;          ///< m: a release motion backs the tool straight up this far (off the ring, out of the camera's way)
+  double lift_height = 0.03;             ///< m: a place motion lifts the ring straight up this far before its DMP (0: none)
   /// m: where the tool looks from when a ring or peg the rules need stays unseen (the hand may hide
   /// it): start_position + (x, +y, z), then + (x, -y, z); a wait of ring_not_found_ns at each.
   /// Zero: no looking aside (the stop comes after the first wait).
@@ -52,10 +52,13 @@ struct MotionSettings {
   double heading_reference = 3.141592653589793;  ///< the Panda: its hand closes along -y at the ready pose
 };
 
-/// The pegs as obstacles of the DMPs (paper: 3 cm while moving to grasp, 8 cm while carrying).
+/// The pegs as obstacles of the DMPs. Their radius while an action runs is the action's
+/// (ActionSpec::obstacle_radius, from the ontology; the paper: 3 cm while moving to grasp, 8 cm
+/// while carrying).
 struct ObstacleSettings {
-  double grasp_radius = 0.03;  ///< m: potential radius while moving to grasp
-  double carry_radius = 0.08;  ///< m: potential radius while carrying
+  /// m: the pegs' radius for the fingers (the TCP) while they hold a ring (the ring's rim is a
+  /// point of its own then), and the reach of a peg over a grasp point without hand points
+  double finger_radius = 0.03;
   double peg_height = 0.08;    ///< m: the peg stands from its top down to top - height
   double top_margin = 0.02;    ///< m: the potential reaches this far above a peg's top
   /// The potentials act on the hand too, not only on the tool centre point: two points at
@@ -115,10 +118,12 @@ struct LimitSettings {
 };
 
 /// The task's objects: ring index i is the ring of colour ring_colour[i], placed on peg
-/// rules.ring_peg[i] (the peg of the same colour).
+/// rules.ring_peg[i], the peg perception reports by the colour peg_colour[i] (both from the
+/// ontology: the ring's and its target peg's hasColor; a ring need not go to the peg of its colour).
 struct TaskSettings {
   int32_t ring_count = 3;
   std::array<int32_t, kMaxRings> ring_colour{kColourRed, kColourGreen, kColourBlue, kColourYellow};
+  std::array<int32_t, kMaxRings> peg_colour{kColourRed, kColourGreen, kColourBlue, kColourYellow};
   /// The order to place the rings (ring indices). sequence_from_percept: take the order from the
   /// first percept that shows every ring instead (left to right as the robot sees them, +y first).
   std::array<int32_t, kMaxRings> sequence{0, 1, 2, 3};
@@ -147,9 +152,10 @@ struct ControllerSettings {
 };
 
 struct ControllerConfig {
-  DmpModel grasp_dmp;  ///< the MoveAndGrasp gesture
-  DmpModel carry_dmp;  ///< the CarryAndLeave gesture
-  RuleTable rules;     ///< compiled from the ontology (adapters/knowledge)
+  /// The task's learned gestures, by index (ActionSpec::gesture; the ontology's data:gesture names).
+  std::array<DmpModel, kMaxGestures> gestures{};
+  int32_t gesture_count = 0;
+  RuleTable rules;     ///< compiled from the ontology (adapters/knowledge), with the task's actions
   FactThresholds thresholds{};  ///< from the ontology's datatype restrictions
   ControllerSettings settings{};
 };
@@ -176,8 +182,7 @@ void visit_settings(S& s, V&& v) {
   v("motion.lift_height", s.motion.lift_height);
   v("motion.view_offset", s.motion.view_offset);
   v("motion.heading_reference", s.motion.heading_reference);
-  v("obstacles.grasp_radius", s.obstacles.grasp_radius);
-  v("obstacles.carry_radius", s.obstacles.carry_radius);
+  v("obstacles.finger_radius", s.obstacles.finger_radius);
   v("obstacles.peg_height", s.obstacles.peg_height);
   v("obstacles.top_margin", s.obstacles.top_margin);
   v("obstacles.hand_half_span", s.obstacles.hand_half_span);
@@ -220,6 +225,7 @@ void visit_settings(S& s, V&& v) {
   v("limits.max_period_ns", s.limits.max_period_ns);
   v("task.ring_count", s.task.ring_count);
   v("task.ring_colour", s.task.ring_colour);
+  v("task.peg_colour", s.task.peg_colour);
   v("task.sequence", s.task.sequence);
   v("task.sequence_from_percept", s.task.sequence_from_percept);
   v("task.ring_minor_radius", s.task.ring_minor_radius);
@@ -232,7 +238,7 @@ void visit_settings(S& s, V&& v) {
 /// the configuration that fails its check.
 struct ConfigError {
   Status status = Status::kOk;  ///< kOk when the configuration is valid
-  const char* field = "";       ///< the setting's dotted name, or "grasp_dmp", "rules", ...
+  const char* field = "";       ///< the setting's dotted name, or "gestures", "rules", ...
   const char* reason = "";      ///< what is expected, e.g. "must be > 0"
 };
 

@@ -9,17 +9,17 @@
 #include "surgauto/core/capacity.hpp"
 #include "surgauto/core/rule_table.hpp"
 #include "surgauto/core/status.hpp"
-#include "surgauto/core/task_action.hpp"
+#include "surgauto/core/action_spec.hpp"
 #include "surgauto/core/task_facts.hpp"
 
 namespace surgauto::core {
 
 /// What the rules decided at one tick.
 struct Decision {
-  TaskAction action = TaskAction::kMoveToStart;
+  ActionId action = 0;       ///< index into the table's actions
   int8_t target_ring = -1;   ///< ring index the action is aimed at, -1 for none
   int8_t target_peg = -1;    ///< that ring's peg, -1 for none
-  bool open_gripper = true;  ///< the action commands an open gripper (Drop always does)
+  bool open_gripper = true;  ///< the action commands an open gripper (its ActionSpec)
   int16_t decided_by = -1;   ///< table index of the rule that chose the action, -1 if kept
   int8_t fired_count = 0;
   std::array<uint8_t, kMaxRules> fired{};  ///< table indices of the rules that fired, in order

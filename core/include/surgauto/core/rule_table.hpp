@@ -1,15 +1,14 @@
 #pragma once
 // The compiled rule table: plain data that the knowledge adapter builds from an ontology and the
-// engine evaluates. Nothing here is specific to peg-and-ring beyond the fact vocabulary of
-// task_facts.hpp: another task needs another table (another .owx file), not new code.
+// engine evaluates: the rules, and the task's actions (what each one runs: action_spec.hpp).
+// Another task needs another table (another .owx file), not new code.
 #include <array>
 #include <cstdint>
 
+#include "surgauto/core/action_spec.hpp"
 #include "surgauto/core/capacity.hpp"
 #include "surgauto/core/fact_set.hpp"
-#include "surgauto/core/capacity.hpp"
 #include "surgauto/core/status.hpp"
-#include "surgauto/core/task_action.hpp"
 
 namespace surgauto::core {
 
@@ -19,7 +18,7 @@ struct CompiledRule {
   FactSet require;          ///< facts that must hold (positive atoms)
   FactSet forbid;           ///< facts that must not hold (atoms with the value false)
   FactSet derive;           ///< facts the rule derives (available to later rules)
-  int8_t action = -1;       ///< TaskAction index, or -1 for a rule that only derives facts
+  ActionId action = kNoActionId;  ///< action index, or -1 for a rule that only derives facts
   int8_t target_ring = -1;  ///< ring the action is aimed at, or -1 to keep the current target
   int16_t priority = 0;     ///< higher wins when several action rules fire
   int16_t source = -1;      ///< index of the SWRL rule it was ground from (for names)
@@ -33,10 +32,17 @@ struct RuleTable {
   int32_t fact_count = 0;  ///< facts in use (observed vocabulary + derived), <= kMaxFacts
   int32_t ring_count = 0;
   std::array<int8_t, kMaxRings> ring_peg{};                  ///< peg index of each ring
-  std::array<bool, kTaskActionCount> opens_gripper{};        ///< action commands an open gripper
+  int32_t action_count = 0;                                  ///< actions of the task, 1 .. kMaxActions
+  std::array<ActionSpec, kMaxActions> actions{};             ///< what each action runs
+  /// The action a task starts in (and falls back to): the first whose motion is to_start.
+  ActionId initial_action = 0;
 };
 
-/// Checks a table: counts in range, actions and rings valid, every rule's derived facts after
+/// Bit a set: action a is aimed at an object (a grasp or place motion: it needs a target).
+uint32_t targeted_actions(const RuleTable& table) noexcept;
+
+/// Checks a table: counts in range, actions (motion, gesture, radius) and rings valid, the initial
+/// action a to_start one, every rule's derived facts after
 /// kFirstDerivedFact, and the order (no rule needs a derived fact that only a later rule makes).
 Status validate(const RuleTable& table) noexcept;
 

@@ -9,7 +9,7 @@
 #include "surgauto/core/capacity.hpp"
 #include "surgauto/core/fact_set.hpp"
 #include "surgauto/core/status.hpp"
-#include "surgauto/core/task_action.hpp"
+#include "surgauto/core/action_spec.hpp"
 #include "surgauto/core/types.hpp"
 
 namespace surgauto::core {
@@ -54,7 +54,9 @@ struct TaskObservation {
   int32_t ring_count = 0;              ///< rings of the task, 1..kMaxRings
   std::array<bool, kMaxRings> ring_on_peg{};   ///< per ring index: sits on its own peg
   std::array<int8_t, kMaxRings> sequence{};    ///< ring indices in the order perception reported
-  TaskAction current_action = TaskAction::kMoveToStart;
+  ActionId current_action = 0;         ///< index into the task's actions (0 .. kMaxActions - 1)
+  /// Bit a set: action a is aimed at a ring and needs a target (targeted_actions(table)); 0: none checked.
+  uint32_t targeted_actions = 0;
   int8_t target_ring = -1;             ///< the controller's current target ring, -1 for none
   /// per ring index: how many times Move and Grasp has started for that ring (counted by the
   /// controller, every start of the action for the ring; never negative)
@@ -64,7 +66,7 @@ struct TaskObservation {
 /// The facts of one tick plus the two numbers the engine keeps when no rule decides.
 struct TaskFacts {
   FactSet bits;
-  TaskAction current_action = TaskAction::kMoveToStart;
+  ActionId current_action = 0;
   int8_t target_ring = -1;
   int8_t ring_count = 0;
 };
@@ -84,8 +86,8 @@ int next_ring(const TaskObservation& o) noexcept;
 bool ring_attempts_exhausted(const TaskObservation& o, const FactThresholds& t, int ring) noexcept;
 
 /// Checks an observation: finite numbers, ring_count in range, sequence a permutation of the
-/// rings, no negative grasp attempts (of the task's rings), current action valid, target ring in
-/// range (and present when the current action is MoveAndGrasp or CarryAndLeave). Real-time safe.
+/// rings, no negative grasp attempts (of the task's rings), current action in 0 .. kMaxActions - 1,
+/// target ring in range (and present when the current action is one of targeted_actions). Real-time safe.
 Status validate(const TaskObservation& o) noexcept;
 
 /// Computes every observed fact of the tick. On an invalid observation returns the error of

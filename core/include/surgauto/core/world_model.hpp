@@ -16,8 +16,8 @@ namespace surgauto::core {
 
 class WorldModel {
  public:
-  /// Set-up: the settings it reads (kept by reference: they must outlive the model).
-  void configure(const ControllerSettings& settings) noexcept;
+  /// Set-up: the settings and the rules' actions (their obstacle radii) are kept by reference.
+  void configure(const ControllerSettings& settings, const RuleTable& rules) noexcept;
   void reset() noexcept;
 
   /// Takes a percept in when it is new (its time differs from the last one's). kInvalidInput for
@@ -69,6 +69,7 @@ class WorldModel {
 
  private:
   const ControllerSettings* s_ = nullptr;
+  const RuleTable* actions_ = nullptr;
   bool have_percept_ = false;
   int64_t percept_time_ = 0;
   bool pegs_calibrated_ = false, calibrated_now_ = false;

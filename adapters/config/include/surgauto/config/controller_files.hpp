@@ -1,10 +1,12 @@
 #pragma once
 // Building a core::ControllerConfig from the files a user has, without the harness: the task's
-// ontology (OWL/XML with SWRL rules: rules, fact thresholds, rings and their colours from
-// hasColor), the two learned gestures (DMP JSON) and a board description (YAML: workspace, table,
-// pegs, ring models). The same from texts is what a recorded session replays from.
+// ontology (OWL/XML with SWRL rules: rules, actions, fact thresholds, rings and their colours from
+// hasColor), the learned gestures its actions name (DMP JSON, dmps/<gesture>.dmp.json) and a board
+// description (YAML: workspace, table, pegs, ring models). The same from texts is what a recorded
+// session replays from.
 // Set-up code: allocates, and throws io::InputError naming the file (and line) at fault.
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -16,11 +18,19 @@ namespace surgauto::config {
 
 /// The texts of the files a controller is configured from, and their names for messages.
 struct ControllerTexts {
-  std::string grasp_dmp, carry_dmp, ontology;
-  std::string grasp_name = "MoveAndGrasp.dmp.json";
-  std::string carry_name = "CarryAndLeave.dmp.json";
+  std::string ontology;
   std::string ontology_name = "ontology.owx";
+  /// Per gesture name (the ontology's data:gesture values): the DMP JSON text, and the file it
+  /// came from for messages (default "<name>.dmp.json").
+  std::map<std::string, std::string> gestures;
+  std::map<std::string, std::string> gesture_files;
 };
+
+/// The file of a gesture in a task's DMP folder: dmp_dir + "/" + name + ".dmp.json".
+std::string gesture_file(const std::string& dmp_dir, const std::string& name);
+/// Reads the ontology at `ontology_path` and every gesture it names from `dmp_dir`. Throws
+/// io::InputError naming the file that is missing or unreadable.
+ControllerTexts read_controller_texts(const std::string& ontology_path, const std::string& dmp_dir);
 
 /// What the task run adds to the board.
 struct TaskOptions {
@@ -36,12 +46,12 @@ struct TaskOptions {
 core::ControllerSettings settings_for_board(const knowledge::CompiledKnowledge& knowledge, const scene::Board& board,
                                             const TaskOptions& options, const std::string& board_name);
 
-/// Reads the four files and builds the configuration.
-core::ControllerConfig load_controller_config(const std::string& ontology_path, const std::string& grasp_dmp_path,
-                                              const std::string& carry_dmp_path, const std::string& board_path,
-                                              const TaskOptions& options = {});
+/// Reads the ontology, the gestures it names (from dmp_dir) and the board, and builds the configuration.
+core::ControllerConfig load_controller_config(const std::string& ontology_path, const std::string& dmp_dir,
+                                              const std::string& board_path, const TaskOptions& options = {});
 
-/// The configuration from the texts and the settings (the DMPs parsed, the ontology compiled).
+/// The configuration from the texts and the settings (the DMPs parsed, the ontology compiled; a
+/// gesture the ontology names without a text is an io::InputError naming the ontology).
 core::ControllerConfig config_from_texts(const ControllerTexts& texts, const core::ControllerSettings& settings);
 /// The same with the settings as text (io::format_settings), as a session stores them.
 core::ControllerConfig config_from_texts(const ControllerTexts& texts, const std::string& settings_text);

@@ -17,7 +17,7 @@
 // with a lower-case first letter (moveToStart, moveAndGrasp, ...).
 #include <string>
 
-#include "surgauto/core/task_action.hpp"
+#include "surgauto/core/action_spec.hpp"
 #include "surgauto/core/task_facts.hpp"
 #include "surgauto/knowledge/rule_compiler.hpp"
 
@@ -34,8 +34,8 @@ std::string asp_situation_facts(const CompiledKnowledge& k, int index, const std
 /// f(<index>) for an index the table gives no name. Distinct facts get distinct terms.
 std::string asp_fact_term(const CompiledKnowledge& k, int fact);
 
-/// The ASP term of an action: core's action name with a lower-case first letter.
-std::string asp_action_term(core::TaskAction a);
+/// The ASP term of an action: its name (the ontology class, action_name) with a lower-case first letter.
+std::string asp_action_term(const CompiledKnowledge& k, core::ActionId a);
 
 /// Writes `text` to `path`; throws io::InputError(path, 0, 0, ...) when it cannot.
 void write_asp_file(const std::string& path, const std::string& text);

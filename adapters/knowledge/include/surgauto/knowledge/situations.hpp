@@ -1,6 +1,6 @@
 #pragma once
 // Situations for `surgauto rules --situations S.json`: the facts of one tick and the current
-// action, written by hand (fixtures/rules/*.json). Format (docs/knowledge.md):
+// action, written by hand (fixtures/tasks/peg_and_ring/rules/*.json). Format (docs/knowledge.md):
 //   {"situations": [{"name": "start", "current_action": "MoveToStart", "target_ring": null,
 //     "ee_at_start": true, "gripper": "open", "gripper_moving": false, "tracking_valid": false,
 //     "rings_on_pegs": [], "sequence": ["ring_green", "ring_red", "ring_blue"]}]}

@@ -33,6 +33,11 @@ struct Ring {
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();   ///< unit axis (lying flat: +z)
   double major_radius = 0.03;                        ///< centre of torus to centre of tube, m
   double minor_radius = 0.006;                       ///< tube radius, m
+  /// The colour of the peg it is to go on (YAML `target`, optional): the task's goal, which the
+  /// simulator judges by; unset, the peg of its own colour (the harness fills it from the task's
+  /// ontology, hasTargetPeg, and refuses a scenario that says otherwise).
+  std::optional<Colour> target;
+  Colour goal() const noexcept { return target ? *target : colour; }
 };
 
 struct CameraModel {
@@ -83,7 +88,7 @@ const Peg* peg_of_colour(const Board& board, Colour colour) noexcept;
 /// centre from the axis <= major - minor - peg radius) and the ring's centre is below the peg's
 /// top. A ring lying beside the peg, or resting on its top, is not threaded.
 bool ring_threaded_on(const Ring& ring, const Peg& peg) noexcept;
-/// ring_threaded_on() its own peg (the peg of its colour).
+/// ring_threaded_on() its own peg (the peg of colour ring.goal()).
 bool ring_on_its_peg(const Ring& ring, const Board& board) noexcept;
 
 }  // namespace surgauto::scene

@@ -11,11 +11,15 @@
 
 namespace surgauto::session {
 
-/// The blobs a session stores for its controller: the two DMP files, the ontology and the
+/// The blobs a session stores for its controller: each gesture's DMP file ("<name>.dmp.json"), the ontology and the
 /// settings text (io::format_settings).
 void put_config_blobs(Session& session, const config::ControllerTexts& texts, const core::ControllerSettings& settings);
 /// Rebuilds the configuration from a session's blobs (replay): the same bytes as when recorded.
 core::ControllerConfig controller_config_from_session(const Session& session);
+/// The texts a session holds: its ontology and every "<gesture>.dmp.json" blob.
+config::ControllerTexts controller_texts_from_session(const Session& session);
+/// The names of the session ontology's actions, by index (what format_output prints).
+std::vector<std::string> session_action_names(const Session& session);
 /// Replays a session through a fresh core; returns one output line per tick. Throws
 /// io::InputError when a replayed tick's clock differs from the recorded one.
 std::vector<std::string> replay_session(const Session& session);

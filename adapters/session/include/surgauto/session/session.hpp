@@ -74,7 +74,9 @@ SessionTick tick_of(const core::ControllerInput& in, int64_t time_ns, int32_t pe
 /// One output line (no newline), the fields of output_field_names() in order: time_ns status
 /// action ring peg phase position(3) orientation(w x y z) linear velocity(3) angular velocity(3)
 /// gripper gripper_event width track decided_by fired(comma list or -) clamped.
-std::string format_output(const core::ControllerOutput& o);
+/// action_names: the task's action names by index (CompiledKnowledge::action_names); an action
+/// outside them is written "action<index>".
+std::string format_output(const core::ControllerOutput& o, const std::vector<std::string>& action_names);
 /// Names of the fields of an output line, for messages ("setpoint.x", ...).
 const std::vector<std::string>& output_field_names();
 
