@@ -61,6 +61,25 @@ TEST(KnowledgeCli, DecisionsOnThePaperSituations) {
     EXPECT_NE(r.out.find("{\"name\": \"" + std::string(name) + "\", " + decision), std::string::npos) << name << "\n" << r.out;
 }
 
+TEST(KnowledgeCli, TaskFolderStandsForItsOntology) {
+  // --task DIR reads DIR/ontology.owx: the same output as --ontology; the ring-rotation task
+  // decides the same actions but names its rings' other pegs.
+  const CliRun by_file = run("rules --ontology " + kOwx + " --situations " + kSituations);
+  const CliRun by_task = run("rules --task " SURGAUTO_FIXTURES_DIR "/tasks/peg_and_ring --situations " + kSituations);
+  ASSERT_EQ(by_task.code, 0) << by_task.out;
+  EXPECT_EQ(by_task.out, by_file.out);
+  const CliRun rotation = run("rules --task " SURGAUTO_FIXTURES_DIR "/tasks/ring_rotation --situations " + kSituations);
+  ASSERT_EQ(rotation.code, 0) << rotation.out;
+  EXPECT_NE(rotation.out.find("\"action\": \"Stop\", \"target_ring\": \"ring_red\", \"target_peg\": \"peg_green\""), std::string::npos)
+      << rotation.out;
+  const CliRun both = run("rules --task " SURGAUTO_FIXTURES_DIR "/tasks/peg_and_ring --ontology " + kOwx + " --situations " + kSituations);
+  EXPECT_EQ(both.code, 2);
+  EXPECT_NE(both.out.find("give --task DIR or --ontology F.owx, not both"), std::string::npos) << both.out;
+  const CliRun missing = run("rules --task /no/such/task --situations " + kSituations);
+  EXPECT_EQ(missing.code, 3);
+  EXPECT_NE(missing.out.find("/no/such/task/ontology.owx: cannot open the ontology file"), std::string::npos) << missing.out;
+}
+
 TEST(KnowledgeCli, ExplainSaysWhichRulesFired) {
   const CliRun r = run("rules --ontology " + kOwx + " --situations " + kSituations + " --explain");
   ASSERT_EQ(r.code, 0) << r.out;
