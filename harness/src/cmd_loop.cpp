@@ -32,7 +32,15 @@ using session::write_text;
 std::string fixtures_dir(const std::string& given) { return given.empty() ? robot::default_fixtures_dir() : given; }
 // The task folder: --task, else fixtures/tasks/peg_and_ring (the shipped task).
 std::string task_dir(const std::string& given, const std::string& fixtures) {
-  return given.empty() ? default_task_dir(fixtures_dir(fixtures)) : given;
+  if (!given.empty()) return given;
+  const std::string dir = default_task_dir(fixtures_dir(fixtures));
+  // A fixtures folder of the layout before task folders (dmps/ and ontology/ at its top): say how
+  // to move it, rather than only that a file is missing.
+  std::error_code ec;
+  if (!fs::exists(dir, ec) && fs::exists(fixtures_dir(fixtures) + "/dmps", ec))
+    throw UsageError(fixtures_dir(fixtures) + " has the layout before task folders (dmps/ at its top): copy fixtures/tasks/peg_and_ring, "
+                     "put your DMPs in its dmps/ and give --task DIR (docs/tasks.md)");
+  return dir;
 }
 
 void make_dir(const std::string& d) {

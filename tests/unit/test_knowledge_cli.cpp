@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <array>
+#include <filesystem>
 #include <cctype>
 #include <cstdio>
 #include <fstream>
@@ -75,6 +76,13 @@ TEST(KnowledgeCli, TaskFolderStandsForItsOntology) {
   const CliRun both = run("rules --task " SURGAUTO_FIXTURES_DIR "/tasks/peg_and_ring --ontology " + kOwx + " --situations " + kSituations);
   EXPECT_EQ(both.code, 2);
   EXPECT_NE(both.out.find("give --task DIR or --ontology F.owx, not both"), std::string::npos) << both.out;
+  // A fixtures folder of the old layout (dmps/ at its top, no tasks/) is told how to move.
+  const std::string old = std::string(SURGAUTO_BINARY_DIR) + "/old-fixtures-layout";
+  std::filesystem::create_directories(old + "/dmps");
+  const CliRun moved = run("run --fixtures " + old + " --quiet --out " + old + "/out");
+  EXPECT_EQ(moved.code, 2);
+  EXPECT_NE(moved.out.find("has the layout before task folders (dmps/ at its top): copy fixtures/tasks/peg_and_ring"), std::string::npos)
+      << moved.out;
   const CliRun missing = run("rules --task /no/such/task --situations " + kSituations);
   EXPECT_EQ(missing.code, 3);
   EXPECT_NE(missing.out.find("/no/such/task/ontology.owx: cannot open the ontology file"), std::string::npos) << missing.out;
