@@ -84,10 +84,6 @@ LoopSetup load_setup(const std::string& task_dir, const std::string& fixtures_di
   return s;
 }
 
-core::ActionMotion motion_of(const core::ControllerConfig& c, core::ActionId a) {
-  return a >= 0 && a < c.rules.action_count ? c.rules.actions[static_cast<std::size_t>(a)].motion : core::ActionMotion::kAbort;
-}
-
 namespace {
 // The mean duration of the gesture of the first action that runs `motion` (0 when none has one).
 double gesture_duration(const core::ControllerConfig& c, core::ActionMotion motion) {
@@ -281,13 +277,13 @@ RunResult run_scenario(const LoopSetup& setup, const Scenario& scenario, const R
                                                                                             : std::string(),
                         core::status_name(out.status)};
         res.timeline.push_back(e);
-        if (motion_of(cfg, out.action) == core::ActionMotion::kRelease) ++res.drops;
-        if (motion_of(cfg, out.action) == core::ActionMotion::kGrasp && out.target_ring >= 0) {
+        if (core::motion_of(cfg.rules, out.action) == core::ActionMotion::kRelease) ++res.drops;
+        if (core::motion_of(cfg.rules, out.action) == core::ActionMotion::kGrasp && out.target_ring >= 0) {
           const auto r = static_cast<std::size_t>(out.target_ring);
           if (grasp_start[r] < 0) grasp_start[r] = t;
           if (++grasps[r] > 1) ++res.regrasps;
         }
-        res.segments.push_back(RunResult::Segment{out.action, motion_of(cfg, out.action), out.target_ring, {}, controller.motion_goal()});
+        res.segments.push_back(RunResult::Segment{out.action, core::motion_of(cfg.rules, out.action), out.target_ring, {}, controller.motion_goal()});
         prev_action = out.action;
         prev_ring = out.target_ring;
         action_start = t;
@@ -372,7 +368,7 @@ RunResult run_scenario(const LoopSetup& setup, const Scenario& scenario, const R
       const double since = core::seconds(t - action_start);
       const bool at_due = f.at >= 0 && t <= std::llround(f.at * 1e9) && std::llround(f.at * 1e9) < t + period;
       if (f.kind == FaultKind::kDropRing) {
-        const bool carrying = motion_of(cfg, out.action) == core::ActionMotion::kPlace && plant.held_ring() >= 0 && ring_ok;
+        const bool carrying = core::motion_of(cfg.rules, out.action) == core::ActionMotion::kPlace && plant.held_ring() >= 0 && ring_ok;
         const bool due = f.at >= 0 ? at_due : (carrying && since >= f.carry_fraction * carry_duration);
         if (due && carrying) {
           plant.drop_ring();
@@ -381,7 +377,7 @@ RunResult run_scenario(const LoopSetup& setup, const Scenario& scenario, const R
           res.fault_marks.push_back({t, "ring dropped"});
         }
       } else if (f.kind == FaultKind::kMoveRing) {
-        const bool approaching = motion_of(cfg, out.action) == core::ActionMotion::kGrasp && ring_ok && out.target_ring >= 0 &&
+        const bool approaching = core::motion_of(cfg.rules, out.action) == core::ActionMotion::kGrasp && ring_ok && out.target_ring >= 0 &&
                                  out.phase == core::MotionPhase::kDmp;
         const bool due = f.at >= 0 ? at_due : (approaching && since >= f.approach_fraction * grasp_duration);
         const int colour = f.ring >= 0 ? f.ring : target_colour;
@@ -401,7 +397,7 @@ RunResult run_scenario(const LoopSetup& setup, const Scenario& scenario, const R
         }
       } else if (f.kind == FaultKind::kMissGrasp) {
         // The ring slides away just as the fingers start to close.
-        if (motion_of(cfg, out.action) == core::ActionMotion::kGrasp && out.gripper_event == core::GripperAction::kClose && ring_ok &&
+        if (core::motion_of(cfg.rules, out.action) == core::ActionMotion::kGrasp && out.gripper_event == core::GripperAction::kClose && ring_ok &&
             target_colour >= 0) {
           const int idx = ring_index_of_colour(target_colour);
           const scene::Ring& r = plant.rings()[static_cast<std::size_t>(idx)];

@@ -33,8 +33,6 @@ std::string default_task_dir(const std::string& fixtures_dir);
 /// Loads a task: task_dir/ontology.owx and task_dir/dmps/<gesture>.dmp.json for every gesture
 /// its actions name. fixtures_dir: where the robot descriptions are (robots/panda/).
 LoopSetup load_setup(const std::string& task_dir, const std::string& fixtures_dir);
-/// The motion an action of the configuration runs (kAbort for an index outside the table).
-core::ActionMotion motion_of(const core::ControllerConfig& config, core::ActionId action);
 /// The controller settings for a scenario: its board and sequence (config::settings_for_board),
 /// its control rate.
 core::ControllerSettings controller_settings(const LoopSetup& setup, const Scenario& scenario);

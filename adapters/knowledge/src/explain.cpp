@@ -53,9 +53,7 @@ std::string decision_words(const std::string& name, const core::Decision& d, con
   std::string o = name + ": " + action_name(k, d.action);
   if (d.target_ring >= 0) {
     o.append(" ").append(ring_name(k, d.target_ring));
-    const bool aborts = d.action >= 0 && d.action < k.table.action_count &&
-                        k.table.actions[static_cast<std::size_t>(d.action)].motion == core::ActionMotion::kAbort;
-    if (!aborts) o.append(" to ").append(peg_name(k, d.target_peg));  // a stop names the ring only
+    if (core::motion_of(k.table, d.action) != core::ActionMotion::kAbort) o.append(" to ").append(peg_name(k, d.target_peg));  // a stop names the ring only
   }
   o += d.open_gripper ? " (gripper open)" : " (gripper closed)";
   if (!core::is_ok(d.status)) o += std::string(" -- error: ") + core::status_name(d.status);

@@ -111,10 +111,7 @@ class Controller {
   Status filter(double dt) noexcept;
   Status check_done() noexcept;
   Status enter(ActionId action, int8_t ring) noexcept;
-  ActionMotion motion_of(ActionId a) const noexcept {
-    return a >= 0 && a < config_.rules.action_count ? config_.rules.actions[static_cast<std::size_t>(a)].motion
-                                                    : ActionMotion::kAbort;
-  }
+  ActionMotion motion_of(ActionId a) const noexcept { return core::motion_of(config_.rules, a); }
   bool look_aside() noexcept;  ///< starts the next look aside; false when none is left
   void aim_tool_points() noexcept;
   void write(Status status, ControllerOutput& out) noexcept;

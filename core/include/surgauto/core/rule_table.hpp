@@ -38,6 +38,11 @@ struct RuleTable {
   ActionId initial_action = 0;
 };
 
+/// The motion action `a` runs; kAbort for an index outside the table (a safe reading: hold).
+constexpr ActionMotion motion_of(const RuleTable& t, ActionId a) noexcept {
+  return a >= 0 && a < t.action_count && a < kMaxActions ? t.actions[static_cast<std::size_t>(a)].motion : ActionMotion::kAbort;
+}
+
 /// Bit a set: action a is aimed at an object (a grasp or place motion: it needs a target).
 uint32_t targeted_actions(const RuleTable& table) noexcept;
 
