@@ -91,7 +91,8 @@ ConfigError validate(const ControllerConfig& c) noexcept {
     fail(bad, "limits.max_period_ns", "must be control_period_ns .. 100 ms");
   // Task.
   const TaskSettings& t = s.task;
-  if (t.ring_count < 1 || t.ring_count > kMaxRings) fail(Status::kCapacityExceeded, "task.ring_count", "must be 1 .. kMaxRings (4)");
+  static_assert(kMaxRings == 8, "the message below names kMaxRings");
+  if (t.ring_count < 1 || t.ring_count > kMaxRings) fail(Status::kCapacityExceeded, "task.ring_count", "must be 1 .. kMaxRings (8)");
   else {
     bool colours_ok = true, sequence_ok = true, pegs_ok = true;
     std::array<bool, kMaxRings> seen{};

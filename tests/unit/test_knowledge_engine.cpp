@@ -368,8 +368,9 @@ TEST(KnowledgeRules, AttemptsExhaustedIsAPredicateOfTheCountAndTheMaximum) {
   EXPECT_EQ(core::compute_facts(o, t, f), core::Status::kInvalidInput);
   o.grasp_attempts = {0, 0, 0, -1};
   EXPECT_EQ(core::validate(o), core::Status::kOk);
-  // The older fact indices kept their values; the new block follows the per-action one.
-  static_assert(core::kFactCurrentAction == 20 && core::kFactRingExhausted == 28 && core::kFirstDerivedFact == 32);
+  // The blocks follow each other in order (per ring: kMaxRings = 8 indices; per action: kMaxActions = 8).
+  static_assert(core::kFactRingOnPeg == 8 && core::kFactNextRing == 16 && core::kFactTargetRing == 24);
+  static_assert(core::kFactCurrentAction == 32 && core::kFactRingExhausted == 40 && core::kFirstDerivedFact == 48);
 }
 
 TEST(KnowledgeRules, AHandMadeTableWithStopEvaluates) {

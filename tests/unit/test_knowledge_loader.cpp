@@ -134,7 +134,7 @@ TEST(KnowledgeLoader, RejectsARuleSetLargerThanCoreCapacity) {
 TEST(KnowledgeLoader, RejectsMoreRingsThanCoreCapacity) {
   std::string text = shipped_text();
   std::string extra;
-  for (int i = 0; i < 3; ++i) {
+  for (int i = 0; i < core::kMaxRings - 2; ++i) {  // 3 shipped rings + kMaxRings - 2: one too many
     const std::string n = "#ring_extra" + std::to_string(i);
     extra += "<Declaration><NamedIndividual IRI=\"" + n + "\"/></Declaration>\n<ClassAssertion><Class IRI=\"#Ring\"/><NamedIndividual IRI=\"" + n + "\"/></ClassAssertion>\n";
   }

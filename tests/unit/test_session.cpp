@@ -29,8 +29,8 @@ void expect_error(const std::string& text, const std::string& where, const std::
 }
 
 TEST(Session, MalformedFilesNameTheLine) {
-  expect_error("not a session\n", "bad.txt:1:", "surgauto-session 4");
-  expect_error("surgauto-session 1\n", "bad.txt:1:", "surgauto-session 4");  // an older version, said so
+  expect_error("not a session\n", "bad.txt:1:", "surgauto-session 5");
+  expect_error("surgauto-session 1\n", "bad.txt:1:", "surgauto-session 5");  // an older version, said so
   const std::string h = "surgauto-session 2\n";
   expect_error(h + "T 0 0 -1 0.1 0.2 0.3 1 0 0 0 0.08\n", "bad.txt:2:", "grasped");
   expect_error(h + "T 5 0 -1 0.1 0.2 0.3 1 0 0 0 0.08 0\nT 4 1 -1 0.1 0.2 0.3 1 0 0 0 0.08 0\n", "bad.txt:3:", "runs backwards");
@@ -95,35 +95,99 @@ TEST(Session, RoundTripsAndMapsTicksToInputs) {
   EXPECT_TRUE(again.percept.rings[1].found);
   EXPECT_TRUE(again.percept.rings[1].partial);
   EXPECT_FALSE(again.percept.rings[0].partial);
-  // A version 2 session (no partial field: one fewer per ring slot) reads with the flag false.
-  std::string v2 = text.substr(0, text.find('\n') + 1);
-  EXPECT_EQ(v2, "surgauto-session 4\n");
-  v2 = "surgauto-session 2\n" + text.substr(v2.size());
+  EXPECT_EQ(text.substr(0, text.find('\n') + 1), "surgauto-session 5\n");
+  // Version 5 writes the slots up to the last one in use: ring slots 0 and 1, no peg slot.
+  const std::size_t b = text.find("\nP "), e = text.find('\n', b + 1);
+  std::vector<std::string> f;
   {
-    const std::size_t b = v2.find("\nP "), e = v2.find('\n', b + 1);
-    std::vector<std::string> f;
-    std::istringstream in_line(v2.substr(b + 1, e - b - 1));
+    std::istringstream in_line(text.substr(b + 1, e - b - 1));
     for (std::string w; in_line >> w;) f.push_back(w);
-    // Per ring slot: found colour c3 a3 g3 points fit_rms partial count, then the candidates.
-    const std::size_t slot = 2 + 3 * 3 + 2 + 1 + 1 + 6 * core::kMaxGraspCandidates;
-    for (int r = core::kMaxRings - 1; r >= 0; --r) f.erase(f.begin() + static_cast<long>(8 + r * slot + 13));  // after "P" and 7 header fields
-    std::string line;
-    for (const auto& w : f) line += (line.empty() ? "" : " ") + w;
-    v2 = v2.substr(0, b + 1) + line + v2.substr(e);
   }
-  const session::Session old = session::parse_session(v2, "v2");
-  EXPECT_TRUE(old.percepts[0].rings[1].found);
-  EXPECT_FALSE(old.percepts[0].rings[1].partial);
-  EXPECT_EQ(old.percepts[0].rings[1].centre, p.rings[1].centre);
+  // Per ring slot: found colour c3 a3 g3 points fit_rms partial count, then the candidates.
+  const std::size_t slot = 2 + 3 * 3 + 2 + 1 + 1 + 6 * core::kMaxGraspCandidates;
+  ASSERT_EQ(f.size(), 8 + 1 + 2 * slot + 1);  // "P", 7 header fields, the count, 2 slots, the peg count
+  EXPECT_EQ(f[8], "2");
+  EXPECT_EQ(f.back(), "0");
+  // Versions 2 and 4 hold 4 ring and 4 peg slots, no counts, version 2 without the partial flag:
+  // written here by hand (not by format_session), they read with the flag false (2) or as written (4).
+  auto legacy = [&](int version) {
+    std::string line = "P";
+    for (std::size_t i = 1; i < 8; ++i) line += " " + f[i];
+    const std::string empty_ring = " 0 -1 0 0 0 0 0 1 0 0 0 0 0" + std::string(version >= 3 ? " 0" : "") + " 0" +
+                                   [] { std::string c; for (int i = 0; i < core::kMaxGraspCandidates; ++i) c += " 0 0 0 0 0 0"; return c; }();
+    for (int r = 0; r < 4; ++r) {
+      if (r < 2) {
+        for (std::size_t i = 0; i < slot; ++i)
+          if (version >= 3 || i != 13) line += " " + f[9 + static_cast<std::size_t>(r) * slot + i];
+      } else {
+        line += empty_ring;
+      }
+    }
+    for (int g = 0; g < 4; ++g) line += " 0 -1 0 0 0";
+    return "surgauto-session " + std::to_string(version) + "\n" + text.substr(text.find('\n') + 1, b - text.find('\n')) + line +
+           text.substr(e);
+  };
+  for (const int version : {2, 4}) {
+    const session::Session old = session::parse_session(legacy(version), "old");
+    ASSERT_EQ(old.percepts.size(), 1u) << version;
+    EXPECT_TRUE(old.percepts[0].rings[1].found);
+    EXPECT_EQ(old.percepts[0].rings[1].partial, version >= 3);
+    EXPECT_EQ(old.percepts[0].rings[1].centre, p.rings[1].centre);
+    // The old file read gives the same percept as the version 5 file: the same text once written.
+    session::Session again_s = old;
+    again_s.blobs = back.blobs;
+    if (version >= 3) {
+      EXPECT_EQ(session::format_session(again_s), text);
+    }
+  }
 }
 
+
+TEST(Session, VersionFiveKeepsEverySlotOfTheCapacityAndRefusesMore) {
+  session::Session s;
+  core::Percept p;
+  p.rings[core::kMaxRings - 1].found = true;
+  p.rings[core::kMaxRings - 1].colour = 3;
+  p.rings[core::kMaxRings - 1].centre = core::Vec3(0.5, -0.1, 1.0 / 3.0);
+  p.pegs[core::kMaxPegs - 1].found = true;
+  p.pegs[core::kMaxPegs - 1].top = core::Vec3(0.6, 0.2, 0.08);
+  s.percepts.push_back(p);
+  const std::string text = session::format_session(s);
+  const session::Session back = session::parse_session(text, "s");
+  EXPECT_EQ(session::format_session(back), text);
+  EXPECT_EQ(back.percepts[0].rings[core::kMaxRings - 1].centre, p.rings[core::kMaxRings - 1].centre);
+  EXPECT_TRUE(back.percepts[0].pegs[core::kMaxPegs - 1].found);
+  EXPECT_EQ(back.percepts[0].pegs[core::kMaxPegs - 1].top, p.pegs[core::kMaxPegs - 1].top);
+  // The counts are the capacities here; one more is refused with the line.
+  const std::size_t b = text.find("\nP ") + 1;
+  std::vector<std::string> f;
+  {
+    std::istringstream in_line(text.substr(b, text.find('\n', b) - b));
+    for (std::string w; in_line >> w;) f.push_back(w);
+  }
+  ASSERT_EQ(f[8], std::to_string(core::kMaxRings));
+  const std::size_t slot = 2 + 3 * 3 + 2 + 1 + 1 + 6 * core::kMaxGraspCandidates;
+  const std::size_t peg_count = 9 + core::kMaxRings * slot;
+  ASSERT_EQ(f[peg_count], std::to_string(core::kMaxPegs));
+  auto with = [&](std::size_t at, const std::string& value) {
+    std::vector<std::string> g = f;
+    g[at] = value;
+    std::string line;
+    for (const auto& w : g) line += (line.empty() ? "" : " ") + w;
+    return "surgauto-session 5\n" + line + "\n";
+  };
+  expect_error(with(8, std::to_string(core::kMaxRings + 1)), "bad.txt:2:", "ring slots: 9 is out of range (0 .. kMaxRings = 8)");
+  expect_error(with(8, "-1"), "bad.txt:2:", "ring slots: -1 is out of range");
+  expect_error(with(peg_count, std::to_string(core::kMaxPegs + 1)), "bad.txt:2:", "peg slots: 13 is out of range (0 .. kMaxPegs = 12)");
+  expect_error(with(peg_count, "11"), "bad.txt:2:", "unexpected extra field");
+}
 TEST(Session, VersionFourCarriesTheVerdictAndReadsOlderVersionsWithout) {
   session::Session s;
   s.blobs["settings"] = "x 1\n";
   core::ControllerInput in;
   in.robot.tcp_orientation = core::tool_down(0.0);
   s.ticks.push_back(session::tick_of(in, 0, -1));
-  const std::string v3_body = session::format_session(s).substr(std::string("surgauto-session 4\n").size());
+  const std::string v3_body = session::format_session(s).substr(std::string("surgauto-session 5\n").size());
   session::Verdict v;
   v.final_status = core::Status::kTaskDone;
   v.rings_placed = 1;
@@ -132,7 +196,7 @@ TEST(Session, VersionFourCarriesTheVerdictAndReadsOlderVersionsWithout) {
   v.rings.push_back({core::kColourBlue, core::Vec3(0.1 + 0.2, -1.0 / 3.0, 0.006), core::Vec3(0.0, 0.6, 0.8), false});
   s.verdict = v;
   const std::string text = session::format_session(s);
-  EXPECT_EQ(text.rfind("surgauto-session 4\n", 0), 0u);
+  EXPECT_EQ(text.rfind("surgauto-session 5\n", 0), 0u);
   EXPECT_NE(text.find("\nV task_done 1 0 2\nR 0 "), std::string::npos) << text;
   const session::Session back = session::parse_session(text, "s");
   EXPECT_EQ(session::format_session(back), text);  // round trip, numbers exact

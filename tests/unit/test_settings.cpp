@@ -89,4 +89,23 @@ TEST(Settings, MalformedTextNamesTheLineAndTheSetting) {
   expect_error(bad_vec, "s.txt:", "'x' is not a number");
 }
 
+
+TEST(Settings, APerRingArrayTakesOneToCapacityValuesAndKeepsTheRest) {
+  const std::string good = io::format_settings(core::ControllerSettings{});
+  auto with_line = [&](const std::string& key, const std::string& values) {
+    std::string t = good;
+    const std::size_t at = t.find("\n" + key + " ") + 1;
+    t.replace(at, t.find('\n', at) - at, key + values);
+    return t;
+  };
+  // Four values (a settings file written when the capacity was 4 rings): the rest keep the defaults.
+  const core::ControllerSettings s = io::parse_settings(with_line("task.ring_major_radius", " 0.02 0.025 0.03 0.035"), "s.txt");
+  EXPECT_EQ(s.task.ring_major_radius[0], 0.02);
+  EXPECT_EQ(s.task.ring_major_radius[3], 0.035);
+  EXPECT_EQ(s.task.ring_major_radius[core::kMaxRings - 1], core::ControllerSettings{}.task.ring_major_radius[core::kMaxRings - 1]);
+  EXPECT_EQ(io::parse_settings(with_line("task.sequence", " 2 0 1"), "s.txt").task.sequence[0], 2);
+  // None, or more than kMaxRings, is refused with the line.
+  expect_error(with_line("task.sequence", ""), "s.txt:", "task.sequence: expected 1 .. 8 value(s), found 0");
+  expect_error(with_line("task.sequence", " 0 1 2 3 4 5 6 7 8"), "s.txt:", "task.sequence: expected 1 .. 8 value(s), found 9");
+}
 }  // namespace

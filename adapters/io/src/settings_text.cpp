@@ -53,9 +53,11 @@ void read_value(T& v, const Line& line, const std::string& name, const std::stri
   using U = std::remove_cv_t<T>;
   std::size_t want = 1;
   if constexpr (std::is_same_v<U, core::Vec3>) want = 3;
-  if constexpr (kIsRingArray<U> || kIsRingLengths<U>) want = core::kMaxRings;
-  if (line.fields.size() != want)
-    throw InputError(name, line.number, 0, key + ": expected " + std::to_string(want) + " value(s), found " +
+  // A per-ring array takes 1 .. kMaxRings values; the entries not given keep their value.
+  constexpr bool per_ring = kIsRingArray<U> || kIsRingLengths<U>;
+  if constexpr (per_ring) want = core::kMaxRings;
+  if (per_ring ? (line.fields.empty() || line.fields.size() > want) : line.fields.size() != want)
+    throw InputError(name, line.number, 0, key + (per_ring ? ": expected 1 .. " : ": expected ") + std::to_string(want) + " value(s), found " +
                                                std::to_string(line.fields.size()));
   auto integer = [&](const std::string& s, int64_t lo, int64_t hi) {
     int64_t x = 0;
@@ -80,9 +82,9 @@ void read_value(T& v, const Line& line, const std::string& name, const std::stri
   } else if constexpr (std::is_same_v<U, core::Vec3>) {
     for (int i = 0; i < 3; ++i) v[i] = number(line.fields[static_cast<std::size_t>(i)]);
   } else if constexpr (kIsRingLengths<U>) {
-    for (std::size_t i = 0; i < v.size(); ++i) v[i] = number(line.fields[i]);
+    for (std::size_t i = 0; i < line.fields.size(); ++i) v[i] = number(line.fields[i]);
   } else {
-    for (std::size_t i = 0; i < v.size(); ++i) v[i] = static_cast<int32_t>(integer(line.fields[i], INT32_MIN, INT32_MAX));
+    for (std::size_t i = 0; i < line.fields.size(); ++i) v[i] = static_cast<int32_t>(integer(line.fields[i], INT32_MIN, INT32_MAX));
   }
 }
 

@@ -1,6 +1,7 @@
 #include "surgauto/session/session.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -68,6 +69,48 @@ struct Fields {
   }
 };
 
+// Ring and peg slots as a session writes them (each field after a space).
+void put_ring(std::string& out, const core::RingPercept& r) {
+  put(out, static_cast<int64_t>(r.found));
+  put(out, static_cast<int64_t>(r.colour));
+  for (int i = 0; i < 3; ++i) put(out, r.centre[i]);
+  for (int i = 0; i < 3; ++i) put(out, r.axis[i]);
+  for (int i = 0; i < 3; ++i) put(out, r.grasp[i]);
+  put(out, static_cast<int64_t>(r.points));
+  put(out, r.fit_rms);
+  put(out, static_cast<int64_t>(r.partial));
+  put(out, static_cast<int64_t>(r.candidate_count));
+  for (const auto& c : r.candidates) {
+    for (int i = 0; i < 3; ++i) put(out, c.point[i]);
+    put(out, c.heading);
+    put(out, static_cast<int64_t>(c.checked));
+    put(out, static_cast<int64_t>(c.reachable));
+  }
+}
+void put_peg(std::string& out, const core::PegPercept& g) {
+  put(out, static_cast<int64_t>(g.found));
+  put(out, static_cast<int64_t>(g.colour));
+  for (int i = 0; i < 3; ++i) put(out, g.top[i]);
+}
+const std::string& empty_ring_text() {
+  static const std::string text = [] {
+    std::string s;
+    put_ring(s, core::RingPercept{});
+    return s;
+  }();
+  return text;
+}
+const std::string& empty_peg_text() {
+  static const std::string text = [] {
+    std::string s;
+    put_peg(s, core::PegPercept{});
+    return s;
+  }();
+  return text;
+}
+/// Ring and peg slots of a version 2-4 session (the capacities they were written with).
+constexpr int64_t kLegacySlots = 4;
+
 std::vector<std::string> split(const std::string& line) {
   std::vector<std::string> out;
   std::size_t p = 0;
@@ -84,7 +127,7 @@ std::vector<std::string> split(const std::string& line) {
 }  // namespace
 
 std::string format_session(const Session& s) {
-  std::string out = "surgauto-session 4\n";
+  std::string out = "surgauto-session 5\n";
   for (const auto& [name, text] : s.blobs) out += "blob " + name + " " + std::to_string(text.size()) + "\n" + text + "\n";
   for (std::size_t k = 0; k < s.percepts.size(); ++k) {
     const core::Percept& p = s.percepts[k];
@@ -96,28 +139,24 @@ std::string format_session(const Session& s) {
     put(out, static_cast<int64_t>(p.tracked_colour));
     put(out, static_cast<int64_t>(p.tracking_valid));
     put(out, p.tracking_distance_px);
-    for (const auto& r : p.rings) {
-      put(out, static_cast<int64_t>(r.found));
-      put(out, static_cast<int64_t>(r.colour));
-      for (int i = 0; i < 3; ++i) put(out, r.centre[i]);
-      for (int i = 0; i < 3; ++i) put(out, r.axis[i]);
-      for (int i = 0; i < 3; ++i) put(out, r.grasp[i]);
-      put(out, static_cast<int64_t>(r.points));
-      put(out, r.fit_rms);
-      put(out, static_cast<int64_t>(r.partial));
-      put(out, static_cast<int64_t>(r.candidate_count));
-      for (const auto& c : r.candidates) {
-        for (int i = 0; i < 3; ++i) put(out, c.point[i]);
-        put(out, c.heading);
-        put(out, static_cast<int64_t>(c.checked));
-        put(out, static_cast<int64_t>(c.reachable));
-      }
+    // Version 5: only the slots up to the last one that differs from an empty slot (its text
+    // compared with an empty slot's text, so the omitted ones read back exactly).
+    std::array<std::string, core::kMaxRings> rings;
+    std::size_t ring_slots = 0;
+    for (std::size_t i = 0; i < rings.size(); ++i) {
+      put_ring(rings[i], p.rings[i]);
+      if (rings[i] != empty_ring_text()) ring_slots = i + 1;
     }
-    for (const auto& g : p.pegs) {
-      put(out, static_cast<int64_t>(g.found));
-      put(out, static_cast<int64_t>(g.colour));
-      for (int i = 0; i < 3; ++i) put(out, g.top[i]);
+    std::array<std::string, core::kMaxPegs> pegs;
+    std::size_t peg_slots = 0;
+    for (std::size_t i = 0; i < pegs.size(); ++i) {
+      put_peg(pegs[i], p.pegs[i]);
+      if (pegs[i] != empty_peg_text()) peg_slots = i + 1;
     }
+    put(out, static_cast<int64_t>(ring_slots));
+    for (std::size_t i = 0; i < ring_slots; ++i) out += rings[i];
+    put(out, static_cast<int64_t>(peg_slots));
+    for (std::size_t i = 0; i < peg_slots; ++i) out += pegs[i];
     out += '\n';
   }
   for (const auto& t : s.ticks) {
@@ -168,13 +207,16 @@ Session parse_session(const std::string& text, const std::string& name) {
     return true;
   };
   std::string line;
-  // Version 4 added the verdict trailer (V, R); version 3 the ring's partial flag after fit_rms
-  // (version 2 sessions read with it false). Older versions have no verdict.
+  // Version 5 writes only the ring and peg slots in use, each list after its count; version 4
+  // added the verdict trailer (V, R); version 3 the ring's partial flag after fit_rms (version 2
+  // sessions read with it false). Older versions have no verdict.
   const bool has_line = next_line(line);
-  if (!has_line || (line != "surgauto-session 4" && line != "surgauto-session 3" && line != "surgauto-session 2"))
-    throw io::InputError(name, 1, 1, "not a surgauto session of this version (expected the header 'surgauto-session 4', or 3 or 2)");
+  if (!has_line || (line != "surgauto-session 5" && line != "surgauto-session 4" && line != "surgauto-session 3" &&
+                    line != "surgauto-session 2"))
+    throw io::InputError(name, 1, 1, "not a surgauto session of this version (expected the header 'surgauto-session 5', or 4, 3 or 2)");
   const int version = line.back() - '0';
   const bool v3 = version >= 3;
+  const bool v5 = version >= 5;
   int64_t last_time = -1;
   bool first_tick = true;
   int64_t verdict_line = 0;       // line of the V record, 0: none yet
@@ -210,7 +252,12 @@ Session parse_session(const std::string& text, const std::string& name) {
       p.tracked_colour = f.int32("tracked_colour");
       p.tracking_valid = f.integer("tracking_valid") != 0;
       p.tracking_distance_px = f.num("tracking_distance_px");
-      for (auto& r : p.rings) {
+      // Versions 2-4 hold kLegacySlots ring and peg slots; version 5 says how many it holds.
+      const int64_t ring_slots = v5 ? f.integer("ring slots") : kLegacySlots;
+      if (ring_slots < 0 || ring_slots > core::kMaxRings)
+        f.fail("ring slots: " + std::to_string(ring_slots) + " is out of range (0 .. kMaxRings = " + std::to_string(core::kMaxRings) + ")");
+      for (int64_t i = 0; i < ring_slots; ++i) {
+        core::RingPercept& r = p.rings[static_cast<std::size_t>(i)];
         r.found = f.integer("ring found") != 0;
         r.colour = f.int32("ring colour");
         r.centre = f.vec("ring centre");
@@ -228,7 +275,11 @@ Session parse_session(const std::string& text, const std::string& name) {
           c.reachable = f.integer("candidate reachable") != 0;
         }
       }
-      for (auto& g : p.pegs) {
+      const int64_t peg_slots = v5 ? f.integer("peg slots") : kLegacySlots;
+      if (peg_slots < 0 || peg_slots > core::kMaxPegs)
+        f.fail("peg slots: " + std::to_string(peg_slots) + " is out of range (0 .. kMaxPegs = " + std::to_string(core::kMaxPegs) + ")");
+      for (int64_t i = 0; i < peg_slots; ++i) {
+        core::PegPercept& g = p.pegs[static_cast<std::size_t>(i)];
         g.found = f.integer("peg found") != 0;
         g.colour = f.int32("peg colour");
         g.top = f.vec("peg top");

@@ -117,22 +117,40 @@ struct LimitSettings {
   int64_t max_period_ns = 20 * kNsPerMs;
 };
 
+/// Per-ring defaults: ring i of colour i (as far as there are colours; kColourNone beyond), the
+/// sequence 0, 1, ..., and the training rings' major radius. Only the first ring_count entries are read.
+inline constexpr std::array<int32_t, kMaxRings> default_ring_colours() noexcept {
+  std::array<int32_t, kMaxRings> a{};
+  for (int i = 0; i < kMaxRings; ++i) a[static_cast<std::size_t>(i)] = i < kColourCount ? i : kColourNone;
+  return a;
+}
+inline constexpr std::array<int32_t, kMaxRings> default_sequence() noexcept {
+  std::array<int32_t, kMaxRings> a{};
+  for (int i = 0; i < kMaxRings; ++i) a[static_cast<std::size_t>(i)] = i;
+  return a;
+}
+inline constexpr std::array<double, kMaxRings> default_major_radii() noexcept {
+  std::array<double, kMaxRings> a{};
+  for (auto& r : a) r = 0.03;
+  return a;
+}
+
 /// The task's objects: ring index i is the ring of colour ring_colour[i], placed on peg
 /// rules.ring_peg[i], the peg perception reports by the colour peg_colour[i] (both from the
 /// ontology: the ring's and its target peg's hasColor; a ring need not go to the peg of its colour).
 struct TaskSettings {
   int32_t ring_count = 3;
-  std::array<int32_t, kMaxRings> ring_colour{kColourRed, kColourGreen, kColourBlue, kColourYellow};
-  std::array<int32_t, kMaxRings> peg_colour{kColourRed, kColourGreen, kColourBlue, kColourYellow};
+  std::array<int32_t, kMaxRings> ring_colour = default_ring_colours();
+  std::array<int32_t, kMaxRings> peg_colour = default_ring_colours();
   /// The order to place the rings (ring indices). sequence_from_percept: take the order from the
   /// first percept that shows every ring instead (left to right as the robot sees them, +y first).
-  std::array<int32_t, kMaxRings> sequence{0, 1, 2, 3};
+  std::array<int32_t, kMaxRings> sequence = default_sequence();
   bool sequence_from_percept = false;
   double ring_minor_radius = 0.006;   ///< m: tube radius of the rings (the fingers hold the tube's centre)
   /// m: each ring's major radius (centre of the tube's circle). A ring is on its peg when its centre
   /// is within this of the peg's axis (and below its top): the middle of the band no flat ring can
   /// be in (threaded: within R - r - peg radius; beside the peg: beyond R + r + peg radius).
-  std::array<double, kMaxRings> ring_major_radius{0.03, 0.03, 0.03, 0.03};
+  std::array<double, kMaxRings> ring_major_radius = default_major_radii();
   double gripper_open_width = 0.08;   ///< m
   /// A safe stop (kNoProgress) when no action or look aside began for this long: whatever holds
   /// the task up, it ends in a stop with the reason, never in an endless wait.

@@ -3,13 +3,15 @@
 // round-trip exactly, so that a replay through a fresh core is a bit-for-bit check.
 //
 // Session file (README.md, "Formats"), one record per line:
-//   surgauto-session 4      (3, without the verdict, and 2, also without <partial>, are read too)
+//   surgauto-session 5      (4, with kLegacySlots = 4 ring and peg slots and no slot counts; 3, also without
+//                            the verdict; 2, also without <partial>: all read too)
 //   blob <name> <bytes>\n<bytes of text>   the DMP files, the ontology, the controller settings
 //                                          (io::format_settings: every setting that reaches the core)
 //   P <index> <time_ns> <scene_time_ns> <missing> <tracked_colour> <tracking_valid> <distance_px>
-//     then kMaxRings ring slots: <found> <colour> cx cy cz ax ay az gx gy gz <points> <fit_rms> <partial>
+//     then <ring slots n> and n ring slots (n <= kMaxRings: the slots after the last used one are
+//     left out and read as empty): <found> <colour> cx cy cz ax ay az gx gy gz <points> <fit_rms> <partial>
 //       <candidate count> and kMaxGraspCandidates times: px py pz heading <checked> <reachable>
-//     then kMaxPegs peg slots:   <found> <colour> tx ty tz
+//     then <peg slots m> and m peg slots (m <= kMaxPegs, the same way): <found> <colour> tx ty tz
 //   T <time_ns> <period_ns> <percept index> <tcp x y z> <tcp qw qx qy qz> <gripper width> <grasped>
 //   V <final status> <rings placed> <collisions> <ring count>   the simulator's verdict, after every T
 //   R <colour> cx cy cz ax ay az <on its peg>                     ring count times, right after V
