@@ -3,6 +3,7 @@
 #include "surgauto/core/action_executor.hpp"
 
 #include <cmath>
+#include <limits>
 
 namespace surgauto::core {
 namespace {
@@ -84,6 +85,7 @@ void ActionExecutor::reset(const Pose& start) noexcept {
   released_lifted_ = false;
   release_confirmed_ = false;
   looking_ = false;
+  pending_ = nullptr;
   now_ns_ = 0;
   corrections_ = 0;
   samples_ = 0;
@@ -212,6 +214,41 @@ Status ActionExecutor::start_carry(const ObstacleField* field) noexcept {
   return start_dmp(gesture_rollout(), release_ + Vec3(0, 0, s.motion.prerelease_height), tau, field);
 }
 
+double ActionExecutor::clear_height(const WorldModel& w, const Vec3& from, const Vec3& to) const noexcept {
+  double h = -std::numeric_limits<double>::infinity();
+  if (!w.pegs_calibrated()) return h;
+  const ObstacleSettings& o = config_->settings.obstacles;
+  const double reach = o.hand_radius > 0 ? o.hand_half_span + o.hand_clearance : o.finger_radius;
+  const double dx = to.x() - from.x(), dy = to.y() - from.y();
+  const double len2 = dx * dx + dy * dy;
+  for (int i = 0; i < config_->settings.task.ring_count; ++i) {
+    const Vec3& top = w.peg_top(i);
+    // Distance in the plane from the peg's axis to the segment from -> to.
+    double t = len2 > 0 ? ((top.x() - from.x()) * dx + (top.y() - from.y()) * dy) / len2 : 0.0;
+    t = std::fmin(1.0, std::fmax(0.0, t));
+    const double d = std::hypot(from.x() + t * dx - top.x(), from.y() + t * dy - top.y());
+    if (d < reach) h = std::fmax(h, top.z() + o.top_margin);
+  }
+  return h;
+}
+
+Status ActionExecutor::start_clear(DmpRollout* rollout, const Vec3& goal, double tau, const WorldModel& w,
+                                   const ObstacleField* field) noexcept {
+  pending_ = nullptr;
+  const ControllerSettings& s = config_->settings;
+  const double h = std::fmin(clear_height(w, desired_.position, goal), s.limits.workspace_max.z());
+  if (desired_.position.z() < h - s.motion.arrive_tolerance) {
+    pending_ = rollout;
+    pending_goal_ = goal;
+    pending_tau_ = tau;
+    active_ = nullptr;
+    goal_ = Vec3(desired_.position.x(), desired_.position.y(), h);
+    phase_ = MotionPhase::kLift;
+    return Status::kOk;
+  }
+  return start_dmp(rollout, goal, tau, field);
+}
+
 DmpRollout* ActionExecutor::gesture_rollout() noexcept {
   const int g = config_->rules.actions[static_cast<std::size_t>(action_)].gesture;
   return g >= 0 && g < config_->gesture_count ? &gestures_[static_cast<std::size_t>(g)] : &straight_;
@@ -223,9 +260,9 @@ double ActionExecutor::gesture_duration() const noexcept {
                                               : config_->settings.motion.start_tau;
 }
 
-Status ActionExecutor::look_from(const Vec3& position, const ObstacleField* field) noexcept {
+Status ActionExecutor::look_from(const Vec3& position, const WorldModel& w, const ObstacleField* field) noexcept {
   looking_ = true;
-  return start_dmp(&straight_, position, config_->settings.motion.start_tau, field);
+  return start_clear(&straight_, position, config_->settings.motion.start_tau, w, field);
 }
 
 Status ActionExecutor::enter(ActionId action, int8_t ring, const WorldModel& w, const ObstacleField* field,
@@ -235,6 +272,7 @@ Status ActionExecutor::enter(ActionId action, int8_t ring, const WorldModel& w, 
   looking_ = false;
   const ActionMotion was = motion_;
   action_ = action;
+  pending_ = nullptr;
   motion_ = config_->rules.actions[static_cast<std::size_t>(action)].motion;
   ring_ = ring;
   switch (motion_) {
@@ -242,7 +280,7 @@ Status ActionExecutor::enter(ActionId action, int8_t ring, const WorldModel& w, 
       gripper_ = GripperAction::kOpen;
       heading_ = choose_heading(s.motion.start_heading, s.motion.start_position);
       desired_.orientation = tool_down(heading_);
-      return start_dmp(&straight_, s.motion.start_position, s.motion.start_tau, field);
+      return start_clear(&straight_, s.motion.start_position, s.motion.start_tau, w, field);
     case ActionMotion::kGrasp: {
       gripper_ = GripperAction::kOpen;
       if (ring < 0 || !w.ring_seen(ring)) return Status::kNoAction;
@@ -251,7 +289,7 @@ Status ActionExecutor::enter(ActionId action, int8_t ring, const WorldModel& w, 
       if (!inside(g, s.limits.workspace_min, s.limits.workspace_max)) return Status::kOutOfWorkspace;
       take_grasp(w, g);
       const double tau = s.motion.grasp_tau > 0 ? s.motion.grasp_tau : gesture_duration();
-      return start_dmp(gesture_rollout(), pregrasp_goal(w, g), tau, field);
+      return start_clear(gesture_rollout(), pregrasp_goal(w, g), tau, w, field);
     }
     case ActionMotion::kPlace: {
       gripper_ = GripperAction::kClose;
@@ -285,7 +323,7 @@ Status ActionExecutor::enter(ActionId action, int8_t ring, const WorldModel& w, 
     case ActionMotion::kFinish:
       // Back to the start location: out of the camera's way, so that it sees the last ring placed.
       gripper_ = GripperAction::kOpen;
-      return start_dmp(&straight_, s.motion.start_position, s.motion.start_tau, field);
+      return start_clear(&straight_, s.motion.start_position, s.motion.start_tau, w, field);
     case ActionMotion::kAbort:
       gripper_ = GripperAction::kOpen;
       phase_ = MotionPhase::kHold;
@@ -540,7 +578,12 @@ Status ActionExecutor::advance(int64_t dt_ns, int64_t now_ns, const Pose& setpoi
       if (straight(seconds(left))) phase_ = MotionPhase::kHold;
       break;
     case MotionPhase::kLift:
-      if (straight(seconds(left)) && arrived(measured)) return start_carry(field);
+      if (straight(seconds(left)) && arrived(measured)) {
+        if (pending_ == nullptr) return start_carry(field);
+        DmpRollout* const r = pending_;
+        pending_ = nullptr;
+        return start_dmp(r, pending_goal_, pending_tau_, field);
+      }
       break;
     case MotionPhase::kOpen:
       // The fingers open and the tool backs straight up, off the ring and out of the camera's way; the

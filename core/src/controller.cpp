@@ -214,7 +214,7 @@ bool Controller::look_aside() noexcept {
   ++looks_;
   progress_ns_ = now_;
   const Vec3 p = m.start_position + Vec3(m.view_offset.x(), side * m.view_offset.y(), m.view_offset.z());
-  if (exec_.look_from(p, world_.pegs_calibrated() ? &field_ : nullptr) != Status::kOk) return false;
+  if (exec_.look_from(p, world_, world_.pegs_calibrated() ? &field_ : nullptr) != Status::kOk) return false;
   aim_tool_points();
   return true;
 }

@@ -62,6 +62,8 @@ struct World {
   bool misfit_under_hand = false;     ///< a ring the hand is over is seen in part, its fit 3 cm off
   bool red_candidates = false;        ///< red offered with two candidates: its near and far side
   bool red_near_blocked = false;      ///< ... the near one found unreachable by the robot-side check
+  int miss_grasps = 0;                ///< this many closings catch nothing (a missed grasp each)
+  bool missing = false;               ///< the fingers now closing are one of those
   int64_t now = 0;
 
   static int colour_of(int i) { return i == 0 ? kColourRed : i == 1 ? kColourGreen : kColourBlue; }
@@ -123,7 +125,11 @@ struct World {
     } else if (!frozen) {
       tcp = o.setpoint;  // a perfect robot: it is where it was sent
     }
-    if (o.gripper_event == GripperAction::kClose) closing = true;
+    if (o.gripper_event == GripperAction::kClose) {
+      closing = true;
+      missing = miss_grasps > 0;
+      if (missing) --miss_grasps;
+    }
     if (o.gripper_event == GripperAction::kOpen) {
       closing = false;
       if (held >= 0) {  // released: drops straight down onto the table (or around its peg)
@@ -136,7 +142,7 @@ struct World {
       for (int i = 0; i < 3 && held < 0; ++i) {
         const Vec3 d = tcp.position - ring[static_cast<std::size_t>(i)];
         const double rho = std::hypot(d.x(), d.y());
-        if (width <= 2 * kMinor && std::abs(rho - kMajor) < 0.004 && std::abs(d.z()) < 0.004) {
+        if (!missing && width <= 2 * kMinor && std::abs(rho - kMajor) < 0.004 && std::abs(d.z()) < 0.004) {
           held = i;
           held_offset = ring[static_cast<std::size_t>(i)] - tcp.position + grasp_slip;
           width = 2 * kMinor;
@@ -377,6 +383,39 @@ TEST(Controller, AGoalRaisedOverAPegMidGestureIsClimbedToNotJumpedTo) {
   EXPECT_EQ(r.limits.check(r.c.config().settings.limits), "");
 }
 
+
+TEST(Controller, AMoveLeavingFromBelowATallPegItPassesClimbsStraightUpFirst) {
+  // The first grasp of the red ring misses beside a tall peg: the fingers open and back up by
+  // retreat_height, still below that peg's top, and the regrasp's gesture left from there, its
+  // potentials bending the path around the peg but the open fingers sweeping over its top (a
+  // Monte Carlo episode: a finger against the peg). Now every move that would leave from below the
+  // top of a peg within the hand's reach of its path first climbs straight up to top_margin over it.
+  ScriptedRun r;
+  r.w.miss_grasps = 1;
+  r.w.peg_top[0] = Vec3(0.42, 0.17, 0.11);  // red's peg, 8 cm from the red ring's grasp point: within the hand's reach (9.6 cm)
+  const Status s = r.run_until(120.0);
+  EXPECT_EQ(s, Status::kTaskDone) << status_name(s) << " at " << seconds(r.w.now);
+  for (int i = 0; i < 3; ++i) EXPECT_TRUE(r.w.on_peg(i)) << "ring " << i;
+  const ControllerSettings& set = r.c.config().settings;
+  const double clear = 0.11 + set.obstacles.top_margin;
+  int lifts = 0;
+  for (std::size_t k = 1; k < r.outs.size(); ++k) {
+    const ControllerOutput& o = r.outs[k];
+    if (o.action != kMoveAndGrasp || o.phase != MotionPhase::kLift) continue;
+    const ControllerOutput& prev = r.outs[k - 1];
+    if (prev.phase != MotionPhase::kLift) ++lifts;
+    // Straight up: the set-point keeps its place in the plane while it climbs.
+    EXPECT_NEAR(o.setpoint.position.x(), prev.setpoint.position.x(), 1e-12) << "at " << o.time_ns;
+    EXPECT_NEAR(o.setpoint.position.y(), prev.setpoint.position.y(), 1e-12) << "at " << o.time_ns;
+    EXPECT_GE(o.setpoint.position.z(), prev.setpoint.position.z() - 1e-12) << "at " << o.time_ns;
+    // ... up to the clearance before the gesture starts.
+    if (k + 1 < r.outs.size() && r.outs[k + 1].phase != MotionPhase::kLift) {
+      EXPECT_GE(o.setpoint.position.z(), clear - set.motion.arrive_tolerance) << "at " << o.time_ns;
+    }
+  }
+  EXPECT_EQ(lifts, 1) << "one climb: before the regrasp of the red ring";
+  EXPECT_EQ(r.limits.check(set.limits), "");
+}
 TEST(Controller, APartFitOfARingUnderTheHandMovesNoGrasp) {
   // Whenever the hand is over a ring, perception sees it in part and its fit lands 3 cm off.
   // The grasp goes where the ring was seen whole: the pre-grasp ignores the part fits, and the

@@ -50,7 +50,7 @@ enum class MotionPhase : int8_t {
   kOpen = 7,      ///< releasing: the gripper opening, the tool backing straight up
   kHold = 8,      ///< holding position (finish, abort, the start reached, a release once backed off)
   kRetreat = 9,   ///< release: the fingers open and the tool backs straight up
-  kLift = 10,     ///< place: the ring lifted straight up off the table before its DMP
+  kLift = 10,     ///< straight up before a DMP: place (the ring off the table), or a move leaving from below a peg top it passes
 };
 const char* phase_name(MotionPhase p) noexcept;
 
@@ -107,7 +107,9 @@ class ActionExecutor {
   /// place the camera may see past it, keeping the action and its ring: the controller's look
   /// aside while it waits for a ring or a peg perception has not found (the hand may hide it).
   /// The motion ends in kHold; the next enter() ends the look.
-  Status look_from(const Vec3& position, const ObstacleField* field) noexcept;
+  /// It starts, like every move of the executor, with a climb straight up when it would leave from
+  /// below the top of a peg it passes (see start_clear()).
+  Status look_from(const Vec3& position, const WorldModel& world, const ObstacleField* field) noexcept;
   bool looking() const noexcept { return looking_; }
   /// Whether the ring was let go where it threads onto its peg: centred over it by the release
   /// point (the peg's calibration and the grasp offset), and no fresh percept while settling showed
@@ -123,6 +125,14 @@ class ActionExecutor {
  private:
   Status start_dmp(DmpRollout* rollout, const Vec3& goal, double tau, const ObstacleField* field) noexcept;
   Status start_carry(const ObstacleField* field) noexcept;  ///< the place motion's DMP, to above release_
+  // start_dmp(), but first straight up (kLift) to clear_height() when the move would leave from
+  // below it: a DMP's potentials bend a path around a peg, but a move that starts low beside a peg
+  // (after a missed grasp, a look aside from the table) swept the open fingers into its top.
+  Status start_clear(DmpRollout* rollout, const Vec3& goal, double tau, const WorldModel& world,
+                     const ObstacleField* field) noexcept;
+  // The lowest height a move from `from` to `to` may cross at: top_margin over the top of every
+  // peg the hand could touch on the way (within its reach of the segment, in the plane); -inf: none.
+  double clear_height(const WorldModel& world, const Vec3& from, const Vec3& to) const noexcept;
   DmpRollout* gesture_rollout() noexcept;  ///< the current action's gesture (or the straight one)
   double gesture_duration() const noexcept;  ///< its mean duration, s
   Status step_dmp(int64_t& left_ns, const ObstacleField* field) noexcept;
@@ -151,6 +161,10 @@ class ActionExecutor {
   std::array<DmpRollout, kMaxGestures> gestures_;
   DmpRollout straight_;
   DmpRollout* active_ = nullptr;
+  // The move start_clear() begins after its climb (kLift); null: none (a place motion's lift: the carry).
+  DmpRollout* pending_ = nullptr;
+  Vec3 pending_goal_ = Vec3::Zero();
+  double pending_tau_ = 0.0;
 
   ActionId action_ = 0;
   ActionMotion motion_ = ActionMotion::kToStart;
