@@ -221,8 +221,8 @@ double ActionExecutor::clear_height(const WorldModel& w, const Vec3& from, const
   const double reach = o.hand_radius > 0 ? o.hand_half_span + o.hand_clearance : o.finger_radius;
   const double dx = to.x() - from.x(), dy = to.y() - from.y();
   const double len2 = dx * dx + dy * dy;
-  for (int i = 0; i < config_->settings.task.ring_count; ++i) {
-    const Vec3& top = w.peg_top(i);
+  for (int i = 0; i < w.place_count(); ++i) {
+    const Vec3& top = w.place_top(i);
     // Distance in the plane from the peg's axis to the segment from -> to.
     double t = len2 > 0 ? ((top.x() - from.x()) * dx + (top.y() - from.y()) * dy) / len2 : 0.0;
     t = std::fmin(1.0, std::fmax(0.0, t));
@@ -343,8 +343,8 @@ Vec3 ActionExecutor::pregrasp_goal(const WorldModel& w, const Vec3& grasp) const
   if (!w.pegs_calibrated()) return g;
   const ObstacleSettings& o = s.obstacles;
   const double reach = o.hand_radius > 0 ? o.hand_half_span + o.hand_clearance : o.finger_radius;
-  for (int i = 0; i < s.task.ring_count; ++i) {
-    const Vec3& top = w.peg_top(i);
+  for (int i = 0; i < w.place_count(); ++i) {
+    const Vec3& top = w.place_top(i);
     if (std::hypot(top.x() - grasp.x(), top.y() - grasp.y()) < reach) g.z() = std::fmax(g.z(), top.z() + o.top_margin);
   }
   return g;

@@ -103,6 +103,13 @@ Status Controller::decide(const ControllerInput& in, ControllerOutput& out) noex
   last_width_ = in.robot.gripper_width;
   have_width_ = true;
   obs.tracking_valid = world_.tracking_valid();
+  // Every ring seen on its peg of a stage that is not the last: the next stage (latched). Its pegs
+  // are the rings' targets from here on, and the grasp attempts count afresh.
+  if (!world_.final_stage() && world_.all_on_peg() && world_.placements_seen()) {
+    world_.advance_stage();
+    grasp_attempts_.fill(0);
+  }
+  obs.final_stage = world_.final_stage();
   obs.ring_count = task.ring_count;
   for (int i = 0; i < task.ring_count; ++i) obs.ring_on_peg[static_cast<std::size_t>(i)] = world_.ring_on_peg(i);
   obs.sequence = world_.sequence();
@@ -241,7 +248,7 @@ void Controller::write(Status status, ControllerOutput& out) noexcept {
   out.status = status == Status::kOk ? (task_done_ ? Status::kTaskDone : Status::kOk) : status;
   out.action = a;
   out.target_ring = ring;
-  out.target_peg = ring >= 0 ? config_.rules.ring_peg[static_cast<std::size_t>(ring)] : -1;
+  out.target_peg = ring >= 0 ? peg_in(config_.rules, world_.stage(), ring) : -1;
   out.phase = exec_.phase();
   out.setpoint = filter_.pose();
   out.linear_velocity = filter_.velocity();

@@ -111,6 +111,20 @@ ConfigError validate(const ControllerConfig& c) noexcept {
     if (!pegs_ok) fail(bad, "task.peg_colour", "must be distinct colour ids 0 .. 3, one peg per ring");
     if (!sequence_ok) fail(bad, "task.sequence", "must be a permutation of the ring indices 0 .. ring_count-1");
     if (c.rules.ring_count != t.ring_count) fail(Status::kFactsOutOfTable, "rules", "the rule table's ring count differs from task.ring_count");
+    if (t.stage_count < 1 || t.stage_count > kMaxStages) {
+      fail(Status::kCapacityExceeded, "task.stage_count", "must be 1 .. kMaxStages (4)");
+    } else {
+      static_assert(kMaxStages == 4, "the message above names kMaxStages");
+      bool later_ok = true;
+      for (int st = 1; st < t.stage_count; ++st)
+        for (int i = 0; i < t.ring_count; ++i) {
+          const int32_t pc = t.peg_colour_in(st, i);
+          later_ok = later_ok && pc >= 0 && pc < kColourCount;
+          for (int j = 0; j < i; ++j) later_ok = later_ok && t.peg_colour_in(st, j) != pc;
+        }
+      if (!later_ok) fail(bad, "task.peg_colour_stage2", "each later stage: distinct colour ids 0 .. 3, one peg per ring");
+      if (c.rules.stage_count != t.stage_count) fail(Status::kFactsOutOfTable, "rules", "the rule table's stage count differs from task.stage_count");
+    }
   }
   if (!pos(t.ring_minor_radius)) fail(bad, "task.ring_minor_radius", "must be > 0 m");
   for (const double R : t.ring_major_radius)

@@ -30,6 +30,12 @@ Status validate(const RuleTable& t) noexcept {
   for (int r = 0; r < t.ring_count; ++r)
     if (t.ring_peg[static_cast<std::size_t>(r)] < 0 || t.ring_peg[static_cast<std::size_t>(r)] >= kMaxPegs)
       return Status::kRuleTableInvalid;
+  if (t.stage_count < 1 || t.stage_count > kMaxStages) return Status::kRuleTableInvalid;
+  for (int s = 1; s < t.stage_count; ++s)
+    for (int r = 0; r < t.ring_count; ++r) {
+      const int8_t p = t.stage_ring_peg[static_cast<std::size_t>(s)][static_cast<std::size_t>(r)];
+      if (p < 0 || p >= kMaxPegs) return Status::kRuleTableInvalid;
+    }
   if (t.action_count < 1 || t.action_count > kMaxActions) return Status::kRuleTableInvalid;
   for (int a = 0; a < t.action_count; ++a) {
     const ActionSpec& x = t.actions[static_cast<std::size_t>(a)];

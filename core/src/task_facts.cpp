@@ -65,7 +65,7 @@ Status compute_facts(const TaskObservation& o, const FactThresholds& t, TaskFact
     f.set(kFactRingExhausted + r, ring_attempts_exhausted(o, t, r));
     all_placed = all_placed && on;
   }
-  f.set(kFactAllRingsPlaced, all_placed);
+  f.set(kFactAllRingsPlaced, all_placed && o.final_stage);  // placed in a stage before the last: the next one starts
   const int next = next_ring(o);
   if (next >= 0) f.set(kFactNextRing + next);
   if (o.target_ring >= 0) f.set(kFactTargetRing + o.target_ring);

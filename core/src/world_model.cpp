@@ -40,6 +40,8 @@ void WorldModel::reset() noexcept {
   have_percept_ = false;
   percept_time_ = 0;
   pegs_calibrated_ = calibrated_now_ = false;
+  place_count_ = 0;
+  stage_ = 0;
   sequence_known_ = s_ != nullptr && !s_->task.sequence_from_percept;
   for (int i = 0; i < kMaxRings; ++i)
     sequence_[static_cast<std::size_t>(i)] = s_ ? static_cast<int8_t>(s_->task.sequence[static_cast<std::size_t>(i)]) : 0;
@@ -65,14 +67,24 @@ Status WorldModel::ingest(const Percept& p, int64_t now_ns, int8_t target_ring) 
   const TaskSettings& task = s_->task;
   const int n = task.ring_count;
   auto colour = [&](int i) { return static_cast<std::size_t>(task.ring_colour[static_cast<std::size_t>(i)]); };
-  auto peg_colour = [&](int i) { return static_cast<std::size_t>(task.peg_colour[static_cast<std::size_t>(i)]); };
-  // Pegs are calibrated once, from the first percept that shows every peg of the task (ring i's
-  // target peg, by its colour).
+  auto peg_colour = [&](int stage, int i) { return static_cast<std::size_t>(task.peg_colour_in(stage, i)); };
+  // Pegs are calibrated once, from the first percept that shows every peg of the task (each ring's
+  // peg of every stage, by its colour).
   if (!pegs_calibrated_) {
     bool all = true;
-    for (int i = 0; i < n; ++i) all = all && p.pegs[peg_colour(i)].found;
+    for (int st = 0; st < task.stage_count; ++st)
+      for (int i = 0; i < n; ++i) all = all && p.pegs[peg_colour(st, i)].found;
     if (all) {
-      for (int i = 0; i < n; ++i) peg_top_[static_cast<std::size_t>(i)] = p.pegs[peg_colour(i)].top;
+      place_count_ = 0;
+      std::array<bool, kMaxPegs> placed{};
+      for (int st = 0; st < task.stage_count; ++st)
+        for (int i = 0; i < n; ++i) {
+          const std::size_t slot = peg_colour(st, i);
+          slot_top_[slot] = p.pegs[slot].top;
+          if (!placed[slot]) place_top_[static_cast<std::size_t>(place_count_++)] = p.pegs[slot].top;
+          placed[slot] = true;
+        }
+      for (int i = 0; i < n; ++i) peg_top_[static_cast<std::size_t>(i)] = slot_top_[peg_colour(stage_, i)];
       pegs_calibrated_ = calibrated_now_ = true;
     }
   }
@@ -128,6 +140,20 @@ Status WorldModel::ingest(const Percept& p, int64_t now_ns, int8_t target_ring) 
   return Status::kOk;
 }
 
+void WorldModel::advance_stage() noexcept {
+  if (final_stage() || !pegs_calibrated_) return;
+  ++stage_;
+  const TaskSettings& task = s_->task;
+  for (int i = 0; i < task.ring_count; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    peg_top_[k] = slot_top_[static_cast<std::size_t>(task.peg_colour_in(stage_, i))];
+    ring_on_peg_[k] = ring_seen_[k] && on_its_peg(i, ring_centre_[k]);
+    leaving_[k] = false;
+    leaving_time_[k] = -1;
+    assumed_[k] = false;
+  }
+}
+
 bool WorldModel::fresh(int64_t now_ns) const noexcept {
   return have_percept_ && now_ns - percept_time_ <= s_->perception.max_percept_age_ns;
 }
@@ -146,9 +172,9 @@ Vec3 WorldModel::ring_peg_offset(int ring) const noexcept {
 Status WorldModel::peg_obstacles(ObstacleField& field) const noexcept {
   field.clear();
   const ObstacleSettings& o = s_->obstacles;
-  for (int i = 0; i < s_->task.ring_count; ++i) {
+  for (int i = 0; i < place_count_; ++i) {
     Obstacle ob;
-    const Vec3 base = peg_top_[static_cast<std::size_t>(i)] - Vec3(0, 0, o.peg_height);
+    const Vec3 base = place_top_[static_cast<std::size_t>(i)] - Vec3(0, 0, o.peg_height);
     ob.shape = peg_superquadric(base, o.peg_height, o.finger_radius, o.top_margin);
     // Each action's own radius (the ontology's data:obstacle_radius).
     for (int a = 0; a < kMaxActions; ++a)

@@ -28,8 +28,8 @@ int cmd_rules_check(const std::string& path) {
   std::printf("%s: ok\n", path.c_str());
   std::printf("classes %d, object properties %d, data properties %d, annotation properties %d, individuals %d\n",
               m.classes, m.object_properties, m.data_properties, m.annotation_properties, m.individuals);
-  std::printf("logical axioms %d, rules %d (ground rules %d, facts %d), rings %zu, pegs %zu\n", m.logical_axioms,
-              m.rules, k.ground_rules, facts, k.ring_names.size(), k.peg_names.size());
+  std::printf("logical axioms %d, rules %d (ground rules %d, facts %d), rings %zu, pegs %zu, stages %d\n", m.logical_axioms,
+              m.rules, k.ground_rules, facts, k.ring_names.size(), k.peg_names.size(), k.table.stage_count);
   return kExitOk;
 }
 

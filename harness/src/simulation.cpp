@@ -114,11 +114,12 @@ void apply_task_goals(Scenario& sc, const core::ControllerSettings& s) {
     for (int k = 0; k < s.task.ring_count; ++k)
       if (s.task.ring_colour[static_cast<std::size_t>(k)] == static_cast<int32_t>(r.colour)) i = k;
     if (i < 0) continue;  // settings_for_board refused a ring the task does not have
-    const auto want = static_cast<scene::Colour>(s.task.peg_colour[static_cast<std::size_t>(i)]);
+    // Where the ring must end: its peg of the task's last stage.
+    const auto want = static_cast<scene::Colour>(s.task.peg_colour_in(s.task.stage_count - 1, i));
     if (r.target && *r.target != want)
       throw io::InputError(sc.name, 0, 0, std::string("the ") + scene::colour_name(r.colour) + " ring's target is the " +
                                               scene::colour_name(*r.target) + " peg, but the task's ontology puts it on the " +
-                                              scene::colour_name(want) + " peg (hasTargetPeg)");
+                                              scene::colour_name(want) + " peg (hasTargetPeg, or its last stage's peg)");
     r.target = want;
   }
 }
@@ -325,7 +326,7 @@ RunResult run_scenario(const LoopSetup& setup, const Scenario& scenario, const R
           const core::RingPercept* rp = rc >= 0 ? &percept.rings[static_cast<std::size_t>(rc)] : nullptr;
           for (int i = 0; i < cfg.settings.task.ring_count && rp && rp->found && controller.pegs_calibrated(); ++i) {
             const core::Vec3 d = rp->centre - controller.peg_top(i);
-            const std::string peg = scene::colour_name(static_cast<scene::Colour>(cfg.settings.task.peg_colour[static_cast<std::size_t>(i)]));
+            const std::string peg = scene::colour_name(static_cast<scene::Colour>(cfg.settings.task.peg_colour_in(controller.stage(), i)));
             if (i != named && std::hypot(d.x(), d.y()) < cfg.settings.task.ring_major_radius[static_cast<std::size_t>(named)])
               around = " (it lies around the " + peg + " peg: no top-down grasp clears that peg)";
             else if (around.empty() && std::hypot(d.x(), d.y()) < kBesidePeg)
@@ -340,11 +341,12 @@ RunResult run_scenario(const LoopSetup& setup, const Scenario& scenario, const R
                        at_time(t) + " s during " + setup.action_name(out.action);
         if (out.status == core::Status::kPegNotFound) {
           std::string missing;
-          for (int i = 0; i < cfg.settings.task.ring_count; ++i) {
-            const int c = cfg.settings.task.peg_colour[static_cast<std::size_t>(i)];
-            if (c >= 0 && c < static_cast<int>(percept.pegs.size()) && !percept.pegs[static_cast<std::size_t>(c)].found)
-              missing = missing.empty() ? std::string(scene::colour_name(static_cast<scene::Colour>(c))) + " peg" : missing;
-          }
+          for (int st = 0; st < cfg.settings.task.stage_count; ++st)
+            for (int i = 0; i < cfg.settings.task.ring_count; ++i) {
+              const int c = cfg.settings.task.peg_colour_in(st, i);
+              if (c >= 0 && c < static_cast<int>(percept.pegs.size()) && !percept.pegs[static_cast<std::size_t>(c)].found)
+                missing = missing.empty() ? std::string(scene::colour_name(static_cast<scene::Colour>(c))) + " peg" : missing;
+            }
           res.reason = "safe stop: " + (missing.empty() ? std::string("a peg") : "the " + missing) +
                        " was not seen after looking from the side, and no ring is picked up before every peg was (peg_not_found), at t = " +
                        at_time(t) + " s during " + setup.action_name(out.action);

@@ -45,7 +45,8 @@ bool finite(const ControllerOutput& o) {
 /// blue), a robot whose TCP is where it was last sent, a gripper closing on the tube under the TCP.
 struct World {
   static constexpr double kMajor = 0.03, kMinor = 0.006;
-  std::array<Vec3, 3> peg_top{Vec3(0.42, 0.25, 0.08), Vec3(0.60, -0.12, 0.08), Vec3(0.62, -0.22, 0.08)};
+  std::array<Vec3, 4> peg_top{Vec3(0.42, 0.25, 0.08), Vec3(0.60, -0.12, 0.08), Vec3(0.62, -0.22, 0.08), Vec3(0.45, -0.25, 0.08)};
+  bool yellow_peg = false;  ///< a fourth peg (yellow, peg_top[3]) is on the board and seen
   std::array<Vec3, 3> ring{Vec3(0.42, 0.12, kMinor), Vec3(0.42, -0.12, kMinor), Vec3(0.42, 0.0, kMinor)};
   int held = -1;
   Vec3 held_offset = Vec3::Zero();  ///< ring centre minus TCP while held
@@ -77,6 +78,7 @@ struct World {
       g.colour = colour_of(i);
       g.top = peg_top[static_cast<std::size_t>(i)];
       if (!g.found) g = PegPercept{};
+      if (i == 0 && yellow_peg) p.pegs[kColourYellow] = PegPercept{true, kColourYellow, peg_top[3]};
       if (i == 2 && (hide_blue || (hide_blue_under_hand && std::abs(tcp.position.y()) < 0.10))) continue;
       RingPercept& r = p.rings[static_cast<std::size_t>(colour_of(i))];
       r.found = true;
@@ -241,6 +243,60 @@ TEST(Controller, FullTaskThroughEveryPhaseInTheScriptedWorld) {
   EXPECT_EQ(r.gripper_events, 1 + 2 * 3);
 }
 
+
+TEST(Controller, ASecondStageMovesEveryRingOnOnceAllAreSeenOnTheirFirstPegs) {
+  // Two stages: every ring onto the peg of its colour, then (latched once all three were seen
+  // there) each on: red (placed first) onto a fourth, yellow peg, blue onto the red peg red left,
+  // green onto the blue peg blue left (the order red, blue, green: each target free when reached).
+  ControllerConfig cfg = paper_config();
+  cfg.settings.task.stage_count = 2;
+  cfg.rules.stage_count = 2;
+  const std::array<int, 3> stage2{3, 2, 0};  // ring i's peg (index into World::peg_top) in the second stage
+  for (int i = 0; i < 3; ++i) {
+    const int peg = stage2[static_cast<std::size_t>(i)];
+    cfg.settings.task.later_peg_colour[0][static_cast<std::size_t>(i)] = peg == 3 ? kColourYellow : World::colour_of(peg);
+    cfg.rules.stage_ring_peg[1][static_cast<std::size_t>(i)] = static_cast<int8_t>(peg == 3 ? 3 : cfg.rules.ring_peg[static_cast<std::size_t>(peg)]);
+  }
+  ScriptedRun r(cfg);
+  r.w.yellow_peg = true;
+  auto on = [&](int ring, int peg) {
+    const Vec3 d = r.w.ring[static_cast<std::size_t>(ring)] - r.w.peg_top[static_cast<std::size_t>(peg)];
+    return r.w.held != ring && std::hypot(d.x(), d.y()) < World::kMajor - World::kMinor - 0.006;
+  };
+  int advances = 0;
+  int32_t stage = 0;
+  bool all_first = false;       // every ring seen on its first peg at some tick
+  bool finished_early = false;  // a finish began in the first stage
+  const Status s = r.run_until(150.0, [&] {
+    if (r.c.stage() != stage) {
+      EXPECT_EQ(r.c.stage(), stage + 1) << "the stage only advances, one at a time";
+      stage = r.c.stage();
+      ++advances;
+    }
+    if (stage == 0 && on(0, 0) && on(1, 1) && on(2, 2)) all_first = true;
+    if (stage == 0 && motion_of(cfg.rules, r.out.action) == ActionMotion::kFinish) finished_early = true;
+    return false;
+  });
+  EXPECT_EQ(s, Status::kTaskDone) << status_name(s) << " at " << seconds(r.w.now);
+  EXPECT_TRUE(all_first);
+  EXPECT_FALSE(finished_early) << "all rings on their first pegs does not end a task with a later stage";
+  EXPECT_EQ(advances, 1);
+  EXPECT_EQ(r.c.stage(), 1);
+  for (int i = 0; i < 3; ++i) EXPECT_TRUE(on(i, stage2[static_cast<std::size_t>(i)])) << "ring " << i << " on its second stage's peg";
+  // In the second stage, a transfer names the second stage's peg.
+  bool named = false;
+  for (const auto& o : r.outs)
+    if (motion_of(cfg.rules, o.action) == ActionMotion::kPlace && o.target_ring >= 0) {
+      const int8_t first = cfg.rules.ring_peg[static_cast<std::size_t>(o.target_ring)];
+      const int8_t second = cfg.rules.stage_ring_peg[1][static_cast<std::size_t>(o.target_ring)];
+      EXPECT_TRUE(o.target_peg == first || o.target_peg == second) << "at " << o.time_ns;
+      named = named || o.target_peg == second;
+    }
+  EXPECT_TRUE(named);
+  EXPECT_EQ(r.limits.check(r.c.config().settings.limits), "");
+  // Open at the start, then close and open per transfer: six transfers.
+  EXPECT_GE(r.gripper_events, 1 + 2 * 6);
+}
 TEST(Controller, AnOffCentreRingIsCorrectedBeforeRelease) {
   ScriptedRun r;
   // The ring shifts 6 mm in the fingers as they close: at the release check it is off centre by

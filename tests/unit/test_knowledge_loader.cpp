@@ -412,3 +412,44 @@ TEST(KnowledgeLoader, ActionDataErrorsNameTheLine) {
 }
 
 }  // namespace
+
+namespace {
+
+// The shipped ontology with a second stage: hasNextPeg (surgautoRole data:target_peg:2) moves every
+// ring on to the peg of the next colour once all are on their first pegs; `assert` lists the rings
+// given a second-stage peg.
+std::string with_second_stage(const std::string& role, const std::vector<std::pair<std::string, std::string>>& assert) {
+  std::string extra = "<Declaration><ObjectProperty IRI=\"#hasNextPeg\"/></Declaration>\n"
+                      "<AnnotationAssertion><AnnotationProperty IRI=\"#surgautoRole\"/><IRI>#hasNextPeg</IRI><Literal>" +
+                      role + "</Literal></AnnotationAssertion>\n";
+  for (const auto& [ring, peg] : assert)
+    extra += "<ObjectPropertyAssertion><ObjectProperty IRI=\"#hasNextPeg\"/><NamedIndividual IRI=\"#" + ring +
+             "\"/><NamedIndividual IRI=\"#" + peg + "\"/></ObjectPropertyAssertion>\n";
+  return replace(shipped_text(), "</Ontology>", extra + "</Ontology>");
+}
+
+TEST(KnowledgeLoader, ALaterStagesTargetsLoadAndTheirGapsAreRefused) {
+  const std::vector<std::pair<std::string, std::string>> next = {
+      {"ring_red", "peg_green"}, {"ring_green", "peg_blue"}, {"ring_blue", "peg_red"}};
+  const knowledge::CompiledKnowledge k =
+      knowledge::compile_rules(knowledge::read_ontology_text(with_second_stage("data:target_peg:2", next), "two.owx"));
+  ASSERT_EQ(k.table.stage_count, 2);
+  EXPECT_EQ(core::validate(k.table), core::Status::kOk);
+  for (std::size_t r = 0; r < 3; ++r) {
+    const std::string want = next[r].second;
+    EXPECT_EQ(k.peg_names[static_cast<std::size_t>(k.table.stage_ring_peg[1][r])], want) << k.ring_names[r];
+  }
+  // The shipped ontology alone has one stage.
+  EXPECT_EQ(knowledge::compile_rules(knowledge::read_ontology_text(shipped_text(), "one.owx")).table.stage_count, 1);
+  // A ring without a peg in the stage, a stage after a gap, a stage beyond the capacity: refused.
+  EXPECT_NE(load_error(with_second_stage("data:target_peg:2", {next[0], next[1]})).find("ring_blue has no peg in stage 2 (hasNextPeg)"),
+            std::string::npos)
+      << load_error(with_second_stage("data:target_peg:2", {next[0], next[1]}));
+  EXPECT_NE(load_error(with_second_stage("data:target_peg:3", next)).find("'data:target_peg:3' without 'data:target_peg:2'"),
+            std::string::npos)
+      << load_error(with_second_stage("data:target_peg:3", next));
+  EXPECT_NE(load_error(with_second_stage("data:target_peg:5", next)).find("the stage must be 2 .. kMaxStages = 4"), std::string::npos)
+      << load_error(with_second_stage("data:target_peg:5", next));
+}
+
+}  // namespace

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <set>
+#include <sstream>
 #include <type_traits>
 
 #include "surgauto/io/input_error.hpp"
@@ -108,4 +109,25 @@ TEST(Settings, APerRingArrayTakesOneToCapacityValuesAndKeepsTheRest) {
   expect_error(with_line("task.sequence", ""), "s.txt:", "task.sequence: expected 1 .. 8 value(s), found 0");
   expect_error(with_line("task.sequence", " 0 1 2 3 4 5 6 7 8"), "s.txt:", "task.sequence: expected 1 .. 8 value(s), found 9");
 }
+TEST(Settings, TextWithoutTheStageSettingsReadsAsOneStage) {
+  // Sessions of format 4 were recorded before the stages: their settings lack those lines.
+  const std::string good = io::format_settings(core::ControllerSettings{});
+  std::string old;
+  std::istringstream in(good);
+  int dropped = 0;
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("task.stage_count ", 0) == 0 || line.rfind("task.peg_colour_stage", 0) == 0) {
+      ++dropped;
+      continue;
+    }
+    old += line + "\n";
+  }
+  EXPECT_EQ(dropped, 4);
+  const core::ControllerSettings s = io::parse_settings(old, "old.txt");
+  EXPECT_EQ(s.task.stage_count, 1);
+  EXPECT_EQ(io::format_settings(s), good);
+  // Any other missing setting is still an error.
+  expect_error(old.substr(old.find('\n') + 1), "s.txt:", "'control_period_ns' is missing");
+}
+
 }  // namespace

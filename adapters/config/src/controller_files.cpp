@@ -36,16 +36,20 @@ core::ControllerSettings settings_for_board(const knowledge::CompiledKnowledge& 
     if (!c) throw io::InputError(board_name, 0, 0, "ring " + k.ring_names[static_cast<std::size_t>(i)] + " has colour '" + cname +
                                                        "', which perception does not know (red, green, blue, yellow)");
     s.task.ring_colour[static_cast<std::size_t>(i)] = static_cast<int32_t>(*c);
-    // Its target peg (hasTargetPeg), reported by the peg's colour.
-    const int peg = k.table.ring_peg[static_cast<std::size_t>(i)];
-    const std::string pname = peg >= 0 && peg < static_cast<int>(k.peg_colours.size()) ? k.peg_colours[static_cast<std::size_t>(peg)] : "";
-    const std::string peg_name = peg >= 0 && peg < static_cast<int>(k.peg_names.size()) ? k.peg_names[static_cast<std::size_t>(peg)] : "?";
-    if (pname.empty())
-      throw io::InputError(board_name, 0, 0, "the ontology gives peg " + peg_name + " no colour (the data:colour property, e.g. hasColor)");
-    const auto pc = scene::colour_from_name(pname);
-    if (!pc) throw io::InputError(board_name, 0, 0, "peg " + peg_name + " has colour '" + pname +
-                                                      "', which perception does not know (red, green, blue, yellow)");
-    s.task.peg_colour[static_cast<std::size_t>(i)] = static_cast<int32_t>(*pc);
+    // Its target peg of each stage (hasTargetPeg, then data:target_peg:2 ...), reported by the peg's colour.
+    s.task.stage_count = k.table.stage_count;
+    for (int st = 0; st < k.table.stage_count && st < core::kMaxStages; ++st) {
+      const int peg = core::peg_in(k.table, st, i);
+      const std::string pname = peg >= 0 && peg < static_cast<int>(k.peg_colours.size()) ? k.peg_colours[static_cast<std::size_t>(peg)] : "";
+      const std::string peg_name = peg >= 0 && peg < static_cast<int>(k.peg_names.size()) ? k.peg_names[static_cast<std::size_t>(peg)] : "?";
+      if (pname.empty())
+        throw io::InputError(board_name, 0, 0, "the ontology gives peg " + peg_name + " no colour (the data:colour property, e.g. hasColor)");
+      const auto pc = scene::colour_from_name(pname);
+      if (!pc) throw io::InputError(board_name, 0, 0, "peg " + peg_name + " has colour '" + pname +
+                                                        "', which perception does not know (red, green, blue, yellow)");
+      if (st == 0) s.task.peg_colour[static_cast<std::size_t>(i)] = static_cast<int32_t>(*pc);
+      else s.task.later_peg_colour[static_cast<std::size_t>(st - 1)][static_cast<std::size_t>(i)] = static_cast<int32_t>(*pc);
+    }
   }
   // The board's rings, when it lists them (a simulated board), are the ontology's.
   if (!board.rings.empty()) {
@@ -56,10 +60,11 @@ core::ControllerSettings settings_for_board(const knowledge::CompiledKnowledge& 
           s.task.ring_colour.begin() + n)
         throw io::InputError(board_name, 0, 0, std::string("the board has a ") + scene::colour_name(r.colour) + " ring, the ontology none");
   }
-  for (int i = 0; i < n; ++i)
-    if (!scene::peg_of_colour(board, static_cast<scene::Colour>(s.task.peg_colour[static_cast<std::size_t>(i)])))
-      throw io::InputError(board_name, 0, 0, std::string("the board has no ") +
-                                                 scene::colour_name(static_cast<scene::Colour>(s.task.peg_colour[static_cast<std::size_t>(i)])) + " peg");
+  for (int st = 0; st < s.task.stage_count; ++st)
+    for (int i = 0; i < n; ++i)
+      if (!scene::peg_of_colour(board, static_cast<scene::Colour>(s.task.peg_colour_in(st, i))))
+        throw io::InputError(board_name, 0, 0, std::string("the board has no ") +
+                                                   scene::colour_name(static_cast<scene::Colour>(s.task.peg_colour_in(st, i))) + " peg");
   if (options.sequence.empty()) {
     s.task.sequence_from_percept = true;
     for (int i = 0; i < core::kMaxRings; ++i) s.task.sequence[static_cast<std::size_t>(i)] = i;

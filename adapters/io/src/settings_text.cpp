@@ -129,6 +129,10 @@ core::ControllerSettings parse_settings(const std::string& text, const std::stri
   std::size_t used = 0;
   core::visit_settings(s, [&](const char* key, auto& value) {
     const auto it = lines.find(key);
+    // The stages came after sessions of format 4 were recorded: absent, they keep their defaults
+    // (one stage), which is what those sessions ran with.
+    const std::string k = key;
+    if (it == lines.end() && (k == "task.stage_count" || k.rfind("task.peg_colour_stage", 0) == 0)) return;
     if (it == lines.end()) throw InputError(name, 0, 0, std::string("setting '") + key + "' is missing");
     read_value(value, it->second, name, key);
     ++used;

@@ -2,6 +2,7 @@
 #include "surgauto/knowledge/rule_compiler.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -176,6 +177,17 @@ class Compiler {
         role = Role::kTargetPeg;
         want = EntityKind::kObjectProperty;
         target_peg_prop_ = a.subject;
+      } else if (a.value.rfind("data:target_peg:", 0) == 0) {
+        // A later stage's target: data:target_peg:2 for the second stage, ... (the first is data:target_peg).
+        const std::string n = a.value.substr(std::string("data:target_peg:").size());
+        const int stage = n.size() == 1 && n[0] >= '2' && n[0] <= '9' ? n[0] - '1' : -1;
+        if (stage < 1 || stage >= core::kMaxStages)
+          fail(a.line, "surgautoRole '" + a.value + "': the stage must be 2 .. kMaxStages = " + std::to_string(core::kMaxStages));
+        if (!stage_peg_prop_[static_cast<std::size_t>(stage)].empty())
+          fail(a.line, "two object properties have surgautoRole '" + a.value + "'");
+        role = Role::kTargetPeg;
+        want = EntityKind::kObjectProperty;
+        stage_peg_prop_[static_cast<std::size_t>(stage)] = a.subject;
       } else if (a.value == "data:colour") {
         role = Role::kColour;
         want = EntityKind::kObjectProperty;
@@ -380,6 +392,27 @@ class Compiler {
         }
       if (peg < 0) fail(ring_line_[r], short_name(rings_[r]) + " has no target peg (" + short_name(target_peg_prop_) + ")");
       table_.ring_peg[r] = static_cast<int8_t>(peg);
+    }
+    // Later stages: each ring's peg of that stage, every stage up to the last one named.
+    table_.stage_count = 1;
+    for (int st = 1; st < core::kMaxStages; ++st) {
+      const std::string& prop = stage_peg_prop_[static_cast<std::size_t>(st)];
+      if (prop.empty()) continue;
+      if (table_.stage_count != st)
+        fail(0, "surgautoRole 'data:target_peg:" + std::to_string(st + 1) + "' without 'data:target_peg:" +
+                    std::to_string(table_.stage_count + 1) + "' (the stages follow each other)");
+      for (std::size_t r = 0; r < rings_.size(); ++r) {
+        int peg = -1;
+        for (const auto& l : links_)
+          if (std::get<0>(l) == prop && std::get<1>(l) == rings_[r] && peg_.count(std::get<2>(l))) {
+            if (peg >= 0 && peg != peg_.at(std::get<2>(l))) fail(ring_line_[r], short_name(rings_[r]) + " has two pegs in stage " + std::to_string(st + 1));
+            peg = peg_.at(std::get<2>(l));
+          }
+        if (peg < 0)
+          fail(ring_line_[r], short_name(rings_[r]) + " has no peg in stage " + std::to_string(st + 1) + " (" + short_name(prop) + ")");
+        table_.stage_ring_peg[static_cast<std::size_t>(st)][r] = static_cast<int8_t>(peg);
+      }
+      table_.stage_count = st + 1;
     }
     for (std::size_t k = 0; k < actions_.size(); ++k) {
       const std::string& a = actions_[k];
@@ -837,6 +870,7 @@ class Compiler {
   std::map<std::string, std::vector<std::pair<const ObservedRole*, bool>>> observed_class_;
   core::FactThresholds thresholds_{};
   std::string opens_gripper_prop_, target_peg_prop_, colour_prop_, max_attempts_prop_;
+  std::array<std::string, core::kMaxStages> stage_peg_prop_{};  ///< data:target_peg:N, by stage (0 unused)
   std::string motion_prop_, gesture_prop_, radius_prop_;
   std::map<std::string, std::set<std::string>> supers_, super_props_;
   std::map<std::string, std::set<std::string>> types_;

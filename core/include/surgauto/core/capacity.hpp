@@ -12,6 +12,7 @@ inline constexpr int kMaxActions = 8;    ///< actions of a task (per-action obst
 inline constexpr int kMaxGestures = 4;   ///< learned gestures (DMPs) of a task
 inline constexpr int kMaxRings = 8;      ///< objects (rings) of a task
 inline constexpr int kMaxPegs = 12;      ///< places (pegs) of a board
+inline constexpr int kMaxStages = 4;     ///< stages of a task (each ring to a peg per stage: over, then back)
 inline constexpr int kJoints = 7;        ///< joints of the arm (Panda)
 inline constexpr int kMaxFacts = 128;    ///< ground facts of a task (observed + derived)
 inline constexpr int kMaxRules = 64;     ///< ground rules after grounding the SWRL rules

@@ -94,7 +94,9 @@ class Controller {
   const ActionExecutor& executor() const noexcept { return exec_; }
   const SafetyFilter& filter() const noexcept { return filter_; }
   bool pegs_calibrated() const noexcept { return world_.pegs_calibrated(); }
-  const Vec3& peg_top(int ring) const noexcept { return world_.peg_top(ring); }
+  const Vec3& peg_top(int ring) const noexcept { return world_.peg_top(ring); }  ///< in the current stage
+  /// The task's stage (0 .. task.stage_count - 1; latched once every ring was seen on its peg of the one before).
+  int32_t stage() const noexcept { return world_.stage(); }
   const Vec3& motion_goal() const noexcept { return exec_.goal(); }
   const Vec3& motion_start() const noexcept { return exec_.motion_start(); }
   /// How many times a grasp started for a ring, and how many of those grasps closed on nothing.

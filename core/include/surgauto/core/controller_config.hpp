@@ -142,6 +142,17 @@ struct TaskSettings {
   int32_t ring_count = 3;
   std::array<int32_t, kMaxRings> ring_colour = default_ring_colours();
   std::array<int32_t, kMaxRings> peg_colour = default_ring_colours();
+  /// Stages (the ontology's data:target_peg, data:target_peg:2, ...): every ring is placed on its
+  /// peg of stage 0 (peg_colour), then, once every ring was seen there, on its peg of stage 1
+  /// (later_peg_colour[0]), and so on up to stage_count - 1; the task ends in the last stage.
+  int32_t stage_count = 1;
+  std::array<std::array<int32_t, kMaxRings>, kMaxStages - 1> later_peg_colour{
+      default_ring_colours(), default_ring_colours(), default_ring_colours()};
+  /// The colour of ring `ring`'s peg in stage `stage` (0 .. kMaxStages - 1).
+  int32_t peg_colour_in(int stage, int ring) const noexcept {
+    const auto r = static_cast<std::size_t>(ring);
+    return stage <= 0 ? peg_colour[r] : later_peg_colour[static_cast<std::size_t>(stage - 1)][r];
+  }
   /// The order to place the rings (ring indices). sequence_from_percept: take the order from the
   /// first percept that shows every ring instead (left to right as the robot sees them, +y first).
   std::array<int32_t, kMaxRings> sequence = default_sequence();
@@ -244,6 +255,10 @@ void visit_settings(S& s, V&& v) {
   v("task.ring_count", s.task.ring_count);
   v("task.ring_colour", s.task.ring_colour);
   v("task.peg_colour", s.task.peg_colour);
+  v("task.stage_count", s.task.stage_count);
+  v("task.peg_colour_stage2", s.task.later_peg_colour[0]);
+  v("task.peg_colour_stage3", s.task.later_peg_colour[1]);
+  v("task.peg_colour_stage4", s.task.later_peg_colour[2]);
   v("task.sequence", s.task.sequence);
   v("task.sequence_from_percept", s.task.sequence_from_percept);
   v("task.ring_minor_radius", s.task.ring_minor_radius);

@@ -31,12 +31,23 @@ struct RuleTable {
   int32_t rule_count = 0;
   int32_t fact_count = 0;  ///< facts in use (observed vocabulary + derived), <= kMaxFacts
   int32_t ring_count = 0;
-  std::array<int8_t, kMaxRings> ring_peg{};                  ///< peg index of each ring
+  std::array<int8_t, kMaxRings> ring_peg{};                  ///< peg index of each ring (its first stage's)
+  /// Stages: the task places every ring on its stage-0 peg (ring_peg), then (a stage latched once
+  /// every ring is seen on its peg) on its stage-1 peg (stage_ring_peg[1]), and so on
+  /// (stage_ring_peg[0] is not read: see peg_in()).
+  int32_t stage_count = 1;
+  std::array<std::array<int8_t, kMaxRings>, kMaxStages> stage_ring_peg{};
   int32_t action_count = 0;                                  ///< actions of the task, 1 .. kMaxActions
   std::array<ActionSpec, kMaxActions> actions{};             ///< what each action runs
   /// The action a task starts in (and falls back to): the first whose motion is to_start.
   ActionId initial_action = 0;
 };
+
+/// The peg index of ring `ring` in stage `stage` (both in range: see validate()).
+constexpr int8_t peg_in(const RuleTable& t, int stage, int ring) noexcept {
+  return stage <= 0 ? t.ring_peg[static_cast<std::size_t>(ring)]
+                    : t.stage_ring_peg[static_cast<std::size_t>(stage)][static_cast<std::size_t>(ring)];
+}
 
 /// The motion action `a` runs; kAbort for an index outside the table (a safe reading: hold).
 constexpr ActionMotion motion_of(const RuleTable& t, ActionId a) noexcept {

@@ -23,7 +23,7 @@ enum FactIndex : int {
   kFactGripperHoldsRing = 2, ///< ring_width_min <= gripper width < open_width
   kFactGripperMoving = 3,    ///< the gripper fingers are still moving
   kFactTrackingValid = 4,    ///< perception tracks the ring at the gripper
-  kFactAllRingsPlaced = 5,   ///< every ring of the task sits on its peg
+  kFactAllRingsPlaced = 5,   ///< every ring of the task sits on its peg, in the task's last stage
   kFactRingOnPeg = 8,        ///< + ring: that ring sits on its own peg
   kFactNextRing = kFactRingOnPeg + kMaxRings,  ///< + ring: first ring of the sequence off its peg
   kFactTargetRing = kFactNextRing + kMaxRings, ///< + ring: the controller's current target ring
@@ -61,6 +61,9 @@ struct TaskObservation {
   /// per ring index: how many times Move and Grasp has started for that ring (counted by the
   /// controller, every start of the action for the ring; never negative)
   std::array<int32_t, kMaxRings> grasp_attempts{};
+  /// The task is in its last stage (TaskSettings::stage_count): only then does every ring on its
+  /// peg make all_rings_placed (before, the controller latches the next stage instead).
+  bool final_stage = true;
 };
 
 /// The facts of one tick plus the two numbers the engine keeps when no rule decides.

@@ -43,7 +43,25 @@ class WorldModel {
   Status peg_obstacles(ObstacleField& field) const noexcept;
 
   bool pegs_calibrated() const noexcept { return pegs_calibrated_; }
+  /// The top of ring `ring`'s peg in the current stage.
   const Vec3& peg_top(int ring) const noexcept { return peg_top_[static_cast<std::size_t>(ring)]; }
+  /// Every peg of the task (of any stage), each once: stage 0's in ring order, then the later
+  /// stages' new ones. The obstacles, and what a move must clear.
+  int32_t place_count() const noexcept { return place_count_; }
+  const Vec3& place_top(int j) const noexcept { return place_top_[static_cast<std::size_t>(j)]; }
+  /// The stage (0 .. task.stage_count - 1): latched, it only advances.
+  int32_t stage() const noexcept { return stage_; }
+  bool final_stage() const noexcept { return s_ == nullptr || stage_ >= s_->task.stage_count - 1; }
+  /// Every ring of the task on its peg of the current stage.
+  bool all_on_peg() const noexcept {
+    if (s_ == nullptr) return false;
+    for (int i = 0; i < s_->task.ring_count; ++i)
+      if (!ring_on_peg_[static_cast<std::size_t>(i)]) return false;
+    return true;
+  }
+  /// The next stage: each ring's peg becomes its peg of that stage, and whether a ring is on it is
+  /// judged again from where the ring was last seen. Nothing once in the final stage. Real-time safe.
+  void advance_stage() noexcept;
   bool ring_seen(int ring) const noexcept { return ring >= 0 && ring_seen_[static_cast<std::size_t>(ring)]; }
   const Vec3& ring_centre(int ring) const noexcept { return ring_centre_[static_cast<std::size_t>(ring)]; }
   const Vec3& ring_grasp(int ring) const noexcept { return ring_grasp_[static_cast<std::size_t>(ring)]; }
@@ -76,6 +94,10 @@ class WorldModel {
   bool sequence_known_ = false;
   std::array<int8_t, kMaxRings> sequence_{};
   std::array<Vec3, kMaxRings> peg_top_{};
+  std::array<Vec3, kMaxPegs> slot_top_{};  ///< calibrated top of each peg slot (percept order, by colour)
+  std::array<Vec3, kMaxPegs> place_top_{};
+  int32_t place_count_ = 0;
+  int32_t stage_ = 0;
   std::array<Vec3, kMaxRings> ring_centre_{};
   std::array<Vec3, kMaxRings> ring_grasp_{};
   std::array<std::array<GraspCandidate, kMaxGraspCandidates>, kMaxRings> candidates_{};
