@@ -214,11 +214,16 @@ Status ActionExecutor::start_carry(const ObstacleField* field) noexcept {
   return start_dmp(gesture_rollout(), release_ + Vec3(0, 0, s.motion.prerelease_height), tau, field);
 }
 
+double ActionExecutor::hand_reach() const noexcept {
+  const ObstacleSettings& o = config_->settings.obstacles;
+  return o.hand_radius > 0 ? o.hand_half_span + o.hand_clearance : o.finger_radius;
+}
+
 double ActionExecutor::clear_height(const WorldModel& w, const Vec3& from, const Vec3& to) const noexcept {
   double h = -std::numeric_limits<double>::infinity();
   if (!w.pegs_calibrated()) return h;
   const ObstacleSettings& o = config_->settings.obstacles;
-  const double reach = o.hand_radius > 0 ? o.hand_half_span + o.hand_clearance : o.finger_radius;
+  const double reach = hand_reach();
   const double dx = to.x() - from.x(), dy = to.y() - from.y();
   const double len2 = dx * dx + dy * dy;
   for (int i = 0; i < w.place_count(); ++i) {
@@ -342,7 +347,7 @@ Vec3 ActionExecutor::pregrasp_goal(const WorldModel& w, const Vec3& grasp) const
   Vec3 g = grasp + Vec3(0, 0, s.motion.pregrasp_height);
   if (!w.pegs_calibrated()) return g;
   const ObstacleSettings& o = s.obstacles;
-  const double reach = o.hand_radius > 0 ? o.hand_half_span + o.hand_clearance : o.finger_radius;
+  const double reach = hand_reach();
   for (int i = 0; i < w.place_count(); ++i) {
     const Vec3& top = w.place_top(i);
     if (std::hypot(top.x() - grasp.x(), top.y() - grasp.y()) < reach) g.z() = std::fmax(g.z(), top.z() + o.top_margin);

@@ -383,16 +383,18 @@ class Compiler {
     for (std::size_t k = 0; k < actions_.size() && table_.initial_action < 0; ++k)
       if (table_.actions[k].motion == core::ActionMotion::kToStart) table_.initial_action = static_cast<int8_t>(k);
     if (table_.initial_action < 0) fail(action_line_[0], "no action has the motion to_start (the task starts in the first one that has)");
-    for (std::size_t r = 0; r < rings_.size(); ++r) {
+    // Ring r's peg by the object property prop (exactly one); `which` names it in the errors.
+    auto peg_by = [&](const std::string& prop, std::size_t r, const std::string& which) {
       int peg = -1;
       for (const auto& l : links_)
-        if (std::get<0>(l) == target_peg_prop_ && std::get<1>(l) == rings_[r] && peg_.count(std::get<2>(l))) {
-          if (peg >= 0 && peg != peg_.at(std::get<2>(l))) fail(ring_line_[r], short_name(rings_[r]) + " has two target pegs");
+        if (std::get<0>(l) == prop && std::get<1>(l) == rings_[r] && peg_.count(std::get<2>(l))) {
+          if (peg >= 0 && peg != peg_.at(std::get<2>(l))) fail(ring_line_[r], short_name(rings_[r]) + " has two " + which);
           peg = peg_.at(std::get<2>(l));
         }
-      if (peg < 0) fail(ring_line_[r], short_name(rings_[r]) + " has no target peg (" + short_name(target_peg_prop_) + ")");
-      table_.ring_peg[r] = static_cast<int8_t>(peg);
-    }
+      if (peg < 0) fail(ring_line_[r], short_name(rings_[r]) + " has no " + which + " (" + short_name(prop) + ")");
+      return static_cast<int8_t>(peg);
+    };
+    for (std::size_t r = 0; r < rings_.size(); ++r) table_.ring_peg[r] = peg_by(target_peg_prop_, r, "target peg");
     // Later stages: each ring's peg of that stage, every stage up to the last one named.
     table_.stage_count = 1;
     for (int st = 1; st < core::kMaxStages; ++st) {
@@ -401,17 +403,8 @@ class Compiler {
       if (table_.stage_count != st)
         fail(0, "surgautoRole 'data:target_peg:" + std::to_string(st + 1) + "' without 'data:target_peg:" +
                     std::to_string(table_.stage_count + 1) + "' (the stages follow each other)");
-      for (std::size_t r = 0; r < rings_.size(); ++r) {
-        int peg = -1;
-        for (const auto& l : links_)
-          if (std::get<0>(l) == prop && std::get<1>(l) == rings_[r] && peg_.count(std::get<2>(l))) {
-            if (peg >= 0 && peg != peg_.at(std::get<2>(l))) fail(ring_line_[r], short_name(rings_[r]) + " has two pegs in stage " + std::to_string(st + 1));
-            peg = peg_.at(std::get<2>(l));
-          }
-        if (peg < 0)
-          fail(ring_line_[r], short_name(rings_[r]) + " has no peg in stage " + std::to_string(st + 1) + " (" + short_name(prop) + ")");
-        table_.stage_ring_peg[static_cast<std::size_t>(st)][r] = static_cast<int8_t>(peg);
-      }
+      for (std::size_t r = 0; r < rings_.size(); ++r)
+        table_.stage_ring_peg[static_cast<std::size_t>(st)][r] = peg_by(prop, r, "peg in stage " + std::to_string(st + 1));
       table_.stage_count = st + 1;
     }
     for (std::size_t k = 0; k < actions_.size(); ++k) {

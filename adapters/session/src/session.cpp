@@ -92,22 +92,6 @@ void put_peg(std::string& out, const core::PegPercept& g) {
   put(out, static_cast<int64_t>(g.colour));
   for (int i = 0; i < 3; ++i) put(out, g.top[i]);
 }
-const std::string& empty_ring_text() {
-  static const std::string text = [] {
-    std::string s;
-    put_ring(s, core::RingPercept{});
-    return s;
-  }();
-  return text;
-}
-const std::string& empty_peg_text() {
-  static const std::string text = [] {
-    std::string s;
-    put_peg(s, core::PegPercept{});
-    return s;
-  }();
-  return text;
-}
 /// Ring and peg slots of a version 2-4 session (the capacities they were written with).
 constexpr int64_t kLegacySlots = 4;
 
@@ -128,6 +112,9 @@ std::vector<std::string> split(const std::string& line) {
 
 std::string format_session(const Session& s) {
   std::string out = "surgauto-session 5\n";
+  std::string empty_ring, empty_peg;  // an empty slot's text
+  put_ring(empty_ring, core::RingPercept{});
+  put_peg(empty_peg, core::PegPercept{});
   for (const auto& [name, text] : s.blobs) out += "blob " + name + " " + std::to_string(text.size()) + "\n" + text + "\n";
   for (std::size_t k = 0; k < s.percepts.size(); ++k) {
     const core::Percept& p = s.percepts[k];
@@ -145,13 +132,13 @@ std::string format_session(const Session& s) {
     std::size_t ring_slots = 0;
     for (std::size_t i = 0; i < rings.size(); ++i) {
       put_ring(rings[i], p.rings[i]);
-      if (rings[i] != empty_ring_text()) ring_slots = i + 1;
+      if (rings[i] != empty_ring) ring_slots = i + 1;
     }
     std::array<std::string, core::kMaxPegs> pegs;
     std::size_t peg_slots = 0;
     for (std::size_t i = 0; i < pegs.size(); ++i) {
       put_peg(pegs[i], p.pegs[i]);
-      if (pegs[i] != empty_peg_text()) peg_slots = i + 1;
+      if (pegs[i] != empty_peg) peg_slots = i + 1;
     }
     put(out, static_cast<int64_t>(ring_slots));
     for (std::size_t i = 0; i < ring_slots; ++i) out += rings[i];

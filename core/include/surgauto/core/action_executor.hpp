@@ -133,6 +133,8 @@ class ActionExecutor {
   // The lowest height a move from `from` to `to` may cross at: top_margin over the top of every
   // peg the hand could touch on the way (within its reach of the segment, in the plane); -inf: none.
   double clear_height(const WorldModel& world, const Vec3& from, const Vec3& to) const noexcept;
+  // How far from a point the hand can reach in the plane (its span and clearance; the fingers' radius without a hand model), m.
+  double hand_reach() const noexcept;
   DmpRollout* gesture_rollout() noexcept;  ///< the current action's gesture (or the straight one)
   double gesture_duration() const noexcept;  ///< its mean duration, s
   Status step_dmp(int64_t& left_ns, const ObstacleField* field) noexcept;

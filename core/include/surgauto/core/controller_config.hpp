@@ -135,6 +135,12 @@ inline constexpr std::array<double, kMaxRings> default_major_radii() noexcept {
   return a;
 }
 
+inline constexpr std::array<std::array<int32_t, kMaxRings>, kMaxStages - 1> default_later_peg_colours() noexcept {
+  std::array<std::array<int32_t, kMaxRings>, kMaxStages - 1> a{};
+  for (auto& stage : a) stage = default_ring_colours();
+  return a;
+}
+
 /// The task's objects: ring index i is the ring of colour ring_colour[i], placed on peg
 /// rules.ring_peg[i], the peg perception reports by the colour peg_colour[i] (both from the
 /// ontology: the ring's and its target peg's hasColor; a ring need not go to the peg of its colour).
@@ -146,8 +152,7 @@ struct TaskSettings {
   /// peg of stage 0 (peg_colour), then, once every ring was seen there, on its peg of stage 1
   /// (later_peg_colour[0]), and so on up to stage_count - 1; the task ends in the last stage.
   int32_t stage_count = 1;
-  std::array<std::array<int32_t, kMaxRings>, kMaxStages - 1> later_peg_colour{
-      default_ring_colours(), default_ring_colours(), default_ring_colours()};
+  std::array<std::array<int32_t, kMaxRings>, kMaxStages - 1> later_peg_colour = default_later_peg_colours();
   /// The colour of ring `ring`'s peg in stage `stage` (0 .. kMaxStages - 1).
   int32_t peg_colour_in(int stage, int ring) const noexcept {
     const auto r = static_cast<std::size_t>(ring);
