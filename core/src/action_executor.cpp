@@ -501,8 +501,13 @@ Status ActionExecutor::arrive(int64_t now_ns, const WorldModel& w) noexcept {
         // Nor onto one the check did not pass while another passed: a ring moved during the approach
         // takes the candidate at the old one's angle around it, which the check may have left
         // unchecked (it stops after want_reachable passed), and the hand went down into a peg.
+        // A point the check found unreachable is left whether or not the ring is now seen whole:
+        // the hand over it hides part of the ring, and waiting for a whole view sent it down where
+        // the check had said no (a Monte Carlo episode: the palm against a peg). The point it goes
+        // over to is one the check passed on the percept at hand, so a part fit's error costs at
+        // most a missed grasp, not a contact. An unchecked one is left only on a whole view.
         const GraspCandidate* c = matched_candidate(w, ring_);
-        if (c && !(c->checked && c->reachable) && w.ring_seen_whole(ring_) && (c->checked || has_reachable(w, ring_)))
+        if (c && !(c->checked && c->reachable) && (c->checked || (w.ring_seen_whole(ring_) && has_reachable(w, ring_))))
           return reaim(w) ? Status::kOk : Status::kRingOutOfReach;
         phase_ = MotionPhase::kDescend;  // above the ring: now straight down onto the tube
         // Onto the point the pre-grasp was set over, not one recomputed here: the hand above the

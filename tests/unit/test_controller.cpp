@@ -61,6 +61,7 @@ struct World {
   double arm_speed = 0.0;             ///< > 0: the TCP follows the set-point at most this fast, m/s (a sluggish arm)
   double wrist_speed = 0.0;           ///< > 0: its orientation follows at most this fast, rad/s (a sluggish wrist)
   bool misfit_under_hand = false;     ///< a ring the hand is over is seen in part, its fit 3 cm off
+  bool part_under_hand = false;       ///< a ring the hand is over is seen in part, its fit right
   bool red_candidates = false;        ///< red offered with two candidates: its near and far side
   bool red_near_blocked = false;      ///< ... the near one found unreachable by the robot-side check
   int miss_grasps = 0;                ///< this many closings catch nothing (a missed grasp each)
@@ -90,6 +91,7 @@ struct World {
         r.partial = true;
         r.centre.x() += 0.03;
       }
+      if (part_under_hand && held != i && std::hypot(d.x(), d.y()) < 0.08 && d.z() > 0.015) r.partial = true;
       // The paper's grasp point: the point of the centre circle nearest the robot's x axis (where
       // the circle crosses it, the crossing nearer the robot).
       const Vec3 c = r.centre;
@@ -508,6 +510,33 @@ TEST(Controller, APreGraspWhosePointTurnedUnreachableGoesOverToOneThatPassed) {
   });
   EXPECT_EQ(s, Status::kTaskDone) << status_name(s) << " at " << seconds(r.w.now);
   EXPECT_TRUE(r.w.red_near_blocked);
+  ASSERT_TRUE(closed);
+  EXPECT_NEAR(close_y, 0.12 + World::kMajor, 0.003) << "closed on the far side (y 0.15), not the near one (0.09)";
+  EXPECT_EQ(r.limits.check(r.c.config().settings.limits), "");
+}
+
+TEST(Controller, APointTurnedUnreachableIsLeftEvenWhenTheHandHidesPartOfItsRing) {
+  // As above, but the ring under the hand is seen only in part (its fit right): the controller
+  // waited for a whole view before leaving the point, and the hand went down where the check had
+  // said no (a Monte Carlo episode: a moved ring, the palm against a peg). It must go over to the
+  // far side the check passed, whatever the view.
+  ScriptedRun r;
+  r.w.red_candidates = true;
+  r.w.part_under_hand = true;
+  double close_y = 0;
+  bool closed = false, partial_seen = false;
+  const Status s = r.run_until(90.0, [&] {
+    const ControllerOutput& o = r.out;
+    if (o.action == kMoveAndGrasp && o.target_ring == 0 && o.phase == MotionPhase::kApproach) r.w.red_near_blocked = true;
+    if (o.target_ring == 0 && o.phase == MotionPhase::kDescend && r.w.percept(kColourNone).rings[kColourRed].partial) partial_seen = true;
+    if (!closed && o.target_ring == 0 && o.gripper_event == GripperAction::kClose) {
+      closed = true;
+      close_y = o.setpoint.position.y();
+    }
+    return false;
+  });
+  EXPECT_EQ(s, Status::kTaskDone) << status_name(s) << " at " << seconds(r.w.now);
+  EXPECT_TRUE(partial_seen) << "the hand over the ring hid part of it";
   ASSERT_TRUE(closed);
   EXPECT_NEAR(close_y, 0.12 + World::kMajor, 0.003) << "closed on the far side (y 0.15), not the near one (0.09)";
   EXPECT_EQ(r.limits.check(r.c.config().settings.limits), "");
