@@ -24,6 +24,9 @@ constexpr int kSettleSamples = 3;
 /// A DMP that reaches its step limit this close to its goal (held off by a potential) hands over to
 /// the straight approach; further away it is a stop (kStepLimit), m.
 constexpr double kStepLimitReach = 0.05;
+// m: a candidate this close (in the plane) to the grasp target is a verdict on that point (the
+// same candidate's fit moves by about a millimetre from frame to frame; neighbours are 2 cm apart).
+constexpr double kSamePoint = 0.008;
 /// Phase stopping: the DMP's clock runs at full speed while the set-point lags it by less than
 /// kLagSlow of limits.max_lag, slows linearly above that and stops at kLagStop.
 constexpr double kLagSlow = 0.4;
@@ -361,15 +364,33 @@ Status ActionExecutor::follow_target(const WorldModel& w) noexcept {
   const ControllerSettings& s = config_->settings;
   if (motion_ != ActionMotion::kGrasp || ring_ < 0) return Status::kOk;
   if (phase_ != MotionPhase::kDmp && phase_ != MotionPhase::kApproach) return Status::kOk;
+  // Whatever the view, a refusal of the point the descent is set to go to is kept (arrive()).
+  note_refusal(w);
   if ((desired_.position - grasp_point(w, ring_)).norm() < s.perception.freeze_distance) return Status::kOk;
   // Nor on a percept that saw a ring in part: the hand coming over a ring hides some of it, and
   // the fit of the rest landed 5 cm off (the grasp then went to the wrong side of the tube, and
   // the ring was let go beside its peg).
   if (!w.ring_seen_whole(ring_)) return Status::kOk;
+  // A moved ring is followed to the candidate at the old one's angle around it; when the check
+  // refused that one, to the first it passed instead (followed onto a refused point, the hand went
+  // down into a peg).
+  const double angle_before = candidate_angle_;
+  const GraspCandidate* m = matched_candidate(w, ring_);
+  if (m && m->checked && !m->reachable) {
+    for (int k = 0; k < w.candidate_count(ring_); ++k) {
+      const GraspCandidate& c = w.candidate(ring_, k);
+      if (!(c.checked && c.reachable)) continue;
+      candidate_angle_ = planar_angle(c.point - w.ring_centre(ring_));
+      break;
+    }
+  }
   const Vec3 grasp = grasp_goal(w, ring_);
   const Vec3 g = pregrasp_goal(w, grasp);
   const double jump = (g - goal_).norm();
-  if (!(jump > s.perception.goal_update_distance && jump < s.perception.max_goal_jump)) return Status::kOk;
+  if (!(jump > s.perception.goal_update_distance && jump < s.perception.max_goal_jump)) {
+    candidate_angle_ = angle_before;
+    return Status::kOk;
+  }
   if (!inside(grasp, s.limits.workspace_min, s.limits.workspace_max)) return Status::kOutOfWorkspace;
   goal_ = g;
   take_grasp(w, grasp);
@@ -464,6 +485,16 @@ void ActionExecutor::take_grasp(const WorldModel& w, const Vec3& grasp) noexcept
   aim_at_ring(w, ring_);
   grasp_offset_ = grasp_point(w, ring_) - w.ring_centre(ring_);
   grasp_target_ = grasp;
+  target_refused_ = false;
+  note_refusal(w);
+}
+
+void ActionExecutor::note_refusal(const WorldModel& w) noexcept {
+  for (int k = 0; k < w.candidate_count(ring_); ++k) {
+    const GraspCandidate& c = w.candidate(ring_, k);
+    if (c.checked && !c.reachable && std::hypot(c.point.x() - grasp_target_.x(), c.point.y() - grasp_target_.y()) < kSamePoint)
+      target_refused_ = true;
+  }
 }
 
 bool ActionExecutor::has_reachable(const WorldModel& w, int ring) noexcept {
@@ -476,6 +507,7 @@ bool ActionExecutor::reaim(const WorldModel& w) noexcept {
   for (int k = 0; k < w.candidate_count(ring_); ++k) {
     const GraspCandidate& c = w.candidate(ring_, k);
     if (!(c.checked && c.reachable)) continue;
+    if (target_refused_ && std::hypot(c.point.x() - grasp_target_.x(), c.point.y() - grasp_target_.y()) < kSamePoint) continue;
     use_candidate_ = true;
     candidate_angle_ = planar_angle(c.point - w.ring_centre(ring_));
     const Vec3 grasp = grasp_goal(w, ring_);
@@ -506,8 +538,12 @@ Status ActionExecutor::arrive(int64_t now_ns, const WorldModel& w) noexcept {
         // the check had said no (a Monte Carlo episode: the palm against a peg). The point it goes
         // over to is one the check passed on the percept at hand, so a part fit's error costs at
         // most a missed grasp, not a contact. An unchecked one is left only on a whole view.
+        // And not onto a point any percept since it was set had the check refuse (a part fit
+        // seen at arrival can offer a passed candidate at that angle 4 cm away from it).
         const GraspCandidate* c = matched_candidate(w, ring_);
-        if (c && !(c->checked && c->reachable) && (c->checked || (w.ring_seen_whole(ring_) && has_reachable(w, ring_))))
+        note_refusal(w);
+        if (target_refused_ ||
+            (c && !(c->checked && c->reachable) && (c->checked || (w.ring_seen_whole(ring_) && has_reachable(w, ring_)))))
           return reaim(w) ? Status::kOk : Status::kRingOutOfReach;
         phase_ = MotionPhase::kDescend;  // above the ring: now straight down onto the tube
         // Onto the point the pre-grasp was set over, not one recomputed here: the hand above the

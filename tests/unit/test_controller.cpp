@@ -64,6 +64,7 @@ struct World {
   bool part_under_hand = false;       ///< a ring the hand is over is seen in part, its fit right
   bool red_candidates = false;        ///< red offered with two candidates: its near and far side
   bool red_near_blocked = false;      ///< ... the near one found unreachable by the robot-side check
+  bool red_near_passes_in_part = false;  ///< ... but passed on a percept that sees red in part (a part fit's verdict)
   int miss_grasps = 0;                ///< this many closings catch nothing (a missed grasp each)
   bool missing = false;               ///< the fingers now closing are one of those
   int64_t now = 0;
@@ -99,7 +100,7 @@ struct World {
                                          : Vec3(c.x(), c.y() - std::copysign(kMajor, c.y()), c.z());
       if (i == 0 && red_candidates) {
         r.candidate_count = 2;
-        r.candidates[0] = {c - Vec3(0, kMajor, 0), 3.141592653589793, true, !red_near_blocked};
+        r.candidates[0] = {c - Vec3(0, kMajor, 0), 3.141592653589793, true, !red_near_blocked || (r.partial && red_near_passes_in_part)};
         r.candidates[1] = {c + Vec3(0, kMajor, 0), 0.0, true, true};
       }
     }
@@ -539,6 +540,39 @@ TEST(Controller, APointTurnedUnreachableIsLeftEvenWhenTheHandHidesPartOfItsRing)
   EXPECT_TRUE(partial_seen) << "the hand over the ring hid part of it";
   ASSERT_TRUE(closed);
   EXPECT_NEAR(close_y, 0.12 + World::kMajor, 0.003) << "closed on the far side (y 0.15), not the near one (0.09)";
+  EXPECT_EQ(r.limits.check(r.c.config().settings.limits), "");
+}
+
+TEST(Controller, ARingMovedOntoARefusedPointIsFollowedToOneThatPassed) {
+  // Red moves 1.5 cm while the gesture carries the tool toward its near side, and the check of the
+  // new place refuses the near point. Followed there all the same, the hand was over it when the
+  // percepts saw red only in part, one of them with the near point passed (a part fit's verdict),
+  // and went down where the whole view had said no (a Monte Carlo episode: the palm against a
+  // peg). The move must be followed to the far side, and the fingers close there.
+  ScriptedRun r;
+  r.w.red_candidates = true;
+  r.w.part_under_hand = true;
+  r.w.red_near_passes_in_part = true;
+  double close_y = 0;
+  bool closed = false, moved = false;
+  const Status s = r.run_until(90.0, [&] {
+    const ControllerOutput& o = r.out;
+    if (!moved && o.action == kMoveAndGrasp && o.target_ring == 0 && o.phase == MotionPhase::kDmp &&
+        (o.setpoint.position - r.w.ring[0]).norm() > 0.15) {
+      moved = true;
+      r.w.ring[0].x() += 0.015;
+      r.w.red_near_blocked = true;
+    }
+    if (!closed && o.target_ring == 0 && o.gripper_event == GripperAction::kClose) {
+      closed = true;
+      close_y = o.setpoint.position.y();
+    }
+    return false;
+  });
+  EXPECT_EQ(s, Status::kTaskDone) << status_name(s) << " at " << seconds(r.w.now);
+  ASSERT_TRUE(moved);
+  ASSERT_TRUE(closed);
+  EXPECT_NEAR(close_y, 0.12 + World::kMajor, 0.003) << "closed on the far side (y 0.15), not the refused near one (0.09)";
   EXPECT_EQ(r.limits.check(r.c.config().settings.limits), "");
 }
 

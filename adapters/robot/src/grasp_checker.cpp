@@ -1,6 +1,7 @@
 // The robot-side grasp check (grasp_checker.hpp).
 #include "surgauto/robot/grasp_checker.hpp"
 
+#include <array>
 #include <cmath>
 
 #include "surgauto/core/pose.hpp"
@@ -113,7 +114,21 @@ bool GraspChecker::reachable(const core::Vec3& point, const core::Vec3& centre, 
   const double ref = planar_angle(grasp) + options_.heading_reference;
   const double a = wrap(radial_heading), b = wrap(radial_heading + kPi);
   const double first = std::abs(wrap(a - ref)) <= std::abs(wrap(b - ref)) ? a : b, second = first == a ? b : a;
-  for (const double h : {first, second}) {
+  // Radial first; then, when oblique_heading > 0, each family turned to either side (of each
+  // pair the one nearer the wrist's middle first).
+  const double d = options_.oblique_heading;
+  auto nearer_first = [&](double h, std::array<double, 2>& out) {
+    const double p = wrap(h + d), m = wrap(h - d);
+    const bool p_first = std::abs(wrap(p - ref)) <= std::abs(wrap(m - ref));
+    out = {p_first ? p : m, p_first ? m : p};
+  };
+  std::array<double, 2> turned_first{}, turned_second{};
+  nearer_first(first, turned_first);
+  nearer_first(second, turned_second);
+  const std::array<double, 6> headings = {first, second, turned_first[0], turned_first[1], turned_second[0], turned_second[1]};
+  const int tries = d > 0 ? 6 : 2;
+  for (int k = 0; k < tries; ++k) {
+    const double h = headings[static_cast<std::size_t>(k)];
     Joints q_pre, q_grasp;
     if (!pose_free(pre, h, seed_q_, q_pre)) continue;
     if (!pose_free(grasp, h, q_pre, q_grasp)) continue;

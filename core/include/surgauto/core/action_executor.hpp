@@ -150,6 +150,8 @@ class ActionExecutor {
   static bool has_reachable(const WorldModel& w, int ring) noexcept;  ///< a candidate the check passed
   // The grasp point the pre-grasp is set over: the fingers aimed at it, its offset from the ring.
   void take_grasp(const WorldModel& w, const Vec3& grasp) noexcept;
+  /// Sets target_refused_ when the percept at hand has the check refuse a candidate at grasp_target_.
+  void note_refusal(const WorldModel& w) noexcept;
   Vec3 grasp_goal(const WorldModel& world, int ring) const noexcept;
   Vec3 pregrasp_goal(const WorldModel& world, const Vec3& grasp) const noexcept;
   Vec3 release_goal(const WorldModel& world, int ring) const noexcept;
@@ -186,6 +188,9 @@ class ActionExecutor {
   bool dmp_done_ = false;
   Vec3 grasp_offset_ = Vec3::Zero();  ///< grasp point minus ring centre, seen from afar
   Vec3 grasp_target_ = Vec3::Zero();  ///< the grasp point the pre-grasp was set over (with grasp_offset_)
+  /// A percept since grasp_target_ was set had the robot-side check refuse a candidate at that
+  /// point (within kSamePoint): the descent does not go there, whatever later percepts say.
+  bool target_refused_ = false;
   bool use_candidate_ = false;        ///< the grasp point is one of perception's candidates
   double candidate_angle_ = 0.0;      ///< ... the one at this planar angle around the ring centre
   Vec3 release_ = Vec3::Zero();

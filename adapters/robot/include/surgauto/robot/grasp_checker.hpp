@@ -6,7 +6,8 @@
 // pose and the one prerelease_height above it: a grasp that leaves the hand against the base or a
 // neighbouring peg at the release is no grasp), against the table and the pegs as perception calibrated them, fingers open. Of the two
 // equivalent finger headings, the one that keeps the wrist near the middle of its range is tried
-// first; the one that passes is written into the candidate. Candidates are checked in order until
+// first; when neither passes, each turned by oblique_heading to either side (a ring beside a tall
+// peg: the hand's long axis past the peg, not at it); the one that passes is written into the candidate. Candidates are checked in order until
 // `want_reachable` passed (the rest stay unchecked). A ring seen again within `reuse_distance` of
 // where it was checked reuses the answers (matched by angle around the ring), so the check runs
 // when a ring appears or moves, not on every frame. Deterministic: the same percepts in the same
@@ -41,6 +42,11 @@ struct GraspCheckOptions {
   double min_reach = 0.30;
   double release_clearance = 0.015;
   double prerelease_height = 0.05;
+  /// rad: when neither radial heading passes, the closing axis turned this far to either side of
+  /// the radius is tried (the fingers still straddle the tube, across it at that angle): the hand's
+  /// long axis then points past a peg beside the ring instead of at it. 0: radial headings only.
+  /// Keep it within what the gripper holds (the simulator's grasp_max_misalignment, 45 degrees).
+  double oblique_heading = 0.5235987755982988;
 };
 
 class GraspChecker {

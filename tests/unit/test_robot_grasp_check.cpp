@@ -1,0 +1,149 @@
+// The robot-side grasp check (grasp_checker.hpp): a ring beside a tall peg, where the Panda
+// hand's palm meets the peg at every radial heading, is reached with the closing axis turned
+// past the peg; checked at every candidate against an independent collision query of the pose.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "surgauto/core/pose.hpp"
+#include "surgauto/robot/collision_world.hpp"
+#include "surgauto/robot/grasp_checker.hpp"
+#include "surgauto/robot/ik.hpp"
+#include "surgauto/scene/board.hpp"
+
+namespace {
+
+using namespace surgauto;
+constexpr double kPi = 3.141592653589793;
+
+const robot::Joints kReady = (robot::Joints() << 0, -0.785398163397448, 0, -2.35619449019234, 0, 1.5707963267949,
+                              0.785398163397448).finished();
+
+constexpr double kMajor = 0.03, kMinor = 0.006;
+
+// A board: the red ring `gap` m (centre to axis) beside a 10 cm blue peg (none: no blue peg),
+// its own red peg far off to the left; the green peg in front.
+scene::Board board_beside(double gap, bool blue_peg = true) {
+  scene::Board b;
+  b.pegs.push_back({scene::Colour::kRed, Eigen::Vector3d(0.45, 0.25, 0.0), 0.006, 0.08});
+  b.pegs.push_back({scene::Colour::kGreen, Eigen::Vector3d(0.62, -0.22, 0.0), 0.006, 0.08});
+  if (blue_peg) b.pegs.push_back({scene::Colour::kBlue, Eigen::Vector3d(0.55, 0.0, 0.0), 0.006, 0.10});
+  scene::Ring r;
+  r.colour = scene::Colour::kRed;
+  r.centre = Eigen::Vector3d(0.55, gap, kMinor);
+  r.major_radius = kMajor;
+  r.minor_radius = kMinor;
+  b.rings.push_back(r);
+  return b;
+}
+
+// The percept of that board: pegs calibrated, the red ring with 8 candidates around it, each
+// with its radial heading (the closing axis along the ring's radius), as perception offers them.
+core::Percept percept_of(const scene::Board& b) {
+  core::Percept p;
+  for (const auto& g : b.pegs) {
+    auto& s = p.pegs[static_cast<std::size_t>(g.colour)];
+    s.found = true;
+    s.colour = static_cast<int32_t>(g.colour);
+    s.top = g.base + Eigen::Vector3d(0, 0, g.height);
+  }
+  const scene::Ring& ring = b.rings[0];
+  core::RingPercept& r = p.rings[core::kColourRed];
+  r.found = true;
+  r.colour = core::kColourRed;
+  r.centre = ring.centre;
+  r.candidate_count = 8;
+  for (int k = 0; k < 8; ++k) {
+    const double th = 2 * kPi * k / 8;
+    core::GraspCandidate& c = r.candidates[static_cast<std::size_t>(k)];
+    c.point = ring.centre + kMajor * Eigen::Vector3d(std::cos(th), std::sin(th), 0);
+    const Eigen::Vector3d radial = c.point - ring.centre;
+    c.heading = std::atan2(-radial.x(), radial.y());
+  }
+  r.grasp = r.candidates[0].point;
+  return p;
+}
+
+double wrap(double a) {
+  a = std::remainder(a, 2 * kPi);
+  return a <= -kPi ? a + 2 * kPi : a;
+}
+// How far a heading is from the candidate's radial heading (either of the two equivalent ones).
+double off_radial(const core::GraspCandidate& c, const Eigen::Vector3d& centre) {
+  const Eigen::Vector3d radial = c.point - centre;
+  const double h = std::atan2(-radial.x(), radial.y());
+  return std::fmin(std::abs(wrap(c.heading - h)), std::abs(wrap(c.heading - h - kPi)));
+}
+
+int reachable_count(const core::Percept& p) {
+  int n = 0;
+  const core::RingPercept& r = p.rings[core::kColourRed];
+  for (int k = 0; k < r.candidate_count; ++k) n += r.candidates[static_cast<std::size_t>(k)].reachable ? 1 : 0;
+  return n;
+}
+
+TEST(GraspCheck, ARingBesideATallPegIsReachedWithTheClosingAxisTurnedPastThePeg) {
+  // 5.3 cm centre to axis: the ring lies beside the peg (beyond R + r + peg radius, 4.2 cm), and
+  // at every radial heading the hand's palm (its capsule 4 cm thick, 5 cm to either side of the
+  // TCP along the closing axis, 2.3 cm above the TCP at its lowest) comes within the clearance of
+  // the peg, whose top is 10 cm up.
+  const scene::Board b = board_beside(0.053);
+  robot::GraspCheckOptions radial_only;
+  radial_only.oblique_heading = 0.0;
+  core::Percept p0 = percept_of(b);
+  robot::GraspChecker radial(b, kReady, radial_only);
+  radial.check(p0);
+  EXPECT_EQ(reachable_count(p0), 0) << "no radial heading clears the peg";
+
+  core::Percept p1 = percept_of(b);
+  robot::GraspChecker turned(b, kReady);
+  turned.check(p1);
+  ASSERT_GE(reachable_count(p1), 1) << "a turned heading clears it";
+  const core::RingPercept& r = p1.rings[core::kColourRed];
+  // Independently of the checker: the hand at the grasp pose with that heading keeps clear of the
+  // board (IK to the pose with no obstacles, then the collision world of the board, fingers open).
+  const robot::RobotModel model = robot::load_robot_model(robot::default_urdf_path());
+  robot::CollisionWorld world(model, robot::load_skip_list(robot::default_skip_list_path(), &model));
+  world.set_board(b);
+  const robot::CollisionWorld empty(model, {});
+  robot::IkOptions io;
+  io.clearance = -1.0;  // the kinematics only
+  const robot::IkSolver ik(empty, io);
+  const robot::GraspCheckOptions d;
+  for (int k = 0; k < r.candidate_count; ++k) {
+    const core::GraspCandidate& c = r.candidates[static_cast<std::size_t>(k)];
+    if (!c.reachable) continue;
+    EXPECT_NEAR(off_radial(c, r.centre), d.oblique_heading, 1e-9) << "candidate " << k << ": passed only turned";
+    robot::IkRequest req;
+    req.target = Eigen::Isometry3d::Identity();
+    req.target.linear() = core::tool_down(c.heading).toRotationMatrix();
+    req.target.translation() = Eigen::Vector3d(c.point.x(), c.point.y(), d.min_grasp_height);
+    req.mode = robot::IkTarget::kPose;
+    req.q_current = kReady;
+    req.finger = d.finger;
+    const robot::IkResult q = ik.solve(req);
+    ASSERT_GE(static_cast<int>(q.status), 0) << "candidate " << k;
+    const robot::CollisionReport rep = world.check(q.q, d.finger);
+    EXPECT_TRUE(rep.free) << "candidate " << k << ": " << (rep.body_a >= 0 ? world.body_name(rep.body_a) : "");
+  }
+}
+
+TEST(GraspCheck, AFreeRingIsReachedRadiallyAsBefore) {
+  // Far from every peg (the nearest 23 cm off): the radial headings pass, and no candidate is turned.
+  const scene::Board b = board_beside(0.0, false);
+  core::Percept p = percept_of(b);
+  robot::GraspChecker checker(b, kReady);
+  checker.check(p);
+  const core::RingPercept& r = p.rings[core::kColourRed];
+  ASSERT_GE(reachable_count(p), 1);
+  for (int k = 0; k < r.candidate_count; ++k) {
+    const core::GraspCandidate& c = r.candidates[static_cast<std::size_t>(k)];
+    EXPECT_TRUE(c.reachable || !c.checked) << "candidate " << k;
+    if (c.reachable) {
+      EXPECT_NEAR(off_radial(c, r.centre), 0.0, 1e-9) << "candidate " << k;
+    }
+  }
+}
+
+}  // namespace
