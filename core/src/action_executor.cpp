@@ -127,27 +127,42 @@ Vec3 ActionExecutor::grasp_point(const WorldModel& w, int ring) const noexcept {
   return c ? c->point : w.ring_grasp(ring);
 }
 
-bool ActionExecutor::select_candidate(const WorldModel& w, int ring, int32_t failures) noexcept {
+Status ActionExecutor::select_candidate(const WorldModel& w, int ring, int32_t failures) noexcept {
   use_candidate_ = false;
   const int n = w.candidate_count(ring);
-  if (n <= 0) return true;  // no candidates offered: the percept's grasp point
-  // Usable: not found unreachable by a robot-side check. The (failures)-th usable, in order.
-  int usable = 0;
-  for (int k = 0; k < n; ++k) usable += (w.candidate(ring, k).checked && !w.candidate(ring, k).reachable) ? 0 : 1;
-  if (usable == 0) return false;
-  int want = failures % usable;
+  if (n <= 0) return Status::kOk;  // no candidates offered: the percept's grasp point
+  // Usable: not found unreachable by a robot-side check, and its grasp inside the workspace (a
+  // ring pushed to the workspace's edge by a missed grasp has candidates on either side of it:
+  // taking one beyond the edge stopped the task with others in reach). The (failures)-th usable,
+  // in order.
+  auto usable = [&](const GraspCandidate& c) { return !(c.checked && !c.reachable) && grasp_inside(c); };
+  int count = 0, passed = 0;
   for (int k = 0; k < n; ++k) {
     const GraspCandidate& c = w.candidate(ring, k);
-    if (c.checked && !c.reachable) continue;
+    passed += (c.checked && !c.reachable) ? 0 : 1;
+    count += usable(c) ? 1 : 0;
+  }
+  if (count == 0) return passed > 0 ? Status::kOutOfWorkspace : Status::kRingOutOfReach;
+  int want = failures % count;
+  for (int k = 0; k < n; ++k) {
+    const GraspCandidate& c = w.candidate(ring, k);
+    if (!usable(c)) continue;
     if (want-- == 0) {
       use_candidate_ = true;
       candidate_angle_ = planar_angle(c.point - w.ring_centre(ring));
-      return true;
+      return Status::kOk;
     }
   }
-  return false;
+  return Status::kRingOutOfReach;
 }
 
+
+bool ActionExecutor::grasp_inside(const GraspCandidate& c) const noexcept {
+  const ControllerSettings& s = config_->settings;
+  Vec3 g = c.point;
+  g.z() = std::fmax(g.z(), s.limits.table_height + s.motion.min_grasp_height);
+  return inside(g, s.limits.workspace_min, s.limits.workspace_max);
+}
 
 Vec3 ActionExecutor::grasp_goal(const WorldModel& w, int ring) const noexcept {
   const ControllerSettings& s = config_->settings;
@@ -292,7 +307,7 @@ Status ActionExecutor::enter(ActionId action, int8_t ring, const WorldModel& w, 
     case ActionMotion::kGrasp: {
       gripper_ = GripperAction::kOpen;
       if (ring < 0 || !w.ring_seen(ring)) return Status::kNoAction;
-      if (!select_candidate(w, ring, grasp_failures)) return Status::kRingOutOfReach;
+      if (const Status c = select_candidate(w, ring, grasp_failures); c != Status::kOk) return c;
       const Vec3 g = grasp_goal(w, ring);
       if (!inside(g, s.limits.workspace_min, s.limits.workspace_max)) return Status::kOutOfWorkspace;
       take_grasp(w, g);
@@ -379,7 +394,7 @@ Status ActionExecutor::follow_target(const WorldModel& w) noexcept {
   if (m && m->checked && !m->reachable) {
     for (int k = 0; k < w.candidate_count(ring_); ++k) {
       const GraspCandidate& c = w.candidate(ring_, k);
-      if (!(c.checked && c.reachable)) continue;
+      if (!(c.checked && c.reachable) || !grasp_inside(c)) continue;
       candidate_angle_ = planar_angle(c.point - w.ring_centre(ring_));
       break;
     }
@@ -506,7 +521,7 @@ bool ActionExecutor::has_reachable(const WorldModel& w, int ring) noexcept {
 bool ActionExecutor::reaim(const WorldModel& w) noexcept {
   for (int k = 0; k < w.candidate_count(ring_); ++k) {
     const GraspCandidate& c = w.candidate(ring_, k);
-    if (!(c.checked && c.reachable)) continue;
+    if (!(c.checked && c.reachable) || !grasp_inside(c)) continue;
     if (target_refused_ && std::hypot(c.point.x() - grasp_target_.x(), c.point.y() - grasp_target_.y()) < kSamePoint) continue;
     use_candidate_ = true;
     candidate_angle_ = planar_angle(c.point - w.ring_centre(ring_));
@@ -533,17 +548,16 @@ Status ActionExecutor::arrive(int64_t now_ns, const WorldModel& w) noexcept {
         // Nor onto one the check did not pass while another passed: a ring moved during the approach
         // takes the candidate at the old one's angle around it, which the check may have left
         // unchecked (it stops after want_reachable passed), and the hand went down into a peg.
-        // A point the check found unreachable is left whether or not the ring is now seen whole:
-        // the hand over it hides part of the ring, and waiting for a whole view sent it down where
-        // the check had said no (a Monte Carlo episode: the palm against a peg). The point it goes
-        // over to is one the check passed on the percept at hand, so a part fit's error costs at
-        // most a missed grasp, not a contact. An unchecked one is left only on a whole view.
-        // And not onto a point any percept since it was set had the check refuse (a part fit
-        // seen at arrival can offer a passed candidate at that angle 4 cm away from it).
+        // And whatever the view, not onto a point the check refused on any percept since the
+        // pre-grasp was set over it (a candidate within kSamePoint of it): the hand over the ring
+        // hides part of it, and waiting for a whole view sent it down where the check had said no
+        // (a Monte Carlo episode: the palm against a peg). A refusal of another point, at the same
+        // angle around a part fit landed centimetres off, is no verdict on this one (taken as one,
+        // it stopped the task with the ring in reach).
         const GraspCandidate* c = matched_candidate(w, ring_);
         note_refusal(w);
         if (target_refused_ ||
-            (c && !(c->checked && c->reachable) && (c->checked || (w.ring_seen_whole(ring_) && has_reachable(w, ring_)))))
+            (c && !(c->checked && c->reachable) && w.ring_seen_whole(ring_) && (c->checked || has_reachable(w, ring_))))
           return reaim(w) ? Status::kOk : Status::kRingOutOfReach;
         phase_ = MotionPhase::kDescend;  // above the ring: now straight down onto the tube
         // Onto the point the pre-grasp was set over, not one recomputed here: the hand above the

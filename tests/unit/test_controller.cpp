@@ -65,6 +65,8 @@ struct World {
   bool red_candidates = false;        ///< red offered with two candidates: its near and far side
   bool red_near_blocked = false;      ///< ... the near one found unreachable by the robot-side check
   bool red_near_passes_in_part = false;  ///< ... but passed on a percept that sees red in part (a part fit's verdict)
+  bool misfit_refused = false;        ///< red's candidates around a misfit (misfit_under_hand) all refused by the check
+  bool red_far_first = false;         ///< red's far side offered first, its near side second
   int miss_grasps = 0;                ///< this many closings catch nothing (a missed grasp each)
   bool missing = false;               ///< the fingers now closing are one of those
   int64_t now = 0;
@@ -102,6 +104,8 @@ struct World {
         r.candidate_count = 2;
         r.candidates[0] = {c - Vec3(0, kMajor, 0), 3.141592653589793, true, !red_near_blocked || (r.partial && red_near_passes_in_part)};
         r.candidates[1] = {c + Vec3(0, kMajor, 0), 0.0, true, true};
+        if (r.partial && misfit_refused) r.candidates[0].reachable = r.candidates[1].reachable = false;
+        if (red_far_first) std::swap(r.candidates[0], r.candidates[1]);
       }
     }
     p.tracked_colour = track_colour;
@@ -573,6 +577,54 @@ TEST(Controller, ARingMovedOntoARefusedPointIsFollowedToOneThatPassed) {
   ASSERT_TRUE(moved);
   ASSERT_TRUE(closed);
   EXPECT_NEAR(close_y, 0.12 + World::kMajor, 0.003) << "closed on the far side (y 0.15), not the refused near one (0.09)";
+  EXPECT_EQ(r.limits.check(r.c.config().settings.limits), "");
+}
+
+TEST(Controller, APartFitWhoseCandidatesAllFailIsNoVerdictOnTheGraspTarget) {
+  // Over red, the hand sees it in part, its fit 3 cm off, and the check refuses every candidate
+  // around that fit (they lie where the ring is not). That says nothing about the point the
+  // pre-grasp was set over: the descent goes on, and the task does not stop with red in reach (a
+  // Monte Carlo episode, after the controller took a refusal at the same angle as one of it).
+  ScriptedRun r;
+  r.w.red_candidates = true;
+  r.w.misfit_under_hand = true;
+  r.w.misfit_refused = true;
+  double close_y = 0;
+  bool closed = false;
+  const Status s = r.run_until(90.0, [&] {
+    if (!closed && r.out.target_ring == 0 && r.out.gripper_event == GripperAction::kClose) {
+      closed = true;
+      close_y = r.out.setpoint.position.y();
+    }
+    return false;
+  });
+  EXPECT_EQ(s, Status::kTaskDone) << status_name(s) << " at " << seconds(r.w.now);
+  ASSERT_TRUE(closed);
+  EXPECT_NEAR(close_y, 0.12 - World::kMajor, 0.003) << "closed on the near side (y 0.09), the point chosen from the whole view";
+  EXPECT_EQ(r.limits.check(r.c.config().settings.limits), "");
+}
+
+TEST(Controller, ACandidateBeyondTheWorkspaceEdgeIsPassedOverForOneInside) {
+  // Red lies 2 cm inside the workspace's edge (y 0.35), as a missed grasp can push a ring; its
+  // candidate offered first, on the far side, lies beyond the edge. The grasp takes the next one
+  // instead of stopping with out_of_workspace (a Monte Carlo episode) while red is in reach.
+  ScriptedRun r;
+  r.w.ring[0] = Vec3(0.42, 0.33, World::kMinor);
+  r.w.red_candidates = true;
+  r.w.red_far_first = true;
+  ASSERT_GT(0.33 + World::kMajor, r.c.config().settings.limits.workspace_max.y()) << "the far side is beyond the edge";
+  double close_y = 0;
+  bool closed = false;
+  const Status s = r.run_until(90.0, [&] {
+    if (!closed && r.out.target_ring == 0 && r.out.gripper_event == GripperAction::kClose) {
+      closed = true;
+      close_y = r.out.setpoint.position.y();
+    }
+    return false;
+  });
+  EXPECT_EQ(s, Status::kTaskDone) << status_name(s) << " at " << seconds(r.w.now);
+  ASSERT_TRUE(closed);
+  EXPECT_NEAR(close_y, 0.33 - World::kMajor, 0.003) << "closed on the near side, inside the workspace";
   EXPECT_EQ(r.limits.check(r.c.config().settings.limits), "");
 }
 

@@ -183,8 +183,14 @@ IkOutcome SimPlant::command(const core::Pose& setpoint, core::GripperAction grip
 }
 
 void SimPlant::command_joints(const Joints& q_target, core::GripperAction gripper_event, double width) noexcept {
+  // Within the soft limits, as a joint controller saturates its target: the arm, braking at its
+  // acceleration limit, can stop a few microradians past a soft limit, and a path leaving from
+  // there began with a target the arm refuses (SimulatedArm::command); it kept the last one, and
+  // the robot stood still for good (a Monte Carlo episode: the core waiting on it for 20 s).
+  const Kinematics& kin = world_->kinematics();
+  const Joints t = q_target.cwiseMax(kin.soft_lower()).cwiseMin(kin.soft_upper());
   core::RobotCommand cmd;
-  for (int i = 0; i < core::kJoints; ++i) cmd.q_target[static_cast<std::size_t>(i)] = q_target[i];
+  for (int i = 0; i < core::kJoints; ++i) cmd.q_target[static_cast<std::size_t>(i)] = t[i];
   cmd.gripper = gripper_event;
   cmd.gripper_width = width;
   arm_->command(cmd);

@@ -156,7 +156,8 @@ class ActionExecutor {
   Vec3 pregrasp_goal(const WorldModel& world, const Vec3& grasp) const noexcept;
   Vec3 release_goal(const WorldModel& world, int ring) const noexcept;
   void aim_at_ring(const WorldModel& world, int ring) noexcept;
-  bool select_candidate(const WorldModel& world, int ring, int32_t failures) noexcept;
+  Status select_candidate(const WorldModel& world, int ring, int32_t failures) noexcept;
+  bool grasp_inside(const GraspCandidate& c) const noexcept;  ///< its grasp goal inside the workspace
   const GraspCandidate* matched_candidate(const WorldModel& world, int ring) const noexcept;
   Vec3 grasp_point(const WorldModel& world, int ring) const noexcept;
   double choose_heading(double axis_heading, const Vec3& target) const noexcept;
