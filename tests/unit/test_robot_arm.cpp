@@ -7,6 +7,7 @@
 
 #include "alloc_guard.hpp"
 #include "surgauto/robot/ik.hpp"
+#include "surgauto/robot/sim_plant.hpp"
 #include "surgauto/robot/simulated_arm.hpp"
 
 namespace {
@@ -377,4 +378,24 @@ TEST(RobotArm, AFarTargetIsApproachedOnTheStraightJointSegment) {
     strayed = std::max(strayed, (e - along * d).cwiseAbs().maxCoeff());
   }
   EXPECT_GT(strayed, 0.05);
+}
+
+TEST(SimPlant, AJointTargetAHairPastASoftLimitIsFollowedSaturated) {
+  // An arm braking at its acceleration limit can stop microradians past a soft limit, and a path
+  // leaving from there starts with a target as far past it. The arm refuses such a target
+  // (SimulatedArm::command); the plant kept sending it, and the robot stood still for good. The
+  // plant saturates its targets at the soft limits: the arm follows.
+  robot::SimPlant plant(board(), Eigen::Vector3d(0.4, 0.0, 0.3));
+  robot::Joints t = plant.q();
+  t[0] += 0.2;
+  t[6] = kin().soft_upper()[6] + 6e-6;
+  robot::SimulatedArm arm(kin(), board(), plant.q());
+  EXPECT_EQ(arm.command(to_command(t)), robot::RobotStatus::kRejectedLimits) << "the arm refuses the target as it is";
+  for (int k = 0; k < 3000; ++k) {
+    plant.command_joints(t, core::GripperAction::kNone, 0.08);
+    plant.step(kMs);
+  }
+  EXPECT_NEAR(plant.q()[0], t[0], 1e-3) << "followed";
+  EXPECT_NEAR(plant.q()[6], kin().soft_upper()[6], 1e-3);
+  EXPECT_LE(plant.q()[6], kin().soft_upper()[6] + 1e-9) << "saturated at the soft limit";
 }
