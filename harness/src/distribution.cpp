@@ -2,6 +2,7 @@
 #include "distribution.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "surgauto/camera/frame.hpp"
@@ -157,6 +158,13 @@ Scenario wide_distribution(uint64_t seed, int index, const FaultRates& rates) {
     if (late) f.delay_ms = static_cast<int>(g.uniform(40.0, 150.0));
     s.faults.push_back(f);
   }
+  // The rates users run the core and the camera at: libfranka's 1 kHz, ros2_control's controller
+  // managers at 250 Hz - 2 kHz; the D415's 15, 30 and 60 fps. Drawn last, so that the layout, the
+  // camera and the faults of an episode are those the same seed drew before the rates were drawn.
+  static constexpr std::array<int, 4> kRobotHz = {250, 500, 1000, 2000};
+  static constexpr std::array<int, 3> kCameraHz = {15, 30, 60};
+  s.robot_hz = kRobotHz[g.next() % kRobotHz.size()];
+  s.camera_hz = kCameraHz[g.next() % kCameraHz.size()];
   return s;
 }
 

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 
 #include "distribution.hpp"
 #include "montecarlo.hpp"
@@ -47,10 +48,13 @@ TEST(MonteCarlo, TheWideDistributionHoldsItsPromises) {
   const PlacementRegion region;
   const Eigen::Vector3d centre(0.5, 0.0, 0.0);
   int moved = 0, dropped = 0, missed = 0, frames = 0, combined = 0;
+  std::map<int, int> robot_hz, camera_hz;
   double az_min = 1e9, az_max = -1e9, el_min = 1e9, el_max = -1e9;
   for (int k = 0; k < 300; ++k) {
     const Scenario s = random_scenario(Distribution::kWide, 3, k, rates);
     const scene::Board& b = s.board;
+    ++robot_hz[s.robot_hz];
+    ++camera_hz[s.camera_hz];
     for (std::size_t i = 0; i < b.pegs.size(); ++i)
       for (std::size_t j = i + 1; j < b.pegs.size(); ++j) EXPECT_GE(planar(b.pegs[i].base, b.pegs[j].base), 0.08) << k;
     for (const auto& r : b.rings)
@@ -123,6 +127,11 @@ TEST(MonteCarlo, TheWideDistributionHoldsItsPromises) {
   EXPECT_GT(az_max, 90.0);
   EXPECT_LT(el_min, 35.0);
   EXPECT_GT(el_max, 78.0);
+  // The rates users run at, each drawn (about 75 and 100 times in 300).
+  EXPECT_EQ(robot_hz.size(), 4u);
+  for (const int hz : {250, 500, 1000, 2000}) EXPECT_GT(robot_hz[hz], 45) << hz << " Hz";
+  EXPECT_EQ(camera_hz.size(), 3u);
+  for (const int hz : {15, 30, 60}) EXPECT_GT(camera_hz[hz], 65) << hz << " fps";
 }
 
 TEST(MonteCarlo, OutOfViewNamesWhatTheCameraDoesNotSee) {
