@@ -336,9 +336,14 @@ RunResult run_scenario(const LoopSetup& setup, const Scenario& scenario, const R
                        ", at t = " + at_time(t) + " s";
         }
         const std::string wait = io::format_double(core::seconds(cfg.settings.perception.ring_not_found_ns));
-        if (out.status == core::Status::kRingNotFound)
-          res.reason = "safe stop: the " + ring + " was not seen for " + wait + " s at each of three places when the rules wanted it (ring_not_found; is it in the camera's view?), at t = " +
-                       at_time(t) + " s during " + setup.action_name(out.action);
+        if (out.status == core::Status::kRingNotFound) {
+          // Perception leaves out a ring or peg the image border cuts (its fit would be off), and
+          // the looks aside move the hand, not the camera: say so when the last frame had one.
+          const bool at_edge = (percept.missing & core::kPerceptObjectAtImageEdge) != 0u;
+          res.reason = "safe stop: the " + ring + " was not seen for " + wait + " s at each of three places when the rules wanted it (ring_not_found; " +
+                       (at_edge ? "the last frame had an object cut by the image border, which perception does not report" : "is it in the camera's view?") +
+                       "), at t = " + at_time(t) + " s during " + setup.action_name(out.action);
+        }
         if (out.status == core::Status::kPegNotFound) {
           std::string missing;
           for (int st = 0; st < cfg.settings.task.stage_count; ++st)

@@ -5,11 +5,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "output_lines.hpp"
 #include "scenario.hpp"
 #include "setpoint_limits.hpp"
 #include "simulation.hpp"
+#include "surgauto/camera/frame.hpp"
 #include "surgauto/io/input_error.hpp"
 
 using namespace surgauto;
@@ -152,6 +154,41 @@ TEST(Faults, RingOutOfReachStopsSafelyWithAReason) {
   const bool named = r.reason.find("out_of_workspace") != std::string::npos || r.reason.find("ring_not_found") != std::string::npos;
   EXPECT_TRUE(named) << r.reason;
   EXPECT_EQ(r.rings_placed, 2) << "the two reachable rings are placed first";
+  EXPECT_EQ(r.collisions, 0);
+}
+
+TEST(Faults, ARingTheImageBorderCutsStopsSayingSo) {
+  // The green ring (last in the order) where the image border cuts its rim: perception leaves it
+  // out (its fit would be off), the looks aside move the hand, not the camera, and the stop says
+  // the border is why, not only that the ring was not seen.
+  Scenario s = base(false);
+  scene::Ring& green = s.board.rings[2];
+  ASSERT_EQ(green.colour, scene::Colour::kGreen);
+  const scene::CameraModel& cam = s.board.camera;
+  auto cut = [&](const Eigen::Vector3d& c) {  // centre 30 px inside the image, some of the rim outside it
+    double u = 0, v = 0;
+    if (!camera::project(cam, c, u, v) || u < 30 || v < 30 || u > cam.width - 31 || v > cam.height - 31) return false;
+    for (int a = 0; a < 24; ++a) {
+      const double th = a * 3.141592653589793 / 12;
+      const Eigen::Vector3d p = c + (green.major_radius + green.minor_radius) * Eigen::Vector3d(std::cos(th), std::sin(th), 0);
+      if (!camera::project(cam, p, u, v) || u < 0 || v < 0 || u > cam.width - 1 || v > cam.height - 1) return true;
+    }
+    return false;
+  };
+  bool placed = false;
+  for (double y = -0.12; y > -0.60 && !placed; y -= 0.002) {
+    const Eigen::Vector3d c(green.centre.x(), y, green.centre.z());
+    if (cut(c)) {
+      green.centre = c;
+      placed = true;
+    }
+  }
+  ASSERT_TRUE(placed) << "a place the border cuts";
+  const RunResult r = run(s, ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  EXPECT_FALSE(r.success);
+  EXPECT_NE(r.reason.find("ring_not_found"), std::string::npos) << r.reason;
+  EXPECT_NE(r.reason.find("cut by the image border"), std::string::npos) << r.reason;
+  EXPECT_EQ(r.rings_placed, 2) << "the two rings in view are placed first";
   EXPECT_EQ(r.collisions, 0);
 }
 
