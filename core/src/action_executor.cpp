@@ -504,11 +504,14 @@ void ActionExecutor::take_grasp(const WorldModel& w, const Vec3& grasp) noexcept
   note_refusal(w);
 }
 
+bool ActionExecutor::at_target(const GraspCandidate& c) const noexcept {
+  return std::hypot(c.point.x() - grasp_target_.x(), c.point.y() - grasp_target_.y()) < kSamePoint;
+}
+
 void ActionExecutor::note_refusal(const WorldModel& w) noexcept {
   for (int k = 0; k < w.candidate_count(ring_); ++k) {
     const GraspCandidate& c = w.candidate(ring_, k);
-    if (c.checked && !c.reachable && std::hypot(c.point.x() - grasp_target_.x(), c.point.y() - grasp_target_.y()) < kSamePoint)
-      target_refused_ = true;
+    if (c.checked && !c.reachable && at_target(c)) target_refused_ = true;
   }
 }
 
@@ -522,7 +525,7 @@ bool ActionExecutor::reaim(const WorldModel& w) noexcept {
   for (int k = 0; k < w.candidate_count(ring_); ++k) {
     const GraspCandidate& c = w.candidate(ring_, k);
     if (!(c.checked && c.reachable) || !grasp_inside(c)) continue;
-    if (target_refused_ && std::hypot(c.point.x() - grasp_target_.x(), c.point.y() - grasp_target_.y()) < kSamePoint) continue;
+    if (target_refused_ && at_target(c)) continue;
     use_candidate_ = true;
     candidate_angle_ = planar_angle(c.point - w.ring_centre(ring_));
     const Vec3 grasp = grasp_goal(w, ring_);

@@ -152,6 +152,7 @@ class ActionExecutor {
   void take_grasp(const WorldModel& w, const Vec3& grasp) noexcept;
   /// Sets target_refused_ when the percept at hand has the check refuse a candidate at grasp_target_.
   void note_refusal(const WorldModel& w) noexcept;
+  bool at_target(const GraspCandidate& c) const noexcept;  ///< within kSamePoint of grasp_target_ (in the plane)
   Vec3 grasp_goal(const WorldModel& world, int ring) const noexcept;
   Vec3 pregrasp_goal(const WorldModel& world, const Vec3& grasp) const noexcept;
   Vec3 release_goal(const WorldModel& world, int ring) const noexcept;
