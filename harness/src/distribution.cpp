@@ -159,12 +159,22 @@ Scenario wide_distribution(uint64_t seed, int index, const FaultRates& rates) {
     s.faults.push_back(f);
   }
   // The rates users run the core and the camera at: libfranka's 1 kHz, ros2_control's controller
-  // managers at 250 Hz - 2 kHz; the D415's 15, 30 and 60 fps. Drawn last, so that the layout, the
-  // camera and the faults of an episode are those the same seed drew before the rates were drawn.
+  // managers at 250 Hz - 2 kHz; the D415's 15, 30 and 60 fps. Drawn last (with the table height
+  // below), so that the layout, the camera and the faults of an episode are those the same seed
+  // drew before these were drawn.
   static constexpr std::array<int, 4> kRobotHz = {250, 500, 1000, 2000};
   static constexpr std::array<int, 3> kCameraHz = {15, 30, 60};
   s.robot_hz = kRobotHz[g.next() % kRobotHz.size()];
   s.camera_hz = kCameraHz[g.next() % kCameraHz.size()];
+  // The table 8 cm below to 5 cm above the robot's base plane (a robot mounted beside the table,
+  // on it, or on a riser): the board, its pegs and rings, the camera and the workspace's floor
+  // move together, so the image is the one drawn above; what changes is where the arm reaches.
+  const double dz = g.uniform(-0.08, 0.05);
+  s.board.table_height += dz;
+  for (auto& p : s.board.pegs) p.base.z() += dz;
+  for (auto& r : s.board.rings) r.centre.z() += dz;
+  s.board.workspace_min.z() += dz;
+  s.board.camera.look(s.board.camera.eye + Eigen::Vector3d(0, 0, dz), s.board.camera.target + Eigen::Vector3d(0, 0, dz));
   return s;
 }
 

@@ -10,7 +10,8 @@
 //         peg height 6 .. 10 cm; every peg and ring wholly in the image (the layout is drawn by
 //         rejection after the camera); a random order; faults alone and combined: a drop while
 //         carrying, a ring moved during the approach, a missed grasp, late or dropped frames;
-//         the control rate (250, 500, 1000 or 2000 Hz) and the camera's (15, 30 or 60 fps).
+//         the control rate (250, 500, 1000 or 2000 Hz) and the camera's (15, 30 or 60 fps);
+//         the table -8 .. +5 cm from the robot's base plane (board, camera and workspace floor with it).
 //   paper: the earlier distribution (pegs along the far side, rings in the near half, the
 //         paper's camera, drops and moves only).
 #include <cstdint>

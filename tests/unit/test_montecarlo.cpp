@@ -46,13 +46,17 @@ TEST(MonteCarlo, AnEpisodeIsAFunctionOfSeedAndIndexAndReadsBackFromItsYaml) {
 TEST(MonteCarlo, TheWideDistributionHoldsItsPromises) {
   const FaultRates rates;
   const PlacementRegion region;
-  const Eigen::Vector3d centre(0.5, 0.0, 0.0);
+  double table_min = 1e9, table_max = -1e9;
   int moved = 0, dropped = 0, missed = 0, frames = 0, combined = 0;
   std::map<int, int> robot_hz, camera_hz;
   double az_min = 1e9, az_max = -1e9, el_min = 1e9, el_max = -1e9;
   for (int k = 0; k < 300; ++k) {
     const Scenario s = random_scenario(Distribution::kWide, 3, k, rates);
     const scene::Board& b = s.board;
+    const Eigen::Vector3d centre(0.5, 0.0, b.table_height);
+    table_min = std::min(table_min, b.table_height), table_max = std::max(table_max, b.table_height);
+    EXPECT_NEAR(b.workspace_min.z() - b.table_height, -0.01, 1e-12) << k << ": the workspace floor moves with the table";
+    for (const auto& p : b.pegs) EXPECT_NEAR(p.base.z(), b.table_height, 1e-12) << k;
     ++robot_hz[s.robot_hz];
     ++camera_hz[s.camera_hz];
     for (std::size_t i = 0; i < b.pegs.size(); ++i)
@@ -75,7 +79,7 @@ TEST(MonteCarlo, TheWideDistributionHoldsItsPromises) {
       EXPECT_TRUE(in_region(r.centre)) << k;
       EXPECT_NEAR(r.major_radius, 0.03, 0.03 * 0.15 + 1e-12) << k;
       EXPECT_NEAR(r.minor_radius, 0.006, 0.006 * 0.2 + 1e-12) << k;
-      EXPECT_DOUBLE_EQ(r.centre.z(), r.minor_radius) << k;
+      EXPECT_NEAR(r.centre.z(), b.table_height + r.minor_radius, 1e-12) << k;
     }
     // The camera: 0.5 .. 1.0 m from the board centre, looking at it, on the sector.
     const Eigen::Vector3d eye = b.camera.base_from_camera.translation(), d = eye - centre;
@@ -127,6 +131,11 @@ TEST(MonteCarlo, TheWideDistributionHoldsItsPromises) {
   EXPECT_GT(az_max, 90.0);
   EXPECT_LT(el_min, 35.0);
   EXPECT_GT(el_max, 78.0);
+  // The table -8 .. +5 cm from the base plane, the range covered.
+  EXPECT_GE(table_min, -0.08);
+  EXPECT_LE(table_max, 0.05);
+  EXPECT_LT(table_min, -0.07);
+  EXPECT_GT(table_max, 0.04);
   // The rates users run at, each drawn (about 75 and 100 times in 300).
   EXPECT_EQ(robot_hz.size(), 4u);
   for (const int hz : {250, 500, 1000, 2000}) EXPECT_GT(robot_hz[hz], 45) << hz << " Hz";
