@@ -28,6 +28,11 @@ add_test(examples.ros2_control_shaped.smoke \"${_ros}\" --seconds 3)
 add_test(examples.ros2_control_shaped.paper_task \"${_ros}\")
 add_test(examples.libfranka_shaped.rejects_nan \"${_lf}\" --seconds 1 --inject-nan-at 200)
 set_tests_properties(examples.libfranka_shaped.rejects_nan PROPERTIES PASS_REGULAR_EXPRESSION \"aborted: non-finite command at tick 200\")
+# Wall-clock loops: on a machine that holds the control thread longer than a tick may give
+# (limits.max_period_ns, 20 ms), the core refuses that tick; the example says so and exits 4, and
+# the run is skipped, not passed (it measured nothing about the core).
+set_tests_properties(examples.libfranka_shaped.smoke PROPERTIES SKIP_RETURN_CODE 4)
+set_tests_properties(examples.libfranka_shaped.rejects_nan PROPERTIES SKIP_REGULAR_EXPRESSION \"no 1 kHz timing here\")
 set_tests_properties(examples.libfranka_shaped.smoke examples.ros2_control_shaped.smoke examples.ros2_control_shaped.paper_task examples.libfranka_shaped.rejects_nan PROPERTIES TIMEOUT 120 LABELS examples)
 ")
   set_property(DIRECTORY ${PROJECT_SOURCE_DIR} APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_BINARY_DIR}/examples_tests.cmake)

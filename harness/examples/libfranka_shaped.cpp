@@ -23,6 +23,7 @@
 #include <sys/mman.h>
 
 #include <array>
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <cmath>
@@ -76,6 +77,7 @@ struct LoopResult {
   int64_t cycles = 0, ticks = 0;
   int64_t late = 0;     ///< commands ready more than one period after their deadline
   int64_t skipped = 0;  ///< deadlines passed without a callback (the next period was longer)
+  uint64_t max_period_ms = 0;  ///< the longest period a callback was given
   LatencySamples wake_ns, callback_ns, cycle_ns, robot_ns;
   explicit LoopResult(std::size_t n) : wake_ns(n), callback_ns(n), cycle_ns(n), robot_ns(n) {}
 };
@@ -106,6 +108,7 @@ void control_loop(CoreCallback& callback, robot::SimPlant& plant, TripleBuffer<c
     if (period_ms > 0) plant.step(static_cast<int64_t>(period_ms) * core::kNsPerMs);  // the robot moved meanwhile
     const franka_shaped::RobotState state = to_franka(plant.state());
     const int64_t t0 = examples::monotonic_ns();
+    res.max_period_ms = std::max(res.max_period_ms, period_ms);
     const franka_shaped::Command cmd = callback(state, franka_shaped::Duration(period_ms));
     const int64_t t1 = examples::monotonic_ns();
     res.callback_ns.record(t1 - t0);
@@ -306,6 +309,15 @@ int main(int argc, char** argv) {
       const bool ok = plant.rings_on_pegs() == static_cast<int>(plant.rings().size());
       std::printf(ok ? "task done: every ring on its peg\n" : "task declared done, but not every ring is on its peg\n");
       return ok ? 0 : 1;
+    }
+    if (out.status == core::Status::kInvalidInput &&
+        static_cast<int64_t>(res.max_period_ms) * core::kNsPerMs > task.config.settings.limits.max_period_ns) {
+      // Not the core's fault, nor the example's: this machine held the control thread longer than
+      // a tick may give (limits.max_period_ns), and the core refused that tick, as libfranka's
+      // own timing check stops a real robot. Exit 4: the smoke test counts it as skipped.
+      std::printf("safe stop: invalid_input: the machine held the control thread %llu ms (limits.max_period_ns is %lld ms): no 1 kHz timing here\n",
+                  static_cast<unsigned long long>(res.max_period_ms), static_cast<long long>(task.config.settings.limits.max_period_ns / core::kNsPerMs));
+      return 4;
     }
     const bool stopped = !core::is_ok(out.status) && out.status != core::Status::kStalePercept;
     if (stopped) {
