@@ -387,11 +387,12 @@ Status ActionExecutor::follow_target(const WorldModel& w) noexcept {
   // the ring was let go beside its peg).
   if (!w.ring_seen_whole(ring_)) return Status::kOk;
   // A moved ring is followed to the candidate at the old one's angle around it; when the check
-  // refused that one, to the first it passed instead (followed onto a refused point, the hand went
-  // down into a peg).
+  // refused that one, or left it unchecked while it passed others, to the first it passed instead
+  // (followed onto a refused point, and onto an unchecked one beside a peg, the hand went down
+  // into the peg: the descent goes where the goal froze, and the hand hides the ring by then).
   const double angle_before = candidate_angle_;
   const GraspCandidate* m = matched_candidate(w, ring_);
-  if (m && m->checked && !m->reachable) {
+  if (m && !(m->checked && m->reachable) && has_reachable(w, ring_)) {
     for (int k = 0; k < w.candidate_count(ring_); ++k) {
       const GraspCandidate& c = w.candidate(ring_, k);
       if (!(c.checked && c.reachable) || !grasp_inside(c)) continue;

@@ -67,6 +67,7 @@ struct World {
   bool red_near_passes_in_part = false;  ///< ... but passed on a percept that sees red in part (a part fit's verdict)
   bool misfit_refused = false;        ///< red's candidates around a misfit (misfit_under_hand) all refused by the check
   bool red_far_first = false;         ///< red's far side offered first, its near side second
+  bool red_near_unchecked = false;    ///< red's near side left unchecked by the check (it stopped after others passed)
   int miss_grasps = 0;                ///< this many closings catch nothing (a missed grasp each)
   bool missing = false;               ///< the fingers now closing are one of those
   int64_t now = 0;
@@ -105,6 +106,7 @@ struct World {
         r.candidates[0] = {c - Vec3(0, kMajor, 0), 3.141592653589793, true, !red_near_blocked || (r.partial && red_near_passes_in_part)};
         r.candidates[1] = {c + Vec3(0, kMajor, 0), 0.0, true, true};
         if (r.partial && misfit_refused) r.candidates[0].reachable = r.candidates[1].reachable = false;
+        if (red_near_unchecked) r.candidates[0].checked = r.candidates[0].reachable = false;
         if (red_far_first) std::swap(r.candidates[0], r.candidates[1]);
       }
     }
@@ -577,6 +579,37 @@ TEST(Controller, ARingMovedOntoARefusedPointIsFollowedToOneThatPassed) {
   ASSERT_TRUE(moved);
   ASSERT_TRUE(closed);
   EXPECT_NEAR(close_y, 0.12 + World::kMajor, 0.003) << "closed on the far side (y 0.15), not the refused near one (0.09)";
+  EXPECT_EQ(r.limits.check(r.c.config().settings.limits), "");
+}
+
+TEST(Controller, ARingMovedOntoAnUncheckedPointIsFollowedToOneThatPassed) {
+  // As above, but at the new place the check leaves the near point unchecked (it stops once enough
+  // others passed) and passes the far one: followed to the unchecked one, the hand, over the ring
+  // and hiding part of it, went down there beside a peg (a Monte Carlo episode at seed 60221,
+  // a table 7.6 cm low, 2 kHz). The move must be followed to the far side.
+  ScriptedRun r;
+  r.w.red_candidates = true;
+  r.w.part_under_hand = true;
+  double close_y = 0;
+  bool closed = false, moved = false;
+  const Status s = r.run_until(90.0, [&] {
+    const ControllerOutput& o = r.out;
+    if (!moved && o.action == kMoveAndGrasp && o.target_ring == 0 && o.phase == MotionPhase::kDmp &&
+        (o.setpoint.position - r.w.ring[0]).norm() > 0.15) {
+      moved = true;
+      r.w.ring[0].x() += 0.015;
+      r.w.red_near_unchecked = true;
+    }
+    if (!closed && o.target_ring == 0 && o.gripper_event == GripperAction::kClose) {
+      closed = true;
+      close_y = o.setpoint.position.y();
+    }
+    return false;
+  });
+  EXPECT_EQ(s, Status::kTaskDone) << status_name(s) << " at " << seconds(r.w.now);
+  ASSERT_TRUE(moved);
+  ASSERT_TRUE(closed);
+  EXPECT_NEAR(close_y, 0.12 + World::kMajor, 0.003) << "closed on the far side (y 0.15), not the unchecked near one (0.09)";
   EXPECT_EQ(r.limits.check(r.c.config().settings.limits), "");
 }
 
