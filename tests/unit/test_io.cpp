@@ -212,6 +212,9 @@ TEST(DemonstrationCsv, OrientationErrorsNameFileLineAndColumn) {
                "column 'qy': 'x' is not a number");
   expect_error([&] { io::parse_demonstration(h + "0,1,2,3,1,0,0,0\n0.1,1,2,3,0,0,0,0\n", "z.csv"); }, "z.csv:3:11:",
                "the quaternion (qw,qx,qy,qz) has norm 0, below 1e-06");
+  // Finite components whose norm overflows (a libFuzzer find): no orientation either.
+  expect_error([&] { io::parse_demonstration(h + "0,1,2,3,1,0,0,0\n0.1,1,2,3,-3.4e306,0,0,0\n", "o.csv"); }, "o.csv:3:11:",
+               "too large to normalise");
   expect_error([&] { io::parse_demonstration(h + "0,1,2,3,1e-7,0,0,-1e-7\n0.1,1,2,3,1,0,0,0\n", "z.csv"); }, "z.csv:2:9:",
                "has norm 1.414213562373095e-07");
   // The checks of the position-only file still apply with the orientation.

@@ -87,6 +87,10 @@ Demonstration parse_demonstration(const std::string& text, const std::string& na
                        "time must increase strictly: " + fields[0].first + " after " + format_double(d.t.back()));
     if (columns == 8) {
       const double norm = std::sqrt(v[4] * v[4] + v[5] * v[5] + v[6] * v[6] + v[7] * v[7]);
+      // Finite components whose squares overflow (near 1e308) have no finite norm to normalise by.
+      if (!std::isfinite(norm))
+        throw InputError(name, line_no, fields[4].second,
+                         "the quaternion (qw,qx,qy,qz) is too large to normalise (its norm overflows): it names no orientation");
       if (!(norm >= kMinQuaternionNorm))
         throw InputError(name, line_no, fields[4].second,
                          "the quaternion (qw,qx,qy,qz) has norm " + format_double(norm) + ", below " +
