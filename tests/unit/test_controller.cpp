@@ -549,16 +549,12 @@ TEST(Controller, APointTurnedUnreachableIsLeftEvenWhenTheHandHidesPartOfItsRing)
   EXPECT_EQ(r.limits.check(r.c.config().settings.limits), "");
 }
 
-TEST(Controller, ARingMovedOntoARefusedPointIsFollowedToOneThatPassed) {
-  // Red moves 1.5 cm while the gesture carries the tool toward its near side, and the check of the
-  // new place refuses the near point. Followed there all the same, the hand was over it when the
-  // percepts saw red only in part, one of them with the near point passed (a part fit's verdict),
-  // and went down where the whole view had said no (a Monte Carlo episode: the palm against a
-  // peg). The move must be followed to the far side, and the fingers close there.
-  ScriptedRun r;
+// Red moves 1.5 cm while the gesture carries the tool toward its near side; `at_new_place` then
+// sets what the check says of the near point there. The hand over red sees it only in part. The
+// run must end done, with the fingers closed on red's far side (y 0.15), never the near one (0.09).
+void expect_moved_red_grasped_on_its_far_side(ScriptedRun& r, const std::function<void()>& at_new_place, const char* what) {
   r.w.red_candidates = true;
   r.w.part_under_hand = true;
-  r.w.red_near_passes_in_part = true;
   double close_y = 0;
   bool closed = false, moved = false;
   const Status s = r.run_until(90.0, [&] {
@@ -567,7 +563,7 @@ TEST(Controller, ARingMovedOntoARefusedPointIsFollowedToOneThatPassed) {
         (o.setpoint.position - r.w.ring[0]).norm() > 0.15) {
       moved = true;
       r.w.ring[0].x() += 0.015;
-      r.w.red_near_blocked = true;
+      at_new_place();
     }
     if (!closed && o.target_ring == 0 && o.gripper_event == GripperAction::kClose) {
       closed = true;
@@ -578,39 +574,27 @@ TEST(Controller, ARingMovedOntoARefusedPointIsFollowedToOneThatPassed) {
   EXPECT_EQ(s, Status::kTaskDone) << status_name(s) << " at " << seconds(r.w.now);
   ASSERT_TRUE(moved);
   ASSERT_TRUE(closed);
-  EXPECT_NEAR(close_y, 0.12 + World::kMajor, 0.003) << "closed on the far side (y 0.15), not the refused near one (0.09)";
+  EXPECT_NEAR(close_y, 0.12 + World::kMajor, 0.003) << "closed on the far side (y 0.15), not the " << what << " near one (0.09)";
   EXPECT_EQ(r.limits.check(r.c.config().settings.limits), "");
 }
 
-TEST(Controller, ARingMovedOntoAnUncheckedPointIsFollowedToOneThatPassed) {
-  // As above, but at the new place the check leaves the near point unchecked (it stops once enough
-  // others passed) and passes the far one: followed to the unchecked one, the hand, over the ring
-  // and hiding part of it, went down there beside a peg (a Monte Carlo episode at seed 60221,
-  // a table 7.6 cm low, 2 kHz). The move must be followed to the far side.
+TEST(Controller, ARingMovedOntoARefusedPointIsFollowedToOneThatPassed) {
+  // The check of the new place refuses the near point. Followed there all the same, the hand was
+  // over it when the percepts saw red only in part, one of them with the near point passed (a part
+  // fit's verdict), and went down where the whole view had said no (a Monte Carlo episode: the
+  // palm against a peg).
   ScriptedRun r;
-  r.w.red_candidates = true;
-  r.w.part_under_hand = true;
-  double close_y = 0;
-  bool closed = false, moved = false;
-  const Status s = r.run_until(90.0, [&] {
-    const ControllerOutput& o = r.out;
-    if (!moved && o.action == kMoveAndGrasp && o.target_ring == 0 && o.phase == MotionPhase::kDmp &&
-        (o.setpoint.position - r.w.ring[0]).norm() > 0.15) {
-      moved = true;
-      r.w.ring[0].x() += 0.015;
-      r.w.red_near_unchecked = true;
-    }
-    if (!closed && o.target_ring == 0 && o.gripper_event == GripperAction::kClose) {
-      closed = true;
-      close_y = o.setpoint.position.y();
-    }
-    return false;
-  });
-  EXPECT_EQ(s, Status::kTaskDone) << status_name(s) << " at " << seconds(r.w.now);
-  ASSERT_TRUE(moved);
-  ASSERT_TRUE(closed);
-  EXPECT_NEAR(close_y, 0.12 + World::kMajor, 0.003) << "closed on the far side (y 0.15), not the unchecked near one (0.09)";
-  EXPECT_EQ(r.limits.check(r.c.config().settings.limits), "");
+  r.w.red_near_passes_in_part = true;
+  expect_moved_red_grasped_on_its_far_side(r, [&] { r.w.red_near_blocked = true; }, "refused");
+}
+
+TEST(Controller, ARingMovedOntoAnUncheckedPointIsFollowedToOneThatPassed) {
+  // At the new place the check leaves the near point unchecked (it stops once enough others
+  // passed) and passes the far one: followed to the unchecked one, the hand, over the ring and
+  // hiding part of it, went down there beside a peg (a Monte Carlo episode at seed 60221, a table
+  // 7.6 cm low, 2 kHz).
+  ScriptedRun r;
+  expect_moved_red_grasped_on_its_far_side(r, [&] { r.w.red_near_unchecked = true; }, "unchecked");
 }
 
 TEST(Controller, APartFitWhoseCandidatesAllFailIsNoVerdictOnTheGraspTarget) {
