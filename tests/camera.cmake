@@ -8,6 +8,7 @@ if(TARGET surgauto_camera)
   surgauto_add_test(test_camera_ring_model SOURCES unit/test_camera_ring_model.cpp LIBS surgauto::camera)
   surgauto_add_test(test_camera_stage SOURCES unit/test_camera_stage.cpp LIBS surgauto::camera)
   surgauto_add_test(test_camera_sector SOURCES unit/test_camera_sector.cpp LIBS surgauto::camera)
+  surgauto_add_test(test_camera_border SOURCES unit/test_camera_border.cpp LIBS surgauto::camera)
 endif()
 
 # The CLI: render a frame, perceive it (JSON + picture), and the documented exit codes on bad input.

@@ -157,33 +157,48 @@ TEST(Faults, RingOutOfReachStopsSafelyWithAReason) {
   EXPECT_EQ(r.collisions, 0);
 }
 
-TEST(Faults, ARingTheImageBorderCutsStopsSayingSo) {
-  // The green ring (last in the order) where the image border cuts its rim: perception leaves it
-  // out (its fit would be off), the looks aside move the hand, not the camera, and the stop says
-  // the border is why, not only that the ring was not seen.
-  Scenario s = base(false);
-  scene::Ring& green = s.board.rings[2];
-  ASSERT_EQ(green.colour, scene::Colour::kGreen);
-  const scene::CameraModel& cam = s.board.camera;
-  auto cut = [&](const Eigen::Vector3d& c) {  // centre 30 px inside the image, some of the rim outside it
+// The fraction of a ring's outer rim (64 points) that projects into the image, in closed form.
+double rim_in_image(const scene::CameraModel& cam, const scene::Ring& ring, const Eigen::Vector3d& c) {
+  int in = 0;
+  for (int a = 0; a < 64; ++a) {
+    const double th = a * 3.141592653589793 / 32;
+    const Eigen::Vector3d p = c + (ring.major_radius + ring.minor_radius) * Eigen::Vector3d(std::cos(th), std::sin(th), 0);
     double u = 0, v = 0;
-    if (!camera::project(cam, c, u, v) || u < 30 || v < 30 || u > cam.width - 31 || v > cam.height - 31) return false;
-    for (int a = 0; a < 24; ++a) {
-      const double th = a * 3.141592653589793 / 12;
-      const Eigen::Vector3d p = c + (green.major_radius + green.minor_radius) * Eigen::Vector3d(std::cos(th), std::sin(th), 0);
-      if (!camera::project(cam, p, u, v) || u < 0 || v < 0 || u > cam.width - 1 || v > cam.height - 1) return true;
-    }
-    return false;
-  };
-  bool placed = false;
-  for (double y = -0.12; y > -0.60 && !placed; y -= 0.002) {
+    if (camera::project(cam, p, u, v) && u >= 0 && v >= 0 && u <= cam.width - 1 && v <= cam.height - 1) ++in;
+  }
+  return in / 64.0;
+}
+
+// The green ring (last in the order) moved toward -y until the image border leaves between lo and
+// hi of its rim in the image.
+bool put_green_at_the_border(Scenario& s, double lo, double hi) {
+  scene::Ring& green = s.board.rings[2];
+  if (green.colour != scene::Colour::kGreen) return false;
+  for (double y = -0.12; y > -0.60; y -= 0.002) {
     const Eigen::Vector3d c(green.centre.x(), y, green.centre.z());
-    if (cut(c)) {
+    const double f = rim_in_image(s.board.camera, green, c);
+    if (f >= lo && f <= hi) {
       green.centre = c;
-      placed = true;
+      return true;
     }
   }
-  ASSERT_TRUE(placed) << "a place the border cuts";
+  return false;
+}
+
+TEST(Faults, ARingTheImageBorderCutsButLeavesMostlyInViewIsPlaced) {
+  // Its fit holds (test_camera_border.cpp): perception reports it, not as a partial view, and the
+  // task goes on as with a ring wholly in view.
+  Scenario s = base(false);
+  ASSERT_TRUE(put_green_at_the_border(s, 0.6, 0.8)) << "a place the border cuts";
+  expect_success(s, ::testing::UnitTest::GetInstance()->current_test_info()->name());
+}
+
+TEST(Faults, ARingTheImageBorderLeavesMostlyOutOfViewStopsSayingSo) {
+  // Less than half of its circle in view: perception leaves it out (its fit could be cm off), the
+  // looks aside move the hand, not the camera, and the stop says the border is why, not only that
+  // the ring was not seen.
+  Scenario s = base(false);
+  ASSERT_TRUE(put_green_at_the_border(s, 0.25, 0.35)) << "a place the border cuts";
   const RunResult r = run(s, ::testing::UnitTest::GetInstance()->current_test_info()->name());
   EXPECT_FALSE(r.success);
   EXPECT_NE(r.reason.find("ring_not_found"), std::string::npos) << r.reason;

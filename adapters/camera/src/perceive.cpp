@@ -1,4 +1,5 @@
 // The only translation unit that includes PCL headers (they are heavy: keep them here).
+#include <array>
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -62,8 +63,9 @@ struct Group {
 };
 
 // Whether a ring's outer rim (centre, axis, reach R + r) or a peg's outline leaves the image, or
-// comes within margin_px of its border: the part cut off biases the fit (a ring seen half at the
-// edge of the image was found 2 cm off its peg), so such an object is not reported.
+// comes within margin_px of its border: the part cut off can bias the fit (a ring seen half at the
+// edge of the image was found 2 cm off its peg, with an older fit), so such a peg is not reported,
+// nor a ring whose points cover too little of its circle (PerceptionParams::border_min_coverage).
 // Whether the gripper's image overlaps a peg's (from the table to 5 cm over the top it was fitted
 // with): the part of the peg behind the hand is missing from the fit, whose top then comes out low.
 bool peg_behind_gripper(const scene::CameraModel& cam, const Vec3& top, double table_z, double radius, const GripperPose& g) {
@@ -563,10 +565,30 @@ core::Percept Perceiver::run(const Frame& frame, const GripperPose* gripper, boo
     }
     if (best < 0) continue;
     const auto& c = cands[best];
+    // A ring the image border cuts: its fit holds as long as its points still cover enough of
+    // its circle (measured over the camera sector: within 1 mm from half of it; from a fifth
+    // and less, 4 cm off: test_camera_border.cpp), and then what is out of the image is not a
+    // part hidden (partial), only one not seen: sectors whose rim lies outside the image count
+    // as seen for `partial`.
+    std::array<bool, 16> sectors = angular_sectors(c.points, c.fit.centre, c.fit.axis);
+    int seen = 0;
+    for (const bool hit : sectors) seen += hit ? 1 : 0;
+    const double coverage = seen / 16.0;
     if (rim_cut_by_border(cam, c.fit.centre, c.fit.axis, R + r, 2.0 * stride)) {
       out.missing |= core::kPerceptObjectAtImageEdge;
-      add_segment(Segment::kUnknown, col, c.members);
-      continue;
+      if (coverage < params_.border_min_coverage) {
+        add_segment(Segment::kUnknown, col, c.members);
+        continue;
+      }
+      const Vec3 a = c.fit.axis.normalized(), e1 = a.unitOrthogonal(), e2 = a.cross(e1);
+      for (int k = 0; k < 16; ++k) {
+        if (sectors[static_cast<std::size_t>(k)]) continue;
+        const double th = -3.141592653589793 + (k + 0.5) * 3.141592653589793 / 8;
+        double u = 0, v = 0;
+        const Vec3 rim = c.fit.centre + R * (std::cos(th) * e1 + std::sin(th) * e2);
+        const double m = 2.0 * stride;
+        if (!project(cam, rim, u, v) || u < m || v < m || u > cam.width - 1 - m || v > cam.height - 1 - m) ++seen;
+      }
     }
     auto& ring = out.rings[col];
     ring.found = true;
@@ -576,7 +598,7 @@ core::Percept Perceiver::run(const Frame& frame, const GripperPose* gripper, boo
     ring.grasp = grasp_point(c.fit.centre, c.fit.axis, R);
     ring.points = static_cast<int32_t>(c.points.size());
     ring.fit_rms = c.fit.rms;
-    ring.partial = angular_coverage(c.points, c.fit.centre, c.fit.axis) < params_.partial_coverage;
+    ring.partial = seen / 16.0 < params_.partial_coverage;
     if (ring.partial) out.missing |= core::kPerceptRingPartial;
     add_segment(Segment::kRing, col, c.members);
   }

@@ -319,7 +319,7 @@ TorusFit fit_torus(const std::vector<Vec3>& all, double R, double r, bool fit_ax
   return out;
 }
 
-double angular_coverage(const std::vector<Vec3>& pts, const Vec3& centre, const Vec3& axis) {
+std::array<bool, 16> angular_sectors(const std::vector<Vec3>& pts, const Vec3& centre, const Vec3& axis) {
   const Vec3 a = axis.normalized();
   const Vec3 u = a.unitOrthogonal();
   const Vec3 w = a.cross(u);
@@ -330,6 +330,11 @@ double angular_coverage(const std::vector<Vec3>& pts, const Vec3& centre, const 
     int bin = static_cast<int>(std::floor((ang + M_PI) / (2 * M_PI) * 16));
     hit[std::clamp(bin, 0, 15)] = true;
   }
+  return hit;
+}
+
+double angular_coverage(const std::vector<Vec3>& pts, const Vec3& centre, const Vec3& axis) {
+  const std::array<bool, 16> hit = angular_sectors(pts, centre, axis);
   int n = 0;
   for (bool h : hit) n += h ? 1 : 0;
   return n / 16.0;

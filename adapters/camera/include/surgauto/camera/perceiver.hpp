@@ -47,6 +47,11 @@ struct PerceptionParams {
   double ring_max_rms = 0.003;        ///< a ring's inlier rms is at most this plus 1.5 times its points' mean range sigma, m
   double ring_min_inliers = 0.7;      ///< and this fraction of its points lies within noise_sigmas sigma of the torus
   double partial_coverage = 0.75;     ///< angular coverage below this flags a partial ring
+  /// A ring the image border cuts is reported only when its points cover at least this much of
+  /// its circle (angular coverage about the fitted centre): with a fifth of it and less, the fit of
+  /// the part in view was up to 4 cm off (docs/camera.md, "Rings the image border cuts").
+  /// Above 1: never reported. Its sectors outside the image do not make it `partial`.
+  double border_min_coverage = 0.5;
   bool fit_axis = true;               ///< fit the ring's axis tilt (else assume flat)
   double self_filter_margin = 0.006;  ///< gripper boxes inflated by this when removing own points, m
   double peg_filter_margin = 0.004;   ///< calibrated pegs inflated by this when removing their points, m

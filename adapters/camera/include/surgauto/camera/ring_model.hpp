@@ -5,6 +5,7 @@
 // else, e.g. of the ring's own peg, do not pull it), the paper's grasp-point rule on the fitted
 // ring, and a peg (known radius, vertical) fitted to its points along their rays. All positions in
 // the robot base frame.
+#include <array>
 #include <vector>
 
 #include <Eigen/Core>
@@ -32,6 +33,11 @@ TorusFit fit_torus(const std::vector<Eigen::Vector3d>& pts, double major_radius,
 /// 1 for a ring seen whole, about 0.5 for a half-hidden one.
 double angular_coverage(const std::vector<Eigen::Vector3d>& pts, const Eigen::Vector3d& centre,
                         const Eigen::Vector3d& axis);
+
+/// The 16 sectors of angular_coverage: sector k spans the angles [-pi + k pi / 8, -pi + (k + 1) pi / 8)
+/// from u = axis.unitOrthogonal() toward axis x u; true where a point lies.
+std::array<bool, 16> angular_sectors(const std::vector<Eigen::Vector3d>& pts, const Eigen::Vector3d& centre,
+                                     const Eigen::Vector3d& axis);
 
 /// The grasp point (the paper: "using the model of the ring and considering the minimum distance
 /// to the x-axis from the robot base frame"): the point of the tube's centre circle (centre, axis,
