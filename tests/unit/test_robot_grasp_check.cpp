@@ -1,9 +1,11 @@
 // The robot-side grasp check (grasp_checker.hpp): a ring beside a tall peg, where the Panda
 // hand's palm meets the peg at every radial heading, is reached with the closing axis turned
-// past the peg; checked at every candidate against an independent collision query of the pose.
+// past the peg, and a ring lying beside a peg has a grasp on every side of it; each candidate
+// passed is checked against an independent collision query of the pose.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "surgauto/core/pose.hpp"
@@ -83,6 +85,36 @@ int reachable_count(const core::Percept& p) {
   return n;
 }
 
+// Independently of the checker: the hand at the grasp pose of every candidate it passed, with
+// the heading it passed with, keeps clear of the board (IK to the pose with no obstacles, then the
+// collision world of the board, fingers open).
+void expect_reachable_ones_free(const scene::Board& b, const core::Percept& p, const std::string& what) {
+  static const robot::RobotModel model = robot::load_robot_model(robot::default_urdf_path());
+  robot::CollisionWorld world(model, robot::load_skip_list(robot::default_skip_list_path(), &model));
+  world.set_board(b);
+  const robot::CollisionWorld empty(model, {});
+  robot::IkOptions io;
+  io.clearance = -1.0;  // the kinematics only
+  const robot::IkSolver ik(empty, io);
+  const robot::GraspCheckOptions d;
+  const core::RingPercept& r = p.rings[core::kColourRed];
+  for (int k = 0; k < r.candidate_count; ++k) {
+    const core::GraspCandidate& c = r.candidates[static_cast<std::size_t>(k)];
+    if (!c.reachable) continue;
+    robot::IkRequest req;
+    req.target = Eigen::Isometry3d::Identity();
+    req.target.linear() = core::tool_down(c.heading).toRotationMatrix();
+    req.target.translation() = Eigen::Vector3d(c.point.x(), c.point.y(), d.min_grasp_height);
+    req.mode = robot::IkTarget::kPose;
+    req.q_current = kReady;
+    req.finger = d.finger;
+    const robot::IkResult q = ik.solve(req);
+    ASSERT_GE(static_cast<int>(q.status), 0) << what << ", candidate " << k;
+    const robot::CollisionReport rep = world.check(q.q, d.finger);
+    EXPECT_TRUE(rep.free) << what << ", candidate " << k << ": " << (rep.body_a >= 0 ? world.body_name(rep.body_a) : "");
+  }
+}
+
 TEST(GraspCheck, ARingBesideATallPegIsReachedWithTheClosingAxisTurnedPastThePeg) {
   // 5.3 cm centre to axis: the ring lies beside the peg (beyond R + r + peg radius, 4.2 cm), and
   // at every radial heading the hand's palm (its capsule 4 cm thick, 5 cm to either side of the
@@ -101,32 +133,13 @@ TEST(GraspCheck, ARingBesideATallPegIsReachedWithTheClosingAxisTurnedPastThePeg)
   turned.check(p1);
   ASSERT_GE(reachable_count(p1), 1) << "a turned heading clears it";
   const core::RingPercept& r = p1.rings[core::kColourRed];
-  // Independently of the checker: the hand at the grasp pose with that heading keeps clear of the
-  // board (IK to the pose with no obstacles, then the collision world of the board, fingers open).
-  const robot::RobotModel model = robot::load_robot_model(robot::default_urdf_path());
-  robot::CollisionWorld world(model, robot::load_skip_list(robot::default_skip_list_path(), &model));
-  world.set_board(b);
-  const robot::CollisionWorld empty(model, {});
-  robot::IkOptions io;
-  io.clearance = -1.0;  // the kinematics only
-  const robot::IkSolver ik(empty, io);
-  const robot::GraspCheckOptions d;
   for (int k = 0; k < r.candidate_count; ++k) {
     const core::GraspCandidate& c = r.candidates[static_cast<std::size_t>(k)];
-    if (!c.reachable) continue;
-    EXPECT_NEAR(off_radial(c, r.centre), d.oblique_heading, 1e-9) << "candidate " << k << ": passed only turned";
-    robot::IkRequest req;
-    req.target = Eigen::Isometry3d::Identity();
-    req.target.linear() = core::tool_down(c.heading).toRotationMatrix();
-    req.target.translation() = Eigen::Vector3d(c.point.x(), c.point.y(), d.min_grasp_height);
-    req.mode = robot::IkTarget::kPose;
-    req.q_current = kReady;
-    req.finger = d.finger;
-    const robot::IkResult q = ik.solve(req);
-    ASSERT_GE(static_cast<int>(q.status), 0) << "candidate " << k;
-    const robot::CollisionReport rep = world.check(q.q, d.finger);
-    EXPECT_TRUE(rep.free) << "candidate " << k << ": " << (rep.body_a >= 0 ? world.body_name(rep.body_a) : "");
+    if (c.reachable) {
+      EXPECT_NEAR(off_radial(c, r.centre), robot::GraspCheckOptions{}.oblique_heading, 1e-9) << "candidate " << k << ": passed only turned";
+    }
   }
+  expect_reachable_ones_free(b, p1, "5.3 cm beside a 10 cm peg");
 }
 
 TEST(GraspCheck, AFreeRingIsReachedRadiallyAsBefore) {
@@ -144,6 +157,39 @@ TEST(GraspCheck, AFreeRingIsReachedRadiallyAsBefore) {
       EXPECT_NEAR(off_radial(c, r.centre), 0.0, 1e-9) << "candidate " << k;
     }
   }
+}
+
+TEST(GraspCheck, ARingLyingBesideAPegHasAGraspOnEverySideOfIt) {
+  // The map of how close is too close: a ring lying beside a 6 or a 10 cm peg, its tube 3 mm to
+  // 2 cm off the peg (centre to axis 4.5-6 cm; touching is 4.2), in 8 directions around it. The
+  // radial headings alone leave some of these with none (the palm meets the peg); with the turned
+  // ones every place keeps at least two of the 8 candidates (measured over 16 directions and gaps
+  // of 2.5 mm: 2 from 4.5 cm, 4 from 5.5 cm; none at 4.25 cm, the tube 0.5 mm off the peg).
+  int radial_none = 0;
+  for (const double height : {0.06, 0.10})
+    for (const double gap : {0.045, 0.05, 0.06})
+      for (int k = 0; k < 8; ++k) {
+        const double dir = 2 * kPi * k / 8 + kPi / 8 * (k % 2);
+        scene::Board b = board_beside(0.0);
+        b.pegs[2].height = height;
+        b.rings[0].centre = b.pegs[2].base + Eigen::Vector3d(gap * std::cos(dir), gap * std::sin(dir), kMinor);
+        const std::string what = "ring " + std::to_string(gap) + " m beside a " + std::to_string(height) +
+                                 " m peg, direction " + std::to_string(dir) + " rad";
+        robot::GraspCheckOptions o;
+        o.want_reachable = 8;  // every candidate checked
+        core::Percept p = percept_of(b);
+        robot::GraspChecker checker(b, kReady, o);
+        checker.check(p);
+        EXPECT_GE(reachable_count(p), 2) << what;
+        expect_reachable_ones_free(b, p, what);
+        o.oblique_heading = 0.0;
+        core::Percept p0 = percept_of(b);
+        robot::GraspChecker radial(b, kReady, o);
+        radial.check(p0);
+        radial_none += reachable_count(p0) == 0 ? 1 : 0;
+      }
+  EXPECT_GT(radial_none, 0) << "the radial headings alone reach every one of these (the test would show nothing)";
+  std::printf("places with no radial grasp: %d of 48\n", radial_none);
 }
 
 }  // namespace
