@@ -27,6 +27,11 @@ constexpr double kStepLimitReach = 0.05;
 // m: a candidate this close (in the plane) to the grasp target is a verdict on that point (the
 // same candidate's fit moves by about a millimetre from frame to frame; neighbours are 2 cm apart).
 constexpr double kSamePoint = 0.008;
+// rad: ... and at an angle around its ring's fitted centre this close to the target's: a refusal is
+// of a pose (the point, the closing axis across the tube, radial to that centre), and a part fit
+// landed centimetres off can put one of its candidates on the target's point at a right angle
+// (candidates are 45 degrees apart around a ring).
+constexpr double kSameDirection = 0.35;
 /// Phase stopping: the DMP's clock runs at full speed while the set-point lags it by less than
 /// kLagSlow of limits.max_lag, slows linearly above that and stops at kLagStop.
 constexpr double kLagSlow = 0.4;
@@ -501,6 +506,7 @@ void ActionExecutor::take_grasp(const WorldModel& w, const Vec3& grasp) noexcept
   aim_at_ring(w, ring_);
   grasp_offset_ = grasp_point(w, ring_) - w.ring_centre(ring_);
   grasp_target_ = grasp;
+  target_angle_ = planar_angle(grasp - w.ring_centre(ring_));
   target_refused_ = false;
   note_refusal(w);
 }
@@ -512,7 +518,9 @@ bool ActionExecutor::at_target(const GraspCandidate& c) const noexcept {
 void ActionExecutor::note_refusal(const WorldModel& w) noexcept {
   for (int k = 0; k < w.candidate_count(ring_); ++k) {
     const GraspCandidate& c = w.candidate(ring_, k);
-    if (c.checked && !c.reachable && at_target(c)) target_refused_ = true;
+    if (c.checked && !c.reachable && at_target(c) &&
+        std::abs(wrap(planar_angle(c.point - w.ring_centre(ring_)) - target_angle_)) < kSameDirection)
+      target_refused_ = true;
   }
 }
 
@@ -557,7 +565,9 @@ Status ActionExecutor::arrive(int64_t now_ns, const WorldModel& w) noexcept {
         // hides part of it, and waiting for a whole view sent it down where the check had said no
         // (a Monte Carlo episode: the palm against a peg). A refusal of another point, at the same
         // angle around a part fit landed centimetres off, is no verdict on this one (taken as one,
-        // it stopped the task with the ring in reach).
+        // it stopped the task with the ring in reach), nor a refusal at this point of another
+        // pose: a candidate of a part fit 6 cm off, at a right angle around that fit (with DMPs
+        // learned from one demonstration, a Monte Carlo episode stopped so with the ring in reach).
         const GraspCandidate* c = matched_candidate(w, ring_);
         note_refusal(w);
         if (target_refused_ ||

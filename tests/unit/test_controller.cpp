@@ -66,6 +66,10 @@ struct World {
   bool red_near_blocked = false;      ///< ... the near one found unreachable by the robot-side check
   bool red_near_passes_in_part = false;  ///< ... but passed on a percept that sees red in part (a part fit's verdict)
   bool misfit_refused = false;        ///< red's candidates around a misfit (misfit_under_hand) all refused by the check
+  /// Red, with the hand over it, seen in part and fitted 3 cm off in x and in y, so that one
+  /// candidate of that fit lands on its near side's point (at another angle around the misfit: another
+  /// pose), and the check refuses both of the misfit's candidates.
+  bool misfit_aside_refused = false;
   bool red_far_first = false;         ///< red's far side offered first, its near side second
   bool red_near_unchecked = false;    ///< red's near side left unchecked by the check (it stopped after others passed)
   int miss_grasps = 0;                ///< this many closings catch nothing (a missed grasp each)
@@ -108,6 +112,12 @@ struct World {
         if (r.partial && misfit_refused) r.candidates[0].reachable = r.candidates[1].reachable = false;
         if (red_near_unchecked) r.candidates[0].checked = r.candidates[0].reachable = false;
         if (red_far_first) std::swap(r.candidates[0], r.candidates[1]);
+        if (misfit_aside_refused && held != i && std::hypot(d.x(), d.y()) < 0.08 && d.z() > 0.015) {
+          r.partial = true;
+          r.centre = c - Vec3(kMajor, kMajor, 0);
+          r.candidates[0] = {r.centre + Vec3(kMajor, 0, 0), -1.5707963267948966, true, false};
+          r.candidates[1] = {r.centre - Vec3(kMajor, 0, 0), 1.5707963267948966, true, false};
+        }
       }
     }
     p.tracked_colour = track_colour;
@@ -606,6 +616,30 @@ TEST(Controller, APartFitWhoseCandidatesAllFailIsNoVerdictOnTheGraspTarget) {
   r.w.red_candidates = true;
   r.w.misfit_under_hand = true;
   r.w.misfit_refused = true;
+  double close_y = 0;
+  bool closed = false;
+  const Status s = r.run_until(90.0, [&] {
+    if (!closed && r.out.target_ring == 0 && r.out.gripper_event == GripperAction::kClose) {
+      closed = true;
+      close_y = r.out.setpoint.position.y();
+    }
+    return false;
+  });
+  EXPECT_EQ(s, Status::kTaskDone) << status_name(s) << " at " << seconds(r.w.now);
+  ASSERT_TRUE(closed);
+  EXPECT_NEAR(close_y, 0.12 - World::kMajor, 0.003) << "closed on the near side (y 0.09), the point chosen from the whole view";
+  EXPECT_EQ(r.limits.check(r.c.config().settings.limits), "");
+}
+
+TEST(Controller, ARefusalOfAnotherPoseAtTheSamePointIsNoVerdictOnTheGraspTarget) {
+  // Over red, the hand sees it in part, its fit 3 cm off in x and y; one candidate of that fit
+  // lies on the very point the pre-grasp was set over, but at a right angle around the misfit: the
+  // check refused another pose (the closing axis along x, not along y). The descent goes on onto
+  // the near side, and the task does not stop with red in reach (a Monte Carlo episode with
+  // DMPs learned from a single demonstration: ring_out_of_reach).
+  ScriptedRun r;
+  r.w.red_candidates = true;
+  r.w.misfit_aside_refused = true;
   double close_y = 0;
   bool closed = false;
   const Status s = r.run_until(90.0, [&] {

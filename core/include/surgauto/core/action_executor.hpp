@@ -150,7 +150,8 @@ class ActionExecutor {
   static bool has_reachable(const WorldModel& w, int ring) noexcept;  ///< a candidate the check passed
   // The grasp point the pre-grasp is set over: the fingers aimed at it, its offset from the ring.
   void take_grasp(const WorldModel& w, const Vec3& grasp) noexcept;
-  /// Sets target_refused_ when the percept at hand has the check refuse a candidate at grasp_target_.
+  /// Sets target_refused_ when the percept at hand has the check refuse a candidate at grasp_target_
+  /// (within kSamePoint) and in its direction around the ring (within kSameDirection of target_angle_).
   void note_refusal(const WorldModel& w) noexcept;
   bool at_target(const GraspCandidate& c) const noexcept;  ///< within kSamePoint of grasp_target_ (in the plane)
   Vec3 grasp_goal(const WorldModel& world, int ring) const noexcept;
@@ -190,6 +191,7 @@ class ActionExecutor {
   bool dmp_done_ = false;
   Vec3 grasp_offset_ = Vec3::Zero();  ///< grasp point minus ring centre, seen from afar
   Vec3 grasp_target_ = Vec3::Zero();  ///< the grasp point the pre-grasp was set over (with grasp_offset_)
+  double target_angle_ = 0.0;         ///< its planar angle around the ring centre it was taken from
   /// A percept since grasp_target_ was set had the robot-side check refuse a candidate at that
   /// point (within kSamePoint): the descent does not go there, whatever later percepts say.
   bool target_refused_ = false;
