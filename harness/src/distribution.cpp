@@ -76,6 +76,8 @@ bool separated(const scene::Board& b) {
 
 bool in_view(const scene::Board& b) { return out_of_view(b).empty(); }
 
+constexpr double kAimOffset = 0.08;  // m: the camera's aim point from the board centre, in x and y each
+
 Scenario wide_distribution(uint64_t seed, int index, const FaultRates& rates) {
   core::SplitMix64 g(seed * 0x9E3779B97F4A7C15ull + static_cast<uint64_t>(index) * 0xD1B54A32D192ED03ull + 11);
   Scenario s = paper_scenario();
@@ -105,7 +107,11 @@ Scenario wide_distribution(uint64_t seed, int index, const FaultRates& rates) {
   for (bool placed = false; !placed;) {
     const double az = g.uniform(-120.0, 120.0) * kPi / 180.0, el = g.uniform(25.0, 88.0) * kPi / 180.0;
     const double dist = g.uniform(0.5, 1.0);
-    s.board.camera.look(centre + dist * Eigen::Vector3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el)), centre);
+    // Aimed at a point up to 8 cm from the board centre (in x and y each): a camera a user
+    // mounts is not aimed at the middle of the board to the centimetre, and the rings it then
+    // sees near the image border are where perception and the looks aside are tried hardest.
+    const Eigen::Vector3d aim = centre + Eigen::Vector3d(g.uniform(-kAimOffset, kAimOffset), g.uniform(-kAimOffset, kAimOffset), 0.0);
+    s.board.camera.look(centre + dist * Eigen::Vector3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el)), aim);
     for (int attempt = 0; attempt < 2000 && !placed; ++attempt) {
       for (auto& p : s.board.pegs) p.base = draw(s.board.table_height);
       for (auto& r : s.board.rings) r.centre = draw(s.board.table_height + r.minor_radius);

@@ -49,7 +49,7 @@ TEST(MonteCarlo, TheWideDistributionHoldsItsPromises) {
   double table_min = 1e9, table_max = -1e9;
   int moved = 0, dropped = 0, missed = 0, frames = 0, combined = 0;
   std::map<int, int> robot_hz, camera_hz;
-  double az_min = 1e9, az_max = -1e9, el_min = 1e9, el_max = -1e9;
+  double az_min = 1e9, az_max = -1e9, el_min = 1e9, el_max = -1e9, aim_max = 0;
   for (int k = 0; k < 300; ++k) {
     const Scenario s = random_scenario(Distribution::kWide, 3, k, rates);
     const scene::Board& b = s.board;
@@ -81,11 +81,17 @@ TEST(MonteCarlo, TheWideDistributionHoldsItsPromises) {
       EXPECT_NEAR(r.minor_radius, 0.006, 0.006 * 0.2 + 1e-12) << k;
       EXPECT_NEAR(r.centre.z(), b.table_height + r.minor_radius, 1e-12) << k;
     }
-    // The camera: 0.5 .. 1.0 m from the board centre, looking at it, on the sector.
+    // The camera: 0.5 .. 1.0 m from the board centre, on the sector, its optical axis through the
+    // table's plane within 8 cm of the board centre in x and in y.
     const Eigen::Vector3d eye = b.camera.base_from_camera.translation(), d = eye - centre;
     EXPECT_GE(d.norm(), 0.5 - 1e-9) << k;
     EXPECT_LE(d.norm(), 1.0 + 1e-9) << k;
-    EXPECT_GT((b.camera.base_from_camera.linear().col(2)).dot(-d.normalized()), 1 - 1e-9) << k << ": looks at the centre";
+    const Eigen::Vector3d axis = b.camera.base_from_camera.linear().col(2);
+    ASSERT_LT(axis.z(), 0.0) << k << ": looks down";
+    const Eigen::Vector3d hit = eye + axis * ((centre.z() - eye.z()) / axis.z());
+    EXPECT_LE(std::abs(hit.x() - centre.x()), 0.08 + 1e-9) << k << ": aimed near the centre";
+    EXPECT_LE(std::abs(hit.y() - centre.y()), 0.08 + 1e-9) << k << ": aimed near the centre";
+    aim_max = std::max(aim_max, (hit - centre).head<2>().norm());
     const double az = std::atan2(d.y(), d.x()) * 180 / kPi, el = std::asin(d.z() / d.norm()) * 180 / kPi;
     az_min = std::min(az_min, az), az_max = std::max(az_max, az), el_min = std::min(el_min, el), el_max = std::max(el_max, el);
     EXPECT_LE(std::abs(az), 120.0 + 1e-9) << k;
@@ -131,6 +137,7 @@ TEST(MonteCarlo, TheWideDistributionHoldsItsPromises) {
   EXPECT_GT(az_max, 90.0);
   EXPECT_LT(el_min, 35.0);
   EXPECT_GT(el_max, 78.0);
+  EXPECT_GT(aim_max, 0.06) << "the aim point's offsets are drawn";
   // The table -8 .. +5 cm from the base plane, the range covered.
   EXPECT_GE(table_min, -0.08);
   EXPECT_LE(table_max, 0.05);
