@@ -16,6 +16,13 @@ if(TARGET surgauto_robot)
   endif()
 endif()
 
+# Robot descriptions under other link names: exemptions from the tree, derived skip lists.
+if(TARGET surgauto_robot AND TARGET surgauto)
+  surgauto_add_test(test_robot_description SOURCES unit/test_robot_description.cpp support/mesh_model.cpp LIBS surgauto::robot surgauto::scene)
+  target_compile_definitions(test_robot_description PRIVATE SURGAUTO_EXE="$<TARGET_FILE:surgauto>")
+  add_dependencies(test_robot_description surgauto)
+endif()
+
 # Collision meshes and tool links (issue 12): a mesh model of the Panda written at test time.
 if(TARGET surgauto_robot)
   surgauto_add_test(test_robot_mesh SOURCES unit/test_robot_mesh.cpp support/mesh_model.cpp LIBS surgauto::robot surgauto::scene)

@@ -58,7 +58,7 @@ int cmd_run(const std::string& scenario_path, const std::string& out, const std:
     apply_settings(sc.settings, check, "--set");
   }
   apply_robot_flags(robot_flags, sc.robot);  // flags over the scenario's robot: keys
-  if (!sc.robot.is_default()) print_model_warnings("run", load_robot(sc.robot, fixtures_dir(fixtures)));
+  if (!sc.robot.is_default()) print_robot_notes("run", sc.robot, fixtures_dir(fixtures));
   if (rate != 0) {
     if (rate < 250 || rate > 4000) throw UsageError("--rate must be 250 .. 4000 Hz");
     sc.robot_hz = rate;
@@ -138,7 +138,7 @@ void parse_shard(const std::string& text, int& shard, int& shards) {
 int cmd_montecarlo(MonteCarloOptions o, const std::string& distribution, const std::string& shard, const std::string& fixtures,
                    const std::string& task, const RobotFlags& robot_flags) {
   apply_robot_flags(robot_flags, o.robot);
-  if (!o.robot.is_default()) print_model_warnings("montecarlo", load_robot(o.robot, fixtures_dir(fixtures)));
+  if (!o.robot.is_default()) print_robot_notes("montecarlo", o.robot, fixtures_dir(fixtures));
   if (o.episodes < 1 || o.episodes > 1000000) throw UsageError("--episodes must be in 1..1000000");
   for (double p : {o.faults.drop, o.faults.move, o.faults.miss, o.faults.frames})
     if (!(p >= 0 && p <= 1)) throw UsageError("fault probabilities must be in [0, 1]");

@@ -81,6 +81,24 @@ void register_robot_commands(CLI::App& app) {
     });
   });
 
+  // ---- skip-list ----------------------------------------------------------------------------
+  auto sl_files = std::make_shared<RobotFiles>();
+  CLI::App* sl = app.add_subcommand("skip-list", "self-collision skip list of a robot description (the one run and montecarlo use)");
+  add_file_options(sl, *sl_files);
+  sl->callback([sl_files] {
+    command_exit_code() = run_guarded("skip-list", [&] {
+      const std::string dir = resolve(*sl_files);
+      const robot::RobotModel model = load_robot(sl_files->robot, dir);
+      print_model_warnings("skip-list", model);
+      std::string note;
+      const auto skip = load_robot_skip(sl_files->robot, model, dir, &note);
+      std::printf("# self-collision skip list of %s (%zu pairs)\n", model.source.c_str(), skip.size());
+      if (!note.empty()) std::printf("# %s\n", note.c_str());
+      for (const robot::LinkPair& p : skip) std::printf("%s %s\n", p.a.c_str(), p.b.c_str());
+      return static_cast<int>(kExitOk);
+    });
+  });
+
   // ---- ik -----------------------------------------------------------------------------------
   struct IkArgs {
     RobotFiles files;

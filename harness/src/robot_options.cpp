@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "cli_common.hpp"
+#include "surgauto/robot/collision_world.hpp"
 
 namespace surgauto::harness {
 
@@ -69,13 +70,41 @@ robot::RobotModel load_robot(const RobotDescription& d, const std::string& fixtu
 }
 
 std::vector<robot::LinkPair> load_robot_skip(const RobotDescription& d, const robot::RobotModel& model,
-                                             const std::string& fixtures_dir) {
-  const std::string path = d.skip.empty() ? fixtures_dir + "/robots/panda/self_collision_skip.txt" : d.skip;
-  return robot::load_skip_list(path, &model);
+                                             const std::string& fixtures_dir, std::string* note) {
+  if (!d.skip.empty()) return robot::load_skip_list(d.skip, &model);
+  // No list given: the Panda's when the model has every link it names (the project's Panda, or a
+  // copy of it), else one derived from the model (neighbouring joints, and pairs touching in every
+  // sampled configuration: robot::derive_skip_list).
+  const std::string path = fixtures_dir + "/robots/panda/self_collision_skip.txt";
+  const std::vector<robot::LinkPair> panda = robot::load_skip_list(path);
+  auto has = [&](const std::string& link) {
+    return std::any_of(model.shapes.begin(), model.shapes.end(), [&](const robot::CollisionShape& s) { return s.link == link; });
+  };
+  if (std::all_of(panda.begin(), panda.end(), [&](const robot::LinkPair& p) { return has(p.a) && has(p.b); }))
+    return robot::load_skip_list(path, &model);
+  std::vector<robot::LinkPair> derived = robot::derive_skip_list(model);
+  if (note)
+    *note = "no --skip (robot.skip) for " + model.source + " and the Panda's list names links it does not have: " +
+            std::to_string(derived.size()) +
+            " pairs derived from the model (neighbouring joints, and pairs touching in at least 10 % of 500 sampled "
+            "configurations: overlaps by design); `surgauto skip-list` prints them";
+  return derived;
 }
 
 void print_model_warnings(const std::string& command, const robot::RobotModel& model) {
   for (const std::string& w : model.warnings) std::fprintf(stderr, "surgauto %s: warning: %s\n", command.c_str(), w.c_str());
+}
+
+}  // namespace surgauto::harness
+
+namespace surgauto::harness {
+
+void print_robot_notes(const std::string& command, const RobotDescription& d, const std::string& fixtures_dir) {
+  const robot::RobotModel model = load_robot(d, fixtures_dir);
+  print_model_warnings(command, model);
+  std::string note;
+  (void)load_robot_skip(d, model, fixtures_dir, &note);
+  if (!note.empty()) std::fprintf(stderr, "surgauto %s: note: %s\n", command.c_str(), note.c_str());
 }
 
 }  // namespace surgauto::harness

@@ -36,10 +36,14 @@ void apply_robot_flags(const RobotFlags& flags, RobotDescription& d);
 robot::LoadOptions load_options(const RobotDescription& d);
 /// Loads the URDF (the fixtures' Panda when d.urdf is empty) with d's links and offset.
 robot::RobotModel load_robot(const RobotDescription& d, const std::string& fixtures_dir);
-/// The skip list of d (the fixtures' when d.skip is empty), its link names checked against model.
+/// The skip list of d, its link names checked against model. When d.skip is empty: the fixtures'
+/// Panda list if the model has every link it names, else one derived from the model
+/// (robot::derive_skip_list), and then `note` (when given) says so.
 std::vector<robot::LinkPair> load_robot_skip(const RobotDescription& d, const robot::RobotModel& model,
-                                             const std::string& fixtures_dir);
+                                             const std::string& fixtures_dir, std::string* note = nullptr);
 /// "surgauto <command>: warning: ..." on stderr for each of the model's warnings.
 void print_model_warnings(const std::string& command, const robot::RobotModel& model);
+/// The model's warnings and, when its skip list is derived, a note saying so (stderr).
+void print_robot_notes(const std::string& command, const RobotDescription& d, const std::string& fixtures_dir);
 
 }  // namespace surgauto::harness

@@ -111,7 +111,7 @@ RobotDescription parse_robot(const YAML::Node& r, const Ctx& ctx, const std::str
   }
   try {
     const robot::RobotModel model = load_robot(d, robot::default_fixtures_dir());
-    (void)load_robot_skip(d, model, robot::default_fixtures_dir());
+    if (!d.skip.empty()) (void)load_robot_skip(d, model, robot::default_fixtures_dir());
   } catch (const io::InputError& e) {
     ctx.fail(r, std::string("robot: ") + e.what());
   }

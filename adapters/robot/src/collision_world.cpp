@@ -14,6 +14,7 @@
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/sphere.h>
 
+#include "surgauto/core/random.hpp"
 #include "surgauto/io/input_error.hpp"
 
 namespace surgauto::robot {
@@ -102,6 +103,8 @@ CollisionWorld::CollisionWorld(const RobotModel& model, const std::vector<LinkPa
       options_(std::move(options)),
       flange_from_tcp_(model.flange_from_tcp),
       finger_max_(model.finger_max) {
+  if (options_.table_exempt_links.empty()) options_.table_exempt_links = model.mounted_links;
+  if (options_.ring_exempt_links.empty()) options_.ring_exempt_links = model.hand_links;
   for (int i = 0; i < kJoints; ++i) {
     joint_origin_[i] = model.joints[i].origin;
     joint_axis_[i] = model.joints[i].axis;
@@ -410,6 +413,60 @@ CollisionReport CollisionWorld::check_exhaustive(const Joints& q, double finger)
   r.min_distance = best;
   r.free = best > 0.0;
   return r;
+}
+
+}  // namespace surgauto::robot
+
+namespace surgauto::robot {
+
+std::vector<LinkPair> CollisionWorld::touching_links(const Joints& q, double finger) const {
+  std::vector<LinkPair> out;
+  if (!place(q, finger)) return out;
+  for (const Pair& p : pairs_) {
+    const Body& a = bodies_[p.a];
+    const Body& b = bodies_[p.b];
+    if (a.kind != Kind::kRobot || b.kind != Kind::kRobot) continue;
+    if (!(distance(p) > 0.0)) out.push_back(LinkPair{links_[a.link], links_[b.link]});
+  }
+  return out;
+}
+
+// A pair in contact in at least this fraction of the sampled configurations overlaps by design
+// (the capsules of the Panda's link1 and link3 do in 27 %: a real arm does not lose a quarter of
+// its range to its own links); what touches less often is a real self-collision and stays checked.
+constexpr double kDesignOverlap = 0.10;
+
+std::vector<LinkPair> derive_skip_list(const RobotModel& model, int samples, uint64_t seed) {
+  // Each link's moving frame (a link's shapes share it).
+  std::vector<std::string> links;
+  std::vector<int> frame;
+  for (const CollisionShape& s : model.shapes) {
+    if (std::find(links.begin(), links.end(), s.link) != links.end()) continue;
+    links.push_back(s.link);
+    frame.push_back(s.moving_frame);
+  }
+  const int n = static_cast<int>(links.size());
+  std::vector<LinkPair> skip;
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j)
+      if (std::abs(frame[i] - frame[j]) <= 1) skip.push_back(LinkPair{links[i], links[j]});
+  const CollisionWorld world(model, skip);
+  // Count, per pair, the sampled configurations it touches in.
+  std::vector<std::vector<int>> touched(n, std::vector<int>(n, 0));
+  auto index = [&](const std::string& l) { return static_cast<int>(std::find(links.begin(), links.end(), l) - links.begin()); };
+  core::SplitMix64 rng(seed * 0x9E3779B97F4A7C15ull + 0x5EED);
+  for (int k = 0; k < samples; ++k) {
+    Joints q;
+    for (int i = 0; i < kJoints; ++i) q[i] = rng.uniform(model.joints[i].soft_lower, model.joints[i].soft_upper);
+    for (const LinkPair& p : world.touching_links(q, model.finger_max)) {
+      const int a = index(p.a), b = index(p.b);
+      ++touched[std::min(a, b)][std::max(a, b)];
+    }
+  }
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j)
+      if (samples > 0 && touched[i][j] >= samples * kDesignOverlap) skip.push_back(LinkPair{links[i], links[j]});
+  return skip;
 }
 
 }  // namespace surgauto::robot

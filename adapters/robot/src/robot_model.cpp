@@ -8,6 +8,7 @@
 #include <fstream>
 #include <map>
 #include <memory>
+#include <set>
 #include <sstream>
 
 #include <console_bridge/console.h>
@@ -366,6 +367,7 @@ RobotModel parse_robot_model(const std::string& xml, const std::string& name,
   Place p0;
   places[base->name] = p0;
   std::vector<urdf::LinkConstSharedPtr> stack{base};
+  std::set<std::string> hand_parents;  // links a finger joint rides on
   int next_joint = 0;
   std::size_t visited = 0;
   while (!stack.empty()) {
@@ -414,6 +416,7 @@ RobotModel parse_robot_model(const std::string& xml, const std::string& name,
         p.slid = true;
         if (model.finger_joints.empty() || j->limits->upper < model.finger_max) model.finger_max = j->limits->upper;
         model.finger_joints.push_back(j->name);
+        hand_parents.insert(link->name);
       } else {
         throw io::InputError(name, line, 0, "joint '" + j->name +
                              "' is neither on the arm chain nor a finger (prismatic on the hand)");
@@ -422,6 +425,15 @@ RobotModel parse_robot_model(const std::string& xml, const std::string& name,
       urdf::LinkConstSharedPtr child = urdf->getLink(j->child_link_name);
       if (child) stack.push_back(child);
     }
+  }
+  // What the collision world exempts, from the tree (not by name): the links whose height never
+  // changes (on the base, or moved only by a first joint about the vertical) and the hand.
+  const Eigen::Vector3d first_axis = model.joints[0].origin.linear() * model.joints[0].axis;
+  const bool first_vertical = std::abs(first_axis.z()) > 1.0 - 1e-9;
+  for (const auto& entry : places) {
+    const Place& pl = entry.second;
+    if (!pl.slid && (pl.frame == 0 || (pl.frame == 1 && first_vertical))) model.mounted_links.push_back(entry.first);
+    if (pl.slid || hand_parents.count(entry.first)) model.hand_links.push_back(entry.first);
   }
   model.flange_from_tcp = places.at(tcp->name).a;
   // The offset only when given: a product with the identity could still turn a -0 into +0.

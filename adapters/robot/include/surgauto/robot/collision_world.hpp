@@ -35,10 +35,12 @@ enum class MeshCollision : int {
 
 struct WorldOptions {
   MeshCollision mesh_collision = MeshCollision::kConvexHull;
-  /// Links mounted on the table (their height never changes): not checked against it.
-  std::vector<std::string> table_exempt_links{"panda_link0", "panda_link1"};
-  /// Links the held ring touches by design (not checked against the ring).
-  std::vector<std::string> ring_exempt_links{"panda_hand", "panda_leftfinger", "panda_rightfinger"};
+  /// Links mounted on the table (their height never changes): not checked against it. Empty: the
+  /// model's own (RobotModel::mounted_links, found from its tree: the Panda's link0 and link1).
+  std::vector<std::string> table_exempt_links;
+  /// Links the held ring touches by design (not checked against the ring). Empty: the model's own
+  /// (RobotModel::hand_links: the Panda's hand and fingers).
+  std::vector<std::string> ring_exempt_links;
   /// Check the held ring against the table. Off by default: a ring is lifted from and placed onto
   /// the table, and its enclosing capsules reach 2.3 mm below the torus (the fingers, checked
   /// against the table, keep the hand off it).
@@ -113,6 +115,9 @@ class CollisionWorld {
   bool is_free(const Joints& q, double finger, double margin = 0.0) const noexcept;
   /// Reference query: FCL distance on every pair, no pruning (for tests and benchmarks).
   CollisionReport check_exhaustive(const Joints& q, double finger) const noexcept;
+  /// The robot links in contact at q (distance <= 0), one pair of names each, over the robot-robot
+  /// pairs the world checks (set-up: allocates; for deriving a skip list).
+  std::vector<LinkPair> touching_links(const Joints& q, double finger) const;
 
   /// Certified check of the straight joint-space segment q0 -> q1 at a fixed finger opening
   /// (conservative advancement): a pair with lower bounds d(a), d(b) of its distance at the ends
@@ -237,5 +242,16 @@ struct RingCapsule {
   double length, radius;
 };
 std::vector<RingCapsule> torus_capsules(double major_radius, double minor_radius, int n);
+
+}  // namespace surgauto::robot
+
+namespace surgauto::robot {
+
+/// A self-collision skip list for a description that comes without one (set-up, deterministic):
+/// the links on neighbouring joint frames (the same moving frame, or one joint apart: what a joint
+/// holds together), and the pairs in contact in at least 10 % of `samples` configurations drawn
+/// uniformly within the soft limits, fingers open (shapes that overlap by design, as the Panda's
+/// link1 and link3 capsules do in 27 % of them). Pairs that meet less often stay checked.
+std::vector<LinkPair> derive_skip_list(const RobotModel& model, int samples = 500, uint64_t seed = 1);
 
 }  // namespace surgauto::robot

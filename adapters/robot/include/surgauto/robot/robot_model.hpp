@@ -68,6 +68,13 @@ struct RobotModel {
   Eigen::Isometry3d flange_from_tcp = Eigen::Isometry3d::Identity();
   std::vector<std::string> finger_joints;  ///< prismatic joints carried by the hand
   double finger_max = 0.04;                ///< upper limit of one finger, m (width = 2x)
+  /// Links whose height never changes: the base link and what is fixed to it, and the links joint
+  /// 1 alone moves when its axis is vertical in the base frame (the Panda: link0, link1). Found
+  /// from the tree, not by name; the collision world does not check them against the table.
+  std::vector<std::string> mounted_links;
+  /// The links the finger joints ride on and the fingers (and what is fixed to them; the Panda:
+  /// hand, leftfinger, rightfinger): what a held ring touches by design.
+  std::vector<std::string> hand_links;
   std::vector<CollisionShape> shapes;
   /// Mesh files named by visual or collision elements, resolved to existing paths.
   std::vector<std::string> meshes;
