@@ -42,6 +42,11 @@ constexpr double kLagStop = 0.8;
 /// peg (the arm turned its wrist the other way round there and a finger hit the peg).
 constexpr double kTurnLagSlow = 0.15;
 constexpr double kTurnLagStop = 0.4;
+/// rad: the most a DMP turns the fingers' heading. A longer turn (the two finger headings are half
+/// a turn apart, and the wrist's room can leave only the longer way) is ambiguous or wrong for a
+/// quaternion DMP, which always takes the shorter way round: it turns this far the way the wrist
+/// has room for (wrist_way), and the straight approach turns the rest.
+constexpr double kMaxDmpTurn = 2.6;
 
 bool inside(const Vec3& x, const Vec3& lo, const Vec3& hi) noexcept {
   return (x.array() >= lo.array()).all() && (x.array() <= hi.array()).all();
@@ -84,7 +89,7 @@ void ActionExecutor::reset(const Pose& start) noexcept {
   active_ = nullptr;
   dmp_time_ns_ = 0;
   dmp_prev_ = dmp_next_ = start.position;
-  setpoint_q_ = dmp_prev_q_ = dmp_next_q_ = dmp_target_q_ = start.orientation;
+  setpoint_q_ = dmp_prev_q_ = dmp_next_q_ = dmp_target_q_ = dmp_final_q_ = dmp_start_q_ = start.orientation;
   dmp_done_ = false;
   grasp_offset_ = release_ = grasp_target_ = Vec3::Zero();
   settle_start_ns_ = 0;
@@ -100,6 +105,19 @@ void ActionExecutor::reset(const Pose& start) noexcept {
   sample_time_ = -1;
   sample_error_ = Vec3::Zero();
   clamped_mask_ = 0;
+}
+
+Quat ActionExecutor::wrist_way(const Vec3& from, const Quat& from_q, const Vec3& to, const Quat& to_q) const noexcept {
+  // The turn that keeps the wrist in its range: the heading relative to the wrist's middle (the
+  // reference heading over each end) goes from one end's to the other's without crossing the
+  // half turn away from the middle. Within kMaxDmpTurn (so also the shorter way) the DMP turns it
+  // all, to to_q itself; else to kMaxDmpTurn along it.
+  const double ref_offset = config_->settings.motion.heading_reference;
+  const double h0 = finger_heading(from_q), h1 = finger_heading(to_q);
+  const double ref0 = planar_angle(from) + ref_offset, ref1 = planar_angle(to) + ref_offset;
+  const double turn = (wrap(h1 - ref1) - wrap(h0 - ref0)) + wrap(ref1 - ref0);
+  if (!(std::abs(turn) > kMaxDmpTurn)) return to_q;
+  return tool_down(h0 + std::copysign(kMaxDmpTurn, turn));
 }
 
 double ActionExecutor::choose_heading(double axis_heading, const Vec3& target) const noexcept {
@@ -210,7 +228,9 @@ Status ActionExecutor::start_dmp(DmpRollout* rollout, const Vec3& goal, double t
   dmp_done_ = false;
   // The whole pose: from the orientation the robot was last sent to the one the caller set
   // (desired_.orientation: the fingers' heading for this motion), the wrist as the gesture learned.
-  dmp_target_q_ = desired_.orientation;
+  dmp_final_q_ = desired_.orientation;
+  dmp_start_q_ = setpoint_q_;
+  dmp_target_q_ = wrist_way(desired_.position, setpoint_q_, goal, dmp_final_q_);
   dmp_prev_q_ = dmp_next_q_ = setpoint_q_;
   const Status s = rollout->start(Pose{desired_.position, setpoint_q_}, Pose{goal, dmp_target_q_}, tau);
   if (s == Status::kConverged) {
@@ -417,7 +437,8 @@ Status ActionExecutor::follow_target(const WorldModel& w) noexcept {
   take_grasp(w, grasp);
   if (phase_ == MotionPhase::kDmp) {
     active_->set_goal(g);
-    dmp_target_q_ = desired_.orientation;  // the fingers' new heading (take_grasp)
+    dmp_final_q_ = desired_.orientation;  // the fingers' new heading (take_grasp)
+    dmp_target_q_ = wrist_way(motion_start_, dmp_start_q_, g, dmp_final_q_);
     active_->set_goal_orientation(dmp_target_q_);
     dmp_done_ = active_->converged();
   }
@@ -432,7 +453,7 @@ Status ActionExecutor::step_dmp(int64_t& left_ns, const ObstacleField* field) no
       left_ns = dmp_time_ns_ - kDmpStepNs;
       dmp_time_ns_ = 0;
       desired_.position = dmp_next_;
-      desired_.orientation = dmp_target_q_;  // within the DMP's tolerance of it: the filter turns the rest
+      desired_.orientation = dmp_final_q_;  // the DMP is within its tolerance of dmp_target_q_: the filter turns the rest
       phase_ = MotionPhase::kApproach;
       return Status::kOk;
     }

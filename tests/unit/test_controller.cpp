@@ -70,6 +70,10 @@ struct World {
   /// candidate of that fit lands on its near side's point (at another angle around the misfit: another
   /// pose), and the check refuses both of the misfit's candidates.
   bool misfit_aside_refused = false;
+  /// Red offered with one candidate, on its side towards the robot's base (-x), the fingers'
+  /// heading across x (pi/2): with the hand starting at heading -80 degrees the turn the wrist has
+  /// room for is 190 degrees (through the heading of its middle), the shorter way 170.
+  bool red_turned_candidate = false;
   bool red_far_first = false;         ///< red's far side offered first, its near side second
   bool red_near_unchecked = false;    ///< red's near side left unchecked by the check (it stopped after others passed)
   int miss_grasps = 0;                ///< this many closings catch nothing (a missed grasp each)
@@ -105,13 +109,17 @@ struct World {
       const Vec3 c = r.centre;
       r.grasp = std::abs(c.y()) < kMajor ? Vec3(c.x() - std::sqrt(kMajor * kMajor - c.y() * c.y()), 0.0, c.z())
                                          : Vec3(c.x(), c.y() - std::copysign(kMajor, c.y()), c.z());
-      if (i == 0 && red_candidates) {
+      if (i == 0 && (red_candidates || red_turned_candidate)) {
         r.candidate_count = 2;
         r.candidates[0] = {c - Vec3(0, kMajor, 0), 3.141592653589793, true, !red_near_blocked || (r.partial && red_near_passes_in_part)};
         r.candidates[1] = {c + Vec3(0, kMajor, 0), 0.0, true, true};
         if (r.partial && misfit_refused) r.candidates[0].reachable = r.candidates[1].reachable = false;
         if (red_near_unchecked) r.candidates[0].checked = r.candidates[0].reachable = false;
         if (red_far_first) std::swap(r.candidates[0], r.candidates[1]);
+        if (red_turned_candidate) {
+          r.candidate_count = 1;
+          r.candidates[0] = {c - Vec3(kMajor, 0, 0), 1.5707963267948966, true, true};
+        }
         if (misfit_aside_refused && held != i && std::hypot(d.x(), d.y()) < 0.08 && d.z() > 0.015) {
           r.partial = true;
           r.centre = c - Vec3(kMajor, kMajor, 0);
@@ -418,6 +426,42 @@ TEST(Controller, AGestureWaitsForAWristThatTrailsItsTurn) {
   // Bound: the stop at 0.4 rad plus what the set-point turns while braking to a halt.
   const LimitSettings& l = r.c.config().settings.limits;
   EXPECT_LT(worst, 0.4 + l.max_angular_speed * l.max_angular_speed / (2 * l.max_angular_acceleration) + 0.05) << worst;
+}
+
+TEST(Controller, AHalfTurnOfTheFingersGoesTheWayTheWristHasRoomFor) {
+  // The grasp's heading is 190 degrees from the hand's round the way through the wrist's middle
+  // (the reference heading over each point: the Panda's hand closing across the line from its
+  // base), 170 the other way. A quaternion DMP takes the shorter way, past the half turn from the
+  // wrist's middle, where the arm's last joint runs out (a Monte Carlo episode: the arm unwound the
+  // other way round and the 20 s no-progress stop came). The DMP turns 149 degrees the wrist's way
+  // and the approach the rest: the heading relative to the wrist's middle stays within 120 degrees.
+  ScriptedRun r;
+  r.w.red_turned_candidate = true;
+  constexpr double kPi = 3.141592653589793;
+  r.w.tcp.orientation = tool_down(-80.0 * kPi / 180.0);
+  const double ref_offset = r.c.config().settings.motion.heading_reference;
+  double worst = 0, first = 0, last = 0;
+  bool seen = false, grasped = false;
+  const Status s = r.run_until(240.0, [&] {
+    if (r.out.target_ring == 0 && !grasped && r.out.phase != MotionPhase::kIdle) {
+      const Vec3& p = r.out.setpoint.position;
+      const double rel = std::remainder(finger_heading(r.out.setpoint.orientation) - std::atan2(p.y(), p.x()) - ref_offset, 2 * kPi);
+      if (!seen) first = rel;
+      seen = true;
+      last = rel;
+      worst = std::max(worst, std::abs(rel));
+    }
+    grasped = grasped || r.w.held == 0;
+    return false;
+  });
+  EXPECT_EQ(s, Status::kTaskDone) << status_name(s) << " at " << seconds(r.w.now);
+  ASSERT_TRUE(seen);
+  EXPECT_TRUE(grasped);
+  // Hand computations: start -80 - 180 (ref at bearing 0) = +100 degrees; the grasp at (0.39, 0.12),
+  // bearing 17.1 degrees: 90 - 197.1 = -107.1 degrees.
+  EXPECT_NEAR(first * 180 / kPi, 100.0, 1.0);
+  EXPECT_NEAR(last * 180 / kPi, -107.1, 2.0);
+  EXPECT_LT(worst * 180 / kPi, 120.0) << "the fingers turned past the wrist's far side";
 }
 
 TEST(Controller, ALongMoveStaysWithinTheLimitsWithoutAVelocityStop) {

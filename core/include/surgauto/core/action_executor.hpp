@@ -163,6 +163,7 @@ class ActionExecutor {
   const GraspCandidate* matched_candidate(const WorldModel& world, int ring) const noexcept;
   Vec3 grasp_point(const WorldModel& world, int ring) const noexcept;
   double choose_heading(double axis_heading, const Vec3& target) const noexcept;
+  Quat wrist_way(const Vec3& from, const Quat& from_q, const Vec3& to, const Quat& to_q) const noexcept;
 
   const ControllerConfig* config_ = nullptr;
   std::array<DmpRollout, kMaxGestures> gestures_;
@@ -187,6 +188,9 @@ class ActionExecutor {
   // ... and its orientation, slerped; the orientation it turns to; the set-point's orientation at
   // the last advance (where a new motion's orientation starts).
   Quat dmp_prev_q_ = Quat::Identity(), dmp_next_q_ = Quat::Identity(), dmp_target_q_ = Quat::Identity();
+  /// The orientation the motion ends at (dmp_target_q_ is it, or a heading on the way to it the
+  /// DMP turns to when the turn is longer than it takes: wrist_way), and where the DMP began.
+  Quat dmp_final_q_ = Quat::Identity(), dmp_start_q_ = Quat::Identity();
   Quat setpoint_q_ = Quat::Identity();
   bool dmp_done_ = false;
   Vec3 grasp_offset_ = Vec3::Zero();  ///< grasp point minus ring centre, seen from afar
