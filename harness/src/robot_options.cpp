@@ -4,8 +4,11 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <map>
+#include <mutex>
 
 #include "cli_common.hpp"
+#include "surgauto/io/number_format.hpp"
 #include "surgauto/robot/collision_world.hpp"
 
 namespace surgauto::harness {
@@ -73,16 +76,26 @@ std::vector<robot::LinkPair> load_robot_skip(const RobotDescription& d, const ro
                                              const std::string& fixtures_dir, std::string* note) {
   if (!d.skip.empty()) return robot::load_skip_list(d.skip, &model);
   // No list given: the Panda's when the model has every link it names (the project's Panda, or a
-  // copy of it), else one derived from the model (neighbouring joints, and pairs touching in every
-  // sampled configuration: robot::derive_skip_list).
-  const std::string path = fixtures_dir + "/robots/panda/self_collision_skip.txt";
-  const std::vector<robot::LinkPair> panda = robot::load_skip_list(path);
+  // copy of it), else one derived from the model (neighbouring joints, and pairs touching in at
+  // least 10 % of the sampled configurations: robot::derive_skip_list).
+  std::vector<robot::LinkPair> panda = robot::load_skip_list(fixtures_dir + "/robots/panda/self_collision_skip.txt");
   auto has = [&](const std::string& link) {
     return std::any_of(model.shapes.begin(), model.shapes.end(), [&](const robot::CollisionShape& s) { return s.link == link; });
   };
-  if (std::all_of(panda.begin(), panda.end(), [&](const robot::LinkPair& p) { return has(p.a) && has(p.b); }))
-    return robot::load_skip_list(path, &model);
-  std::vector<robot::LinkPair> derived = robot::derive_skip_list(model);
+  if (std::all_of(panda.begin(), panda.end(), [&](const robot::LinkPair& p) { return has(p.a) && has(p.b); })) return panda;
+  // Derived once per description and process: a Monte Carlo loads the robot for every episode.
+  static std::mutex mutex;
+  static std::map<std::string, std::vector<robot::LinkPair>> derived_lists;
+  std::string key = model.source + '\n' + d.base_link + '\n' + d.tcp_link;
+  for (double v : d.tcp_offset) key += '\n' + io::format_double(v);
+  for (const std::string& p : d.package_paths) key += '\n' + p;
+  std::vector<robot::LinkPair> derived;
+  {
+    const std::lock_guard<std::mutex> lock(mutex);
+    auto it = derived_lists.find(key);
+    if (it == derived_lists.end()) it = derived_lists.emplace(key, robot::derive_skip_list(model)).first;
+    derived = it->second;
+  }
   if (note)
     *note = "no --skip (robot.skip) for " + model.source + " and the Panda's list names links it does not have: " +
             std::to_string(derived.size()) +
@@ -94,10 +107,6 @@ std::vector<robot::LinkPair> load_robot_skip(const RobotDescription& d, const ro
 void print_model_warnings(const std::string& command, const robot::RobotModel& model) {
   for (const std::string& w : model.warnings) std::fprintf(stderr, "surgauto %s: warning: %s\n", command.c_str(), w.c_str());
 }
-
-}  // namespace surgauto::harness
-
-namespace surgauto::harness {
 
 void print_robot_notes(const std::string& command, const RobotDescription& d, const std::string& fixtures_dir) {
   const robot::RobotModel model = load_robot(d, fixtures_dir);

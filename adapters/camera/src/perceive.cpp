@@ -110,13 +110,18 @@ bool peg_behind_gripper(const scene::CameraModel& cam, const Vec3& top, double t
   return false;
 }
 
+// Whether a point projects outside the image or within margin_px of its border.
+bool outside_image(const scene::CameraModel& cam, const Vec3& p, double margin_px) {
+  double u = 0, v = 0;
+  return !project(cam, p, u, v) || u < margin_px || v < margin_px || u > cam.width - 1 - margin_px ||
+         v > cam.height - 1 - margin_px;
+}
+
 bool rim_cut_by_border(const scene::CameraModel& cam, const Vec3& c, const Vec3& axis, double reach, double margin_px) {
   const Vec3 e1 = axis.unitOrthogonal(), e2 = axis.cross(e1);
   for (int k = 0; k < 16; ++k) {
     const double th = k * 3.141592653589793 / 8;
-    double u = 0, v = 0;
-    if (!project(cam, c + reach * (std::cos(th) * e1 + std::sin(th) * e2), u, v)) return true;
-    if (u < margin_px || v < margin_px || u > cam.width - 1 - margin_px || v > cam.height - 1 - margin_px) return true;
+    if (outside_image(cam, c + reach * (std::cos(th) * e1 + std::sin(th) * e2), margin_px)) return true;
   }
   return false;
 }
@@ -584,10 +589,7 @@ core::Percept Perceiver::run(const Frame& frame, const GripperPose* gripper, boo
       for (int k = 0; k < 16; ++k) {
         if (sectors[static_cast<std::size_t>(k)]) continue;
         const double th = -3.141592653589793 + (k + 0.5) * 3.141592653589793 / 8;
-        double u = 0, v = 0;
-        const Vec3 rim = c.fit.centre + R * (std::cos(th) * e1 + std::sin(th) * e2);
-        const double m = 2.0 * stride;
-        if (!project(cam, rim, u, v) || u < m || v < m || u > cam.width - 1 - m || v > cam.height - 1 - m) ++seen;
+        if (outside_image(cam, c.fit.centre + R * (std::cos(th) * e1 + std::sin(th) * e2), 2.0 * stride)) ++seen;
       }
     }
     auto& ring = out.rings[col];

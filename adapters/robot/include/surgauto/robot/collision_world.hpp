@@ -243,10 +243,6 @@ struct RingCapsule {
 };
 std::vector<RingCapsule> torus_capsules(double major_radius, double minor_radius, int n);
 
-}  // namespace surgauto::robot
-
-namespace surgauto::robot {
-
 /// A self-collision skip list for a description that comes without one (set-up, deterministic):
 /// the links on neighbouring joint frames (the same moving frame, or one joint apart: what a joint
 /// holds together), and the pairs in contact in at least 10 % of `samples` configurations drawn
