@@ -9,6 +9,7 @@ if(TARGET surgauto_camera)
   surgauto_add_test(test_camera_stage SOURCES unit/test_camera_stage.cpp LIBS surgauto::camera)
   surgauto_add_test(test_camera_sector SOURCES unit/test_camera_sector.cpp LIBS surgauto::camera)
   surgauto_add_test(test_camera_border SOURCES unit/test_camera_border.cpp LIBS surgauto::camera)
+  surgauto_add_test(test_peg_slots SOURCES unit/test_peg_slots.cpp LIBS surgauto::camera surgauto::config)
 endif()
 
 # The CLI: render a frame, perceive it (JSON + picture), and the documented exit codes on bad input.
@@ -31,9 +32,9 @@ if(TARGET surgauto_camera AND TARGET surgauto)
            $<TARGET_FILE:surgauto> ${_cam_out}/truncated ${_cam_out}/paper)
   set_tests_properties(camera.cli.truncated_pcd PROPERTIES DEPENDS camera.cli.render
     PASS_REGULAR_EXPRESSION "cloud.pcd: truncated binary PCD")
-  add_test(NAME camera.cli.bad_colour COMMAND sh -c "\"$0\" perceive --frame \"$1\" --track purple --tcp 0,0,0 2>&1; test $? -eq 2"
+  add_test(NAME camera.cli.bad_colour COMMAND sh -c "\"$0\" perceive --frame \"$1\" --track mauve --tcp 0,0,0 2>&1; test $? -eq 2"
            $<TARGET_FILE:surgauto> ${_cam_out}/paper)
-  set_tests_properties(camera.cli.bad_colour PROPERTIES DEPENDS camera.cli.render PASS_REGULAR_EXPRESSION "usage error: --track: 'purple'")
+  set_tests_properties(camera.cli.bad_colour PROPERTIES DEPENDS camera.cli.render PASS_REGULAR_EXPRESSION "usage error: --track: 'mauve'")
 endif()
 
 # Fuzz targets of the frame decoders (tests/fuzz/fuzz.cmake: libFuzzer with -DSURGAUTO_FUZZ=ON and

@@ -101,28 +101,28 @@ ConfigError validate(const ControllerConfig& c) noexcept {
       colours_ok = colours_ok && col >= 0 && col < kColourCount;
       for (int j = 0; j < i; ++j) colours_ok = colours_ok && t.ring_colour[static_cast<std::size_t>(j)] != col;
       const int32_t pc = t.peg_colour[static_cast<std::size_t>(i)];
-      pegs_ok = pegs_ok && pc >= 0 && pc < kColourCount;
+      pegs_ok = pegs_ok && pc >= 0 && pc < kMaxPegs;
       for (int j = 0; j < i; ++j) pegs_ok = pegs_ok && t.peg_colour[static_cast<std::size_t>(j)] != pc;
       const int32_t r = t.sequence[static_cast<std::size_t>(i)];
       sequence_ok = sequence_ok && r >= 0 && r < t.ring_count && !seen[static_cast<std::size_t>(r)];
       if (r >= 0 && r < kMaxRings) seen[static_cast<std::size_t>(r)] = true;
     }
-    if (!colours_ok) fail(bad, "task.ring_colour", "must be distinct colour ids 0 .. 3, one per ring");
-    if (!pegs_ok) fail(bad, "task.peg_colour", "must be distinct colour ids 0 .. 3, one peg per ring");
+    if (!colours_ok) fail(bad, "task.ring_colour", "must be distinct colour ids 0 .. 6, one per ring");
+    if (!pegs_ok) fail(bad, "task.peg_colour", "must be distinct peg slots 0 .. 11, one peg per ring");
     if (!sequence_ok) fail(bad, "task.sequence", "must be a permutation of the ring indices 0 .. ring_count-1");
     if (c.rules.ring_count != t.ring_count) fail(Status::kFactsOutOfTable, "rules", "the rule table's ring count differs from task.ring_count");
     if (t.stage_count < 1 || t.stage_count > kMaxStages) {
       fail(Status::kCapacityExceeded, "task.stage_count", "must be 1 .. kMaxStages (4)");
     } else {
-      static_assert(kMaxStages == 4, "the message above names kMaxStages");
+      static_assert(kMaxStages == 4 && kMaxPegs == 12 && kColourCount == 7, "the messages here name kMaxStages, kMaxPegs and kColourCount");
       bool later_ok = true;
       for (int st = 1; st < t.stage_count; ++st)
         for (int i = 0; i < t.ring_count; ++i) {
           const int32_t pc = t.peg_colour_in(st, i);
-          later_ok = later_ok && pc >= 0 && pc < kColourCount;
+          later_ok = later_ok && pc >= 0 && pc < kMaxPegs;
           for (int j = 0; j < i; ++j) later_ok = later_ok && t.peg_colour_in(st, j) != pc;
         }
-      if (!later_ok) fail(bad, "task.peg_colour_stage2", "each later stage: distinct colour ids 0 .. 3, one peg per ring");
+      if (!later_ok) fail(bad, "task.peg_colour_stage2", "each later stage: distinct peg slots 0 .. 11, one peg per ring");
       if (c.rules.stage_count != t.stage_count) fail(Status::kFactsOutOfTable, "rules", "the rule table's stage count differs from task.stage_count");
     }
   }

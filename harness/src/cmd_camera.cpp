@@ -32,7 +32,7 @@ struct PerceiveArgs {
 
 int colour_arg(const std::string& option, const std::string& name) {
   const auto c = scene::colour_from_name(name);
-  if (!c) throw UsageError(option + ": '" + name + "' is not a colour (red, green, blue, yellow)");
+  if (!c) throw UsageError(option + ": '" + name + "' is not a colour (red, green, blue, yellow, cyan, magenta, purple)");
   return static_cast<int>(*c);
 }
 

@@ -149,8 +149,10 @@ Scenario parse_scenario_yaml(const std::string& text, const std::string& name) {
   s.board = scene::parse_board(text, name);
   if (s.board.rings.empty()) ctx.fail(root["board"], "board: needs at least one ring");
   for (const auto& r : s.board.rings) {
-    bool has_peg = false;
-    for (const auto& p : s.board.pegs) has_peg = has_peg || p.colour == r.colour;
+    // Its peg: its target's, else the one of its colour; on a board of named pegs the task's
+    // ontology names it (apply_task_goals).
+    bool has_peg = r.target ? scene::peg_in_slot(s.board, *r.target) != nullptr : scene::pegs_of_colour(s.board, r.colour) > 0;
+    for (const auto& p : s.board.pegs) has_peg = has_peg || (!r.target && !p.name.empty());
     if (!has_peg) ctx.fail(root["board"], std::string("board: the ") + scene::colour_name(r.colour) + " ring has no peg");
   }
   if (const auto seq = root["sequence"]) {

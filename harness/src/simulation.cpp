@@ -115,11 +115,11 @@ void apply_task_goals(Scenario& sc, const core::ControllerSettings& s) {
       if (s.task.ring_colour[static_cast<std::size_t>(k)] == static_cast<int32_t>(r.colour)) i = k;
     if (i < 0) continue;  // settings_for_board refused a ring the task does not have
     // Where the ring must end: its peg of the task's last stage.
-    const auto want = static_cast<scene::Colour>(s.task.peg_colour_in(s.task.stage_count - 1, i));
+    const int want = s.task.peg_colour_in(s.task.stage_count - 1, i);
     if (r.target && *r.target != want)
-      throw io::InputError(sc.name, 0, 0, std::string("the ") + scene::colour_name(r.colour) + " ring's target is the " +
-                                              scene::colour_name(*r.target) + " peg, but the task's ontology puts it on the " +
-                                              scene::colour_name(want) + " peg (hasTargetPeg, or its last stage's peg)");
+      throw io::InputError(sc.name, 0, 0, std::string("the ") + scene::colour_name(r.colour) + " ring's target is " +
+                                              scene::peg_label(sc.board, *r.target) + ", but the task's ontology puts it on " +
+                                              scene::peg_label(sc.board, want) + " (hasTargetPeg, or its last stage's peg)");
     r.target = want;
   }
 }
@@ -206,7 +206,34 @@ RunResult run_scenario(const LoopSetup& setup, const Scenario& scenario, const R
   int64_t stale_since = -1;
   bool first = true;
 
+  // The pegs each ring was threaded on, in order (the simulator's ground truth, for a task of
+  // stages: every ring must have been on its peg of each stage in turn).
+  const std::vector<int> peg_slot = scene::peg_slots(sc.board);
+  std::vector<std::vector<int>> visits(plant.rings().size());
+  auto note_visits = [&]() {
+    for (std::size_t i = 0; i < plant.rings().size(); ++i) {
+      if (plant.held_ring() == static_cast<int>(i)) continue;
+      for (std::size_t k = 0; k < sc.board.pegs.size(); ++k)
+        if (peg_slot[k] >= 0 && scene::ring_threaded_on(plant.rings()[i], sc.board.pegs[k]) &&
+            (visits[i].empty() || visits[i].back() != peg_slot[k]))
+          visits[i].push_back(peg_slot[k]);
+    }
+  };
+  note_visits();
+  int checker_stage = -1;
+
   for (int64_t t = 0; t <= limit; t += period, ++cycle) {
+    if (controller.stage() != checker_stage) {
+      // The grasp check places each ring over its peg of the stage the core is in.
+      checker_stage = controller.stage();
+      std::array<int32_t, core::kMaxRings> target{};
+      for (int i = 0; i < core::kMaxRings; ++i) target[static_cast<std::size_t>(i)] = i;
+      for (int i = 0; i < cfg.settings.task.ring_count; ++i) {
+        const int rc = cfg.settings.task.ring_colour[static_cast<std::size_t>(i)];
+        if (rc >= 0 && rc < core::kMaxRings) target[static_cast<std::size_t>(rc)] = cfg.settings.task.peg_colour_in(checker_stage, i);
+      }
+      grasp_checker.set_targets(target);
+    }
     if (opt.cancel && (cycle & 255) == 0 && opt.cancel->load(std::memory_order_relaxed)) {
       res.reason = "cancelled";
       break;
@@ -326,11 +353,11 @@ RunResult run_scenario(const LoopSetup& setup, const Scenario& scenario, const R
           const core::RingPercept* rp = rc >= 0 ? &percept.rings[static_cast<std::size_t>(rc)] : nullptr;
           for (int i = 0; i < cfg.settings.task.ring_count && rp && rp->found && controller.pegs_calibrated(); ++i) {
             const core::Vec3 d = rp->centre - controller.peg_top(i);
-            const std::string peg = scene::colour_name(static_cast<scene::Colour>(cfg.settings.task.peg_colour_in(controller.stage(), i)));
+            const std::string peg = scene::peg_label(sc.board, cfg.settings.task.peg_colour_in(controller.stage(), i));
             if (i != named && std::hypot(d.x(), d.y()) < cfg.settings.task.ring_major_radius[static_cast<std::size_t>(named)])
-              around = " (it lies around the " + peg + " peg: no top-down grasp clears that peg)";
+              around = " (it lies around " + peg + ": no top-down grasp clears that peg)";
             else if (around.empty() && std::hypot(d.x(), d.y()) < kBesidePeg)
-              around = " (it lies beside the " + peg + " peg: the hand, closing across the tube, cannot come down without meeting that peg)";
+              around = " (it lies beside " + peg + ": the hand, closing across the tube, cannot come down without meeting that peg)";
           }
           res.reason = "safe stop: the " + ring + " is out of reach (no grasp candidate passed the reachability check)" + around +
                        ", at t = " + at_time(t) + " s";
@@ -350,9 +377,9 @@ RunResult run_scenario(const LoopSetup& setup, const Scenario& scenario, const R
             for (int i = 0; i < cfg.settings.task.ring_count; ++i) {
               const int c = cfg.settings.task.peg_colour_in(st, i);
               if (c >= 0 && c < static_cast<int>(percept.pegs.size()) && !percept.pegs[static_cast<std::size_t>(c)].found)
-                missing = missing.empty() ? std::string(scene::colour_name(static_cast<scene::Colour>(c))) + " peg" : missing;
+                missing = missing.empty() ? scene::peg_label(sc.board, c) : missing;
             }
-          res.reason = "safe stop: " + (missing.empty() ? std::string("a peg") : "the " + missing) +
+          res.reason = "safe stop: " + (missing.empty() ? std::string("a peg") : missing) +
                        " was not seen after looking from the side, and no ring is picked up before every peg was (peg_not_found), at t = " +
                        at_time(t) + " s during " + setup.action_name(out.action);
         }
@@ -453,6 +480,7 @@ RunResult run_scenario(const LoopSetup& setup, const Scenario& scenario, const R
       }
       placed[i] = on;
     }
+    if (cfg.settings.task.stage_count > 1) note_visits();
     // Contacts, the simulator's verdict: every tick, and between ticks (the joint segment the arm
     // swept during the tick, certified by CollisionWorld::check_segment), arm, gripper and held
     // ring against pegs, table and itself. Clearance to each peg every 10 ms.
@@ -525,7 +553,28 @@ RunResult run_scenario(const LoopSetup& setup, const Scenario& scenario, const R
     const core::Percept shown = cam.perceiver().perceive(frame, &snap.gripper, &seg);
     camera::write_annotated_png(opt.picture_dir + "/camera_final.png", frame, shown, seg);
   }
-  if (out.status == core::Status::kTaskDone) {
+  // A task of stages: each ring on its peg of every stage, in turn (it ends where the last stage
+  // puts it, which may be where it began).
+  std::string stage_missed;
+  for (int i = 0; i < cfg.settings.task.ring_count && cfg.settings.task.stage_count > 1 && stage_missed.empty(); ++i) {
+    const int rc = cfg.settings.task.ring_colour[static_cast<std::size_t>(i)];
+    const int ri = ring_index_of_colour(rc);
+    if (ri < 0) continue;
+    std::size_t at = 0;
+    for (int st = 0; st < cfg.settings.task.stage_count && stage_missed.empty(); ++st) {
+      const int want = cfg.settings.task.peg_colour_in(st, i);
+      const auto& v = visits[static_cast<std::size_t>(ri)];
+      while (at < v.size() && v[at] != want) ++at;
+      if (at >= v.size())
+        stage_missed = std::string("the ") + scene::colour_name(static_cast<scene::Colour>(rc)) + " ring was never on " +
+                       scene::peg_label(sc.board, want) + " (its peg of stage " + std::to_string(st + 1) + ")";
+      else
+        ++at;
+    }
+  }
+  if (out.status == core::Status::kTaskDone && !stage_missed.empty()) {
+    res.reason = "the core declared the task done but " + stage_missed;
+  } else if (out.status == core::Status::kTaskDone) {
     if (res.rings_placed == res.rings) {
       res.success = res.collisions == 0;
       res.reason = res.success ? "all rings on their pegs" : "all rings placed, but the arm collided " + std::to_string(res.collisions) + " time(s)";

@@ -70,6 +70,18 @@ if(TARGET surgauto_knowledge AND TARGET surgauto_robot AND TARGET surgauto_camer
     get_filename_component(task ${task} DIRECTORY)
     add_test(NAME regression.${n} COMMAND surgauto run ${f} --task ${task} --quiet --out ${PROJECT_BINARY_DIR}/regression-${n})
   endforeach()
+  # Every task's scenarios that have no recorded session (fixtures/tasks/<task>/sessions/<name>.*)
+  # run closed loop: they must complete, collision-free (surgauto run exits non-zero otherwise).
+  file(GLOB _task_scenarios ${PROJECT_SOURCE_DIR}/fixtures/tasks/*/scenarios/*.yaml)
+  foreach(f ${_task_scenarios})
+    get_filename_component(n ${f} NAME_WE)
+    get_filename_component(task ${f} DIRECTORY)
+    get_filename_component(task ${task} DIRECTORY)
+    get_filename_component(tname ${task} NAME)
+    if(NOT EXISTS ${task}/sessions/${n}.session.txt.zst)
+      add_test(NAME scenario.${tname}.${n} COMMAND surgauto run ${f} --task ${task} --quiet --out ${PROJECT_BINARY_DIR}/scenario-${tname}-${n})
+    endif()
+  endforeach()
   add_test(NAME montecarlo.tools COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/golden/montecarlo_tools.sh $<TARGET_FILE:surgauto>
            ${PROJECT_BINARY_DIR}/montecarlo-tools)
   set_tests_properties(montecarlo.tools PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)

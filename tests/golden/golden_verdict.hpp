@@ -19,11 +19,12 @@ struct BoardGeometry {
   struct Peg {
     std::string colour;
     double x = 0, y = 0, radius = 0, height = 0;
+    std::string name;  ///< "" when the board names it not
   };
   struct Ring {
     std::string colour;
     double major_radius = 0, minor_radius = 0;
-    std::string target;  ///< the colour of the peg it is to end on
+    std::string target;  ///< the colour, or the name, of the peg it is to end on
   };
   double table_height = 0;
   std::vector<Peg> pegs;
@@ -37,7 +38,7 @@ inline BoardGeometry read_board_geometry(const std::string& scenario_path) {
   g.table_height = board["table_height"].as<double>();
   for (const auto& p : board["pegs"])
     g.pegs.push_back({p["colour"].as<std::string>(), p["base"][0].as<double>(), p["base"][1].as<double>(),
-                      p["radius"].as<double>(), p["height"].as<double>()});
+                      p["radius"].as<double>(), p["height"].as<double>(), p["name"] ? p["name"].as<std::string>() : ""});
   for (const auto& r : board["rings"])
     g.rings.push_back({r["colour"].as<std::string>(), r["major_radius"].as<double>(), r["minor_radius"].as<double>(),
                        r["target"] ? r["target"].as<std::string>() : r["colour"].as<std::string>()});
@@ -46,8 +47,8 @@ inline BoardGeometry read_board_geometry(const std::string& scenario_path) {
 
 /// core colour ids (core/percept.hpp) by the names the board file uses.
 inline std::string colour_word(int32_t colour) {
-  static const char* names[] = {"red", "green", "blue", "yellow"};
-  return colour >= 0 && colour < 4 ? names[colour] : "?";
+  static const char* names[] = {"red", "green", "blue", "yellow", "cyan", "magenta", "purple"};
+  return colour >= 0 && colour < 7 ? names[colour] : "?";
 }
 
 /// What is wrong with a run by its recorded verdict; empty: every ring on its target peg,
@@ -75,7 +76,7 @@ inline std::vector<std::string> verdict_problems(const session::Session& s, cons
     for (const auto& b : board.rings)
       if (b.colour == c) shape = &b;
     for (const auto& p : board.pegs)
-      if (shape && p.colour == shape->target) peg = &p;
+      if (shape && (p.name == shape->target || (p.name.empty() && p.colour == shape->target))) peg = &p;
     if (!peg || !shape) {
       bad.push_back("no " + c + " peg or ring on the board");
       continue;

@@ -39,7 +39,8 @@ std::string fixture(const std::string& golden, const std::string& suffix) {
 }
 std::string scenario(const std::string& golden) { return task_dir(golden) + "/scenarios/" + name_of(golden) + ".yaml"; }
 const char* const kGoldens[] = {"peg_and_ring/paper", "peg_and_ring/drop", "peg_and_ring/moved",
-                                "ring_rotation/rotation", "ring_rotation/rotation-drop", "ring_rotation/rotation-moved"};
+                                "ring_rotation/rotation", "ring_rotation/rotation-drop", "ring_rotation/rotation-moved",
+                                "fls_peg_transfer/transfer"};
 
 std::vector<std::string> lines(const std::string& text) {
   std::vector<std::string> out;

@@ -81,13 +81,13 @@ TEST(Scenario, RingTargetsComeFromTheTaskAndAContraryOneIsRefused) {
     ASSERT_TRUE(r.target.has_value());
     const scene::Colour want = r.colour == scene::Colour::kRed ? scene::Colour::kGreen
                                : r.colour == scene::Colour::kGreen ? scene::Colour::kBlue : scene::Colour::kRed;
-    EXPECT_EQ(*r.target, want) << scene::colour_name(r.colour);
+    EXPECT_EQ(*r.target, static_cast<int>(want)) << scene::colour_name(r.colour);
   }
   // The same targets again are accepted; a contrary one is not.
   EXPECT_NO_THROW(apply_task_goals(filled, s));
   Scenario contrary = sc;
   for (scene::Ring& r : contrary.board.rings)
-    if (r.colour == scene::Colour::kRed) r.target = scene::Colour::kRed;
+    if (r.colour == scene::Colour::kRed) r.target = static_cast<int>(scene::Colour::kRed);
   try {
     apply_task_goals(contrary, s);
     FAIL() << "a contrary target was accepted";

@@ -17,6 +17,7 @@
 #include "surgauto/core/controller.hpp"
 #include "surgauto/io/dmp_json.hpp"
 #include "surgauto/knowledge/rule_compiler.hpp"
+#include "surgauto/scene/board.hpp"
 
 using namespace surgauto;
 namespace fs = std::filesystem;
@@ -107,8 +108,17 @@ TEST(TaskFolders, EveryTaskFolderConfiguresAController) {
     const config::ControllerTexts texts = config::read_controller_texts((t / "ontology.owx").string(), (t / "dmps").string());
     const auto k = knowledge::load_knowledge((t / "ontology.owx").string());
     EXPECT_EQ(texts.gestures.size(), k.gesture_names.size());
-    core::ControllerSettings s;
-    s.task.ring_count = k.table.ring_count;
+    // With the settings its board gives (every task ships one in scenes/).
+    std::vector<fs::path> scenes;
+    if (fs::is_directory(t / "scenes"))
+      for (const auto& e : fs::directory_iterator(t / "scenes"))
+        if (e.path().extension() == ".yaml") scenes.push_back(e.path());
+    std::sort(scenes.begin(), scenes.end());
+    ASSERT_FALSE(scenes.empty()) << "a task ships a board in scenes/";
+    const core::ControllerSettings s =
+        config::settings_for_board(k, scene::load_board(scenes.front().string()), {}, scenes.front().string());
+    EXPECT_EQ(s.task.ring_count, k.table.ring_count);
+    EXPECT_EQ(s.task.stage_count, k.table.stage_count);
     const core::ControllerConfig c = config::config_from_texts(texts, s);
     core::Controller controller;
     EXPECT_EQ(controller.configure(c), core::Status::kOk) << controller.config_error().field << ": " << controller.config_error().reason;

@@ -34,7 +34,8 @@ int classify_colour(uint8_t r, uint8_t g, uint8_t b, const ColourThresholds& t) 
   double h, s, v;
   rgb_to_hsv(r, g, b, h, s, v);
   if (s < t.min_saturation || v < t.min_value) return -1;
-  for (int c = 0; c < 4; ++c) {
+  for (int c = 0; c < static_cast<int>(t.hue_centre.size()); ++c) {
+    if (((t.enabled >> c) & 1u) == 0) continue;
     double dh = std::abs(h - t.hue_centre[c]);
     if (dh > 180.0) dh = 360.0 - dh;
     if (dh <= t.hue_half_width[c]) return c;

@@ -132,6 +132,9 @@ Perceiver::Perceiver(const scene::Board& board, PerceptionParams params) : param
   ring_major_.fill(0.03);
   ring_minor_.fill(0.006);
   peg_radius_.fill(0.006);
+  peg_colour_.fill(-1);
+  colour_slot_.fill(-1);
+  peg_match_.fill(params_.peg_match_distance);
   double reach = 0.036;  // how far a ring whose centre is in the workspace reaches beyond it
   for (const auto& r : board.rings) {
     const int c = static_cast<int>(r.colour);
@@ -139,11 +142,27 @@ Perceiver::Perceiver(const scene::Board& board, PerceptionParams params) : param
     ring_major_[c] = r.major_radius;
     ring_minor_[c] = r.minor_radius;
     reach = std::max(reach, r.major_radius + r.minor_radius);
+    params_.colours.enabled |= 1u << c;
   }
-  for (const auto& p : board.pegs) {
-    const int c = static_cast<int>(p.colour);
-    peg_expected_[c] = true;
-    peg_radius_[c] = p.radius;
+  // A board of short pegs: a peg is what stands at least 60 % of its height (never more than the
+  // parameter asks).
+  for (const auto& p : board.pegs) params_.peg_min_height = std::min(params_.peg_min_height, 0.6 * p.height);
+  static_assert(scene::kMaxPegSlots == core::kMaxPegs, "the board's peg slots are the percept's");
+  const std::vector<int> slots = scene::peg_slots(board);
+  for (std::size_t i = 0; i < board.pegs.size(); ++i) {
+    const auto& p = board.pegs[i];
+    const int c = static_cast<int>(p.colour), s = slots[i];
+    params_.colours.enabled |= 1u << c;
+    if (s < 0) continue;
+    peg_expected_[static_cast<std::size_t>(s)] = true;
+    peg_radius_[static_cast<std::size_t>(s)] = p.radius;
+    peg_colour_[static_cast<std::size_t>(s)] = c;
+    peg_nominal_[static_cast<std::size_t>(s)] = p.base.head<2>();
+    colour_slot_[static_cast<std::size_t>(c)] = scene::pegs_of_colour(board, p.colour) > 1 ? -2 : s;
+    for (const auto& q : board.pegs)
+      if (&q != &p && q.colour == p.colour)
+        peg_match_[static_cast<std::size_t>(c)] =
+            std::min(peg_match_[static_cast<std::size_t>(c)], 0.5 * (q.base - p.base).head<2>().norm());
   }
   // The workspace bounds the rings' centres; their points reach a ring's outer radius beyond.
   ws_min_ = board.workspace_min - Vec3(reach + 0.005, reach + 0.005, 0);
@@ -166,7 +185,7 @@ core::Percept Perceiver::calibrate(const Frame& frame, Segmentation* segmentatio
   core::Percept p = run(frame, gripper, false, segmentation);
   // A peg once calibrated stays; one not seen yet (hidden by the arm, say) is taken from this frame,
   // unless the gripper's image overlaps its own (its top may be behind the hand).
-  for (int c = 0; c < core::kColourCount; ++c) {
+  for (int c = 0; c < core::kMaxPegs; ++c) {
     const core::PegPercept& seen = p.pegs[static_cast<std::size_t>(c)];
     if (pegs_[static_cast<std::size_t>(c)].found || !seen.found) continue;
     if (gripper && peg_behind_gripper(frame.camera, seen.top, table_height_, peg_radius_[c], *gripper)) continue;
@@ -175,7 +194,7 @@ core::Percept Perceiver::calibrate(const Frame& frame, Segmentation* segmentatio
   p.pegs = pegs_;
   // The flag says what the percept reports: a peg seen but not taken (behind the hand) is missing.
   p.missing &= ~static_cast<uint32_t>(core::kPerceptPegMissing);
-  for (int c = 0; c < core::kColourCount; ++c)
+  for (int c = 0; c < core::kMaxPegs; ++c)
     if (peg_expected_[static_cast<std::size_t>(c)] && !pegs_[static_cast<std::size_t>(c)].found)
       p.missing |= core::kPerceptPegMissing;
   calibrated_ = true;
@@ -205,10 +224,10 @@ core::Percept Perceiver::run(const Frame& frame, const GripperPose* gripper, boo
   const double k_sigma = params_.noise_sigmas;
 
   auto expected_missing = [&](core::Percept& p) {
-    for (int c = 0; c < core::kColourCount; ++c) {
+    for (int c = 0; c < core::kColourCount; ++c)
       if (ring_expected_[c] && !p.rings[c].found) p.missing |= core::kPerceptRingMissing;
+    for (int c = 0; c < core::kMaxPegs; ++c)
       if (peg_expected_[c] && !p.pegs[c].found) p.missing |= core::kPerceptPegMissing;
-    }
   };
   if (use_calibration) {
     out.pegs = pegs_;
@@ -390,7 +409,7 @@ core::Percept Perceiver::run(const Frame& frame, const GripperPose* gripper, boo
     bool on_peg = false;
     if (use_calibration) {
       const Vec3 dir = (s.p - eye).normalized();
-      for (int c = 0; c < core::kColourCount && !on_peg; ++c) {
+      for (int c = 0; c < core::kMaxPegs && !on_peg; ++c) {
         const auto& pg = pegs_[c];
         if (!pg.found) continue;
         const double m = params_.peg_filter_margin;
@@ -607,17 +626,30 @@ core::Percept Perceiver::run(const Frame& frame, const GripperPose* gripper, boo
 
   // 6. Pegs (only when not calibrated: calibrated pegs were removed before clustering), fitted
   //    along their rays (fit_peg) standing on the plane.
+  //    A colour of one peg (or of none the board knows, whose slot is free) has one slot: its
+  //    largest peg-like group; a colour several pegs share fills its slots by position, largest
+  //    group first, each taking the slot of the nearest of the board's pegs of that colour.
   for (int col = 0; col < core::kColourCount; ++col) {
+    const bool shared = colour_slot_[static_cast<std::size_t>(col)] == -2;
+    const int own_slot = colour_slot_[static_cast<std::size_t>(col)] >= 0
+                             ? colour_slot_[static_cast<std::size_t>(col)]
+                             : (col < core::kMaxPegs && peg_colour_[static_cast<std::size_t>(col)] < 0 ? col : -1);
     int best = -1;
+    std::vector<int> by_area;
     for (int gi = 0; gi < static_cast<int>(groups.size()); ++gi) {
       const auto& g = groups[gi];
       if (g.colour != col || !g.peg_like) continue;
       if (best < 0 || g.area > groups[best].area) best = gi;
+      by_area.push_back(gi);
     }
-    for (int gi = 0; gi < static_cast<int>(groups.size()); ++gi) {
+    if (shared) std::stable_sort(by_area.begin(), by_area.end(), [&](int a, int b) { return groups[a].area > groups[b].area; });
+    double prad = 0.006;  // the peg model of the colour
+    for (int k = core::kMaxPegs - 1; k >= 0; --k)
+      if (peg_colour_[static_cast<std::size_t>(k)] == col) prad = peg_radius_[static_cast<std::size_t>(k)];
+    if (own_slot >= 0) prad = peg_radius_[static_cast<std::size_t>(own_slot)];
+    for (const int gi : by_area) {
       const auto& g = groups[gi];
-      if (g.colour != col || !g.peg_like) continue;
-      if (gi != best || use_calibration) {
+      if ((!shared && (gi != best || own_slot < 0)) || use_calibration) {
         out.missing |= core::kPerceptUnknownObject;  // a second peg of a colour, or a new one
         add_segment(Segment::kUnknown, col, g.members);
         continue;
@@ -654,17 +686,35 @@ core::Percept Perceiver::run(const Frame& frame, const GripperPose* gripper, boo
         fp.push_back(s.p);
         fs.push_back(sigma_of(s));
       }
-      const PegFit fit = fit_peg(pp, ps, peg_radius_[col], plane_z_at(g.centroid.x(), g.centroid.y()), eye, fp, fs);
+      const PegFit fit = fit_peg(pp, ps, prad, plane_z_at(g.centroid.x(), g.centroid.y()), eye, fp, fs);
       if (!fit.ok) continue;
-      if (rim_cut_by_border(cam, fit.top, Vec3::UnitZ(), peg_radius_[col], 2.0 * stride) ||
-          rim_cut_by_border(cam, Vec3(fit.top.x(), fit.top.y(), plane_z_at(fit.top.x(), fit.top.y())), Vec3::UnitZ(), peg_radius_[col], 2.0 * stride)) {
+      if (rim_cut_by_border(cam, fit.top, Vec3::UnitZ(), prad, 2.0 * stride) ||
+          rim_cut_by_border(cam, Vec3(fit.top.x(), fit.top.y(), plane_z_at(fit.top.x(), fit.top.y())), Vec3::UnitZ(), prad, 2.0 * stride)) {
         out.missing |= core::kPerceptObjectAtImageEdge;
         add_segment(Segment::kUnknown, col, g.members);
         continue;
       }
-      out.pegs[col].found = true;
-      out.pegs[col].colour = col;
-      out.pegs[col].top = fit.top;
+      int slot = own_slot;
+      if (shared) {
+        double nearest = peg_match_[static_cast<std::size_t>(col)];
+        slot = -1;
+        for (int k = 0; k < core::kMaxPegs; ++k) {
+          if (peg_colour_[static_cast<std::size_t>(k)] != col) continue;
+          const double d = (fit.top.head<2>() - peg_nominal_[static_cast<std::size_t>(k)]).norm();
+          if (d <= nearest) {
+            nearest = d;
+            slot = k;
+          }
+        }
+      }
+      if (slot < 0 || out.pegs[static_cast<std::size_t>(slot)].found) {
+        out.missing |= core::kPerceptUnknownObject;  // no peg of the board's there, or its slot already found
+        add_segment(Segment::kUnknown, col, g.members);
+        continue;
+      }
+      out.pegs[static_cast<std::size_t>(slot)].found = true;
+      out.pegs[static_cast<std::size_t>(slot)].colour = col;
+      out.pegs[static_cast<std::size_t>(slot)].top = fit.top;
       add_segment(Segment::kPeg, col, g.members);
     }
   }

@@ -145,7 +145,7 @@ TrackResult Perceiver::track_impl(const Frame& frame, const Eigen::Vector3d& tcp
           const Eigen::Vector3d dir = (pb - eye) / range;
           const double spread = k_sigma * noise.sigma_range(p.z(), range);
           bool on_peg = false;
-          for (int k = 0; k < core::kColourCount && !on_peg; ++k) {
+          for (int k = 0; k < core::kMaxPegs && !on_peg; ++k) {
             const auto& pg = pegs_[k];
             const double m = params_.peg_filter_margin;
             on_peg = pg.found && detail::segment_meets_cylinder(pb, dir, spread, pg.top.x(), pg.top.y(),

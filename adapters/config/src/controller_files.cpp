@@ -34,9 +34,10 @@ core::ControllerSettings settings_for_board(const knowledge::CompiledKnowledge& 
                                                  " no colour (an object property with surgautoRole 'data:colour', e.g. hasColor)");
     const auto c = scene::colour_from_name(cname);
     if (!c) throw io::InputError(board_name, 0, 0, "ring " + k.ring_names[static_cast<std::size_t>(i)] + " has colour '" + cname +
-                                                       "', which perception does not know (red, green, blue, yellow)");
+                                                       "', which perception does not know (red, green, blue, yellow, cyan, magenta, purple)");
     s.task.ring_colour[static_cast<std::size_t>(i)] = static_cast<int32_t>(*c);
-    // Its target peg of each stage (hasTargetPeg, then data:target_peg:2 ...), reported by the peg's colour.
+    // Its target peg of each stage (hasTargetPeg, then data:target_peg:2 ...), by the slot perception
+    // reports it in: the board's peg of the same name, else the board's one peg of its colour.
     s.task.stage_count = k.table.stage_count;
     for (int st = 0; st < k.table.stage_count && st < core::kMaxStages; ++st) {
       const int peg = core::peg_in(k.table, st, i);
@@ -46,9 +47,20 @@ core::ControllerSettings settings_for_board(const knowledge::CompiledKnowledge& 
         throw io::InputError(board_name, 0, 0, "the ontology gives peg " + peg_name + " no colour (the data:colour property, e.g. hasColor)");
       const auto pc = scene::colour_from_name(pname);
       if (!pc) throw io::InputError(board_name, 0, 0, "peg " + peg_name + " has colour '" + pname +
-                                                        "', which perception does not know (red, green, blue, yellow)");
-      if (st == 0) s.task.peg_colour[static_cast<std::size_t>(i)] = static_cast<int32_t>(*pc);
-      else s.task.later_peg_colour[static_cast<std::size_t>(st - 1)][static_cast<std::size_t>(i)] = static_cast<int32_t>(*pc);
+                                                        "', which perception does not know (red, green, blue, yellow, cyan, magenta, purple)");
+      int slot = scene::slot_of_peg_name(board, peg_name);
+      if (slot >= 0 && scene::peg_in_slot(board, slot)->colour != *pc)
+        throw io::InputError(board_name, 0, 0, "peg " + peg_name + " is " + pname + " in the ontology and " +
+                                                   scene::colour_name(scene::peg_in_slot(board, slot)->colour) + " on the board");
+      if (slot < 0) slot = scene::slot_of_peg(board, pname);
+      if (slot < 0 || !scene::peg_in_slot(board, slot))
+        throw io::InputError(board_name, 0, 0, scene::pegs_of_colour(board, *pc) > 1
+                                                   ? "peg " + peg_name + " of the ontology: the board has " +
+                                                         std::to_string(scene::pegs_of_colour(board, *pc)) + " " + pname +
+                                                         " pegs and none named " + peg_name
+                                                   : "the board has no " + pname + " peg (the ontology's " + peg_name + ")");
+      if (st == 0) s.task.peg_colour[static_cast<std::size_t>(i)] = static_cast<int32_t>(slot);
+      else s.task.later_peg_colour[static_cast<std::size_t>(st - 1)][static_cast<std::size_t>(i)] = static_cast<int32_t>(slot);
     }
   }
   // The board's rings, when it lists them (a simulated board), are the ontology's.
@@ -60,11 +72,6 @@ core::ControllerSettings settings_for_board(const knowledge::CompiledKnowledge& 
           s.task.ring_colour.begin() + n)
         throw io::InputError(board_name, 0, 0, std::string("the board has a ") + scene::colour_name(r.colour) + " ring, the ontology none");
   }
-  for (int st = 0; st < s.task.stage_count; ++st)
-    for (int i = 0; i < n; ++i)
-      if (!scene::peg_of_colour(board, static_cast<scene::Colour>(s.task.peg_colour_in(st, i))))
-        throw io::InputError(board_name, 0, 0, std::string("the board has no ") +
-                                                   scene::colour_name(static_cast<scene::Colour>(s.task.peg_colour_in(st, i))) + " peg");
   if (options.sequence.empty()) {
     s.task.sequence_from_percept = true;
     for (int i = 0; i < core::kMaxRings; ++i) s.task.sequence[static_cast<std::size_t>(i)] = i;

@@ -22,6 +22,7 @@ GraspChecker::GraspChecker(const scene::Board& board, const Joints& seed_q, Gras
     : board_(board), model_(load_robot_model(default_urdf_path())), options_(options), seed_q_(seed_q) {
   world_ = std::make_unique<CollisionWorld>(model_, load_skip_list(default_skip_list_path(), &model_));
   rng_.s = options_.seed * 0xD1B54A32D192ED03ull + 7;
+  for (int i = 0; i < core::kMaxRings; ++i) target_[static_cast<std::size_t>(i)] = i;
 }
 
 GraspChecker::GraspChecker(const RobotModel& model, const std::vector<LinkPair>& skip, const scene::Board& board,
@@ -29,6 +30,7 @@ GraspChecker::GraspChecker(const RobotModel& model, const std::vector<LinkPair>&
     : board_(board), model_(model), options_(options), seed_q_(seed_q) {
   world_ = std::make_unique<CollisionWorld>(model_, skip);
   rng_.s = options_.seed * 0xD1B54A32D192ED03ull + 7;
+  for (int i = 0; i < core::kMaxRings; ++i) target_[static_cast<std::size_t>(i)] = i;
 }
 
 GraspChecker::~GraspChecker() = default;
@@ -44,19 +46,18 @@ void GraspChecker::update_pegs(const core::Percept& p) {
   scene::Board b = board_;
   b.rings.clear();
   b.pegs.clear();
-  for (const auto& g : p.pegs) {
+  for (std::size_t slot = 0; slot < p.pegs.size(); ++slot) {
+    const core::PegPercept& g = p.pegs[slot];
     if (!g.found) continue;
     scene::Peg peg;
     peg.colour = static_cast<scene::Colour>(g.colour);
-    const scene::Peg* model = scene::peg_of_colour(board_, peg.colour);
+    const scene::Peg* model = scene::peg_in_slot(board_, static_cast<int>(slot));
     peg.radius = model ? model->radius : 0.006;
     peg.height = std::max(0.005, g.top.z() - board_.table_height);
     peg.base = core::Vec3(g.top.x(), g.top.y(), board_.table_height);
     b.pegs.push_back(peg);
-    if (g.colour >= 0 && g.colour < core::kMaxPegs) {
-      peg_known_[static_cast<std::size_t>(g.colour)] = true;
-      peg_top_[static_cast<std::size_t>(g.colour)] = g.top;
-    }
+    peg_known_[slot] = true;
+    peg_top_[slot] = g.top;
   }
   if (b.pegs.empty()) return;
   peg_count_ = found;
@@ -87,15 +88,22 @@ bool GraspChecker::pose_free(const core::Vec3& p, double heading, const Joints& 
   return static_cast<int>(r.status) >= 0;
 }
 
+void GraspChecker::set_targets(const std::array<int32_t, core::kMaxRings>& peg_of_ring) {
+  if (peg_of_ring == target_) return;
+  target_ = peg_of_ring;
+  for (auto& c : cache_) c.valid = false;  // a place over another peg: the answers go
+}
+
 bool GraspChecker::placeable(const core::Vec3& offset, int colour, double heading, const Joints& from) {
   // Holding the ring by this grasp, over its peg: the ring's bottom release_clearance above the
   // top, the fingers on the tube's centre circle, one tube radius above its bottom.
-  if (colour < 0 || colour >= core::kMaxPegs || !peg_known_[static_cast<std::size_t>(colour)]) return true;  // nothing to check against yet
+  const int peg = colour >= 0 && colour < core::kMaxRings ? target_[static_cast<std::size_t>(colour)] : -1;
+  if (peg < 0 || peg >= core::kMaxPegs || !peg_known_[static_cast<std::size_t>(peg)]) return true;  // nothing to check against yet
   const scene::Ring* ring = nullptr;
   for (const auto& r : board_.rings)
     if (static_cast<int>(r.colour) == colour) ring = &r;
   const double minor = ring ? ring->minor_radius : 0.006;
-  const core::Vec3& top = peg_top_[static_cast<std::size_t>(colour)];
+  const core::Vec3& top = peg_top_[static_cast<std::size_t>(peg)];
   const core::Vec3 release(top.x() + offset.x(), top.y() + offset.y(), top.z() + options_.release_clearance + minor);
   if (std::hypot(release.x(), release.y()) < options_.min_reach) return false;
   const core::Vec3 pre = release + core::Vec3(0, 0, options_.prerelease_height);

@@ -18,6 +18,9 @@ const char* colour_name(Colour c) noexcept {
     case Colour::kGreen: return "green";
     case Colour::kBlue: return "blue";
     case Colour::kYellow: return "yellow";
+    case Colour::kCyan: return "cyan";
+    case Colour::kMagenta: return "magenta";
+    case Colour::kPurple: return "purple";
   }
   return "unknown";
 }
@@ -34,6 +37,9 @@ std::array<unsigned char, 3> colour_rgb(Colour c) noexcept {
     case Colour::kGreen: return {30, 160, 60};
     case Colour::kBlue: return {30, 70, 200};
     case Colour::kYellow: return {220, 200, 30};
+    case Colour::kCyan: return {20, 185, 200};     // hue 184
+    case Colour::kMagenta: return {205, 25, 170};  // hue 312
+    case Colour::kPurple: return {120, 30, 210};   // hue 270
   }
   return {128, 128, 128};
 }
@@ -99,15 +105,25 @@ Board parse_node(const YAML::Node& root, const Ctx& ctx) {
   if (pegs) {
     if (!pegs.IsSequence()) ctx.fail(pegs, "pegs: expected a list");
     for (const auto& p : pegs) {
-      ctx.keys(p, "peg", {"colour", "base", "radius", "height"});
+      ctx.keys(p, "peg", {"colour", "base", "radius", "height", "name"});
       Peg peg;
       if (!p["colour"] || !p["base"]) ctx.fail(p, "peg: needs colour and base");
       peg.colour = ctx.colour(p["colour"], "peg.colour");
       peg.base = ctx.vec(p["base"], "peg.base", true, b.table_height);
       if (p["radius"]) peg.radius = ctx.positive(p["radius"], "peg.radius");
       if (p["height"]) peg.height = ctx.positive(p["height"], "peg.height");
-      for (const auto& q : b.pegs)
-        if (q.colour == peg.colour) ctx.fail(p, std::string("peg: a second ") + colour_name(peg.colour) + " peg");
+      if (p["name"]) {
+        if (!p["name"].IsScalar() || p["name"].Scalar().empty()) ctx.fail(p["name"], "peg.name: expected a name");
+        peg.name = p["name"].Scalar();
+        if (colour_from_name(peg.name)) ctx.fail(p["name"], "peg.name: '" + peg.name + "' is a colour; name it otherwise");
+      }
+      for (const auto& q : b.pegs) {
+        if (q.colour == peg.colour && (q.name.empty() || peg.name.empty()))
+          ctx.fail(p, std::string("peg: a second ") + colour_name(peg.colour) + " peg (pegs of one colour need a name each)");
+        if (!peg.name.empty() && q.name == peg.name) ctx.fail(p, "peg: a second peg named '" + peg.name + "'");
+      }
+      if (static_cast<int>(b.pegs.size()) >= kMaxPegSlots)
+        ctx.fail(p, "pegs: more than " + std::to_string(kMaxPegSlots) + " pegs");
       b.pegs.push_back(peg);
     }
   }
@@ -119,7 +135,16 @@ Board parse_node(const YAML::Node& root, const Ctx& ctx) {
       Ring ring;
       if (!r["colour"] || !r["centre"]) ctx.fail(r, "ring: needs colour and centre");
       ring.colour = ctx.colour(r["colour"], "ring.colour");
-      if (r["target"]) ring.target = ctx.colour(r["target"], "ring.target");
+      if (const auto t = r["target"]) {
+        if (!t.IsScalar()) ctx.fail(t, "ring.target: expected a peg's colour or name");
+        const int slot = slot_of_peg(b, t.Scalar());
+        if (slot < 0) {
+          const auto c = colour_from_name(t.Scalar());
+          ctx.fail(t, c ? "ring.target: several pegs are " + t.Scalar() + "; name one of them"
+                        : "ring.target: no peg named '" + t.Scalar() + "' and no such colour");
+        }
+        ring.target = slot;
+      }
       if (r["major_radius"]) ring.major_radius = ctx.positive(r["major_radius"], "ring.major_radius");
       if (r["minor_radius"]) ring.minor_radius = ctx.positive(r["minor_radius"], "ring.minor_radius");
       if (ring.minor_radius >= ring.major_radius) ctx.fail(r, "ring: minor_radius must be below major_radius");
@@ -213,8 +238,72 @@ bool ring_threaded_on(const Ring& r, const Peg& p) noexcept {
 }
 
 bool ring_on_its_peg(const Ring& ring, const Board& board) noexcept {
-  const Peg* p = peg_of_colour(board, ring.goal());
+  const int slot = ring.target ? *ring.target : slot_of_peg(board, colour_name(ring.colour));
+  const Peg* p = peg_in_slot(board, slot);
   return p != nullptr && ring_threaded_on(ring, *p);
+}
+
+int pegs_of_colour(const Board& board, Colour colour) noexcept {
+  int n = 0;
+  for (const auto& p : board.pegs) n += p.colour == colour ? 1 : 0;
+  return n;
+}
+
+std::vector<int> peg_slots(const Board& board) {
+  std::vector<int> slot(board.pegs.size(), -1);
+  std::array<bool, kMaxPegSlots> used{};
+  for (std::size_t i = 0; i < board.pegs.size(); ++i)
+    if (pegs_of_colour(board, board.pegs[i].colour) == 1) {
+      slot[i] = static_cast<int>(board.pegs[i].colour);
+      used[static_cast<std::size_t>(slot[i])] = true;
+    }
+  int next = 0;
+  for (std::size_t i = 0; i < board.pegs.size(); ++i) {
+    if (slot[i] >= 0) continue;
+    while (next < kMaxPegSlots && used[static_cast<std::size_t>(next)]) ++next;
+    if (next >= kMaxPegSlots) break;
+    slot[i] = next;
+    used[static_cast<std::size_t>(next)] = true;
+  }
+  return slot;
+}
+
+const Peg* peg_in_slot(const Board& board, int slot) noexcept {
+  if (slot < 0) return nullptr;
+  const std::vector<int> s = peg_slots(board);
+  for (std::size_t i = 0; i < s.size(); ++i)
+    if (s[i] == slot) return &board.pegs[i];
+  return nullptr;
+}
+
+int slot_of_peg_name(const Board& board, const std::string& name) noexcept {
+  if (name.empty()) return -1;
+  const std::vector<int> s = peg_slots(board);
+  for (std::size_t i = 0; i < s.size(); ++i)
+    if (board.pegs[i].name == name) return s[i];
+  return -1;
+}
+
+int slot_of_peg(const Board& board, const std::string& name_or_colour) noexcept {
+  const int by_name = slot_of_peg_name(board, name_or_colour);
+  if (by_name >= 0) return by_name;
+  const auto c = colour_from_name(name_or_colour);
+  if (!c) return -1;
+  const int n = pegs_of_colour(board, *c);
+  if (n == 1) return static_cast<int>(*c);
+  if (n > 1) return -1;
+  // No peg of that colour: on a board of one peg per colour the colour still names its slot.
+  for (const auto& p : board.pegs)
+    if (pegs_of_colour(board, p.colour) > 1) return -1;
+  return static_cast<int>(*c);
+}
+
+std::string peg_label(const Board& board, int slot) {
+  const Peg* p = peg_in_slot(board, slot);
+  if (p && !p->name.empty()) return "peg " + p->name;
+  if (p) return std::string("the ") + colour_name(p->colour) + " peg";
+  if (slot >= 0 && slot < kColourCount) return std::string("the ") + colour_name(static_cast<Colour>(slot)) + " peg";
+  return "peg slot " + std::to_string(slot);
 }
 
 }  // namespace surgauto::scene
@@ -232,6 +321,13 @@ void CameraModel::look(const Eigen::Vector3d& from, const Eigen::Vector3d& at) {
 namespace {
 
 std::string num(double v) { return io::format_double(v); }
+// What a ring's target slot is written as: the peg's name, else its colour.
+std::string target_text(const Board& b, int slot) {
+  const Peg* p = peg_in_slot(b, slot);
+  if (p && !p->name.empty()) return p->name;
+  if (p) return colour_name(p->colour);
+  return slot >= 0 && slot < kColourCount ? colour_name(static_cast<Colour>(slot)) : std::to_string(slot);
+}
 std::string vec(const Eigen::Vector3d& v, int n = 3) {
   std::string s = std::string("[").append(num(v.x())).append(", ").append(num(v.y()));  // not "[" + ...: GCC 12 -Wrestrict false positive
   if (n == 3) s += ", " + num(v.z());
@@ -247,12 +343,12 @@ std::string format_board(const Board& b) {
   out += "  pegs:\n";
   for (const auto& p : b.pegs)
     out += std::string("    - {colour: ") + colour_name(p.colour) + ", base: " + vec(p.base, p.base.z() == b.table_height ? 2 : 3) +
-           ", radius: " + num(p.radius) + ", height: " + num(p.height) + "}\n";
+           ", radius: " + num(p.radius) + ", height: " + num(p.height) + (p.name.empty() ? std::string() : ", name: " + p.name) + "}\n";
   out += "  rings:\n";
   for (const auto& r : b.rings)
     out += std::string("    - {colour: ") + colour_name(r.colour) + ", centre: " + vec(r.centre) + ", axis: " + vec(r.axis) +
            ", major_radius: " + num(r.major_radius) + ", minor_radius: " + num(r.minor_radius) +
-           (r.target ? std::string(", target: ") + colour_name(*r.target) : std::string()) + "}\n";
+           (r.target ? std::string(", target: ") + target_text(b, *r.target) : std::string()) + "}\n";
   const CameraModel& c = b.camera;
   out += "  camera: {width: " + std::to_string(c.width) + ", height: " + std::to_string(c.height) + ", fx: " + num(c.fx) +
          ", fy: " + num(c.fy) + ", cx: " + num(c.cx) + ", cy: " + num(c.cy) + ", eye: " + vec(c.eye) + ", target: " + vec(c.target) +

@@ -117,11 +117,11 @@ struct LimitSettings {
   int64_t max_period_ns = 20 * kNsPerMs;
 };
 
-/// Per-ring defaults: ring i of colour i (as far as there are colours; kColourNone beyond), the
+/// Per-ring defaults: ring i of colour i (the first four: red .. yellow; kColourNone beyond), the
 /// sequence 0, 1, ..., and the training rings' major radius. Only the first ring_count entries are read.
 inline constexpr std::array<int32_t, kMaxRings> default_ring_colours() noexcept {
   std::array<int32_t, kMaxRings> a{};
-  for (int i = 0; i < kMaxRings; ++i) a[static_cast<std::size_t>(i)] = i < kColourCount ? i : kColourNone;
+  for (int i = 0; i < kMaxRings; ++i) a[static_cast<std::size_t>(i)] = i <= kColourYellow ? i : kColourNone;
   return a;
 }
 inline constexpr std::array<int32_t, kMaxRings> default_sequence() noexcept {

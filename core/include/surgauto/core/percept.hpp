@@ -12,12 +12,13 @@
 
 namespace surgauto::core {
 
-/// Colour ids, the same order as scene::Colour: red 0, green 1, blue 2, yellow 3.
+/// Colour ids, the same order as scene::Colour: red 0, green 1, blue 2, yellow 3, cyan 4,
+/// magenta 5, purple 6.
 inline constexpr int32_t kColourRed = 0;
 inline constexpr int32_t kColourGreen = 1;
 inline constexpr int32_t kColourBlue = 2;
 inline constexpr int32_t kColourYellow = 3;
-inline constexpr int32_t kColourCount = 4;
+inline constexpr int32_t kColourCount = 7;
 inline constexpr int32_t kColourNone = -1;  ///< no colour (slot unused, or tracking nothing)
 
 /// Bits of Percept::missing: what the frame could not give. 0 means everything expected was seen.
@@ -60,15 +61,16 @@ struct RingPercept {
   std::array<GraspCandidate, kMaxGraspCandidates> candidates{};
 };
 
-/// One peg slot. Slot i holds the peg of colour i.
+/// One peg slot. On a board of one peg per colour slot i holds the peg of colour i; pegs that share
+/// a colour take the free slots in the board's order (scene::peg_slots), told apart by position.
 struct PegPercept {
   bool found = false;
-  int32_t colour = kColourNone;
+  int32_t colour = kColourNone;  ///< its colour (not always its slot)
   Vec3 top = Vec3::Zero();  ///< centre of the peg's top face (base frame)
 };
 
 static_assert(kMaxRings >= kColourCount && kMaxPegs >= kColourCount,
-              "rings and pegs are stored one slot per colour");
+              "rings are stored one slot per colour, and so are pegs of a colour of their own");
 
 struct Percept {
   int64_t time_ns = 0;   ///< time of the frame, ns

@@ -42,7 +42,7 @@ struct PerceptionParams {
   double cluster_tolerance = 0.008;   ///< Euclidean clustering distance, at least, m
   double cluster_spacings = 3.0;      ///< and at least this many sample spacings at the group's farthest depth
   double min_group_area = 4e-5;       ///< groups covering less (m^2, seen from the camera) are noise: 9 samples at 0.65 m, stride 2
-  double peg_min_height = 0.03;       ///< a peg stands at least this high above the plane, m
+  double peg_min_height = 0.03;       ///< a peg stands at least this high above the plane (or 60 % of the board's shortest peg, if less), m
   double peg_max_radius = 0.016;      ///< and is at most this wide (from its points' centroid), m
   double ring_max_rms = 0.003;        ///< a ring's inlier rms is at most this plus 1.5 times its points' mean range sigma, m
   double ring_min_inliers = 0.7;      ///< and this fraction of its points lies within noise_sigmas sigma of the torus
@@ -55,6 +55,7 @@ struct PerceptionParams {
   bool fit_axis = true;               ///< fit the ring's axis tilt (else assume flat)
   double self_filter_margin = 0.006;  ///< gripper boxes inflated by this when removing own points, m
   double peg_filter_margin = 0.004;   ///< calibrated pegs inflated by this when removing their points, m
+  double peg_match_distance = 0.05;   ///< farthest a found peg of a colour several pegs share may be from the board's, m
   ColourThresholds colours;
   // Tracking of the held ring, judged in 3-D: the paper's 70 px between the projected TCP and the
   // blob centroid meant 7.4 cm at 0.65 m but 4.6 cm at 1.05 m and 11 cm at 0.4 m.
@@ -100,7 +101,10 @@ struct TrackResult {
 class Perceiver {
  public:
   /// The board gives what perception may know beforehand: the ring and peg models (radii), the
-  /// colours expected, the workspace box. Positions on the board are never used.
+  /// colours expected, the workspace box, and which slot each peg takes (scene::peg_slots). Positions
+  /// on the board are used for one thing only: to tell apart pegs of one colour, each found peg
+  /// taking the slot of the board's peg of its colour nearest to it (within half the distance
+  /// between the two nearest pegs of that colour, and at most peg_match_distance).
   explicit Perceiver(const scene::Board& board, PerceptionParams params = {});
 
   /// Perceives a frame and stores the pegs found as the calibration (the paper calibrates the
@@ -109,7 +113,7 @@ class Perceiver {
   core::Percept calibrate(const Frame& frame, Segmentation* segmentation = nullptr, const GripperPose* gripper = nullptr);
   /// Every peg the board expects is calibrated.
   bool calibration_complete() const noexcept {
-    for (int c = 0; c < core::kColourCount; ++c)
+    for (int c = 0; c < core::kMaxPegs; ++c)
       if (peg_expected_[static_cast<std::size_t>(c)] && !pegs_[static_cast<std::size_t>(c)].found) return false;
     return calibrated_;
   }
@@ -171,8 +175,14 @@ class Perceiver {
   static void write_track(core::Percept& percept, const TrackResult& result, int colour);
 
   PerceptionParams params_;
-  std::array<double, 4> ring_major_{}, ring_minor_{}, peg_radius_{};
-  std::array<bool, 4> ring_expected_{}, peg_expected_{};
+  std::array<double, core::kColourCount> ring_major_{}, ring_minor_{};
+  std::array<bool, core::kColourCount> ring_expected_{};
+  std::array<double, core::kMaxPegs> peg_radius_{};
+  std::array<bool, core::kMaxPegs> peg_expected_{};
+  std::array<int, core::kMaxPegs> peg_colour_{};               // colour of the board's peg in each slot (-1: none)
+  std::array<Eigen::Vector2d, core::kMaxPegs> peg_nominal_{};  // where the board puts it (x, y)
+  std::array<double, core::kColourCount> peg_match_{};        // how far a found peg of a shared colour may be from its slot's
+  std::array<int, core::kColourCount> colour_slot_{};         // slot of the colour's one peg; -1 none expected; -2 shared
   Eigen::Vector3d ws_min_, ws_max_;  // the workspace, widened in the table plane by the largest ring
   double table_height_ = 0;
   bool calibrated_ = false;

@@ -61,6 +61,10 @@ class GraspChecker {
   /// Marks the candidates of every found ring (checked, reachable, heading). Allocates nothing
   /// after the pegs are known; may take milliseconds when a ring is new or moved.
   void check(core::Percept& percept);
+  /// The peg slot each ring slot is placed on (ring of colour c: peg_of_ring[c]); until set, the
+  /// slot of the ring's own colour. A task of stages sets it again when the stage changes (the
+  /// answers checked against the other pegs are forgotten).
+  void set_targets(const std::array<int32_t, core::kMaxRings>& peg_of_ring);
   int64_t ik_checks() const noexcept { return ik_checks_; }
 
  private:
@@ -88,6 +92,7 @@ class GraspChecker {
   std::array<bool, core::kMaxPegs> peg_known_{};
   std::array<core::Vec3, core::kMaxPegs> peg_top_{};
   std::array<Cached, core::kMaxRings> cache_{};
+  std::array<int32_t, core::kMaxRings> target_{};  ///< peg slot of each ring slot
   int64_t ik_checks_ = 0;
 };
 

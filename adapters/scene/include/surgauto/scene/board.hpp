@@ -12,9 +12,12 @@
 
 namespace surgauto::scene {
 
-/// Ring and peg colours known to the task. Index order is stable (used in fixtures).
-enum class Colour : int { kRed = 0, kGreen = 1, kBlue = 2, kYellow = 3 };
-inline constexpr int kColourCount = 4;
+/// Ring and peg colours known to the task. Index order is stable (used in fixtures). The first four
+/// are peg-and-ring's; perception looks for the others only on a board that has them.
+enum class Colour : int { kRed = 0, kGreen = 1, kBlue = 2, kYellow = 3, kCyan = 4, kMagenta = 5, kPurple = 6 };
+inline constexpr int kColourCount = 7;
+inline constexpr int kBaseColourCount = 4;  ///< colours perception always looks for (red .. yellow)
+inline constexpr int kMaxPegSlots = 12;     ///< perception slots for pegs (core::kMaxPegs)
 const char* colour_name(Colour c) noexcept;               ///< "red", "green", ...
 std::optional<Colour> colour_from_name(const std::string& name);
 /// Nominal sRGB of each colour as painted on the simulated objects (0..255).
@@ -25,6 +28,9 @@ struct Peg {
   Eigen::Vector3d base = Eigen::Vector3d::Zero();  ///< centre of the peg's foot on the table
   double radius = 0.006;                           ///< m
   double height = 0.08;                            ///< m
+  /// Its name (YAML `name`, optional; needed when another peg has its colour): the ontology's Peg
+  /// individual of that name is this peg, and a ring's `target` may name it.
+  std::string name;
 };
 
 struct Ring {
@@ -33,11 +39,12 @@ struct Ring {
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();   ///< unit axis (lying flat: +z)
   double major_radius = 0.03;                        ///< centre of torus to centre of tube, m
   double minor_radius = 0.006;                       ///< tube radius, m
-  /// The colour of the peg it is to go on (YAML `target`, optional): the task's goal, which the
-  /// simulator judges by; unset, the peg of its own colour (the harness fills it from the task's
-  /// ontology, hasTargetPeg, and refuses a scenario that says otherwise).
-  std::optional<Colour> target;
-  Colour goal() const noexcept { return target ? *target : colour; }
+  /// The slot (peg_slots()) of the peg it is to go on (YAML `target`: a peg's colour, or its name;
+  /// optional): the task's goal, which the simulator judges by; unset, the peg of its own colour
+  /// (the harness fills it from the task's ontology, hasTargetPeg, and refuses a scenario that says
+  /// otherwise). For a task of several stages, the peg of its last stage.
+  std::optional<int> target;
+  int goal() const noexcept { return target ? *target : static_cast<int>(colour); }
 };
 
 struct CameraModel {
@@ -81,8 +88,23 @@ Board parse_board(const std::string& yaml_text, const std::string& name);
 /// of the text gives the same board (the camera by its eye and target).
 std::string format_board(const Board& board);
 
-/// The peg of a colour on the board, or null.
+/// The peg of a colour on the board, or null (the first, when several pegs share it).
 const Peg* peg_of_colour(const Board& board, Colour colour) noexcept;
+/// How many pegs of the board have this colour.
+int pegs_of_colour(const Board& board, Colour colour) noexcept;
+/// The perception slot of each peg (core::Percept::pegs index): a peg whose colour no other peg
+/// has takes the slot of its colour id (so a board of one peg per colour has peg i of colour i);
+/// pegs of a colour several share take the slots left free, in board order.
+std::vector<int> peg_slots(const Board& board);
+/// The peg in a slot, or null.
+const Peg* peg_in_slot(const Board& board, int slot) noexcept;
+/// The slot of the peg named `name` (Peg::name), or -1.
+int slot_of_peg_name(const Board& board, const std::string& name) noexcept;
+/// A peg's slot from what names it: its name, or a colour only one peg has (or, on a board of one
+/// peg per colour, any colour: that colour's slot). -1 when it names no peg or a shared colour.
+int slot_of_peg(const Board& board, const std::string& name_or_colour) noexcept;
+/// "the red peg", or "peg L1" for a named peg of a shared colour; for messages.
+std::string peg_label(const Board& board, int slot);
 /// The simulator's verdict "ring threaded on this peg": the ring's hole is around the peg's axis
 /// (the axis passes through the hole with the tube clear of the peg: horizontal distance of the
 /// centre from the axis <= major - minor - peg radius) and the ring's centre is below the peg's

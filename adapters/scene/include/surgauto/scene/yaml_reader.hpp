@@ -69,7 +69,7 @@ struct YamlReader {
   Colour colour(const YAML::Node& n, const std::string& key) const {
     if (!n.IsScalar()) fail(n, key + ": expected a colour name");
     const auto c = colour_from_name(n.Scalar());
-    if (!c) fail(n, key + ": unknown colour '" + n.Scalar() + "' (expected red, green, blue or yellow)");
+    if (!c) fail(n, key + ": unknown colour '" + n.Scalar() + "' (expected red, green, blue, yellow, cyan, magenta or purple)");
     return *c;
   }
 };
