@@ -26,6 +26,7 @@ void Controller::reset() noexcept {
   looks_ = 0;
   progress_ns_ = 0;
   end_wait_since_ = -1;
+  stage_wait_since_ = -1;
   task_done_ = false;
   last_width_ = 0.0;
   have_width_ = false;
@@ -212,6 +213,24 @@ Status Controller::check_done() noexcept {
   return Status::kOk;
 }
 
+Status Controller::check_stage() noexcept {
+  // A stage before the last gives way to the next once every ring was seen on its peg, not only
+  // assumed there from its release. The hand, backing off over the peg it let the last ring go on,
+  // may hide that ring (nothing else moves it: no rule has a ring left to take): a place still
+  // unseen a while after the release is looked at from the side (twice), then a stop that says so
+  // (a side camera waited the 20 s no-progress stop here).
+  if (world_.final_stage() || !world_.all_on_peg() || world_.placements_seen() || exec_.motion() != ActionMotion::kPlace ||
+      (exec_.phase() != MotionPhase::kOpen && exec_.phase() != MotionPhase::kHold)) {
+    stage_wait_since_ = -1;
+    return Status::kOk;
+  }
+  if (stage_wait_since_ < 0) stage_wait_since_ = now_;
+  if (now_ - stage_wait_since_ <= config_.settings.perception.ring_not_found_ns) return Status::kOk;
+  if (!look_aside()) return Status::kPlacementUnseen;
+  stage_wait_since_ = -1;
+  return Status::kOk;
+}
+
 bool Controller::look_aside() noexcept {
   const MotionSettings& m = config_.settings.motion;
   if (looks_ >= 2 || m.view_offset.squaredNorm() == 0) return false;
@@ -306,6 +325,7 @@ Status Controller::step(const ControllerInput& in, ControllerOutput& out) noexce
     Status s = decide(in, out);
     if (s == Status::kOk) s = execute(in);
     if (s == Status::kOk) s = check_done();
+    if (s == Status::kOk) s = check_stage();
     // No action and no look aside began for stall_timeout_ns: a stop, not an endless wait.
     if (s == Status::kOk && !task_done_ && now_ - progress_ns_ > config_.settings.task.stall_timeout_ns) s = Status::kNoProgress;
     // Last, and only when nothing stops: a stopping tick moves the set-point once, by the brake.

@@ -143,11 +143,38 @@ int cmd_montecarlo(MonteCarloOptions o, const std::string& distribution, const s
   for (double p : {o.faults.drop, o.faults.move, o.faults.miss, o.faults.frames})
     if (!(p >= 0 && p <= 1)) throw UsageError("fault probabilities must be in [0, 1]");
   if (o.jobs < 0 || o.jobs > 1024) throw UsageError("--jobs must be in 0..1024 (0: one per hardware thread)");
-  const auto d = distribution_from_name(distribution);
-  if (!d) throw UsageError("--distribution must be wide or paper");
-  o.distribution = *d;
   if (!shard.empty()) parse_shard(shard, o.shard, o.shards);
-  const LoopSetup setup = load_setup(task_dir(task, fixtures), fixtures_dir(fixtures));
+  const std::string dir = task_dir(task, fixtures);
+  const LoopSetup setup = load_setup(dir, fixtures_dir(fixtures));
+  // The task's own board (scenes/board.yaml, else its first scene): what the board distribution
+  // moves, and what says whether the wide one can draw the task at all (one peg per colour).
+  std::string board_file;
+  {
+    std::vector<std::string> scenes;
+    std::error_code ec;
+    for (const auto& e : std::filesystem::directory_iterator(dir + "/scenes", ec))
+      if (e.path().extension() == ".yaml") scenes.push_back(e.path().string());
+    std::sort(scenes.begin(), scenes.end());
+    for (const auto& f : scenes)
+      if (std::filesystem::path(f).filename() == "board.yaml") board_file = f;
+    if (board_file.empty() && !scenes.empty()) board_file = scenes.front();
+  }
+  if (!board_file.empty()) o.task_board = scene::load_board(board_file);
+  o.task_stages = setup.knowledge.table.stage_count;
+  bool named_pegs = false;
+  for (const auto& p : o.task_board.pegs) named_pegs = named_pegs || !p.name.empty();
+  std::string chosen = distribution;
+  if (chosen.empty()) {
+    chosen = named_pegs ? "board" : "wide";
+    if (named_pegs)
+      std::fprintf(stderr, "montecarlo: %s names its pegs (pegs of one colour), which the wide distribution cannot draw: "
+                           "the task's own board, moved (--distribution board)\n", board_file.c_str());
+  }
+  const auto d = distribution_from_name(chosen);
+  if (!d) throw UsageError("--distribution must be wide, paper or board");
+  if (*d == Distribution::kBoard && board_file.empty())
+    throw UsageError("--distribution board: the task folder " + dir + " has no board in scenes/");
+  o.distribution = *d;
   g_interrupted.store(false);
   const auto previous = std::signal(SIGINT, on_interrupt);
   const MonteCarloReport r = run_montecarlo(setup, o, &g_interrupted);
@@ -201,7 +228,7 @@ void register_loop_commands(CLI::App& app) {
     auto* c = app.add_subcommand("montecarlo",
                                  "Randomised layouts, viewpoints, objects, orders and faults on every core; JSON lines, summary, picture");
     static MonteCarloOptions o;
-    static std::string distribution = "wide", shard, fixtures, task;
+    static std::string distribution, shard, fixtures, task;
     static bool no_failures = false;
     static RobotFlags robot_flags;
     static std::vector<std::string> sets;
@@ -209,7 +236,9 @@ void register_loop_commands(CLI::App& app) {
     c->add_option("--set", sets, "NAME=VALUE: a controller setting for every episode (repeatable; recorded in run.json and each failure's scenario)");
     c->add_option("--episodes", o.episodes, "episodes (default 1000)");
     c->add_option("--seed", o.seed, "seed (default 1)");
-    c->add_option("--distribution", distribution, "wide (default) or paper (the earlier, narrower one)");
+    c->add_option("--distribution", distribution,
+                  "wide (the default), paper (the earlier, narrower one) or board (the task's own board, moved; "
+                  "the default for a board of named pegs)");
     c->add_option("--p-drop", o.faults.drop, "probability of a ring dropped while carried (default 0.3)");
     c->add_option("--p-move", o.faults.move, "probability of a ring moved during the approach (default 0.3)");
     c->add_option("--p-miss", o.faults.miss, "probability of a missed grasp (default 0.15)");

@@ -78,6 +78,43 @@ bool in_view(const scene::Board& b) { return out_of_view(b).empty(); }
 
 constexpr double kAimOffset = 0.08;  // m: the camera's aim point from the board centre, in x and y each
 
+// The last draws of an episode, the same for wide and board: a missed grasp, late or dropped
+// frames, the rates and the table height (in this order: an episode's earlier draws stay as they were).
+void draw_tail(core::SplitMix64& g, Scenario& s, const FaultRates& rates) {
+  if (!s.sequence.empty() && g.uniform() < rates.miss) {
+    Fault f;
+    f.kind = FaultKind::kMissGrasp;
+    f.ring = s.sequence[g.next() % static_cast<uint64_t>(s.sequence.size())];
+    s.faults.push_back(f);
+  }
+  if (g.uniform() < rates.frames) {
+    Fault f;
+    const bool late = g.uniform() < 0.5;
+    f.kind = late ? FaultKind::kLateFrames : FaultKind::kDropFrames;
+    f.from = g.uniform(1.0, 15.0);
+    f.to = f.from + (late ? g.uniform(0.5, 2.0) : g.uniform(0.2, 0.8));
+    if (late) f.delay_ms = static_cast<int>(g.uniform(40.0, 150.0));
+    s.faults.push_back(f);
+  }
+  // The rates users run the core and the camera at: libfranka's 1 kHz, ros2_control's controller
+  // managers at 250 Hz - 2 kHz; the D415's 15, 30 and 60 fps. Drawn last (with the table height
+  // below), so that the layout, the camera and the faults of an episode are those the same seed
+  // drew before these were drawn.
+  static constexpr std::array<int, 4> kRobotHz = {250, 500, 1000, 2000};
+  static constexpr std::array<int, 3> kCameraHz = {15, 30, 60};
+  s.robot_hz = kRobotHz[g.next() % kRobotHz.size()];
+  s.camera_hz = kCameraHz[g.next() % kCameraHz.size()];
+  // The table 8 cm below to 5 cm above the robot's base plane (a robot mounted beside the table,
+  // on it, or on a riser): the board, its pegs and rings, the camera and the workspace's floor
+  // move together, so the image is the one drawn above; what changes is where the arm reaches.
+  const double dz = g.uniform(-0.08, 0.05);
+  s.board.table_height += dz;
+  for (auto& p : s.board.pegs) p.base.z() += dz;
+  for (auto& r : s.board.rings) r.centre.z() += dz;
+  s.board.workspace_min.z() += dz;
+  s.board.camera.look(s.board.camera.eye + Eigen::Vector3d(0, 0, dz), s.board.camera.target + Eigen::Vector3d(0, 0, dz));
+}
+
 Scenario wide_distribution(uint64_t seed, int index, const FaultRates& rates) {
   core::SplitMix64 g(seed * 0x9E3779B97F4A7C15ull + static_cast<uint64_t>(index) * 0xD1B54A32D192ED03ull + 11);
   Scenario s = paper_scenario();
@@ -149,38 +186,7 @@ Scenario wide_distribution(uint64_t seed, int index, const FaultRates& rates) {
       }
     }
   }
-  if (g.uniform() < rates.miss) {
-    Fault f;
-    f.kind = FaultKind::kMissGrasp;
-    f.ring = s.sequence[g.next() % static_cast<uint64_t>(n)];
-    s.faults.push_back(f);
-  }
-  if (g.uniform() < rates.frames) {
-    Fault f;
-    const bool late = g.uniform() < 0.5;
-    f.kind = late ? FaultKind::kLateFrames : FaultKind::kDropFrames;
-    f.from = g.uniform(1.0, 15.0);
-    f.to = f.from + (late ? g.uniform(0.5, 2.0) : g.uniform(0.2, 0.8));
-    if (late) f.delay_ms = static_cast<int>(g.uniform(40.0, 150.0));
-    s.faults.push_back(f);
-  }
-  // The rates users run the core and the camera at: libfranka's 1 kHz, ros2_control's controller
-  // managers at 250 Hz - 2 kHz; the D415's 15, 30 and 60 fps. Drawn last (with the table height
-  // below), so that the layout, the camera and the faults of an episode are those the same seed
-  // drew before these were drawn.
-  static constexpr std::array<int, 4> kRobotHz = {250, 500, 1000, 2000};
-  static constexpr std::array<int, 3> kCameraHz = {15, 30, 60};
-  s.robot_hz = kRobotHz[g.next() % kRobotHz.size()];
-  s.camera_hz = kCameraHz[g.next() % kCameraHz.size()];
-  // The table 8 cm below to 5 cm above the robot's base plane (a robot mounted beside the table,
-  // on it, or on a riser): the board, its pegs and rings, the camera and the workspace's floor
-  // move together, so the image is the one drawn above; what changes is where the arm reaches.
-  const double dz = g.uniform(-0.08, 0.05);
-  s.board.table_height += dz;
-  for (auto& p : s.board.pegs) p.base.z() += dz;
-  for (auto& r : s.board.rings) r.centre.z() += dz;
-  s.board.workspace_min.z() += dz;
-  s.board.camera.look(s.board.camera.eye + Eigen::Vector3d(0, 0, dz), s.board.camera.target + Eigen::Vector3d(0, 0, dz));
+  draw_tail(g, s, rates);
   return s;
 }
 
@@ -190,6 +196,7 @@ const char* distribution_name(Distribution d) noexcept {
   switch (d) {
     case Distribution::kWide: return "wide";
     case Distribution::kPaper: return "paper";
+    case Distribution::kBoard: return "board";
   }
   return "?";
 }
@@ -197,7 +204,106 @@ const char* distribution_name(Distribution d) noexcept {
 std::optional<Distribution> distribution_from_name(const std::string& name) {
   if (name == "wide") return Distribution::kWide;
   if (name == "paper") return Distribution::kPaper;
+  if (name == "board") return Distribution::kBoard;
   return std::nullopt;
+}
+
+Scenario board_scenario(const scene::Board& base, int stages, uint64_t seed, int index, const FaultRates& rates) {
+  core::SplitMix64 g(seed * 0xBF58476D1CE4E5B9ull + static_cast<uint64_t>(index) * 0x94D049BB133111EBull + 17);
+  Scenario s;
+  s.name = "episode-" + std::to_string(index);
+  s.board = base;
+  s.camera_seed = g.next() >> 20;
+  s.ik_seed = g.next() >> 20;
+  const int rings = static_cast<int>(base.rings.size());
+  s.time_limit = std::max(120.0, 40.0 * rings * std::max(1, stages));
+  for (const auto& r : base.rings) s.sequence.push_back(static_cast<int>(r.colour));
+  // Put down by hand: the whole board moved and turned about its middle (the pegs' centroid).
+  Eigen::Vector3d mid = Eigen::Vector3d::Zero();
+  for (const auto& p : base.pegs) mid += p.base;
+  if (!base.pegs.empty()) mid /= static_cast<double>(base.pegs.size());
+  auto reachable = [](const Eigen::Vector3d& p) {
+    const double rho = std::hypot(p.x(), p.y());
+    return rho >= 0.30 && rho <= 0.74;
+  };
+  for (int attempt = 0; attempt < 256; ++attempt) {
+    const double a = g.uniform(-6.0, 6.0) * kPi / 180.0, dx = g.uniform(-0.02, 0.02), dy = g.uniform(-0.02, 0.02);
+    const Eigen::Matrix3d rot = Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    auto move = [&](const Eigen::Vector3d& p) {
+      Eigen::Vector3d q = mid + rot * (p - mid) + Eigen::Vector3d(dx, dy, 0.0);
+      q.z() = p.z();
+      return q;
+    };
+    scene::Board b = base;
+    bool ok = true;
+    for (auto& p : b.pegs) ok = ok && reachable(p.base = move(p.base));
+    for (auto& r : b.rings) {
+      r.centre = move(r.centre);
+      r.axis = rot * r.axis;
+      ok = ok && reachable(r.centre);
+    }
+    if (ok || attempt == 255) {
+      if (ok) s.board = b;
+      break;
+    }
+  }
+  // The camera as the wide distribution draws it, until the whole board is in view (at most 20000
+  // draws; a board no camera of the sector sees keeps the task's own camera).
+  const Eigen::Vector3d centre(mid.x(), mid.y(), s.board.table_height);
+  const scene::CameraModel own = s.board.camera;
+  bool seen = false;
+  for (int attempt = 0; attempt < 20000 && !seen; ++attempt) {
+    const double az = g.uniform(-120.0, 120.0) * kPi / 180.0, el = g.uniform(25.0, 88.0) * kPi / 180.0;
+    const double dist = g.uniform(0.5, 1.0);
+    const Eigen::Vector3d aim = centre + Eigen::Vector3d(g.uniform(-kAimOffset, kAimOffset), g.uniform(-kAimOffset, kAimOffset), 0.0);
+    s.board.camera.look(centre + dist * Eigen::Vector3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el)), aim);
+    seen = in_view(s.board);
+  }
+  if (!seen) s.board.camera = own;
+  // A random order, and the faults as for wide.
+  for (std::size_t i = s.sequence.size(); i > 1; --i) std::swap(s.sequence[i - 1], s.sequence[g.next() % i]);
+  const int n = static_cast<int>(s.sequence.size());
+  if (n > 0 && g.uniform() < rates.drop) {
+    Fault f;
+    f.kind = FaultKind::kDropRing;
+    f.carry_fraction = g.uniform(0.2, 0.7);
+    f.ring = s.sequence[g.next() % static_cast<uint64_t>(n)];
+    s.faults.push_back(f);
+  }
+  if (n > 0 && g.uniform() < rates.move) {
+    // Moved 1.5 .. 3.5 cm: a ring around a peg stays around it (it slides round the peg), a ring
+    // that lay free stays clear of every peg, and no ring comes within 1 cm of another.
+    Fault f;
+    f.kind = FaultKind::kMoveRing;
+    f.approach_fraction = g.uniform(0.2, 0.5);
+    f.ring = s.sequence[g.next() % static_cast<uint64_t>(n)];
+    for (int attempt = 0; attempt < 64; ++attempt) {
+      const double a = g.uniform(0, 2 * kPi), d = g.uniform(0.015, 0.035);
+      const Eigen::Vector3d by(d * std::cos(a), d * std::sin(a), 0.0);
+      bool ok = true;
+      scene::Board moved = s.board;
+      for (auto& r : moved.rings) {
+        if (static_cast<int>(r.colour) != f.ring) continue;
+        scene::Ring before = r;
+        r.centre += by;
+        for (const auto& p : moved.pegs) {
+          const bool around = scene::ring_threaded_on(before, p);
+          const double gap = planar(r.centre, p.base) - (r.major_radius + r.minor_radius + p.radius);
+          ok = ok && (around ? scene::ring_threaded_on(r, p) : gap > 0.01);
+        }
+        for (const auto& q : moved.rings)
+          if (&q != &r) ok = ok && planar(r.centre, q.centre) > r.major_radius + q.major_radius + r.minor_radius + q.minor_radius + 0.01;
+      }
+      ok = ok && in_view(moved);
+      if (ok) {
+        f.by = by.head<2>();
+        s.faults.push_back(f);
+        break;
+      }
+    }
+  }
+  draw_tail(g, s, rates);
+  return s;
 }
 
 Scenario random_scenario(Distribution d, uint64_t seed, int index, const FaultRates& rates) {

@@ -14,6 +14,11 @@
 //         the table -8 .. +5 cm from the robot's base plane (board, camera and workspace floor with it).
 //   paper: the earlier distribution (pegs along the far side, rings in the near half, the
 //         paper's camera, drops and moves only).
+//   board: the task's own board (its scenes/, e.g. a board of twelve named pegs the wide
+//         distribution cannot draw), put down by hand: moved rigidly up to 2 cm in x and y and
+//         turned up to 6 degrees about its middle (no peg or ring beyond 0.74 m of the base
+//         axis); the camera, the order, the faults, the rates and the table height drawn as
+//         for wide (a moved ring stays around the peg it was around, and clear of the others).
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -22,7 +27,7 @@
 
 namespace surgauto::harness {
 
-enum class Distribution { kWide, kPaper };
+enum class Distribution { kWide, kPaper, kBoard };
 const char* distribution_name(Distribution d) noexcept;
 std::optional<Distribution> distribution_from_name(const std::string& name);
 
@@ -43,6 +48,9 @@ struct PlacementRegion {
 /// Episode `index` of the distribution for `seed`: the same (distribution, seed, index, rates),
 /// the same scenario, bit for bit.
 Scenario random_scenario(Distribution d, uint64_t seed, int index, const FaultRates& rates);
+/// The same for the board distribution: episodes of the task's board `base` (its rings' targets
+/// kept), `stages` the task's stage count (the time limit grows with the transfers).
+Scenario board_scenario(const scene::Board& base, int stages, uint64_t seed, int index, const FaultRates& rates);
 
 /// What of a board the camera does not wholly see, margin_px inside the image: its pegs (foot to
 /// top), its rings where they lie, and each ring where it will be on its peg (at the foot and

@@ -214,6 +214,8 @@ json run_parameters(const MonteCarloOptions& o) {
   json p = {{"format", "surgauto-montecarlo"}, {"version", 1}, {"episodes", o.episodes}, {"seed", o.seed},
             {"distribution", distribution_name(o.distribution)},
             {"faults", {{"drop", o.faults.drop}, {"move", o.faults.move}, {"miss", o.faults.miss}, {"frames", o.faults.frames}}}};
+  if (o.distribution == Distribution::kBoard)  // the board it moves (a resume with another board is refused)
+    p["board"] = scene::format_board(o.task_board);
   if (!o.robot.is_default())  // only when given: run.json of a default run stays as it was
     p["robot"] = {{"urdf", o.robot.urdf}, {"skip", o.robot.skip}, {"base_link", o.robot.base_link},
                   {"tcp_link", o.robot.tcp_link}, {"tcp_offset", o.robot.tcp_offset}, {"package_path", o.robot.package_paths}};
@@ -384,7 +386,8 @@ MonteCarloReport run_montecarlo(const LoopSetup& setup, const MonteCarloOptions&
       const std::size_t i = next.fetch_add(1);
       if (i >= todo.size()) break;
       const int k = todo[i];
-      Scenario sc = random_scenario(o.distribution, o.seed, k, o.faults);
+      Scenario sc = o.distribution == Distribution::kBoard ? board_scenario(o.task_board, o.task_stages, o.seed, k, o.faults)
+                                                           : random_scenario(o.distribution, o.seed, k, o.faults);
       sc.robot = o.robot;
       sc.settings = o.settings;
       RunOptions ro;

@@ -29,6 +29,8 @@ struct MonteCarloOptions {
   int episodes = 1000;
   uint64_t seed = 1;
   Distribution distribution = Distribution::kWide;
+  scene::Board task_board;    ///< the board distribution's board (the task's scenes/)
+  int task_stages = 1;        ///< the task's stage count (the board distribution's time limit)
   FaultRates faults{};
   int shard = 0, shards = 1;  ///< run the episodes k with k % shards == shard
   int jobs = 0;               ///< worker threads, 0: one per hardware thread

@@ -2,7 +2,8 @@
 // compiled rules exported as an Answer Set Program (knowledge/asp_export.hpp, `surgauto rules
 // --export-asp`) on the SAME random situations as the Konclude cross-check (test_knowledge_
 // situations.hpp: 1,200 by default, SURGAUTO_KONCLUDE_SITUATIONS=N for a long run), all of them
-// in one clingo call per 5,000 (situation index as the first argument of every atom). For each
+// in one clingo call per 5,000 (situation index as the first argument of every atom), for each
+// task of kTasks (its own rings, three or six, and its own program). For each
 // situation the answer set's decision (status ok/kept/conflict, action, ring, peg, gripper, the
 // deciding rule) and the set of fired rules must equal core's RuleEngine::evaluate().
 // Where Konclude has no priorities, the ASP program carries them, so the priority choice, the
@@ -174,13 +175,14 @@ struct Comparison {
 };
 
 /// Engine against clingo on `situations`, with the table of `k` (the program exported from it,
-/// then passed through `alter`).
+/// then passed through `alter`; `source` is the ontology it came from, named in the comments).
 Comparison compare(const knowledge::CompiledKnowledge& k, const std::vector<st::RandomSituation>& situations,
-                   const std::string& tag, const std::function<std::string(const std::string&)>& alter = {}) {
+                   const std::string& tag, const std::function<std::string(const std::string&)>& alter = {},
+                   const std::string& source = st::shipped_ontology_path()) {
   Comparison c;
   core::RuleEngine engine;
   EXPECT_EQ(engine.configure(k.table), core::Status::kOk);
-  std::string program = knowledge::asp_program(k, st::shipped_ontology_path());
+  std::string program = knowledge::asp_program(k, source);
   if (alter) program = alter(program);
   constexpr std::size_t kBatch = 5000;  // situations per clingo call
   int mismatches = 0;
@@ -275,14 +277,17 @@ INSTANTIATE_TEST_SUITE_P(Tasks, AspTask, ::testing::ValuesIn(st::kTasks));
 TEST_P(AspTask, DecisionsMatchTheEngineOnTheKoncludeSituations) {
   SKIP_WITHOUT_CLINGO();
   const auto& situations = konclude_situations(GetParam());
-  const Comparison c = compare(st::task_knowledge(GetParam()), situations, GetParam());
+  const auto& k = st::task_knowledge(GetParam());
+  ASSERT_EQ(static_cast<int>(k.ring_names.size()), k.table.ring_count);
+  for (const auto& x : situations) ASSERT_EQ(x.facts.ring_count, k.table.ring_count) << GetParam();
+  const Comparison c = compare(k, situations, GetParam(), {}, st::task_ontology_path(GetParam()));
   EXPECT_EQ(c.agree, c.situations) << c.first_mismatches;
   EXPECT_EQ(c.situations, static_cast<int>(situations.size()));
   EXPECT_GT(c.contested, 0) << "no situation had two action rules firing: the priority choice went unchecked";
-  std::printf("clingo cross-check: %d situations in %d clingo call(s), %.3f s in clingo (%.1f us per decision), engine %.3f us "
-              "per decision; several action rules fired in %d; decision and fired rules equal on %d of %d\n",
-              c.situations, c.calls, c.clingo_seconds, 1e6 * c.clingo_seconds / c.situations, 1e6 * c.engine_seconds / c.situations,
-              c.contested, c.agree, c.situations);
+  std::printf("clingo cross-check (%s, %d rings): %d situations in %d clingo call(s), %.3f s in clingo (%.1f us per decision), "
+              "engine %.3f us per decision; several action rules fired in %d; decision and fired rules equal on %d of %d\n",
+              GetParam(), k.table.ring_count, c.situations, c.calls, c.clingo_seconds, 1e6 * c.clingo_seconds / c.situations,
+              1e6 * c.engine_seconds / c.situations, c.contested, c.agree, c.situations);
 }
 
 // The figures of docs/knowledge.md's side-by-side table (printed; only sanity is asserted, the

@@ -1,8 +1,22 @@
 // Exhaustive: every combination of the observed inputs (end effector at start, gripper open /
 // holding / empty, fingers moving, tracking, each ring on its peg, each ring's grasp attempts
 // exhausted or not, perceived order, current action, current target) goes through the facts and
-// the rules; the safety invariants hold.
+// the rules of each task; the safety invariants hold.
+// The space, per task of n rings (k.table.ring_count):
+// - n <= 3 (peg_and_ring, ring_rotation): everything: all n! perceived orders, every current
+//   action with every target (-1 .. n-1; Move and Grasp and Carry and Leave only with a target),
+//   3 gripper states, and every combination of the 2n + 3 boolean inputs (each ring on its peg,
+//   each ring exhausted, at start, moving, tracking): 6 * (4*4 + 2*3) * 3 * 2^9 = 202,752 cases
+//   for three rings.
+// - n > 3 (fls_peg_transfer, six rings): all 6! orders times the rest (over 10^10 cases) is too
+//   big, so only the perceived orders are reduced, to four fixed ones: identity, reversed, rotated
+//   by one (1 2 3 4 5 0) and evens then odds (0 2 4 1 3 5, not monotone); with every on-peg subset
+//   each ring is the next ring in each of them. Everything else is in full (every action, target,
+//   gripper state and every combination of the 15 boolean inputs):
+//   4 * (4*7 + 2*6) * 3 * 2^15 = 15,728,640 cases for six rings (about 1.7 s in a Release build).
 #include <algorithm>
+#include <cstdio>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -18,31 +32,69 @@ INSTANTIATE_TEST_SUITE_P(Tasks, ExhaustiveTask, ::testing::ValuesIn(st::kTasks))
 TEST_P(ExhaustiveTask, SafetyInvariantsHoldForEveryInput) {
   const auto e = st::task_engine(GetParam());
   const auto& k = st::task_knowledge(GetParam());
+  ASSERT_TRUE(st::has_shipped_actions(k)) << "TaskAction indexes peg-and-ring's actions";
   const int max_attempts = k.thresholds.max_grasp_attempts;
-  std::array<int8_t, 3> seq = {0, 1, 2};
+  const int n = k.table.ring_count;
+  ASSERT_TRUE(n >= 1 && n <= core::kMaxRings) << n;
+  ASSERT_EQ(static_cast<int>(k.ring_names.size()), n);
+  // The perceived orders: all of them up to three rings, four fixed ones beyond (the header).
+  std::vector<st::RingOrder> orders;
+  st::RingOrder identity{};
+  for (int i = 0; i < n; ++i) identity[static_cast<std::size_t>(i)] = static_cast<int8_t>(i);
+  const auto first = identity.begin(), last = identity.begin() + n;
+  if (n <= 3) {
+    st::RingOrder seq = identity;
+    do orders.push_back(seq);
+    while (std::next_permutation(seq.begin(), seq.begin() + n));
+  } else {
+    orders.push_back(identity);
+    st::RingOrder reversed = identity;
+    std::reverse(reversed.begin(), reversed.begin() + n);
+    orders.push_back(reversed);
+    st::RingOrder rotated = identity;
+    std::rotate(rotated.begin(), rotated.begin() + 1, rotated.begin() + n);
+    orders.push_back(rotated);
+    st::RingOrder evens_then_odds{};  // 0 2 4 1 3 5 for six rings
+    const int evens = (n + 1) / 2;
+    for (int i = 0; i < n; ++i) evens_then_odds[static_cast<std::size_t>(i)] = static_cast<int8_t>(i < evens ? 2 * i : 2 * (i - evens) + 1);
+    orders.push_back(evens_then_odds);
+  }
+  for (const auto& seq : orders) ASSERT_TRUE(std::is_permutation(seq.begin(), seq.begin() + n, first, last));
   int cases = 0, decided = 0, stops = 0;
   std::array<int, st::kTaskActionCount> chosen{}, chosen_by_a_rule{};
-  do {
+  // bits: ring r on its peg (bit r), at start (bit n), moving (n + 1), tracking (n + 2), ring r
+  // exhausted (bit n + 3 + r); for three rings the 9 bits in the order the test always had.
+  for (const auto& seq : orders) {
     for (int c = 0; c < st::kTaskActionCount; ++c)
-      for (int target = -1; target < 3; ++target)
+      for (int target = -1; target < n; ++target)
         for (int grip = 0; grip < 3; ++grip)
-          for (int bits = 0; bits < (1 << 9); ++bits) {
+          for (int bits = 0; bits < (1 << (2 * n + 3)); ++bits) {
             const auto current = static_cast<TaskAction>(c);
             if ((current == TaskAction::kMoveAndGrasp || current == TaskAction::kCarryAndLeave) && target < 0) continue;
-            const std::array<bool, 3> on_peg = {bool(bits & 1), bool(bits & 2), bool(bits & 4)};
-            const bool at_start = bits & 8, moving = bits & 16, tracking = bits & 32;
-            const std::array<bool, 3> exhausted = {bool(bits & 64), bool(bits & 128), bool(bits & 256)};
-            auto o = st::observation(current, target, static_cast<st::Grip>(grip), tracking, on_peg, at_start, moving, seq);
+            st::RingFlags on_peg{}, exhausted{};
+            bool all_placed = true;
+            for (int r = 0; r < n; ++r) {
+              on_peg[static_cast<std::size_t>(r)] = (bits >> r) & 1;
+              exhausted[static_cast<std::size_t>(r)] = (bits >> (n + 3 + r)) & 1;
+              all_placed = all_placed && on_peg[static_cast<std::size_t>(r)];
+            }
+            const bool at_start = (bits >> n) & 1, moving = (bits >> (n + 1)) & 1, tracking = (bits >> (n + 2)) & 1;
+            auto o = st::task_observation(k, current, target, static_cast<st::Grip>(grip), tracking, on_peg, at_start, moving, seq);
             // Attempts on either side of the maximum: exactly the maximum, or one short of it.
-            for (int r = 0; r < 3; ++r)
+            for (int r = 0; r < n; ++r)
               o.grasp_attempts[static_cast<std::size_t>(r)] = exhausted[static_cast<std::size_t>(r)] ? max_attempts : max_attempts - 1;
-            const auto d = st::decide(e, o);
+            const auto d = st::decide(k, e, o);
             ++cases;
-            const std::string where = st::to_text(d) + " from current " + st::action_name(current) + " target " +
-                                      std::to_string(target) + " grip " + std::to_string(grip) + " bits " + std::to_string(bits);
+            // What failed, made only when an assertion fails (15.7 million cases for six rings).
+            const auto where = [&] {
+              std::string order_text;
+              for (int i = 0; i < n; ++i) order_text += std::to_string(seq[static_cast<std::size_t>(i)]);
+              return st::to_text(k, d) + " from current " + knowledge::action_name(k, current) + " target " + std::to_string(target) +
+                     " grip " + std::to_string(grip) + " bits " + std::to_string(bits) + " order " + order_text;
+            };
             // Exactly one action: a valid action and no tie between different decisions.
-            ASSERT_TRUE(d.status == core::Status::kOk || d.status == core::Status::kActionKept) << where;
-            ASSERT_TRUE(d.action >= 0 && d.action < k.table.action_count) << where;
+            ASSERT_TRUE(d.status == core::Status::kOk || d.status == core::Status::kActionKept) << where();
+            ASSERT_TRUE(d.action >= 0 && d.action < k.table.action_count) << where();
             int top = -100000;
             for (int i = 0; i < d.fired_count; ++i) {
               const auto& r = k.table.rules[d.fired[static_cast<std::size_t>(i)]];
@@ -51,31 +103,30 @@ TEST_P(ExhaustiveTask, SafetyInvariantsHoldForEveryInput) {
             for (int i = 0; i < d.fired_count; ++i) {
               const auto& r = k.table.rules[d.fired[static_cast<std::size_t>(i)]];
               if (r.action >= 0 && r.priority == top) {
-                ASSERT_TRUE(r.action == static_cast<int8_t>(d.action) && (r.target_ring < 0 || r.target_ring == d.target_ring)) << where;
+                ASSERT_TRUE(r.action == static_cast<int8_t>(d.action) && (r.target_ring < 0 || r.target_ring == d.target_ring)) << where();
               }
             }
             const bool fresh = d.decided_by >= 0;
             const bool open = st::Grip(grip) == st::Grip::kOpen;
-            const bool all_placed = on_peg[0] && on_peg[1] && on_peg[2];
             const int next = core::next_ring(o);
             // Never CarryAndLeave unless the gripper holds a ring.
             if (d.action == TaskAction::kCarryAndLeave) {
-              ASSERT_TRUE(st::Grip(grip) == st::Grip::kHolding) << where;
+              ASSERT_TRUE(st::Grip(grip) == st::Grip::kHolding) << where();
             }
             // Never End while a ring is off its peg.
             if (d.action == TaskAction::kEnd) {
-              ASSERT_TRUE(all_placed) << where;
+              ASSERT_TRUE(all_placed) << where();
             }
             // Drop and Stop always open the gripper.
             if (d.action == TaskAction::kDrop || d.action == TaskAction::kStop) {
-              ASSERT_TRUE(d.open_gripper) << where;
+              ASSERT_TRUE(d.open_gripper) << where();
             }
             // A new Move and Grasp aims at the first ring of the sequence that is off its peg, and
             // never at a ring whose grasp attempts are used up.
             if (fresh && d.action == TaskAction::kMoveAndGrasp) {
-              ASSERT_EQ(d.target_ring, next) << where;
-              ASSERT_FALSE(on_peg[static_cast<std::size_t>(d.target_ring)]) << where;
-              ASSERT_FALSE(exhausted[static_cast<std::size_t>(d.target_ring)]) << where;
+              ASSERT_EQ(d.target_ring, next) << where();
+              ASSERT_FALSE(on_peg[static_cast<std::size_t>(d.target_ring)]) << where();
+              ASSERT_FALSE(exhausted[static_cast<std::size_t>(d.target_ring)]) << where();
             }
             // Stop is chosen exactly when the task is ready for a ring (at the start pose with the
             // gripper open, after Drop with the gripper open, or after CarryAndLeave left its ring
@@ -83,22 +134,22 @@ TEST_P(ExhaustiveTask, SafetyInvariantsHoldForEveryInput) {
             const bool ready = open && ((current == TaskAction::kMoveToStart && at_start) || current == TaskAction::kDrop ||
                                         (current == TaskAction::kCarryAndLeave && on_peg[static_cast<std::size_t>(target)] && !all_placed));
             const bool must_stop = ready && next >= 0 && exhausted[static_cast<std::size_t>(next)];
-            ASSERT_EQ(fresh && d.action == TaskAction::kStop, must_stop) << where;
+            ASSERT_EQ(fresh && d.action == TaskAction::kStop, must_stop) << where();
             if (must_stop) {
-              ASSERT_EQ(d.target_ring, next) << where;
+              ASSERT_EQ(d.target_ring, next) << where();
               ++stops;
             }
             // Stop, once current, is kept: no action rule fires away from it.
             if (current == TaskAction::kStop) {
-              ASSERT_EQ(d.action, TaskAction::kStop) << where;
-              ASSERT_EQ(d.status, core::Status::kActionKept) << where;
-              ASSERT_EQ(d.target_ring, target) << where;
+              ASSERT_EQ(d.action, TaskAction::kStop) << where();
+              ASSERT_EQ(d.status, core::Status::kActionKept) << where();
+              ASSERT_EQ(d.target_ring, target) << where();
               for (int i = 0; i < d.fired_count; ++i) {
-                ASSERT_LT(k.table.rules[d.fired[static_cast<std::size_t>(i)]].action, 0) << where;
+                ASSERT_LT(k.table.rules[d.fired[static_cast<std::size_t>(i)]].action, 0) << where();
               }
             }
             if (d.target_ring >= 0) {
-              ASSERT_EQ(d.target_peg, k.table.ring_peg[static_cast<std::size_t>(d.target_ring)]) << where;
+              ASSERT_EQ(d.target_peg, k.table.ring_peg[static_cast<std::size_t>(d.target_ring)]) << where();
             }
             if (fresh) {
               ++decided;
@@ -106,15 +157,24 @@ TEST_P(ExhaustiveTask, SafetyInvariantsHoldForEveryInput) {
             }
             ++chosen[static_cast<std::size_t>(d.action)];
           }
-  } while (std::next_permutation(seq.begin(), seq.end()));
-  // The enumeration really covered the space (6 orders; 4 actions with any target or none and 2
-  // with a target; 3 gripper states; 9 boolean inputs), and every action, Stop included, was
+  }
+  // The enumeration really covered the space (the orders; 4 actions with any target or none and 2
+  // with a target; 3 gripper states; 2n + 3 boolean inputs), and every action, Stop included, was
   // chosen somewhere by a rule, not only kept.
-  EXPECT_EQ(cases, 6 * (4 * 4 + 2 * 3) * 3 * 512);
+  const int space = static_cast<int>(orders.size()) * (4 * (n + 1) + 2 * n) * 3 * (1 << (2 * n + 3));
+  EXPECT_EQ(cases, space);
+  if (n == 3) {
+    EXPECT_EQ(cases, 6 * (4 * 4 + 2 * 3) * 3 * 512);  // every input: 202,752
+  }
+  if (n == 6) {
+    EXPECT_EQ(cases, 4 * (4 * 7 + 2 * 6) * 3 * 32768);  // four orders, the rest in full: 15,728,640
+  }
+  std::printf("%s: %d rings, %d cases (%d perceived orders, %d boolean inputs), %d decided by a rule, %d stops\n", GetParam(), n,
+              cases, static_cast<int>(orders.size()), 2 * n + 3, decided, stops);
   EXPECT_GT(decided, 0);
   EXPECT_GT(stops, 0);
   for (int a = 0; a < st::kTaskActionCount; ++a) {
     EXPECT_GT(chosen[static_cast<std::size_t>(a)], 0) << a;
-    EXPECT_GT(chosen_by_a_rule[static_cast<std::size_t>(a)], 0) << st::action_name(static_cast<TaskAction>(a));
+    EXPECT_GT(chosen_by_a_rule[static_cast<std::size_t>(a)], 0) << knowledge::action_name(k, static_cast<core::ActionId>(a));
   }
 }

@@ -1,9 +1,10 @@
-// Cross-check against an independent reasoner and an oracle. Konclude (Debian package konclude)
-// realizes an ontology made of the shipped TBox and rules plus random situations written as
-// OWL/XML individuals (1,200 by default, SURGAUTO_KONCLUDE_SITUATIONS=N for a long run, in calls
-// of 1,200; grasp attempts exhausted or not, current action Stop included); the classes it infers
-// for each situation (the action chosen, Stop included, the target ring, the derived
-// ReadyForNextRing) must equal what the engine's fired rules concluded. For the situations made
+// Cross-check against an independent reasoner and an oracle, for each task of kTasks (the
+// situations have the task's rings: three, or six for fls_peg_transfer). Konclude (Debian
+// package konclude) realizes an ontology made of the task's TBox and rules plus random
+// situations written as OWL/XML individuals (1,200 by default, SURGAUTO_KONCLUDE_SITUATIONS=N
+// for a long run, in calls of 1,200; grasp attempts exhausted or not, current action Stop
+// included); the classes it infers for each situation (the action chosen, Stop included, the
+// target ring, the derived ReadyForNextRing) must equal what the engine's fired rules concluded. For the situations made
 // from observations, an oracle written here by hand from the paper's rules as the ontology states
 // them (not calling core or the knowledge adapter) gives the next ring (from the sequence and the
 // on-peg facts) and the priority choice (which action, and which ring, wins when several rules
@@ -113,10 +114,14 @@ std::string to_text(const Choice& c) {
   return std::string(st::action_name(c.action)) + " ring " + std::to_string(c.target) + (c.kept ? " (kept)" : "");
 }
 
-/// The next ring: the first ring of the perceived sequence that is not on its peg (-1: none).
-int oracle_next_ring(const std::array<int8_t, 3>& sequence, const std::array<bool, 3>& on_peg) {
-  for (int8_t r : sequence)
+/// The next ring: the first ring of the perceived sequence (its first `rings` entries) that is
+/// not on its peg (-1: none).
+int oracle_next_ring(int rings, const std::array<int8_t, core::kMaxRings>& sequence,
+                     const std::array<bool, core::kMaxRings>& on_peg) {
+  for (int i = 0; i < rings; ++i) {
+    const int8_t r = sequence[static_cast<std::size_t>(i)];
     if (!on_peg[static_cast<std::size_t>(r)]) return r;
+  }
   return -1;
 }
 
@@ -126,9 +131,10 @@ Choice oracle(const core::TaskObservation& o) {
   const double w = o.gripper_width;
   const bool at_start = (o.ee_position - o.start_position).norm() <= kOracleAtStart;
   const bool open = w >= kOracleOpen, on_ring = w >= kOracleOnRing && w < kOracleOpen, empty = w < kOracleOnRing;
-  const std::array<bool, 3> on_peg = {o.ring_on_peg[0], o.ring_on_peg[1], o.ring_on_peg[2]};
-  const bool all_placed = on_peg[0] && on_peg[1] && on_peg[2];
-  const int next = oracle_next_ring({o.sequence[0], o.sequence[1], o.sequence[2]}, on_peg);
+  const auto& on_peg = o.ring_on_peg;
+  bool all_placed = true;
+  for (int r = 0; r < o.ring_count; ++r) all_placed = all_placed && on_peg[static_cast<std::size_t>(r)];
+  const int next = oracle_next_ring(o.ring_count, o.sequence, on_peg);
   const bool next_exhausted = next >= 0 && o.grasp_attempts[static_cast<std::size_t>(next)] >= kOracleMaxAttempts;
   const bool target_on_peg = t >= 0 && on_peg[static_cast<std::size_t>(t)];
   // ReadyForNextRing: rule-1-start, rule-4-ring-left, rule-5-replan.
@@ -173,6 +179,12 @@ TEST_P(KoncludeTask, InferredClassesAndChoicesMatchTheEngineAndTheOracleOnRandom
   const auto e = st::task_engine(GetParam());
   const auto& k = st::task_knowledge(GetParam());
   ASSERT_EQ(k.thresholds.max_grasp_attempts, kOracleMaxAttempts) << "the oracle was written for maxGraspAttempts 4";
+  ASSERT_TRUE(k.thresholds.start_tolerance == kOracleAtStart && k.thresholds.open_width == kOracleOpen &&
+              k.thresholds.ring_width_min == kOracleOnRing)
+      << "the oracle was written for the thresholds 5 mm, 70 mm, 4 mm";
+  ASSERT_TRUE(st::has_shipped_actions(k)) << "TaskAction, kChoose and the action individuals are peg-and-ring's";
+  const int rings = k.table.ring_count;  // the situations' rings: s<n>_r0 .. s<n>_r<rings - 1>
+  ASSERT_EQ(static_cast<int>(k.ring_names.size()), rings);
   int ready_fact = -1;
   for (std::size_t f = 0; f < k.fact_names.size(); ++f)
     if (k.fact_names[f] == "ReadyForNextRing(task)") ready_fact = static_cast<int>(f);
@@ -242,7 +254,7 @@ TEST_P(KoncludeTask, InferredClassesAndChoicesMatchTheEngineAndTheOracleOnRandom
       fact("gripperMoving", g, core::kFactGripperMoving);
       fact("trackingValid", s, core::kFactTrackingValid);
       fact("allRingsPlaced", s, core::kFactAllRingsPlaced);
-      for (int r = 0; r < 3; ++r) {
+      for (int r = 0; r < rings; ++r) {
         const std::string ri = s + "_r" + std::to_string(r);
         abox << "<Declaration>" << ind(ri) << "</Declaration>\n<ClassAssertion><Class IRI=\"#Ring\"/>" << ind(ri) << "</ClassAssertion>\n"
              << "<ObjectPropertyAssertion><ObjectProperty IRI=\"#hasRing\"/>" << ind(s) << ind(ri) << "</ObjectPropertyAssertion>\n";
@@ -285,7 +297,7 @@ TEST_P(KoncludeTask, InferredClassesAndChoicesMatchTheEngineAndTheOracleOnRandom
       got.erase("Thing");
       got.erase("Process");
       std::set<int> got_targets;
-      for (int ring = 0; ring < 3; ++ring)
+      for (int ring = 0; ring < rings; ++ring)
         if (types[s + "_r" + std::to_string(ring)].count("NextTargetRing")) got_targets.insert(ring);
       if (got != ex.classes || got_targets != ex.targets) {
         if (++class_mismatches <= 5) {
@@ -300,10 +312,11 @@ TEST_P(KoncludeTask, InferredClassesAndChoicesMatchTheEngineAndTheOracleOnRandom
 
       // The next ring: the oracle's (from the sequence and the on-peg facts) is the one core's
       // predicates marked, and no other.
-      const int next = oracle_next_ring({x.o.sequence[0], x.o.sequence[1], x.o.sequence[2]},
-                                        {x.o.ring_on_peg[0], x.o.ring_on_peg[1], x.o.ring_on_peg[2]});
+      EXPECT_EQ(x.o.ring_count, rings) << s;
+      const int next = oracle_next_ring(x.o.ring_count, x.o.sequence, x.o.ring_on_peg);
       bool next_agrees = true;
-      for (int ring = 0; ring < 3; ++ring) next_agrees = next_agrees && x.facts.bits.test(core::kFactNextRing + ring) == (ring == next);
+      for (int ring = 0; ring < rings; ++ring)
+        next_agrees = next_agrees && x.facts.bits.test(core::kFactNextRing + ring) == (ring == next);
       next_ring_agree += next_agrees;
       EXPECT_TRUE(next_agrees) << "situation " << s << ": the oracle's next ring is " << next;
 
@@ -335,10 +348,11 @@ TEST_P(KoncludeTask, InferredClassesAndChoicesMatchTheEngineAndTheOracleOnRandom
   }
   EXPECT_EQ(class_mismatches, 0);
   EXPECT_EQ(choice_mismatches, 0);
-  std::printf("Konclude cross-check: %d situations (%d from observations) in %d Konclude call(s); inferred classes differ on %d; "
-              "next ring as the oracle's on %d of %d; choice (several action rules held in %d): oracle = core on %d, oracle = Konclude on %d of %d\n",
-              total, from_observations, calls, class_mismatches, next_ring_agree, from_observations, contested, oracle_core, oracle_konclude,
-              from_observations);
+  std::printf("Konclude cross-check (%s, %d rings): %d situations (%d from observations) in %d Konclude call(s); inferred classes "
+              "differ on %d; next ring as the oracle's on %d of %d; choice (several action rules held in %d): oracle = core on %d, "
+              "oracle = Konclude on %d of %d\n",
+              GetParam(), rings, total, from_observations, calls, class_mismatches, next_ring_agree, from_observations, contested,
+              oracle_core, oracle_konclude, from_observations);
 }
 
 }  // namespace

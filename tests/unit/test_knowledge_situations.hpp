@@ -2,7 +2,9 @@
 // The random situations of the knowledge cross-checks: the Konclude test and the clingo test
 // check the SAME situations (same seed, same count). SURGAUTO_KONCLUDE_SITUATIONS=N sets the count
 // for both (default 1,200); 5/6 of them come from random observations through core's predicates,
-// with widths and distances on and next to the thresholds, 1/6 are arbitrary fact vectors.
+// with widths and distances on and next to the thresholds, 1/6 are arbitrary fact vectors. The
+// rings are the task's (k.table.ring_count); for three rings the draws are the ones the tests
+// made when they knew only three-ring tasks.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -44,10 +46,13 @@ inline int situation_count() {
   return static_cast<int>(n);
 }
 
-/// The first `total` situations of seed 20261212, made for the compiled ontology `k`.
+/// The first `total` situations of seed 20261212, made for the compiled ontology `k` (its rings,
+/// thresholds and targeted actions).
 inline std::vector<RandomSituation> random_situations(int total, const knowledge::CompiledKnowledge& k) {
   using surgauto::testing::TaskAction;
   namespace st = surgauto::testing;
+  const int rings = k.table.ring_count;
+  EXPECT_TRUE(rings >= 1 && rings <= core::kMaxRings) << rings;
   const int from_observations = total - total / 6;  // consistent facts, through the predicates (1,000 of 1,200)
   Rng rng{core::SplitMix64(20261212)};
   std::vector<RandomSituation> situations;
@@ -56,17 +61,19 @@ inline std::vector<RandomSituation> random_situations(int total, const knowledge
     RandomSituation x;
     core::TaskFacts& facts = x.facts;
     if (n < from_observations) {
-      std::array<int8_t, 3> seq = {0, 1, 2};
-      for (int i = 2; i > 0; --i) std::swap(seq[static_cast<std::size_t>(i)], seq[static_cast<std::size_t>(rng.below(i + 1))]);
+      st::RingOrder seq{};
+      for (int i = 0; i < rings; ++i) seq[static_cast<std::size_t>(i)] = static_cast<int8_t>(i);
+      for (int i = rings - 1; i > 0; --i) std::swap(seq[static_cast<std::size_t>(i)], seq[static_cast<std::size_t>(rng.below(i + 1))]);
       const auto current = static_cast<TaskAction>(rng.below(kTaskActionCount));
       const bool needs = current == TaskAction::kMoveAndGrasp || current == TaskAction::kCarryAndLeave;
-      const int target = needs ? rng.below(3) : rng.below(4) - 1;
+      const int target = needs ? rng.below(rings) : rng.below(rings + 1) - 1;
       const bool tracking = rng.coin();
-      const std::array<bool, 3> on_peg = {rng.coin(), rng.coin(), rng.coin()};
+      st::RingFlags on_peg{};
+      for (int r = 0; r < rings; ++r) on_peg[static_cast<std::size_t>(r)] = rng.coin();
       const bool moving = rng.coin();
-      auto o = st::observation(current, target, st::Grip::kOpen, tracking, on_peg, false, moving, seq);
+      auto o = st::task_observation(k, current, target, st::Grip::kOpen, tracking, on_peg, false, moving, seq);
       // Grasp attempts on both sides of the ontology's maximum (the engine sees the exhausted flag).
-      for (int r = 0; r < 3; ++r)
+      for (int r = 0; r < rings; ++r)
         o.grasp_attempts[static_cast<std::size_t>(r)] =
             rng.coin() ? k.thresholds.max_grasp_attempts + rng.below(3) : rng.below(k.thresholds.max_grasp_attempts);
       // Numbers on and next to the thresholds, and anywhere in the range: Konclude decides the
@@ -84,7 +91,7 @@ inline std::vector<RandomSituation> random_situations(int total, const knowledge
       x.o = o;
       EXPECT_EQ(core::compute_facts(o, k.thresholds, facts), core::Status::kOk);
     } else {
-      facts.ring_count = 3;
+      facts.ring_count = static_cast<int8_t>(rings);
       for (int f : {core::kFactEeAtStart, core::kFactGripperOpen, core::kFactGripperHoldsRing, core::kFactGripperMoving,
                     core::kFactTrackingValid, core::kFactAllRingsPlaced})
         facts.bits.set(f, rng.coin());
@@ -92,14 +99,14 @@ inline std::vector<RandomSituation> random_situations(int total, const knowledge
       if (facts.bits.test(core::kFactGripperOpen)) facts.bits.set(core::kFactGripperHoldsRing, false);
       x.width = facts.bits.test(core::kFactGripperOpen) ? 0.08 : (facts.bits.test(core::kFactGripperHoldsRing) ? 0.01 : 0.001);
       x.distance = facts.bits.test(core::kFactEeAtStart) ? 0.002 : 0.1;
-      for (int r = 0; r < 3; ++r) {
+      for (int r = 0; r < rings; ++r) {
         facts.bits.set(core::kFactRingOnPeg + r, rng.coin());
         facts.bits.set(core::kFactNextRing + r, rng.coin());
         facts.bits.set(core::kFactRingExhausted + r, rng.coin());
       }
       facts.current_action = static_cast<TaskAction>(rng.below(kTaskActionCount));
       facts.bits.set(core::kFactCurrentAction + static_cast<int>(facts.current_action));
-      facts.target_ring = static_cast<int8_t>(rng.below(4) - 1);
+      facts.target_ring = static_cast<int8_t>(rng.below(rings + 1) - 1);
       if (facts.target_ring >= 0) facts.bits.set(core::kFactTargetRing + facts.target_ring);
     }
     situations.push_back(x);

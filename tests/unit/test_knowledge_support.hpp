@@ -1,6 +1,7 @@
 #pragma once
 // Shared helpers of the knowledge tests: the shipped ontology compiled once, and observations
 // built from a few words.
+#include <array>
 #include <map>
 #include <string>
 
@@ -17,9 +18,11 @@ inline const knowledge::CompiledKnowledge& shipped() {
   return k;
 }
 
-/// The tasks whose ontologies the cross-checks run on (fixtures/tasks/<task>/ontology.owx); both
-/// have peg-and-ring's actions and rules (the second, ring_rotation, other goals).
-inline const char* const kTasks[] = {"peg_and_ring", "ring_rotation"};
+/// The tasks whose ontologies the cross-checks run on (fixtures/tasks/<task>/ontology.owx); all
+/// have peg-and-ring's actions and rules (ring_rotation other goals; fls_peg_transfer six rings,
+/// twelve pegs and two stages). The parameterised tests take the ring count, thresholds and
+/// targeted actions from the task's own compiled knowledge (task_observation(), decide(k, ...)).
+inline const char* const kTasks[] = {"peg_and_ring", "ring_rotation", "fls_peg_transfer"};
 inline std::string task_ontology_path(const std::string& task) { return SURGAUTO_FIXTURES_DIR "/tasks/" + task + "/ontology.owx"; }
 inline const knowledge::CompiledKnowledge& task_knowledge(const std::string& task) {
   static std::map<std::string, knowledge::CompiledKnowledge> loaded;
@@ -55,6 +58,12 @@ inline constexpr int kTaskActionCount = 6;
 /// The shipped ontology's name of an action ("MoveAndGrasp").
 inline const char* action_name(int a) { return knowledge::action_name(shipped(), static_cast<core::ActionId>(a)).c_str(); }
 
+/// The task's actions are the shipped task's, in the same order: TaskAction indexes them.
+inline bool has_shipped_actions(const knowledge::CompiledKnowledge& k) {
+  return k.table.action_count == shipped().table.action_count && k.action_names == shipped().action_names &&
+         k.action_individuals == shipped().action_individuals;
+}
+
 /// An empty hand-made table with the shipped task's actions (tests fill its rules).
 inline core::RuleTable table_with_shipped_actions() {
   core::RuleTable t;
@@ -75,30 +84,49 @@ inline double grip_width(Grip g) {
   return 0.0;
 }
 
-/// Three rings in the perceived order green, red, blue unless told otherwise.
-inline core::TaskObservation observation(TaskAction current, int target, Grip grip, bool tracking,
-                                         std::array<bool, 3> on_peg, bool at_start = false,
-                                         bool moving = false, std::array<int8_t, 3> sequence = {1, 0, 2}) {
+/// Per ring index (the first ring_count entries are read).
+using RingFlags = std::array<bool, core::kMaxRings>;
+using RingOrder = std::array<int8_t, core::kMaxRings>;
+
+/// An observation of the task `k`: its ring count (rings 0 .. k.table.ring_count - 1 of `on_peg`
+/// and `sequence`) and its targeted actions.
+inline core::TaskObservation task_observation(const knowledge::CompiledKnowledge& k, TaskAction current, int target, Grip grip,
+                                              bool tracking, const RingFlags& on_peg, bool at_start, bool moving,
+                                              const RingOrder& sequence) {
   core::TaskObservation o;
   o.start_position = core::Vec3(0.4, 0.0, 0.3);
   o.ee_position = at_start ? o.start_position + core::Vec3(0.001, 0.0, 0.0) : core::Vec3(0.5, 0.1, 0.05);
   o.gripper_width = grip_width(grip);
   o.gripper_moving = moving;
   o.tracking_valid = tracking;
-  o.ring_count = 3;
-  for (int i = 0; i < 3; ++i) {
+  o.ring_count = k.table.ring_count;
+  for (int i = 0; i < o.ring_count; ++i) {
     o.ring_on_peg[static_cast<std::size_t>(i)] = on_peg[static_cast<std::size_t>(i)];
     o.sequence[static_cast<std::size_t>(i)] = sequence[static_cast<std::size_t>(i)];
   }
   o.current_action = current;
-  o.targeted_actions = core::targeted_actions(shipped().table);
+  o.targeted_actions = core::targeted_actions(k.table);
   o.target_ring = static_cast<int8_t>(target);
   return o;
 }
 
-inline core::Decision decide(const core::RuleEngine& e, const core::TaskObservation& o) {
+/// Three rings of the shipped task in the perceived order green, red, blue unless told otherwise.
+inline core::TaskObservation observation(TaskAction current, int target, Grip grip, bool tracking,
+                                         std::array<bool, 3> on_peg, bool at_start = false,
+                                         bool moving = false, std::array<int8_t, 3> sequence = {1, 0, 2}) {
+  RingFlags flags{};
+  RingOrder order{};
+  for (std::size_t i = 0; i < 3; ++i) {
+    flags[i] = on_peg[i];
+    order[i] = sequence[i];
+  }
+  return task_observation(shipped(), current, target, grip, tracking, flags, at_start, moving, order);
+}
+
+/// The facts of `o` by the thresholds of `k`, then the engine's decision.
+inline core::Decision decide(const knowledge::CompiledKnowledge& k, const core::RuleEngine& e, const core::TaskObservation& o) {
   core::TaskFacts f;
-  const core::Status s = core::compute_facts(o, shipped().thresholds, f);
+  const core::Status s = core::compute_facts(o, k.thresholds, f);
   if (!core::is_ok(s)) {
     core::Decision d;
     d.status = s;
@@ -106,6 +134,8 @@ inline core::Decision decide(const core::RuleEngine& e, const core::TaskObservat
   }
   return e.evaluate(f);
 }
+
+inline core::Decision decide(const core::RuleEngine& e, const core::TaskObservation& o) { return decide(shipped(), e, o); }
 
 /// Name of the rule that chose the action ("" when the action was kept).
 inline std::string decided_by(const core::Decision& d) {
@@ -118,14 +148,17 @@ inline bool fired(const core::Decision& d, const std::string& name) {
   return false;
 }
 
-/// One line of text holding every field of a decision (for determinism and golden checks).
-inline std::string to_text(const core::Decision& d) {
-  std::string s = std::string(action_name(d.action)) + " t" + std::to_string(d.target_ring) + " p" +
+/// One line of text holding every field of a decision (for determinism and golden checks), the
+/// action named by the task `k`.
+inline std::string to_text(const knowledge::CompiledKnowledge& k, const core::Decision& d) {
+  std::string s = knowledge::action_name(k, d.action) + " t" + std::to_string(d.target_ring) + " p" +
                   std::to_string(d.target_peg) + " o" + std::to_string(d.open_gripper) + " by" +
                   std::to_string(d.decided_by) + " " + core::status_name(d.status) + " fired";
   for (int i = 0; i < d.fired_count; ++i) s.append(" ").append(std::to_string(d.fired[static_cast<std::size_t>(i)]));
   s += " facts " + std::to_string(d.facts.word(0)) + "," + std::to_string(d.facts.word(1));
   return s;
 }
+
+inline std::string to_text(const core::Decision& d) { return to_text(shipped(), d); }
 
 }  // namespace surgauto::testing

@@ -12,6 +12,7 @@
 #include "distribution.hpp"
 #include "montecarlo.hpp"
 #include "scenario.hpp"
+#include "surgauto/scene/board.hpp"
 
 using namespace surgauto;
 using namespace surgauto::harness;
@@ -148,6 +149,58 @@ TEST(MonteCarlo, TheWideDistributionHoldsItsPromises) {
   for (const int hz : {250, 500, 1000, 2000}) EXPECT_GT(robot_hz[hz], 45) << hz << " Hz";
   EXPECT_EQ(camera_hz.size(), 3u);
   for (const int hz : {15, 30, 60}) EXPECT_GT(camera_hz[hz], 65) << hz << " fps";
+}
+
+TEST(MonteCarlo, TheBoardDistributionMovesTheTasksBoardAsOneAndKeepsItInView) {
+  // The task's own board (twelve named pegs, six rings around the left ones): each episode is a
+  // function of (seed, index), reads back from its YAML, keeps every peg's name and every ring's
+  // target, and moves pegs and rings together (their distances kept, each ring still around its
+  // peg), at most 2 cm and 6 degrees, every peg and ring in the image (projected here).
+  const scene::Board base = scene::load_board(SURGAUTO_FIXTURES_DIR "/tasks/fls_peg_transfer/scenes/board.yaml");
+  const FaultRates rates;
+  int moved_faults = 0;
+  for (int k = 0; k < 60; ++k) {
+    const Scenario s = board_scenario(base, 2, 11, k, rates);
+    EXPECT_EQ(format_scenario(s), format_scenario(board_scenario(base, 2, 11, k, rates))) << k;
+    EXPECT_EQ(format_scenario(parse_scenario(format_scenario(s), s.name)), format_scenario(s)) << k;
+    EXPECT_NE(format_scenario(s), format_scenario(board_scenario(base, 2, 11, k + 1, rates))) << k;
+    const scene::Board& b = s.board;
+    ASSERT_EQ(b.pegs.size(), base.pegs.size());
+    ASSERT_EQ(b.rings.size(), base.rings.size());
+    EXPECT_GE(s.time_limit, 40.0 * 6 * 2);
+    for (std::size_t i = 0; i < b.pegs.size(); ++i) {
+      EXPECT_EQ(b.pegs[i].name, base.pegs[i].name);
+      EXPECT_NEAR(b.pegs[i].base.z(), b.table_height, 1e-12) << k;
+      for (std::size_t j = 0; j < b.pegs.size(); ++j)
+        EXPECT_NEAR(planar(b.pegs[i].base, b.pegs[j].base), planar(base.pegs[i].base, base.pegs[j].base), 1e-9) << k;
+      EXPECT_LT(planar(b.pegs[i].base, base.pegs[i].base), 0.02 * std::sqrt(2.0) + 0.35 * std::sin(6.0 * kPi / 180.0)) << k;
+    }
+    for (std::size_t i = 0; i < b.rings.size(); ++i) {
+      EXPECT_EQ(b.rings[i].target, base.rings[i].target) << k;
+      EXPECT_NEAR(planar(b.rings[i].centre, b.pegs[i].base), planar(base.rings[i].centre, base.pegs[i].base), 1e-9) << k;
+      // In view: the rim's 16 points, inside the image.
+      for (int a = 0; a < 16; ++a) {
+        const double t = a * kPi / 8;
+        const Eigen::Vector3d p = b.rings[i].centre + b.rings[i].major_radius * Eigen::Vector3d(std::cos(t), std::sin(t), 0.0);
+        double u = 0, v = 0;
+        ASSERT_TRUE(pixel(b.camera, p, u, v)) << k;
+        EXPECT_TRUE(u >= 0 && v >= 0 && u < b.camera.width && v < b.camera.height) << k << " ring " << i << " " << u << "," << v;
+      }
+    }
+    for (const Fault& f : s.faults)
+      if (f.kind == FaultKind::kMoveRing) {
+        ++moved_faults;
+        for (const auto& r : b.rings)
+          if (static_cast<int>(r.colour) == f.ring) {
+            scene::Ring after = r;
+            after.centre += Eigen::Vector3d(f.by.x(), f.by.y(), 0.0);
+            bool around = false;
+            for (const auto& p : b.pegs) around = around || (scene::ring_threaded_on(r, p) && scene::ring_threaded_on(after, p));
+            EXPECT_TRUE(around) << k << ": a ring moved off the peg it was around";
+          }
+      }
+  }
+  EXPECT_GT(moved_faults, 5);
 }
 
 TEST(MonteCarlo, OutOfViewNamesWhatTheCameraDoesNotSee) {

@@ -28,9 +28,9 @@ constexpr double kMajor = 0.03, kMinor = 0.006;
 // its own red peg far off to the left; the green peg in front.
 scene::Board board_beside(double gap, bool blue_peg = true) {
   scene::Board b;
-  b.pegs.push_back({scene::Colour::kRed, Eigen::Vector3d(0.45, 0.25, 0.0), 0.006, 0.08});
-  b.pegs.push_back({scene::Colour::kGreen, Eigen::Vector3d(0.62, -0.22, 0.0), 0.006, 0.08});
-  if (blue_peg) b.pegs.push_back({scene::Colour::kBlue, Eigen::Vector3d(0.55, 0.0, 0.0), 0.006, 0.10});
+  b.pegs.push_back({scene::Colour::kRed, Eigen::Vector3d(0.45, 0.25, 0.0), 0.006, 0.08, ""});
+  b.pegs.push_back({scene::Colour::kGreen, Eigen::Vector3d(0.62, -0.22, 0.0), 0.006, 0.08, ""});
+  if (blue_peg) b.pegs.push_back({scene::Colour::kBlue, Eigen::Vector3d(0.55, 0.0, 0.0), 0.006, 0.10, ""});
   scene::Ring r;
   r.colour = scene::Colour::kRed;
   r.centre = Eigen::Vector3d(0.55, gap, kMinor);

@@ -112,6 +112,7 @@ class Controller {
   Status execute(const ControllerInput& in) noexcept;
   Status filter(double dt) noexcept;
   Status check_done() noexcept;
+  Status check_stage() noexcept;
   Status enter(ActionId action, int8_t ring) noexcept;
   ActionMotion motion_of(ActionId a) const noexcept { return core::motion_of(config_.rules, a); }
   bool look_aside() noexcept;  ///< starts the next look aside; false when none is left
@@ -137,6 +138,7 @@ class Controller {
   double look_side_ = 1.0;         ///< the side (+-1 in y) of the first look aside
   int64_t progress_ns_ = 0;        ///< when the last action or look aside began
   int64_t end_wait_since_ = -1;    ///< since when a finish waits at the start for a ring's place to be seen
+  int64_t stage_wait_since_ = -1;  ///< since when a stage before the last waits for a ring's place to be seen
   bool task_done_ = false;
   uint32_t targeted_ = 0;          ///< targeted_actions(config_.rules), from configure()
   double last_width_ = 0.0;
