@@ -347,9 +347,24 @@ Status ActionExecutor::enter(ActionId action, int8_t ring, const WorldModel& w, 
       release_ = g;
       corrections_ = 0;
       if (s.motion.lift_height > 0) {
-        // First straight up off the table, then the gesture.
+        // First straight up off the table, then the gesture. A ring taken from around a peg (its
+        // centre within its radius of the peg's axis, below the top) comes up centred on that peg:
+        // the lift also moves it over by its offset from the axis, so that a tube resting against
+        // the peg draws away from it instead of dragging up along it (a ring dropped back around a
+        // peg, its tube 1 mm from it: Monte Carlo episodes on the 12-peg board).
         active_ = nullptr;
         goal_ = desired_.position + Vec3(0, 0, s.motion.lift_height);
+        const Vec3 c = w.ring_centre(ring);
+        double nearest = s.task.ring_major_radius[static_cast<std::size_t>(ring)];
+        for (int j = 0; j < w.place_count(); ++j) {
+          const Vec3& top = w.place_top(j);
+          const double d = std::hypot(top.x() - c.x(), top.y() - c.y());
+          if (d < nearest && c.z() < top.z()) {
+            nearest = d;
+            goal_.x() = desired_.position.x() + (top.x() - c.x());
+            goal_.y() = desired_.position.y() + (top.y() - c.y());
+          }
+        }
         phase_ = MotionPhase::kLift;
         return Status::kOk;
       }

@@ -121,14 +121,42 @@ TEST(RobotCollision, HeldRingEnlargesTheCollisionSet) {
   tcp_from_ring.translation() = Eigen::Vector3d(0.03, 0, 0);
   w.attach_ring(tcp_from_ring, 0.03, 0.006);
   EXPECT_GT(w.pair_count(), pairs_without);
-  // 8 ring capsules against the 10 arm capsules off the hand and fingers and the 3 pegs.
-  EXPECT_EQ(w.pair_count(), pairs_without + 8 * (10 + 3));
+  // The ring's capsules (18 for a 3 cm ring: sagitta at most 0.5 mm) against the 10 arm capsules
+  // off the hand and fingers and the 3 pegs.
+  const robot::WorldOptions defaults;
+  const int chords = robot::ring_chord_count(0.03, defaults.ring_capsules, defaults.ring_capsule_sagitta);
+  EXPECT_EQ(chords, 18);
+  EXPECT_EQ(w.pair_count(), pairs_without + chords * (10 + 3));
   const robot::CollisionReport r = w.check(q, 0.006);
   EXPECT_FALSE(r.free);
   EXPECT_EQ(w.body_name(r.body_b).rfind("held_ring/", 0), 0u) << w.body_name(r.body_a) << " " << w.body_name(r.body_b);
   w.detach_ring();
   EXPECT_EQ(w.pair_count(), pairs_without);
   EXPECT_TRUE(w.check(q, 0.006).free);
+}
+
+TEST(RobotCollision, AHeldRingsCapsulesReachAtMostAMillimetreIntoItsHole) {
+  // The chords grow with the ring: the capsules enclose the torus (below) and reach at most twice
+  // the sagitta (1 mm) into the hole, so a ring resting 1 mm from a peg inside it is held clear of it.
+  const robot::WorldOptions o;
+  for (const double big : {0.02, 0.03, 0.0345, 0.055, 0.08}) {
+    const int n = robot::ring_chord_count(big, o.ring_capsules, o.ring_capsule_sagitta);
+    EXPECT_GE(n, 8);
+    EXPECT_LE(big * (1 - std::cos(M_PI / n)), o.ring_capsule_sagitta + 1e-15) << big;
+    EXPECT_GT(big * (1 - std::cos(M_PI / (n - 1))), o.ring_capsule_sagitta) << big << ": the fewest chords that do";
+    const auto caps = robot::torus_capsules(big, 0.006, n);
+    double inner = 1e9;  // the nearest any capsule comes to the ring's axis (in its plane)
+    for (const auto& c : caps)
+      for (int k = 0; k <= 100; ++k) {
+        const Eigen::Vector3d p = c.ring_from_capsule * Eigen::Vector3d(0, 0, (k / 100.0 - 0.5) * c.length);
+        inner = std::min(inner, p.head<2>().norm() - c.radius);
+      }
+    EXPECT_GE(inner, big - 0.006 - 2 * o.ring_capsule_sagitta - 1e-9) << big;
+    EXPECT_LE(inner, big - 0.006) << big;
+  }
+  // 5.5 cm (the FLS board's rings): 8 chords reached 8.4 mm into the hole.
+  const auto eight = robot::torus_capsules(0.055, 0.006, 8);
+  EXPECT_NEAR(0.055 * std::cos(M_PI / 8) - eight[0].radius, 0.055 - 0.006 - 2 * 0.055 * (1 - std::cos(M_PI / 8)), 1e-12);
 }
 
 TEST(RobotCollision, TorusCapsulesEncloseTheTorus) {

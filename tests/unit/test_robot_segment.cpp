@@ -153,7 +153,9 @@ TEST(RobotSegment, SweepBoundIsAnUpperBoundOfHowFarAnyPointMoves) {
     ASSERT_EQ(w.body_name(i), model().shapes[i].link + "/" + model().shapes[i].name);
   Eigen::Isometry3d tcp_from_ring = Eigen::Isometry3d::Identity();
   tcp_from_ring.translation() = Eigen::Vector3d(0.03, 0, 0);
-  const auto ring = robot::torus_capsules(0.03, 0.006, 8);
+  const robot::WorldOptions defaults;
+  const int chords = robot::ring_chord_count(0.03, defaults.ring_capsules, defaults.ring_capsule_sagitta);
+  const auto ring = robot::torus_capsules(0.03, 0.006, chords);
   double worst = 0;
   for (int c = 0; c < count; ++c) {
     if (c == count / 2) w.attach_ring(tcp_from_ring, 0.03, 0.006);
@@ -187,13 +189,13 @@ TEST(RobotSegment, SweepBoundIsAnUpperBoundOfHowFarAnyPointMoves) {
       }
     }
     if (w.holding_ring())
-      for (int r = 0; r < 8; ++r)
+      for (int r = 0; r < chords; ++r)
         for (int p = 0; p < 8; ++p)
-          probes.push_back({w.body_count() - 8 + r,
+          probes.push_back({w.body_count() - chords + r,
                             Eigen::Vector3d(0, 0, (p % 2 ? 0.5 : -0.5) * ring[r].length) + ring[r].radius * unit(), 7});
     auto world_point = [&](const Probe& p, const robot::Frames& f) -> Eigen::Vector3d {
       if (p.body < robot_bodies) return robot::shape_pose(model().shapes[p.body], f, finger) * p.local;
-      const int r = p.body - (w.body_count() - 8);
+      const int r = p.body - (w.body_count() - chords);
       return k.tcp_from(f) * tcp_from_ring * ring[r].ring_from_capsule * p.local;
     };
     constexpr int kSteps = 16;
@@ -332,11 +334,13 @@ TEST(RobotSegment, HeldRingEnlargesTheReachAndDetachRestoresIt) {
   for (int i = 0; i < 7; ++i) EXPECT_GE(with_ring[i], before[i]) << i;
   EXPECT_GT(with_ring.sum(), before.sum());  // the ring reaches farther from the wrist than the fingers
   // Joint 7's axis passes through the TCP; the first ring capsule's chord ends at the ring's far
-  // point, 2R = 6 cm from the TCP, and its radius is r + R (1 - cos(pi/8)).
-  const int first_ring = w.body_count() - 8;
+  // point, 2R = 6 cm from the TCP, and its radius is r + R (1 - cos(pi/n)), n its chords.
+  const robot::WorldOptions defaults;
+  const int chords = robot::ring_chord_count(0.03, defaults.ring_capsules, defaults.ring_capsule_sagitta);
+  const int first_ring = w.body_count() - chords;
   robot::Joints turn7 = robot::Joints::Zero();
   turn7[6] = 1.0;
-  EXPECT_NEAR(w.sweep_bound(first_ring, turn7, 6), 0.06 + 0.006 + 0.03 * (1 - std::cos(M_PI / 8)), 1e-12);
+  EXPECT_NEAR(w.sweep_bound(first_ring, turn7, 6), 0.06 + 0.006 + 0.03 * (1 - std::cos(M_PI / chords)), 1e-12);
   EXPECT_EQ(w.sweep_bound(first_ring, turn7, 7), 0.0);  // seen from its own frame it does not move
   w.detach_ring();
   EXPECT_EQ(w.joint_reach(), before);

@@ -98,6 +98,13 @@ std::vector<RingCapsule> torus_capsules(double major_radius, double minor_radius
   return out;
 }
 
+int ring_chord_count(double major_radius, int min_chords, double max_sagitta) noexcept {
+  constexpr double kPi = 3.14159265358979323846;
+  int chords = std::max(min_chords, 3);
+  while (chords < 256 && max_sagitta > 0 && major_radius * (1.0 - std::cos(kPi / chords)) > max_sagitta) ++chords;
+  return chords;
+}
+
 CollisionWorld::CollisionWorld(const RobotModel& model, const std::vector<LinkPair>& skip, WorldOptions options)
     : kin_(model),
       options_(std::move(options)),
@@ -170,7 +177,7 @@ void CollisionWorld::set_board(const scene::Board& board) {
   }
   for (const scene::Peg& peg : board.pegs) {
     Body p;
-    p.name = std::string("peg/") + scene::colour_name(peg.colour);
+    p.name = std::string("peg/") + (peg.name.empty() ? scene::colour_name(peg.colour) : peg.name.c_str());
     p.kind = Kind::kPeg;
     p.geometry = std::make_shared<fcl::Cylinderd>(peg.radius, peg.height);
     p.fixed.translation() = peg.base + Eigen::Vector3d(0, 0, 0.5 * peg.height);
@@ -190,7 +197,8 @@ void CollisionWorld::attach_ring(const Eigen::Isometry3d& tcp_from_ring, double 
     throw std::invalid_argument("attach_ring: need major_radius > minor_radius > 0");
   detach_ring();
   int k = 0;
-  for (const RingCapsule& c : torus_capsules(major_radius, minor_radius, options_.ring_capsules)) {
+  const int chords = ring_chord_count(major_radius, options_.ring_capsules, options_.ring_capsule_sagitta);
+  for (const RingCapsule& c : torus_capsules(major_radius, minor_radius, chords)) {
     Body b;
     b.name = "held_ring/" + std::to_string(k++);
     b.kind = Kind::kRing;

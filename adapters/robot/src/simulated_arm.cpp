@@ -152,8 +152,19 @@ void SimulatedArm::tick(double dt) noexcept {
       const double tube_above_tcp = -h;  // the tube's centre above the TCP (tool z down)
       if (std::abs(rho - r.major_radius) <= options_.grasp_capture && tube_above_tcp >= -options_.finger_tip_below &&
           tube_above_tcp <= options_.finger_pad_above && across >= std::cos(options_.grasp_max_misalignment)) {
-        // The first finger to touch pushed the ring until the tube sits centred between the pads.
-        r.centre += radial * (rho - r.major_radius);
+        // The first finger to touch pushed the ring until the tube sits centred between the pads,
+        // unless a peg inside the ring stops it (a ring resting against its peg): then it stays,
+        // held off-centre between the pads.
+        scene::Ring pushed = r;
+        pushed.centre += radial * (rho - r.major_radius);
+        bool blocked = false;
+        for (const auto& p : board_.pegs) {
+          const double d = std::hypot(pushed.centre.x() - p.base.x(), pushed.centre.y() - p.base.y());
+          const double before = std::hypot(r.centre.x() - p.base.x(), r.centre.y() - p.base.y());
+          const double inner = r.major_radius - r.minor_radius - p.radius;
+          blocked = blocked || (before < r.major_radius && d > inner - 1e-3 && d > before);
+        }
+        if (!blocked) r.centre = pushed.centre;
         width_ = tube;
         stalled_ = true;
         held_ = static_cast<int>(k);

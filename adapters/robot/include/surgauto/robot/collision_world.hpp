@@ -45,7 +45,13 @@ struct WorldOptions {
   /// the table, and its enclosing capsules reach 2.3 mm below the torus (the fingers, checked
   /// against the table, keep the hand off it).
   bool ring_vs_table = false;
-  int ring_capsules = 8;          ///< capsules (chords) approximating a held torus
+  int ring_capsules = 8;          ///< capsules (chords) approximating a held torus (at least)
+  /// m: the chords' sagitta R (1 - cos(pi / n)) at most this (more chords for a larger ring). The
+  /// capsules enclose the torus, their radius grown by the sagitta, so they reach up to twice it
+  /// into the ring's hole: 1 mm with this. A ring resting against a peg inside it (the simulator
+  /// leaves 1 mm) met that peg when held on 8 chords, which reach 8.4 mm into a 5.5 cm ring's
+  /// hole (4.6 mm into a 3 cm ring's).
+  double ring_capsule_sagitta = 0.0005;
   double table_half_size = 1.0;   ///< half side of the table box, m
   double table_thickness = 0.05;  ///< m, below table_height
 };
@@ -242,6 +248,9 @@ struct RingCapsule {
   double length, radius;
 };
 std::vector<RingCapsule> torus_capsules(double major_radius, double minor_radius, int n);
+/// The chords attach_ring() holds a ring of this radius on: WorldOptions::ring_capsules, or more
+/// until the sagitta is at most WorldOptions::ring_capsule_sagitta (at most 256).
+int ring_chord_count(double major_radius, int min_chords, double max_sagitta) noexcept;
 
 /// A self-collision skip list for a description that comes without one (set-up, deterministic):
 /// the links on neighbouring joint frames (the same moving frame, or one joint apart: what a joint
