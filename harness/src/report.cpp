@@ -46,11 +46,16 @@ std::string format_report(const Scenario& sc, const LoopSetup& setup, const RunR
                       {"on_its_peg", scene::ring_on_its_peg(g, sc.board)}});
   j["final_rings"] = finals;
   json seq = json::array(), transfers = json::array();
-  for (std::size_t k = 0; k < sc.sequence.size(); ++k) {
-    seq.push_back(scene::colour_name(static_cast<scene::Colour>(sc.sequence[k])));
-    transfers.push_back({{"ring", scene::colour_name(static_cast<scene::Colour>(sc.sequence[k]))},
-                         {"transfer_time_s", num(r.transfer_times[k])}});
-  }
+  for (std::size_t k = 0; k < sc.sequence.size(); ++k) seq.push_back(scene::colour_name(static_cast<scene::Colour>(sc.sequence[k])));
+  // Per ring in sequence order; a task of stages, per stage then ring (with its stage, from 1).
+  const std::size_t stages = sc.sequence.empty() ? 1 : std::max<std::size_t>(1, r.transfer_times.size() / sc.sequence.size());
+  for (std::size_t st = 0; st < stages; ++st)
+    for (std::size_t k = 0; k < sc.sequence.size(); ++k) {
+      json e = {{"ring", scene::colour_name(static_cast<scene::Colour>(sc.sequence[k]))},
+                {"transfer_time_s", num(st * sc.sequence.size() + k < r.transfer_times.size() ? r.transfer_times[st * sc.sequence.size() + k] : NAN)}};
+      if (stages > 1) e["stage"] = st + 1;
+      transfers.push_back(e);
+    }
   j["sequence"] = seq;
   j["transfers"] = transfers;
   j["recoveries"] = {{"drops", r.drops}, {"regrasps", r.regrasps}, {"goal_changes", r.goal_changes},

@@ -202,7 +202,11 @@ RunResult run_scenario(const LoopSetup& setup, const Scenario& scenario, const R
   std::vector<bool> placed(plant.rings().size(), false);
   std::vector<int> grasps(static_cast<std::size_t>(core::kMaxRings), 0);
   res.rings = static_cast<int>(plant.rings().size());
-  res.transfer_times.assign(sc.sequence.size(), NAN);
+  // One transfer per ring and stage (stage-major): MoveAndGrasp's first start for the ring in that
+  // stage to the ring threaded on its peg of the stage.
+  const int stages = std::max(1, cfg.settings.task.stage_count);
+  res.transfer_times.assign(sc.sequence.size() * static_cast<std::size_t>(stages), NAN);
+  std::vector<int> grasp_stage(static_cast<std::size_t>(core::kMaxRings), -1);
   int64_t stale_since = -1;
   bool first = true;
 
@@ -210,16 +214,32 @@ RunResult run_scenario(const LoopSetup& setup, const Scenario& scenario, const R
   // stages: every ring must have been on its peg of each stage in turn).
   const std::vector<int> peg_slot = scene::peg_slots(sc.board);
   std::vector<std::vector<int>> visits(plant.rings().size());
-  auto note_visits = [&]() {
+  // A ring threaded on its peg of the stage it was taken in is that stage's transfer (a task of stages).
+  auto note_transfer = [&](std::size_t i, int slot, int64_t t) {
+    int ring_idx = -1;
+    for (int j = 0; j < cfg.settings.task.ring_count; ++j)
+      if (cfg.settings.task.ring_colour[static_cast<std::size_t>(j)] == static_cast<int>(plant.rings()[i].colour)) ring_idx = j;
+    if (ring_idx < 0) return;
+    const auto r = static_cast<std::size_t>(ring_idx);
+    if (grasp_start[r] < 0 || grasp_stage[r] < 0 || slot != cfg.settings.task.peg_colour_in(grasp_stage[r], ring_idx)) return;
+    for (std::size_t k = 0; k < sc.sequence.size(); ++k)
+      if (sc.sequence[k] == static_cast<int>(plant.rings()[i].colour)) {
+        double& v = res.transfer_times[static_cast<std::size_t>(grasp_stage[r]) * sc.sequence.size() + k];
+        if (std::isnan(v)) v = core::seconds(t - grasp_start[r]);
+      }
+  };
+  auto note_visits = [&](int64_t t) {
     for (std::size_t i = 0; i < plant.rings().size(); ++i) {
       if (plant.held_ring() == static_cast<int>(i)) continue;
       for (std::size_t k = 0; k < sc.board.pegs.size(); ++k)
         if (peg_slot[k] >= 0 && scene::ring_threaded_on(plant.rings()[i], sc.board.pegs[k]) &&
-            (visits[i].empty() || visits[i].back() != peg_slot[k]))
+            (visits[i].empty() || visits[i].back() != peg_slot[k])) {
           visits[i].push_back(peg_slot[k]);
+          if (t >= 0) note_transfer(i, peg_slot[k], t);
+        }
     }
   };
-  note_visits();
+  note_visits(-1);
   int checker_stage = -1;
 
   for (int64_t t = 0; t <= limit; t += period, ++cycle) {
@@ -308,7 +328,11 @@ RunResult run_scenario(const LoopSetup& setup, const Scenario& scenario, const R
         if (core::motion_of(cfg.rules, out.action) == core::ActionMotion::kRelease) ++res.drops;
         if (core::motion_of(cfg.rules, out.action) == core::ActionMotion::kGrasp && out.target_ring >= 0) {
           const auto r = static_cast<std::size_t>(out.target_ring);
-          if (grasp_start[r] < 0) grasp_start[r] = t;
+          if (grasp_start[r] < 0 || grasp_stage[r] != controller.stage()) {
+            grasp_start[r] = t;
+            grasp_stage[r] = controller.stage();
+            grasps[r] = 0;  // a later stage's first grasp of the ring is no regrasp
+          }
           if (++grasps[r] > 1) ++res.regrasps;
         }
         res.segments.push_back(RunResult::Segment{out.action, core::motion_of(cfg.rules, out.action), out.target_ring, {}, controller.motion_goal()});
@@ -468,7 +492,7 @@ RunResult run_scenario(const LoopSetup& setup, const Scenario& scenario, const R
     // Ground truth: rings threaded on their pegs.
     for (std::size_t i = 0; i < plant.rings().size(); ++i) {
       const bool on = plant.ring_placed(static_cast<int>(i));
-      if (on && !placed[i]) {
+      if (on && !placed[i] && stages == 1) {
         for (std::size_t k = 0; k < sc.sequence.size(); ++k)
           if (sc.sequence[k] == static_cast<int>(plant.rings()[i].colour)) {
             int ring_idx = -1;
@@ -480,7 +504,7 @@ RunResult run_scenario(const LoopSetup& setup, const Scenario& scenario, const R
       }
       placed[i] = on;
     }
-    if (cfg.settings.task.stage_count > 1) note_visits();
+    if (cfg.settings.task.stage_count > 1) note_visits(t + period);
     // Contacts, the simulator's verdict: every tick, and between ticks (the joint segment the arm
     // swept during the tick, certified by CollisionWorld::check_segment), arm, gripper and held
     // ring against pegs, table and itself. Clearance to each peg every 10 ms.

@@ -60,7 +60,7 @@ struct RunResult {
   core::Status final_status = core::Status::kOk;
   int rings = 0, rings_placed = 0;
   std::vector<scene::Ring> final_rings;  ///< where the rings ended (the simulator's state)
-  std::vector<double> transfer_times;  ///< per ring in sequence order, s (MoveAndGrasp start -> on peg)
+  std::vector<double> transfer_times;  ///< per ring in sequence order, s (MoveAndGrasp start -> on peg); a task of stages: per stage, then ring
   int drops = 0, regrasps = 0, goal_changes = 0, faults_applied = 0;
   std::vector<TimelineEntry> timeline;
   std::array<double, core::kMaxPegs> peg_clearance{};  ///< smallest arm-to-peg distance, m (per colour)

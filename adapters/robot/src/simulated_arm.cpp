@@ -82,13 +82,17 @@ void SimulatedArm::release() noexcept {
   r.axis = Eigen::Vector3d::UnitZ();
   // A ring cannot come to rest through a peg: one whose tube would cut a peg slides off it, into
   // the threaded position when the peg is nearer the hole's middle than the tube's, else outward.
+  // It rests clear of the peg by what the collision model of a held ring resolves: its capsules
+  // reach up to 1 mm into the hole and 0.5 mm beyond the rim (CollisionWorld, ring_capsule_sagitta),
+  // so a ring that comes down nearer than 2 mm inside or 1 mm outside rests there, against the peg
+  // (one taken from 0.8 mm inside its peg was in contact with it in the model before it moved).
   for (const auto& p : board_.pegs) {
     Eigen::Vector2d d(r.centre.x() - p.base.x(), r.centre.y() - p.base.y());
     const double dist = d.norm(), inner = r.major_radius - r.minor_radius - p.radius,
                  outer = r.major_radius + r.minor_radius + p.radius;
-    if (dist <= inner || dist >= outer) continue;
+    if (dist <= inner - 2e-3 || dist >= outer + 1e-3) continue;
     if (dist < 1e-9) d = Eigen::Vector2d(1, 0);
-    const double to = dist < r.major_radius ? std::max(0.0, inner - 1e-3) : outer + 1e-3;
+    const double to = dist < r.major_radius ? std::max(0.0, inner - 2e-3) : outer + 1e-3;
     const Eigen::Vector2d c = Eigen::Vector2d(p.base.x(), p.base.y()) + d.normalized() * to;
     r.centre.x() = c.x();
     r.centre.y() = c.y();
@@ -162,7 +166,7 @@ void SimulatedArm::tick(double dt) noexcept {
           const double d = std::hypot(pushed.centre.x() - p.base.x(), pushed.centre.y() - p.base.y());
           const double before = std::hypot(r.centre.x() - p.base.x(), r.centre.y() - p.base.y());
           const double inner = r.major_radius - r.minor_radius - p.radius;
-          blocked = blocked || (before < r.major_radius && d > inner - 1e-3 && d > before);
+          blocked = blocked || (before < r.major_radius && d > inner - 2e-3 && d > before);
         }
         if (!blocked) r.centre = pushed.centre;
         width_ = tube;
