@@ -158,7 +158,15 @@ Status ActionExecutor::select_candidate(const WorldModel& w, int ring, int32_t f
   // ring pushed to the workspace's edge by a missed grasp has candidates on either side of it:
   // taking one beyond the edge stopped the task with others in reach). The (failures)-th usable,
   // in order.
-  auto usable = [&](const GraspCandidate& c) { return !(c.checked && !c.reachable) && grasp_inside(c); };
+  // When the check passed any, only those it passed: one it never looked at (it stops after
+  // want_reachable passed) is no choice beside them (after a missed grasp, the next in order was
+  // an unchecked one, taken with the radial heading, and the inner finger came down on the peg the
+  // ring was around: Monte Carlo board seed 777000 episode 2).
+  bool any_passed = false;
+  for (int k = 0; k < n; ++k) any_passed = any_passed || (w.candidate(ring, k).checked && w.candidate(ring, k).reachable);
+  auto usable = [&](const GraspCandidate& c) {
+    return !(c.checked && !c.reachable) && (!any_passed || c.checked) && grasp_inside(c);
+  };
   int count = 0, passed = 0;
   for (int k = 0; k < n; ++k) {
     const GraspCandidate& c = w.candidate(ring, k);

@@ -109,6 +109,7 @@ Status Controller::decide(const ControllerInput& in, ControllerOutput& out) noex
   if (!world_.final_stage() && world_.all_on_peg() && world_.placements_seen()) {
     world_.advance_stage();
     grasp_attempts_.fill(0);
+    grasp_failures_.fill(0);  // and the grasps that closed on nothing (they chose among the candidates)
   }
   obs.final_stage = world_.final_stage();
   obs.ring_count = task.ring_count;
