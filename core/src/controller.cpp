@@ -206,11 +206,16 @@ Status Controller::check_done() noexcept {
     task_done_ = true;
     return Status::kOk;
   }
-  if (end_wait_since_ < 0) end_wait_since_ = now_;
-  if (now_ - end_wait_since_ <= config_.settings.perception.ring_not_found_ns) return Status::kOk;
   // The hand at the start may hide a peg: look from the side (twice), then stop with the reason.
+  return wait_then_look(end_wait_since_);
+}
+
+Status Controller::wait_then_look(int64_t& since) noexcept {
+  // A place still unseen ring_not_found_ns after `since`: look from the side (twice), then stop.
+  if (since < 0) since = now_;
+  if (now_ - since <= config_.settings.perception.ring_not_found_ns) return Status::kOk;
   if (!look_aside()) return Status::kPlacementUnseen;
-  end_wait_since_ = -1;
+  since = -1;
   return Status::kOk;
 }
 
@@ -225,11 +230,7 @@ Status Controller::check_stage() noexcept {
     stage_wait_since_ = -1;
     return Status::kOk;
   }
-  if (stage_wait_since_ < 0) stage_wait_since_ = now_;
-  if (now_ - stage_wait_since_ <= config_.settings.perception.ring_not_found_ns) return Status::kOk;
-  if (!look_aside()) return Status::kPlacementUnseen;
-  stage_wait_since_ = -1;
-  return Status::kOk;
+  return wait_then_look(stage_wait_since_);
 }
 
 bool Controller::look_aside() noexcept {

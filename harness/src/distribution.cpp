@@ -78,6 +78,16 @@ bool in_view(const scene::Board& b) { return out_of_view(b).empty(); }
 
 constexpr double kAimOffset = 0.08;  // m: the camera's aim point from the board centre, in x and y each
 
+// A drop while carrying, the first fault drawn (wide and board alike).
+void draw_drop(core::SplitMix64& g, Scenario& s, const FaultRates& rates) {
+  if (s.sequence.empty() || !(g.uniform() < rates.drop)) return;
+  Fault f;
+  f.kind = FaultKind::kDropRing;
+  f.carry_fraction = g.uniform(0.2, 0.7);
+  f.ring = s.sequence[g.next() % static_cast<uint64_t>(s.sequence.size())];
+  s.faults.push_back(f);
+}
+
 // The last draws of an episode, the same for wide and board: a missed grasp, late or dropped
 // frames, the rates and the table height (in this order: an episode's earlier draws stay as they were).
 void draw_tail(core::SplitMix64& g, Scenario& s, const FaultRates& rates) {
@@ -159,13 +169,7 @@ Scenario wide_distribution(uint64_t seed, int index, const FaultRates& rates) {
   for (std::size_t i = s.sequence.size(); i > 1; --i) std::swap(s.sequence[i - 1], s.sequence[g.next() % i]);
   // Faults, each drawn on its own.
   const int n = static_cast<int>(s.sequence.size());
-  if (g.uniform() < rates.drop) {
-    Fault f;
-    f.kind = FaultKind::kDropRing;
-    f.carry_fraction = g.uniform(0.2, 0.7);
-    f.ring = s.sequence[g.next() % static_cast<uint64_t>(n)];
-    s.faults.push_back(f);
-  }
+  draw_drop(g, s, rates);
   if (g.uniform() < rates.move) {
     // Moved 2 .. 4 cm in a direction that keeps the board's separations and the region.
     Fault f;
@@ -263,13 +267,7 @@ Scenario board_scenario(const scene::Board& base, int stages, uint64_t seed, int
   // A random order, and the faults as for wide.
   for (std::size_t i = s.sequence.size(); i > 1; --i) std::swap(s.sequence[i - 1], s.sequence[g.next() % i]);
   const int n = static_cast<int>(s.sequence.size());
-  if (n > 0 && g.uniform() < rates.drop) {
-    Fault f;
-    f.kind = FaultKind::kDropRing;
-    f.carry_fraction = g.uniform(0.2, 0.7);
-    f.ring = s.sequence[g.next() % static_cast<uint64_t>(n)];
-    s.faults.push_back(f);
-  }
+  draw_drop(g, s, rates);
   if (n > 0 && g.uniform() < rates.move) {
     // Moved 1.5 .. 3.5 cm: a ring around a peg stays around it (it slides round the peg), a ring
     // that lay free stays clear of every peg, and no ring comes within 1 cm of another.

@@ -113,6 +113,7 @@ class Controller {
   Status filter(double dt) noexcept;
   Status check_done() noexcept;
   Status check_stage() noexcept;
+  Status wait_then_look(int64_t& since) noexcept;  ///< a place unseen: wait, look aside twice, then placement_unseen
   Status enter(ActionId action, int8_t ring) noexcept;
   ActionMotion motion_of(ActionId a) const noexcept { return core::motion_of(config_.rules, a); }
   bool look_aside() noexcept;  ///< starts the next look aside; false when none is left
