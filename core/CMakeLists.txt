@@ -14,6 +14,9 @@ add_library(surgauto_core
   src/dmp_rollout.cpp
   src/dmp_rollout_setup.cpp
   src/world_model.cpp
+  src/motion_plan.cpp
+  src/grasp_target.cpp
+  src/settle_judge.cpp
   src/action_executor.cpp
   src/safety_filter.cpp
   src/controller.cpp

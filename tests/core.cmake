@@ -3,10 +3,15 @@
 # path's undefined symbols.
 surgauto_add_test(test_pose SOURCES unit/test_pose.cpp LIBS surgauto::core)
 surgauto_add_test(test_safety_filter SOURCES unit/test_safety_filter.cpp LIBS surgauto::core)
+surgauto_add_test(test_phase_table SOURCES unit/test_phase_table.cpp LIBS surgauto::core)
 surgauto_add_test(test_settings SOURCES unit/test_settings.cpp LIBS surgauto::io)
 if(TARGET surgauto_config AND TARGET surgauto_session)
   surgauto_add_test(test_controller SOURCES unit/test_controller.cpp LIBS surgauto::config surgauto::session)
   surgauto_add_test(test_session SOURCES unit/test_session.cpp LIBS surgauto::config surgauto::session)
+  # The executor's units on a hand-written world (tests/support/core_world_fixture.hpp).
+  surgauto_add_test(test_grasp_target SOURCES unit/test_grasp_target.cpp LIBS surgauto::config)
+  surgauto_add_test(test_settle_judge SOURCES unit/test_settle_judge.cpp LIBS surgauto::config)
+  surgauto_add_test(test_motion_plan SOURCES unit/test_motion_plan.cpp LIBS surgauto::config)
 endif()
 find_program(SURGAUTO_NM NAMES nm)
 if(SURGAUTO_NM AND NOT SURGAUTO_SANITIZED)

@@ -123,7 +123,7 @@ Status Controller::decide(const ControllerInput& in, ControllerOutput& out) noex
   // After the fingers let a ring go, where it came to rest is what the next decision rests on:
   // the rules wait (at most ring_not_found_ns) for a percept of it taken after the release began,
   // rather than decide on where it was seen in the gripper.
-  if (exec_.motion() == ActionMotion::kPlace && exec_.phase() == MotionPhase::kOpen && exec_.target_ring() >= 0 &&
+  if (exec_.letting_go() && exec_.target_ring() >= 0 &&
       !exec_.release_confirmed() && world_.ring_time(exec_.target_ring()) <= exec_.release_time() &&
       now_ - exec_.release_time() < config_.settings.perception.ring_not_found_ns)
     return Status::kOk;
@@ -165,14 +165,14 @@ Status Controller::decide(const ControllerInput& in, ControllerOutput& out) noex
     } else if (unseen_since_ < 0) {
       unseen_since_ = now_;  // wait for perception to find the ring
       awaited_ring_ = d.target_ring;
-    } else if (exec_.looking() && exec_.phase() != MotionPhase::kHold) {
+    } else if (exec_.looking() && !exec_.looked()) {
       unseen_since_ = now_;  // the wait starts again once the tool is where it looks from
     } else if (now_ - unseen_since_ > config_.settings.perception.ring_not_found_ns) {
       // The hand may be what hides it: look from the side (twice), then stop with the reason.
       if (!look_aside()) return ring_recent && !pegs_known ? Status::kPegNotFound : Status::kRingNotFound;
       unseen_since_ = now_;
     }
-  } else if (exec_.phase() == MotionPhase::kIdle && exec_.action() == config_.rules.initial_action) {
+  } else if (exec_.idle() && exec_.action() == config_.rules.initial_action) {
     const Status s = enter(config_.rules.initial_action, -1);
     if (s != Status::kOk) return s;
   }
@@ -183,13 +183,13 @@ Status Controller::execute(const ControllerInput& in) noexcept {
   const Status s = exec_.follow_target(world_);
   if (s != Status::kOk) return s;
   aim_tool_points();
-  const MotionPhase before = exec_.phase();
+  const bool was_letting_go = exec_.letting_go();
   const Status a = exec_.advance(started_ ? in.period_ns : 0, now_, filter_.pose(),
                                  Pose{in.robot.tcp_position, in.robot.tcp_orientation.normalized()}, world_,
                                  world_.pegs_calibrated() ? &field_ : nullptr);
   // Released where it threads onto its peg: on its peg, until a percept of it says otherwise (the
   // hand over it may hide it from the camera until the arm moves on).
-  if (before != MotionPhase::kOpen && exec_.phase() == MotionPhase::kOpen && exec_.release_confirmed())
+  if (!was_letting_go && exec_.letting_go() && exec_.release_confirmed())
     world_.assume_on_peg(exec_.target_ring());
   return a;
 }
@@ -198,7 +198,7 @@ Status Controller::check_done() noexcept {
   // Done when a finish is back at the start location and every ring's place was seen, not only
   // assumed from where it was let go; a place still unseen a while later is a stop with the reason.
   task_done_ = false;
-  if (exec_.motion() != ActionMotion::kFinish || exec_.phase() != MotionPhase::kHold) {
+  if (!exec_.holding(ActionMotion::kFinish)) {
     end_wait_since_ = -1;
     return Status::kOk;
   }
@@ -225,8 +225,7 @@ Status Controller::check_stage() noexcept {
   // may hide that ring (nothing else moves it: no rule has a ring left to take): a place still
   // unseen a while after the release is looked at from the side (twice), then a stop that says so
   // (a side camera waited the 20 s no-progress stop here).
-  if (world_.final_stage() || !world_.all_on_peg() || world_.placements_seen() || exec_.motion() != ActionMotion::kPlace ||
-      (exec_.phase() != MotionPhase::kOpen && exec_.phase() != MotionPhase::kHold)) {
+  if (world_.final_stage() || !world_.all_on_peg() || world_.placements_seen() || !(exec_.letting_go() || exec_.holding(ActionMotion::kPlace))) {
     stage_wait_since_ = -1;
     return Status::kOk;
   }

@@ -29,6 +29,7 @@ const char* status_name(Status s) noexcept {
     case Status::kRuleTableInvalid: return "rule_table_invalid";
     case Status::kRuleConflict: return "rule_conflict";
     case Status::kFactsOutOfTable: return "facts_out_of_table";
+    case Status::kNoTransition: return "no_transition";
   }
   return "unknown";
 }

@@ -186,8 +186,7 @@ void spoil(Percept& p, Bytes& b) {
       GraspCandidate& c = r.candidates[sel % kMaxGraspCandidates];
       c.point[sel % 3] = nasty(b.u8(), c.point[sel % 3]);
       c.heading = nasty(b.u8(), c.heading);
-      c.checked = sel & 1;
-      c.reachable = sel & 2;
+      c.verdict = make_verdict((sel & 1) != 0, (sel & 2) != 0);
       break;
     }
     case 5: r.colour = static_cast<int32_t>(static_cast<int8_t>(sel)); break;

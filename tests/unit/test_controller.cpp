@@ -111,20 +111,20 @@ struct World {
                                          : Vec3(c.x(), c.y() - std::copysign(kMajor, c.y()), c.z());
       if (i == 0 && (red_candidates || red_turned_candidate)) {
         r.candidate_count = 2;
-        r.candidates[0] = {c - Vec3(0, kMajor, 0), 3.141592653589793, true, !red_near_blocked || (r.partial && red_near_passes_in_part)};
-        r.candidates[1] = {c + Vec3(0, kMajor, 0), 0.0, true, true};
-        if (r.partial && misfit_refused) r.candidates[0].reachable = r.candidates[1].reachable = false;
-        if (red_near_unchecked) r.candidates[0].checked = r.candidates[0].reachable = false;
+        r.candidates[0] = {c - Vec3(0, kMajor, 0), 3.141592653589793, make_verdict(true, !red_near_blocked || (r.partial && red_near_passes_in_part))};
+        r.candidates[1] = {c + Vec3(0, kMajor, 0), 0.0, Verdict::kPassed};
+        if (r.partial && misfit_refused) r.candidates[0].verdict = r.candidates[1].verdict = Verdict::kRefused;
+        if (red_near_unchecked) r.candidates[0].verdict = Verdict::kUnchecked;
         if (red_far_first) std::swap(r.candidates[0], r.candidates[1]);
         if (red_turned_candidate) {
           r.candidate_count = 1;
-          r.candidates[0] = {c - Vec3(kMajor, 0, 0), 1.5707963267948966, true, true};
+          r.candidates[0] = {c - Vec3(kMajor, 0, 0), 1.5707963267948966, Verdict::kPassed};
         }
         if (misfit_aside_refused && held != i && std::hypot(d.x(), d.y()) < 0.08 && d.z() > 0.015) {
           r.partial = true;
           r.centre = c - Vec3(kMajor, kMajor, 0);
-          r.candidates[0] = {r.centre + Vec3(kMajor, 0, 0), -1.5707963267948966, true, false};
-          r.candidates[1] = {r.centre - Vec3(kMajor, 0, 0), 1.5707963267948966, true, false};
+          r.candidates[0] = {r.centre + Vec3(kMajor, 0, 0), -1.5707963267948966, Verdict::kRefused};
+          r.candidates[1] = {r.centre - Vec3(kMajor, 0, 0), 1.5707963267948966, Verdict::kRefused};
         }
       }
     }

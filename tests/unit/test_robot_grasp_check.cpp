@@ -81,7 +81,7 @@ double off_radial(const core::GraspCandidate& c, const Eigen::Vector3d& centre) 
 int reachable_count(const core::Percept& p) {
   int n = 0;
   const core::RingPercept& r = p.rings[core::kColourRed];
-  for (int k = 0; k < r.candidate_count; ++k) n += r.candidates[static_cast<std::size_t>(k)].reachable ? 1 : 0;
+  for (int k = 0; k < r.candidate_count; ++k) n += r.candidates[static_cast<std::size_t>(k)].passed() ? 1 : 0;
   return n;
 }
 
@@ -100,7 +100,7 @@ void expect_reachable_ones_free(const scene::Board& b, const core::Percept& p, c
   const core::RingPercept& r = p.rings[core::kColourRed];
   for (int k = 0; k < r.candidate_count; ++k) {
     const core::GraspCandidate& c = r.candidates[static_cast<std::size_t>(k)];
-    if (!c.reachable) continue;
+    if (!c.passed()) continue;
     robot::IkRequest req;
     req.target = Eigen::Isometry3d::Identity();
     req.target.linear() = core::tool_down(c.heading).toRotationMatrix();
@@ -135,7 +135,7 @@ TEST(GraspCheck, ARingBesideATallPegIsReachedWithTheClosingAxisTurnedPastThePeg)
   const core::RingPercept& r = p1.rings[core::kColourRed];
   for (int k = 0; k < r.candidate_count; ++k) {
     const core::GraspCandidate& c = r.candidates[static_cast<std::size_t>(k)];
-    if (c.reachable) {
+    if (c.passed()) {
       EXPECT_NEAR(off_radial(c, r.centre), robot::GraspCheckOptions{}.oblique_heading, 1e-9) << "candidate " << k << ": passed only turned";
     }
   }
@@ -152,8 +152,8 @@ TEST(GraspCheck, AFreeRingIsReachedRadiallyAsBefore) {
   ASSERT_GE(reachable_count(p), 1);
   for (int k = 0; k < r.candidate_count; ++k) {
     const core::GraspCandidate& c = r.candidates[static_cast<std::size_t>(k)];
-    EXPECT_TRUE(c.reachable || !c.checked) << "candidate " << k;
-    if (c.reachable) {
+    EXPECT_TRUE(c.passed() || !c.checked()) << "candidate " << k;
+    if (c.passed()) {
       EXPECT_NEAR(off_radial(c, r.centre), 0.0, 1e-9) << "candidate " << k;
     }
   }

@@ -162,9 +162,8 @@ void GraspChecker::check(core::Percept& p) {
         const double ang = planar_angle(g.point - r.centre);
         for (int j = 0; j < c.count; ++j)
           if (std::abs(wrap(ang - c.angle[static_cast<std::size_t>(j)])) < 10.0 * kPi / 180.0) {
-            g.checked = c.checked[static_cast<std::size_t>(j)];
-            g.reachable = c.reachable[static_cast<std::size_t>(j)];
-            if (g.reachable) g.heading = c.heading[static_cast<std::size_t>(j)];
+            g.verdict = core::make_verdict(c.checked[static_cast<std::size_t>(j)], c.reachable[static_cast<std::size_t>(j)]);
+            if (g.passed()) g.heading = c.heading[static_cast<std::size_t>(j)];
           }
       }
       continue;
@@ -180,14 +179,14 @@ void GraspChecker::check(core::Percept& p) {
       c.angle[ks] = planar_angle(g.point - r.centre);
       if (passed >= options_.want_reachable) continue;  // enough: the rest stay unchecked
       double h = g.heading;
-      g.checked = true;
-      g.reachable = reachable(g.point, r.centre, s, g.heading, h);
-      if (g.reachable) {
+      const bool ok = reachable(g.point, r.centre, s, g.heading, h);
+      g.verdict = ok ? core::Verdict::kPassed : core::Verdict::kRefused;
+      if (ok) {
         g.heading = h;
         ++passed;
       }
       c.checked[ks] = true;
-      c.reachable[ks] = g.reachable;
+      c.reachable[ks] = ok;
       c.heading[ks] = g.heading;
     }
   }

@@ -83,8 +83,8 @@ void put_ring(std::string& out, const core::RingPercept& r) {
   for (const auto& c : r.candidates) {
     for (int i = 0; i < 3; ++i) put(out, c.point[i]);
     put(out, c.heading);
-    put(out, static_cast<int64_t>(c.checked));
-    put(out, static_cast<int64_t>(c.reachable));
+    put(out, static_cast<int64_t>(c.checked()));
+    put(out, static_cast<int64_t>(c.passed()));
   }
 }
 void put_peg(std::string& out, const core::PegPercept& g) {
@@ -258,8 +258,8 @@ Session parse_session(const std::string& text, const std::string& name) {
         for (auto& c : r.candidates) {
           c.point = f.vec("candidate point");
           c.heading = f.num("candidate heading");
-          c.checked = f.integer("candidate checked") != 0;
-          c.reachable = f.integer("candidate reachable") != 0;
+          const bool checked = f.integer("candidate checked") != 0;
+          c.verdict = core::make_verdict(checked, f.integer("candidate reachable") != 0);
         }
       }
       const int64_t peg_slots = v5 ? f.integer("peg slots") : kLegacySlots;

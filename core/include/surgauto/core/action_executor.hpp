@@ -1,39 +1,33 @@
 #pragma once
-// Runs the motion of the action the rules chose, phase by phase (MotionPhase), and says what the
-// gripper should do. The action's ActionSpec (from the ontology) says which motion of the
-// repertoire below it runs, with which learned gesture. The desired pose it produces is continuous
-// in time (every motion starts where the last one's desired pose is); the safety filter downstream
-// limits how the set-point follows it.
+// Runs the motion of the action the rules chose, phase by phase, and says what the gripper should
+// do. The action's ActionSpec (from the ontology) says which motion of the repertoire runs, with
+// which learned gesture. The desired pose it produces is continuous in time (every motion starts
+// where the last one's desired pose is); the safety filter downstream limits how the set-point
+// follows it.
 //
-// Every kDmp motion moves the whole pose: the position and the fingers' orientation by the gesture's
-// quaternion DMP (its learned wrist motion; the zero-forcing one turns by the attractor alone),
-// from the orientation the robot was last sent to the motion's heading.
+// The phases change only by the phase table (kPhaseTable, printed in docs/controller.md): a row
+// (phase, event, motions) -> (next phase, what to do). Events are what happened: a move began or
+// climbed first, a DMP reached its last sample, a straight move arrived, the grasp target refused
+// or lost its candidate, the settle judge's answer. Three units answer the questions the table
+// asks: GraspTarget (which candidate, and the robot side's verdicts on it), MotionPlan (where a
+// motion may go and how high), SettleJudge (is the ring centred over its peg).
 //
-//   to_start   kDmp (straight, zero forcing) -> kApproach -> kHold
-//   grasp      kDmp (its gesture, to pregrasp_height above the grasp point) -> kApproach
-//              (closing the DMP's 5 % tolerance, the fingers' last turn across the tube) -> kDescend
-//              (straight down onto the tube) -> kClose
-//   place      kLift (straight up by motion.lift_height: a gesture that starts sideways would
-//              drag the ring over the table) -> kDmp (its gesture, to prerelease_height above
-//              the release point) -> kApproach
-//              -> kDescend -> kSettle (a fresh percept: is the ring centred over its peg?)
-//              -> kCorrect (move by the error seen, at most max_corrections times) -> kSettle
-//              ... -> kOpen
-//   release    kRetreat (gripper open, straight up by motion.retreat_height) -> kHold
-//   finish     kDmp (straight, to the start location) -> kApproach -> kHold, gripper open
-//   abort      kHold, gripper open
-// While a grasp approaches its ring the goal follows it when it moves (the DMP continues to the
-// new goal), except close above it, where the fingers hide it from the camera.
+// Every kDmp motion moves the whole pose: the position and the fingers' orientation by the
+// gesture's quaternion DMP, from the orientation the robot was last sent to the motion's heading.
 //
-// enter(), follow_target() and advance() are real-time safe: no allocation, no I/O, no throw.
+// enter(), look_from(), follow_target() and advance() are real-time safe: no allocation, no I/O,
+// no throw.
 #include <array>
 #include <cstdint>
 
+#include "surgauto/core/action_spec.hpp"
 #include "surgauto/core/controller_config.hpp"
 #include "surgauto/core/dmp_rollout.hpp"
+#include "surgauto/core/grasp_target.hpp"
+#include "surgauto/core/motion_plan.hpp"
 #include "surgauto/core/pose.hpp"
 #include "surgauto/core/robot_state.hpp"
-#include "surgauto/core/action_spec.hpp"
+#include "surgauto/core/settle_judge.hpp"
 #include "surgauto/core/world_model.hpp"
 
 namespace surgauto::core {
@@ -43,16 +37,70 @@ enum class MotionPhase : int8_t {
   kIdle = 0,      ///< nothing commanded yet
   kDmp = 1,       ///< following the action's DMP
   kApproach = 2,  ///< straight to the DMP's goal, fingers turning to their heading
-  kDescend = 3,   ///< straight down onto the tube (grasp) or over the peg (release)
-  kClose = 4,     ///< at the grasp point, the gripper closing
-  kSettle = 5,    ///< at the release point, waiting for a fresh percept of the ring over its peg
-  kCorrect = 6,   ///< moving by the error that percept showed
-  kOpen = 7,      ///< releasing: the gripper opening, the tool backing straight up
-  kHold = 8,      ///< holding position (finish, abort, the start reached, a release once backed off)
-  kRetreat = 9,   ///< release: the fingers open and the tool backs straight up
-  kLift = 10,     ///< straight up before a DMP: place (the ring off the table), or a move leaving from below a peg top it passes
+  kDescend = 3,   ///< straight down onto the tube (grasp) or over the peg (place)
+  kClose = 4,     ///< at the grasp point, the gripper closing (the rules see it close)
+  kSettle = 5,    ///< at the release point, the settle judge waiting for fresh percepts
+  kCorrect = 6,   ///< moving by the error the judge agreed on
+  kOpen = 7,      ///< a place lets its ring go: the gripper opening, the tool backing up (the release is judged from here)
+  kHold = 8,      ///< holding position: a move's end (start, finish, a look aside, a retreat), or an abort / a lost target
+  kRetreat = 9,   ///< a release (drop, missed grasp): the gripper open, the tool backing straight up
+  kLift = 10,     ///< straight up first: a place's lift, or a move that would leave from below a peg top it passes
 };
+inline constexpr int kMotionPhaseCount = 11;
 const char* phase_name(MotionPhase p) noexcept;
+
+/// What happened, for the phase table. Fixed values.
+enum class PhaseEvent : int8_t {
+  kReset = 0,       ///< reset()
+  kClimb = 1,       ///< a move (or a place's lift) starts straight up
+  kDmpStarted = 2,  ///< a DMP began
+  kDmpDone = 3,     ///< a DMP reached its last sample (or began within its tolerance)
+  kArrived = 4,     ///< a straight move reached its goal (and the fingers their heading)
+  kRefused = 5,     ///< above the ring, the grasp target re-aims (GraspTarget::on_arrival)
+  kLost = 6,        ///< above the ring, no candidate the check passed is left
+  kOffPeg = 7,      ///< the settle judge asks for a correction
+  kSettled = 8,     ///< the settle judge says let go
+  kTimeout = 9,     ///< the settle judge saw no fresh percept settle it in time: let go
+  kRetreat = 10,    ///< a release begins: open and back up
+  kHalt = 11,       ///< an abort: hold
+};
+inline constexpr int kPhaseEventCount = 12;
+const char* event_name(PhaseEvent e) noexcept;
+
+/// What a transition does besides changing the phase. Fixed values.
+enum class PhaseEffect : int8_t {
+  kNone = 0,
+  kFirstDmpStep = 1,    ///< take the DMP's first step
+  kDescendToGrasp = 2,  ///< the goal: the grasp target (the point the pre-grasp was set over)
+  kDescendToRelease = 3,///< the goal: the release point
+  kCloseGripper = 4,
+  kStartSettle = 5,     ///< the settle judge starts (fresh percepts from now)
+  kRestartSettle = 6,   ///< ... again after a correction
+  kCorrect = 7,         ///< the goal moves by the judge's correction
+  kLetGo = 8,           ///< the gripper opens, the goal backs up by retreat_height, the release is noted
+  kBeginMove = 9,       ///< the move the climb was for begins (raises dmp_started or dmp_done)
+};
+const char* effect_name(PhaseEffect e) noexcept;
+
+/// The motion a row applies to: a bit per ActionMotion, and one for a look aside.
+inline constexpr uint8_t motion_bit(ActionMotion m) noexcept { return static_cast<uint8_t>(1u << static_cast<int>(m)); }
+inline constexpr uint8_t kLookBit = 1u << 6;
+inline constexpr uint8_t kAllMotions = 0x7f;
+
+/// One row of the phase table. `any_phase`: the row applies whatever the phase.
+struct PhaseTransition {
+  MotionPhase from;
+  bool any_phase;
+  PhaseEvent event;
+  uint8_t motions;
+  MotionPhase to;
+  PhaseEffect effect;
+};
+
+/// The phase table: the first row that matches (phase, event, motion) applies.
+extern const std::array<PhaseTransition, 21> kPhaseTable;
+/// The row for (phase, event, motion bit), or null when none.
+const PhaseTransition* find_transition(MotionPhase from, PhaseEvent event, uint8_t motion) noexcept;
 
 class ActionExecutor {
  public:
@@ -60,28 +108,30 @@ class ActionExecutor {
   ActionExecutor(const ActionExecutor&) = delete;
   ActionExecutor& operator=(const ActionExecutor&) = delete;
 
-  /// Set-up (allocates: SUNDIALS memory of the gestures' rollouts and the straight one). The configuration is kept by
-  /// reference and must outlive the executor.
+  /// Set-up (allocates: SUNDIALS memory of the gestures' rollouts and the straight one). The
+  /// configuration is kept by reference and must outlive the executor.
   Status configure(const ControllerConfig& config);
-  /// Idle at `start` (the measured pose). Real-time safe.
+  /// Idle at `start` (the measured pose), nothing remembered. Real-time safe.
   void reset(const Pose& start) noexcept;
 
   /// Starts the motion of `action` (an index into the rules' actions) aimed at `ring` from the
   /// current desired pose. kOk, or the reason it cannot start (kNoAction: no ring to aim at, or no
-  /// such action; kOutOfWorkspace: its goal is outside).
-  /// grasp_failures: how many grasps of `ring` closed on nothing so far: a grasp takes the next
-  /// usable grasp candidate (the first when 0); kRingOutOfReach when the ring has candidates but
-  /// the robot-side check passed none.
+  /// such action; kOutOfWorkspace: its goal is outside; kRingOutOfReach: GraspTarget::choose).
+  /// grasp_failures: how many grasps of `ring` closed on nothing so far.
   Status enter(ActionId action, int8_t ring, const WorldModel& world, const ObstacleField* field,
                int32_t grasp_failures = 0) noexcept;
-  /// While approaching a ring: moves the goal when perception shows the ring moved.
-  /// kOutOfWorkspace when it moved out of the workspace.
+  /// While approaching a ring: moves the goal when perception shows the ring moved
+  /// (GraspTarget::follow). kOutOfWorkspace when it moved out of the workspace.
   Status follow_target(const WorldModel& world) noexcept;
   /// Advances the motion by dt_ns of time. setpoint: the pose the robot was last sent (the
   /// fingers' heading is checked on it); measured: the robot's measured TCP pose (arrival; a DMP's
   /// clock slows while it or the set-point trails the DMP, in position or orientation).
   Status advance(int64_t dt_ns, int64_t now_ns, const Pose& setpoint, const Pose& measured, const WorldModel& world,
                  const ObstacleField* field) noexcept;
+  /// Moves the tool, fingers as they are, straight (the zero-forcing DMP, around the pegs) to a
+  /// place the camera may see past it, keeping the action and its ring; ends in kHold. The next
+  /// enter() ends the look.
+  Status look_from(const Vec3& position, const WorldModel& world, const ObstacleField* field) noexcept;
 
   ActionId action() const noexcept { return action_; }
   /// The motion the current action runs (its ActionSpec's).
@@ -94,26 +144,26 @@ class ActionExecutor {
   const Vec3& goal() const noexcept { return goal_; }
   const Vec3& motion_start() const noexcept { return motion_start_; }
   bool in_dmp() const noexcept { return phase_ == MotionPhase::kDmp; }
-  int32_t corrections() const noexcept { return corrections_; }
+  bool looking() const noexcept { return looking_; }
+  /// A look aside that reached the place it looks from.
+  bool looked() const noexcept { return looking_ && phase_ == MotionPhase::kHold; }
+  /// A place letting its ring go (kOpen).
+  bool letting_go() const noexcept { return motion_ == ActionMotion::kPlace && phase_ == MotionPhase::kOpen; }
+  /// A motion that ended where it holds (kHold) for the motion m.
+  bool holding(ActionMotion m) const noexcept { return motion_ == m && phase_ == MotionPhase::kHold; }
+  /// Whether the executor has not begun any motion since reset().
+  bool idle() const noexcept { return phase_ == MotionPhase::kIdle; }
+  int32_t corrections() const noexcept { return settle_.corrections(); }
   /// The grasp point minus the ring's centre, as seen before the fingers came close, m.
-  const Vec3& grasp_offset() const noexcept { return grasp_offset_; }
-  /// When the fingers last began to let a ring go (kOpen of a place motion), ns.
+  const Vec3& grasp_offset() const noexcept { return target_.offset(); }
+  const GraspTarget& grasp_target() const noexcept { return target_; }
+  /// When the fingers last began to let a ring go (a place's kOpen, or a release), ns.
   int64_t release_time() const noexcept { return release_ns_; }
   /// The ring it let go then (-1: none yet).
   int8_t released_ring() const noexcept { return released_ring_; }
   /// Whether the fingers had lifted that ring (it was carried) or only closed on it and missed.
   bool released_lifted() const noexcept { return released_lifted_; }
-  /// Moves the tool, fingers as they are, straight (the zero-forcing DMP, around the pegs) to a
-  /// place the camera may see past it, keeping the action and its ring: the controller's look
-  /// aside while it waits for a ring or a peg perception has not found (the hand may hide it).
-  /// The motion ends in kHold; the next enter() ends the look.
-  /// It starts, like every move of the executor, with a climb straight up when it would leave from
-  /// below the top of a peg it passes (see start_clear()).
-  Status look_from(const Vec3& position, const WorldModel& world, const ObstacleField* field) noexcept;
-  bool looking() const noexcept { return looking_; }
-  /// Whether the ring was let go where it threads onto its peg: centred over it by the release
-  /// point (the peg's calibration and the grasp offset), and no fresh percept while settling showed
-  /// it further off the axis than a threaded ring can be.
+  /// Whether the ring was let go where it threads onto its peg (SettleJudge::release_confirmed).
   bool release_confirmed() const noexcept { return release_confirmed_; }
   /// Pegs whose potential surface a DMP stage touched since the last call (and clears it).
   uint32_t take_clamped_mask() noexcept {
@@ -123,56 +173,40 @@ class ActionExecutor {
   }
 
  private:
-  Status start_dmp(DmpRollout* rollout, const Vec3& goal, double tau, const ObstacleField* field) noexcept;
-  Status start_carry(const ObstacleField* field) noexcept;  ///< the place motion's DMP, to above release_
-  // start_dmp(), but first straight up (kLift) to clear_height() when the move would leave from
-  // below it: a DMP's potentials bend a path around a peg, but a move that starts low beside a peg
-  // (after a missed grasp, a look aside from the table) swept the open fingers into its top.
-  Status start_clear(DmpRollout* rollout, const Vec3& goal, double tau, const WorldModel& world,
-                     const ObstacleField* field) noexcept;
-  // The lowest height a move from `from` to `to` may cross at: top_margin over the top of every
-  // peg the hand could touch on the way (within its reach of the segment, in the plane); -inf: none.
-  double clear_height(const WorldModel& world, const Vec3& from, const Vec3& to) const noexcept;
-  // How far from a point the hand can reach in the plane (its span and clearance; the fingers' radius without a hand model), m.
-  double hand_reach() const noexcept;
+  /// The phase table's dispatcher: the only writer of phase_.
+  Status fire(PhaseEvent e) noexcept;
+  Status apply(PhaseEffect effect) noexcept;
+  uint8_t route() const noexcept;  ///< the motion bit the table reads
+  // A move to `goal` by `rollout`: straight up first (kClimb) when the plan says it must climb,
+  // then the DMP (begin_dmp).
+  Status begin_move(DmpRollout* rollout, const Vec3& goal, double tau) noexcept;
+  Status begin_dmp(DmpRollout* rollout, const Vec3& goal, double tau) noexcept;
+  Status begin_carry() noexcept;  ///< the place motion's DMP, to above release_
   DmpRollout* gesture_rollout() noexcept;  ///< the current action's gesture (or the straight one)
   double gesture_duration() const noexcept;  ///< its mean duration, s
-  Status step_dmp(int64_t& left_ns, const ObstacleField* field) noexcept;
+  Status step_dmp(int64_t& left_ns) noexcept;
   bool straight(double dt) noexcept;  ///< moves the desired position toward goal_; true on it
-  // A DMP step stays above its floor and inside the workspace; before: the desired position before it.
-  void keep_in_bounds(const Vec3& before) noexcept;
   bool aimed(const Pose& setpoint) const noexcept;
   bool arrived(const Vec3& measured) const noexcept;
-  // The next phase on arriving; kRingOutOfReach when no grasp candidate is left to re-aim at.
-  Status arrive(int64_t now_ns, const WorldModel& world) noexcept;
-  // Over to the first candidate the robot-side check passed, at no lower height (arrive()).
-  bool reaim(const WorldModel& w) noexcept;
-  static bool has_reachable(const WorldModel& w, int ring) noexcept;  ///< a candidate the check passed
-  // The grasp point the pre-grasp is set over: the fingers aimed at it, its offset from the ring.
-  void take_grasp(const WorldModel& w, const Vec3& grasp) noexcept;
-  /// Sets target_refused_ when the percept at hand has the check refuse a candidate at grasp_target_
-  /// (within kSamePoint) and in its direction around the ring (within kSameDirection of target_angle_).
-  void note_refusal(const WorldModel& w) noexcept;
-  bool at_target(const GraspCandidate& c) const noexcept;  ///< within kSamePoint of grasp_target_ (in the plane)
-  Vec3 grasp_goal(const WorldModel& world, int ring) const noexcept;
-  Vec3 pregrasp_goal(const WorldModel& world, const Vec3& grasp) const noexcept;
-  Vec3 release_goal(const WorldModel& world, int ring) const noexcept;
-  void aim_at_ring(const WorldModel& world, int ring) noexcept;
-  Status select_candidate(const WorldModel& world, int ring, int32_t failures) noexcept;
-  bool grasp_inside(const GraspCandidate& c) const noexcept;  ///< its grasp goal inside the workspace
-  const GraspCandidate* matched_candidate(const WorldModel& world, int ring) const noexcept;
-  Vec3 grasp_point(const WorldModel& world, int ring) const noexcept;
-  double choose_heading(double axis_heading, const Vec3& target) const noexcept;
-  Quat wrist_way(const Vec3& from, const Quat& from_q, const Vec3& to, const Quat& to_q) const noexcept;
+  Status arrive() noexcept;  ///< a straight move arrived: the grasp target's answer, then the table
+  void take_grasp(const Vec3& grasp) noexcept;  ///< the fingers aimed at the grasp target, which takes `grasp`
+  void settle() noexcept;  ///< the settle judge's answer, then the table
+  double dmp_slowdown(const Pose& setpoint, const Pose& measured) const noexcept;
 
   const ControllerConfig* config_ = nullptr;
+  MotionPlan plan_;
+  GraspTarget target_;
+  SettleJudge settle_;
   std::array<DmpRollout, kMaxGestures> gestures_;
   DmpRollout straight_;
   DmpRollout* active_ = nullptr;
-  // The move start_clear() begins after its climb (kLift); null: none (a place motion's lift: the carry).
+  // The move begin_move() begins after its climb (kLift); null: none (a place's lift: the carry).
   DmpRollout* pending_ = nullptr;
   Vec3 pending_goal_ = Vec3::Zero();
   double pending_tau_ = 0.0;
+  // The context of the call in progress (enter, look_from, follow_target, advance).
+  const WorldModel* world_ = nullptr;
+  const ObstacleField* field_ = nullptr;
 
   ActionId action_ = 0;
   ActionMotion motion_ = ActionMotion::kToStart;
@@ -185,34 +219,19 @@ class ActionExecutor {
   // DMP sampling: samples every kDmpStepNs of motion time, the desired position interpolated.
   int64_t dmp_time_ns_ = 0;  ///< motion time since the last sample, ns
   Vec3 dmp_prev_ = Vec3::Zero(), dmp_next_ = Vec3::Zero();
-  // ... and its orientation, slerped; the orientation it turns to; the set-point's orientation at
-  // the last advance (where a new motion's orientation starts).
+  // ... and its orientation, slerped; the orientation it turns to (MotionPlan::wrist_way); the one
+  // the motion ends at, where the DMP began, and the set-point's at the last advance.
   Quat dmp_prev_q_ = Quat::Identity(), dmp_next_q_ = Quat::Identity(), dmp_target_q_ = Quat::Identity();
-  /// The orientation the motion ends at (dmp_target_q_ is it, or a heading on the way to it the
-  /// DMP turns to when the turn is longer than it takes: wrist_way), and where the DMP began.
   Quat dmp_final_q_ = Quat::Identity(), dmp_start_q_ = Quat::Identity();
   Quat setpoint_q_ = Quat::Identity();
   bool dmp_done_ = false;
-  Vec3 grasp_offset_ = Vec3::Zero();  ///< grasp point minus ring centre, seen from afar
-  Vec3 grasp_target_ = Vec3::Zero();  ///< the grasp point the pre-grasp was set over (with grasp_offset_)
-  double target_angle_ = 0.0;         ///< its planar angle around the ring centre it was taken from
-  /// A percept since grasp_target_ was set had the robot-side check refuse a candidate at that
-  /// point (within kSamePoint): the descent does not go there, whatever later percepts say.
-  bool target_refused_ = false;
-  bool use_candidate_ = false;        ///< the grasp point is one of perception's candidates
-  double candidate_angle_ = 0.0;      ///< ... the one at this planar angle around the ring centre
   Vec3 release_ = Vec3::Zero();
-  int64_t settle_start_ns_ = 0;
   int64_t release_ns_ = 0;
   int8_t released_ring_ = -1;
   bool released_lifted_ = false;
   bool looking_ = false;  ///< the motion is a look aside (look_from), not the action's own
   bool release_confirmed_ = false;
   int64_t now_ns_ = 0;  ///< the clock at the last advance (a release entered between ticks takes it)
-  int32_t corrections_ = 0;
-  int32_t samples_ = 0;            ///< fresh percepts of the ring seen while settling
-  int64_t sample_time_ = -1;       ///< scene time of the last one
-  Vec3 sample_error_ = Vec3::Zero();  ///< its error (ring centre minus peg axis)
   uint32_t clamped_mask_ = 0;
 };
 

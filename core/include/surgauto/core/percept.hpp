@@ -37,15 +37,30 @@ enum PerceptFlag : uint32_t {
   kPerceptObjectAtImageEdge = 1u << 10,  ///< a ring or peg runs off the image (not reported: its fit would be off)
 };
 
+/// The robot side's verdict on a grasp candidate (collision-free IK at pre-grasp and grasp).
+/// Fixed values (a session records them as two flags: checked, and passed).
+enum class Verdict : int8_t {
+  kUnchecked = 0,  ///< no check ran on it (perception offers it; the check stops once enough passed)
+  kPassed = 1,     ///< the arm reaches it, free of collision; `heading` is the one it passed with
+  kRefused = 2,    ///< the check found no collision-free reach
+};
+
 /// A place the fingers may take the ring at: a point of the tube's centre circle, with the heading of
 /// the fingers' closing axis there (radial: across the tube). Perception offers them in order (the
-/// paper's point first, then others by clearance); a robot-side check may mark which are reachable.
+/// paper's point first, then others by clearance); a robot-side check gives its verdict on them.
 struct GraspCandidate {
   Vec3 point = Vec3::Zero();  ///< base frame, m
   double heading = 0.0;       ///< of the closing axis, rad (either of the two equivalent ones until checked)
-  bool checked = false;       ///< a robot-side check ran on it (collision-free IK at pre-grasp and grasp)
-  bool reachable = false;     ///< ... and passed; `heading` is then the one it passed with
+  Verdict verdict = Verdict::kUnchecked;
+  bool passed() const noexcept { return verdict == Verdict::kPassed; }
+  bool refused() const noexcept { return verdict == Verdict::kRefused; }
+  bool checked() const noexcept { return verdict != Verdict::kUnchecked; }
 };
+
+/// The verdict of a check that ran (`checked`) and passed or not; `passed` alone is no check.
+constexpr Verdict make_verdict(bool checked, bool passed) noexcept {
+  return !checked ? Verdict::kUnchecked : passed ? Verdict::kPassed : Verdict::kRefused;
+}
 
 /// One ring slot. Slot i holds the ring of colour i (rings[kColourBlue] is the blue ring).
 struct RingPercept {

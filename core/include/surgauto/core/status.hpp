@@ -36,6 +36,7 @@ enum class Status : int32_t {
   kRuleTableInvalid = -20,  ///< rules: the compiled rule table fails validation
   kRuleConflict = -21,      ///< rules: two rules of equal priority chose different decisions
   kFactsOutOfTable = -22,   ///< rules: ring count or target ring does not fit the table
+  kNoTransition = -23,      ///< the executor's phase table has no row for what happened (a bug, never a decision)
 };
 
 /// True for the normal codes (>= 0).

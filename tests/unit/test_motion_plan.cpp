@@ -1,0 +1,98 @@
+// MotionPlan on its own: climbing first, the raised pre-grasp, the lift centred on a peg, the
+// floor and workspace clamps, the wrist's half turn.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core_world_fixture.hpp"
+#include "surgauto/core/motion_plan.hpp"
+
+using namespace surgauto;
+using namespace surgauto::core;
+using surgauto::testing::HandWorld;
+
+namespace {
+
+constexpr double kPi = 3.141592653589793;
+
+struct Fixture {
+  HandWorld h;
+  MotionPlan plan;
+  Fixture() {
+    plan.configure(h.cfg.settings);
+    EXPECT_EQ(h.see(), Status::kOk);
+  }
+};
+
+}  // namespace
+
+TEST(MotionPlan, AMoveFromBelowAPegTopItPassesClimbsToItsTopMarginFirst) {
+  Fixture f;
+  const double margin = f.h.cfg.settings.obstacles.top_margin;
+  const Vec3& red_top = f.h.peg_top[0];
+  double h = 0.0;
+  // From 3 cm beside the red peg, low, to far away: over its top first.
+  const Vec3 from = red_top + Vec3(0.03, 0.0, -0.07);
+  EXPECT_TRUE(f.plan.needs_climb(f.h.world, from, Vec3(0.40, 0.0, 0.30), h));
+  EXPECT_DOUBLE_EQ(h, red_top.z() + margin);
+  // Already above it: no climb.
+  EXPECT_FALSE(f.plan.needs_climb(f.h.world, red_top + Vec3(0.03, 0, margin + 0.01), Vec3(0.40, 0.0, 0.30), h));
+  // No peg within the hand's reach of the segment: -inf.
+  EXPECT_EQ(f.plan.clear_height(f.h.world, Vec3(0.30, -0.35, 0.01), Vec3(0.30, -0.30, 0.01)), -INFINITY);
+}
+
+TEST(MotionPlan, ThePregraspIsRaisedOverAPegTheHandCanReach) {
+  Fixture f;
+  const MotionSettings& m = f.h.cfg.settings.motion;
+  const Vec3 far_grasp(0.30, -0.35, 0.006);
+  EXPECT_DOUBLE_EQ(f.plan.pregrasp_goal(f.h.world, far_grasp).z(), far_grasp.z() + m.pregrasp_height);
+  const Vec3 near_grasp = f.h.peg_top[0] + Vec3(0.04, 0.0, -0.074);
+  EXPECT_DOUBLE_EQ(f.plan.pregrasp_goal(f.h.world, near_grasp).z(),
+                   std::fmax(near_grasp.z() + m.pregrasp_height, f.h.peg_top[0].z() + f.h.cfg.settings.obstacles.top_margin));
+}
+
+TEST(MotionPlan, ARingTakenFromAroundAPegIsLiftedCentredOnIt) {
+  Fixture f;
+  // The red ring lies around the green peg, 1 cm off its axis.
+  const Vec3 green = f.h.peg_top[1];
+  f.h.set_ring(kColourRed, Vec3(green.x() + 0.01, green.y(), 0.006));
+  ASSERT_EQ(f.h.see(), Status::kOk);
+  const Vec3 tcp(green.x() + 0.01 - 0.03, green.y(), 0.006);
+  const Vec3 lift = f.plan.lift_goal(f.h.world, 0, tcp);
+  EXPECT_NEAR(lift.x() - tcp.x(), -0.01, 1e-12);
+  EXPECT_NEAR(lift.y() - tcp.y(), 0.0, 1e-12);
+  EXPECT_DOUBLE_EQ(lift.z(), tcp.z() + f.h.cfg.settings.motion.lift_height);
+  // A ring on the table away from every peg: straight up.
+  f.h.set_ring(kColourRed, Vec3(0.30, -0.30, 0.006));
+  ASSERT_EQ(f.h.see(), Status::kOk);
+  const Vec3 up = f.plan.lift_goal(f.h.world, 0, Vec3(0.27, -0.30, 0.006));
+  EXPECT_DOUBLE_EQ(up.x(), 0.27);
+  EXPECT_DOUBLE_EQ(up.y(), -0.30);
+}
+
+TEST(MotionPlan, ADmpSampleStaysAboveTheLowerOfItsEndsAndInsideTheWorkspace) {
+  Fixture f;
+  const LimitSettings& l = f.h.cfg.settings.limits;
+  const Vec3 start(0.40, 0.0, 0.20), goal(0.50, 0.10, 0.10);
+  EXPECT_DOUBLE_EQ(f.plan.keep_in_bounds(Vec3(0.45, 0.05, 0.05), Vec3(0.45, 0.05, 0.12), start, goal).z(), 0.10);
+  const Vec3 out = f.plan.keep_in_bounds(Vec3(l.workspace_max.x() + 0.1, 0.0, 0.2), Vec3(0.5, 0.0, 0.2), start, goal);
+  EXPECT_DOUBLE_EQ(out.x(), l.workspace_max.x());
+  // Begun outside: not pulled in by more than it moves.
+  const Vec3 before(l.workspace_max.x() + 0.05, 0.0, 0.2);
+  EXPECT_DOUBLE_EQ(f.plan.keep_in_bounds(before + Vec3(0.01, 0, 0), before, before, goal).x(), before.x());
+}
+
+TEST(MotionPlan, AHalfTurnOfTheFingersGoesTheWayTheWristHasRoomFor) {
+  Fixture f;
+  const Vec3 p(0.5, 0.0, 0.2);
+  const double ref = f.h.cfg.settings.motion.heading_reference;
+  // Within kMaxDmpTurn: the turn itself.
+  const Quat q0 = tool_down(ref), q1 = tool_down(ref + 1.0);
+  EXPECT_LT(angle_between(f.plan.wrist_way(p, q0, p, q1), q1), 1e-12);
+  // From 100 degrees one side of the wrist's middle to 100 the other: 200 degrees through the
+  // middle, not the 160 past the far side. The DMP turns kMaxDmpTurn of it.
+  const double a = 100.0 * kPi / 180.0;
+  const Quat from = tool_down(ref + a), to = tool_down(ref - a);
+  const Quat way = f.plan.wrist_way(p, from, p, to);
+  EXPECT_NEAR(std::remainder(finger_heading(way) - (ref + a - MotionPlan::kMaxDmpTurn), 2 * kPi), 0.0, 1e-9);
+}
