@@ -3,6 +3,8 @@
 // camera (camera::SimulatedCamera: renderer + CameraStage) around core::Controller, at the
 // scenario's control rate; the faults the scenario asks for; the metrics of the run (transfer
 // times, recoveries, clearance, collisions: the simulator's own verdict, not the core's).
+// Its parts: sim_loop (the tick), camera_feed, fault_injector, run_record, run_verdict,
+// stop_reason, ring_lookup.
 #include <array>
 #include <atomic>
 #include <cstdint>

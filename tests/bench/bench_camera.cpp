@@ -51,7 +51,7 @@ void BM_Render(benchmark::State& state) {
 }
 BENCHMARK(BM_Render)->Arg(640)->Arg(1280)->Unit(benchmark::kMillisecond);
 
-// What the closed loop renders (harness/src/simulation.cpp): every 2nd pixel in u and v for the
+// What the closed loop renders (harness/src/camera_feed.cpp): every 2nd pixel in u and v for the
 // point-cloud pipeline, and a 215 x 215 window (1.5 x 70 px + 2 each side) around the projected TCP
 // for tracking (76 800 and 46 225 rendered pixels).
 void BM_RenderStride2(benchmark::State& state) {

@@ -1,0 +1,103 @@
+// The scenario's faults in the closed loop (fault_injector.hpp).
+#include "fault_injector.hpp"
+
+#include <cmath>
+
+#include "ring_lookup.hpp"
+
+namespace surgauto::harness {
+namespace {
+// The mean duration of the gesture of the first action that runs `motion` (0 when none has one).
+double gesture_duration(const core::ControllerConfig& c, core::ActionMotion motion) {
+  for (int a = 0; a < c.rules.action_count; ++a) {
+    const core::ActionSpec& x = c.rules.actions[static_cast<std::size_t>(a)];
+    if (x.motion == motion && x.gesture >= 0) return c.gestures[static_cast<std::size_t>(x.gesture)].mean_duration;
+  }
+  return 0.0;
+}
+}  // namespace
+
+FaultInjector::FaultInjector(const std::vector<Fault>& faults, const core::ControllerConfig& config)
+    : faults_(faults),
+      config_(config),
+      grasp_duration_(gesture_duration(config, core::ActionMotion::kGrasp)),
+      carry_duration_(gesture_duration(config, core::ActionMotion::kPlace)) {
+  for (const auto& f : faults_) left_.push_back(f.count);
+}
+
+FaultInjector::FrameFault FaultInjector::frame_fault(int64_t t) const noexcept {
+  FrameFault ff;
+  const double ts = core::seconds(t);
+  for (const auto& f : faults_) {
+    if (f.kind == FaultKind::kDropFrames && ts >= f.from && ts < f.to) ff.dropped = true;
+    if (f.kind == FaultKind::kLateFrames && ts >= f.from && ts < f.to) ff.delay_ns = f.delay_ms * core::kNsPerMs;
+  }
+  return ff;
+}
+
+bool FaultInjector::cycle_missed(int64_t t, int64_t cycle) const noexcept {
+  bool missed = false;
+  for (const auto& f : faults_)
+    if (f.kind == FaultKind::kMissedCycles && core::seconds(t) >= f.from && core::seconds(t) < f.to && f.every > 0)
+      missed = missed || (cycle % f.every) < f.length;
+  return missed;
+}
+
+void FaultInjector::apply(int64_t t, int64_t period, int64_t action_start, const core::ControllerOutput& out, robot::SimPlant& plant,
+                          RunResult& res) {
+  const core::ActionMotion motion = core::motion_of(config_.rules, out.action);
+  for (std::size_t fi = 0; fi < faults_.size(); ++fi) {
+    const Fault& f = faults_[fi];
+    if (left_[fi] <= 0) continue;
+    const int target_colour = out.target_ring >= 0 ? config_.settings.task.ring_colour[static_cast<std::size_t>(out.target_ring)] : -1;
+    const bool ring_ok = f.ring < 0 || f.ring == target_colour;
+    const double since = core::seconds(t - action_start);
+    const bool at_due = f.at >= 0 && t <= std::llround(f.at * 1e9) && std::llround(f.at * 1e9) < t + period;
+    if (f.kind == FaultKind::kDropRing) {
+      const bool carrying = motion == core::ActionMotion::kPlace && plant.held_ring() >= 0 && ring_ok;
+      const bool due = f.at >= 0 ? at_due : (carrying && since >= f.carry_fraction * carry_duration_);
+      if (due && carrying) {
+        plant.drop_ring();
+        --left_[fi];
+        ++res.faults_applied;
+        res.fault_marks.push_back({t, "ring dropped"});
+      }
+    } else if (f.kind == FaultKind::kMoveRing) {
+      const bool approaching = motion == core::ActionMotion::kGrasp && ring_ok && out.target_ring >= 0 && out.phase == core::MotionPhase::kDmp;
+      const bool due = f.at >= 0 ? at_due : (approaching && since >= f.approach_fraction * grasp_duration_);
+      const int colour = f.ring >= 0 ? f.ring : target_colour;
+      if (due && colour >= 0) {
+        const int idx = plant_ring_of_colour(plant.rings(), colour);
+        if (idx >= 0) {
+          Eigen::Vector3d c = plant.rings()[static_cast<std::size_t>(idx)].centre;
+          c.x() += f.by.x();
+          c.y() += f.by.y();
+          if (plant.move_ring(idx, c)) {
+            --left_[fi];
+            ++res.faults_applied;
+            ++res.goal_changes;
+            res.fault_marks.push_back({t, "ring moved"});
+          }
+        }
+      }
+    } else if (f.kind == FaultKind::kMissGrasp) {
+      // The ring slides away just as the fingers start to close.
+      if (motion == core::ActionMotion::kGrasp && out.gripper_event == core::GripperAction::kClose && ring_ok && target_colour >= 0) {
+        const int idx = plant_ring_of_colour(plant.rings(), target_colour);
+        const scene::Ring& r = plant.rings()[static_cast<std::size_t>(idx)];
+        Eigen::Vector3d c = r.centre;
+        Eigen::Vector3d away = c - plant.state().tcp_position;
+        away.z() = 0;
+        if (away.norm() < 1e-9) away = Eigen::Vector3d::UnitX();
+        c += away.normalized() * 0.02;
+        if (plant.move_ring(idx, c)) {
+          --left_[fi];
+          ++res.faults_applied;
+          res.fault_marks.push_back({t, "grasp missed"});
+        }
+      }
+    }
+  }
+}
+
+}  // namespace surgauto::harness

@@ -1,0 +1,66 @@
+#pragma once
+// The simulator's verdict of a closed-loop run, read from the plant's state alone (never the
+// controller's models): rings threaded on their pegs and when (transfer times), the pegs each ring
+// was on in turn (a task of stages), contacts of the arm, gripper and held ring, clearance to each
+// peg, and at the end success and the one-line reason.
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "run_record.hpp"
+#include "scenario.hpp"
+#include "simulation.hpp"
+#include "surgauto/robot/collision_world.hpp"
+#include "surgauto/robot/robot_model.hpp"
+#include "surgauto/robot/sim_plant.hpp"
+
+namespace surgauto::harness {
+
+/// Per-peg clearance (the report's "smallest arm-to-peg distance"): one collision world per peg,
+/// the table far away and every self pair skipped, so only the arm against that peg counts. Each
+/// world is given a board of its one peg (CollisionWorld::set_board reads only the pegs and the
+/// table height), not a copy of the whole board.
+class PegClearance {
+ public:
+  PegClearance(const robot::RobotModel& model, const scene::Board& board);
+  /// Lowers out[colour] to the arm's distance to each peg of that colour at q.
+  void update(const robot::Joints& q, double finger, std::array<double, core::kMaxPegs>& out) const;
+
+ private:
+  std::vector<std::unique_ptr<robot::CollisionWorld>> worlds_;
+  std::vector<int> colours_;
+};
+
+class RunVerdict {
+ public:
+  /// Before the first tick: where the rings begin, res's counters and clearances (rings,
+  /// transfer_times, min_clearance, peg_clearance). sc, task and res outlive the verdict.
+  RunVerdict(const Scenario& sc, const core::TaskSettings& task, const robot::SimPlant& plant, RunResult& res);
+
+  /// After the plant stepped the tick [t, t + period) from q_before (gripper width_before):
+  /// rings newly threaded (transfer times from `grasps`), stage visits, contacts and clearance.
+  void after_tick(const robot::SimPlant& plant, int64_t t, int64_t period, const GraspClock& grasps, const robot::Joints& q_before,
+                  double width_before);
+
+  /// The run ended with `final_status` during `action`: rings placed and where they are, the
+  /// session's verdict (when session is given), success and the reason (one a stop gave is kept).
+  void finish(const robot::SimPlant& plant, core::Status final_status, const std::string& action, session::Session* session);
+
+ private:
+  void note_visits(const robot::SimPlant& plant, int64_t t, const GraspClock& grasps);
+  void contacts(const robot::SimPlant& plant, int64_t t, int64_t period, const robot::Joints& q_before, double width_before);
+  /// A task of stages: the first ring that was never on its peg of some stage, in turn ("" : none).
+  std::string stage_missed(const robot::SimPlant& plant) const;
+
+  const Scenario& sc_;
+  const core::TaskSettings& task_;
+  RunResult& res_;
+  const PegClearance clearance_;
+  const std::vector<int> peg_slot_;       ///< scene::peg_slots of the board
+  std::vector<std::vector<int>> visits_;  ///< per plant ring: the peg slots it was threaded on, in order
+  std::vector<bool> placed_;              ///< per plant ring: on its own peg after the last tick
+};
+
+}  // namespace surgauto::harness

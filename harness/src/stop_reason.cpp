@@ -1,0 +1,92 @@
+// Why a closed-loop run stopped (stop_reason.hpp). The texts are in reports and Monte Carlo
+// summaries: change one only on purpose.
+#include "stop_reason.hpp"
+
+#include <cmath>
+
+#include "surgauto/io/number_format.hpp"
+
+namespace surgauto::harness {
+
+std::string at_time(int64_t ns) { return io::format_double(core::seconds(ns)); }
+
+StopFacts stop_facts(const core::ControllerSettings& settings, const scene::Board& board, const core::Controller& controller,
+                     const core::ControllerOutput& out, const core::Percept& percept, int64_t t, const std::string& action) {
+  const core::TaskSettings& task = settings.task;
+  StopFacts f;
+  f.time_ns = t;
+  f.action = action;
+  f.unseen_wait_ns = settings.perception.ring_not_found_ns;
+  f.stall_timeout_ns = task.stall_timeout_ns;
+  const bool awaited = out.status == core::Status::kRingNotFound || out.status == core::Status::kPegNotFound;
+  const int named = awaited && controller.awaited_ring() >= 0 ? controller.awaited_ring() : out.target_ring;
+  const int rc = named >= 0 ? task.ring_colour[static_cast<std::size_t>(named)] : -1;
+  if (named >= 0) f.ring = std::string(scene::colour_name(static_cast<scene::Colour>(rc))) + " ring";
+  if (out.target_ring >= 0) f.attempts = controller.grasp_attempts(out.target_ring);
+  // Where the ring lies: around another ring's peg (the hand, closing across the tube, would meet
+  // it), or beside one (within the 8 cm the wide distribution keeps between rings and pegs).
+  constexpr double kBesidePeg = 0.08;
+  const core::RingPercept* rp = rc >= 0 && rc < core::kMaxRings ? &percept.rings[static_cast<std::size_t>(rc)] : nullptr;
+  for (int i = 0; i < task.ring_count && rp && rp->found && controller.pegs_calibrated(); ++i) {
+    const core::Vec3 d = rp->centre - controller.peg_top(i);
+    const double off = std::hypot(d.x(), d.y());
+    if (i != named && off < task.ring_major_radius[static_cast<std::size_t>(named)]) {
+      f.near = StopFacts::NearPeg::kAround;
+      f.near_peg = scene::peg_label(board, task.peg_colour_in(controller.stage(), i));
+    } else if (f.near == StopFacts::NearPeg::kNone && off < kBesidePeg) {
+      f.near = StopFacts::NearPeg::kBeside;
+      f.near_peg = scene::peg_label(board, task.peg_colour_in(controller.stage(), i));
+    }
+  }
+  // Perception leaves out a ring or peg the image border cuts (its fit would be off), and the
+  // looks aside move the hand, not the camera.
+  f.object_at_edge = (percept.missing & core::kPerceptObjectAtImageEdge) != 0u;
+  for (int st = 0; st < task.stage_count && f.missing_peg.empty(); ++st)
+    for (int i = 0; i < task.ring_count && f.missing_peg.empty(); ++i) {
+      const int c = task.peg_colour_in(st, i);
+      if (c >= 0 && c < static_cast<int>(percept.pegs.size()) && !percept.pegs[static_cast<std::size_t>(c)].found)
+        f.missing_peg = scene::peg_label(board, c);
+    }
+  return f;
+}
+
+std::string stop_reason(core::Status status, const StopFacts& f) {
+  const std::string at = ", at t = " + at_time(f.time_ns) + " s";
+  const std::string wait = io::format_double(core::seconds(f.unseen_wait_ns));
+  switch (status) {
+    case core::Status::kGraspAttemptsExhausted:
+      return "safe stop: the " + f.ring + " cannot be grasped after " + std::to_string(f.attempts) + " attempts (the ontology's maximum)" + at;
+    case core::Status::kRingOutOfReach: {
+      std::string near;
+      if (f.near == StopFacts::NearPeg::kAround) near = " (it lies around " + f.near_peg + ": no top-down grasp clears that peg)";
+      if (f.near == StopFacts::NearPeg::kBeside)
+        near = " (it lies beside " + f.near_peg + ": the hand, closing across the tube, cannot come down without meeting that peg)";
+      return "safe stop: the " + f.ring + " is out of reach (no grasp candidate passed the reachability check)" + near + at;
+    }
+    case core::Status::kRingNotFound:
+      return "safe stop: the " + f.ring + " was not seen for " + wait + " s at each of three places when the rules wanted it (ring_not_found; " +
+             (f.object_at_edge ? "the last frame had an object cut by the image border, which perception does not report" : "is it in the camera's view?") +
+             ")" + at + " during " + f.action;
+    case core::Status::kPegNotFound:
+      return "safe stop: " + (f.missing_peg.empty() ? std::string("a peg") : f.missing_peg) +
+             " was not seen after looking from the side, and no ring is picked up before every peg was (peg_not_found)" + at + " during " + f.action;
+    case core::Status::kNoProgress:
+      return "safe stop: no action began for " + io::format_double(core::seconds(f.stall_timeout_ns)) + " s (no_progress)" + at + " during " + f.action;
+    case core::Status::kPlacementUnseen:
+      return "safe stop: every ring was let go over its peg but not every one was seen there within " + wait +
+             " s at the start location and at two places aside (placement_unseen)" + at;
+    default:
+      return std::string("safe stop: ") + core::status_name(status) + " at t = " + at_time(f.time_ns) + " s during " + f.action;
+  }
+}
+
+std::string stale_percept_reason(int64_t t) { return "no fresh percept for 2 s (t = " + at_time(t) + " s)"; }
+
+std::string arm_stop_reason(robot::IkStatus status, const std::string& obstruction, int64_t t, const std::string& action,
+                            core::MotionPhase phase) {
+  return std::string("the arm cannot follow the set-point (IK: ") +
+         (static_cast<int>(status) >= 0 ? "only far configurations" : robot::ik_status_name(status)) +
+         (obstruction.empty() ? "" : ", " + obstruction) + ") at t = " + at_time(t) + " s during " + action + " " + core::phase_name(phase);
+}
+
+}  // namespace surgauto::harness

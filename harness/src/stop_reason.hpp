@@ -1,0 +1,47 @@
+#pragma once
+// Why a closed-loop run stopped, in one line: the text of a core safe stop from the facts it is
+// about (StopFacts, gathered once when the stop happens), and the harness's own stops.
+#include <cstdint>
+#include <string>
+
+#include "surgauto/core/controller.hpp"
+#include "surgauto/robot/ik.hpp"
+#include "surgauto/scene/board.hpp"
+
+namespace surgauto::harness {
+
+/// A time as the reasons write it: seconds, shortest round-trip form.
+std::string at_time(int64_t ns);
+
+/// What a safe stop's text says, read from the controller, its output and the last percept.
+struct StopFacts {
+  int64_t time_ns = 0;     ///< the tick the stop happened at
+  std::string action;      ///< the action that was running (its ontology name)
+  /// The ring the stop is about, e.g. "red ring" ("ring" when none): the awaited one for
+  /// ring_not_found and peg_not_found, else the output's target.
+  std::string ring = "ring";
+  int32_t attempts = 0;    ///< grasp starts for the output's target ring
+  /// Where that ring lies (ring_out_of_reach): around another ring's peg, or beside a peg.
+  enum class NearPeg { kNone, kAround, kBeside } near = NearPeg::kNone;
+  std::string near_peg;    ///< the peg it lies around or beside
+  bool object_at_edge = false;  ///< the last frame had a ring or peg cut by the image border
+  std::string missing_peg; ///< the first of the task's pegs the last percept lacks ("" : none)
+  int64_t unseen_wait_ns = 0;    ///< perception.ring_not_found_ns
+  int64_t stall_timeout_ns = 0;  ///< task.stall_timeout_ns
+};
+
+/// The facts of the stop `out.status` at tick t. The one place StopFacts is filled.
+StopFacts stop_facts(const core::ControllerSettings& settings, const scene::Board& board, const core::Controller& controller,
+                     const core::ControllerOutput& out, const core::Percept& percept, int64_t t, const std::string& action);
+
+/// The text of a core safe stop (a status that is not ok and not stale_percept).
+std::string stop_reason(core::Status status, const StopFacts& facts);
+
+/// No fresh percept for 2 s: the harness ends the run.
+std::string stale_percept_reason(int64_t t);
+
+/// The arm did not follow the set-point for 300 ticks in a row (the last IK's status, and what obstructed it).
+std::string arm_stop_reason(robot::IkStatus status, const std::string& obstruction, int64_t t, const std::string& action,
+                            core::MotionPhase phase);
+
+}  // namespace surgauto::harness
