@@ -10,6 +10,7 @@ if(TARGET surgauto_knowledge AND TARGET surgauto_robot AND TARGET surgauto_camer
   surgauto_add_test(test_golden_alloc SOURCES golden/test_golden_alloc.cpp LIBS surgauto::config surgauto::session)
   surgauto_add_test(test_rates SOURCES golden/test_rates.cpp LIBS surgauto_harness_lib)
   surgauto_add_test(test_scenario SOURCES unit/test_scenario.cpp LIBS surgauto_harness_lib)
+  surgauto_add_test(test_stop_reason SOURCES unit/test_stop_reason.cpp LIBS surgauto_harness_lib)
   surgauto_add_test(test_montecarlo SOURCES unit/test_montecarlo.cpp LIBS surgauto_harness_lib)
   # The scenario decoder fuzzed (tests/fuzz/fuzz.cmake).
   include(${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz.cmake)

@@ -1,0 +1,93 @@
+// The texts of a run's stops (harness/src/stop_reason.hpp) and the colour-to-ring lookups
+// (harness/src/ring_lookup.hpp). Reports and Monte Carlo summaries hold these texts: each is
+// written out here in full, as the loop wrote it before it had a function of its own.
+#include <gtest/gtest.h>
+
+#include "ring_lookup.hpp"
+#include "stop_reason.hpp"
+
+using namespace surgauto;
+using namespace surgauto::harness;
+
+namespace {
+
+StopFacts facts() {
+  StopFacts f;
+  f.time_ns = 12345 * core::kNsPerMs;
+  f.action = "MoveAndGrasp";
+  f.ring = "blue ring";
+  f.attempts = 4;
+  f.unseen_wait_ns = 1000 * core::kNsPerMs;
+  f.stall_timeout_ns = 20 * core::kNsPerS;
+  return f;
+}
+
+TEST(StopReason, EachSafeStopSaysWhatItIsAbout) {
+  StopFacts f = facts();
+  EXPECT_EQ(stop_reason(core::Status::kGraspAttemptsExhausted, f),
+            "safe stop: the blue ring cannot be grasped after 4 attempts (the ontology's maximum), at t = 12.345 s");
+  EXPECT_EQ(stop_reason(core::Status::kRingOutOfReach, f),
+            "safe stop: the blue ring is out of reach (no grasp candidate passed the reachability check), at t = 12.345 s");
+  f.near = StopFacts::NearPeg::kAround;
+  f.near_peg = "the green peg";
+  EXPECT_EQ(stop_reason(core::Status::kRingOutOfReach, f),
+            "safe stop: the blue ring is out of reach (no grasp candidate passed the reachability check) (it lies around the green "
+            "peg: no top-down grasp clears that peg), at t = 12.345 s");
+  f.near = StopFacts::NearPeg::kBeside;
+  EXPECT_EQ(stop_reason(core::Status::kRingOutOfReach, f),
+            "safe stop: the blue ring is out of reach (no grasp candidate passed the reachability check) (it lies beside the green "
+            "peg: the hand, closing across the tube, cannot come down without meeting that peg), at t = 12.345 s");
+  EXPECT_EQ(stop_reason(core::Status::kRingNotFound, f),
+            "safe stop: the blue ring was not seen for 1 s at each of three places when the rules wanted it (ring_not_found; is it "
+            "in the camera's view?), at t = 12.345 s during MoveAndGrasp");
+  f.object_at_edge = true;
+  EXPECT_EQ(stop_reason(core::Status::kRingNotFound, f),
+            "safe stop: the blue ring was not seen for 1 s at each of three places when the rules wanted it (ring_not_found; the "
+            "last frame had an object cut by the image border, which perception does not report), at t = 12.345 s during MoveAndGrasp");
+  EXPECT_EQ(stop_reason(core::Status::kPegNotFound, f),
+            "safe stop: a peg was not seen after looking from the side, and no ring is picked up before every peg was "
+            "(peg_not_found), at t = 12.345 s during MoveAndGrasp");
+  f.missing_peg = "the red peg";
+  EXPECT_EQ(stop_reason(core::Status::kPegNotFound, f),
+            "safe stop: the red peg was not seen after looking from the side, and no ring is picked up before every peg was "
+            "(peg_not_found), at t = 12.345 s during MoveAndGrasp");
+  EXPECT_EQ(stop_reason(core::Status::kNoProgress, f),
+            "safe stop: no action began for 20 s (no_progress), at t = 12.345 s during MoveAndGrasp");
+  EXPECT_EQ(stop_reason(core::Status::kPlacementUnseen, f),
+            "safe stop: every ring was let go over its peg but not every one was seen there within 1 s at the start location and "
+            "at two places aside (placement_unseen), at t = 12.345 s");
+}
+
+TEST(StopReason, AnyOtherSafeStopNamesItsStatusAndAction) {
+  EXPECT_EQ(stop_reason(core::Status::kOutOfWorkspace, facts()),
+            std::string("safe stop: ") + core::status_name(core::Status::kOutOfWorkspace) + " at t = 12.345 s during MoveAndGrasp");
+}
+
+TEST(StopReason, TheHarnessStopsSayWhy) {
+  EXPECT_EQ(stale_percept_reason(3102 * core::kNsPerMs), "no fresh percept for 2 s (t = 3.102 s)");
+  EXPECT_EQ(arm_stop_reason(robot::IkStatus::kSegmentBlocked, "", 5 * core::kNsPerS, "CarryAndLeave", core::MotionPhase::kDmp),
+            std::string("the arm cannot follow the set-point (IK: only far configurations) at t = 5 s during CarryAndLeave ") +
+                core::phase_name(core::MotionPhase::kDmp));
+  EXPECT_EQ(arm_stop_reason(robot::IkStatus::kObstructed, "panda_hand against peg/red", 5 * core::kNsPerS, "CarryAndLeave",
+                            core::MotionPhase::kDmp),
+            std::string("the arm cannot follow the set-point (IK: ") + robot::ik_status_name(robot::IkStatus::kObstructed) +
+                ", panda_hand against peg/red) at t = 5 s during CarryAndLeave " + core::phase_name(core::MotionPhase::kDmp));
+}
+
+TEST(RingLookup, AColourFindsItsTaskRingAndItsPlantRing) {
+  core::TaskSettings task;
+  task.ring_count = 3;
+  task.ring_colour[0] = core::kColourGreen;
+  task.ring_colour[1] = core::kColourRed;
+  task.ring_colour[2] = core::kColourBlue;
+  EXPECT_EQ(task_ring_of_colour(task, core::kColourRed), 1);
+  EXPECT_EQ(task_ring_of_colour(task, core::kColourBlue), 2);
+  EXPECT_EQ(task_ring_of_colour(task, core::kColourYellow), -1);  // ring_colour[3] is yellow, beyond ring_count
+  std::vector<scene::Ring> rings(2);
+  rings[0].colour = scene::Colour::kBlue;
+  rings[1].colour = scene::Colour::kRed;
+  EXPECT_EQ(plant_ring_of_colour(rings, core::kColourRed), 1);
+  EXPECT_EQ(plant_ring_of_colour(rings, core::kColourGreen), -1);
+}
+
+}  // namespace
