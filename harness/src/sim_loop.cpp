@@ -76,7 +76,7 @@ RunResult SimLoop::run() {
     ArmTick arm;
     if (!step_robot(t, missed, arm)) break;
     verdict_->after_tick(*plant_, t, period_, record_.grasps(), arm.q_before, arm.width_before);
-    res_.timing.arm += seconds_since(arm.commanded);
+    res_.timing.arm += seconds_since(arm.commanded);  // the arm's step and the verdict's checks (arm_and_checks_s)
     progress(t);
   }
   finish();
