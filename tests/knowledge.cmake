@@ -6,6 +6,18 @@ if(TARGET surgauto_knowledge)
   surgauto_add_test(test_knowledge_loader SOURCES unit/test_knowledge_loader.cpp LIBS surgauto::knowledge)
   surgauto_add_test(test_knowledge_exhaustive SOURCES unit/test_knowledge_exhaustive.cpp LIBS surgauto::knowledge)
 endif()
+
+# The shipped ontology's rule counts and the paper situations' count, from the files (not from the
+# code under test): tests/ontology_counts.cmake.
+include(${CMAKE_CURRENT_SOURCE_DIR}/ontology_counts.cmake)
+surgauto_ontology_counts(${SURGAUTO_FIXTURES_DIR}/tasks/peg_and_ring/ontology.owx SHIPPED)
+surgauto_situation_count(${SURGAUTO_FIXTURES_DIR}/tasks/peg_and_ring/rules/paper_situations.json PAPER_SITUATIONS)
+set(SURGAUTO_KNOWLEDGE_COUNTS SURGAUTO_SHIPPED_SWRL_RULES=${SHIPPED_SWRL_RULES} SURGAUTO_SHIPPED_RINGS=${SHIPPED_RINGS}
+  SURGAUTO_SHIPPED_GROUND_RULES=${SHIPPED_GROUND_RULES} SURGAUTO_PAPER_SITUATIONS=${PAPER_SITUATIONS})
+if(TARGET test_knowledge_engine)
+  target_compile_definitions(test_knowledge_engine PRIVATE ${SURGAUTO_KNOWLEDGE_COUNTS})
+  target_compile_definitions(test_knowledge_loader PRIVATE ${SURGAUTO_KNOWLEDGE_COUNTS})
+endif()
 if(TARGET surgauto_knowledge)
   surgauto_add_test(test_knowledge_konclude SOURCES unit/test_knowledge_konclude.cpp
     LIBS surgauto::knowledge tinyxml2::tinyxml2)
@@ -22,7 +34,7 @@ if(TARGET surgauto_knowledge)
 endif()
 if(TARGET surgauto_knowledge AND TARGET surgauto)
   surgauto_add_test(test_knowledge_cli SOURCES unit/test_knowledge_cli.cpp LIBS surgauto::knowledge)
-  target_compile_definitions(test_knowledge_cli PRIVATE SURGAUTO_CLI="$<TARGET_FILE:surgauto>")
+  target_compile_definitions(test_knowledge_cli PRIVATE SURGAUTO_CLI="$<TARGET_FILE:surgauto>" ${SURGAUTO_KNOWLEDGE_COUNTS})
   add_dependencies(test_knowledge_cli surgauto)
 endif()
 if(TARGET surgauto_knowledge)

@@ -104,7 +104,9 @@ TEST(KnowledgeCli, CheckPrintsTheSize) {
   const auto& m = st::shipped().metrics;
   EXPECT_NE(r.out.find("classes " + std::to_string(m.classes) + ", object properties " + std::to_string(m.object_properties)),
             std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("rules 13 (ground rules 23"), std::string::npos) << r.out;
+  // The counts from the ontology's text (tests/ontology_counts.cmake), not from the code under test.
+  EXPECT_NE(r.out.find("rules " + std::to_string(SURGAUTO_SHIPPED_SWRL_RULES) + " (ground rules " +
+                       std::to_string(SURGAUTO_SHIPPED_GROUND_RULES)), std::string::npos) << r.out;
 }
 
 TEST(KnowledgeCli, BadInputGivesOneLineAndExitCode3) {
@@ -132,8 +134,9 @@ TEST(KnowledgeCli, ExportAspGivesClingoTheSameDecisions) {
   CliRun r = run("rules --ontology " + kOwx + " --export-asp " + program + " --situations " + kSituations +
                  " --export-asp-facts " + facts);
   ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_NE(r.out.find("wrote " + program + ": 23 ground rules"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("wrote " + facts + ": 11 situations"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("wrote " + program + ": " + std::to_string(SURGAUTO_SHIPPED_GROUND_RULES) + " ground rules"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("wrote " + facts + ": " + std::to_string(SURGAUTO_PAPER_SITUATIONS) + " situations"), std::string::npos) << r.out;
   std::ifstream in(program);
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("% Rule 0: rule-1-start (SWRL rule at ontology.owx line "), std::string::npos) << text.substr(0, 2000);
@@ -169,7 +172,7 @@ TEST(KnowledgeCli, ExportAspGivesClingoTheSameDecisions) {
     EXPECT_NE(asp.out.find(want), std::string::npos) << field(line, "name") << ": want " << want << "\n" << asp.out;
     ++index;
   }
-  EXPECT_EQ(index, 11);
+  EXPECT_EQ(index, SURGAUTO_PAPER_SITUATIONS);
 }
 
 TEST(KnowledgeCli, ExportAspErrorsGiveOneLineAndTheirExitCodes) {

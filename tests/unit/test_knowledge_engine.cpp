@@ -24,18 +24,21 @@ TEST(KnowledgeRules, ShippedOntologyCompiles) {
   EXPECT_EQ(k.table.ring_count, 3);
   EXPECT_EQ(k.ring_names, (std::vector<std::string>{"ring_red", "ring_green", "ring_blue"}));
   EXPECT_EQ(k.peg_names, (std::vector<std::string>{"peg_red", "peg_green", "peg_blue"}));
-  EXPECT_EQ(k.metrics.rules, 13);
-  // Rules over ?r ground once per ring; the others once: 8 + 3 * 5 (ring-left, replan-at-failure,
-  // released-off-peg, move-and-grasp, attempts-exhausted).
-  EXPECT_EQ(k.table.rule_count, 23);
+  // The expected counts come from the ontology's text at configure time (tests/ontology_counts.cmake):
+  // its <DLSafeRule> elements; rules over ?r ground once per ring, the others once.
+  EXPECT_EQ(k.metrics.rules, SURGAUTO_SHIPPED_SWRL_RULES);
+  EXPECT_EQ(k.table.ring_count, SURGAUTO_SHIPPED_RINGS);
+  EXPECT_EQ(k.table.rule_count, SURGAUTO_SHIPPED_GROUND_RULES);
   EXPECT_TRUE(k.table.actions[TaskAction::kDrop].opens_gripper);
   EXPECT_FALSE(k.table.actions[TaskAction::kCarryAndLeave].opens_gripper);
   EXPECT_TRUE(k.table.actions[TaskAction::kStop].opens_gripper);
   EXPECT_EQ(k.action_individuals[static_cast<int>(TaskAction::kStop)], "stop_task");
   // The rule added for Stop comes after the older ones: their table indices (recorded in sessions)
   // are unchanged.
-  EXPECT_EQ(k.rule_names[20], "rule-6-attempts-exhausted[ring_red]");
-  EXPECT_EQ(k.rule_names[22], "rule-6-attempts-exhausted[ring_blue]");
+  ASSERT_EQ(k.table.rule_count, SURGAUTO_SHIPPED_GROUND_RULES);
+  const std::size_t first_stop = SURGAUTO_SHIPPED_GROUND_RULES - SURGAUTO_SHIPPED_RINGS;  // the last rule, once per ring
+  EXPECT_EQ(k.rule_names[first_stop], "rule-6-attempts-exhausted[ring_red]");
+  EXPECT_EQ(k.rule_names[SURGAUTO_SHIPPED_GROUND_RULES - 1], "rule-6-attempts-exhausted[ring_blue]");
   core::RuleEngine e;
   EXPECT_EQ(e.configure(k.table), core::Status::kOk);
 }

@@ -62,7 +62,7 @@ TEST(KnowledgeLoader, ShippedOntologyMetrics) {
   EXPECT_EQ(o.metrics.data_properties, count(text, "<Declaration><DataProperty "));
   EXPECT_EQ(o.metrics.individuals, count(text, "<Declaration><NamedIndividual "));
   EXPECT_EQ(o.metrics.rules, count(text, "<DLSafeRule>"));
-  EXPECT_EQ(o.metrics.rules, 13);
+  EXPECT_EQ(o.metrics.rules, SURGAUTO_SHIPPED_SWRL_RULES);  // the same count, made by CMake at configure time
   // Top-level elements are the lines indented by four spaces that open an element.
   int top_level = 0;
   std::istringstream lines(text);
@@ -358,7 +358,7 @@ TEST(KnowledgeLoader, AnOntologyWithoutStopLoads) {
   ASSERT_NE(shipped_text().find(motion), std::string::npos);
   const std::string text = replace(without_rule(shipped_text(), "rule-6-attempts-exhausted"), motion, "");
   const auto k = knowledge::compile_rules(knowledge::read_ontology_text(text, "t.owx"));
-  EXPECT_EQ(k.table.rule_count, 20);
+  EXPECT_EQ(k.table.rule_count, SURGAUTO_SHIPPED_GROUND_RULES - SURGAUTO_SHIPPED_RINGS);  // rule 6 grounded once per ring
   EXPECT_EQ(k.table.action_count, 5);
   EXPECT_EQ(knowledge::action_index(k, "Stop"), -1);
   // A rule that names stop_task then fails: without a motion it is not an action individual.
