@@ -120,9 +120,11 @@ TEST(CameraRender, DepthNoiseQuantisationAndMissingPixels) {
   RenderOptions opt;
   opt.seed = 5;
   const Frame noisy = render(sim, opt);
-  const double focal = 615.0;
+  const double focal = 0.5 * (noisy.camera.fx + noisy.camera.fy);  // the focal length f of the model
   double sum2 = 0;
   std::size_t n = 0, missing = 0, off_grid = 0;
+  double near_07_sum2 = 0;  // squared errors of the pixels near 0.7 m, scaled to 0.7 m (sigma ~ z^2)
+  std::size_t near_07 = 0;
   for (std::size_t i = 0; i < noisy.pixels(); ++i) {
     if (!noisy.has_depth(i)) {
       ++missing;
@@ -137,13 +139,20 @@ TEST(CameraRender, DepthNoiseQuantisationAndMissingPixels) {
     const double sigma = z0 * z0 * opt.subpixel / (focal * opt.baseline);
     sum2 += (z - z0) * (z - z0) / (sigma * sigma + 1e-6 / 12);
     ++n;
+    if (std::abs(z0 - 0.7) < 0.05) {
+      near_07_sum2 += (z - z0) * (z - z0) * std::pow(0.7 / z0, 4);
+      ++near_07;
+    }
   }
   const double frac = static_cast<double>(missing) / noisy.pixels();
   EXPECT_NEAR(frac, 0.01, 0.0015);
   EXPECT_EQ(off_grid, 0u) << "depth not in whole millimetres";
   EXPECT_NEAR(std::sqrt(sum2 / n), 1.0, 0.05) << "normalised depth error";
-  // About 1.1 mm at 0.7 m, as the D415 figures say.
-  EXPECT_NEAR(0.7 * 0.7 * 0.08 / (615.0 * 0.055), 0.00116, 0.00002);
+  // The noise measured in the frame, about 1.16 mm at 0.7 m as the D415 figures say (0.7^2 m^2 *
+  // 0.08 px / (615 px * 0.055 m)): the quantisation's 1 mm^2 / 12 taken out of the pixels' variance.
+  ASSERT_GT(near_07, 1000u) << "too few pixels near 0.7 m to measure the noise there";
+  const double sigma_07 = std::sqrt(near_07_sum2 / static_cast<double>(near_07) - 1e-6 / 12);
+  EXPECT_NEAR(sigma_07, 0.00116, 0.00006) << near_07 << " pixels";
 }
 
 TEST(CameraRender, MinimumRangeAndResolution) {
