@@ -33,6 +33,9 @@ if(SURGAUTO_BUILD_TESTS)
     endif()
   endforeach()
   include(${CMAKE_CURRENT_SOURCE_DIR}/golden/golden.cmake)
+  # ./dev's build directories from an absolute or a relative BUILD_DIR (./dev paths builds nothing).
+  add_test(NAME dev.paths COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dev_paths.sh ${PROJECT_SOURCE_DIR})
+  set_tests_properties(dev.paths PROPERTIES TIMEOUT 30)
   include(${CMAKE_CURRENT_SOURCE_DIR}/golden/determinism.cmake)
 endif()
 
