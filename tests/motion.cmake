@@ -4,6 +4,8 @@ surgauto_add_test(test_dmp SOURCES unit/test_dmp.cpp LIBS surgauto::learning)
 surgauto_add_test(test_dmp_orientation SOURCES unit/test_dmp_orientation.cpp LIBS surgauto::learning)
 surgauto_add_test(test_potentials SOURCES unit/test_potentials.cpp LIBS surgauto::core)
 surgauto_add_test(test_io SOURCES unit/test_io.cpp LIBS surgauto::io surgauto::learning)
+# The one reader of input files: regular files only, of bounded size (adapters/io/read_file.hpp).
+surgauto_add_test(test_read_file SOURCES unit/test_read_file.cpp LIBS surgauto::io)
 surgauto_add_test(test_motion_fixtures SOURCES unit/test_motion_fixtures.cpp LIBS surgauto_harness_lib)
 surgauto_add_test(test_cli_motion SOURCES unit/test_cli_motion.cpp LIBS surgauto::core)
 target_compile_definitions(test_cli_motion PRIVATE SURGAUTO_EXE="$<TARGET_FILE:surgauto>")

@@ -6,6 +6,7 @@ add_library(surgauto_io
   src/csv.cpp
   src/dmp_json.cpp
   src/settings_text.cpp
+  src/read_file.cpp
 )
 add_library(surgauto::io ALIAS surgauto_io)
 set_target_properties(surgauto_io PROPERTIES EXPORT_NAME io OUTPUT_NAME surgauto_io)

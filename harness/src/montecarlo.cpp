@@ -19,6 +19,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "surgauto/io/input_error.hpp"
+#include "surgauto/io/read_file.hpp"
 #include "surgauto/session/session.hpp"
 
 namespace fs = std::filesystem;
@@ -46,11 +47,7 @@ const char* fault_name(FaultKind k) {
 }
 
 std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw io::InputError(path, 0, 0, "cannot open file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  return io::read_input_file(path);
 }
 
 void write_atomic(const std::string& path, const std::string& text) {
@@ -64,10 +61,17 @@ void write_atomic(const std::string& path, const std::string& text) {
   if (ec) throw io::InputError(path, 0, 0, "cannot replace file: " + ec.message());
 }
 
+/// The largest episodes.jsonl a resume or merge reads, 16 GiB: a run of the most episodes allowed
+/// (1000000) at about 1 KiB a record, with room; like every input it must be a regular file.
+constexpr std::uint64_t kMaxEpisodesFileBytes = std::uint64_t{16} << 30;
+
 /// The episodes already in a run directory's episodes.jsonl (a last line cut short by a kill is
 /// dropped: that episode runs again).
 std::map<int, json> read_episodes(const std::string& path) {
   std::map<int, json> out;
+  std::error_code ec;
+  if (!fs::exists(path, ec)) return out;
+  io::check_input_file(path, "cannot open file", kMaxEpisodesFileBytes);
   std::ifstream in(path);
   if (!in) return out;
   std::string line;

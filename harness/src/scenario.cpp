@@ -9,6 +9,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "surgauto/io/input_error.hpp"
+#include "surgauto/io/read_file.hpp"
 #include "surgauto/io/settings_text.hpp"
 #include "surgauto/scene/yaml_reader.hpp"
 
@@ -263,11 +264,7 @@ Scenario parse_scenario(const std::string& text, const std::string& name) {
 }
 
 Scenario load_scenario(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw io::InputError(path, 0, 0, "cannot open file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_scenario(ss.str(), path);
+  return parse_scenario(io::read_input_file(path), path);
 }
 
 }  // namespace surgauto::harness

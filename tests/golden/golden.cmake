@@ -59,6 +59,15 @@ if(TARGET surgauto_knowledge AND TARGET surgauto_robot AND TARGET surgauto_camer
   endforeach()
   add_test(NAME cli.run.bad_rate COMMAND surgauto run --rate 100 --quiet --out ${PROJECT_BINARY_DIR}/cli-run-bad)
   set_tests_properties(cli.run.bad_rate PROPERTIES PASS_REGULAR_EXPRESSION "--rate must be 250 .. 4000 Hz")
+  # A scenario whose robot.urdf is a device that never ends (/dev/zero) is an input error (exit 3)
+  # at once, naming the path, not a read without end (io::read_input_file refuses what is not a
+  # regular file).
+  file(READ ${PROJECT_SOURCE_DIR}/fixtures/tasks/peg_and_ring/scenarios/paper.yaml paper_scenario)
+  file(WRITE ${PROJECT_BINARY_DIR}/cli-run-dev-zero.yaml "${paper_scenario}robot: {urdf: /dev/zero}\n")
+  add_test(NAME cli.run.urdf_is_a_device COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/golden/expect_exit.sh 3
+           "/dev/zero: not a regular file \\(a character device\\)" $<TARGET_FILE:surgauto> run ${PROJECT_BINARY_DIR}/cli-run-dev-zero.yaml
+           --quiet --out ${PROJECT_BINARY_DIR}/cli-run-dev-zero)
+  set_tests_properties(cli.run.urdf_is_a_device PROPERTIES TIMEOUT 30)
   # Wide-distribution Monte Carlo episodes that failed before a fix (each file says which): they
   # must complete, collision-free, closed loop.
   # Every task's (fixtures/tasks/<task>/scenarios/regressions/), run with its task folder.

@@ -211,6 +211,16 @@ TEST(RobotModel, MissingFileIsAnInputError) {
   EXPECT_THROW(robot::load_robot_model("/nonexistent/panda.urdf"), io::InputError);
 }
 
+TEST(RobotModel, ADeviceAsTheUrdfIsRefusedNamingIt) {
+  // /dev/zero never ends; the reader refuses it before reading (io::read_input_file).
+  try {
+    (void)robot::load_robot_model("/dev/zero");
+    FAIL() << "/dev/zero loaded";
+  } catch (const io::InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("/dev/zero: not a regular file (a character device)", 0), 0u) << e.what();
+  }
+}
+
 }  // namespace
 
 namespace {

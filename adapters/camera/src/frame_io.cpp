@@ -13,6 +13,7 @@
 
 #include "surgauto/io/input_error.hpp"
 #include "surgauto/io/number_format.hpp"
+#include "surgauto/io/read_file.hpp"
 
 namespace surgauto::camera {
 
@@ -21,11 +22,7 @@ namespace {
 using io::InputError;
 
 std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, 0, "cannot open file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  return io::read_input_file(path);
 }
 
 void write_file(const std::string& path, const std::string& bytes) {

@@ -7,17 +7,14 @@
 
 #include "surgauto/io/dmp_json.hpp"
 #include "surgauto/io/input_error.hpp"
+#include "surgauto/io/read_file.hpp"
 #include "surgauto/io/settings_text.hpp"
 #include "surgauto/knowledge/ontology_reader.hpp"
 
 namespace surgauto::config {
 
 std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw io::InputError(path, 0, 0, "cannot open file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  return io::read_input_file(path);
 }
 
 core::ControllerSettings settings_for_board(const knowledge::CompiledKnowledge& k, const scene::Board& board,

@@ -8,6 +8,7 @@
 
 #include "surgauto/io/input_error.hpp"
 #include "surgauto/io/number_format.hpp"
+#include "surgauto/io/read_file.hpp"
 
 namespace surgauto::io {
 namespace {
@@ -19,11 +20,7 @@ std::string trim(std::string_view s) {
 }
 
 std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, 0, "cannot open file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  return io::read_input_file(path);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "surgauto/io/input_error.hpp"
+#include "surgauto/io/read_file.hpp"
 
 namespace surgauto::io {
 namespace {
@@ -191,11 +192,7 @@ DmpFile parse_dmp(const std::string& text, const std::string& name) {
 }
 
 DmpFile read_dmp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, 0, "cannot open file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_dmp(ss.str(), path);
+  return parse_dmp(io::read_input_file(path), path);
 }
 
 void write_dmp(const std::string& path, const DmpFile& file) {

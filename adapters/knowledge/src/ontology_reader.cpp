@@ -10,6 +10,7 @@
 #include <tinyxml2.h>
 
 #include "surgauto/io/input_error.hpp"
+#include "surgauto/io/read_file.hpp"
 
 namespace surgauto::knowledge {
 
@@ -456,11 +457,7 @@ class Reader {
 Ontology read_ontology_text(const std::string& text, const std::string& name) { return Reader(name).run(text); }
 
 Ontology read_ontology_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw io::InputError(path, 0, 0, "cannot open the ontology file");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return read_ontology_text(s.str(), path);
+  return read_ontology_text(io::read_input_file(path, "cannot open the ontology file"), path);
 }
 
 }  // namespace surgauto::knowledge

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "surgauto/io/input_error.hpp"
+#include "surgauto/io/read_file.hpp"
 
 namespace surgauto::knowledge {
 
@@ -122,11 +123,7 @@ std::vector<Situation> parse_situations(const std::string& text, const std::stri
 }
 
 std::vector<Situation> read_situations(const std::string& path, const CompiledKnowledge& k) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw io::InputError(path, 0, 0, "cannot open the situations file");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return parse_situations(s.str(), path, k);
+  return parse_situations(io::read_input_file(path, "cannot open the situations file"), path, k);
 }
 
 }  // namespace surgauto::knowledge

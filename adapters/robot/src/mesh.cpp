@@ -14,6 +14,7 @@
 #include <assimp/scene.h>
 
 #include "surgauto/io/input_error.hpp"
+#include "surgauto/io/read_file.hpp"
 #include "surgauto/robot/robot_model.hpp"
 
 namespace surgauto::robot {
@@ -52,6 +53,7 @@ void collect(const aiScene& scene, const aiNode& node, const Eigen::Matrix4d& pa
 MeshData read_mesh(const std::string& path, const Eigen::Vector3d& scale) {
   if (!scale.allFinite() || !(scale.cwiseAbs().minCoeff() > 0))
     throw io::InputError(path, 0, 0, "mesh scale must be finite and non-zero on every axis");
+  io::check_input_file(path, "cannot read the mesh: no such file");  // assimp would read a device or FIFO without end
   Assimp::Importer importer;
   // ROS tools (rviz, MoveIt) show a COLLADA file as authored, not turned to its up axis.
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);

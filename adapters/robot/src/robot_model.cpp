@@ -16,6 +16,7 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include "surgauto/io/input_error.hpp"
+#include "surgauto/io/read_file.hpp"
 
 namespace surgauto::robot {
 namespace {
@@ -467,19 +468,11 @@ RobotModel parse_robot_model(const std::string& xml, const std::string& name,
 }
 
 RobotModel load_robot_model(const std::string& path, const LoadOptions& options) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw io::InputError(path, 0, 0, "cannot open the URDF file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_robot_model(text.str(), path, fs::path(path).parent_path().string(), options);
+  return parse_robot_model(io::read_input_file(path, "cannot open the URDF file"), path, fs::path(path).parent_path().string(), options);
 }
 
 std::vector<LinkPair> load_skip_list(const std::string& path, const RobotModel* model) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw io::InputError(path, 0, 0, "cannot open the self-collision skip list");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_skip_list(ss.str(), path, model);
+  return parse_skip_list(io::read_input_file(path, "cannot open the self-collision skip list"), path, model);
 }
 
 std::vector<LinkPair> parse_skip_list(const std::string& text, const std::string& name, const RobotModel* model) {

@@ -8,6 +8,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "surgauto/io/input_error.hpp"
+#include "surgauto/io/read_file.hpp"
 #include "surgauto/scene/yaml_reader.hpp"
 
 namespace surgauto::scene {
@@ -214,11 +215,7 @@ Board parse_board(const std::string& yaml_text, const std::string& name) {
 }
 
 Board load_board(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw io::InputError(path, 0, 0, "cannot open file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_board(ss.str(), path);
+  return parse_board(io::read_input_file(path), path);
 }
 
 }  // namespace surgauto::scene

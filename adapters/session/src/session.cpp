@@ -13,6 +13,7 @@
 
 #include "surgauto/io/input_error.hpp"
 #include "surgauto/io/number_format.hpp"
+#include "surgauto/io/read_file.hpp"
 
 namespace surgauto::session {
 namespace {
@@ -441,11 +442,7 @@ std::string decode_text(const std::string& data, const std::string& name) {
 }
 
 std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw io::InputError(path, 0, 0, "cannot open file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return decode_text(ss.str(), path);
+  return decode_text(io::read_input_file(path), path);
 }
 
 void write_text(const std::string& path, const std::string& text) {
