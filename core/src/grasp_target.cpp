@@ -4,18 +4,6 @@
 #include <cmath>
 
 namespace surgauto::core {
-namespace {
-
-constexpr double kPi = 3.141592653589793;
-
-double wrap(double a) noexcept {  // to (-pi, pi]
-  a = std::remainder(a, 2.0 * kPi);
-  return a <= -kPi ? a + 2.0 * kPi : a;
-}
-
-double planar_angle(const Vec3& v) noexcept { return std::atan2(v.y(), v.x()); }
-
-}  // namespace
 
 void GraspTarget::reset() noexcept {
   use_candidate_ = false;
@@ -75,13 +63,13 @@ GraspTarget::Association GraspTarget::associate(const WorldModel& w, int ring) c
     const GraspCandidate& c = w.candidate(ring, k);
     const double angle = planar_angle(c.point - w.ring_centre(ring));
     if (use_candidate_) {
-      const double d = std::abs(wrap(angle - angle_));
+      const double d = std::abs(wrap_angle(angle - angle_));
       if (d < best) {
         best = d;
         a.matched = &c;
       }
     }
-    if (c.refused() && at_target(c) && std::abs(wrap(angle - target_angle_)) < kSameDirection) a.refused_here = true;
+    if (c.refused() && at_target(c) && std::abs(wrap_angle(angle - target_angle_)) < kSameDirection) a.refused_here = true;
   }
   return a;
 }

@@ -9,13 +9,6 @@ namespace {
 
 constexpr double kPi = 3.141592653589793;
 
-double wrap(double a) noexcept {  // to (-pi, pi]
-  a = std::remainder(a, 2.0 * kPi);
-  return a <= -kPi ? a + 2.0 * kPi : a;
-}
-
-double planar_angle(const Vec3& v) noexcept { return std::atan2(v.y(), v.x()); }
-
 }  // namespace
 
 double MotionPlan::hand_reach() const noexcept {
@@ -107,17 +100,17 @@ Quat MotionPlan::wrist_way(const Vec3& from, const Quat& from_q, const Vec3& to,
   const double ref_offset = s_->motion.heading_reference;
   const double h0 = finger_heading(from_q), h1 = finger_heading(to_q);
   const double ref0 = planar_angle(from) + ref_offset, ref1 = planar_angle(to) + ref_offset;
-  const double turn = (wrap(h1 - ref1) - wrap(h0 - ref0)) + wrap(ref1 - ref0);
+  const double turn = (wrap_angle(h1 - ref1) - wrap_angle(h0 - ref0)) + wrap_angle(ref1 - ref0);
   if (!(std::abs(turn) > kMaxDmpTurn)) return to_q;
   return tool_down(h0 + std::copysign(kMaxDmpTurn, turn));
 }
 
 double MotionPlan::choose_heading(double axis_heading, const Vec3& target, double current) const noexcept {
   const double ref = std::atan2(target.y(), target.x()) + s_->motion.heading_reference;
-  const double a = wrap(axis_heading), b = wrap(axis_heading + kPi);
-  const bool a_nearer = std::abs(wrap(a - current)) <= std::abs(wrap(b - current));
+  const double a = wrap_angle(axis_heading), b = wrap_angle(axis_heading + kPi);
+  const bool a_nearer = std::abs(wrap_angle(a - current)) <= std::abs(wrap_angle(b - current));
   const double near = a_nearer ? a : b, far = a_nearer ? b : a;
-  return std::abs(wrap(near - ref)) <= 0.5 * kPi + kHeadingHysteresis ? near : far;
+  return std::abs(wrap_angle(near - ref)) <= 0.5 * kPi + kHeadingHysteresis ? near : far;
 }
 
 }  // namespace surgauto::core

@@ -77,4 +77,12 @@ double angle_between(const Quat& a, const Quat& b) noexcept {
   return rotation_vector(b * a.conjugate()).norm();
 }
 
+double wrap_angle(double a) noexcept {
+  constexpr double kPi = 3.141592653589793;
+  a = std::remainder(a, 2.0 * kPi);
+  return a <= -kPi ? a + 2.0 * kPi : a;
+}
+
+double planar_angle(const Vec3& v) noexcept { return std::atan2(v.y(), v.x()); }
+
 }  // namespace surgauto::core

@@ -10,11 +10,8 @@ namespace surgauto::robot {
 namespace {
 
 constexpr double kPi = 3.141592653589793;
-double wrap(double a) {
-  a = std::remainder(a, 2.0 * kPi);
-  return a <= -kPi ? a + 2.0 * kPi : a;
-}
-double planar_angle(const core::Vec3& v) { return std::atan2(v.y(), v.x()); }
+using core::planar_angle;
+double wrap(double a) { return core::wrap_angle(a); }
 
 }  // namespace
 

@@ -53,5 +53,9 @@ Vec3 rotation_vector(const Quat& q) noexcept;
 Quat quaternion_exp(const Vec3& w) noexcept;
 /// Angle between two orientations, rad, in [0, pi].
 double angle_between(const Quat& a, const Quat& b) noexcept;
+/// An angle wrapped to (-pi, pi].
+double wrap_angle(double a) noexcept;
+/// The angle of a vector's projection on the base's xy plane, atan2(y, x).
+double planar_angle(const Vec3& v) noexcept;
 
 }  // namespace surgauto::core
