@@ -13,6 +13,9 @@ option(SURGAUTO_INSTALL "Generate install and export rules" ${PROJECT_IS_TOP_LEV
 option(SURGAUTO_WITH_KNOWLEDGE "Build the ontology (OWL/SWRL) adapter" ON)
 option(SURGAUTO_WITH_ROBOT "Build the robot adapter (urdfdom, FCL)" ON)
 option(SURGAUTO_WITH_CAMERA "Build the camera adapter (PCL, OpenCV)" ON)
+# The physics world (adapters/sim) needs MuJoCo (Debian libmujoco-dev 2.2.2): on when it is found.
+find_package(mujoco 2.2 CONFIG QUIET)
+option(SURGAUTO_WITH_SIM "Build the physics world adapter (MuJoCo)" ${mujoco_FOUND})
 option(SURGAUTO_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 option(SURGAUTO_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 option(SURGAUTO_TSAN "Build with ThreadSanitizer" OFF)

@@ -14,3 +14,6 @@ endif()
 if(SURGAUTO_WITH_CAMERA AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/camera/CMakeLists.txt)
   add_subdirectory(camera)
 endif()
+if(SURGAUTO_WITH_SIM AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sim/CMakeLists.txt)
+  add_subdirectory(sim)       # the physics world (MuJoCo): the plant and the judge
+endif()

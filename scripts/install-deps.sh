@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config
   libeigen3-dev libsundials-dev
-  libfcl-dev liburdfdom-dev liburdfdom-headers-dev libompl-dev libassimp-dev
+  libmujoco-dev libfcl-dev liburdfdom-dev liburdfdom-headers-dev libompl-dev libassimp-dev
   libopencv-dev libpcl-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev libyaml-cpp-dev libtinyxml2-dev libzstd-dev zstd

@@ -1,0 +1,23 @@
+# surgauto::sim: the physics world (MuJoCo, Debian libmujoco-dev 2.2.2): the board's table, pegs
+# and rings as rigid bodies, a gripper that holds by friction, and the verdict read from the
+# physics state. Apart from the robot adapter: the world is what a real robot would meet.
+find_package(mujoco 2.2 REQUIRED CONFIG)
+add_library(surgauto_sim
+  src/physics_settings.cpp
+  src/world_builder.cpp
+  src/sim_world.cpp
+  src/verdict.cpp
+)
+add_library(surgauto::sim ALIAS surgauto_sim)
+set_target_properties(surgauto_sim PROPERTIES EXPORT_NAME sim OUTPUT_NAME surgauto_sim)
+target_include_directories(surgauto_sim PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# mujoco PUBLIC: SimWorld::model()/data() hand out MuJoCo's own structs.
+target_link_libraries(surgauto_sim PUBLIC surgauto::scene Eigen3::Eigen mujoco::mujoco
+  PRIVATE surgauto::fp_rules $<BUILD_INTERFACE:surgauto_warnings>)
+if(SURGAUTO_INSTALL)
+  install(TARGETS surgauto_sim EXPORT surgautoTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+endif()

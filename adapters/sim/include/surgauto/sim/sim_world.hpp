@@ -1,0 +1,136 @@
+#pragma once
+// The physics world (MuJoCo 2.2.2): built from a board, stepped by the caller's duration, driven by
+// a hand target and a finger opening (both ramped, never stepped), read back as ring poses and
+// contacts from the physics state alone. Deterministic: the same construction and the same calls
+// give the same bytes of state (same MuJoCo version, compiler, flags and architecture).
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "surgauto/scene/board.hpp"
+#include "surgauto/sim/physics_settings.hpp"
+#include "surgauto/sim/world_builder.hpp"
+
+struct mjModel_;
+struct mjData_;
+
+namespace surgauto::sim {
+
+/// Result of a command or a step. >= 0 normal, < 0 error; the codes are fixed.
+enum class Status : int32_t {
+  kOk = 0,
+  kNonFiniteCommand = -1,  ///< a NaN or infinite target: refused, the previous target kept
+  kOutOfRange = -2,        ///< an opening or force outside what the hand can do
+  kBadDuration = -3,       ///< a step that is not a positive whole number of physics steps
+  kPhysicsError = -4,      ///< MuJoCo raised an error or found the state unstable (last_error())
+  kFailed = -5,            ///< an earlier physics error: reset() first
+};
+const char* status_name(Status s) noexcept;
+
+/// The hand's pose as the free-floating gripper has it: tool centre point and yaw about +z.
+struct HandPose {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  double yaw = 0.0;
+};
+
+/// One ring as the physics state has it.
+struct RingState {
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  ///< the torus's symmetry axis (unit)
+  double linear_speed = 0.0;   ///< m/s, of the centre
+  double angular_speed = 0.0;  ///< rad/s
+  double rest_s = 0.0;         ///< how long it has been at rest (RestRule speeds), s
+};
+
+/// The state the verdict reads.
+struct WorldState {
+  double time_s = 0.0;
+  double table_height = 0.0;
+  std::vector<RingState> rings;
+};
+
+/// What a geom belongs to.
+enum class BodyKind : int32_t { kTable = 0, kFloor = 1, kPeg = 2, kRing = 3, kPad = 4, kPalm = 5 };
+const char* body_kind_name(BodyKind k) noexcept;
+
+/// One MuJoCo contact: the two bodies (kind and index: the peg's or ring's board index, pad 0 left
+/// and 1 right), the depth of penetration and the contact force (mj_contactForce).
+struct Contact {
+  BodyKind kind1 = BodyKind::kTable;
+  int index1 = 0;
+  BodyKind kind2 = BodyKind::kTable;
+  int index2 = 0;
+  double depth_m = 0.0;           ///< > 0 when the geoms overlap
+  double normal_force_n = 0.0;
+  double friction_force_n = 0.0;  ///< magnitude of the tangential part
+};
+
+/// When a ring counts as at rest: both speeds under their limits, for min_rest_s at least.
+struct RestRule {
+  double max_linear_speed_m_s = 0.005;  ///< 5 mm/s: a settling ring rocks faster than this
+  double max_angular_speed_rad_s = 0.1;
+  double min_rest_s = 0.5;
+};
+
+class SimWorld {
+ public:
+  /// Builds and compiles the world. Throws SimError with a clear message on a bad board, bad
+  /// settings or a model MuJoCo refuses.
+  SimWorld(const scene::Board& board, const PhysicsSettings& settings = {}, const HandStart& hand = {},
+           const RestRule& rest = {});
+  ~SimWorld();
+  SimWorld(const SimWorld&) = delete;
+  SimWorld& operator=(const SimWorld&) = delete;
+
+  /// Back to the state just after construction (also after a physics error).
+  void reset();
+
+  /// Where the hand should go. The commanded pose moves toward it along a straight line at
+  /// hand.max_speed_m_s and hand.max_yaw_rate_rad_s; the servos track the commanded pose.
+  Status set_hand_target(const HandPose& target);
+  /// The pads' opening to reach, in [0, finger.max_opening_m], ramped at finger.speed_m_s.
+  Status set_finger_opening(double opening_m);
+  /// The grip's force limit per pad, in [0, 70] N (a physical fault: the force falling).
+  Status set_grip_force_limit(double force_n);
+
+  /// Advances by `duration_s`, a positive whole number of physics steps (within 1e-9 of one).
+  Status step(double duration_s);
+
+  WorldState state() const;
+  std::vector<Contact> contacts() const;
+  HandPose hand_pose() const;       ///< measured
+  double finger_opening() const;    ///< measured: distance between the pads' inner faces
+
+  int64_t steps() const noexcept { return steps_; }
+  double time_s() const noexcept;
+  std::span<const double> qpos() const noexcept;
+  std::span<const double> qvel() const noexcept;
+  const std::string& mjcf() const noexcept { return mjcf_; }
+  const std::string& last_error() const noexcept { return last_error_; }
+  const PhysicsSettings& settings() const noexcept { return settings_; }
+  const scene::Board& board() const noexcept { return board_; }
+  /// MuJoCo's model and data, for benchmarks and tests; not for changing the world behind its back.
+  const mjModel_* model() const noexcept;
+  const mjData_* data() const noexcept;
+
+ private:
+  struct Impl;
+  void one_step();
+  void restart();
+
+  scene::Board board_;
+  PhysicsSettings settings_;
+  HandStart hand_start_;
+  RestRule rest_;
+  std::string mjcf_;
+  std::unique_ptr<Impl> impl_;
+  int64_t steps_ = 0;
+  bool failed_ = false;
+  std::string last_error_;
+};
+
+}  // namespace surgauto::sim

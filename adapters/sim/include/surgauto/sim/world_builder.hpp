@@ -1,0 +1,62 @@
+#pragma once
+// The physics world as MJCF text, generated from the board: the table, the pegs as static
+// cylinders, the rings as free bodies of capsules around the torus, and the gripper. The gripper
+// floats free for now (x, y, z slides and a yaw hinge under position servos); the arm's links from
+// the robot description come later and will carry the same gripper on their last link (the
+// builder writes the gripper as a part hung from a parent body, so links go in between).
+#include <stdexcept>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "surgauto/scene/board.hpp"
+#include "surgauto/sim/physics_settings.hpp"
+
+namespace surgauto::sim {
+
+/// A world that cannot be built or a physics step that MuJoCo refused: the message says which
+/// input or setting is wrong, or quotes MuJoCo.
+class SimError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Where the free-floating hand starts: its tool centre point (midway between the pads' centres),
+/// its yaw about +z (0: the pads close along the base frame's y) and the pads' opening (m).
+struct HandStart {
+  Eigen::Vector3d position{0.5, 0.0, 0.25};
+  double yaw = 0.0;
+  double opening = 0.08;
+};
+
+/// Geometry of the gripper and table that the builder fixes (not physics settings: sizes).
+struct Geometry {
+  static constexpr double kPadHalfX = 0.01;       ///< pad 2 cm long (along the tube)
+  static constexpr double kPadHalfY = 0.005;      ///< 1 cm thick (along the closing axis)
+  static constexpr double kPadHalfZ = 0.01;       ///< 2 cm tall
+  static constexpr double kPalmHalfX = 0.02;
+  static constexpr double kPalmHalfY = 0.055;     ///< covers the pads fully open
+  static constexpr double kPalmHalfZ = 0.01;      ///< palm bottom at the pads' top (TCP + 1 cm)
+  static constexpr double kTableMargin = 0.05;    ///< table = board workspace (x, y) + this margin
+  static constexpr double kTableThickness = 0.02;
+  static constexpr double kFloorDepth = 0.3;      ///< floor plane this far below the table top
+};
+
+/// Moments of inertia of a solid torus of mass m, major radius R, minor radius r (about its
+/// symmetry axis, and about a diameter): I_axis = m (R^2 + 3/4 r^2), I_diam = m (R^2/2 + 5/8 r^2).
+struct TorusInertia {
+  double mass;
+  double axial;
+  double diametral;
+};
+TorusInertia torus_inertia(double density, double major_radius, double minor_radius) noexcept;
+
+/// What is wrong with the board for a physics world ("rings[1].minor_radius: ..."), or "".
+/// Refused: no pegs, a non-finite or non-positive size, minor radius >= major, a zero ring axis,
+/// a peg or ring below the table top.
+std::string validate_board(const scene::Board& board);
+
+/// The MJCF text of the world. Throws SimError naming the wrong input (board, settings or hand).
+std::string world_mjcf(const scene::Board& board, const PhysicsSettings& settings, const HandStart& hand);
+
+}  // namespace surgauto::sim

@@ -1,0 +1,20 @@
+#pragma once
+// The names the builder gives MJCF elements and the world looks up (private to adapters/sim).
+#include <string>
+
+namespace surgauto::sim {
+
+inline constexpr const char* kFloorGeom = "floor";
+inline constexpr const char* kTableGeom = "table";
+inline constexpr const char* kPalmGeom = "palm";
+inline constexpr const char* kHandBody = "hand";
+/// x, y, z slides then the yaw hinge: their order is the hand's qpos order.
+inline constexpr const char* kHandJoints[4] = {"hand_x", "hand_y", "hand_z", "hand_yaw"};
+inline constexpr const char* kFingerBodies[2] = {"finger_left", "finger_right"};
+inline constexpr const char* kFingerJoints[2] = {"finger_left", "finger_right"};
+inline constexpr const char* kPadGeoms[2] = {"pad_left", "pad_right"};
+
+inline std::string peg_geom_name(int i) { return "peg" + std::to_string(i); }
+inline std::string ring_body_name(int i) { return "ring" + std::to_string(i); }
+
+}  // namespace surgauto::sim

@@ -1,0 +1,353 @@
+#include "surgauto/sim/sim_world.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <mutex>
+
+#include <mujoco/mujoco.h>
+
+#include "names.hpp"
+
+namespace surgauto::sim {
+namespace {
+
+/// MuJoCo's default error handler prints and calls exit(); this one throws, so that a model or a
+/// step MuJoCo cannot do becomes a SimError (the step is then abandoned and the data reset).
+[[noreturn]] void throw_mujoco_error(const char* msg) { throw SimError(std::string("MuJoCo: ") + msg); }
+/// The default warning handler prints and appends to MUJOCO_LOG.TXT in the working directory;
+/// warnings are counted in mjData::warning, which the world checks after every step.
+void ignore_mujoco_warning(const char*) {}
+
+void install_handlers() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    mju_user_error = &throw_mujoco_error;
+    mju_user_warning = &ignore_mujoco_warning;
+  });
+}
+
+int id_of(const mjModel* m, int type, const char* name) {
+  const int id = mj_name2id(m, type, name);
+  if (id < 0) throw SimError(std::string("sim: the compiled world has no '") + name + "'");
+  return id;
+}
+
+/// Moves `value` toward `goal` by at most `max_step`; returns the rate it moved at (per second).
+double ramp(double& value, double goal, double max_step, double dt) {
+  const double d = goal - value;
+  if (std::abs(d) <= max_step) {
+    value = goal;
+    return d / dt;
+  }
+  value += d > 0 ? max_step : -max_step;
+  return (d > 0 ? max_step : -max_step) / dt;
+}
+
+constexpr int kCheckedWarnings[] = {mjWARN_INERTIA, mjWARN_CONTACTFULL, mjWARN_CNSTRFULL,
+                                    mjWARN_BADQPOS, mjWARN_BADQVEL,     mjWARN_BADQACC};
+const char* warning_text(int w) {
+  switch (w) {
+    case mjWARN_INERTIA: return "singular inertia";
+    case mjWARN_CONTACTFULL: return "contact list full (raise size.nconmax)";
+    case mjWARN_CNSTRFULL: return "constraint rows full (raise size.njmax)";
+    case mjWARN_BADQPOS: return "bad number in qpos";
+    case mjWARN_BADQVEL: return "bad number in qvel";
+    case mjWARN_BADQACC: return "bad number in qacc (unstable: MuJoCo reset the data)";
+    default: return "warning";
+  }
+}
+
+}  // namespace
+
+struct SimWorld::Impl {
+  mjModel* m = nullptr;
+  mjData* d = nullptr;
+  int hand_body = -1;
+  int hand_qpos[4]{}, hand_dof[4]{}, hand_act[4]{};
+  int finger_qpos[2]{}, finger_dof[2]{}, finger_act[2]{}, pad_geom[2]{};
+  std::vector<int> ring_body, ring_qpos, ring_dof;
+  std::vector<std::pair<BodyKind, int>> geom_tag;  ///< by geom id
+  // Commands: the goal the caller set and the commanded (ramped) value the servos track.
+  Eigen::Vector3d goal_pos, cmd_pos;
+  double goal_yaw = 0, cmd_yaw = 0, goal_opening = 0, cmd_opening = 0;
+  std::vector<int64_t> rest_steps;
+  bool pad_on_ring = false;  ///< a pad touched a ring at the end of the last step
+  int warnings[mjNWARNING]{};
+
+  ~Impl() {
+    if (d) mj_deleteData(d);
+    if (m) mj_deleteModel(m);
+  }
+};
+
+const char* status_name(Status s) noexcept {
+  switch (s) {
+    case Status::kOk: return "ok";
+    case Status::kNonFiniteCommand: return "non-finite command";
+    case Status::kOutOfRange: return "out of range";
+    case Status::kBadDuration: return "bad duration";
+    case Status::kPhysicsError: return "physics error";
+    case Status::kFailed: return "failed (reset first)";
+  }
+  return "unknown";
+}
+
+const char* body_kind_name(BodyKind k) noexcept {
+  switch (k) {
+    case BodyKind::kTable: return "table";
+    case BodyKind::kFloor: return "floor";
+    case BodyKind::kPeg: return "peg";
+    case BodyKind::kRing: return "ring";
+    case BodyKind::kPad: return "pad";
+    case BodyKind::kPalm: return "palm";
+  }
+  return "unknown";
+}
+
+SimWorld::SimWorld(const scene::Board& board, const PhysicsSettings& settings, const HandStart& hand, const RestRule& rest)
+    : board_(board), settings_(settings), hand_start_(hand), rest_(rest), impl_(std::make_unique<Impl>()) {
+  if (!(rest.max_linear_speed_m_s > 0) || !(rest.max_angular_speed_rad_s > 0) || !(rest.min_rest_s >= 0) ||
+      !std::isfinite(rest.max_linear_speed_m_s + rest.max_angular_speed_rad_s + rest.min_rest_s))
+    throw SimError("sim: rest rule: speeds must be > 0 and the duration >= 0, all finite");
+  mjcf_ = world_mjcf(board, settings, hand);
+  install_handlers();
+  Impl& w = *impl_;
+  // The model from memory: a VFS holding the one file (the struct is ~2 MB in 2.2.2: on the heap).
+  auto vfs = std::make_unique<mjVFS>();
+  mj_defaultVFS(vfs.get());
+  const char* file = "surgauto_world.xml";
+  if (mj_makeEmptyFileVFS(vfs.get(), file, static_cast<int>(mjcf_.size())) != 0)
+    throw SimError("sim: could not make the model's file in MuJoCo's VFS");
+  std::memcpy(vfs->filedata[mj_findFileVFS(vfs.get(), file)], mjcf_.data(), mjcf_.size());
+  char error[1000] = "";
+  try {
+    w.m = mj_loadXML(file, vfs.get(), error, sizeof error);
+  } catch (...) {
+    mj_deleteVFS(vfs.get());
+    throw;
+  }
+  mj_deleteVFS(vfs.get());
+  if (!w.m) throw SimError(std::string("sim: MuJoCo refused the world: ") + error);
+  w.d = mj_makeData(w.m);
+  if (!w.d) throw SimError("sim: MuJoCo could not allocate the world's data");
+
+  w.hand_body = id_of(w.m, mjOBJ_BODY, kHandBody);
+  for (int j = 0; j < 4; ++j) {
+    const int jid = id_of(w.m, mjOBJ_JOINT, kHandJoints[j]);
+    w.hand_qpos[j] = w.m->jnt_qposadr[jid];
+    w.hand_dof[j] = w.m->jnt_dofadr[jid];
+    w.hand_act[j] = id_of(w.m, mjOBJ_ACTUATOR, kHandJoints[j]);
+  }
+  for (int s = 0; s < 2; ++s) {
+    const int jid = id_of(w.m, mjOBJ_JOINT, kFingerJoints[s]);
+    w.finger_qpos[s] = w.m->jnt_qposadr[jid];
+    w.finger_dof[s] = w.m->jnt_dofadr[jid];
+    w.finger_act[s] = id_of(w.m, mjOBJ_ACTUATOR, kFingerJoints[s]);
+    w.pad_geom[s] = id_of(w.m, mjOBJ_GEOM, kPadGeoms[s]);
+  }
+  for (size_t i = 0; i < board.rings.size(); ++i) {
+    const int b = id_of(w.m, mjOBJ_BODY, ring_body_name(static_cast<int>(i)).c_str());
+    const int jid = w.m->body_jntadr[b];
+    w.ring_body.push_back(b);
+    w.ring_qpos.push_back(w.m->jnt_qposadr[jid]);
+    w.ring_dof.push_back(w.m->jnt_dofadr[jid]);
+  }
+  w.geom_tag.assign(static_cast<size_t>(w.m->ngeom), {BodyKind::kTable, 0});
+  for (int g = 0; g < w.m->ngeom; ++g) {
+    const int b = w.m->geom_bodyid[g];
+    const char* name = mj_id2name(w.m, mjOBJ_GEOM, g);
+    const std::string n = name ? name : "";
+    auto& tag = w.geom_tag[static_cast<size_t>(g)];
+    if (n == kFloorGeom) tag = {BodyKind::kFloor, 0};
+    else if (n == kTableGeom) tag = {BodyKind::kTable, 0};
+    else if (n == kPalmGeom) tag = {BodyKind::kPalm, 0};
+    else if (g == w.pad_geom[0]) tag = {BodyKind::kPad, 0};
+    else if (g == w.pad_geom[1]) tag = {BodyKind::kPad, 1};
+    else if (auto it = std::find(w.ring_body.begin(), w.ring_body.end(), b); it != w.ring_body.end())
+      tag = {BodyKind::kRing, static_cast<int>(it - w.ring_body.begin())};
+    else
+      for (size_t p = 0; p < board.pegs.size(); ++p)
+        if (n == peg_geom_name(static_cast<int>(p))) tag = {BodyKind::kPeg, static_cast<int>(p)};
+  }
+  restart();
+}
+
+SimWorld::~SimWorld() = default;
+
+void SimWorld::reset() { restart(); }
+
+void SimWorld::restart() {
+  Impl& w = *impl_;
+  mj_resetData(w.m, w.d);
+  for (int s = 0; s < 2; ++s) {
+    w.m->actuator_forcerange[2 * w.finger_act[s]] = -settings_.finger_force_limit_n;
+    w.m->actuator_forcerange[2 * w.finger_act[s] + 1] = settings_.finger_force_limit_n;
+    w.d->qpos[w.finger_qpos[s]] = hand_start_.opening / 2;
+  }
+  w.d->qpos[w.hand_qpos[3]] = hand_start_.yaw;
+  w.goal_pos = w.cmd_pos = hand_start_.position;
+  w.goal_yaw = w.cmd_yaw = hand_start_.yaw;
+  w.goal_opening = w.cmd_opening = hand_start_.opening;
+  w.rest_steps.assign(board_.rings.size(), 0);
+  w.pad_on_ring = false;
+  std::fill(std::begin(w.warnings), std::end(w.warnings), 0);
+  for (int j = 0; j < 3; ++j) w.d->ctrl[w.hand_act[j]] = 0;
+  w.d->ctrl[w.hand_act[3]] = hand_start_.yaw;
+  for (int s = 0; s < 2; ++s) w.d->ctrl[w.finger_act[s]] = hand_start_.opening / 2;
+  mj_forward(w.m, w.d);
+  steps_ = 0;
+  failed_ = false;
+  last_error_.clear();
+}
+
+Status SimWorld::set_hand_target(const HandPose& target) {
+  if (!target.position.allFinite() || !std::isfinite(target.yaw)) return Status::kNonFiniteCommand;
+  impl_->goal_pos = target.position;
+  impl_->goal_yaw = target.yaw;
+  return Status::kOk;
+}
+
+Status SimWorld::set_finger_opening(double opening_m) {
+  if (!std::isfinite(opening_m)) return Status::kNonFiniteCommand;
+  if (opening_m < 0 || opening_m > settings_.finger_max_opening_m) return Status::kOutOfRange;
+  impl_->goal_opening = opening_m;
+  return Status::kOk;
+}
+
+Status SimWorld::set_grip_force_limit(double force_n) {
+  if (!std::isfinite(force_n)) return Status::kNonFiniteCommand;
+  if (force_n < 0 || force_n > settings_.finger_force_limit_n) return Status::kOutOfRange;
+  for (int s = 0; s < 2; ++s) {
+    impl_->m->actuator_forcerange[2 * impl_->finger_act[s]] = -force_n;
+    impl_->m->actuator_forcerange[2 * impl_->finger_act[s] + 1] = force_n;
+  }
+  return Status::kOk;
+}
+
+Status SimWorld::step(double duration_s) {
+  if (failed_) return Status::kFailed;
+  const double dt = settings_.timestep_s;
+  const double n = duration_s / dt;
+  if (!std::isfinite(n) || n < 0.5 || n > 1e9) return Status::kBadDuration;
+  const double whole = std::round(n);
+  if (std::abs(n - whole) > 1e-9 * whole) return Status::kBadDuration;
+  try {
+    for (int64_t k = 0; k < static_cast<int64_t>(whole); ++k) one_step();
+  } catch (const SimError& e) {
+    last_error_ = e.what();
+    failed_ = true;
+    mj_resetData(impl_->m, impl_->d);  // the data's stack was left mid-step
+    return Status::kPhysicsError;
+  }
+  return Status::kOk;
+}
+
+void SimWorld::one_step() {
+  Impl& w = *impl_;
+  mjModel* m = w.m;
+  mjData* d = w.d;
+  const double dt = settings_.timestep_s;
+  // The commanded pose moves toward the goal at bounded speed; its rate is fed forward.
+  Eigen::Vector3d vel = Eigen::Vector3d::Zero();
+  const Eigen::Vector3d to_goal = w.goal_pos - w.cmd_pos;
+  const double dist = to_goal.norm(), max_step = settings_.hand_max_speed_m_s * dt;
+  if (dist <= max_step) {
+    vel = to_goal / dt;
+    w.cmd_pos = w.goal_pos;
+  } else {
+    vel = to_goal * (settings_.hand_max_speed_m_s / dist);
+    w.cmd_pos += to_goal * (max_step / dist);
+  }
+  const double yaw_rate = ramp(w.cmd_yaw, w.goal_yaw, settings_.hand_max_yaw_rate_rad_s * dt, dt);
+  const double open_rate = ramp(w.cmd_opening, w.goal_opening, settings_.finger_speed_m_s * dt, dt);
+  for (int j = 0; j < 3; ++j) d->ctrl[w.hand_act[j]] = w.cmd_pos[j] - hand_start_.position[j];
+  d->ctrl[w.hand_act[3]] = w.cmd_yaw;
+  for (int s = 0; s < 2; ++s) d->ctrl[w.finger_act[s]] = w.cmd_opening / 2;
+  m->opt.noslip_iterations = (!settings_.noslip_only_while_gripping || w.pad_on_ring) ? settings_.noslip_iterations : 0;
+
+  mj_step1(m, d);
+  // Gravity compensation and velocity feed-forward on the gripper's joints, at the current state.
+  for (int j = 0; j < 3; ++j)
+    d->qfrc_applied[w.hand_dof[j]] = d->qfrc_bias[w.hand_dof[j]] + settings_.hand_damping_n_s_per_m * vel[j];
+  d->qfrc_applied[w.hand_dof[3]] = d->qfrc_bias[w.hand_dof[3]] + settings_.hand_yaw_damping_n_m_s_per_rad * yaw_rate;
+  for (int s = 0; s < 2; ++s)
+    d->qfrc_applied[w.finger_dof[s]] = d->qfrc_bias[w.finger_dof[s]] + settings_.finger_damping_n_s_per_m * open_rate / 2;
+  mj_step2(m, d);
+  ++steps_;
+
+  for (int warning : kCheckedWarnings) {
+    if (d->warning[warning].number > w.warnings[warning]) {
+      w.warnings[warning] = d->warning[warning].number;
+      throw SimError(std::string("MuJoCo: ") + warning_text(warning) + " at step " + std::to_string(steps_));
+    }
+  }
+  w.pad_on_ring = false;
+  for (int i = 0; i < d->ncon; ++i) {
+    const auto& a = w.geom_tag[static_cast<size_t>(d->contact[i].geom1)];
+    const auto& b = w.geom_tag[static_cast<size_t>(d->contact[i].geom2)];
+    if ((a.first == BodyKind::kPad && b.first == BodyKind::kRing) || (a.first == BodyKind::kRing && b.first == BodyKind::kPad))
+      w.pad_on_ring = true;
+  }
+  for (size_t r = 0; r < w.ring_dof.size(); ++r) {
+    const double* v = d->qvel + w.ring_dof[r];
+    const double lin = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    const double ang = std::sqrt(v[3] * v[3] + v[4] * v[4] + v[5] * v[5]);
+    w.rest_steps[r] = (lin < rest_.max_linear_speed_m_s && ang < rest_.max_angular_speed_rad_s) ? w.rest_steps[r] + 1 : 0;
+  }
+}
+
+WorldState SimWorld::state() const {
+  const Impl& w = *impl_;
+  WorldState s;
+  s.time_s = time_s();
+  s.table_height = board_.table_height;
+  for (size_t r = 0; r < w.ring_body.size(); ++r) {
+    RingState rs;
+    const double* x = w.d->xpos + 3 * w.ring_body[r];
+    const double* R = w.d->xmat + 9 * w.ring_body[r];
+    rs.centre = {x[0], x[1], x[2]};
+    rs.axis = Eigen::Vector3d(R[2], R[5], R[8]).normalized();
+    const double* v = w.d->qvel + w.ring_dof[r];
+    rs.linear_speed = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    rs.angular_speed = std::sqrt(v[3] * v[3] + v[4] * v[4] + v[5] * v[5]);
+    rs.rest_s = static_cast<double>(w.rest_steps[r]) * settings_.timestep_s;
+    s.rings.push_back(rs);
+  }
+  return s;
+}
+
+std::vector<Contact> SimWorld::contacts() const {
+  const Impl& w = *impl_;
+  std::vector<Contact> out;
+  for (int i = 0; i < w.d->ncon; ++i) {
+    const mjContact& c = w.d->contact[i];
+    mjtNum f[6];
+    mj_contactForce(w.m, w.d, i, f);
+    Contact k;
+    std::tie(k.kind1, k.index1) = w.geom_tag[static_cast<size_t>(c.geom1)];
+    std::tie(k.kind2, k.index2) = w.geom_tag[static_cast<size_t>(c.geom2)];
+    k.depth_m = -c.dist;
+    k.normal_force_n = f[0];
+    k.friction_force_n = std::hypot(f[1], f[2]);
+    out.push_back(k);
+  }
+  return out;
+}
+
+HandPose SimWorld::hand_pose() const {
+  const double* x = impl_->d->xpos + 3 * impl_->hand_body;
+  return {{x[0], x[1], x[2]}, impl_->d->qpos[impl_->hand_qpos[3]]};
+}
+
+double SimWorld::finger_opening() const {
+  return impl_->d->qpos[impl_->finger_qpos[0]] + impl_->d->qpos[impl_->finger_qpos[1]];
+}
+
+double SimWorld::time_s() const noexcept { return static_cast<double>(steps_) * settings_.timestep_s; }
+std::span<const double> SimWorld::qpos() const noexcept { return {impl_->d->qpos, static_cast<size_t>(impl_->m->nq)}; }
+std::span<const double> SimWorld::qvel() const noexcept { return {impl_->d->qvel, static_cast<size_t>(impl_->m->nv)}; }
+const mjModel_* SimWorld::model() const noexcept { return impl_->m; }
+const mjData_* SimWorld::data() const noexcept { return impl_->d; }
+
+}  // namespace surgauto::sim

@@ -1,0 +1,125 @@
+// The world is physical: a ring let go over its peg falls and threads, one let go beside it does
+// not, a ring held by friction follows the hand and slips when the grip force falls.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "surgauto/sim/sim_world.hpp"
+#include "surgauto/sim/verdict.hpp"
+#include "test_sim_boards.hpp"
+
+namespace surgauto::sim {
+namespace {
+
+using testing::hand_at_tube;
+using testing::hand_away;
+using testing::kMajor;
+using testing::kMinor;
+using testing::kPegHeight;
+using testing::kPegRadius;
+using testing::one_peg_one_ring;
+
+void print_ring(const char* what, const SimWorld& w) {
+  const auto s = w.state().rings[0];
+  std::printf("%s: t %.3f centre (%.4f %.4f %.4f) axis (%.3f %.3f %.3f) v %.4f w %.4f rest %.3f\n", what, w.time_s(),
+              s.centre.x(), s.centre.y(), s.centre.z(), s.axis.x(), s.axis.y(), s.axis.z(), s.linear_speed,
+              s.angular_speed, s.rest_s);
+}
+
+TEST(SimPhysics, ARingLetGoTwoCentimetresAboveItsPegFallsAndThreads) {
+  // The ring's underside 2 cm above the peg's top, its centre on the peg's axis.
+  SimWorld w(one_peg_one_ring({0.5, 0.0, kPegHeight + 0.02 + kMinor}), {}, hand_away());
+  ASSERT_FALSE(judge(w.state(), w.board()).rings[0].threaded);
+  ASSERT_EQ(w.step(2.0), Status::kOk) << w.last_error();
+  print_ring("threaded", w);
+  const auto v = judge(w.state(), w.board());
+  const auto& s = w.state().rings[0];
+  EXPECT_EQ(v.rings[0].around_peg, 0);
+  EXPECT_TRUE(v.rings[0].at_rest);
+  EXPECT_TRUE(v.rings[0].threaded);
+  EXPECT_TRUE(v.all_threaded());
+  EXPECT_FALSE(v.rings[0].off_table);
+  // It fell to the table: lying flat, its centre one tube radius up.
+  EXPECT_NEAR(s.centre.z(), kMinor, 0.002);
+  EXPECT_GT(s.axis.z(), 0.99);
+}
+
+TEST(SimPhysics, ARingLetGoTwoCentimetresBesideItsPegDoesNotThread) {
+  // The tube's outer edge 2 cm from the peg's side: the hole is not around the axis.
+  const double off = kMajor + kMinor + kPegRadius + 0.02;
+  SimWorld w(one_peg_one_ring({0.5 + off, 0.0, kPegHeight + 0.02 + kMinor}), {}, hand_away());
+  ASSERT_EQ(w.step(2.0), Status::kOk) << w.last_error();
+  print_ring("beside", w);
+  const auto v = judge(w.state(), w.board());
+  EXPECT_EQ(v.rings[0].around_peg, -1);
+  EXPECT_TRUE(v.rings[0].at_rest);  // it came to rest on the table, off the peg
+  EXPECT_FALSE(v.rings[0].threaded);
+  EXPECT_EQ(v.threaded, 0);
+  EXPECT_NEAR(w.state().rings[0].centre.z(), kMinor, 0.002);
+}
+
+/// Closes on ring 0's tube, lifts 3 cm and carries it 8 cm along x; returns the ring's offset from
+/// the hand after the grasp closed (before the lift).
+Eigen::Vector3d grasp_lift_carry(SimWorld& w) {
+  EXPECT_EQ(w.set_finger_opening(0.0), Status::kOk);
+  EXPECT_EQ(w.step(0.8), Status::kOk) << w.last_error();
+  const Eigen::Vector3d start = w.hand_pose().position;
+  const Eigen::Vector3d held = w.state().rings[0].centre - start;
+  EXPECT_EQ(w.set_hand_target({start + Eigen::Vector3d(0, 0, 0.03), 0.0}), Status::kOk);
+  EXPECT_EQ(w.step(0.5), Status::kOk) << w.last_error();
+  EXPECT_EQ(w.set_hand_target({start + Eigen::Vector3d(0.08, 0, 0.03), 0.0}), Status::kOk);
+  EXPECT_EQ(w.step(1.0), Status::kOk) << w.last_error();
+  return held;
+}
+
+TEST(SimPhysics, ARingHeldByFrictionFollowsTheHandAndSlipsWhenTheGripForceFalls) {
+  auto board = one_peg_one_ring({0.45, 0.0, kMinor});
+  board.pegs[0].base = {0.45, 0.2, 0.0};
+  SimWorld w(board, {}, hand_at_tube(board.rings[0], 0.03));
+  const Eigen::Vector3d held = grasp_lift_carry(w);
+  print_ring("held", w);
+  const Eigen::Vector3d now = w.state().rings[0].centre - w.hand_pose().position;
+  std::printf("slip %.3f mm, opening %.4f\n", (now - held).norm() * 1e3, w.finger_opening());
+  EXPECT_LT((now - held).norm(), 0.001) << "the ring slipped in the fingers";
+  EXPECT_GT(w.state().rings[0].centre.z(), kMinor + 0.025);  // lifted 3 cm, not dragged
+  // The pads hold it: pad-ring contacts carry a squeeze.
+  double squeeze = 0;
+  for (const auto& c : w.contacts())
+    if ((c.kind1 == BodyKind::kPad && c.kind2 == BodyKind::kRing) || (c.kind1 == BodyKind::kRing && c.kind2 == BodyKind::kPad))
+      squeeze += c.normal_force_n;
+  std::printf("squeeze %.2f N\n", squeeze);
+  EXPECT_GT(squeeze, 1.0);
+
+  // The grip's force limit falls near zero: friction can no longer carry 0.1 N, the ring falls.
+  ASSERT_EQ(w.set_grip_force_limit(0.01), Status::kOk);
+  ASSERT_EQ(w.step(1.0), Status::kOk) << w.last_error();
+  print_ring("slipped", w);
+  EXPECT_LT(w.state().rings[0].centre.z(), kMinor + 0.01);  // back on the table
+  EXPECT_FALSE(judge(w.state(), w.board()).rings[0].off_table);
+}
+
+TEST(SimPhysics, ARingHeldWithNoslipOnEveryStepStaysPut) {
+  auto board = one_peg_one_ring({0.45, 0.0, kMinor});
+  board.pegs[0].base = {0.45, 0.2, 0.0};
+  PhysicsSettings s;
+  s.noslip_only_while_gripping = false;
+  SimWorld w(board, s, hand_at_tube(board.rings[0], 0.03));
+  const Eigen::Vector3d held = grasp_lift_carry(w);
+  const Eigen::Vector3d now = w.state().rings[0].centre - w.hand_pose().position;
+  EXPECT_LT((now - held).norm(), 0.001);
+}
+
+TEST(SimPhysics, ARingPushedOffTheTableIsReported) {
+  // Let go beyond the table's edge (workspace + margin): it falls to the floor.
+  auto board = one_peg_one_ring({0.5, 0.0, kMinor});
+  board.rings[0].centre = {board.workspace_max.x() + 0.1, 0.0, 0.05};
+  SimWorld w(board, {}, hand_away());
+  ASSERT_EQ(w.step(1.0), Status::kOk) << w.last_error();
+  const auto v = judge(w.state(), w.board());
+  EXPECT_TRUE(v.rings[0].off_table);
+  EXPECT_EQ(v.off_table, 1);
+  EXPECT_FALSE(v.rings[0].threaded);
+}
+
+}  // namespace
+}  // namespace surgauto::sim
