@@ -123,3 +123,47 @@ TEST(SimPhysics, ARingPushedOffTheTableIsReported) {
 
 }  // namespace
 }  // namespace surgauto::sim
+
+namespace surgauto::sim {
+namespace {
+
+/// The same physics at other step sizes and capsule counts: (timestep s, capsules per ring).
+class SimPhysicsAcross : public ::testing::TestWithParam<std::tuple<double, int>> {
+ protected:
+  PhysicsSettings settings() const {
+    PhysicsSettings s;
+    s.timestep_s = std::get<0>(GetParam());
+    s.ring_capsules = std::get<1>(GetParam());
+    return s;
+  }
+};
+
+TEST_P(SimPhysicsAcross, ARingLetGoAboveItsPegThreadsAndBesideItDoesNot) {
+  SimWorld on(one_peg_one_ring({0.5, 0.0, kPegHeight + 0.02 + kMinor}), settings(), hand_away());
+  ASSERT_EQ(on.step(2.0), Status::kOk) << on.last_error();
+  EXPECT_TRUE(judge(on.state(), on.board()).rings[0].threaded);
+  SimWorld beside(one_peg_one_ring({0.5 + kMajor + kMinor + kPegRadius + 0.02, 0.0, kPegHeight + 0.02 + kMinor}),
+                  settings(), hand_away());
+  ASSERT_EQ(beside.step(2.0), Status::kOk) << beside.last_error();
+  EXPECT_FALSE(judge(beside.state(), beside.board()).rings[0].threaded);
+}
+
+TEST_P(SimPhysicsAcross, ARingHeldByFrictionStaysPutWhileCarried) {
+  auto board = one_peg_one_ring({0.45, 0.0, kMinor});
+  board.pegs[0].base = {0.45, 0.2, 0.0};
+  SimWorld w(board, settings(), hand_at_tube(board.rings[0], 0.03));
+  const Eigen::Vector3d held = grasp_lift_carry(w);
+  const double slip = (w.state().rings[0].centre - w.hand_pose().position - held).norm();
+  std::printf("timestep %g capsules %d: slip %.3f mm\n", std::get<0>(GetParam()), std::get<1>(GetParam()), slip * 1e3);
+  EXPECT_LT(slip, 0.001);
+  ASSERT_EQ(w.set_grip_force_limit(0.01), Status::kOk);
+  ASSERT_EQ(w.step(1.0), Status::kOk) << w.last_error();
+  EXPECT_LT(w.state().rings[0].centre.z(), kMinor + 0.01);
+}
+
+INSTANTIATE_TEST_SUITE_P(StepsAndCapsules, SimPhysicsAcross,
+                         ::testing::Values(std::tuple{0.001, 12}, std::tuple{0.004, 12}, std::tuple{0.002, 8},
+                                           std::tuple{0.002, 16}, std::tuple{0.004, 8}));
+
+}  // namespace
+}  // namespace surgauto::sim
