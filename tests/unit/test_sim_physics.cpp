@@ -2,7 +2,10 @@
 // not, a ring held by friction follows the hand and slips when the grip force falls.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
+
+#include <Eigen/Geometry>
 
 #include "surgauto/sim/sim_world.hpp"
 #include "surgauto/sim/verdict.hpp"
@@ -109,6 +112,26 @@ TEST(SimPhysics, ARingHeldWithNoslipOnEveryStepStaysPut) {
   EXPECT_LT((now - held).norm(), 0.001);
 }
 
+
+TEST(SimPhysics, ARingThatJamsLeaningOnItsPegIsNotThreaded) {
+  // At MuJoCo's default friction (1) a ring let go 2 cm off the axis, tilted 10 deg, catches on the
+  // peg's top and stays leaning on it, as the prototype's did: at rest, but its hole is not around
+  // the axis (the peg does not pass through its plane).
+  auto board = one_peg_one_ring({0.52, 0.0, kPegHeight + 0.02 + kMinor});
+  board.rings[0].axis = Eigen::AngleAxisd(-10 * M_PI / 180, Eigen::Vector3d::UnitY()) * Eigen::Vector3d::UnitZ();
+  PhysicsSettings s;
+  s.peg_friction.sliding = s.ring_friction.sliding = 1.0;
+  SimWorld w(board, s, hand_away());
+  ASSERT_EQ(w.step(3.0), Status::kOk) << w.last_error();
+  print_ring("jammed", w);
+  const auto ring = w.state().rings[0];
+  EXPECT_LT(std::abs(ring.axis.z()), std::cos(45 * M_PI / 180)) << "it did not jam: it lies flat";
+  EXPECT_GT(ring.centre.z(), 0.03);
+  const auto v = judge(w.state(), w.board());
+  EXPECT_TRUE(v.rings[0].at_rest);
+  EXPECT_EQ(v.rings[0].around_peg, -1);
+  EXPECT_FALSE(v.rings[0].threaded);
+}
 TEST(SimPhysics, ARingPushedOffTheTableIsReported) {
   // Let go beyond the table's edge (workspace + margin): it falls to the floor.
   auto board = one_peg_one_ring({0.5, 0.0, kMinor});

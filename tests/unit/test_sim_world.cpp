@@ -240,3 +240,26 @@ TEST(SimWorld, ContactsNameTheirBodiesWithDepthAndForce) {
 
 }  // namespace
 }  // namespace surgauto::sim
+
+#include "alloc_guard.hpp"
+
+namespace surgauto::sim {
+namespace {
+
+TEST(SimWorld, StepsAllocateNothingOnTheHeap) {
+  if (!surgauto::testing::AllocGuard::active()) GTEST_SKIP() << "allocation counting is off under sanitizers";
+  const auto board = testing::three_rings_at_rest();
+  SimWorld w(board, {}, testing::hand_at_tube(board.rings[0], 0.03));
+  ASSERT_EQ(w.set_finger_opening(0.0), Status::kOk);
+  ASSERT_EQ(w.step(0.8), Status::kOk);  // noslip switches on while the pads touch the ring
+  surgauto::testing::AllocGuard guard;
+  for (int k = 0; k < 200; ++k) {
+    if (k == 50) w.set_hand_target({w.hand_pose().position + Eigen::Vector3d(0.05, 0, 0.03), 0.2});
+    if (w.step(0.002) != Status::kOk) break;
+  }
+  EXPECT_EQ(guard.allocations(), 0);
+  EXPECT_EQ(w.steps(), 600);
+}
+
+}  // namespace
+}  // namespace surgauto::sim
