@@ -263,3 +263,22 @@ TEST(SimWorld, StepsAllocateNothingOnTheHeap) {
 
 }  // namespace
 }  // namespace surgauto::sim
+
+namespace surgauto::sim {
+namespace {
+
+TEST(SimWorld, MoreContactsThanTheListHoldsIsAPhysicsErrorNotSilentlyDropped) {
+  // Twelve rings put in one place: far more contacts than size.nconmax.
+  auto board = testing::one_peg_one_ring({0.4, 0.1, testing::kMinor});
+  for (int i = 0; i < 12; ++i) board.rings.push_back(testing::ring_at({0.4, 0.1, testing::kMinor}));
+  SimWorld w(board, {}, testing::hand_away());
+  EXPECT_EQ(w.step(0.1), Status::kPhysicsError);
+  EXPECT_NE(w.last_error().find("contact list full"), std::string::npos) << w.last_error();
+  EXPECT_EQ(w.step(0.1), Status::kFailed);
+  w.reset();
+  EXPECT_EQ(w.steps(), 0);
+  EXPECT_TRUE(w.last_error().empty());
+}
+
+}  // namespace
+}  // namespace surgauto::sim
