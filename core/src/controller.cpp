@@ -136,20 +136,14 @@ Status Controller::decide(const ControllerInput& in, ControllerOutput& out) noex
 
   // A new action (or a new target ring) starts its motion from the current desired pose.
   if (d.status == Status::kOk && (d.action != exec_.action() || d.target_ring != exec_.target_ring())) {
-    // A grasp aims at where the ring is now: it needs a recent sighting (the candidates of a
-    // ring last seen elsewhere, in the gripper say, are no basis for a grasp).
+    // A grasp begins only on a recent, whole sighting of its ring, seen since the fingers last let
+    // it go, and once every peg is known (a ring in the fingers with nowhere to put it is worse
+    // than one on the table); otherwise the controller waits, looks aside, then stops.
     const bool needs_ring = motion_of(d.action) == ActionMotion::kGrasp;
-    // Seen within ring_not_found_ns (a belief older than that, of a ring the hand has hidden since,
-    // say, is no basis for a grasp), and the ring the fingers last let go seen since they did
-    // (where it was seen before, it was in the air or under them).
     const int64_t seen = world_.ring_time(d.target_ring);
     const bool seen_since = d.target_ring != exec_.released_ring() || seen > exec_.release_time();
-    // And seen whole: a fit of the part the hand (back over it after a release, say) leaves in view
-    // landed 2-5 cm off, and the grasp offset taken from it put the ring down beside its peg.
     const bool ring_recent = world_.ring_seen(d.target_ring) && world_.ring_seen_whole(d.target_ring) && seen_since &&
                              now_ - seen <= config_.settings.perception.ring_not_found_ns;
-    // No ring is picked up before every peg was seen: a ring in the fingers with nowhere known
-    // to put it is worse than one left on the table.
     const bool pegs_known = world_.pegs_calibrated();
     if (!needs_ring || (ring_recent && pegs_known)) {
       const Status s = enter(d.action, d.target_ring);
