@@ -28,7 +28,6 @@ SimLoop::SimLoop(const LoopSetup& setup, const Scenario& scenario, const RunOpti
       setup_(setup),
       opt_(opt),
       session_(session),
-      outputs_(outputs),
       settings_(controller_settings(setup, scenario)),
       sc_(with_task_goals(scenario, settings_)),
       cfg_(config::config_from_texts(setup.texts, settings_)),

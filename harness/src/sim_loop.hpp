@@ -56,7 +56,6 @@ class SimLoop {
   const LoopSetup& setup_;
   const RunOptions& opt_;
   session::Session* session_;
-  std::vector<std::string>* outputs_;
   RunResult res_;
   const core::ControllerSettings settings_;
   /// The run's copy of the scenario, its rings' targets the task's (apply_task_goals): the
