@@ -395,6 +395,7 @@ RobotModel parse_robot_model(const std::string& xml, const std::string& name,
         spec.hard_lower = j->limits->lower;
         spec.hard_upper = j->limits->upper;
         spec.max_velocity = j->limits->velocity;
+        spec.max_effort = j->limits->effort;
         spec.soft_lower = spec.hard_lower;
         spec.soft_upper = spec.hard_upper;
         if (j->safety) {

@@ -14,6 +14,12 @@ inline constexpr const char* kFingerBodies[2] = {"finger_left", "finger_right"};
 inline constexpr const char* kFingerJoints[2] = {"finger_left", "finger_right"};
 inline constexpr const char* kPadGeoms[2] = {"pad_left", "pad_right"};
 
+inline constexpr const char* kTcpSite = "tcp";
+/// Arm bodies: arm_link1 .. arm_link7 (moving frame i); geoms arm<k> (the RobotModel's shape k).
+inline std::string arm_body_name(int i) { return "arm_link" + std::to_string(i); }
+inline std::string arm_geom_name(int k) { return "arm" + std::to_string(k); }
+inline std::string arm_mesh_name(int k) { return "arm_mesh" + std::to_string(k); }
+
 inline std::string peg_geom_name(int i) { return "peg" + std::to_string(i); }
 inline std::string ring_body_name(int i) { return "ring" + std::to_string(i); }
 

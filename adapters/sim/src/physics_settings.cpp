@@ -64,7 +64,8 @@ std::string validate_physics_settings(const PhysicsSettings& s) {
   if (!(s.impratio >= 1)) fail("impratio", "must be >= 1, got " + shortest(s.impratio));
   if (s.noslip_iterations < 0 || s.noslip_iterations > 1000) fail("noslip_iterations", "must be in [0, 1000]");
   for (const auto& [name, f] : {std::pair{"friction.table", s.table_friction}, std::pair{"friction.peg", s.peg_friction},
-                                std::pair{"friction.ring", s.ring_friction}, std::pair{"friction.pad", s.pad_friction}}) {
+                                std::pair{"friction.ring", s.ring_friction}, std::pair{"friction.pad", s.pad_friction},
+                                std::pair{"friction.arm", s.arm_friction}}) {
     if (!(f.sliding >= 0 && f.torsional >= 0 && f.rolling >= 0)) fail(name, "coefficients must be >= 0");
   }
   positive("pad.solref_timeconst_s", s.pad_solref_timeconst_s);
@@ -88,6 +89,15 @@ std::string validate_physics_settings(const PhysicsSettings& s) {
   non_negative("hand.yaw_armature_kg_m2", s.hand_yaw_armature_kg_m2);
   positive("hand.max_speed_m_s", s.hand_max_speed_m_s);
   positive("hand.max_yaw_rate_rad_s", s.hand_max_yaw_rate_rad_s);
+  positive("arm.kp_n_m_per_rad", s.arm_kp_n_m_per_rad);
+  non_negative("arm.damping_n_m_s_per_rad", s.arm_damping_n_m_s_per_rad);
+  non_negative("arm.armature_kg_m2", s.arm_armature_kg_m2);
+  positive("arm.density_kg_m3", s.arm_density_kg_m3);
+  positive("arm.solref_timeconst_s", s.arm_solref_timeconst_s);
+  positive("arm.solref_dampratio", s.arm_solref_dampratio);
+  if (!(s.arm_solimp_dmin > 0 && s.arm_solimp_dmin <= s.arm_solimp_dmax && s.arm_solimp_dmax < 1))
+    fail("arm.solimp_dmin", "need 0 < dmin <= dmax < 1");
+  positive("arm.solimp_width_m", s.arm_solimp_width_m);
   if (s.ring_capsules < 6 || s.ring_capsules > 64) fail("ring.capsules", "must be in [6, 64]");
   positive("ring.density_kg_m3", s.ring_density_kg_m3);
   if (s.njmax < 10 || s.njmax > 100000) fail("size.njmax", "must be in [10, 100000]");

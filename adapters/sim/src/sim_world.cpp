@@ -1,6 +1,8 @@
 #include "surgauto/sim/sim_world.hpp"
 
 #include <algorithm>
+#include <array>
+#include <cctype>
 #include <cmath>
 #include <cstring>
 #include <mutex>
@@ -65,7 +67,14 @@ struct SimWorld::Impl {
   mjData* d = nullptr;
   int hand_body = -1;
   int hand_qpos[4]{}, hand_dof[4]{}, hand_act[4]{};
-  int finger_qpos[2]{}, finger_dof[2]{}, finger_act[2]{}, pad_geom[2]{};
+  int finger_qpos[2]{}, finger_dof[2]{}, finger_act[2]{}, pad_geom[2]{}, finger_body[2]{-1, -1};
+  // The arm (arm == true): its joints' addresses, limits and targets; the tag of each RobotModel shape.
+  bool arm = false;
+  ArmStart arm_start;
+  std::array<std::string, robot::kJoints> arm_names;
+  int arm_qpos[robot::kJoints]{}, arm_dof[robot::kJoints]{}, arm_act[robot::kJoints]{}, tcp_site = -1;
+  ArmJoints arm_lower, arm_upper, arm_max_velocity, goal_q, goal_dq;
+  std::vector<std::pair<BodyKind, int>> arm_shape_tag;
   std::vector<int> ring_body, ring_qpos, ring_dof;
   std::vector<std::pair<BodyKind, int>> geom_tag;  ///< by geom id
   // Commands: the goal the caller set and the commanded (ramped) value the servos track.
@@ -89,6 +98,8 @@ const char* status_name(Status s) noexcept {
     case Status::kBadDuration: return "bad duration";
     case Status::kPhysicsError: return "physics error";
     case Status::kFailed: return "failed (reset first)";
+    case Status::kBadSize: return "bad size";
+    case Status::kWrongWorld: return "wrong world";
   }
   return "unknown";
 }
@@ -101,18 +112,53 @@ const char* body_kind_name(BodyKind k) noexcept {
     case BodyKind::kRing: return "ring";
     case BodyKind::kPad: return "pad";
     case BodyKind::kPalm: return "palm";
+    case BodyKind::kArm: return "arm";
   }
   return "unknown";
 }
 
-SimWorld::SimWorld(const scene::Board& board, const PhysicsSettings& settings, const HandStart& hand, const RestRule& rest)
-    : board_(board), settings_(settings), hand_start_(hand), rest_(rest), impl_(std::make_unique<Impl>()) {
+namespace {
+void check_rest_rule(const RestRule& rest) {
   if (!(rest.max_linear_speed_m_s > 0) || !(rest.max_angular_speed_rad_s > 0) || !(rest.min_rest_s >= 0) ||
       !std::isfinite(rest.max_linear_speed_m_s + rest.max_angular_speed_rad_s + rest.min_rest_s))
     throw SimError("sim: rest rule: speeds must be > 0 and the duration >= 0, all finite");
+}
+}  // namespace
+
+SimWorld::SimWorld(const scene::Board& board, const PhysicsSettings& settings, const HandStart& hand, const RestRule& rest)
+    : board_(board), settings_(settings), hand_start_(hand), rest_(rest), impl_(std::make_unique<Impl>()) {
+  check_rest_rule(rest);
   mjcf_ = world_mjcf(board, settings, hand);
+  load();
+}
+
+SimWorld::SimWorld(const scene::Board& board, const robot::RobotModel& robot, const ArmStart& start,
+                   const PhysicsSettings& settings, const RestRule& rest)
+    : board_(board), settings_(settings), rest_(rest), impl_(std::make_unique<Impl>()) {
+  check_rest_rule(rest);
+  mjcf_ = world_mjcf(board, settings, robot, start);
+  Impl& w = *impl_;
+  w.arm = true;
+  w.arm_start = start;
+  hand_start_.opening = start.opening;
+  for (int j = 0; j < robot::kJoints; ++j) {
+    const auto& spec = robot.joints[static_cast<size_t>(j)];
+    w.arm_names[static_cast<size_t>(j)] = spec.name;
+    w.arm_lower[j] = spec.hard_lower;
+    w.arm_upper[j] = spec.hard_upper;
+    w.arm_max_velocity[j] = spec.max_velocity;
+  }
+  for (const auto& c : robot.shapes) {
+    const bool hand = std::find(robot.hand_links.begin(), robot.hand_links.end(), c.link) != robot.hand_links.end();
+    w.arm_shape_tag.push_back(hand ? std::pair{BodyKind::kPalm, 0} : std::pair{BodyKind::kArm, c.moving_frame});
+  }
+  load();
+}
+
+void SimWorld::load() {
   install_handlers();
   Impl& w = *impl_;
+  const scene::Board& board = board_;
   // The model from memory: a VFS holding the one file (the struct is ~2 MB in 2.2.2: on the heap).
   auto vfs = std::make_unique<mjVFS>();
   mj_defaultVFS(vfs.get());
@@ -132,12 +178,23 @@ SimWorld::SimWorld(const scene::Board& board, const PhysicsSettings& settings, c
   w.d = mj_makeData(w.m);
   if (!w.d) throw SimError("sim: MuJoCo could not allocate the world's data");
 
-  w.hand_body = id_of(w.m, mjOBJ_BODY, kHandBody);
-  for (int j = 0; j < 4; ++j) {
-    const int jid = id_of(w.m, mjOBJ_JOINT, kHandJoints[j]);
-    w.hand_qpos[j] = w.m->jnt_qposadr[jid];
-    w.hand_dof[j] = w.m->jnt_dofadr[jid];
-    w.hand_act[j] = id_of(w.m, mjOBJ_ACTUATOR, kHandJoints[j]);
+  if (w.arm) {
+    for (int j = 0; j < robot::kJoints; ++j) {
+      const char* name = w.arm_names[static_cast<size_t>(j)].c_str();
+      const int jid = id_of(w.m, mjOBJ_JOINT, name);
+      w.arm_qpos[j] = w.m->jnt_qposadr[jid];
+      w.arm_dof[j] = w.m->jnt_dofadr[jid];
+      w.arm_act[j] = id_of(w.m, mjOBJ_ACTUATOR, name);
+    }
+    w.tcp_site = id_of(w.m, mjOBJ_SITE, kTcpSite);
+  } else {
+    w.hand_body = id_of(w.m, mjOBJ_BODY, kHandBody);
+    for (int j = 0; j < 4; ++j) {
+      const int jid = id_of(w.m, mjOBJ_JOINT, kHandJoints[j]);
+      w.hand_qpos[j] = w.m->jnt_qposadr[jid];
+      w.hand_dof[j] = w.m->jnt_dofadr[jid];
+      w.hand_act[j] = id_of(w.m, mjOBJ_ACTUATOR, kHandJoints[j]);
+    }
   }
   for (int s = 0; s < 2; ++s) {
     const int jid = id_of(w.m, mjOBJ_JOINT, kFingerJoints[s]);
@@ -145,6 +202,7 @@ SimWorld::SimWorld(const scene::Board& board, const PhysicsSettings& settings, c
     w.finger_dof[s] = w.m->jnt_dofadr[jid];
     w.finger_act[s] = id_of(w.m, mjOBJ_ACTUATOR, kFingerJoints[s]);
     w.pad_geom[s] = id_of(w.m, mjOBJ_GEOM, kPadGeoms[s]);
+    w.finger_body[s] = id_of(w.m, mjOBJ_BODY, kFingerBodies[s]);
   }
   for (size_t i = 0; i < board.rings.size(); ++i) {
     const int b = id_of(w.m, mjOBJ_BODY, ring_body_name(static_cast<int>(i)).c_str());
@@ -162,8 +220,10 @@ SimWorld::SimWorld(const scene::Board& board, const PhysicsSettings& settings, c
     if (n == kFloorGeom) tag = {BodyKind::kFloor, 0};
     else if (n == kTableGeom) tag = {BodyKind::kTable, 0};
     else if (n == kPalmGeom) tag = {BodyKind::kPalm, 0};
-    else if (g == w.pad_geom[0]) tag = {BodyKind::kPad, 0};
-    else if (g == w.pad_geom[1]) tag = {BodyKind::kPad, 1};
+    else if (b == w.finger_body[0]) tag = {BodyKind::kPad, 0};
+    else if (b == w.finger_body[1]) tag = {BodyKind::kPad, 1};
+    else if (n.rfind("arm", 0) == 0 && n.size() > 3 && std::isdigit(static_cast<unsigned char>(n[3])))
+      tag = w.arm_shape_tag.at(std::stoul(n.substr(3)));
     else if (auto it = std::find(w.ring_body.begin(), w.ring_body.end(), b); it != w.ring_body.end())
       tag = {BodyKind::kRing, static_cast<int>(it - w.ring_body.begin())};
     else
@@ -185,26 +245,68 @@ void SimWorld::restart() {
     w.m->actuator_forcerange[2 * w.finger_act[s] + 1] = settings_.finger_force_limit_n;
     w.d->qpos[w.finger_qpos[s]] = hand_start_.opening / 2;
   }
-  w.d->qpos[w.hand_qpos[3]] = hand_start_.yaw;
+  if (w.arm) {
+    for (int j = 0; j < robot::kJoints; ++j) w.d->qpos[w.arm_qpos[j]] = w.d->ctrl[w.arm_act[j]] = w.arm_start.q[j];
+    w.goal_q = w.arm_start.q;
+    w.goal_dq.setZero();
+  } else {
+    w.d->qpos[w.hand_qpos[3]] = hand_start_.yaw;
+    for (int j = 0; j < 3; ++j) w.d->ctrl[w.hand_act[j]] = 0;
+    w.d->ctrl[w.hand_act[3]] = hand_start_.yaw;
+  }
   w.goal_pos = w.cmd_pos = hand_start_.position;
   w.goal_yaw = w.cmd_yaw = hand_start_.yaw;
   w.goal_opening = w.cmd_opening = hand_start_.opening;
   w.rest_steps.assign(board_.rings.size(), 0);
   w.pad_on_ring = false;
   std::fill(std::begin(w.warnings), std::end(w.warnings), 0);
-  for (int j = 0; j < 3; ++j) w.d->ctrl[w.hand_act[j]] = 0;
-  w.d->ctrl[w.hand_act[3]] = hand_start_.yaw;
   for (int s = 0; s < 2; ++s) w.d->ctrl[w.finger_act[s]] = hand_start_.opening / 2;
   mj_forward(w.m, w.d);
   steps_ = 0;
   failed_ = false;
   last_error_.clear();
+  command_error_.clear();
 }
 
 Status SimWorld::set_hand_target(const HandPose& target) {
+  if (impl_->arm) {
+    command_error_ = "set_hand_target: this world has the arm; give it joint targets";
+    return Status::kWrongWorld;
+  }
   if (!target.position.allFinite() || !std::isfinite(target.yaw)) return Status::kNonFiniteCommand;
   impl_->goal_pos = target.position;
   impl_->goal_yaw = target.yaw;
+  return Status::kOk;
+}
+
+Status SimWorld::set_joint_targets(std::span<const double> q, std::span<const double> dq) {
+  Impl& w = *impl_;
+  auto refuse = [&](Status s, std::string why) {
+    command_error_ = "set_joint_targets: " + std::move(why);
+    return s;
+  };
+  if (!w.arm) return refuse(Status::kWrongWorld, "this world has the free-floating gripper, not an arm");
+  const size_t n = robot::kJoints;
+  if (q.size() != n)
+    return refuse(Status::kBadSize, std::to_string(q.size()) + " positions, the arm has " + std::to_string(n) + " joints");
+  if (!dq.empty() && dq.size() != n)
+    return refuse(Status::kBadSize, std::to_string(dq.size()) + " velocities, the arm has " + std::to_string(n) + " joints");
+  for (size_t j = 0; j < n; ++j) {
+    const int i = static_cast<int>(j);
+    if (!std::isfinite(q[j]) || (!dq.empty() && !std::isfinite(dq[j])))
+      return refuse(Status::kNonFiniteCommand, "joint " + std::to_string(j + 1) + " (" + w.arm_names[j] + ") target is not finite");
+    if (q[j] < w.arm_lower[i] || q[j] > w.arm_upper[i])
+      return refuse(Status::kOutOfRange, "joint " + std::to_string(j + 1) + " (" + w.arm_names[j] + ") position " +
+                                             std::to_string(q[j]) + " outside [" + std::to_string(w.arm_lower[i]) + ", " +
+                                             std::to_string(w.arm_upper[i]) + "]");
+    if (!dq.empty() && std::abs(dq[j]) > w.arm_max_velocity[i])
+      return refuse(Status::kOutOfRange, "joint " + std::to_string(j + 1) + " (" + w.arm_names[j] + ") velocity " +
+                                             std::to_string(dq[j]) + " beyond " + std::to_string(w.arm_max_velocity[i]));
+  }
+  for (int j = 0; j < robot::kJoints; ++j) {
+    w.goal_q[j] = q[static_cast<size_t>(j)];
+    w.goal_dq[j] = dq.empty() ? 0.0 : dq[static_cast<size_t>(j)];
+  }
   return Status::kOk;
 }
 
@@ -248,29 +350,41 @@ void SimWorld::one_step() {
   mjModel* m = w.m;
   mjData* d = w.d;
   const double dt = settings_.timestep_s;
-  // The commanded pose moves toward the goal at bounded speed; its rate is fed forward.
+  // The free gripper's commanded pose moves toward the goal at bounded speed; its rate is fed
+  // forward. The arm's servos track the joint targets as given (the robot side plans them).
   Eigen::Vector3d vel = Eigen::Vector3d::Zero();
-  const Eigen::Vector3d to_goal = w.goal_pos - w.cmd_pos;
-  const double dist = to_goal.norm(), max_step = settings_.hand_max_speed_m_s * dt;
-  if (dist <= max_step) {
-    vel = to_goal / dt;
-    w.cmd_pos = w.goal_pos;
+  double yaw_rate = 0;
+  if (w.arm) {
+    for (int j = 0; j < robot::kJoints; ++j) d->ctrl[w.arm_act[j]] = w.goal_q[j];
   } else {
-    vel = to_goal * (settings_.hand_max_speed_m_s / dist);
-    w.cmd_pos += to_goal * (max_step / dist);
+    const Eigen::Vector3d to_goal = w.goal_pos - w.cmd_pos;
+    const double dist = to_goal.norm(), max_step = settings_.hand_max_speed_m_s * dt;
+    if (dist <= max_step) {
+      vel = to_goal / dt;
+      w.cmd_pos = w.goal_pos;
+    } else {
+      vel = to_goal * (settings_.hand_max_speed_m_s / dist);
+      w.cmd_pos += to_goal * (max_step / dist);
+    }
+    yaw_rate = ramp(w.cmd_yaw, w.goal_yaw, settings_.hand_max_yaw_rate_rad_s * dt, dt);
+    for (int j = 0; j < 3; ++j) d->ctrl[w.hand_act[j]] = w.cmd_pos[j] - hand_start_.position[j];
+    d->ctrl[w.hand_act[3]] = w.cmd_yaw;
   }
-  const double yaw_rate = ramp(w.cmd_yaw, w.goal_yaw, settings_.hand_max_yaw_rate_rad_s * dt, dt);
   const double open_rate = ramp(w.cmd_opening, w.goal_opening, settings_.finger_speed_m_s * dt, dt);
-  for (int j = 0; j < 3; ++j) d->ctrl[w.hand_act[j]] = w.cmd_pos[j] - hand_start_.position[j];
-  d->ctrl[w.hand_act[3]] = w.cmd_yaw;
   for (int s = 0; s < 2; ++s) d->ctrl[w.finger_act[s]] = w.cmd_opening / 2;
   m->opt.noslip_iterations = (!settings_.noslip_only_while_gripping || w.pad_on_ring) ? settings_.noslip_iterations : 0;
 
   mj_step1(m, d);
-  // Gravity compensation and velocity feed-forward on the gripper's joints, at the current state.
-  for (int j = 0; j < 3; ++j)
-    d->qfrc_applied[w.hand_dof[j]] = d->qfrc_bias[w.hand_dof[j]] + settings_.hand_damping_n_s_per_m * vel[j];
-  d->qfrc_applied[w.hand_dof[3]] = d->qfrc_bias[w.hand_dof[3]] + settings_.hand_yaw_damping_n_m_s_per_rad * yaw_rate;
+  // Gravity (and Coriolis) compensation and velocity feed-forward, at the current state:
+  // qfrc_applied = qfrc_bias + damping * commanded rate, so the joint damping acts on the rate error.
+  if (w.arm) {
+    for (int j = 0; j < robot::kJoints; ++j)
+      d->qfrc_applied[w.arm_dof[j]] = d->qfrc_bias[w.arm_dof[j]] + settings_.arm_damping_n_m_s_per_rad * w.goal_dq[j];
+  } else {
+    for (int j = 0; j < 3; ++j)
+      d->qfrc_applied[w.hand_dof[j]] = d->qfrc_bias[w.hand_dof[j]] + settings_.hand_damping_n_s_per_m * vel[j];
+    d->qfrc_applied[w.hand_dof[3]] = d->qfrc_bias[w.hand_dof[3]] + settings_.hand_yaw_damping_n_m_s_per_rad * yaw_rate;
+  }
   for (int s = 0; s < 2; ++s)
     d->qfrc_applied[w.finger_dof[s]] = d->qfrc_bias[w.finger_dof[s]] + settings_.finger_damping_n_s_per_m * open_rate / 2;
   mj_step2(m, d);
@@ -336,8 +450,48 @@ std::vector<Contact> SimWorld::contacts() const {
 }
 
 HandPose SimWorld::hand_pose() const {
+  if (impl_->arm) {
+    const Eigen::Isometry3d tcp = arm_state().tcp;
+    return {tcp.translation(), std::atan2(tcp.linear()(1, 0), tcp.linear()(0, 0))};
+  }
   const double* x = impl_->d->xpos + 3 * impl_->hand_body;
   return {{x[0], x[1], x[2]}, impl_->d->qpos[impl_->hand_qpos[3]]};
+}
+
+bool SimWorld::has_arm() const noexcept { return impl_->arm; }
+
+ArmState SimWorld::arm_state() const {
+  const Impl& w = *impl_;
+  ArmState a;
+  a.time_s = time_s();
+  a.finger_opening = finger_opening();
+  if (!w.arm) return a;
+  for (int j = 0; j < robot::kJoints; ++j) {
+    a.q[j] = w.d->qpos[w.arm_qpos[j]];
+    a.dq[j] = w.d->qvel[w.arm_dof[j]];
+  }
+  const double* p = w.d->site_xpos + 3 * w.tcp_site;
+  const double* R = w.d->site_xmat + 9 * w.tcp_site;  // row-major
+  a.tcp.translation() = Eigen::Vector3d(p[0], p[1], p[2]);
+  a.tcp.linear() << R[0], R[1], R[2], R[3], R[4], R[5], R[6], R[7], R[8];
+  const double finger_speed = std::abs(w.d->qvel[w.finger_dof[0]]) + std::abs(w.d->qvel[w.finger_dof[1]]);
+  a.grasped = w.cmd_opening == w.goal_opening && a.finger_opening > w.cmd_opening + 0.001 && finger_speed < 0.005;
+  return a;
+}
+
+core::RobotState SimWorld::robot_state() const {
+  const ArmState a = arm_state();
+  core::RobotState r;
+  r.time_ns = steps_ * static_cast<int64_t>(std::llround(settings_.timestep_s * 1e9));
+  for (int j = 0; j < robot::kJoints; ++j) {
+    r.q[static_cast<size_t>(j)] = a.q[j];
+    r.dq[static_cast<size_t>(j)] = a.dq[j];
+  }
+  r.tcp_position = a.tcp.translation();
+  r.tcp_orientation = Eigen::Quaterniond(a.tcp.linear()).normalized();
+  r.gripper_width = a.finger_opening;
+  r.gripper_grasped = a.grasped;
+  return r;
 }
 
 double SimWorld::finger_opening() const {

@@ -1,5 +1,6 @@
 #include "surgauto/sim/world_builder.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <numbers>
@@ -18,7 +19,10 @@ std::string num(double v) {
 }
 std::string nums(std::initializer_list<double> vs) {
   std::string s;
-  for (double v : vs) s += (s.empty() ? "" : " ") + num(v);
+  for (double v : vs) {
+    if (!s.empty()) s += ' ';
+    s += num(v);
+  }
   return s;
 }
 std::string vec(const Eigen::Vector3d& v) { return nums({v.x(), v.y(), v.z()}); }
@@ -29,8 +33,16 @@ std::string rgba(scene::Colour c) {
 }
 bool finite(const Eigen::Vector3d& v) { return v.allFinite(); }
 
-/// Writes the MJCF in parts; each part is one function so that the arm's links can be added
-/// between the world and the gripper later.
+/// The links that ride on the finger joints, in the order their shapes come (the first: the left pad).
+std::vector<std::string> finger_links(const robot::RobotModel& robot) {
+  std::vector<std::string> links;
+  for (const auto& c : robot.shapes)
+    if (!c.slide_axis.isZero() && std::find(links.begin(), links.end(), c.link) == links.end()) links.push_back(c.link);
+  return links;
+}
+
+/// Writes the MJCF in parts: the world (table, pegs, rings), then either the free-floating gripper
+/// or the arm's links carrying the fingers.
 struct MjcfWriter {
   const scene::Board& board;
   const PhysicsSettings& s;
@@ -48,6 +60,7 @@ struct MjcfWriter {
          num(s.gravity_z_m_s2) + "\"/>");
     line("  <size njmax=\"" + std::to_string(s.njmax) + "\" nconmax=\"" + std::to_string(s.nconmax) +
          "\" nstack=\"" + std::to_string(s.nstack) + "\"/>");
+    if (robot) arm_assets();
     line("  <worldbody>");
   }
 
@@ -131,6 +144,118 @@ struct MjcfWriter {
     line("    </body>");
   }
 
+  // ---- The arm (a world built from a robot::RobotModel) ----
+  const robot::RobotModel* robot = nullptr;
+  const ArmStart* arm = nullptr;
+
+  static std::string pose(const Eigen::Isometry3d& p) {
+    const Eigen::Quaterniond q(p.linear());
+    return "pos=\"" + vec(p.translation()) + "\" quat=\"" + nums({q.w(), q.x(), q.y(), q.z()}) + "\"";
+  }
+  /// Arm geoms collide with the world's (contype 1) but not with each other: contype 2, conaffinity 1.
+  std::string shape_geom(const robot::CollisionShape& c, const Eigen::Isometry3d& at, const std::string& name, size_t k) const {
+    std::string g = "<geom name=\"" + name + "\" " + pose(at) + " contype=\"2\" conaffinity=\"1\" ";
+    switch (c.type) {
+      case robot::ShapeType::kCapsule: g += "type=\"capsule\" size=\"" + nums({c.radius, c.length / 2}) + "\""; break;
+      case robot::ShapeType::kCylinder: g += "type=\"cylinder\" size=\"" + nums({c.radius, c.length / 2}) + "\""; break;
+      case robot::ShapeType::kSphere: g += "type=\"sphere\" size=\"" + num(c.radius) + "\""; break;
+      case robot::ShapeType::kBox: g += "type=\"box\" size=\"" + vec(c.box_size / 2) + "\""; break;
+      case robot::ShapeType::kMesh: g += "type=\"mesh\" mesh=\"" + arm_mesh_name(static_cast<int>(k)) + "\""; break;
+    }
+    return g;
+  }
+
+  /// The collision meshes as MuJoCo meshes from their vertices (MuJoCo collides with their hulls).
+  void arm_assets() {
+    bool any = false;
+    for (size_t k = 0; k < robot->shapes.size(); ++k) {
+      const auto& c = robot->shapes[k];
+      if (c.type != robot::ShapeType::kMesh) continue;
+      if (!any) line("  <asset>");
+      any = true;
+      std::string v;
+      for (const auto& p : c.mesh->vertices) {
+        if (!v.empty()) v += ' ';
+        v += vec(p);
+      }
+      line("    <mesh name=\"" + arm_mesh_name(static_cast<int>(k)) + "\" vertex=\"" + v + "\"/>");
+    }
+    if (any) line("  </asset>");
+  }
+
+  /// The links as nested bodies, one per moving frame, each on its hinge (hard limits, damping,
+  /// armature); the TCP site and the two fingers (slides carrying the pads) on the last.
+  void arm_links() {
+    const auto& shapes = robot->shapes;
+    const std::string common = "density=\"" + num(s.arm_density_kg_m3) + "\" friction=\"" + friction(s.arm_friction) +
+                               "\" priority=\"1\" solref=\"" + nums({s.arm_solref_timeconst_s, s.arm_solref_dampratio}) +
+                               "\" solimp=\"" + nums({s.arm_solimp_dmin, s.arm_solimp_dmax, s.arm_solimp_width_m}) +
+                               "\" rgba=\"0.95 0.95 0.95 1\"/>";
+    auto link_geoms = [&](int frame, const std::string& indent) {
+      for (size_t k = 0; k < shapes.size(); ++k)
+        if (shapes[k].moving_frame == frame && shapes[k].slide_axis.isZero())
+          line(indent + shape_geom(shapes[k], shapes[k].frame_from_slide, arm_geom_name(static_cast<int>(k)), k) + " " + common);
+    };
+    link_geoms(0, "    ");
+    std::string indent = "    ";
+    for (int i = 0; i < robot::kJoints; ++i) {
+      const auto& j = robot->joints[static_cast<size_t>(i)];
+      line(indent + "<body name=\"" + arm_body_name(i + 1) + "\" " + pose(j.origin) + ">");
+      indent += "  ";
+      line(indent + "<joint name=\"" + j.name + "\" type=\"hinge\" axis=\"" + vec(j.axis) + "\" limited=\"true\" range=\"" +
+           nums({j.hard_lower, j.hard_upper}) + "\" damping=\"" + num(s.arm_damping_n_m_s_per_rad) + "\" armature=\"" +
+           num(s.arm_armature_kg_m2) + "\"/>");
+      link_geoms(i + 1, indent);
+    }
+    line(indent + "<site name=\"" + std::string(kTcpSite) + "\" " + pose(robot->flange_from_tcp) + " size=\"0.005\"/>");
+    const std::vector<std::string> fingers = finger_links();
+    for (int f = 0; f < 2; ++f) {
+      const std::string& link = fingers[static_cast<size_t>(f)];
+      const robot::CollisionShape* first = nullptr;
+      for (const auto& c : shapes)
+        if (c.link == link && !c.slide_axis.isZero() && !first) first = &c;
+      line(indent + "<body name=\"" + std::string(kFingerBodies[f]) + "\" " + pose(first->frame_from_slide) + ">");
+      line(indent + "  <joint name=\"" + std::string(kFingerJoints[f]) + "\" type=\"slide\" axis=\"" + vec(first->slide_axis) +
+           "\" limited=\"true\" range=\"0 " + num(robot->finger_max) + "\" damping=\"" + num(s.finger_damping_n_s_per_m) + "\"/>");
+      int n = 0;
+      for (const auto& c : shapes)
+        if (c.link == link && !c.slide_axis.isZero()) ++n;
+      int seen = 0;
+      for (size_t k = 0; k < shapes.size(); ++k) {
+        const auto& c = shapes[k];
+        if (c.link != link || c.slide_axis.isZero()) continue;
+        const std::string name = seen == 0 ? std::string(kPadGeoms[f]) : std::string(kPadGeoms[f]) + "_" + std::to_string(seen);
+        ++seen;
+        line(indent + "  " + shape_geom(c, c.slide_from_shape, name, k) + " mass=\"" + num(s.finger_mass_kg / n) +
+             "\" friction=\"" + friction(s.pad_friction) + "\" condim=\"" + std::to_string(s.pad_condim) +
+             "\" priority=\"1\" solref=\"" + nums({s.pad_solref_timeconst_s, s.pad_solref_dampratio}) + "\" solimp=\"" +
+             nums({s.pad_solimp_dmin, s.pad_solimp_dmax, s.pad_solimp_width_m}) + "\" rgba=\"0.3 0.3 0.3 1\"/>");
+      }
+      line(indent + "</body>");
+    }
+    for (int i = robot::kJoints; i > 0; --i) {
+      indent.resize(indent.size() - 2);
+      line(indent + "</body>");
+    }
+  }
+
+  /// The finger links in the order their shapes come (the first is the left pad).
+  std::vector<std::string> finger_links() const { return sim::finger_links(*robot); }
+
+  void arm_footer() {
+    line("  </worldbody>");
+    line("  <contact>");
+    line("    <exclude body1=\"" + std::string(kFingerBodies[0]) + "\" body2=\"" + std::string(kFingerBodies[1]) + "\"/>");
+    line("  </contact>");
+    line("  <actuator>");
+    for (const auto& j : robot->joints)
+      line("    <position name=\"" + j.name + "\" joint=\"" + j.name + "\" kp=\"" + num(s.arm_kp_n_m_per_rad) +
+           (j.max_effort > 0 ? "\" forcelimited=\"true\" forcerange=\"" + nums({-j.max_effort, j.max_effort}) : std::string()) +
+           "\"/>");
+    finger_actuators();
+    line("  </actuator>");
+    line("</mujoco>");
+  }
   void footer() {
     line("  </worldbody>");
     line("  <contact>");
@@ -142,12 +267,16 @@ struct MjcfWriter {
            num(s.hand_kp_n_per_m) + "\"/>");
     line("    <position name=\"" + std::string(kHandJoints[3]) + "\" joint=\"" + kHandJoints[3] + "\" kp=\"" +
          num(s.hand_yaw_kp_n_m_per_rad) + "\"/>");
+    finger_actuators();
+    line("  </actuator>");
+    line("</mujoco>");
+  }
+
+  void finger_actuators() {
     for (int side = 0; side < 2; ++side)
       line("    <position name=\"" + std::string(kFingerJoints[side]) + "\" joint=\"" + kFingerJoints[side] + "\" kp=\"" +
            num(s.finger_kp_n_per_m) + "\" ctrllimited=\"true\" ctrlrange=\"0 " + num(s.finger_max_opening_m / 2) +
            "\" forcelimited=\"true\" forcerange=\"" + nums({-s.finger_force_limit_n, s.finger_force_limit_n}) + "\"/>");
-    line("  </actuator>");
-    line("</mujoco>");
   }
 };
 
@@ -203,4 +332,78 @@ std::string world_mjcf(const scene::Board& board, const PhysicsSettings& setting
   return std::move(w.out);
 }
 
+
+std::string validate_robot_model(const robot::RobotModel& robot, const PhysicsSettings& settings) {
+  for (size_t i = 0; i < robot.joints.size(); ++i) {
+    const auto& j = robot.joints[i];
+    const std::string at = "joints[" + std::to_string(i) + "] (" + j.name + ")";
+    if (j.name.empty()) return "joints[" + std::to_string(i) + "]: has no name";
+    if (!j.origin.matrix().allFinite() || !j.axis.allFinite() || std::abs(j.axis.norm() - 1) > 1e-9)
+      return at + ": origin and axis must be finite, the axis unit";
+    if (!(j.hard_lower < j.hard_upper) || !std::isfinite(j.hard_lower) || !std::isfinite(j.hard_upper))
+      return at + ": hard limits must be finite with lower < upper";
+    if (!(j.max_velocity > 0) || !std::isfinite(j.max_velocity)) return at + ": max_velocity must be > 0";
+    if (!(j.max_effort >= 0) || !std::isfinite(j.max_effort)) return at + ": max_effort must be >= 0 and finite";
+  }
+  if (!robot.flange_from_tcp.matrix().allFinite()) return "flange_from_tcp: must be finite";
+  const auto fingers = finger_links(robot);
+  if (fingers.size() != 2)
+    return "fingers: the hand needs exactly two finger links on prismatic joints, got " + std::to_string(fingers.size());
+  if (!(2 * robot.finger_max >= settings.finger_max_opening_m - 1e-12))
+    return "finger_max: the fingers open " + num(2 * robot.finger_max) + " m, less than finger.max_opening_m " +
+           num(settings.finger_max_opening_m);
+  for (size_t k = 0; k < robot.shapes.size(); ++k) {
+    const auto& c = robot.shapes[k];
+    const std::string at = "shapes[" + std::to_string(k) + "] (" + c.link + "/" + c.name + ")";
+    if (c.moving_frame < 0 || c.moving_frame > robot::kJoints) return at + ": moving_frame must be in [0, 7]";
+    if (!c.frame_from_slide.matrix().allFinite() || !c.slide_from_shape.matrix().allFinite() || !c.slide_axis.allFinite())
+      return at + ": pose must be finite";
+    if (!c.slide_axis.isZero() && c.moving_frame != robot::kJoints) return at + ": a finger must ride on the last link";
+    auto positive = [](double v) { return v > 0 && std::isfinite(v); };
+    switch (c.type) {
+      case robot::ShapeType::kCapsule:
+      case robot::ShapeType::kCylinder:
+        if (!positive(c.radius) || !positive(c.length)) return at + ": radius and length must be > 0";
+        break;
+      case robot::ShapeType::kSphere:
+        if (!positive(c.radius)) return at + ": radius must be > 0";
+        break;
+      case robot::ShapeType::kBox:
+        if (!positive(c.box_size.x()) || !positive(c.box_size.y()) || !positive(c.box_size.z()))
+          return at + ": box sizes must be > 0";
+        break;
+      case robot::ShapeType::kMesh:
+        if (!c.mesh || c.mesh->vertices.size() < 4) return at + ": a mesh needs at least 4 vertices (its convex hull)";
+        for (const auto& v : c.mesh->vertices)
+          if (!v.allFinite()) return at + ": mesh vertices must be finite";
+        break;
+      default: return at + ": unknown shape type";
+    }
+  }
+  return {};
+}
+
+std::string world_mjcf(const scene::Board& board, const PhysicsSettings& settings, const robot::RobotModel& robot,
+                       const ArmStart& start) {
+  if (auto e = validate_board(board); !e.empty()) throw SimError("sim: board: " + e);
+  if (auto e = validate_physics_settings(settings); !e.empty()) throw SimError("sim: physics setting " + e);
+  if (auto e = validate_robot_model(robot, settings); !e.empty()) throw SimError("sim: robot model: " + e);
+  for (int i = 0; i < robot::kJoints; ++i) {
+    const auto& j = robot.joints[static_cast<size_t>(i)];
+    if (!std::isfinite(start.q[i]) || start.q[i] < j.hard_lower || start.q[i] > j.hard_upper)
+      throw SimError("sim: arm start: q[" + std::to_string(i) + "] (" + j.name + ") must be within [" + num(j.hard_lower) +
+                     ", " + num(j.hard_upper) + "], got " + num(start.q[i]));
+  }
+  if (!(start.opening >= 0 && start.opening <= settings.finger_max_opening_m))
+    throw SimError("sim: arm start: opening must be in [0, " + num(settings.finger_max_opening_m) + "], got " + num(start.opening));
+  static const HandStart unused_hand{};
+  MjcfWriter w{board, settings, unused_hand, {}, &robot, &start};
+  w.header();
+  w.table();
+  w.pegs();
+  w.rings();
+  w.arm_links();
+  w.arm_footer();
+  return std::move(w.out);
+}
 }  // namespace surgauto::sim

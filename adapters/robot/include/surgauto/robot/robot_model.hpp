@@ -24,6 +24,7 @@ struct JointSpec {
   double soft_lower = 0, soft_upper = 0;  ///< planning limits (safety_controller, else hard)
   double hard_lower = 0, hard_upper = 0;  ///< URDF <limit>
   double max_velocity = 0;                ///< rad/s
+  double max_effort = 0;                  ///< N m, URDF <limit effort> (the actuator's torque limit)
 };
 
 enum class ShapeType : int { kCapsule = 0, kBox = 1, kSphere = 2, kCylinder = 3, kMesh = 4 };

@@ -68,6 +68,26 @@ struct PhysicsSettings {
   double hand_max_speed_m_s = 0.25;      ///< ramp of the hand's target
   double hand_max_yaw_rate_rad_s = 1.0;
 
+  // The arm (a world built from a robot::RobotModel): position servos on its joints track the robot
+  // side's joint targets; each step qfrc_applied = qfrc_bias + damping * target velocity
+  // (gravity and Coriolis compensated, the target velocity fed forward).
+  double arm_kp_n_m_per_rad = 4000.0;       ///< the prototype's arm servos
+  double arm_damping_n_m_s_per_rad = 80.0;  ///< with the feed-forward; without it the arm lagged
+  /// Reflected rotor inertia of the geared joints: keeps the wrist's servo (links of ~1e-3 kg m^2)
+  /// well inside Euler's stability limit at 4 ms.
+  double arm_armature_kg_m2 = 0.1;
+  /// The RobotModel carries no inertia (the project's URDF has none): the links' collision
+  /// shapes at this density (the Panda's capsules: links 1-7 and hand 16.7 kg; the Panda's published link masses sum to 16.8).
+  double arm_density_kg_m3 = 1000.0;
+  Friction arm_friction{0.5, 0.005, 0.0001};  ///< painted links (chosen, not measured)
+  // The links' contact (priority 1, like the pads'): rigid metal. MuJoCo's default let a link
+  // driven into a peg by its torque limit sink several mm (docs/sim.md).
+  double arm_solref_timeconst_s = 0.01;
+  double arm_solref_dampratio = 1.0;
+  double arm_solimp_dmin = 0.95;
+  double arm_solimp_dmax = 0.99;
+  double arm_solimp_width_m = 0.001;
+
   // Rings.
   int32_t ring_capsules = 12;            ///< polygon error R(1-cos(pi/N)): 1.0 mm at 12, 2.3 mm at 8
   double ring_density_kg_m3 = 470.0;     ///< 10 g for the task's ring (R 3 cm, r 6 mm)
@@ -122,6 +142,18 @@ void visit_physics_settings(S& s, V&& v) {
   v("hand.yaw_armature_kg_m2", s.hand_yaw_armature_kg_m2);
   v("hand.max_speed_m_s", s.hand_max_speed_m_s);
   v("hand.max_yaw_rate_rad_s", s.hand_max_yaw_rate_rad_s);
+  v("arm.kp_n_m_per_rad", s.arm_kp_n_m_per_rad);
+  v("arm.damping_n_m_s_per_rad", s.arm_damping_n_m_s_per_rad);
+  v("arm.armature_kg_m2", s.arm_armature_kg_m2);
+  v("arm.density_kg_m3", s.arm_density_kg_m3);
+  v("friction.arm.sliding", s.arm_friction.sliding);
+  v("friction.arm.torsional", s.arm_friction.torsional);
+  v("friction.arm.rolling", s.arm_friction.rolling);
+  v("arm.solref_timeconst_s", s.arm_solref_timeconst_s);
+  v("arm.solref_dampratio", s.arm_solref_dampratio);
+  v("arm.solimp_dmin", s.arm_solimp_dmin);
+  v("arm.solimp_dmax", s.arm_solimp_dmax);
+  v("arm.solimp_width_m", s.arm_solimp_width_m);
   v("ring.capsules", s.ring_capsules);
   v("ring.density_kg_m3", s.ring_density_kg_m3);
   v("size.njmax", s.njmax);

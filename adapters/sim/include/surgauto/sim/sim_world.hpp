@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 
+#include "surgauto/core/robot_state.hpp"
 #include "surgauto/scene/board.hpp"
 #include "surgauto/sim/physics_settings.hpp"
 #include "surgauto/sim/world_builder.hpp"
@@ -28,6 +29,9 @@ enum class Status : int32_t {
   kBadDuration = -3,       ///< a step that is not a positive whole number of physics steps
   kPhysicsError = -4,      ///< MuJoCo raised an error or found the state unstable (last_error())
   kFailed = -5,            ///< an earlier physics error: reset() first
+  kBadSize = -6,           ///< a joint command whose length is not the arm's joint count
+  kWrongWorld = -7,        ///< a command for the other hand: joint targets to the free gripper, or
+                           ///< a hand target to the arm
 };
 const char* status_name(Status s) noexcept;
 
@@ -54,7 +58,9 @@ struct WorldState {
 };
 
 /// What a geom belongs to.
-enum class BodyKind : int32_t { kTable = 0, kFloor = 1, kPeg = 2, kRing = 3, kPad = 4, kPalm = 5 };
+/// kArm: a link of the arm (index: its moving frame, 0 the base .. 7); kPalm: the hand (the arm's
+/// hand link, or the free gripper's palm); kPad: a finger.
+enum class BodyKind : int32_t { kTable = 0, kFloor = 1, kPeg = 2, kRing = 3, kPad = 4, kPalm = 5, kArm = 6 };
 const char* body_kind_name(BodyKind k) noexcept;
 
 /// One MuJoCo contact: the two bodies (kind and index: the peg's or ring's board index, pad 0 left
@@ -69,6 +75,19 @@ struct Contact {
   double friction_force_n = 0.0;  ///< magnitude of the tangential part
 };
 
+/// The arm as the physics state has it (a world built with an arm).
+struct ArmState {
+  double time_s = 0.0;
+  ArmJoints q = ArmJoints::Zero();   ///< rad
+  ArmJoints dq = ArmJoints::Zero();  ///< rad/s
+  /// Base from tool: the model's TCP site (the RobotModel's flange_from_tcp on link 7).
+  Eigen::Isometry3d tcp = Eigen::Isometry3d::Identity();
+  double finger_opening = 0.0;  ///< distance between the pads' inner faces, m
+  /// The pads stopped short of the commanded opening (more than 1 mm wider, the ramp done, the
+  /// fingers still): a real gripper's "is grasped", not a ground-truth "ring held".
+  bool grasped = false;
+};
+
 /// When a ring counts as at rest: both speeds under their limits, for min_rest_s at least.
 struct RestRule {
   double max_linear_speed_m_s = 0.005;  ///< 5 mm/s: a settling ring rocks faster than this
@@ -80,8 +99,13 @@ class SimWorld {
  public:
   /// Builds and compiles the world. Throws SimError with a clear message on a bad board, bad
   /// settings or a model MuJoCo refuses.
+  /// The world with the free-floating gripper (x, y, z, yaw servos).
   SimWorld(const scene::Board& board, const PhysicsSettings& settings = {}, const HandStart& hand = {},
            const RestRule& rest = {});
+  /// The world with the arm built from `robot` (its links, joints and collision shapes; its two
+  /// fingers are the pads), starting at `start` and holding it.
+  SimWorld(const scene::Board& board, const robot::RobotModel& robot, const ArmStart& start = {},
+           const PhysicsSettings& settings = {}, const RestRule& rest = {});
   ~SimWorld();
   SimWorld(const SimWorld&) = delete;
   SimWorld& operator=(const SimWorld&) = delete;
@@ -92,6 +116,15 @@ class SimWorld {
   /// Where the hand should go. The commanded pose moves toward it along a straight line at
   /// hand.max_speed_m_s and hand.max_yaw_rate_rad_s; the servos track the commanded pose.
   Status set_hand_target(const HandPose& target);
+  /// The arm's joint targets: positions (within the hard limits) and, optionally, velocities
+  /// (within the joint's max_velocity; none: zero). The servos track the position and the
+  /// velocity is fed forward; both are held until the next call (call once per physics step for a
+  /// trajectory). Refused (kBadSize, kNonFiniteCommand, kOutOfRange, kWrongWorld; the previous
+  /// targets kept, command_error() says what) when wrong.
+  Status set_joint_targets(std::span<const double> q, std::span<const double> dq = {});
+  Status set_joint_targets(const ArmJoints& q, const ArmJoints& dq) {
+    return set_joint_targets(std::span<const double>(q.data(), robot::kJoints), std::span<const double>(dq.data(), robot::kJoints));
+  }
   /// The pads' opening to reach, in [0, finger.max_opening_m], ramped at finger.speed_m_s.
   Status set_finger_opening(double opening_m);
   /// The grip's force limit per pad, in [0, 70] N (a physical fault: the force falling).
@@ -102,8 +135,14 @@ class SimWorld {
 
   WorldState state() const;
   std::vector<Contact> contacts() const;
-  HandPose hand_pose() const;       ///< measured
+  /// Measured. With the arm: the TCP's position and the yaw of its x axis about +z.
+  HandPose hand_pose() const;
   double finger_opening() const;    ///< measured: distance between the pads' inner faces
+  bool has_arm() const noexcept;
+  /// The arm's measured state from the physics state (zeros and identity without an arm).
+  ArmState arm_state() const;
+  /// The same as the robot side reads it (time in whole ns of physics steps, tool pose, width).
+  core::RobotState robot_state() const;
 
   int64_t steps() const noexcept { return steps_; }
   double time_s() const noexcept;
@@ -111,6 +150,8 @@ class SimWorld {
   std::span<const double> qvel() const noexcept;
   const std::string& mjcf() const noexcept { return mjcf_; }
   const std::string& last_error() const noexcept { return last_error_; }
+  /// Why the last refused command was refused ("set_joint_targets: 6 positions, the arm has 7").
+  const std::string& command_error() const noexcept { return command_error_; }
   const PhysicsSettings& settings() const noexcept { return settings_; }
   const scene::Board& board() const noexcept { return board_; }
   /// MuJoCo's model and data, for benchmarks and tests; not for changing the world behind its back.
@@ -119,6 +160,7 @@ class SimWorld {
 
  private:
   struct Impl;
+  void load();
   void one_step();
   void restart();
 
@@ -131,6 +173,7 @@ class SimWorld {
   int64_t steps_ = 0;
   bool failed_ = false;
   std::string last_error_;
+  std::string command_error_;
 };
 
 }  // namespace surgauto::sim

@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 
+#include "surgauto/robot/robot_model.hpp"
 #include "surgauto/scene/board.hpp"
 #include "surgauto/sim/physics_settings.hpp"
 
@@ -26,6 +27,18 @@ class SimError : public std::runtime_error {
 struct HandStart {
   Eigen::Vector3d position{0.5, 0.0, 0.25};
   double yaw = 0.0;
+  double opening = 0.08;
+};
+
+/// The arm's joint vector (the same type as robot::Joints).
+using ArmJoints = Eigen::Matrix<double, robot::kJoints, 1>;
+
+/// Where the arm starts: its joint positions (within the hard limits) and the pads' opening. The
+/// board's frame is the robot's base frame, as everywhere in the project. Default: the Panda's
+/// ready pose.
+struct ArmStart {
+  ArmJoints q = (ArmJoints() << 0.0, -0.785398163397448, 0.0, -2.35619449019234, 0.0, 1.5707963267949,
+                 0.785398163397448).finished();
   double opening = 0.08;
 };
 
@@ -58,5 +71,17 @@ std::string validate_board(const scene::Board& board);
 
 /// The MJCF text of the world. Throws SimError naming the wrong input (board, settings or hand).
 std::string world_mjcf(const scene::Board& board, const PhysicsSettings& settings, const HandStart& hand);
+
+/// What is wrong with the robot model for a physics world ("shapes[3] (link1_c0): radius ..."), or
+/// "". Needs two fingers (prismatic joints on the hand) that open at least finger.max_opening_m,
+/// finite shapes of positive size and meshes of at least 4 vertices.
+std::string validate_robot_model(const robot::RobotModel& robot, const PhysicsSettings& settings);
+
+/// The MJCF text of the world with the arm: the robot's links as nested bodies on hinge joints
+/// (position servos), its collision shapes as geoms (meshes as their convex hulls), the TCP as a
+/// site, and its two fingers as the pads. Arm geoms collide with the world's bodies, not with each
+/// other. Throws SimError naming the wrong input.
+std::string world_mjcf(const scene::Board& board, const PhysicsSettings& settings, const robot::RobotModel& robot,
+                       const ArmStart& start);
 
 }  // namespace surgauto::sim
