@@ -2,8 +2,12 @@
 // timestep: the ramp, mj_step1, gravity compensation, mj_step2, the rest counters) of the paper's
 // board with three rings at rest on the table, and with ring 0 held 3 cm up between the pads;
 // by capsules per ring and with noslip on every step or only while a pad touches a ring.
+// And the whole scene: the Panda (from the project's URDF) with 3 pegs and 3 rings, holding or
+// moving, by capsules per ring and timestep.
 //   build/tests/bench_sim --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
+
+#include <cmath>
 
 #include <mujoco/mujoco.h>
 
@@ -49,5 +53,49 @@ void BM_BuildWorld(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_BuildWorld)->Unit(benchmark::kMillisecond);
+
+/// The whole scene: the Panda from the project's URDF (its links, joints and collision shapes, the
+/// fingers as the pads), the paper's 3 pegs and 3 rings at rest on the table. Args: capsules per
+/// ring, timestep (ms), the arm moving (1: joint 1 swinging 0.2 rad at 0.5 Hz over the board, targets
+/// set every step; 0: holding the ready pose).
+void BM_WholeSceneStep(benchmark::State& state) {
+  static const robot::RobotModel panda = robot::load_robot_model(robot::default_urdf_path());
+  const auto board = sim::testing::three_rings_at_rest();
+  sim::PhysicsSettings s;
+  s.ring_capsules = static_cast<int32_t>(state.range(0));
+  s.timestep_s = static_cast<double>(state.range(1)) * 1e-3;
+  const bool moving = state.range(2) != 0;
+  sim::SimWorld w(board, panda, sim::ArmStart{}, s);
+  if (w.step(0.6) != sim::Status::kOk) state.SkipWithError(w.last_error().c_str());
+  const sim::ArmJoints q0 = sim::ArmStart{}.q;
+  int64_t n = 0;
+  for (auto _ : state) {
+    if (moving) {
+      const double t = static_cast<double>(++n) * s.timestep_s, w_rad = 2 * 3.141592653589793 * 0.5;
+      sim::ArmJoints q = q0, dq = sim::ArmJoints::Zero();
+      q[0] += 0.2 * std::sin(w_rad * t);
+      dq[0] = 0.2 * w_rad * std::cos(w_rad * t);
+      w.set_joint_targets(q, dq);
+    }
+    if (w.step(s.timestep_s) != sim::Status::kOk) state.SkipWithError(w.last_error().c_str());
+  }
+  state.counters["contacts"] = w.data()->ncon;
+  state.counters["rows"] = w.data()->nefc;
+}
+BENCHMARK(BM_WholeSceneStep)
+    ->ArgNames({"capsules", "dt_ms", "moving"})
+    ->ArgsProduct({{8, 12}, {2, 4}, {0, 1}})
+    ->Unit(benchmark::kMicrosecond);
+
+/// Compiling the whole scene (the Panda, 3 pegs, 3 rings).
+void BM_BuildWholeScene(benchmark::State& state) {
+  const robot::RobotModel panda = robot::load_robot_model(robot::default_urdf_path());
+  const auto board = sim::testing::three_rings_at_rest();
+  for (auto _ : state) {
+    sim::SimWorld w(board, panda);
+    benchmark::DoNotOptimize(w.model());
+  }
+}
+BENCHMARK(BM_BuildWholeScene)->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -134,6 +134,10 @@ TEST(SimArm, HoldsItsConfigurationUnderGravity) {
   start.q = (ArmJoints() << 0.3, 0.4, 0.2, -1.6, 0.1, 2.0, 0.5).finished();
   SimWorld w(board_with_peg(0.5, 0.3), panda(), start);
   const Eigen::Vector3d tcp0 = w.arm_state().tcp.translation();
+  // Gravity is acting: the shoulder (joint 2) carries tens of N m, all of it compensated.
+  const int shoulder = w.model()->jnt_dofadr[mj_name2id(w.model(), mjOBJ_JOINT, "panda_joint2")];
+  ASSERT_EQ(w.step(w.settings().timestep_s), Status::kOk);
+  EXPECT_GT(std::abs(w.data()->qfrc_bias[shoulder]), 10.0);
   double worst = 0;
   for (int k = 0; k < 500; ++k) {
     ASSERT_EQ(w.step(w.settings().timestep_s), Status::kOk) << w.last_error();
@@ -161,6 +165,9 @@ TEST(SimArm, TracksAMinimumJerkJointTrajectory) {
   }
   EXPECT_LT(worst, kTrackTolerance_rad);
   EXPECT_LT(max_abs(w.arm_state().q - (q0 + delta)), kHoldTolerance_rad * 10);
+  // Where it ended, the TCP from physics is the forward kinematics of the measured joints.
+  const robot::Kinematics k(panda());
+  EXPECT_LT((w.arm_state().tcp.translation() - k.tcp(w.arm_state().q).translation()).norm(), kFkTolerance_m);
   std::printf("tracked: worst joint error %.3g rad\n", worst);
 }
 
