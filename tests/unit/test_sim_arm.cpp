@@ -148,8 +148,11 @@ TEST(SimArm, HoldsItsConfigurationUnderGravity) {
   std::printf("held: worst joint error %.3g rad\n", worst);
 }
 
-TEST(SimArm, TracksAMinimumJerkJointTrajectory) {
-  SimWorld w(board_with_peg(0.5, 0.3), panda());
+/// Tracks a minimum-jerk move of 0.3 rad on every joint in 1 s at the given physics step.
+void expect_tracking(double timestep_s) {
+  PhysicsSettings settings;
+  settings.timestep_s = timestep_s;
+  SimWorld w(board_with_peg(0.5, 0.3), panda(), ArmStart{}, settings);
   const ArmJoints q0 = ready();
   const ArmJoints delta = (ArmJoints() << 0.3, 0.3, -0.3, 0.3, 0.3, -0.3, 0.3).finished();
   const double T = 1.0, dt = w.settings().timestep_s;
@@ -168,9 +171,14 @@ TEST(SimArm, TracksAMinimumJerkJointTrajectory) {
   // Where it ended, the TCP from physics is the forward kinematics of the measured joints.
   const robot::Kinematics k(panda());
   EXPECT_LT((w.arm_state().tcp.translation() - k.tcp(w.arm_state().q).translation()).norm(), kFkTolerance_m);
-  std::printf("tracked: worst joint error %.3g rad\n", worst);
+  std::printf("tracked at %g ms: worst joint error %.3g rad\n", timestep_s * 1e3, worst);
 }
 
+TEST(SimArm, TracksAMinimumJerkJointTrajectory) { expect_tracking(0.002); }
+TEST(SimArm, TracksAMinimumJerkJointTrajectoryAtA1msAnd4msStep) {
+  expect_tracking(0.001);
+  expect_tracking(0.004);
+}
 
 TEST(SimArm, IsStoppedByAPegItIsDrivenInto) {
   // The closed fingers 3.5 cm over the table, the peg ahead; joint 1 is driven 0.5 rad round,
