@@ -80,8 +80,8 @@ struct PhysicsSettings {
   /// shapes at this density (the Panda's capsules: links 1-7 and hand 16.7 kg; the Panda's published link masses sum to 16.8).
   double arm_density_kg_m3 = 1000.0;
   Friction arm_friction{0.5, 0.005, 0.0001};  ///< painted links (chosen, not measured)
-  // The links' contact (priority 1, like the pads'): rigid metal. MuJoCo's default let a link
-  // driven into a peg by its torque limit sink several mm (docs/sim.md).
+  // The links' contact (priority 1, like the pads'): rigid metal. The hand driven into a peg by
+  // joint 1's 87 N m sank 2.8 mm with MuJoCo's defaults, 1.4 mm with these (docs/sim.md).
   double arm_solref_timeconst_s = 0.01;
   double arm_solref_dampratio = 1.0;
   double arm_solimp_dmin = 0.95;

@@ -1,6 +1,7 @@
 #pragma once
-// The physics world (MuJoCo 2.2.2): built from a board, stepped by the caller's duration, driven by
-// a hand target and a finger opening (both ramped, never stepped), read back as ring poses and
+// The physics world (MuJoCo 2.2.2): built from a board (and a robot model for the arm), stepped by
+// the caller's duration, driven by a hand target (free gripper) or joint targets (the arm) and a
+// finger opening (ramped, never stepped), read back as ring poses and
 // contacts from the physics state alone. Deterministic: the same construction and the same calls
 // give the same bytes of state (same MuJoCo version, compiler, flags and architecture).
 #include <cstdint>

@@ -1,9 +1,8 @@
 #pragma once
 // The physics world as MJCF text, generated from the board: the table, the pegs as static
-// cylinders, the rings as free bodies of capsules around the torus, and the gripper. The gripper
-// floats free for now (x, y, z slides and a yaw hinge under position servos); the arm's links from
-// the robot description come later and will carry the same gripper on their last link (the
-// builder writes the gripper as a part hung from a parent body, so links go in between).
+// cylinders, the rings as free bodies of capsules around the torus, and either the free-floating
+// gripper (x, y, z slides and a yaw hinge under position servos) or the arm built from a
+// robot::RobotModel, whose two fingers are the pads.
 #include <stdexcept>
 #include <string>
 
