@@ -36,7 +36,8 @@ TEST(SimPhysics, ARingLetGoTwoCentimetresAboveItsPegFallsAndThreads) {
   ASSERT_EQ(w.step(2.0), Status::kOk) << w.last_error();
   print_ring("threaded", w);
   const auto v = judge(w.state(), w.board());
-  const auto& s = w.state().rings[0];
+  const WorldState st = w.state();  // state() returns a copy: keep it while its rings are read
+  const auto& s = st.rings[0];
   EXPECT_EQ(v.rings[0].around_peg, 0);
   EXPECT_TRUE(v.rings[0].at_rest);
   EXPECT_TRUE(v.rings[0].threaded);
