@@ -1,8 +1,16 @@
 #pragma once
 // The names the builder gives MJCF elements and the world looks up (private to adapters/sim).
+#include <charconv>
 #include <string>
 
 namespace surgauto::sim {
+
+/// The shortest decimal text that reads back as v (std::to_chars): MJCF numbers and settings lines.
+inline std::string shortest(double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
 
 inline constexpr const char* kFloorGeom = "floor";
 inline constexpr const char* kTableGeom = "table";

@@ -4,14 +4,10 @@
 #include <cmath>
 #include <type_traits>
 
+#include "names.hpp"
+
 namespace surgauto::sim {
 namespace {
-
-std::string shortest(double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
 
 const char* enum_name(Integrator) { return "euler"; }
 const char* enum_name(Cone c) { return c == Cone::kElliptic ? "elliptic" : "pyramidal"; }

@@ -12,11 +12,7 @@
 namespace surgauto::sim {
 namespace {
 
-std::string num(double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
+std::string num(double v) { return shortest(v); }
 std::string nums(std::initializer_list<double> vs) {
   std::string s;
   for (double v : vs) {
