@@ -403,6 +403,29 @@ void write_png(const std::string& path, int width, int height, const std::vector
   if (!cv::imwrite(path, img)) throw std::runtime_error(path + ": cannot write PNG");
 }
 
+namespace {
+// The PNG signature and its chunks up to IEND, without the ancillary chunks (a lower-case first
+// letter) other than tRNS. It ends before a chunk whose declared length runs past the file (libpng
+// allocates what a chunk declares before it reads it); the decoder then refuses the file.
+std::string critical_chunks(const std::string& png) {
+  std::string out = png.substr(0, 8);
+  std::size_t at = 8;
+  while (at + 8 <= png.size()) {
+    uint32_t len = 0;
+    for (std::size_t k = 0; k < 4; ++k) len = (len << 8) | static_cast<unsigned char>(png[at + k]);
+    const std::string type = png.substr(at + 4, 4);
+    const std::size_t end = at + 12 + static_cast<std::size_t>(len);
+    if (end > png.size()) return out;  // its declared length runs past the file: the decoder must not allocate it
+    const bool ancillary = (static_cast<unsigned char>(type[0]) & 0x20) != 0;
+    if (!ancillary || type == "tRNS") out.append(png, at, end - at);
+    at = end;
+    if (type == "IEND") return out;
+  }
+  out.append(png, at, std::string::npos);
+  return out;
+}
+}  // namespace
+
 std::vector<uint8_t> decode_png(const std::string& bytes, const std::string& name, int& width, int& height) {
   // The size from the IHDR chunk is checked before decoding allocates for it.
   static const char kSignature[8] = {'\x89', 'P', 'N', 'G', '\r', '\n', '\x1a', '\n'};
@@ -417,9 +440,12 @@ std::vector<uint8_t> decode_png(const std::string& bytes, const std::string& nam
   if (w < 1 || h < 1 || w > 8192 || h > 8192)
     throw InputError(name, 0, 0, "PNG IHDR: " + std::to_string(w) + "x" + std::to_string(h) +
                                      " (width and height must be 1..8192)");
+  // Only the chunks that make the pixels reach the decoder: compressed ancillary chunks (zTXt,
+  // iTXt, iCCP) inflate to sizes the file does not bound (a 100-byte zTXt asked libpng for 2 GB).
+  const std::string pixels = critical_chunks(bytes);
   cv::Mat img;
   try {
-    const cv::Mat raw(1, static_cast<int>(bytes.size()), CV_8UC1, const_cast<char*>(bytes.data()));
+    const cv::Mat raw(1, static_cast<int>(pixels.size()), CV_8UC1, const_cast<char*>(pixels.data()));
     img = cv::imdecode(raw, cv::IMREAD_COLOR);
   } catch (const cv::Exception& e) {
     throw InputError(name, 0, 0, std::string("PNG: ") + e.what());
