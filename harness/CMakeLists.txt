@@ -32,6 +32,12 @@ if(TARGET surgauto_camera)
   target_compile_definitions(surgauto_harness_lib PUBLIC SURGAUTO_HAVE_CAMERA=1)
 endif()
 
+if(TARGET surgauto_sim)
+  # The physics world (MuJoCo) for the closed loop's --world physics.
+  target_link_libraries(surgauto_harness_lib PUBLIC surgauto::sim)
+  target_compile_definitions(surgauto_harness_lib PUBLIC SURGAUTO_HAVE_SIM=1)
+endif()
+
 if(SURGAUTO_INSTALL)
   install(TARGETS surgauto RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()

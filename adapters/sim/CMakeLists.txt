@@ -10,6 +10,7 @@ add_library(surgauto_sim
   src/world_builder.cpp
   src/sim_world.cpp
   src/verdict.cpp
+  src/physics_arm.cpp
 )
 add_library(surgauto::sim ALIAS surgauto_sim)
 set_target_properties(surgauto_sim PROPERTIES EXPORT_NAME sim OUTPUT_NAME surgauto_sim)

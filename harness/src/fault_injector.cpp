@@ -2,6 +2,7 @@
 #include "fault_injector.hpp"
 
 #include <cmath>
+#include <string_view>
 
 #include "ring_lookup.hpp"
 
@@ -15,6 +16,10 @@ double gesture_duration(const core::ControllerConfig& c, core::ActionMotion moti
   }
   return 0.0;
 }
+// Physics world: a missed grasp is the fingers closing off the tube, this far above it (the pads
+// reach 3 cm above the tool centre point, the tips 5 mm below it: 4 cm clears the 6 mm tube).
+constexpr double kMissLift_m = 0.04;
+constexpr int64_t kMissHold_ns = 5 * core::kNsPerS;
 }  // namespace
 
 FaultInjector::FaultInjector(const std::vector<Fault>& faults, const core::ControllerConfig& config)
@@ -46,6 +51,12 @@ bool FaultInjector::cycle_missed(int64_t t, int64_t cycle) const noexcept {
 void FaultInjector::apply(int64_t t, int64_t period, int64_t action_start, const core::ControllerOutput& out, robot::SimPlant& plant,
                           RunResult& res) {
   const core::ActionMotion motion = core::motion_of(config_.rules, out.action);
+  const bool physical = std::string_view(plant.arm().world_name()) == "physics";
+  if (miss_since_ >= 0 && (out.gripper_event == core::GripperAction::kOpen || motion != core::ActionMotion::kGrasp ||
+                           t - miss_since_ > kMissHold_ns)) {
+    plant.set_tool_offset(Eigen::Vector3d::Zero());
+    miss_since_ = -1;
+  }
   for (std::size_t fi = 0; fi < faults_.size(); ++fi) {
     const Fault& f = faults_[fi];
     if (left_[fi] <= 0) continue;
@@ -82,7 +93,15 @@ void FaultInjector::apply(int64_t t, int64_t period, int64_t action_start, const
       }
     } else if (f.kind == FaultKind::kMissGrasp) {
       // The ring slides away just as the fingers start to close.
-      if (motion == core::ActionMotion::kGrasp && out.gripper_event == core::GripperAction::kClose && ring_ok && target_colour >= 0) {
+      if (motion == core::ActionMotion::kGrasp && out.gripper_event == core::GripperAction::kClose && ring_ok && target_colour >= 0 &&
+          physical) {
+        // The robot closes where the core did not aim: the tool off the tube by a calibration slip.
+        plant.set_tool_offset(Eigen::Vector3d(0.0, 0.0, kMissLift_m));
+        miss_since_ = t;
+        --left_[fi];
+        ++res.faults_applied;
+        res.fault_marks.push_back({t, "grasp missed"});
+      } else if (motion == core::ActionMotion::kGrasp && out.gripper_event == core::GripperAction::kClose && ring_ok && target_colour >= 0) {
         const int idx = plant_ring_of_colour(plant.rings(), target_colour);
         const scene::Ring& r = plant.rings()[static_cast<std::size_t>(idx)];
         Eigen::Vector3d c = r.centre;

@@ -1,6 +1,10 @@
 // The simulator's verdict of a run (run_verdict.hpp).
 #include "run_verdict.hpp"
 
+#if SURGAUTO_HAVE_SIM
+#include "surgauto/sim/physics_arm.hpp"
+#endif
+
 #include <algorithm>
 #include <cmath>
 
@@ -52,10 +56,13 @@ RunVerdict::RunVerdict(const Scenario& sc, const core::TaskSettings& task, const
   const int stages = std::max(1, task_.stage_count);
   res_.transfer_times.assign(sc_.sequence.size() * static_cast<std::size_t>(stages), NAN);
   note_visits(plant, -1, GraspClock{});
+#if SURGAUTO_HAVE_SIM
+  physics_ = dynamic_cast<const sim::PhysicsArm*>(&plant.arm());
+#endif
 }
 
 void RunVerdict::after_tick(const robot::SimPlant& plant, int64_t t, int64_t period, const GraspClock& grasps,
-                            const robot::Joints& q_before, double width_before) {
+                            const robot::Joints& q_before, double width_before, int target_colour) {
   // Rings threaded on their pegs; one stage: a ring's transfer ends when it is first on its peg
   // after its grasp began.
   for (std::size_t i = 0; i < plant.rings().size(); ++i) {
@@ -70,7 +77,59 @@ void RunVerdict::after_tick(const robot::SimPlant& plant, int64_t t, int64_t per
     placed_[i] = on;
   }
   if (task_.stage_count > 1) note_visits(plant, t + period, grasps);
-  contacts(plant, t, period, q_before, width_before);
+  if (physics_ != nullptr) {
+    physics_contacts(plant, t + period, target_colour);
+    if (t % (10 * core::kNsPerMs) < period) {
+      clearance_.update(plant.q(), std::min(plant.world().finger_max(), 0.5 * plant.state().gripper_width), res_.peg_clearance);
+      for (double c : res_.peg_clearance) res_.min_clearance = std::min(res_.min_clearance, c);
+    }
+  } else {
+    contacts(plant, t, period, q_before, width_before);
+  }
+}
+
+void RunVerdict::physics_contacts(const robot::SimPlant& plant, int64_t t, int target_colour) {
+#if SURGAUTO_HAVE_SIM
+  const sim::SimWorld& w = physics_->world();
+  const auto robot_part = [](sim::BodyKind k) {
+    return k == sim::BodyKind::kArm || k == sim::BodyKind::kPalm || k == sim::BodyKind::kPad;
+  };
+  const int target = target_colour >= 0 ? plant_ring_of_colour(plant.rings(), target_colour) : -1;
+  bool hit = false;
+  for (int i = 0; i < w.contact_count(); ++i) {
+    sim::Contact c = w.contact(i);
+    if (!robot_part(c.kind1)) {
+      std::swap(c.kind1, c.kind2);
+      std::swap(c.index1, c.index2);
+    }
+    if (!robot_part(c.kind1) || robot_part(c.kind2)) continue;
+    if (c.kind2 == sim::BodyKind::kTable || c.kind2 == sim::BodyKind::kFloor) {
+      res_.table_force_max_n = std::max(res_.table_force_max_n, c.normal_force_n);
+      if (c.normal_force_n <= kTableContactLimit_n) continue;
+    } else if (c.kind2 == sim::BodyKind::kRing && (c.index2 == plant.held_ring() || c.index2 == target)) {
+      continue;
+    }
+    if (!hit && res_.collisions == 0) {
+      const auto part = [&](sim::BodyKind k, int index) {
+        std::string n = sim::body_kind_name(k);
+        if (k == sim::BodyKind::kPeg && index >= 0 && index < static_cast<int>(sc_.board.pegs.size()))
+          return n + " " + scene::peg_label(sc_.board, peg_slot_[static_cast<std::size_t>(index)]);
+        if (k == sim::BodyKind::kRing && index >= 0 && index < static_cast<int>(plant.rings().size()))
+          return std::string(scene::colour_name(plant.rings()[static_cast<std::size_t>(index)].colour)) + " ring";
+        return k == sim::BodyKind::kTable || k == sim::BodyKind::kFloor || k == sim::BodyKind::kPalm ? n : n + " " + std::to_string(index);
+      };
+      res_.first_collision = part(c.kind1, c.index1) + " and " + part(c.kind2, c.index2) + " at t = " + at_time(t) + " s (depth " +
+                             io::format_double(std::round(c.depth_m * 1e5) / 100) + " mm, force " +
+                             io::format_double(std::round(c.normal_force_n * 100) / 100) + " N)";
+    }
+    hit = true;
+  }
+  if (hit) ++res_.collisions;
+#else
+  (void)plant;
+  (void)t;
+  (void)target_colour;
+#endif
 }
 
 // The pegs each ring is threaded on, in order; a ring threaded on its peg of the stage it was
@@ -80,7 +139,7 @@ void RunVerdict::note_visits(const robot::SimPlant& plant, int64_t t, const Gras
     if (plant.held_ring() == static_cast<int>(i)) continue;
     for (std::size_t k = 0; k < sc_.board.pegs.size(); ++k) {
       const int slot = peg_slot_[k];
-      if (slot < 0 || !scene::ring_threaded_on(plant.rings()[i], sc_.board.pegs[k]) || (!visits_[i].empty() && visits_[i].back() == slot))
+      if (slot < 0 || !plant.arm().ring_on_peg(static_cast<int>(i), sc_.board.pegs[k]) || (!visits_[i].empty() && visits_[i].back() == slot))
         continue;
       visits_[i].push_back(slot);
       if (t < 0) continue;

@@ -16,7 +16,15 @@
 #include "surgauto/robot/robot_model.hpp"
 #include "surgauto/robot/sim_plant.hpp"
 
+namespace surgauto::sim {
+class PhysicsArm;
+}
+
 namespace surgauto::harness {
+
+/// A robot geom pressing the table harder than this is a collision (a fingertip touching it at a
+/// grasp, lighter, is reported with its force, not counted), N.
+inline constexpr double kTableContactLimit_n = 5.0;
 
 /// Per-peg clearance (the report's "smallest arm-to-peg distance"): one collision world per peg,
 /// the table far away and every self pair skipped, so only the arm against that peg counts. Each
@@ -41,8 +49,10 @@ class RunVerdict {
 
   /// After the plant stepped the tick [t, t + period) from q_before (gripper width_before):
   /// rings newly threaded (transfer times from `grasps`), stage visits, contacts and clearance.
+  /// target_colour: the colour of the ring the controller works on (-1: none); on the physics
+  /// world the robot touching it is not a collision.
   void after_tick(const robot::SimPlant& plant, int64_t t, int64_t period, const GraspClock& grasps, const robot::Joints& q_before,
-                  double width_before);
+                  double width_before, int target_colour);
 
   /// The run ended with `final_status` during `action`: rings placed and where they are, the
   /// session's verdict (when session is given), success and the reason (one a stop gave is kept).
@@ -51,6 +61,9 @@ class RunVerdict {
  private:
   void note_visits(const robot::SimPlant& plant, int64_t t, const GraspClock& grasps);
   void contacts(const robot::SimPlant& plant, int64_t t, int64_t period, const robot::Joints& q_before, double width_before);
+  /// The physics world's verdict: MuJoCo's contacts of a robot geom with a peg, with a ring other
+  /// than the held one and the one worked on, or with the table beyond kTableContactLimit_n.
+  void physics_contacts(const robot::SimPlant& plant, int64_t t, int target_colour);
   /// A task of stages: the first ring that was never on its peg of some stage, in turn ("" : none).
   std::string stage_missed(const robot::SimPlant& plant) const;
 
@@ -61,6 +74,7 @@ class RunVerdict {
   const std::vector<int> peg_slot_;       ///< scene::peg_slots of the board
   std::vector<std::vector<int>> visits_;  ///< per plant ring: the peg slots it was threaded on, in order
   std::vector<bool> placed_;              ///< per plant ring: on its own peg after the last tick
+  const sim::PhysicsArm* physics_ = nullptr;  ///< the plant's physics world, when it has one
 };
 
 }  // namespace surgauto::harness

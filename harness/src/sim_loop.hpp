@@ -18,6 +18,10 @@
 #include "surgauto/core/controller.hpp"
 #include "surgauto/robot/sim_plant.hpp"
 
+namespace surgauto::sim {
+class PhysicsArm;
+}
+
 namespace surgauto::harness {
 
 class SimLoop {
@@ -68,6 +72,7 @@ class SimLoop {
   RunRecorder record_;
   std::vector<robot::LinkPair> skip_;
   std::unique_ptr<robot::SimPlant> plant_;
+  const sim::PhysicsArm* physics_ = nullptr;  ///< the plant's physics world (RunOptions::world), else null
   std::unique_ptr<CameraFeed> camera_;
   std::unique_ptr<RunVerdict> verdict_;
   core::ControllerInput in_;

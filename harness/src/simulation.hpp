@@ -69,6 +69,7 @@ struct RunResult {
   double min_clearance = 0;    ///< smallest arm-to-obstacle distance over the run, m
   int collisions = 0;          ///< sampled configurations in collision
   std::string first_collision; ///< bodies and time of the first one
+  double table_force_max_n = 0; ///< physics world: the largest force of the robot on the table, N
   int ik_failures = 0;
   /// IK calls that reached the pose only in collision (IkStatus::kObstructed): the tool itself,
   /// not the arm's redundancy, was in the way.
@@ -86,7 +87,15 @@ struct RunResult {
   std::vector<std::pair<int64_t, std::string>> fault_marks;  ///< time ns, what
 };
 
+/// The world a run happens in: the physics engine (MuJoCo: rings, arm and fingers as bodies, the
+/// verdict from the physics state) or the kinematic world (rings moved by hand-written rules).
+enum class World { kKinematic, kPhysics };
+const char* world_name(World w) noexcept;
+/// "kinematic" or "physics" to a World; false for anything else.
+bool parse_world(const std::string& text, World& out) noexcept;
+
 struct RunOptions {
+  World world = World::kKinematic;
   bool quiet = true;            ///< no progress line
   /// When it becomes true the run stops at once (reason "cancelled"); null: never.
   const std::atomic<bool>* cancel = nullptr;

@@ -95,4 +95,5 @@ if(TARGET surgauto_knowledge AND TARGET surgauto_robot AND TARGET surgauto_camer
   add_test(NAME montecarlo.tools COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/golden/montecarlo_tools.sh $<TARGET_FILE:surgauto>
            ${PROJECT_BINARY_DIR}/montecarlo-tools)
   set_tests_properties(montecarlo.tools PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
+  include(${CMAKE_CURRENT_LIST_DIR}/physics.cmake)
 endif()

@@ -25,19 +25,19 @@ bool same(const core::Pose& a, const core::Pose& b) {
 SimPlant::SimPlant(const scene::Board& board, const Eigen::Vector3d& start, PlantOptions options)
     : board_(board), model_(load_robot_model(default_urdf_path())), options_(options) {
   world_ = std::make_unique<CollisionWorld>(model_, load_skip_list(default_skip_list_path(), &model_));
-  init(start);
+  init(start, {});
 }
 
 SimPlant::SimPlant(const RobotModel& model, const std::vector<LinkPair>& skip, const scene::Board& board,
-                   const Eigen::Vector3d& start, PlantOptions options)
+                   const Eigen::Vector3d& start, PlantOptions options, PlantArmFactory world)
     : board_(board), model_(model), options_(options) {
   world_ = std::make_unique<CollisionWorld>(model_, skip);
-  init(start);
+  init(start, world);
 }
 
 SimPlant::~SimPlant() = default;
 
-void SimPlant::init(const Eigen::Vector3d& start) {
+void SimPlant::init(const Eigen::Vector3d& start, const PlantArmFactory& world) {
   world_->set_board(board_);
   ik_ = std::make_unique<IkSolver>(*world_, options_.ik);
   planner_ = std::make_unique<JointPlanner>(*world_, options_.planner);
@@ -59,7 +59,8 @@ void SimPlant::init(const Eigen::Vector3d& start) {
     throw io::InputError("robot", 0, 0, std::string("no collision-free configuration at the start position: ") + ik_status_name(r.status));
   rng_ = r.rng;
   q_target_ = q_start_ = r.q;
-  arm_ = std::make_unique<SimulatedArm>(world_->kinematics(), board_, r.q, options_.arm);
+  if (world) arm_ = world(world_->kinematics(), board_, r.q);
+  else arm_ = std::make_unique<SimulatedArm>(world_->kinematics(), board_, r.q, options_.arm);
   arm_->step(0);
 }
 
@@ -117,8 +118,10 @@ void SimPlant::add_to_path(const Joints& a, const Joints& b) noexcept {
   for (int i = 1; i <= n; ++i) path_.push_back(a + (b - a) * (static_cast<double>(i) / n));
 }
 
-IkOutcome SimPlant::command(const core::Pose& setpoint, core::GripperAction gripper_event, double width) noexcept {
+IkOutcome SimPlant::command(const core::Pose& commanded, core::GripperAction gripper_event, double width) noexcept {
   IkOutcome o;
+  core::Pose setpoint = commanded;
+  setpoint.position += tool_offset_;
   if (path_next_ < path_.size()) {
     // Following a planned path: the next target once the arm reached this one; new set-points wait.
     if ((arm_->q() - path_[path_next_]).cwiseAbs().maxCoeff() <= options_.path_arrive) ++path_next_;
@@ -215,6 +218,7 @@ void SimPlant::step(int64_t period_ns) noexcept {
 void SimPlant::ik_job(const core::Pose& setpoint, int64_t seq, IkJob& job) const noexcept {
   job.seq = seq;
   job.setpoint = setpoint;
+  job.setpoint.position += tool_offset_;
   job.q_current = arm_->q();
   job.finger = 0.5 * arm_->state().gripper_width;
   job.held = arm_->held_ring();
@@ -247,7 +251,7 @@ int SimPlant::rings_on_pegs() const noexcept {
 
 bool SimPlant::ring_placed(int index) const noexcept {
   if (index < 0 || index >= static_cast<int>(arm_->rings().size()) || index == arm_->held_ring()) return false;
-  return scene::ring_on_its_peg(arm_->rings()[static_cast<std::size_t>(index)], board_);
+  return arm_->ring_on_its_peg(index);
 }
 
 }  // namespace surgauto::robot

@@ -184,6 +184,16 @@ void SimulatedArm::tick(double dt) noexcept {
   }
 }
 
+bool SimulatedArm::ring_on_its_peg(int index) const noexcept {
+  if (index < 0 || index >= static_cast<int>(rings_.size()) || index == held_) return false;
+  return scene::ring_on_its_peg(rings_[static_cast<std::size_t>(index)], board_);
+}
+
+bool SimulatedArm::ring_on_peg(int index, const scene::Peg& peg) const noexcept {
+  if (index < 0 || index >= static_cast<int>(rings_.size()) || index == held_) return false;
+  return scene::ring_threaded_on(rings_[static_cast<std::size_t>(index)], peg);
+}
+
 void SimulatedArm::publish() noexcept {
   state_.time_ns = time_ns_;
   for (int i = 0; i < kJoints; ++i) {

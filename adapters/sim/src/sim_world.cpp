@@ -82,6 +82,11 @@ struct SimWorld::Impl {
   double goal_yaw = 0, cmd_yaw = 0, goal_opening = 0, cmd_opening = 0;
   std::vector<int64_t> rest_steps;
   bool pad_on_ring = false;  ///< a pad touched a ring at the end of the last step
+  // The push in progress (push_ring): ring, target, settings, steps left.
+  int push_ring = -1;
+  Eigen::Vector3d push_target = Eigen::Vector3d::Zero();
+  Push push{};
+  int64_t push_steps = 0;
   int warnings[mjNWARNING]{};
 
   ~Impl() {
@@ -259,6 +264,8 @@ void SimWorld::restart() {
   w.goal_opening = w.cmd_opening = hand_start_.opening;
   w.rest_steps.assign(board_.rings.size(), 0);
   w.pad_on_ring = false;
+  w.push_ring = -1;
+  w.push_steps = 0;
   std::fill(std::begin(w.warnings), std::end(w.warnings), 0);
   for (int s = 0; s < 2; ++s) w.d->ctrl[w.finger_act[s]] = hand_start_.opening / 2;
   mj_forward(w.m, w.d);
@@ -374,6 +381,23 @@ void SimWorld::one_step() {
   for (int s = 0; s < 2; ++s) d->ctrl[w.finger_act[s]] = w.cmd_opening / 2;
   m->opt.noslip_iterations = (!settings_.noslip_only_while_gripping || w.pad_on_ring) ? settings_.noslip_iterations : 0;
 
+  if (w.push_ring >= 0) {
+    // The push: a bounded horizontal spring-damper on the ring's centre, then nothing.
+    double* f = d->xfrc_applied + 6 * w.ring_body[static_cast<size_t>(w.push_ring)];
+    if (w.push_steps > 0) {
+      const double* x = d->xipos + 3 * w.ring_body[static_cast<size_t>(w.push_ring)];
+      const double* v = d->qvel + w.ring_dof[static_cast<size_t>(w.push_ring)];
+      Eigen::Vector2d force(w.push.stiffness_n_per_m * (w.push_target.x() - x[0]) - w.push.damping_n_s_per_m * v[0],
+                            w.push.stiffness_n_per_m * (w.push_target.y() - x[1]) - w.push.damping_n_s_per_m * v[1]);
+      if (force.norm() > w.push.max_force_n) force *= w.push.max_force_n / force.norm();
+      f[0] = force.x();
+      f[1] = force.y();
+      --w.push_steps;
+    } else {
+      f[0] = f[1] = 0.0;
+      w.push_ring = -1;
+    }
+  }
   mj_step1(m, d);
   // Gravity (and Coriolis) compensation and velocity feed-forward, at the current state:
   // qfrc_applied = qfrc_bias + damping * commanded rate, so the joint damping acts on the rate error.
@@ -411,41 +435,91 @@ void SimWorld::one_step() {
   }
 }
 
+Status SimWorld::push_ring(int index, const Eigen::Vector3d& target, const Push& push) {
+  Impl& w = *impl_;
+  if (index < 0 || index >= static_cast<int>(w.ring_body.size())) return Status::kOutOfRange;
+  if (!target.allFinite() || !std::isfinite(push.stiffness_n_per_m) || !std::isfinite(push.damping_n_s_per_m) ||
+      !std::isfinite(push.max_force_n) || !std::isfinite(push.duration_s))
+    return Status::kNonFiniteCommand;
+  if (w.push_ring >= 0) {  // the one before lets go
+    double* f = w.d->xfrc_applied + 6 * w.ring_body[static_cast<size_t>(w.push_ring)];
+    f[0] = f[1] = 0.0;
+  }
+  w.push_ring = index;
+  w.push_target = target;
+  w.push = push;
+  w.push_steps = std::max<int64_t>(1, std::llround(push.duration_s / settings_.timestep_s));
+  return Status::kOk;
+}
+
+bool SimWorld::pushing() const noexcept { return impl_->push_ring >= 0; }
+
+std::size_t SimWorld::ring_count() const noexcept { return impl_->ring_body.size(); }
+
+RingState SimWorld::ring(std::size_t r) const noexcept {
+  const Impl& w = *impl_;
+  RingState rs;
+  if (r >= w.ring_body.size()) return rs;
+  const double* x = w.d->xpos + 3 * w.ring_body[r];
+  const double* R = w.d->xmat + 9 * w.ring_body[r];
+  rs.centre = {x[0], x[1], x[2]};
+  rs.axis = Eigen::Vector3d(R[2], R[5], R[8]).normalized();
+  const double* v = w.d->qvel + w.ring_dof[r];
+  rs.linear_speed = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+  rs.angular_speed = std::sqrt(v[3] * v[3] + v[4] * v[4] + v[5] * v[5]);
+  rs.rest_s = static_cast<double>(w.rest_steps[r]) * settings_.timestep_s;
+  return rs;
+}
+
+int SimWorld::contact_count() const noexcept { return impl_->d->ncon; }
+
+Contact SimWorld::contact(int i) const noexcept {
+  const Impl& w = *impl_;
+  Contact k;
+  if (i < 0 || i >= w.d->ncon) return k;
+  const mjContact& c = w.d->contact[i];
+  mjtNum f[6];
+  mj_contactForce(w.m, w.d, i, f);
+  std::tie(k.kind1, k.index1) = w.geom_tag[static_cast<size_t>(c.geom1)];
+  std::tie(k.kind2, k.index2) = w.geom_tag[static_cast<size_t>(c.geom2)];
+  k.depth_m = -c.dist;
+  k.normal_force_n = f[0];
+  k.friction_force_n = std::hypot(f[1], f[2]);
+  return k;
+}
+
+int SimWorld::ring_between_pads() const noexcept {
+  const Impl& w = *impl_;
+  // Which ring each pad touches (the first found); the grasp is a ring both touch.
+  int touched[2][2] = {{-1, -1}, {-1, -1}};  // [pad][slot]: up to two rings per pad
+  for (int i = 0; i < w.d->ncon; ++i) {
+    const auto& a = w.geom_tag[static_cast<size_t>(w.d->contact[i].geom1)];
+    const auto& b = w.geom_tag[static_cast<size_t>(w.d->contact[i].geom2)];
+    const std::pair<BodyKind, int>* pad = a.first == BodyKind::kPad ? &a : b.first == BodyKind::kPad ? &b : nullptr;
+    const std::pair<BodyKind, int>* ring = a.first == BodyKind::kRing ? &a : b.first == BodyKind::kRing ? &b : nullptr;
+    if (!pad || !ring || pad->second < 0 || pad->second > 1) continue;
+    int* t = touched[pad->second];
+    if (t[0] < 0 || t[0] == ring->second) t[0] = ring->second;
+    else if (t[1] < 0) t[1] = ring->second;
+  }
+  for (int r : touched[0])
+    if (r >= 0 && (r == touched[1][0] || r == touched[1][1])) return r;
+  return -1;
+}
+
 WorldState SimWorld::state() const {
   const Impl& w = *impl_;
   WorldState s;
   s.time_s = time_s();
   s.table_height = board_.table_height;
-  for (size_t r = 0; r < w.ring_body.size(); ++r) {
-    RingState rs;
-    const double* x = w.d->xpos + 3 * w.ring_body[r];
-    const double* R = w.d->xmat + 9 * w.ring_body[r];
-    rs.centre = {x[0], x[1], x[2]};
-    rs.axis = Eigen::Vector3d(R[2], R[5], R[8]).normalized();
-    const double* v = w.d->qvel + w.ring_dof[r];
-    rs.linear_speed = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-    rs.angular_speed = std::sqrt(v[3] * v[3] + v[4] * v[4] + v[5] * v[5]);
-    rs.rest_s = static_cast<double>(w.rest_steps[r]) * settings_.timestep_s;
-    s.rings.push_back(rs);
-  }
+  for (size_t r = 0; r < w.ring_body.size(); ++r) s.rings.push_back(ring(r));
   return s;
 }
 
 std::vector<Contact> SimWorld::contacts() const {
   const Impl& w = *impl_;
   std::vector<Contact> out;
-  for (int i = 0; i < w.d->ncon; ++i) {
-    const mjContact& c = w.d->contact[i];
-    mjtNum f[6];
-    mj_contactForce(w.m, w.d, i, f);
-    Contact k;
-    std::tie(k.kind1, k.index1) = w.geom_tag[static_cast<size_t>(c.geom1)];
-    std::tie(k.kind2, k.index2) = w.geom_tag[static_cast<size_t>(c.geom2)];
-    k.depth_m = -c.dist;
-    k.normal_force_n = f[0];
-    k.friction_force_n = std::hypot(f[1], f[2]);
-    out.push_back(k);
-  }
+  for (int i = 0; i < w.d->ncon; ++i) out.push_back(contact(i));
   return out;
 }
 

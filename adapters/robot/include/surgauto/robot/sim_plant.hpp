@@ -1,9 +1,9 @@
 #pragma once
 // The one simulated plant behind every loop (surgauto run, montecarlo, both examples): what a real
 // Panda with its own Cartesian controller would be. A full tool-pose set-point in, collision-free
-// IK near the current configuration to joint targets, the kinematic arm and gripper
-// (SimulatedArm) stepped by the real elapsed time of each tick; the held ring enlarges the IK's
-// collision set. Plus the simulator's ground truth (rings, the held ring, the threaded verdict)
+// IK near the current configuration to joint targets, the world side (a PlantArm: the kinematic
+// SimulatedArm, or the physics world's sim::PhysicsArm) stepped by the real elapsed time of each
+// tick; the held ring enlarges the IK's collision set. Plus the simulator's ground truth (rings, the held ring, the threaded verdict)
 // and fault injection (a ring dropped or moved).
 //
 // Two ways to drive it:
@@ -23,6 +23,7 @@
 #include "surgauto/robot/collision_world.hpp"
 #include "surgauto/robot/ik.hpp"
 #include "surgauto/robot/joint_planner.hpp"
+#include "surgauto/robot/plant_arm.hpp"
 #include "surgauto/robot/robot_model.hpp"
 #include "surgauto/robot/simulated_arm.hpp"
 #include "surgauto/scene/board.hpp"
@@ -63,9 +64,10 @@ class SimPlant {
  public:
   /// The project's Panda (fixtures/robots/panda) on `board`, at rest at `start` (tool down).
   SimPlant(const scene::Board& board, const Eigen::Vector3d& start, PlantOptions options = {});
-  /// Any robot model with its self-collision skip list.
+  /// Any robot model with its self-collision skip list. `world` makes the world side once the start
+  /// configuration is found (none: the kinematic SimulatedArm with options.arm).
   SimPlant(const RobotModel& model, const std::vector<LinkPair>& skip, const scene::Board& board,
-           const Eigen::Vector3d& start, PlantOptions options = {});
+           const Eigen::Vector3d& start, PlantOptions options = {}, PlantArmFactory world = {});
   ~SimPlant();
   SimPlant(const SimPlant&) = delete;
   SimPlant& operator=(const SimPlant&) = delete;
@@ -113,12 +115,17 @@ class SimPlant {
   void drop_ring() noexcept { arm_->drop_ring(); }
   /// A ring on the table is moved to a new centre (someone pushed it); false for the held one.
   bool move_ring(int index, const Eigen::Vector3d& centre) noexcept { return arm_->move_ring(index, centre); }
+  /// A fault of the robot side's calibration: every set-point is offset by `offset` (base frame, m)
+  /// until cleared with zero. The fingers then close where the core did not aim (a missed grasp).
+  void set_tool_offset(const Eigen::Vector3d& offset) noexcept { tool_offset_ = offset; }
 
   const scene::Board& board() const noexcept { return board_; }
   const RobotModel& model() const noexcept { return model_; }
   /// The collision world the IK uses (board, and the held ring while one is held).
   const CollisionWorld& world() const noexcept { return *world_; }
-  const SimulatedArm& arm() const noexcept { return *arm_; }
+  /// The world side: the kinematic arm or the physics one.
+  const PlantArm& arm() const noexcept { return *arm_; }
+  PlantArm& arm() noexcept { return *arm_; }
   int ik_failures() const noexcept { return ik_failures_; }
   int64_t ik_calls() const noexcept { return ik_calls_; }
   /// IK calls whose answer reached the pose only in collision (IkStatus::kObstructed).
@@ -134,7 +141,7 @@ class SimPlant {
   const std::string& obstruction() const noexcept { return obstruction_; }
 
  private:
-  void init(const Eigen::Vector3d& start);
+  void init(const Eigen::Vector3d& start, const PlantArmFactory& world);
   void sync_held_ring() noexcept;
   /// hint: the answer the arm is heading for (its previous target), nullptr for none.
   void add_to_path(const Joints& a, const Joints& b) noexcept;  ///< appends a..b in path_step targets
@@ -148,7 +155,8 @@ class SimPlant {
   std::unique_ptr<CollisionWorld> world_;
   std::unique_ptr<IkSolver> ik_;
   std::unique_ptr<JointPlanner> planner_;
-  std::unique_ptr<SimulatedArm> arm_;
+  std::unique_ptr<PlantArm> arm_;
+  Eigen::Vector3d tool_offset_ = Eigen::Vector3d::Zero();
   std::vector<Joints> path_;  ///< the planned path being followed (densified)
   std::size_t path_next_ = 0;
   int plans_ = 0;

@@ -17,6 +17,7 @@
 #include "surgauto/core/robot_state.hpp"
 #include "surgauto/robot/collision_world.hpp"
 #include "surgauto/robot/kinematics.hpp"
+#include "surgauto/robot/plant_arm.hpp"
 #include "surgauto/robot/robot_interface.hpp"
 #include "surgauto/scene/board.hpp"
 
@@ -46,7 +47,7 @@ struct ArmOptions {
   double grasp_max_misalignment = 0.7853981633974483;
 };
 
-class SimulatedArm final : public RobotInterface {
+class SimulatedArm final : public PlantArm {
  public:
   SimulatedArm(const Kinematics& kinematics, const scene::Board& board, const Joints& q_start,
                ArmOptions options = {});
@@ -56,17 +57,21 @@ class SimulatedArm final : public RobotInterface {
   RobotStatus step(int64_t period_ns) noexcept override;
 
   /// Fault injection: the held ring slips out (falls); the fingers keep closing to zero.
-  void drop_ring() noexcept;
+  void drop_ring() noexcept override;
   /// Fault injection: a ring lying on the table is moved to a new centre (someone pushed it).
   /// False (and nothing moves) for the held ring or an index out of range.
-  bool move_ring(int index, const Eigen::Vector3d& centre) noexcept;
+  bool move_ring(int index, const Eigen::Vector3d& centre) noexcept override;
   /// Index of the held ring in rings(), -1 when none (ground truth, not a sensor).
-  int held_ring() const noexcept { return held_; }
+  int held_ring() const noexcept override { return held_; }
   /// The rings with their current poses (for the camera simulation and checks).
-  const std::vector<scene::Ring>& rings() const noexcept { return rings_; }
+  const std::vector<scene::Ring>& rings() const noexcept override { return rings_; }
   /// Pose of the held ring in the tool frame (valid while held_ring() >= 0).
-  const Eigen::Isometry3d& tcp_from_held_ring() const noexcept { return tcp_from_ring_; }
-  const Joints& q() const noexcept { return q_; }
+  const Eigen::Isometry3d& tcp_from_held_ring() const noexcept override { return tcp_from_ring_; }
+  const Joints& q() const noexcept override { return q_; }
+  /// scene::ring_on_its_peg on the ring as the rules left it (the held ring is on no peg).
+  bool ring_on_its_peg(int index) const noexcept override;
+  bool ring_on_peg(int index, const scene::Peg& peg) const noexcept override;
+  const char* world_name() const noexcept override { return "kinematic"; }
 
  private:
   void tick(double dt) noexcept;  // one sub-step of dt seconds (<= 1 ms)

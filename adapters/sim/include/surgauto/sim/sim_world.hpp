@@ -96,6 +96,15 @@ struct RestRule {
   double min_rest_s = 0.5;
 };
 
+/// A push on a ring (a fault: someone moves it): a horizontal spring-damper force on its centre
+/// toward a target point, bounded, for a while; the solver resolves what it meets.
+struct Push {
+  double stiffness_n_per_m = 100.0;   ///< 0.6 mm short of the target against the table's friction (10 g ring)
+  double damping_n_s_per_m = 2.0;     ///< about critical for a 10 g ring at that stiffness
+  double max_force_n = 0.5;           ///< a fingertip's nudge
+  double duration_s = 1.0;            ///< then the force is gone
+};
+
 class SimWorld {
  public:
   /// Builds and compiles the world. Throws SimError with a clear message on a bad board, bad
@@ -134,8 +143,21 @@ class SimWorld {
   /// Advances by `duration_s`, a positive whole number of physics steps (within 1e-9 of one).
   Status step(double duration_s);
 
+  /// Pushes ring `index` toward `target` (its x and y; z is left to the solver) as `push` says,
+  /// from the next step on; a later push replaces it. kOutOfRange for a bad index, kNonFiniteCommand
+  /// for a non-finite target or push.
+  Status push_ring(int index, const Eigen::Vector3d& target, const Push& push = {});
+  bool pushing() const noexcept;
+
   WorldState state() const;
   std::vector<Contact> contacts() const;
+  // Without allocating (the loop's per-tick reads):
+  std::size_t ring_count() const noexcept;
+  RingState ring(std::size_t index) const noexcept;  ///< as state().rings[index]
+  int contact_count() const noexcept;
+  Contact contact(int index) const noexcept;         ///< as contacts()[index]
+  /// The ring both pads touch now, -1 when none (ground truth of the grasp).
+  int ring_between_pads() const noexcept;
   /// Measured. With the arm: the TCP's position and the yaw of its x axis about +z.
   HandPose hand_pose() const;
   double finger_opening() const;    ///< measured: distance between the pads' inner faces

@@ -1,0 +1,15 @@
+# Runs SCENARIO on the physics world twice with EXE, in two processes, and requires the same
+# session and outputs, byte for byte.
+file(REMOVE_RECURSE ${WORK})
+foreach(k a b)
+  execute_process(COMMAND ${EXE} run ${SCENARIO} --world physics --quiet --out ${WORK}/${k} RESULT_VARIABLE r)
+  if(NOT r EQUAL 0)
+    message(FATAL_ERROR "surgauto run --world physics ${SCENARIO} failed (${r})")
+  endif()
+endforeach()
+foreach(part session.txt outputs.txt)
+  execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${WORK}/a/${part} ${WORK}/b/${part} RESULT_VARIABLE r)
+  if(NOT r EQUAL 0)
+    message(FATAL_ERROR "${WORK}/a/${part} and ${WORK}/b/${part} differ: two physics runs of one scenario gave different bytes")
+  endif()
+endforeach()

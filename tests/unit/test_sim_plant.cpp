@@ -1,0 +1,145 @@
+// The physics world as the world side of the one plant (sim::PhysicsArm behind robot::SimPlant):
+// the arm at rest holds its start, the measured state is the physics state's, a pushed ring moves
+// by physics and stops against what it meets, the threaded verdict needs rest, faults refuse what
+// they cannot do, and two plants stepped alike give the same bytes.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#include "surgauto/robot/sim_plant.hpp"
+#include "surgauto/sim/physics_arm.hpp"
+#include "test_sim_boards.hpp"
+
+namespace surgauto::sim {
+namespace {
+
+constexpr int64_t kMs = 1000000;
+
+const robot::RobotModel& panda() {
+  static const robot::RobotModel model = robot::load_robot_model(robot::default_urdf_path());
+  return model;
+}
+
+/// The paper's board with the physics tests' pegs (5 mm, 8 cm), rings flat on the table.
+scene::Board board() { return testing::three_rings_at_rest(); }
+
+std::unique_ptr<robot::SimPlant> physics_plant(const scene::Board& b, PhysicsArmOptions o = {}) {
+  o.physics.timestep_s = 0.001;  // one step per 1 ms tick, as surgauto run sets it at 1 kHz
+  return std::make_unique<robot::SimPlant>(panda(), robot::load_skip_list(robot::default_skip_list_path(), &panda()), b,
+                                           Eigen::Vector3d(0.4, 0.0, 0.3), robot::PlantOptions{}, physics_world(panda(), o));
+}
+
+void run_ms(robot::SimPlant& p, int ms) {
+  core::Pose hold;
+  hold.position = p.state().tcp_position;
+  hold.orientation = p.state().tcp_orientation;
+  for (int i = 0; i < ms; ++i) {
+    p.command(hold, core::GripperAction::kNone, 0.08);
+    p.step(kMs);
+  }
+}
+
+TEST(SimPlant, PhysicsWorldIsTheWorldSideAndTheArmHoldsItsStart) {
+  auto p = physics_plant(board());
+  EXPECT_STREQ(p->arm().world_name(), "physics");
+  const Eigen::Vector3d start = p->state().tcp_position;
+  EXPECT_NEAR((start - Eigen::Vector3d(0.4, 0.0, 0.3)).norm(), 0.0, 1e-3);
+  run_ms(*p, 1000);
+  // Held against gravity by the servos and the compensation: the tool has not sagged.
+  EXPECT_LT((p->state().tcp_position - start).norm(), 5e-4);
+  EXPECT_EQ(p->state().time_ns, 1000 * kMs);
+  const auto* arm = dynamic_cast<const PhysicsArm*>(&p->arm());
+  ASSERT_NE(arm, nullptr);
+  EXPECT_EQ(arm->physics_steps(), 1000);
+  // The measured joints are the physics state's, not the reference's.
+  const ArmState a = arm->world().arm_state();
+  for (int j = 0; j < robot::kJoints; ++j) EXPECT_EQ(p->q()[j], a.q[j]);
+  EXPECT_NEAR(p->state().gripper_width, 0.08, 1e-4);
+  EXPECT_EQ(p->held_ring(), -1);
+  EXPECT_TRUE(arm->fault_text().empty());
+}
+
+TEST(SimPlant, TicksLongerThanAStepAdvanceWholeStepsAndCarryTheRest) {
+  PhysicsArmOptions o;
+  auto p = std::make_unique<robot::SimPlant>(panda(), robot::load_skip_list(robot::default_skip_list_path(), &panda()), board(),
+                                             Eigen::Vector3d(0.4, 0.0, 0.3), robot::PlantOptions{}, physics_world(panda(), o));
+  const auto* arm = dynamic_cast<const PhysicsArm*>(&p->arm());
+  ASSERT_NE(arm, nullptr);
+  ASSERT_EQ(o.physics.timestep_s, 0.002);
+  p->step(3 * kMs);  // one 2 ms step, 1 ms carried
+  EXPECT_EQ(arm->physics_steps(), 1);
+  p->step(1 * kMs);  // the carried ms and this one: a second step
+  EXPECT_EQ(arm->physics_steps(), 2);
+  EXPECT_EQ(p->state().time_ns, 4 * kMs);
+}
+
+TEST(SimPlant, APushedRingSlidesToWhereItIsPushedAndStaysFlat) {
+  auto p = physics_plant(board());
+  const Eigen::Vector3d c0 = p->rings()[0].centre;
+  const Eigen::Vector3d to = c0 + Eigen::Vector3d(0.0, 0.03, 0.0);
+  ASSERT_TRUE(p->move_ring(0, to));
+  // Not teleported: it is still where it was right after the push began.
+  run_ms(*p, 1);
+  EXPECT_LT((p->rings()[0].centre - c0).norm(), 1e-3);
+  run_ms(*p, 1500);
+  const scene::Ring& r = p->rings()[0];
+  EXPECT_LT(std::hypot(r.centre.x() - to.x(), r.centre.y() - to.y()), 2e-3) << r.centre.transpose();
+  EXPECT_GT(r.axis.z(), 0.999);  // still lying flat
+  EXPECT_NEAR(r.centre.z(), c0.z(), 1e-3);
+  // The other rings were not touched.
+  EXPECT_LT((p->rings()[1].centre - board().rings[1].centre).norm(), 1e-3);
+}
+
+TEST(SimPlant, APushIntoAPegStopsAgainstIt) {
+  scene::Board b = testing::one_peg_one_ring({0.5 + 0.03 + 0.006 + 0.005 + 0.01, 0.0, 0.006});  // 1 cm outside the peg
+  auto p = physics_plant(b);
+  // Pushed toward a centre on the peg's far side: the tube meets the peg and the ring stops there.
+  ASSERT_TRUE(p->move_ring(0, {0.5 - 0.02, 0.0, 0.006}));
+  run_ms(*p, 1500);
+  const double d = std::hypot(p->rings()[0].centre.x() - 0.5, p->rings()[0].centre.y());
+  EXPECT_GT(d, 0.03 + 0.006 + 0.005 - 0.002) << "the ring passed through the peg";
+}
+
+TEST(SimPlant, ThreadedOnlyWhenAroundItsPegAndAtRest) {
+  scene::Board b = testing::one_peg_one_ring({0.5, 0.0, 0.006});  // lying around its peg
+  b.rings.push_back(testing::ring_at({0.5, 0.15, 0.006}, scene::Colour::kGreen));
+  b.pegs.push_back(testing::peg_at(0.35, 0.15, scene::Colour::kGreen));
+  auto p = physics_plant(b);
+  run_ms(*p, 100);
+  EXPECT_FALSE(p->ring_placed(0)) << "at rest for 0.1 s only";
+  run_ms(*p, 600);
+  EXPECT_TRUE(p->ring_placed(0));
+  EXPECT_FALSE(p->ring_placed(1)) << "the green ring lies 15 cm from its peg";
+  EXPECT_EQ(p->rings_on_pegs(), 1);
+  EXPECT_TRUE(p->arm().ring_on_peg(0, b.pegs[0]));
+  EXPECT_FALSE(p->arm().ring_on_peg(0, b.pegs[1]));
+}
+
+TEST(SimPlant, FaultsRefuseWhatTheyCannotDo) {
+  auto p = physics_plant(board());
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(p->move_ring(-1, {0.4, 0.0, 0.006}));
+  EXPECT_FALSE(p->move_ring(3, {0.4, 0.0, 0.006}));
+  EXPECT_FALSE(p->move_ring(0, {nan, 0.0, 0.006}));
+  // Nothing held: a drop changes nothing (the grip keeps its force).
+  p->drop_ring();
+  run_ms(*p, 50);
+  for (std::size_t i = 0; i < 3; ++i) EXPECT_LT((p->rings()[i].centre - board().rings[i].centre).norm(), 1e-3);
+}
+
+TEST(SimPlant, TwoPlantsSteppedAlikeGiveTheSameBytes) {
+  auto a = physics_plant(board()), b = physics_plant(board());
+  for (auto* p : {a.get(), b.get()}) {
+    p->move_ring(1, p->rings()[1].centre + Eigen::Vector3d(0.02, 0.0, 0.0));
+    run_ms(*p, 300);
+  }
+  const auto qa = dynamic_cast<const PhysicsArm&>(a->arm()).world().qpos();
+  const auto qb = dynamic_cast<const PhysicsArm&>(b->arm()).world().qpos();
+  ASSERT_EQ(qa.size(), qb.size());
+  EXPECT_EQ(std::memcmp(qa.data(), qb.data(), qa.size() * sizeof(double)), 0);
+}
+
+}  // namespace
+}  // namespace surgauto::sim
