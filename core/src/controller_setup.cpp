@@ -130,6 +130,8 @@ ConfigError validate(const ControllerConfig& c) noexcept {
   for (const double R : t.ring_major_radius)
     if (!(is_finite(R) && R > t.ring_minor_radius && R < 0.5)) fail(bad, "task.ring_major_radius", "must be > task.ring_minor_radius and < 0.5 m");
   if (!pos(t.gripper_open_width)) fail(bad, "task.gripper_open_width", "must be > 0 m");
+  else if (t.gripper_open_width < c.thresholds.open_width)
+    fail(bad, "task.gripper_open_width", "must be >= the ontology's OpenGripper width (fingers opened to it must read as open)");
   if (t.stall_timeout_ns < kNsPerS) fail(bad, "task.stall_timeout_ns", "must be >= 1 s");
   // The parts from files.
   if (c.gesture_count < 0 || c.gesture_count > kMaxGestures) fail(Status::kCapacityExceeded, "gestures", "must be 0 .. kMaxGestures (4)");

@@ -435,17 +435,17 @@ TEST(KnowledgeRules, TwoRunsGiveIdenticalDecisions) {
 namespace {
 
 TEST(KnowledgeRules, ThresholdsComeFromTheOntologysDatatypeRestrictions) {
-  // The shipped file states 5 mm, 70 mm and 4 mm; core's defaults agree with it.
+  // The shipped file states 5 mm, 40 mm and 4 mm; core's defaults agree with it.
   const core::FactThresholds& t = st::shipped().thresholds;
   EXPECT_EQ(t.start_tolerance, 0.005);
-  EXPECT_EQ(t.open_width, 0.07);
+  EXPECT_EQ(t.open_width, 0.04);
   EXPECT_EQ(t.ring_width_min, 0.004);
   // Boundaries as the predicates compute them (the Konclude test checks the same intervals).
   auto o = observation(TaskAction::kMoveAndGrasp, 0, Grip::kOpen, false, kNone);
-  o.gripper_width = 0.07;
+  o.gripper_width = 0.04;
   EXPECT_TRUE(core::gripper_open(o, t));
   EXPECT_FALSE(core::gripper_holds_ring(o, t));
-  o.gripper_width = std::nextafter(0.07, 0.0);
+  o.gripper_width = std::nextafter(0.04, 0.0);
   EXPECT_FALSE(core::gripper_open(o, t));
   EXPECT_TRUE(core::gripper_holds_ring(o, t));
   o.gripper_width = 0.004;

@@ -98,8 +98,8 @@ TEST(KnowledgeKonclude, KoncludeReportsParseFailuresAsErrorLines) {
 // engine nor the knowledge adapter take part. The thresholds are the ontology's datatype
 // restrictions, the maximum of grasp attempts its maxGraspAttempts.
 constexpr double kOracleAtStart = 0.005;  // AtInitialConfiguration: distanceToStart <= 5 mm
-constexpr double kOracleOpen = 0.07;      // OpenGripper: gripperWidth >= 70 mm
-constexpr double kOracleOnRing = 0.004;   // GripperOnRing: [4 mm, 70 mm); EmptyGripper: < 4 mm
+constexpr double kOracleOpen = 0.04;      // OpenGripper: gripperWidth >= 40 mm
+constexpr double kOracleOnRing = 0.004;   // GripperOnRing: [4 mm, 40 mm); EmptyGripper: < 4 mm
 constexpr int kOracleMaxAttempts = 4;     // maxGraspAttempts of the task individual
 
 struct Choice {
@@ -181,7 +181,7 @@ TEST_P(KoncludeTask, InferredClassesAndChoicesMatchTheEngineAndTheOracleOnRandom
   ASSERT_EQ(k.thresholds.max_grasp_attempts, kOracleMaxAttempts) << "the oracle was written for maxGraspAttempts 4";
   ASSERT_TRUE(k.thresholds.start_tolerance == kOracleAtStart && k.thresholds.open_width == kOracleOpen &&
               k.thresholds.ring_width_min == kOracleOnRing)
-      << "the oracle was written for the thresholds 5 mm, 70 mm, 4 mm";
+      << "the oracle was written for the thresholds 5 mm, 40 mm, 4 mm";
   ASSERT_TRUE(st::has_shipped_actions(k)) << "TaskAction, kChoose and the action individuals are peg-and-ring's";
   const int rings = k.table.ring_count;  // the situations' rings: s<n>_r0 .. s<n>_r<rings - 1>
   ASSERT_EQ(static_cast<int>(k.ring_names.size()), rings);

@@ -182,12 +182,12 @@ TEST(KnowledgeLoader, MissingFileIsAnInputError) {
 namespace {
 
 TEST(KnowledgeLoader, ThresholdsAreReadFromTheDatatypeRestrictions) {
-  // Move the open threshold to 60 mm in all three classes that use it: the loader follows.
+  // Move the open threshold to 30 mm in all three classes that use it: the loader follows.
   std::string text = shipped_text();
   for (int i = 0; i < 3; ++i)
-    text = replace(text, "#double\">0.07</Literal>", "#double\">0.06</Literal>");
+    text = replace(text, "#double\">0.04</Literal>", "#double\">0.03</Literal>");
   const auto k = knowledge::compile_rules(knowledge::read_ontology_text(text, "t.owx"));
-  EXPECT_EQ(k.thresholds.open_width, 0.06);
+  EXPECT_EQ(k.thresholds.open_width, 0.03);
   EXPECT_EQ(k.thresholds.ring_width_min, 0.004);
   EXPECT_EQ(k.thresholds.start_tolerance, 0.005);
 }
@@ -197,12 +197,12 @@ TEST(KnowledgeLoader, RejectsARestrictionThatDisagreesWithCorePredicates) {
   const std::string marker = "<EquivalentClasses><Class IRI=\"#ClosedGripper\"/>";
   std::string text = shipped_text();
   const std::size_t at = text.find(marker);
-  const std::size_t v = text.find("0.07", at);
-  text.replace(v, 4, "0.06");
+  const std::size_t v = text.find("0.04", at);
+  text.replace(v, 4, "0.03");
   const std::string e = load_error(text);
-  EXPECT_NE(e.find(":" + std::to_string(line_of(text, marker)) + ": ClosedGripper restricts gripperWidth to (-inf, 0.059999999999999998)"),
+  EXPECT_NE(e.find(":" + std::to_string(line_of(text, marker)) + ": ClosedGripper restricts gripperWidth to (-inf, 0.029999999999999999)"),
             std::string::npos) << e;
-  EXPECT_NE(e.find("core computes !gripper_open as (-inf, 0.070000000000000007)"), std::string::npos) << e;
+  EXPECT_NE(e.find("core computes !gripper_open as (-inf, 0.040000000000000001)"), std::string::npos) << e;
 }
 
 }  // namespace

@@ -78,7 +78,7 @@ inline std::vector<RandomSituation> random_situations(int total, const knowledge
             rng.coin() ? k.thresholds.max_grasp_attempts + rng.below(3) : rng.below(k.thresholds.max_grasp_attempts);
       // Numbers on and next to the thresholds, and anywhere in the range: Konclude decides the
       // datatype restrictions on the same doubles that core's predicates compare.
-      const double widths[] = {0.0, std::nextafter(0.004, 0.0), 0.004, 0.008, std::nextafter(0.07, 0.0), 0.07, 0.08,
+      const double widths[] = {0.0, std::nextafter(0.004, 0.0), 0.004, 0.008, std::nextafter(0.04, 0.0), 0.04, 0.045, 0.08,
                                0.08 * static_cast<double>(rng.below(1000)) / 999.0};
       const double distances[] = {0.0, 0.001, 0.005, std::nextafter(0.005, 1.0), 0.02,
                                   0.02 * static_cast<double>(rng.below(1000)) / 999.0};

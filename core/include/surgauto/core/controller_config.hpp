@@ -167,7 +167,13 @@ struct TaskSettings {
   /// is within this of the peg's axis (and below its top): the middle of the band no flat ring can
   /// be in (threaded: within R - r - peg radius; beside the peg: beyond R + r + peg radius).
   std::array<double, kMaxRings> ring_major_radius = default_major_radii();
-  double gripper_open_width = 0.08;   ///< m
+  /// m: what "open the gripper" opens the fingers to, before a grasp and to let a ring go. The
+  /// finger inside the ring's hole must clear the far side of the tube: half the opening plus the
+  /// finger's thickness (12 mm on the Panda) below 2R - r. 8 cm put the inner finger onto the far
+  /// tube of rings under R 3 cm in the physics world (tilted, lost, or carried off on the finger);
+  /// 4.5 cm clears R 2.5 cm and leaves 1.6 cm beside a 13 mm tube on each side. At least the
+  /// ontology's OpenGripper width.
+  double gripper_open_width = 0.045;
   /// A safe stop (kNoProgress) when no action or look aside began for this long: whatever holds
   /// the task up, it ends in a stop with the reason, never in an endless wait.
   int64_t stall_timeout_ns = 20 * kNsPerS;

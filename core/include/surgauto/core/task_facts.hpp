@@ -37,7 +37,7 @@ static_assert(kFirstDerivedFact < kMaxFacts, "no room left for derived facts");
 /// opening) and the training rings (tube about 8 mm thick, gripped across the tube).
 struct FactThresholds {
   double start_tolerance = 0.005;  ///< m: end effector "at the start configuration"
-  double open_width = 0.070;       ///< m: fingers at least this far apart count as open
+  double open_width = 0.040;       ///< m: fingers at least this far apart count as open
   double ring_width_min = 0.004;   ///< m: closed on less than this means closed on nothing
   /// Move and Grasp starts per ring after which the ring counts as exhausted (the ontology's
   /// maxGraspAttempts, surgautoRole "data:max_grasp_attempts"): attempts >= this.
