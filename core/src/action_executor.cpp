@@ -290,6 +290,8 @@ Status ActionExecutor::enter(ActionId action, int8_t ring, const WorldModel& w, 
                              int32_t grasp_failures) noexcept {
   const ControllerSettings& s = config_->settings;
   if (action < 0 || action >= config_->rules.action_count) return Status::kNoAction;
+  // A look aside is no action of its own: look_from() runs it beside the current one.
+  if (config_->rules.actions[static_cast<std::size_t>(action)].motion == ActionMotion::kLookAside) return Status::kNoAction;
   world_ = &w;
   field_ = field;
   looking_ = false;
@@ -349,6 +351,8 @@ Status ActionExecutor::enter(ActionId action, int8_t ring, const WorldModel& w, 
       gripper_ = GripperAction::kOpen;
       active_ = nullptr;
       return fire(PhaseEvent::kHalt);
+    case ActionMotion::kLookAside:
+      break;  // refused above
   }
   return Status::kNoAction;
 }

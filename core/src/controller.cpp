@@ -1,6 +1,7 @@
 // The per-tick controller (controller.hpp). Set-up is in controller_setup.cpp.
 #include "surgauto/core/controller.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace surgauto::core {
@@ -95,7 +96,8 @@ Status Controller::enter(ActionId action, int8_t ring) noexcept {
 
 Status Controller::decide(const ControllerInput& in, ControllerOutput& out) noexcept {
   const TaskSettings& task = config_.settings.task;
-  TaskObservation obs;
+  TaskObservation& obs = obs_;
+  obs = TaskObservation{};
   obs.ee_position = in.robot.tcp_position;
   // While the tool looks aside, the place it looks from stands in for the start location.
   obs.start_position = exec_.looking() ? exec_.goal() : config_.settings.motion.start_position;
@@ -119,6 +121,16 @@ Status Controller::decide(const ControllerInput& in, ControllerOutput& out) noex
   obs.targeted_actions = targeted_;
   obs.target_ring = exec_.target_ring();
   obs.grasp_attempts = grasp_attempts_;
+  // Each ring's sighting, counted only when whole and after the fingers last let it go.
+  for (int i = 0; i < task.ring_count; ++i) {
+    const int64_t seen = world_.ring_time(i);
+    const bool since = i != exec_.released_ring() || seen > exec_.release_time();
+    obs.ring_sighting_age_ns[static_cast<std::size_t>(i)] =
+        world_.ring_seen(i) && world_.ring_seen_whole(i) && since ? std::max<int64_t>(0, now_ - seen) : -1;
+  }
+  obs.pegs_known = world_.pegs_calibrated();
+  obs.look_attempts = looks_;
+  obs.can_look = config_.settings.motion.view_offset.squaredNorm() != 0;
   TaskFacts facts;
   // After the fingers let a ring go, where it came to rest is what the next decision rests on:
   // the rules wait (at most ring_not_found_ns) for a percept of it taken after the release began,
@@ -136,15 +148,13 @@ Status Controller::decide(const ControllerInput& in, ControllerOutput& out) noex
 
   // A new action (or a new target ring) starts its motion from the current desired pose.
   if (d.status == Status::kOk && (d.action != exec_.action() || d.target_ring != exec_.target_ring())) {
-    // A grasp begins only on a recent, whole sighting of its ring, seen since the fingers last let
-    // it go, and once every peg is known (a ring in the fingers with nowhere to put it is worse
-    // than one on the table); otherwise the controller waits, looks aside, then stops.
+    // A grasp begins only when its ring was seen recently and the pegs are known (the observed
+    // facts ring_seen_recently and pegs_known: a ring in the fingers with nowhere to put it is
+    // worse than one on the table); otherwise the controller waits, and when the wait runs out
+    // the rules choose a look aside or nothing (then the stop).
     const bool needs_ring = motion_of(d.action) == ActionMotion::kGrasp;
-    const int64_t seen = world_.ring_time(d.target_ring);
-    const bool seen_since = d.target_ring != exec_.released_ring() || seen > exec_.release_time();
-    const bool ring_recent = world_.ring_seen(d.target_ring) && world_.ring_seen_whole(d.target_ring) && seen_since &&
-                             now_ - seen <= config_.settings.perception.ring_not_found_ns;
-    const bool pegs_known = world_.pegs_calibrated();
+    const bool ring_recent = d.target_ring >= 0 && facts.bits.test(kFactRingSeenRecently + d.target_ring);
+    const bool pegs_known = facts.bits.test(kFactPegsKnown);
     if (!needs_ring || (ring_recent && pegs_known)) {
       const Status s = enter(d.action, d.target_ring);
       if (s != Status::kOk) return s;
@@ -162,8 +172,8 @@ Status Controller::decide(const ControllerInput& in, ControllerOutput& out) noex
     } else if (exec_.looking() && !exec_.looked()) {
       unseen_since_ = now_;  // the wait starts again once the tool is where it looks from
     } else if (now_ - unseen_since_ > config_.settings.perception.ring_not_found_ns) {
-      // The hand may be what hides it: look from the side (twice), then stop with the reason.
-      if (!look_aside()) return ring_recent && !pegs_known ? Status::kPegNotFound : Status::kRingNotFound;
+      // The hand may be what hides it: look from the side while the rules say so, then stop with the reason.
+      if (!rules_choose_look(false) || !look_aside()) return ring_recent && !pegs_known ? Status::kPegNotFound : Status::kRingNotFound;
       unseen_since_ = now_;
     }
   } else if (exec_.idle() && exec_.action() == config_.rules.initial_action) {
@@ -200,15 +210,15 @@ Status Controller::check_done() noexcept {
     task_done_ = true;
     return Status::kOk;
   }
-  // The hand at the start may hide a peg: look from the side (twice), then stop with the reason.
+  // The hand at the start may hide a peg: look from the side while the rules say so, then stop with the reason.
   return wait_then_look(end_wait_since_);
 }
 
 Status Controller::wait_then_look(int64_t& since) noexcept {
-  // A place still unseen ring_not_found_ns after `since`: look from the side (twice), then stop.
+  // A place still unseen ring_not_found_ns after `since`: look from the side while the rules say so, then stop.
   if (since < 0) since = now_;
   if (now_ - since <= config_.settings.perception.ring_not_found_ns) return Status::kOk;
-  if (!look_aside()) return Status::kPlacementUnseen;
+  if (!rules_choose_look(true) || !look_aside()) return Status::kPlacementUnseen;
   since = -1;
   return Status::kOk;
 }
@@ -217,7 +227,7 @@ Status Controller::check_stage() noexcept {
   // A stage before the last gives way to the next once every ring was seen on its peg, not only
   // assumed there from its release. The hand, backing off over the peg it let the last ring go on,
   // may hide that ring (nothing else moves it: no rule has a ring left to take): a place still
-  // unseen a while after the release is looked at from the side (twice), then a stop that says so
+  // unseen a while after the release is looked at from the side (as the rules allow), then a stop that says so
   // (a side camera waited the 20 s no-progress stop here).
   if (world_.final_stage() || !world_.all_on_peg() || world_.placements_seen() || !(exec_.letting_go() || exec_.holding(ActionMotion::kPlace))) {
     stage_wait_since_ = -1;
@@ -226,9 +236,22 @@ Status Controller::check_stage() noexcept {
   return wait_then_look(stage_wait_since_);
 }
 
+bool Controller::rules_choose_look(bool placement) noexcept {
+  TaskObservation o = obs_;
+  o.current_action = exec_.action();
+  o.target_ring = exec_.target_ring();
+  o.look_attempts = looks_;
+  o.wait_expired = true;
+  o.awaits_placement = placement;
+  TaskFacts f;
+  if (compute_facts(o, config_.thresholds, f) != Status::kOk) return false;
+  const Decision d = engine_.evaluate(f);
+  return d.status == Status::kOk && motion_of(d.action) == ActionMotion::kLookAside;
+}
+
 bool Controller::look_aside() noexcept {
   const MotionSettings& m = config_.settings.motion;
-  if (looks_ >= 2 || m.view_offset.squaredNorm() == 0) return false;
+  if (m.view_offset.squaredNorm() == 0) return false;
   // The far side first: away from where the tool is (and hides from the camera) now.
   if (looks_ == 0) look_side_ = exec_.desired().position.y() > m.start_position.y() ? -1.0 : 1.0;
   const double side = looks_ == 0 ? look_side_ : -look_side_;

@@ -172,6 +172,8 @@ Status Controller::configure(const ControllerConfig& config) {
   error_ = core::validate(config);
   if (error_.status != Status::kOk) return error_.status;
   config_ = config;
+  // "Ring seen recently" is recent by the setting the waits use (the ontology states no time).
+  config_.thresholds.ring_recent_ns = config_.settings.perception.ring_not_found_ns;
   Status s = engine_.configure(config_.rules);
   if (s != Status::kOk) {
     error_ = ConfigError{s, "rules", "the rule engine rejected the table"};

@@ -28,6 +28,16 @@ bool ring_attempts_exhausted(const TaskObservation& o, const FactThresholds& t, 
   return o.grasp_attempts[static_cast<std::size_t>(ring)] >= t.max_grasp_attempts;
 }
 
+bool ring_seen_recently(const TaskObservation& o, const FactThresholds& t, int ring) noexcept {
+  if (ring < 0 || ring >= o.ring_count || ring >= kMaxRings) return false;
+  const int64_t age = o.ring_sighting_age_ns[static_cast<std::size_t>(ring)];
+  return age >= 0 && age <= t.ring_recent_ns;
+}
+
+bool looks_exhausted(const TaskObservation& o, const FactThresholds& t) noexcept {
+  return !o.can_look || o.look_attempts >= t.max_look_attempts;
+}
+
 Status validate(const TaskObservation& o) noexcept {
   if (!all_finite(o.ee_position) || !all_finite(o.start_position) || !is_finite(o.gripper_width))
     return Status::kInvalidInput;
@@ -42,6 +52,7 @@ Status validate(const TaskObservation& o) noexcept {
   }
   for (int r = 0; r < o.ring_count; ++r)
     if (o.grasp_attempts[static_cast<std::size_t>(r)] < 0) return Status::kInvalidInput;
+  if (o.look_attempts < 0) return Status::kInvalidInput;
   if (o.target_ring < -1 || o.target_ring >= o.ring_count) return Status::kInvalidInput;
   const bool needs_target = ((o.targeted_actions >> o.current_action) & 1u) != 0;
   if (needs_target && o.target_ring < 0) return Status::kInvalidInput;
@@ -63,9 +74,14 @@ Status compute_facts(const TaskObservation& o, const FactThresholds& t, TaskFact
     const bool on = o.ring_on_peg[static_cast<std::size_t>(r)];
     f.set(kFactRingOnPeg + r, on);
     f.set(kFactRingExhausted + r, ring_attempts_exhausted(o, t, r));
+    f.set(kFactRingSeenRecently + r, ring_seen_recently(o, t, r));
     all_placed = all_placed && on;
   }
   f.set(kFactAllRingsPlaced, all_placed && o.final_stage);  // placed in a stage before the last: the next one starts
+  f.set(kFactPegsKnown, o.pegs_known);
+  f.set(kFactWaitExpired, o.wait_expired);
+  f.set(kFactLooksExhausted, looks_exhausted(o, t));
+  f.set(kFactAwaitsPlacement, o.awaits_placement);
   const int next = next_ring(o);
   if (next >= 0) f.set(kFactNextRing + next);
   if (o.target_ring >= 0) f.set(kFactTargetRing + o.target_ring);

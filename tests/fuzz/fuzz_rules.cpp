@@ -27,8 +27,9 @@ const knowledge::CompiledKnowledge& compiled() {
 
 // The shipped task's actions by index (the order of its ontology's hasMotion assertions; checked
 // against the compiled names on the first input).
-enum Act : int8_t { kMoveToStart = 0, kMoveAndGrasp = 1, kCarryAndLeave = 2, kDrop = 3, kEnd = 4, kStop = 5 };
-constexpr int kActionCount = 6;
+enum Act : int8_t { kMoveToStart = 0, kMoveAndGrasp = 1, kCarryAndLeave = 2, kDrop = 3, kEnd = 4, kStop = 5, kLookAside = 6 };
+constexpr int kActionCount = 7;
+constexpr int kCurrentActions = 6;  // all but LookAside, which is never current
 
 [[noreturn]] void violated(const char* what, int tick) {
   std::fprintf(stderr, "fuzz_rules: invariant violated at tick %d: %s\n", tick, what);
@@ -41,7 +42,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   static const core::RuleEngine engine = [] {
     core::RuleEngine e;
     if (e.configure(compiled().table) != core::Status::kOk) std::abort();
-    const char* names[kActionCount] = {"MoveToStart", "MoveAndGrasp", "CarryAndLeave", "Drop", "End", "Stop"};
+    const char* names[kActionCount] = {"MoveToStart", "MoveAndGrasp", "CarryAndLeave", "Drop", "End", "Stop", "LookAside"};
     if (compiled().table.action_count != kActionCount) std::abort();
     for (int a = 0; a < kActionCount; ++a)
       if (knowledge::action_index(compiled(), names[a]) != a) std::abort();
@@ -54,7 +55,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   o.ring_count = 3;
   o.targeted_actions = core::targeted_actions(k.table);
   for (int i = 0; i < 3; ++i) o.sequence[static_cast<std::size_t>(i)] = kPerms[data[0] % 6][i];
-  o.current_action = static_cast<core::ActionId>(data[1] % kActionCount);
+  o.current_action = static_cast<core::ActionId>(data[1] % kCurrentActions);
   o.start_position = core::Vec3(0.4, 0.0, 0.3);
   const core::FactThresholds th = k.thresholds;
   int tick = 0;
@@ -118,6 +119,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       violated("Stop chosen other than exactly when ready and the next ring is exhausted", tick);
     if (must_stop && d.target_ring != next) violated("Stop not aimed at the exhausted next ring", tick);
     if (d.action == Act::kStop && !d.open_gripper) violated("Stop without opening the gripper", tick);
+    // No wait ran out in these ticks (the controller asks the rules with wait_expired only then).
+    if (fresh && d.action == Act::kLookAside) violated("LookAside without a wait that ran out", tick);
     if (o.current_action == Act::kStop && (d.action != Act::kStop || fresh))
       violated("a rule left Stop", tick);
     if (fresh && d.action == Act::kMoveAndGrasp && d.target_ring >= 0) {

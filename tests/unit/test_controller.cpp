@@ -5,6 +5,8 @@
 // period, goals outside the workspace; the first output is the measured pose, every output is
 // finite, set-points stay within the limits while moving and while braking, the gripper is told
 // once per command, and a configuration with a bad setting is refused naming it.
+#include <fstream>
+#include <sstream>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -359,6 +361,50 @@ TEST(Controller, ARingNeverSeenEndsInASafeStopWithTheReason) {
     visited += std::any_of(r.outs.begin(), r.outs.end(), [&](const ControllerOutput& o) { return (o.setpoint.position - p).norm() < 0.005; });
   }
   EXPECT_EQ(visited, 2);
+}
+
+/// How many of the two places beside the start the set-point reached (within 5 mm).
+int look_places_visited(const ScriptedRun& r) {
+  const MotionSettings& m = r.c.config().settings.motion;
+  int visited = 0;
+  for (const double side : {1.0, -1.0}) {
+    const Vec3 p = m.start_position + Vec3(m.view_offset.x(), side * m.view_offset.y(), m.view_offset.z());
+    visited += std::any_of(r.outs.begin(), r.outs.end(), [&](const ControllerOutput& o) { return (o.setpoint.position - p).norm() < 0.005; });
+  }
+  return visited;
+}
+
+TEST(Controller, TheLooksAsideAreTheOntologysMaximumAndItsRule) {
+  // maxLookAttempts 1: one look, then the stop.
+  ControllerConfig one = paper_config();
+  one.thresholds.max_look_attempts = 1;
+  ScriptedRun a(one);
+  a.w.hide_blue = true;
+  EXPECT_EQ(a.run_until(30.0), Status::kRingNotFound);
+  EXPECT_EQ(look_places_visited(a), 1);
+  // Without rule-7-look-aside the rules never choose a look: the wait ends in the stop at once.
+  std::ifstream in(fx("tasks/peg_and_ring/ontology.owx"));
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string owx = text.str();
+  const std::size_t at = owx.find("<Literal>rule-7-look-aside</Literal>");
+  ASSERT_NE(at, std::string::npos);
+  const std::size_t begin = owx.rfind("<DLSafeRule>", at), end = owx.find("</DLSafeRule>", at) + std::string("</DLSafeRule>").size();
+  owx.erase(begin, end - begin);
+  const std::string path = std::string(SURGAUTO_BINARY_DIR) + "/controller_no_look_rule.owx";
+  std::ofstream(path) << owx;
+  config::TaskOptions opt;
+  opt.sequence = {"red", "blue", "green"};
+  ScriptedRun b(config::load_controller_config(path, fx("tasks/peg_and_ring/dmps"), fx("tasks/peg_and_ring/scenes/paper.yaml"), opt));
+  b.w.hide_blue = true;
+  EXPECT_EQ(b.run_until(30.0), Status::kRingNotFound);
+  EXPECT_EQ(look_places_visited(b), 0);
+  ScriptedRun c;  // the shipped ontology: both places (ARingNeverSeenEndsInASafeStopWithTheReason)
+  c.w.hide_blue = true;
+  EXPECT_EQ(c.run_until(30.0), Status::kRingNotFound);
+  EXPECT_EQ(look_places_visited(c), 2);
+  EXPECT_LT(seconds(b.w.now), seconds(a.w.now));
+  EXPECT_LT(seconds(a.w.now), seconds(c.w.now));
 }
 
 TEST(Controller, ARingTheHandHidesIsSoughtFromTheSideAndThenPlaced) {

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "surgauto/core/controller_config.hpp"
+
 #include "alloc_guard.hpp"
 #include "test_knowledge_support.hpp"
 
@@ -36,9 +38,12 @@ TEST(KnowledgeRules, ShippedOntologyCompiles) {
   // The rule added for Stop comes after the older ones: their table indices (recorded in sessions)
   // are unchanged.
   ASSERT_EQ(k.table.rule_count, SURGAUTO_SHIPPED_GROUND_RULES);
-  const std::size_t first_stop = SURGAUTO_SHIPPED_GROUND_RULES - SURGAUTO_SHIPPED_RINGS;  // the last rule, once per ring
+  // Then the look aside's, once (it names no ring), last.
+  const std::size_t first_stop = SURGAUTO_SHIPPED_GROUND_RULES - 1 - SURGAUTO_SHIPPED_RINGS;  // once per ring
   EXPECT_EQ(k.rule_names[first_stop], "rule-6-attempts-exhausted[ring_red]");
-  EXPECT_EQ(k.rule_names[SURGAUTO_SHIPPED_GROUND_RULES - 1], "rule-6-attempts-exhausted[ring_blue]");
+  EXPECT_EQ(k.rule_names[SURGAUTO_SHIPPED_GROUND_RULES - 2], "rule-6-attempts-exhausted[ring_blue]");
+  EXPECT_EQ(k.rule_names[SURGAUTO_SHIPPED_GROUND_RULES - 1], "rule-7-look-aside");
+  EXPECT_EQ(k.table.actions[TaskAction::kLookAside].motion, core::ActionMotion::kLookAside);
   core::RuleEngine e;
   EXPECT_EQ(e.configure(k.table), core::Status::kOk);
 }
@@ -373,7 +378,88 @@ TEST(KnowledgeRules, AttemptsExhaustedIsAPredicateOfTheCountAndTheMaximum) {
   EXPECT_EQ(core::validate(o), core::Status::kOk);
   // The blocks follow each other in order (per ring: kMaxRings = 8 indices; per action: kMaxActions = 8).
   static_assert(core::kFactRingOnPeg == 8 && core::kFactNextRing == 16 && core::kFactTargetRing == 24);
-  static_assert(core::kFactCurrentAction == 32 && core::kFactRingExhausted == 40 && core::kFirstDerivedFact == 48);
+  static_assert(core::kFactCurrentAction == 32 && core::kFactRingExhausted == 40 && core::kFactRingSeenRecently == 48);
+  static_assert(core::kFactPegsKnown == 56 && core::kFactWaitExpired == 57 && core::kFactLooksExhausted == 58 &&
+                core::kFactAwaitsPlacement == 59 && core::kFirstDerivedFact == 60);
+}
+
+TEST(KnowledgeRules, ARingIsSeenRecentlyUpToTheThresholdAndOnlyWhenSeenSinceItsRelease) {
+  auto o = st::observation(TaskAction::kDrop, 0, st::Grip::kOpen, false, {false, false, false});
+  core::FactThresholds t;
+  t.ring_recent_ns = 500;
+  o.ring_sighting_age_ns = {0, 500, 501, -1, 0, 0, 0, 0};
+  core::TaskFacts f;
+  ASSERT_EQ(core::compute_facts(o, t, f), core::Status::kOk);
+  EXPECT_TRUE(f.bits.test(core::kFactRingSeenRecently + 0));   // just seen
+  EXPECT_TRUE(f.bits.test(core::kFactRingSeenRecently + 1));   // exactly the threshold old
+  EXPECT_FALSE(f.bits.test(core::kFactRingSeenRecently + 2));  // one ns older
+  EXPECT_FALSE(f.bits.test(core::kFactRingSeenRecently + 3));  // no ring 3 in this task (and no sighting)
+  EXPECT_FALSE(core::ring_seen_recently(o, t, 3));
+  EXPECT_FALSE(core::ring_seen_recently(o, t, -1));
+  o.ring_sighting_age_ns[0] = -1;  // not seen whole since its release
+  EXPECT_FALSE(core::ring_seen_recently(o, t, 0));
+  t.ring_recent_ns = 501;
+  EXPECT_TRUE(core::ring_seen_recently(o, t, 2));
+  // The controller's default is the setting's default (perception.ring_not_found_ns, 1 s).
+  EXPECT_EQ(core::FactThresholds{}.ring_recent_ns, core::ControllerSettings{}.perception.ring_not_found_ns);
+}
+
+TEST(KnowledgeRules, LooksAreExhaustedAtTheMaximumOrWithNowhereToLookFrom) {
+  auto o = st::observation(TaskAction::kMoveToStart, -1, st::Grip::kOpen, false, {false, false, false});
+  core::FactThresholds t;
+  EXPECT_EQ(t.max_look_attempts, 2);
+  EXPECT_EQ(st::shipped().thresholds.max_look_attempts, 2);  // the shipped ontology's maxLookAttempts
+  o.look_attempts = 1;
+  EXPECT_FALSE(core::looks_exhausted(o, t));
+  o.look_attempts = 2;
+  EXPECT_TRUE(core::looks_exhausted(o, t));
+  t.max_look_attempts = 3;
+  EXPECT_FALSE(core::looks_exhausted(o, t));
+  o.can_look = false;
+  EXPECT_TRUE(core::looks_exhausted(o, t));
+  o.can_look = true;
+  o.look_attempts = -1;
+  EXPECT_EQ(core::validate(o), core::Status::kInvalidInput);
+  o.look_attempts = 0;
+  o.pegs_known = true;
+  o.wait_expired = true;
+  o.awaits_placement = true;
+  core::TaskFacts f;
+  ASSERT_EQ(core::compute_facts(o, t, f), core::Status::kOk);
+  EXPECT_TRUE(f.bits.test(core::kFactPegsKnown) && f.bits.test(core::kFactWaitExpired) && f.bits.test(core::kFactAwaitsPlacement));
+  EXPECT_FALSE(f.bits.test(core::kFactLooksExhausted));
+}
+
+TEST(KnowledgeRules, AWaitThatRanOutLooksAsideWhileLooksAreLeftThenTheRulesChooseNothingNew) {
+  const auto& k = st::shipped();
+  const auto e = st::shipped_engine();
+  // Ready for the green ring (at the start, gripper open): Rule 2 chooses it.
+  auto o = st::observation(TaskAction::kMoveToStart, -1, st::Grip::kOpen, false, {false, false, false}, true);
+  const auto plain = st::decide(k, e, o);
+  ASSERT_EQ(plain.action, TaskAction::kMoveAndGrasp);
+  // The wait for it ran out with a look left: LookAside outranks Rule 2 and keeps the target.
+  o.wait_expired = true;
+  o.look_attempts = k.thresholds.max_look_attempts - 1;
+  const auto look = st::decide(k, e, o);
+  EXPECT_EQ(look.status, core::Status::kOk);
+  EXPECT_EQ(look.action, TaskAction::kLookAside);
+  EXPECT_EQ(look.target_ring, -1);
+  EXPECT_EQ(k.rule_names[static_cast<std::size_t>(look.decided_by)], "rule-7-look-aside");
+  EXPECT_EQ(core::motion_of(k.table, look.action), core::ActionMotion::kLookAside);
+  // The looks used up (the ontology's maxLookAttempts): the decision without the wait, rule for rule.
+  o.look_attempts = k.thresholds.max_look_attempts;
+  const auto none = st::decide(k, e, o);
+  EXPECT_EQ(none.action, plain.action);
+  EXPECT_EQ(none.decided_by, plain.decided_by);
+  EXPECT_EQ(none.fired_count, plain.fired_count);
+  // Nowhere to look from counts as none left.
+  o.look_attempts = 0;
+  o.can_look = false;
+  EXPECT_EQ(st::decide(k, e, o).action, plain.action);
+  // A placement awaited looks aside the same (the rule does not ask what is awaited).
+  o.can_look = true;
+  o.awaits_placement = true;
+  EXPECT_EQ(st::decide(k, e, o).action, TaskAction::kLookAside);
 }
 
 TEST(KnowledgeRules, AHandMadeTableWithStopEvaluates) {

@@ -14,6 +14,11 @@
 //   each ring is the next ring in each of them. Everything else is in full (every action, target,
 //   gripper state and every combination of the 15 boolean inputs):
 //   4 * (4*7 + 2*6) * 3 * 2^15 = 15,728,640 cases for six rings (about 1.7 s in a Release build).
+// Each case is decided four times: with no wait run out (the invariants below), and with a wait run
+// out (the facts the controller observes when it asks the rules at a wait's end): with a look left
+// (awaiting a ring: LookAside, by rule-7, whatever else holds), with the looks used up (awaiting a
+// placement) and with nowhere to look from: then exactly the decision of no wait run out.
+// The current action is never LookAside (a look runs beside the current action).
 #include <algorithm>
 #include <cstdio>
 #include <vector>
@@ -34,6 +39,8 @@ TEST_P(ExhaustiveTask, SafetyInvariantsHoldForEveryInput) {
   const auto& k = st::task_knowledge(GetParam());
   ASSERT_TRUE(st::has_shipped_actions(k)) << "TaskAction indexes peg-and-ring's actions";
   const int max_attempts = k.thresholds.max_grasp_attempts;
+  const int max_looks = k.thresholds.max_look_attempts;
+  ASSERT_GE(max_looks, 1);
   const int n = k.table.ring_count;
   ASSERT_TRUE(n >= 1 && n <= core::kMaxRings) << n;
   ASSERT_EQ(static_cast<int>(k.ring_names.size()), n);
@@ -60,12 +67,12 @@ TEST_P(ExhaustiveTask, SafetyInvariantsHoldForEveryInput) {
     orders.push_back(evens_then_odds);
   }
   for (const auto& seq : orders) ASSERT_TRUE(std::is_permutation(seq.begin(), seq.begin() + n, first, last));
-  int cases = 0, decided = 0, stops = 0;
+  int cases = 0, decided = 0, stops = 0, looks = 0;
   std::array<int, st::kTaskActionCount> chosen{}, chosen_by_a_rule{};
   // bits: ring r on its peg (bit r), at start (bit n), moving (n + 1), tracking (n + 2), ring r
   // exhausted (bit n + 3 + r); for three rings the 9 bits in the order the test always had.
   for (const auto& seq : orders) {
-    for (int c = 0; c < st::kTaskActionCount; ++c)
+    for (int c = 0; c < st::kCurrentActionCount; ++c)
       for (int target = -1; target < n; ++target)
         for (int grip = 0; grip < 3; ++grip)
           for (int bits = 0; bits < (1 << (2 * n + 3)); ++bits) {
@@ -85,6 +92,28 @@ TEST_P(ExhaustiveTask, SafetyInvariantsHoldForEveryInput) {
               o.grasp_attempts[static_cast<std::size_t>(r)] = exhausted[static_cast<std::size_t>(r)] ? max_attempts : max_attempts - 1;
             const auto d = st::decide(k, e, o);
             ++cases;
+            // A wait run out: a look while one is left, else exactly the decision without it.
+            {
+              auto w = o;
+              w.wait_expired = true;
+              w.look_attempts = max_looks - 1;
+              const auto look = st::decide(k, e, w);
+              ASSERT_EQ(look.status, core::Status::kOk) << st::to_text(k, look);
+              ASSERT_EQ(look.action, TaskAction::kLookAside) << st::to_text(k, look);
+              ASSERT_EQ(look.target_ring, target) << st::to_text(k, look);  // rule-7 names no ring
+              ++looks;
+              ++chosen_by_a_rule[static_cast<std::size_t>(look.action)];
+              ++chosen[static_cast<std::size_t>(look.action)];
+              for (int variant = 0; variant < 2; ++variant) {
+                w.look_attempts = variant == 0 ? max_looks : 0;
+                w.can_look = variant == 0;
+                w.awaits_placement = variant == 0;
+                const auto none = st::decide(k, e, w);
+                ASSERT_TRUE(none.status == d.status && none.action == d.action && none.target_ring == d.target_ring &&
+                            none.decided_by == d.decided_by && none.fired_count == d.fired_count && none.fired == d.fired)
+                    << st::to_text(k, none) << " against " << st::to_text(k, d);
+              }
+            }
             // What failed, made only when an assertion fails (15.7 million cases for six rings).
             const auto where = [&] {
               std::string order_text;
@@ -108,6 +137,8 @@ TEST_P(ExhaustiveTask, SafetyInvariantsHoldForEveryInput) {
             }
             const bool fresh = d.decided_by >= 0;
             const bool open = st::Grip(grip) == st::Grip::kOpen;
+            // No look aside while no wait ran out.
+            ASSERT_NE(d.action, TaskAction::kLookAside) << where();
             const int next = core::next_ring(o);
             // Never CarryAndLeave unless the gripper holds a ring.
             if (d.action == TaskAction::kCarryAndLeave) {
@@ -169,8 +200,10 @@ TEST_P(ExhaustiveTask, SafetyInvariantsHoldForEveryInput) {
   if (n == 6) {
     EXPECT_EQ(cases, 4 * (4 * 7 + 2 * 6) * 3 * 32768);  // four orders, the rest in full: 15,728,640
   }
-  std::printf("%s: %d rings, %d cases (%d perceived orders, %d boolean inputs), %d decided by a rule, %d stops\n", GetParam(), n,
-              cases, static_cast<int>(orders.size()), 2 * n + 3, decided, stops);
+  std::printf("%s: %d rings, %d cases (%d perceived orders, %d boolean inputs), %d decided by a rule, %d stops; each with a wait "
+              "run out: %d looks aside, and with none left the same decision\n", GetParam(), n,
+              cases, static_cast<int>(orders.size()), 2 * n + 3, decided, stops, looks);
+  EXPECT_EQ(looks, cases);
   EXPECT_GT(decided, 0);
   EXPECT_GT(stops, 0);
   for (int a = 0; a < st::kTaskActionCount; ++a) {

@@ -68,7 +68,7 @@ struct Expected {
 };
 
 const char* kChoose[st::kTaskActionCount] = {"ChoosesMoveToStart", "ChoosesMoveAndGrasp", "ChoosesCarryAndLeave",
-                                               "ChoosesDrop", "ChoosesEnd", "ChoosesStop"};
+                                               "ChoosesDrop", "ChoosesEnd", "ChoosesStop", "ChoosesLookAside"};
 
 std::string boolean(bool b) {
   return std::string("<Literal datatypeIRI=\"http://www.w3.org/2001/XMLSchema#boolean\">") + (b ? "true" : "false") + "</Literal>";
@@ -101,6 +101,7 @@ constexpr double kOracleAtStart = 0.005;  // AtInitialConfiguration: distanceToS
 constexpr double kOracleOpen = 0.07;      // OpenGripper: gripperWidth >= 70 mm
 constexpr double kOracleOnRing = 0.004;   // GripperOnRing: [4 mm, 70 mm); EmptyGripper: < 4 mm
 constexpr int kOracleMaxAttempts = 4;     // maxGraspAttempts of the task individual
+constexpr int kOracleMaxLooks = 2;        // maxLookAttempts of the task individual
 
 struct Choice {
   TaskAction action = TaskAction::kMoveToStart;
@@ -156,6 +157,8 @@ Choice oracle(const core::TaskObservation& o) {
   if (a == TaskAction::kCarryAndLeave && empty) c.push_back({45, TaskAction::kDrop, -1});                 // rule-5-ring-slipped
   if (ready && all_placed) c.push_back({15, TaskAction::kEnd, -1});                                       // rule-4-nothing-left
   if (a == TaskAction::kEnd && !all_placed) c.push_back({5, TaskAction::kMoveToStart, -1});               // rule-1-restart
+  const bool looks_left = o.can_look && o.look_attempts < kOracleMaxLooks;
+  if (o.wait_expired && looks_left) c.push_back({60, TaskAction::kLookAside, -1});                       // rule-7-look-aside
   Choice out{a, t, true, static_cast<int>(c.size())};
   int best = -1;
   for (const auto& x : c)
@@ -168,9 +171,16 @@ Choice oracle(const core::TaskObservation& o) {
 
 /// Konclude has no priorities: it infers every action whose rule holds. Each action's rules lie in
 /// one priority band that no other action's overlaps (MoveToStart 5, End 10-15, MoveAndGrasp 20,
-/// Stop 25, CarryAndLeave 30, Drop 40-50), so the priority choice among its inferences is the
-/// action of the highest band.
-constexpr int kActionBand[st::kTaskActionCount] = {5, 20, 30, 50, 15, 25};
+/// Stop 25, CarryAndLeave 30, Drop 40-50, LookAside 60), so the priority choice among its
+/// inferences is the action of the highest band.
+constexpr int kActionBand[st::kTaskActionCount] = {5, 20, 30, 50, 15, 25, 60};
+
+/// The observed facts of the waits, by hand: ring r seen recently (a sighting since its release
+/// at most the threshold old), and no look left.
+bool oracle_seen_recently(const core::TaskObservation& o, int r, int64_t threshold_ns) {
+  const int64_t age = o.ring_sighting_age_ns[static_cast<std::size_t>(r)];
+  return age >= 0 && age <= threshold_ns;
+}
 
 TEST_P(KoncludeTask, InferredClassesAndChoicesMatchTheEngineAndTheOracleOnRandomSituations) {
   const int total = st::situation_count();
@@ -179,6 +189,7 @@ TEST_P(KoncludeTask, InferredClassesAndChoicesMatchTheEngineAndTheOracleOnRandom
   const auto e = st::task_engine(GetParam());
   const auto& k = st::task_knowledge(GetParam());
   ASSERT_EQ(k.thresholds.max_grasp_attempts, kOracleMaxAttempts) << "the oracle was written for maxGraspAttempts 4";
+  ASSERT_EQ(k.thresholds.max_look_attempts, kOracleMaxLooks) << "the oracle was written for maxLookAttempts 2";
   ASSERT_TRUE(k.thresholds.start_tolerance == kOracleAtStart && k.thresholds.open_width == kOracleOpen &&
               k.thresholds.ring_width_min == kOracleOnRing)
       << "the oracle was written for the thresholds 5 mm, 70 mm, 4 mm";
@@ -192,12 +203,14 @@ TEST_P(KoncludeTask, InferredClassesAndChoicesMatchTheEngineAndTheOracleOnRandom
 
   const std::vector<st::RandomSituation> situations = st::random_situations(total, k);
 
-  const char* action_ind[st::kTaskActionCount] = {"move_to_start", "move_and_grasp", "carry_and_leave", "drop", "end_of_task", "stop_task"};
+  const char* action_ind[st::kTaskActionCount] = {"move_to_start", "move_and_grasp", "carry_and_leave", "drop", "end_of_task", "stop_task",
+                                                  "look_aside"};
   const std::string tbox = read_text(st::task_ontology_path(GetParam()));
   const std::size_t tbox_end = tbox.rfind("</Ontology>");
   ASSERT_NE(tbox_end, std::string::npos);
   std::array<int, st::kTaskActionCount> chosen{}, oracle_chosen{};
-  int class_mismatches = 0, choice_mismatches = 0, oracle_core = 0, oracle_konclude = 0, next_ring_agree = 0, calls = 0, contested = 0;
+  int class_mismatches = 0, choice_mismatches = 0, oracle_core = 0, oracle_konclude = 0, next_ring_agree = 0, calls = 0, contested = 0,
+      wait_facts_agree = 0, looks = 0;
   for (int b0 = 0; b0 < total; b0 += kBatch) {
     const int b1 = std::min(total, b0 + kBatch);
     std::ostringstream abox;
@@ -254,12 +267,17 @@ TEST_P(KoncludeTask, InferredClassesAndChoicesMatchTheEngineAndTheOracleOnRandom
       fact("gripperMoving", g, core::kFactGripperMoving);
       fact("trackingValid", s, core::kFactTrackingValid);
       fact("allRingsPlaced", s, core::kFactAllRingsPlaced);
+      fact("pegsKnown", s, core::kFactPegsKnown);
+      fact("waitExpired", s, core::kFactWaitExpired);
+      fact("lookAttemptsExhausted", s, core::kFactLooksExhausted);
+      fact("awaitsPlacement", s, core::kFactAwaitsPlacement);
       for (int r = 0; r < rings; ++r) {
         const std::string ri = s + "_r" + std::to_string(r);
         abox << "<Declaration>" << ind(ri) << "</Declaration>\n<ClassAssertion><Class IRI=\"#Ring\"/>" << ind(ri) << "</ClassAssertion>\n"
              << "<ObjectPropertyAssertion><ObjectProperty IRI=\"#hasRing\"/>" << ind(s) << ind(ri) << "</ObjectPropertyAssertion>\n";
         fact("ringOnPeg", ri, core::kFactRingOnPeg + r);
         fact("graspAttemptsExhausted", ri, core::kFactRingExhausted + r);
+        fact("ringSeenRecently", ri, core::kFactRingSeenRecently + r);
         if (facts.bits.test(core::kFactNextRing + r))
           abox << "<ObjectPropertyAssertion><ObjectProperty IRI=\"#isNextRing\"/>" << ind(s) << ind(ri) << "</ObjectPropertyAssertion>\n";
         if (facts.bits.test(core::kFactTargetRing + r))
@@ -320,9 +338,22 @@ TEST_P(KoncludeTask, InferredClassesAndChoicesMatchTheEngineAndTheOracleOnRandom
       next_ring_agree += next_agrees;
       EXPECT_TRUE(next_agrees) << "situation " << s << ": the oracle's next ring is " << next;
 
+      // The facts of the waits: core's predicates (with the thresholds the ontology and the
+      // settings give) as the oracle computes them on the raw observation.
+      bool wait_agrees = x.facts.bits.test(core::kFactLooksExhausted) == !(x.o.can_look && x.o.look_attempts < kOracleMaxLooks) &&
+                         x.facts.bits.test(core::kFactWaitExpired) == x.o.wait_expired &&
+                         x.facts.bits.test(core::kFactPegsKnown) == x.o.pegs_known &&
+                         x.facts.bits.test(core::kFactAwaitsPlacement) == x.o.awaits_placement;
+      for (int ring = 0; ring < rings; ++ring)
+        wait_agrees = wait_agrees && x.facts.bits.test(core::kFactRingSeenRecently + ring) ==
+                                         oracle_seen_recently(x.o, ring, k.thresholds.ring_recent_ns);
+      wait_facts_agree += wait_agrees;
+      EXPECT_TRUE(wait_agrees) << "situation " << s << ": the facts of the waits differ from the oracle's";
+
       // The choice three ways: core's engine, Konclude's inferences by priority band, the oracle.
       const Choice want = oracle(x.o);
       ++oracle_chosen[static_cast<std::size_t>(want.action)];
+      looks += want.action == TaskAction::kLookAside && !want.kept;
       contested += want.rules >= 2;
       ASSERT_NE(d.status, core::Status::kRuleConflict) << s;
       const Choice by_core{static_cast<TaskAction>(d.action), d.target_ring, d.status == core::Status::kActionKept};
@@ -348,6 +379,10 @@ TEST_P(KoncludeTask, InferredClassesAndChoicesMatchTheEngineAndTheOracleOnRandom
   }
   EXPECT_EQ(class_mismatches, 0);
   EXPECT_EQ(choice_mismatches, 0);
+  EXPECT_EQ(wait_facts_agree, from_observations);
+  EXPECT_GT(looks, 0);
+  std::printf("Konclude cross-check (%s): the facts of the waits as the oracle's on %d of %d; the oracle chose LookAside in %d\n",
+              GetParam(), wait_facts_agree, from_observations, looks);
   std::printf("Konclude cross-check (%s, %d rings): %d situations (%d from observations) in %d Konclude call(s); inferred classes "
               "differ on %d; next ring as the oracle's on %d of %d; choice (several action rules held in %d): oracle = core on %d, "
               "oracle = Konclude on %d of %d\n",

@@ -279,6 +279,49 @@ TEST(KnowledgeLoader, AMissingMaximumIsAnErrorOnlyWhenARuleTestsTheAttempts) {
             core::FactThresholds{}.max_grasp_attempts);
 }
 
+const char* kMaxLooks =
+    "<DataPropertyAssertion><DataProperty IRI=\"#maxLookAttempts\"/><NamedIndividual IRI=\"#task\"/>"
+    "<Literal datatypeIRI=\"http://www.w3.org/2001/XMLSchema#integer\">2</Literal></DataPropertyAssertion>";
+
+TEST(KnowledgeLoader, TheMaximumOfLooksAsideIsTheOntologysAndNamedWhenBad) {
+  EXPECT_EQ(st::shipped().thresholds.max_look_attempts, 2);
+  for (const char* task : st::kTasks) EXPECT_EQ(st::task_knowledge(task).thresholds.max_look_attempts, 2) << task;
+  const auto with_looks = [&](const std::string& literal) { return replace(shipped_text(), kMaxLooks, replace(kMaxLooks, ">2<", ">" + literal + "<")); };
+  EXPECT_EQ(knowledge::compile_rules(knowledge::read_ontology_text(with_looks("3"), "t.owx")).thresholds.max_look_attempts, 3);
+  const int line = line_of(shipped_text(), kMaxLooks);
+  std::string e = load_error(with_looks("0"));
+  EXPECT_NE(e.find("bad.owx:" + std::to_string(line) + ": maxLookAttempts of task is 0: the maximum of look attempts must be at least 1"),
+            std::string::npos) << e;
+  e = load_error(with_looks("two"));
+  EXPECT_NE(e.find("bad.owx:" + std::to_string(line) + ": maxLookAttempts of task must be an integer literal (xsd:integer), found 'two'"),
+            std::string::npos) << e;
+  // Missing while rule-7 tests the looks left: the atom's line; without rule-7 core's default stays.
+  const std::string no_max = replace(shipped_text(), kMaxLooks, "");
+  e = load_error(no_max);
+  EXPECT_NE(e.find("bad.owx:" + std::to_string(line_of(no_max, "<DataPropertyAtom><DataProperty IRI=\"#lookAttemptsExhausted\"/>")) +
+                   ": rule rule-7-look-aside tests lookAttemptsExhausted (looks_exhausted), but no individual has a maxLookAttempts value"),
+            std::string::npos) << e;
+  const std::string neither = without_rule(no_max, "rule-7-look-aside");
+  EXPECT_EQ(load_error(neither), "");
+  EXPECT_EQ(knowledge::compile_rules(knowledge::read_ontology_text(neither, "t.owx")).thresholds.max_look_attempts,
+            core::FactThresholds{}.max_look_attempts);
+}
+
+TEST(KnowledgeLoader, TheFactsOfTheWaitsAreObservedAndNamed) {
+  const auto& k = st::shipped();
+  EXPECT_EQ(k.fact_names[core::kFactPegsKnown], "pegs_known");
+  EXPECT_EQ(k.fact_names[core::kFactWaitExpired], "wait_expired");
+  EXPECT_EQ(k.fact_names[core::kFactLooksExhausted], "looks_exhausted");
+  EXPECT_EQ(k.fact_names[core::kFactAwaitsPlacement], "awaits_placement");
+  EXPECT_EQ(k.fact_names[core::kFactRingSeenRecently + 1], "ring_seen_recently(ring_green)");
+  // The look aside needs a gesture no more than the others that take none.
+  const std::string gesture = replace(shipped_text(), kMaxLooks, std::string(kMaxLooks) +
+      "<DataPropertyAssertion><DataProperty IRI=\"#hasGesture\"/><NamedIndividual IRI=\"#look_aside\"/>"
+      "<Literal datatypeIRI=\"http://www.w3.org/2001/XMLSchema#string\">MoveAndGrasp</Literal></DataPropertyAssertion>");
+  EXPECT_NE(load_error(gesture).find("action look_aside runs the motion look_aside, which uses no gesture"), std::string::npos)
+      << load_error(gesture);
+}
+
 TEST(KnowledgeLoader, RejectsMisusedAttemptsRolesNamingTheLine) {
   // The per-ring fact on an object property, and on a class; the maximum on an object property.
   std::string text = replace(shipped_text(), "<IRI>#graspAttemptsExhausted</IRI><Literal>observe:attempts_exhausted",
@@ -324,12 +367,15 @@ TEST(KnowledgeLoader, ShippedActionsHaveTheirMotionsInTheirOrder) {
   // assertions, with the motion, gesture, obstacle radius and gripper command the file gives.
   const auto& k = st::shipped();
   ASSERT_EQ(k.table.action_count, st::kTaskActionCount);
-  const char* names[] = {"MoveToStart", "MoveAndGrasp", "CarryAndLeave", "Drop", "End", "Stop"};
-  const char* individuals[] = {"move_to_start", "move_and_grasp", "carry_and_leave", "drop", "end_of_task", "stop_task"};
+  const char* names[] = {"MoveToStart", "MoveAndGrasp", "CarryAndLeave", "Drop", "End", "Stop", "LookAside"};
+  const char* individuals[] = {"move_to_start", "move_and_grasp", "carry_and_leave", "drop", "end_of_task", "stop_task", "look_aside"};
   const core::ActionMotion motions[] = {core::ActionMotion::kToStart, core::ActionMotion::kGrasp, core::ActionMotion::kPlace,
-                                        core::ActionMotion::kRelease, core::ActionMotion::kFinish, core::ActionMotion::kAbort};
-  const double radii[] = {0.03, 0.03, 0.08, 0.03, 0.03, 0.03};  // the paper: 3 cm moving to grasp, 8 cm carrying
-  const bool opens[] = {true, true, false, true, true, true};
+                                        core::ActionMotion::kRelease, core::ActionMotion::kFinish, core::ActionMotion::kAbort,
+                                        core::ActionMotion::kLookAside};
+  // the paper: 3 cm moving to grasp, 8 cm carrying; the look aside states none (it keeps the
+  // current action's potentials and gripper command: ActionSpec's defaults, never read)
+  const double radii[] = {0.03, 0.03, 0.08, 0.03, 0.03, 0.03, 0.03};
+  const bool opens[] = {true, true, false, true, true, true, true};
   for (int a = 0; a < st::kTaskActionCount; ++a) {
     const core::ActionSpec& x = k.table.actions[static_cast<std::size_t>(a)];
     EXPECT_EQ(k.action_names[static_cast<std::size_t>(a)], names[a]);
@@ -352,14 +398,14 @@ TEST(KnowledgeLoader, ShippedActionsHaveTheirMotionsInTheirOrder) {
 }
 
 TEST(KnowledgeLoader, AnOntologyWithoutStopLoads) {
-  // Stop is a task's choice: without its rule and its hasMotion value the task has five actions.
+  // Stop is a task's choice: without its rule and its hasMotion value the task has one action fewer.
   const std::string motion = "<DataPropertyAssertion><DataProperty IRI=\"#hasMotion\"/><NamedIndividual IRI=\"#stop_task\"/>"
                              "<Literal datatypeIRI=\"http://www.w3.org/2001/XMLSchema#string\">abort</Literal></DataPropertyAssertion>";
   ASSERT_NE(shipped_text().find(motion), std::string::npos);
   const std::string text = replace(without_rule(shipped_text(), "rule-6-attempts-exhausted"), motion, "");
   const auto k = knowledge::compile_rules(knowledge::read_ontology_text(text, "t.owx"));
   EXPECT_EQ(k.table.rule_count, SURGAUTO_SHIPPED_GROUND_RULES - SURGAUTO_SHIPPED_RINGS);  // rule 6 grounded once per ring
-  EXPECT_EQ(k.table.action_count, 5);
+  EXPECT_EQ(k.table.action_count, st::kTaskActionCount - 1);
   EXPECT_EQ(knowledge::action_index(k, "Stop"), -1);
   // A rule that names stop_task then fails: without a motion it is not an action individual.
   const std::string with_rule = replace(shipped_text(), motion, "");

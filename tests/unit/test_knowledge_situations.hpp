@@ -55,6 +55,10 @@ inline std::vector<RandomSituation> random_situations(int total, const knowledge
   EXPECT_TRUE(rings >= 1 && rings <= core::kMaxRings) << rings;
   const int from_observations = total - total / 6;  // consistent facts, through the predicates (1,000 of 1,200)
   Rng rng{core::SplitMix64(20261212)};
+  // The facts of the waits (wait expired, looks left, awaits a placement, pegs known, each ring seen
+  // recently) from a generator of their own, so that the older draws stay as they were.
+  Rng waits{core::SplitMix64(20261213)};
+  const int64_t recent = k.thresholds.ring_recent_ns;
   std::vector<RandomSituation> situations;
   situations.reserve(static_cast<std::size_t>(total));
   for (int n = 0; n < total; ++n) {
@@ -64,7 +68,7 @@ inline std::vector<RandomSituation> random_situations(int total, const knowledge
       st::RingOrder seq{};
       for (int i = 0; i < rings; ++i) seq[static_cast<std::size_t>(i)] = static_cast<int8_t>(i);
       for (int i = rings - 1; i > 0; --i) std::swap(seq[static_cast<std::size_t>(i)], seq[static_cast<std::size_t>(rng.below(i + 1))]);
-      const auto current = static_cast<TaskAction>(rng.below(kTaskActionCount));
+      const auto current = static_cast<TaskAction>(rng.below(kCurrentActionCount));
       const bool needs = current == TaskAction::kMoveAndGrasp || current == TaskAction::kCarryAndLeave;
       const int target = needs ? rng.below(rings) : rng.below(rings + 1) - 1;
       const bool tracking = rng.coin();
@@ -87,6 +91,17 @@ inline std::vector<RandomSituation> random_situations(int total, const knowledge
       o.ee_position = core::Vec3(distances[rng.below(6)], 0.0, 0.0);
       x.width = o.gripper_width;
       x.distance = (o.ee_position - o.start_position).norm();
+      // A wait ran out in a quarter of them; looks begun 0 .. 3 (the maximum is 2), nowhere to look
+      // from in an eighth; ages of the sightings on and next to the threshold.
+      o.wait_expired = waits.below(4) == 0;
+      o.look_attempts = waits.below(4);
+      o.can_look = waits.below(8) != 0;
+      o.awaits_placement = waits.coin();
+      o.pegs_known = waits.below(4) != 0;
+      for (int r = 0; r < rings; ++r) {
+        const int64_t ages[] = {-1, 0, recent, recent + 1, static_cast<int64_t>(waits.below(1000)) * (recent / 500 + 1)};
+        o.ring_sighting_age_ns[static_cast<std::size_t>(r)] = ages[waits.below(5)];
+      }
       x.observed = true;
       x.o = o;
       EXPECT_EQ(core::compute_facts(o, k.thresholds, facts), core::Status::kOk);
@@ -104,7 +119,11 @@ inline std::vector<RandomSituation> random_situations(int total, const knowledge
         facts.bits.set(core::kFactNextRing + r, rng.coin());
         facts.bits.set(core::kFactRingExhausted + r, rng.coin());
       }
-      facts.current_action = static_cast<TaskAction>(rng.below(kTaskActionCount));
+      for (int f : {core::kFactPegsKnown, core::kFactAwaitsPlacement}) facts.bits.set(f, waits.coin());
+      facts.bits.set(core::kFactWaitExpired, waits.below(4) == 0);
+      facts.bits.set(core::kFactLooksExhausted, waits.coin());
+      for (int r = 0; r < rings; ++r) facts.bits.set(core::kFactRingSeenRecently + r, waits.coin());
+      facts.current_action = static_cast<TaskAction>(rng.below(kCurrentActionCount));
       facts.bits.set(core::kFactCurrentAction + static_cast<int>(facts.current_action));
       facts.target_ring = static_cast<int8_t>(rng.below(rings + 1) - 1);
       if (facts.target_ring >= 0) facts.bits.set(core::kFactTargetRing + facts.target_ring);

@@ -52,8 +52,11 @@ enum TaskAction : int8_t {
   kDrop = 3,
   kEnd = 4,
   kStop = 5,
+  kLookAside = 6,  ///< chosen only when a wait for perception ran out; never the current action
 };
-inline constexpr int kTaskActionCount = 6;
+inline constexpr int kTaskActionCount = 7;
+/// The actions the controller makes current: all but LookAside (a look runs beside the current one).
+inline constexpr int kCurrentActionCount = 6;
 
 /// The shipped ontology's name of an action ("MoveAndGrasp").
 inline const char* action_name(int a) { return knowledge::action_name(shipped(), static_cast<core::ActionId>(a)).c_str(); }

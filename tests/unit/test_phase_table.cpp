@@ -19,7 +19,6 @@ std::string motions_text(uint8_t bits) {
   std::string s;
   for (int m = 0; m < kActionMotionCount; ++m)
     if (bits & motion_bit(static_cast<ActionMotion>(m))) s += (s.empty() ? "" : ", ") + std::string(motion_name(static_cast<ActionMotion>(m)));
-  if (bits & kLookBit) s += (s.empty() ? "" : ", ") + std::string("look aside");
   return s;
 }
 

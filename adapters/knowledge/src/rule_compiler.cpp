@@ -21,7 +21,7 @@ namespace {
 using core::FactSet;
 
 // The observation vocabulary an ontology can map its entities onto (surgautoRole "observe:<name>").
-// kRingBool: a boolean data property of a ring (ring_on_peg, attempts_exhausted); kNextRing and
+// kRingBool: a boolean data property of a ring (ring_on_peg, attempts_exhausted, ring_seen_recently); kNextRing and
 // kTargetRing: an object property from the task to a ring; kCurrentAction: to an action.
 enum class Observed { kNone, kScalar, kRingBool, kNextRing, kTargetRing, kCurrentAction };
 struct ObservedRole {
@@ -39,19 +39,25 @@ constexpr ObservedRole kObservedRoles[] = {
     {"all_rings_placed", Observed::kScalar, core::kFactAllRingsPlaced, EntityKind::kDataProperty},
     {"ring_on_peg", Observed::kRingBool, core::kFactRingOnPeg, EntityKind::kDataProperty},
     {"attempts_exhausted", Observed::kRingBool, core::kFactRingExhausted, EntityKind::kDataProperty},
+    {"ring_seen_recently", Observed::kRingBool, core::kFactRingSeenRecently, EntityKind::kDataProperty},
+    {"pegs_known", Observed::kScalar, core::kFactPegsKnown, EntityKind::kDataProperty},
+    {"wait_expired", Observed::kScalar, core::kFactWaitExpired, EntityKind::kDataProperty},
+    {"looks_exhausted", Observed::kScalar, core::kFactLooksExhausted, EntityKind::kDataProperty},
+    {"awaits_placement", Observed::kScalar, core::kFactAwaitsPlacement, EntityKind::kDataProperty},
     {"next_ring", Observed::kNextRing, core::kFactNextRing, EntityKind::kObjectProperty},
     {"target_ring", Observed::kTargetRing, core::kFactTargetRing, EntityKind::kObjectProperty},
     {"current_action", Observed::kCurrentAction, core::kFactCurrentAction, EntityKind::kObjectProperty},
 };
 
 enum class Role {
-  kNone, kObserved, kDecideAction, kDecideTarget, kOpensGripper, kTargetPeg, kColour, kMaxGraspAttempts,
+  kNone, kObserved, kDecideAction, kDecideTarget, kOpensGripper, kTargetPeg, kColour, kMaxGraspAttempts, kMaxLookAttempts,
   kMotion, kGesture, kObstacleRadius
 };
 // Roles of static task data: read from the assertions, never concluded by a rule; a rule body
 // may test them like any other asserted property.
 bool is_task_data(Role r) {
   return r == Role::kOpensGripper || r == Role::kTargetPeg || r == Role::kColour || r == Role::kMaxGraspAttempts ||
+         r == Role::kMaxLookAttempts ||
          r == Role::kMotion || r == Role::kGesture || r == Role::kObstacleRadius;
 }
 
@@ -107,7 +113,10 @@ class Compiler {
     thresholds();
     hierarchy();
     individuals();
-    max_grasp_attempts();
+    max_count(max_attempts_prop_, "data:max_grasp_attempts", "grasp attempts", core::kFactRingExhausted, "attempts_exhausted",
+              thresholds_.max_grasp_attempts);
+    max_count(max_looks_prop_, "data:max_look_attempts", "look attempts", core::kFactLooksExhausted, "looks_exhausted",
+              thresholds_.max_look_attempts);
     for (std::size_t i = 0; i < o_.rules.size(); ++i) derived_predicates(o_.rules[i]);
     for (std::size_t i = 0; i < o_.rules.size(); ++i) ground(static_cast<int>(i));
     drop_unreachable();
@@ -208,6 +217,10 @@ class Compiler {
         role = Role::kMaxGraspAttempts;
         want = EntityKind::kDataProperty;
         max_attempts_prop_ = a.subject;
+      } else if (a.value == "data:max_look_attempts") {
+        role = Role::kMaxLookAttempts;
+        want = EntityKind::kDataProperty;
+        max_looks_prop_ = a.subject;
       } else {
         fail(a.line, "unknown surgautoRole '" + a.value + "'");
       }
@@ -347,7 +360,7 @@ class Compiler {
         }
       if (!known)
         fail(d.line, short_name(motion_prop_) + " of " + short_name(d.subject) + " is '" + d.literal +
-                         "': the core's motions are to_start, grasp, place, release, finish and abort");
+                         "': the core's motions are to_start, grasp, place, release, finish, abort and look_aside");
       action_[d.subject] = static_cast<int>(actions_.size());
       actions_.push_back(d.subject);
       action_line_.push_back(d.line);
@@ -419,8 +432,11 @@ class Compiler {
           else if (d.datatype == kXsdBoolean && (d.literal == "false" || d.literal == "0")) v = 0;
           else fail(d.line, short_name(opens_gripper_prop_) + " of " + short_name(a) + " must be an xsd:boolean");
         }
-      if (v < 0) fail(line, "action " + short_name(a) + " has no " + short_name(opens_gripper_prop_) + " value");
-      spec.opens_gripper = v == 1;
+      // A look aside runs beside the current action, with its gripper command and potentials: it
+      // needs neither of its own.
+      const bool look = spec.motion == core::ActionMotion::kLookAside;
+      if (v < 0 && !look) fail(line, "action " + short_name(a) + " has no " + short_name(opens_gripper_prop_) + " value");
+      spec.opens_gripper = v != 0;
       // The obstacle radius while it runs (xsd:double, metres, required).
       bool radius = false;
       for (const DataAssertion& d : o_.data_assertions)
@@ -432,7 +448,7 @@ class Compiler {
           spec.obstacle_radius = r;
           radius = true;
         }
-      if (!radius) fail(line, "action " + short_name(a) + " has no " + short_name(radius_prop_) + " value (metres)");
+      if (!radius && !look) fail(line, "action " + short_name(a) + " has no " + short_name(radius_prop_) + " value (metres)");
       // The learned gesture (optional: without one a grasp or place moves by the straight DMP).
       for (const DataAssertion& d : o_.data_assertions) {
         if (gesture_prop_.empty() || d.property != gesture_prop_ || d.subject != a) continue;
@@ -472,32 +488,32 @@ class Compiler {
     return true;
   }
 
-  // The maximum of grasp attempts per ring: the integer value of the data:max_grasp_attempts
-  // property (on the task individual). Needed only when a rule tests attempts_exhausted.
-  void max_grasp_attempts() {
+  // A maximum count (of grasp attempts per ring, of looks aside per wait): the integer value of the
+  // property with surgautoRole `role` (on the task individual), at least 1. Needed only when a rule
+  // tests the fact it bounds (`fact`, the observed `fact_name`); otherwise core's default stays.
+  void max_count(const std::string& prop, const char* role, const char* what_of, int fact, const char* fact_name, int32_t& into) {
     const DataAssertion* found = nullptr;
-    if (!max_attempts_prop_.empty())
+    if (!prop.empty())
       for (const DataAssertion& d : o_.data_assertions) {
-        if (d.property != max_attempts_prop_) continue;
+        if (d.property != prop) continue;
         const std::string what = short_name(d.property) + " of " + short_name(d.subject);
         int32_t v = 0;
         if (!is_xsd_integer_type(d.datatype) || !parse_int32(d.literal, v))
           fail(d.line, what + " must be an integer literal (xsd:integer), found '" + d.literal + "'");
-        if (v < 1) fail(d.line, what + " is " + d.literal + ": the maximum of grasp attempts must be at least 1");
-        if (found != nullptr && v != thresholds_.max_grasp_attempts)
-          fail(d.line, what + " is " + d.literal + ", but line " + std::to_string(found->line) + " already gives " +
-                           std::to_string(thresholds_.max_grasp_attempts));
-        thresholds_.max_grasp_attempts = v;
+        if (v < 1) fail(d.line, what + " is " + d.literal + ": the maximum of " + what_of + " must be at least 1");
+        if (found != nullptr && v != into)
+          fail(d.line, what + " is " + d.literal + ", but line " + std::to_string(found->line) + " already gives " + std::to_string(into));
+        into = v;
         found = &d;
       }
     if (found != nullptr) return;
     for (const Rule& r : o_.rules)
       for (const Atom& a : r.body) {
         const auto it = observed_.find(a.predicate);
-        if (it == observed_.end() || it->second->fact != core::kFactRingExhausted) continue;
-        fail(a.line, "rule " + r.label + " tests " + short_name(a.predicate) + " (attempts_exhausted), but " +
-                         (max_attempts_prop_.empty() ? std::string("no data property has surgautoRole 'data:max_grasp_attempts'")
-                                                     : "no individual has a " + short_name(max_attempts_prop_) + " value"));
+        if (it == observed_.end() || it->second->fact != fact) continue;
+        fail(a.line, "rule " + r.label + " tests " + short_name(a.predicate) + " (" + fact_name + "), but " +
+                         (prop.empty() ? std::string("no data property has surgautoRole '") + role + "'"
+                                       : "no individual has a " + short_name(prop) + " value"));
       }
   }
 
@@ -862,7 +878,7 @@ class Compiler {
   std::map<std::string, const ObservedRole*> observed_;
   std::map<std::string, std::vector<std::pair<const ObservedRole*, bool>>> observed_class_;
   core::FactThresholds thresholds_{};
-  std::string opens_gripper_prop_, target_peg_prop_, colour_prop_, max_attempts_prop_;
+  std::string opens_gripper_prop_, target_peg_prop_, colour_prop_, max_attempts_prop_, max_looks_prop_;
   std::array<std::string, core::kMaxStages> stage_peg_prop_{};  ///< data:target_peg:N, by stage (0 unused)
   std::string motion_prop_, gesture_prop_, radius_prop_;
   std::map<std::string, std::set<std::string>> supers_, super_props_;

@@ -82,10 +82,11 @@ enum class PhaseEffect : int8_t {
 };
 const char* effect_name(PhaseEffect e) noexcept;
 
-/// The motion a row applies to: a bit per ActionMotion, and one for a look aside.
+/// The motion a row applies to: a bit per ActionMotion (a look aside is kLookAside's).
 inline constexpr uint8_t motion_bit(ActionMotion m) noexcept { return static_cast<uint8_t>(1u << static_cast<int>(m)); }
-inline constexpr uint8_t kLookBit = 1u << 6;
-inline constexpr uint8_t kAllMotions = 0x7f;
+inline constexpr uint8_t kLookBit = motion_bit(ActionMotion::kLookAside);
+inline constexpr uint8_t kAllMotions = static_cast<uint8_t>((1u << kActionMotionCount) - 1u);
+static_assert(kAllMotions == 0x7f, "the phase table's motions are seven bits");
 
 /// One row of the phase table. `any_phase`: the row applies whatever the phase.
 struct PhaseTransition {

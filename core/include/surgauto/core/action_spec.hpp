@@ -25,8 +25,12 @@ enum class ActionMotion : int8_t {
   kRelease = 3,  ///< "release": open the gripper on the object (held or missed), back straight up, hold
   kFinish = 4,   ///< "finish": back to the start pose and hold; the task is done once every place was seen
   kAbort = 5,    ///< "abort": stop the task with a reason (terminal: hold, gripper open)
+  /// "look_aside": look from the side for what perception has not seen. Chosen by the rules only when
+  /// a wait for perception ran out; it runs beside the current action (which stays current) and keeps
+  /// that action's gripper command and potentials.
+  kLookAside = 6,
 };
-inline constexpr int kActionMotionCount = 6;
+inline constexpr int kActionMotionCount = 7;
 
 constexpr bool is_valid(ActionMotion m) noexcept {
   return static_cast<int>(m) >= 0 && static_cast<int>(m) < kActionMotionCount;
@@ -43,6 +47,7 @@ constexpr const char* motion_name(ActionMotion m) noexcept {
     case ActionMotion::kRelease: return "release";
     case ActionMotion::kFinish: return "finish";
     case ActionMotion::kAbort: return "abort";
+    case ActionMotion::kLookAside: return "look_aside";
   }
   return "?";
 }

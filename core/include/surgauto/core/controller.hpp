@@ -113,10 +113,13 @@ class Controller {
   Status filter(double dt) noexcept;
   Status check_done() noexcept;
   Status check_stage() noexcept;
-  Status wait_then_look(int64_t& since) noexcept;  ///< a place unseen: wait, look aside twice, then placement_unseen
+  Status wait_then_look(int64_t& since) noexcept;  ///< a place unseen: wait, look aside while the rules say so, then placement_unseen
+  /// A wait ran out: the rules, on the tick's observation with the wait's facts (wait_expired,
+  /// awaits_placement, the looks left), choose a look aside or nothing (then the wait's stop).
+  bool rules_choose_look(bool placement) noexcept;
   Status enter(ActionId action, int8_t ring) noexcept;
   ActionMotion motion_of(ActionId a) const noexcept { return core::motion_of(config_.rules, a); }
-  bool look_aside() noexcept;  ///< starts the next look aside; false when none is left
+  bool look_aside() noexcept;  ///< starts the next look aside (the rules chose it); false when it cannot begin
   void aim_tool_points() noexcept;
   void write(Status status, ControllerOutput& out) noexcept;
 
@@ -135,12 +138,13 @@ class Controller {
   GripperAction sent_gripper_ = GripperAction::kNone;  ///< for the gripper event
   int64_t unseen_since_ = -1;      ///< since when the rules want a ring perception has not found
   int8_t awaited_ring_ = -1;       ///< the ring the rules want while it is awaited (or -1)
-  int32_t looks_ = 0;              ///< looks aside since the last action began (at most 2)
+  int32_t looks_ = 0;              ///< looks aside since the last action began (the rules bound them: maxLookAttempts)
   double look_side_ = 1.0;         ///< the side (+-1 in y) of the first look aside
   int64_t progress_ns_ = 0;        ///< when the last action or look aside began
   int64_t end_wait_since_ = -1;    ///< since when a finish waits at the start for a ring's place to be seen
   int64_t stage_wait_since_ = -1;  ///< since when a stage before the last waits for a ring's place to be seen
   bool task_done_ = false;
+  TaskObservation obs_{};          ///< the tick's observation (decide()), for the rules asked when a wait runs out
   uint32_t targeted_ = 0;          ///< targeted_actions(config_.rules), from configure()
   double last_width_ = 0.0;
   bool have_width_ = false;

@@ -29,7 +29,12 @@ enum FactIndex : int {
   kFactTargetRing = kFactNextRing + kMaxRings, ///< + ring: the controller's current target ring
   kFactCurrentAction = kFactTargetRing + kMaxRings,  ///< + action index: the current action
   kFactRingExhausted = kFactCurrentAction + kMaxActions,  ///< + ring: its grasp attempts reached the maximum
-  kFirstDerivedFact = kFactRingExhausted + kMaxRings,
+  kFactRingSeenRecently = kFactRingExhausted + kMaxRings,  ///< + ring: seen whole since its release, within ring_recent_ns
+  kFactPegsKnown = kFactRingSeenRecently + kMaxRings,      ///< every peg's place is known (calibrated)
+  kFactWaitExpired = kFactPegsKnown + 1,       ///< a wait for perception ran past its time (the controller's timer)
+  kFactLooksExhausted = kFactWaitExpired + 1,  ///< no look aside is left (max_look_attempts, or nowhere to look from)
+  kFactAwaitsPlacement = kFactLooksExhausted + 1,  ///< the wait is for a ring's place to be seen (not for a ring or a peg)
+  kFirstDerivedFact = kFactAwaitsPlacement + 1,
 };
 static_assert(kFirstDerivedFact < kMaxFacts, "no room left for derived facts");
 
@@ -42,6 +47,12 @@ struct FactThresholds {
   /// Move and Grasp starts per ring after which the ring counts as exhausted (the ontology's
   /// maxGraspAttempts, surgautoRole "data:max_grasp_attempts"): attempts >= this.
   int32_t max_grasp_attempts = 4;
+  /// Looks aside per wait after which none is left (the ontology's maxLookAttempts, surgautoRole
+  /// "data:max_look_attempts"): looks >= this.
+  int32_t max_look_attempts = 2;
+  /// ns: a sighting at most this old is recent (the setting perception.ring_not_found_ns, which
+  /// Controller::configure copies here; the ontology states no time).
+  int64_t ring_recent_ns = 1'000'000'000;
 };
 
 /// What the controller knows at one tick, before any rule runs.
@@ -64,7 +75,16 @@ struct TaskObservation {
   /// The task is in its last stage (TaskSettings::stage_count): only then does every ring on its
   /// peg make all_rings_placed (before, the controller latches the next stage instead).
   bool final_stage = true;
+  /// per ring index: ns since perception last saw it whole, counted only for a sighting after the
+  /// fingers last let it go; -1 for none such
+  std::array<int64_t, kMaxRings> ring_sighting_age_ns{-1, -1, -1, -1, -1, -1, -1, -1};
+  bool pegs_known = false;        ///< every peg's place is known (the world model calibrated them)
+  bool wait_expired = false;      ///< the controller waited for perception longer than it waits
+  int32_t look_attempts = 0;      ///< looks aside begun in the current wait (never negative)
+  bool can_look = true;           ///< there is a place to look from (motion.view_offset is not zero)
+  bool awaits_placement = false;  ///< the wait is for a ring's place to be seen
 };
+static_assert(kMaxRings == 8, "TaskObservation::ring_sighting_age_ns lists kMaxRings values");
 
 /// The facts of one tick plus the two numbers the engine keeps when no rule decides.
 struct TaskFacts {
@@ -87,9 +107,14 @@ int next_ring(const TaskObservation& o) noexcept;
 /// Ring `ring` has used up its grasp attempts: grasp_attempts[ring] >= t.max_grasp_attempts
 /// (false for a ring index outside [0, ring_count)).
 bool ring_attempts_exhausted(const TaskObservation& o, const FactThresholds& t, int ring) noexcept;
+/// Ring `ring` was seen whole since its release at most `t.ring_recent_ns` ago:
+/// 0 <= ring_sighting_age_ns[ring] <= t.ring_recent_ns (false for a ring outside [0, ring_count)).
+bool ring_seen_recently(const TaskObservation& o, const FactThresholds& t, int ring) noexcept;
+/// No look aside is left: !can_look, or look_attempts >= t.max_look_attempts.
+bool looks_exhausted(const TaskObservation& o, const FactThresholds& t) noexcept;
 
 /// Checks an observation: finite numbers, ring_count in range, sequence a permutation of the
-/// rings, no negative grasp attempts (of the task's rings), current action in 0 .. kMaxActions - 1,
+/// rings, no negative grasp attempts (of the task's rings) or look attempts, current action in 0 .. kMaxActions - 1,
 /// target ring in range (and present when the current action is one of targeted_actions). Real-time safe.
 Status validate(const TaskObservation& o) noexcept;
 
