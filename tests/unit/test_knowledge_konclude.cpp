@@ -204,7 +204,7 @@ TEST_P(KoncludeTask, InferredClassesAndChoicesMatchTheEngineAndTheOracleOnRandom
   const std::vector<st::RandomSituation> situations = st::random_situations(total, k);
 
   const char* action_ind[st::kTaskActionCount] = {"move_to_start", "move_and_grasp", "carry_and_leave", "drop", "end_of_task", "stop_task",
-                                                  "look_aside"};
+                                                  "look_from_the_side"};
   const std::string tbox = read_text(st::task_ontology_path(GetParam()));
   const std::size_t tbox_end = tbox.rfind("</Ontology>");
   ASSERT_NE(tbox_end, std::string::npos);

@@ -316,9 +316,9 @@ TEST(KnowledgeLoader, TheFactsOfTheWaitsAreObservedAndNamed) {
   EXPECT_EQ(k.fact_names[core::kFactRingSeenRecently + 1], "ring_seen_recently(ring_green)");
   // The look aside needs a gesture no more than the others that take none.
   const std::string gesture = replace(shipped_text(), kMaxLooks, std::string(kMaxLooks) +
-      "<DataPropertyAssertion><DataProperty IRI=\"#hasGesture\"/><NamedIndividual IRI=\"#look_aside\"/>"
+      "<DataPropertyAssertion><DataProperty IRI=\"#hasGesture\"/><NamedIndividual IRI=\"#look_from_the_side\"/>"
       "<Literal datatypeIRI=\"http://www.w3.org/2001/XMLSchema#string\">MoveAndGrasp</Literal></DataPropertyAssertion>");
-  EXPECT_NE(load_error(gesture).find("action look_aside runs the motion look_aside, which uses no gesture"), std::string::npos)
+  EXPECT_NE(load_error(gesture).find("action look_from_the_side runs the motion look_aside, which uses no gesture"), std::string::npos)
       << load_error(gesture);
 }
 
@@ -368,7 +368,7 @@ TEST(KnowledgeLoader, ShippedActionsHaveTheirMotionsInTheirOrder) {
   const auto& k = st::shipped();
   ASSERT_EQ(k.table.action_count, st::kTaskActionCount);
   const char* names[] = {"MoveToStart", "MoveAndGrasp", "CarryAndLeave", "Drop", "End", "Stop", "LookAside"};
-  const char* individuals[] = {"move_to_start", "move_and_grasp", "carry_and_leave", "drop", "end_of_task", "stop_task", "look_aside"};
+  const char* individuals[] = {"move_to_start", "move_and_grasp", "carry_and_leave", "drop", "end_of_task", "stop_task", "look_from_the_side"};
   const core::ActionMotion motions[] = {core::ActionMotion::kToStart, core::ActionMotion::kGrasp, core::ActionMotion::kPlace,
                                         core::ActionMotion::kRelease, core::ActionMotion::kFinish, core::ActionMotion::kAbort,
                                         core::ActionMotion::kLookAside};
