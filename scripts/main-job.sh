@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The main job (called by ./dev run): the simulated peg-and-ring task of the paper, closed loop,
+# The main job (called by ./dev run): the peg-and-ring task of the paper in the physics world, closed loop,
 # with its report and pictures, and the DMP picture of the paper's Fig. 6.
 # Usage: scripts/main-job.sh SURGAUTO_EXE OUT_DIR [SCENARIO]
 set -euo pipefail
@@ -9,9 +9,11 @@ scenario=${3:-fixtures/tasks/peg_and_ring/scenarios/paper.yaml}
 cd "$(dirname "$0")/.."
 mkdir -p "$out"
 
-# 1. The whole task: ontology decides, DMPs move, the arm avoids the pegs, the camera sees.
+# 1. The whole task in the physics world (MuJoCo: the arm a dynamic body, the rings held by
+#    friction, the verdict from the physics state): ontology decides, DMPs move, the arm avoids
+#    the pegs, the camera sees.
 status=0
-"$exe" run "$scenario" --out "$out/run" || status=$?
+"$exe" run "$scenario" --world physics --out "$out/run" || status=$?
 
 # 2. The CarryAndLeave DMP against its 15 (synthetic) demonstrations, adapted to a new start and
 #    goal with the green peg in the way at the 8 cm carrying radius (the paper's Fig. 6).

@@ -90,9 +90,12 @@ RunResult SimLoop::run() {
     }
     camera_->advance(t, *plant_, first_ ? core::kColourNone : out_.track_colour, faults_, session_, res_.timing);
     // The core: called every cycle the controller is not made to miss.
-    const bool missed = faults_.cycle_missed(t, cycle);
+    // A missed cycle: the controller is not called and the robot gets nothing new. The first cycle
+    // always runs, and what it commanded reaches the robot (its gripper event too: a dropped first
+    // "open to 4.5 cm" left the fingers at 8 cm for the whole first grasp).
+    const bool missed = faults_.cycle_missed(t, cycle) && !first_;
     pending_period_ += first_ ? 0 : period_;
-    if (!missed || first_) {
+    if (!missed) {
       step_controller();
       record_.tick(t, period_, in_, out_, camera_->percept_index(), controller_.stage(), controller_.motion_goal());
       if (stopped(t)) break;
