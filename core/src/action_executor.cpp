@@ -36,7 +36,7 @@ using F = PhaseEffect;
 }  // namespace
 
 // from, any phase, event, motions, to, effect
-const std::array<PhaseTransition, 21> kPhaseTable{{
+const std::array<PhaseTransition, 22> kPhaseTable{{
     {P::kIdle, true, E::kReset, kAllMotions, P::kIdle, F::kNone},
     {P::kIdle, true, E::kClimb, kAllMotions, P::kLift, F::kNone},
     {P::kIdle, true, E::kDmpStarted, kAllMotions, P::kDmp, F::kFirstDmpStep},
@@ -51,6 +51,7 @@ const std::array<PhaseTransition, 21> kPhaseTable{{
     {P::kApproach, false, E::kArrived, kPlaceBit, P::kDescend, F::kDescendToRelease},
     {P::kApproach, false, E::kArrived, kOtherBits, P::kHold, F::kNone},
     {P::kDescend, false, E::kArrived, kGraspBit, P::kClose, F::kCloseGripper},
+    {P::kDescend, false, E::kBlocked, kGraspBit, P::kClose, F::kCloseGripper},
     {P::kDescend, false, E::kArrived, kPlaceBit, P::kSettle, F::kStartSettle},
     {P::kDescend, false, E::kArrived, kOtherBits | kLookBit, P::kHold, F::kNone},
     {P::kSettle, false, E::kOffPeg, kPlaceBit, P::kCorrect, F::kCorrect},
@@ -97,6 +98,7 @@ const char* event_name(PhaseEvent e) noexcept {
     case E::kTimeout: return "timeout";
     case E::kRetreat: return "retreat";
     case E::kHalt: return "halt";
+    case E::kBlocked: return "blocked";
   }
   return "?";
 }
@@ -130,6 +132,7 @@ Status ActionExecutor::fire(PhaseEvent e) noexcept {
   const PhaseTransition* t = find_transition(phase_, e, route());
   if (t == nullptr) return Status::kNoTransition;
   phase_ = t->to;
+  blocked_since_ns_ = -1;
   return apply(t->effect);
 }
 
@@ -494,9 +497,20 @@ Status ActionExecutor::advance(int64_t dt_ns, int64_t now_ns, const Pose& setpoi
   switch (phase_) {
     case MotionPhase::kApproach:
     case MotionPhase::kDescend:
-    case MotionPhase::kCorrect:
-      if (straight(seconds(left)) && aimed(setpoint) && arrived(measured)) return arrive();
+    case MotionPhase::kCorrect: {
+      const bool there = straight(seconds(left)) && aimed(setpoint);
+      if (there && arrived(measured)) return arrive();
+      // A grasp's descent the tool cannot finish (a finger on the tube, on a neighbour): the
+      // fingers close where the tool is; what they close on is the rules' to judge (a grasp that
+      // closed on nothing is tried again, at most maxGraspAttempts times).
+      if (phase_ == MotionPhase::kDescend && route() == kGraspBit && there) {
+        if (blocked_since_ns_ < 0) blocked_since_ns_ = now_ns_;
+        if (now_ns_ - blocked_since_ns_ >= config_->settings.motion.blocked_timeout_ns) return fire(PhaseEvent::kBlocked);
+      } else {
+        blocked_since_ns_ = -1;
+      }
       break;
+    }
     case MotionPhase::kRetreat:
       if (straight(seconds(left))) return fire(PhaseEvent::kArrived);
       break;

@@ -3,8 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 
 #include "surgauto/sim/verdict.hpp"
 
@@ -85,14 +83,6 @@ robot::RobotStatus PhysicsArm::step(int64_t period_ns) noexcept {
     update_held();
   }
   publish();
-  static const bool trace = std::getenv("SURGAUTO_SIM_TRACE") != nullptr;  // TEMP debug
-  if (trace && time_ns_ % 20000000 < period_ns) {
-    std::fprintf(stderr, "t %.3f tcp %.4f %.4f %.4f open %.4f grasped %d held %d |", time_ns_ * 1e-9, state_.tcp_position.x(),
-                 state_.tcp_position.y(), state_.tcp_position.z(), state_.gripper_width, state_.gripper_grasped, held_);
-    for (std::size_t r = 0; r < rings_.size(); ++r)
-      std::fprintf(stderr, " r%zu %.4f %.4f %.4f az %.3f", r, rings_[r].centre.x(), rings_[r].centre.y(), rings_[r].centre.z(), rings_[r].axis.z());
-    std::fprintf(stderr, " | qerr %.4f\n", (reference_->q() - q_).cwiseAbs().maxCoeff());
-  }
   return fault_.empty() ? robot::RobotStatus::kOk : robot::RobotStatus::kFault;
 }
 

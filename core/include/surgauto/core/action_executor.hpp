@@ -63,8 +63,9 @@ enum class PhaseEvent : int8_t {
   kTimeout = 9,     ///< the settle judge saw no fresh percept settle it in time: let go
   kRetreat = 10,    ///< a release begins: open and back up
   kHalt = 11,       ///< an abort: hold
+  kBlocked = 12,    ///< a grasp's descent: the set-point at its goal, the measured tool short of it for motion.blocked_timeout_ns
 };
-inline constexpr int kPhaseEventCount = 12;
+inline constexpr int kPhaseEventCount = 13;
 const char* event_name(PhaseEvent e) noexcept;
 
 /// What a transition does besides changing the phase. Fixed values.
@@ -99,7 +100,7 @@ struct PhaseTransition {
 };
 
 /// The phase table: the first row that matches (phase, event, motion) applies.
-extern const std::array<PhaseTransition, 21> kPhaseTable;
+extern const std::array<PhaseTransition, 22> kPhaseTable;
 /// The row for (phase, event, motion bit), or null when none.
 const PhaseTransition* find_transition(MotionPhase from, PhaseEvent event, uint8_t motion) noexcept;
 
@@ -233,6 +234,7 @@ class ActionExecutor {
   bool looking_ = false;  ///< the motion is a look aside (look_from), not the action's own
   bool release_confirmed_ = false;
   int64_t now_ns_ = 0;  ///< the clock at the last advance (a release entered between ticks takes it)
+  int64_t blocked_since_ns_ = -1;  ///< a descent's set-point at its goal, the tool not there, since; -1: not so
   uint32_t clamped_mask_ = 0;
 };
 

@@ -35,6 +35,9 @@ struct MotionSettings {
   double carry_tau = 0.0;                ///< s: likewise for a place motion (carrying the object)
   double approach_speed = 0.05;          ///< m/s: straight final approach and descent after a DMP
   double arrive_tolerance = 0.004;       ///< m: the measured TCP this close to a goal counts as arrived
+  /// A grasp's descent whose set-point reached its goal while the measured tool stays farther than
+  /// arrive_tolerance from it this long is blocked: the fingers close there (PhaseEvent::kBlocked).
+  int64_t blocked_timeout_ns = kNsPerS;
   double aim_tolerance = 0.01;           ///< rad: the set-point orientation this close to its target counts as aimed
   double pregrasp_height = 0.03;         ///< m: a grasp motion's DMP ends this far above the grasp point
   double prerelease_height = 0.05;       ///< m: a place motion's DMP ends this far above the release point
@@ -213,6 +216,7 @@ void visit_settings(S& s, V&& v) {
   v("motion.carry_tau", s.motion.carry_tau);
   v("motion.approach_speed", s.motion.approach_speed);
   v("motion.arrive_tolerance", s.motion.arrive_tolerance);
+  v("motion.blocked_timeout_ns", s.motion.blocked_timeout_ns);
   v("motion.aim_tolerance", s.motion.aim_tolerance);
   v("motion.pregrasp_height", s.motion.pregrasp_height);
   v("motion.prerelease_height", s.motion.prerelease_height);
