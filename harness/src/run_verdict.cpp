@@ -58,6 +58,7 @@ RunVerdict::RunVerdict(const Scenario& sc, const core::TaskSettings& task, const
   note_visits(plant, -1, GraspClock{});
 #if SURGAUTO_HAVE_SIM
   physics_ = dynamic_cast<const sim::PhysicsArm*>(&plant.arm());
+  handled_.assign(plant.rings().size(), false);
 #endif
 }
 
@@ -95,6 +96,17 @@ void RunVerdict::physics_contacts(const robot::SimPlant& plant, int64_t t, int t
     return k == sim::BodyKind::kArm || k == sim::BodyKind::kPalm || k == sim::BodyKind::kPad;
   };
   const int target = target_colour >= 0 ? plant_ring_of_colour(plant.rings(), target_colour) : -1;
+  // A ring stays handled while the robot touches it without a break since it was held or targeted.
+  std::array<bool, core::kMaxRings> touched{};
+  for (int i = 0; i < w.contact_count(); ++i) {
+    const sim::Contact c = w.contact(i);
+    const int r = c.kind1 == sim::BodyKind::kRing && robot_part(c.kind2)   ? c.index1
+                  : c.kind2 == sim::BodyKind::kRing && robot_part(c.kind1) ? c.index2
+                                                                            : -1;
+    if (r >= 0 && r < static_cast<int>(touched.size())) touched[static_cast<std::size_t>(r)] = true;
+  }
+  for (std::size_t r = 0; r < handled_.size() && r < touched.size(); ++r)
+    handled_[r] = static_cast<int>(r) == plant.held_ring() || static_cast<int>(r) == target || (handled_[r] && touched[r]);
   bool hit = false;
   for (int i = 0; i < w.contact_count(); ++i) {
     sim::Contact c = w.contact(i);
@@ -106,7 +118,8 @@ void RunVerdict::physics_contacts(const robot::SimPlant& plant, int64_t t, int t
     if (c.kind2 == sim::BodyKind::kTable || c.kind2 == sim::BodyKind::kFloor) {
       res_.table_force_max_n = std::max(res_.table_force_max_n, c.normal_force_n);
       if (c.normal_force_n <= kTableContactLimit_n) continue;
-    } else if (c.kind2 == sim::BodyKind::kRing && (c.index2 == plant.held_ring() || c.index2 == target)) {
+    } else if (c.kind2 == sim::BodyKind::kRing && c.index2 >= 0 && c.index2 < static_cast<int>(handled_.size()) &&
+               handled_[static_cast<std::size_t>(c.index2)]) {
       continue;
     }
     if (!hit && res_.collisions == 0) {

@@ -62,7 +62,8 @@ class RunVerdict {
   void note_visits(const robot::SimPlant& plant, int64_t t, const GraspClock& grasps);
   void contacts(const robot::SimPlant& plant, int64_t t, int64_t period, const robot::Joints& q_before, double width_before);
   /// The physics world's verdict: MuJoCo's contacts of a robot geom with a peg, with a ring other
-  /// than the held one and the one worked on, or with the table beyond kTableContactLimit_n.
+  /// than the held one and the one worked on (or one of those still touched since, without a
+  /// break), or with the table beyond kTableContactLimit_n.
   void physics_contacts(const robot::SimPlant& plant, int64_t t, int target_colour);
   /// A task of stages: the first ring that was never on its peg of some stage, in turn ("" : none).
   std::string stage_missed(const robot::SimPlant& plant) const;
@@ -75,6 +76,9 @@ class RunVerdict {
   std::vector<std::vector<int>> visits_;  ///< per plant ring: the peg slots it was threaded on, in order
   std::vector<bool> placed_;              ///< per plant ring: on its own peg after the last tick
   const sim::PhysicsArm* physics_ = nullptr;  ///< the plant's physics world, when it has one
+  /// Per plant ring: the robot has been touching it without a break since it was held or worked
+  /// on (the fingers letting it go, or leaving it as the next action begins): not a collision.
+  std::vector<bool> handled_;
 };
 
 }  // namespace surgauto::harness
