@@ -95,5 +95,12 @@ if(TARGET surgauto_knowledge AND TARGET surgauto_robot AND TARGET surgauto_camer
   add_test(NAME montecarlo.tools COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/golden/montecarlo_tools.sh $<TARGET_FILE:surgauto>
            ${PROJECT_BINARY_DIR}/montecarlo-tools)
   set_tests_properties(montecarlo.tools PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
+  # A short Monte Carlo run must succeed in every episode (exit 0 only then): 20 wide-distribution
+  # episodes with the default faults, at a fixed seed (episodes 0-19 of the 200/200 run in the
+  # README's figures). The kinematic world for now: on physics the rate is not yet there (README).
+  add_test(NAME montecarlo.short_run_all_succeed
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:surgauto> -DEPISODES=20 -DSEED=99173
+                   -DWORK=${PROJECT_BINARY_DIR}/montecarlo-short -P ${CMAKE_CURRENT_LIST_DIR}/montecarlo_short.cmake)
+  set_tests_properties(montecarlo.short_run_all_succeed PROPERTIES TIMEOUT 600 PROCESSORS 2)
   include(${CMAKE_CURRENT_LIST_DIR}/physics.cmake)
 endif()
