@@ -51,7 +51,7 @@ const std::array<PhaseTransition, 22> kPhaseTable{{
     {P::kApproach, false, E::kArrived, kPlaceBit, P::kDescend, F::kDescendToRelease},
     {P::kApproach, false, E::kArrived, kOtherBits, P::kHold, F::kNone},
     {P::kDescend, false, E::kArrived, kGraspBit, P::kClose, F::kCloseGripper},
-    {P::kDescend, false, E::kBlocked, kGraspBit, P::kClose, F::kCloseGripper},
+    {P::kDescend, false, E::kBlocked, kGraspBit, P::kClose, F::kCloseWhereBlocked},
     {P::kDescend, false, E::kArrived, kPlaceBit, P::kSettle, F::kStartSettle},
     {P::kDescend, false, E::kArrived, kOtherBits | kLookBit, P::kHold, F::kNone},
     {P::kSettle, false, E::kOffPeg, kPlaceBit, P::kCorrect, F::kCorrect},
@@ -110,6 +110,7 @@ const char* effect_name(PhaseEffect e) noexcept {
     case F::kDescendToGrasp: return "goal: the grasp target";
     case F::kDescendToRelease: return "goal: the release point";
     case F::kCloseGripper: return "close the gripper";
+    case F::kCloseWhereBlocked: return "goal: the tool where it stopped, arrive_tolerance up; close the gripper";
     case F::kStartSettle: return "the settle judge starts";
     case F::kRestartSettle: return "the settle judge starts again";
     case F::kCorrect: return "goal: moved by the judge's correction";
@@ -158,6 +159,12 @@ Status ActionExecutor::apply(PhaseEffect effect) noexcept {
       goal_ = release_;
       return Status::kOk;
     case F::kCloseGripper:
+      gripper_ = GripperAction::kClose;
+      return Status::kOk;
+    case F::kCloseWhereBlocked:
+      // The set-point stops pressing the fingers onto what blocked them, then they close.
+      goal_ = measured_ + Vec3(0.0, 0.0, config_->settings.motion.arrive_tolerance);
+      desired_.position = goal_;
       gripper_ = GripperAction::kClose;
       return Status::kOk;
     case F::kStartSettle:
@@ -494,6 +501,7 @@ Status ActionExecutor::advance(int64_t dt_ns, int64_t now_ns, const Pose& setpoi
     if (!is_ok(s)) return s;
   }
   const Vec3& measured = measured_pose.position;
+  measured_ = measured;
   switch (phase_) {
     case MotionPhase::kApproach:
     case MotionPhase::kDescend:

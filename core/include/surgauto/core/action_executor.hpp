@@ -80,6 +80,7 @@ enum class PhaseEffect : int8_t {
   kCorrect = 7,         ///< the goal moves by the judge's correction
   kLetGo = 8,           ///< the gripper opens, the goal backs up by retreat_height, the release is noted
   kBeginMove = 9,       ///< the move the climb was for begins (raises dmp_started or dmp_done)
+  kCloseWhereBlocked = 10,  ///< the goal: the tool where it stopped, arrive_tolerance up (no longer pressing); close the gripper
 };
 const char* effect_name(PhaseEffect e) noexcept;
 
@@ -234,7 +235,8 @@ class ActionExecutor {
   bool looking_ = false;  ///< the motion is a look aside (look_from), not the action's own
   bool release_confirmed_ = false;
   int64_t now_ns_ = 0;  ///< the clock at the last advance (a release entered between ticks takes it)
-  int64_t blocked_since_ns_ = -1;  ///< a descent's set-point at its goal, the tool not there, since; -1: not so
+  int64_t blocked_since_ns_ = -1;
+  Vec3 measured_ = Vec3::Zero();  ///< the measured tool position at the last advance  ///< a descent's set-point at its goal, the tool not there, since; -1: not so
   uint32_t clamped_mask_ = 0;
 };
 
