@@ -92,16 +92,17 @@ void FaultInjector::apply(int64_t t, int64_t period, int64_t action_start, const
         }
       }
     } else if (f.kind == FaultKind::kMissGrasp) {
-      // The ring slides away just as the fingers start to close.
-      if (motion == core::ActionMotion::kGrasp && out.gripper_event == core::GripperAction::kClose && ring_ok && target_colour >= 0 &&
-          physical) {
-        // The robot closes where the core did not aim: the tool off the tube by a calibration slip.
-        plant.set_tool_offset(Eigen::Vector3d(0.0, 0.0, kMissLift_m));
-        miss_since_ = t;
-        --left_[fi];
-        ++res.faults_applied;
-        res.fault_marks.push_back({t, "grasp missed"});
-      } else if (motion == core::ActionMotion::kGrasp && out.gripper_event == core::GripperAction::kClose && ring_ok && target_colour >= 0) {
+      // The fingers close off the tube: on physics the tool is off it; kinematic, the ring slides away.
+      if (motion == core::ActionMotion::kGrasp && out.gripper_event == core::GripperAction::kClose && ring_ok && target_colour >= 0) {
+        if (physical) {
+          // The robot closes where the core did not aim: the tool off the tube by a calibration slip.
+          plant.set_tool_offset(Eigen::Vector3d(0.0, 0.0, kMissLift_m));
+          miss_since_ = t;
+          --left_[fi];
+          ++res.faults_applied;
+          res.fault_marks.push_back({t, "grasp missed"});
+          continue;
+        }
         const int idx = plant_ring_of_colour(plant.rings(), target_colour);
         const scene::Ring& r = plant.rings()[static_cast<std::size_t>(idx)];
         Eigen::Vector3d c = r.centre;

@@ -99,7 +99,7 @@ void RunVerdict::physics_contacts(const robot::SimPlant& plant, int64_t t, int t
   // A ring stays handled while the robot touches it without a break since it was held or targeted.
   std::array<bool, core::kMaxRings> touched{};
   for (int i = 0; i < w.contact_count(); ++i) {
-    const sim::Contact c = w.contact(i);
+    const sim::Contact c = w.contact(i, false);  // the bodies only: no force needed here
     const int r = c.kind1 == sim::BodyKind::kRing && robot_part(c.kind2)   ? c.index1
                   : c.kind2 == sim::BodyKind::kRing && robot_part(c.kind1) ? c.index2
                                                                             : -1;

@@ -473,16 +473,17 @@ RingState SimWorld::ring(std::size_t r) const noexcept {
 
 int SimWorld::contact_count() const noexcept { return impl_->d->ncon; }
 
-Contact SimWorld::contact(int i) const noexcept {
+Contact SimWorld::contact(int i, bool with_force) const noexcept {
   const Impl& w = *impl_;
   Contact k;
   if (i < 0 || i >= w.d->ncon) return k;
   const mjContact& c = w.d->contact[i];
-  mjtNum f[6];
-  mj_contactForce(w.m, w.d, i, f);
   std::tie(k.kind1, k.index1) = w.geom_tag[static_cast<size_t>(c.geom1)];
   std::tie(k.kind2, k.index2) = w.geom_tag[static_cast<size_t>(c.geom2)];
   k.depth_m = -c.dist;
+  if (!with_force) return k;
+  mjtNum f[6];
+  mj_contactForce(w.m, w.d, i, f);
   k.normal_force_n = f[0];
   k.friction_force_n = std::hypot(f[1], f[2]);
   return k;

@@ -155,7 +155,8 @@ class SimWorld {
   std::size_t ring_count() const noexcept;
   RingState ring(std::size_t index) const noexcept;  ///< as state().rings[index]
   int contact_count() const noexcept;
-  Contact contact(int index) const noexcept;         ///< as contacts()[index]
+  /// As contacts()[index]; with_force false leaves the forces 0 (mj_contactForce not called).
+  Contact contact(int index, bool with_force = true) const noexcept;
   /// The ring both pads touch now, -1 when none (ground truth of the grasp).
   int ring_between_pads() const noexcept;
   /// Measured. With the arm: the TCP's position and the yaw of its x axis about +z.
