@@ -114,7 +114,7 @@ const char* effect_name(PhaseEffect e) noexcept {
     case F::kStartSettle: return "the settle judge starts";
     case F::kRestartSettle: return "the settle judge starts again";
     case F::kCorrect: return "goal: moved by the judge's correction";
-    case F::kLetGo: return "open the gripper, goal: retreat_height up, note the release";
+    case F::kLetGo: return "open the gripper, goal: retreat_height up (once the fingers read open), note the release";
     case F::kBeginMove: return "the move the climb was for begins";
   }
   return "?";
@@ -178,8 +178,9 @@ Status ActionExecutor::apply(PhaseEffect effect) noexcept {
       return Status::kOk;
     case F::kLetGo:
       gripper_ = GripperAction::kOpen;
-      goal_ = desired_.position + Vec3(0, 0, config_->settings.motion.retreat_height);  // up while the fingers open
+      goal_ = desired_.position + Vec3(0, 0, config_->settings.motion.retreat_height);  // up once the fingers opened
       release_ns_ = now_ns_;
+      open_since_ns_ = now_ns_;
       released_ring_ = ring_;
       released_lifted_ = true;
       release_confirmed_ = settle_.release_confirmed();
@@ -349,6 +350,7 @@ Status ActionExecutor::enter(ActionId action, int8_t ring, const WorldModel& w, 
         release_ns_ = now_ns_;
         released_ring_ = ring;
       }
+      open_since_ns_ = now_ns_;
       gripper_ = GripperAction::kOpen;
       active_ = nullptr;
       goal_ = desired_.position + Vec3(0, 0, s.motion.retreat_height);
@@ -470,6 +472,10 @@ bool ActionExecutor::aimed(const Pose& setpoint) const noexcept {
   return angle_between(setpoint.orientation, desired_.orientation) <= config_->settings.motion.aim_tolerance;
 }
 
+bool ActionExecutor::fingers_let_go() const noexcept {
+  return gripper_width_ >= config_->thresholds.open_width || now_ns_ - open_since_ns_ >= config_->settings.motion.open_timeout_ns;
+}
+
 bool ActionExecutor::arrived(const Vec3& measured) const noexcept {
   return (measured - goal_).norm() <= config_->settings.motion.arrive_tolerance;
 }
@@ -488,12 +494,13 @@ double ActionExecutor::dmp_slowdown(const Pose& setpoint, const Pose& measured) 
                    std::clamp((kTurnLagStop - turn) / (kTurnLagStop - kTurnLagSlow), 0.0, 1.0));
 }
 
-Status ActionExecutor::advance(int64_t dt_ns, int64_t now_ns, const Pose& setpoint, const Pose& measured_pose,
+Status ActionExecutor::advance(int64_t dt_ns, int64_t now_ns, const Pose& setpoint, const Pose& measured_pose, double gripper_width,
                                const WorldModel& w, const ObstacleField* field) noexcept {
   world_ = &w;
   field_ = field;
   now_ns_ = now_ns;
   setpoint_q_ = setpoint.orientation;
+  gripper_width_ = gripper_width;
   int64_t left = dt_ns;
   if (phase_ == MotionPhase::kDmp) {
     left = static_cast<int64_t>(std::llround(static_cast<double>(left) * dmp_slowdown(setpoint, measured_pose)));
@@ -520,14 +527,17 @@ Status ActionExecutor::advance(int64_t dt_ns, int64_t now_ns, const Pose& setpoi
       break;
     }
     case MotionPhase::kRetreat:
-      if (straight(seconds(left))) return fire(PhaseEvent::kArrived);
+      // Straight up once the fingers have let go (below).
+      if (fingers_let_go() && straight(seconds(left))) return fire(PhaseEvent::kArrived);
       break;
     case MotionPhase::kLift:
       if (straight(seconds(left)) && arrived(measured)) return fire(PhaseEvent::kArrived);
       break;
     case MotionPhase::kOpen:
-      // The fingers open and the tool backs straight up; the next action starts from wherever this got to.
-      straight(seconds(left));
+      // The fingers open, then the tool backs straight up; the next action starts from wherever this got to.
+      // Backing up while they still pinch the tube (a real gripper opens in about half a second)
+      // carries the ring up off its peg and then drops it beside the hand.
+      if (fingers_let_go()) straight(seconds(left));
       break;
     case MotionPhase::kSettle:
       settle();

@@ -189,7 +189,7 @@ Status Controller::execute(const ControllerInput& in) noexcept {
   aim_tool_points();
   const bool was_letting_go = exec_.letting_go();
   const Status a = exec_.advance(started_ ? in.period_ns : 0, now_, filter_.pose(),
-                                 Pose{in.robot.tcp_position, in.robot.tcp_orientation.normalized()}, world_,
+                                 Pose{in.robot.tcp_position, in.robot.tcp_orientation.normalized()}, in.robot.gripper_width, world_,
                                  world_.pegs_calibrated() ? &field_ : nullptr);
   // Released where it threads onto its peg: on its peg, until a percept of it says otherwise (the
   // hand over it may hide it from the camera until the arm moves on).

@@ -16,6 +16,7 @@ robot::GraspCheckOptions grasp_check_options(const core::ControllerSettings& set
   go.heading_reference = settings.motion.heading_reference;
   go.release_clearance = settings.motion.release_clearance;
   go.prerelease_height = settings.motion.prerelease_height;
+  go.open_finger = 0.5 * settings.task.gripper_open_width;
   go.seed = seed;
   return go;
 }

@@ -50,7 +50,8 @@ void make_dir(const std::string& d) {
 }
 
 int cmd_run(const std::string& scenario_path, const std::string& out, const std::string& fixtures, const std::string& task, bool quiet,
-            bool compress, int rate, const RobotFlags& robot_flags, const std::vector<std::string>& sets, const std::string& world) {
+            bool compress, int rate, const RobotFlags& robot_flags, const std::vector<std::string>& sets, const std::string& world,
+            bool trace) {
   Scenario sc = scenario_path.empty() ? paper_scenario() : load_scenario(scenario_path);
   for (const std::string& t : sets) sc.settings.push_back(parse_setting_override(t));  // over the scenario's settings:
   if (!sets.empty()) {
@@ -72,6 +73,8 @@ int cmd_run(const std::string& scenario_path, const std::string& out, const std:
   opt.picture_dir = out;
   session::Session session;
   std::vector<std::string> outputs;
+  std::vector<std::string> rings;
+  if (trace) opt.ring_trace = &rings;
   if (!quiet) std::fprintf(stderr, "surgauto run: scenario %s\n", sc.name.c_str());
   // A layout the camera does not wholly see runs all the same (it is the user's set-up), but it is
   // said first: a ring or peg out of view ends in a ring_not_found or peg_not_found stop.
@@ -84,6 +87,11 @@ int cmd_run(const std::string& scenario_path, const std::string& out, const std:
   std::string golden;
   for (const auto& l : outputs) golden += l + "\n";
   write_text(out + "/outputs.txt" + ext, golden);
+  if (trace) {
+    std::string text = "# t_s tcp_x tcp_y tcp_z gripper_width held_ring, then per ring: colour x y z axis_x axis_y axis_z (m, the world's true state)\n";
+    for (const auto& l : rings) text += l + "\n";
+    write_text(out + "/rings.txt" + ext, text);
+  }
   write_pictures(out, sc, setup, r);
   const double rtf = r.timing.total > 0 ? r.simulated_s / r.timing.total : 0;
   std::printf("%s: %s (%d/%d rings in %.1f s simulated, %.1f s wall, %.1fx real time, %d drop(s), %d regrasp(s), "
@@ -202,7 +210,7 @@ void register_loop_commands(CLI::App& app) {
   {
     auto* c = app.add_subcommand("run", "Run a scenario closed-loop in simulation; write report, session and pictures");
     static std::string scenario, out = "out/run", fixtures, task, world = "kinematic";
-    static bool quiet = false, compress = false;
+    static bool quiet = false, compress = false, trace = false;
     static int rate = 0;
     static RobotFlags robot_flags;
     static std::vector<std::string> sets;
@@ -215,8 +223,9 @@ void register_loop_commands(CLI::App& app) {
     c->add_flag("--quiet", quiet, "no progress line");
     c->add_flag("--compress", compress, "write session and outputs zstd-compressed (.zst)");
     c->add_option("--world", world, "physics (MuJoCo: the rings, arm and fingers as bodies, the verdict from the physics state) or kinematic (default)");
+    c->add_flag("--trace-rings", trace, "also write rings.txt: the TCP, the gripper and every ring's true pose every 10 ms");
     add_robot_flags(c, robot_flags);
-    c->callback([] { command_exit_code() = run_guarded("run", [] { return cmd_run(scenario, out, fixtures, task, quiet, compress, rate, robot_flags, sets, world); }); });
+    c->callback([] { command_exit_code() = run_guarded("run", [] { return cmd_run(scenario, out, fixtures, task, quiet, compress, rate, robot_flags, sets, world, trace); }); });
   }
   {
     auto* c = app.add_subcommand("replay", "Feed a recorded session through a fresh core; --check compares with golden outputs");

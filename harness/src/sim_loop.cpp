@@ -106,10 +106,25 @@ RunResult SimLoop::run() {
     verdict_->after_tick(*plant_, t, period_, record_.grasps(), arm.q_before, arm.width_before,
                          out_.target_ring >= 0 ? cfg_.settings.task.ring_colour[static_cast<std::size_t>(out_.target_ring)] : -1);
     res_.timing.arm += seconds_since(arm.commanded);  // the arm's step and the verdict's checks (arm_and_checks_s)
+    if (opt_.ring_trace != nullptr && (t + period_) % (10 * core::kNsPerMs) < period_) trace_rings(t + period_);
     progress(t);
   }
   finish();
   return std::move(res_);
+}
+
+void SimLoop::trace_rings(int64_t t) const {
+  const core::RobotState& s = plant_->state();
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "%.3f %.5f %.5f %.5f %.5f %d", core::seconds(t), s.tcp_position.x(), s.tcp_position.y(),
+                s.tcp_position.z(), s.gripper_width, plant_->held_ring());
+  std::string line = buf;
+  for (const scene::Ring& r : plant_->rings()) {
+    std::snprintf(buf, sizeof buf, " %s %.5f %.5f %.5f %.4f %.4f %.4f", scene::colour_name(r.colour), r.centre.x(), r.centre.y(),
+                  r.centre.z(), r.axis.x(), r.axis.y(), r.axis.z());
+    line += buf;
+  }
+  opt_.ring_trace->push_back(std::move(line));
 }
 
 bool SimLoop::cancelled(int64_t cycle) const {

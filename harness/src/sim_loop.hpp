@@ -46,6 +46,7 @@ class SimLoop {
     Clock::time_point commanded;
   };
   bool cancelled(int64_t cycle) const;
+  void trace_rings(int64_t t) const;
   void step_controller();
   /// After the tick is recorded: true when the run ends here (task done, no fresh percept for
   /// 2 s, a safe stop: res_.reason says why).

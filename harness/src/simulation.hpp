@@ -101,6 +101,10 @@ struct RunOptions {
   const std::atomic<bool>* cancel = nullptr;
   bool pictures = false;        ///< keep the first frame for the camera picture
   std::string picture_dir;      ///< write the camera picture of the first full frame here
+  /// When given: the world's true state every 10 ms of simulated time, one line each (surgauto run
+  /// --trace-rings writes them to rings.txt): t, the TCP, the gripper's width, the held ring, and
+  /// each ring's colour, centre and axis. For looking at what the rings did; nothing reads it back.
+  std::vector<std::string>* ring_trace = nullptr;
 };
 
 /// Sets every board ring's target peg (scene::Ring::target) to the one the task's ontology gives

@@ -193,3 +193,89 @@ TEST(GraspCheck, ARingLyingBesideAPegHasAGraspOnEverySideOfIt) {
 }
 
 }  // namespace
+
+namespace {
+
+// A free red ring with a blue ring lying `gap` m beyond it (tube to tube) on its +x side.
+scene::Board board_with_neighbour(double gap) {
+  scene::Board b = board_beside(0.0, false);
+  scene::Ring blue = b.rings[0];
+  blue.colour = scene::Colour::kBlue;
+  blue.centre.x() += 2 * (kMajor + kMinor) + gap;
+  b.rings.push_back(blue);
+  return b;
+}
+
+core::Percept percept_with_neighbour(const scene::Board& b) {
+  core::Percept p = percept_of(b);
+  core::RingPercept& blue = p.rings[core::kColourBlue];
+  blue.found = true;
+  blue.colour = core::kColourBlue;
+  blue.centre = b.rings[1].centre;
+  return p;
+}
+
+// Where the finger away from the red ring's centre ends up for candidate k (radial heading): the
+// candidate point plus one finger's opening along the radius (the pad's inner face), by hand.
+double outer_finger_x(const core::Percept& p, int k, double open_finger) {
+  const core::RingPercept& r = p.rings[core::kColourRed];
+  const Eigen::Vector3d radial = (r.candidates[static_cast<std::size_t>(k)].point - r.centre).normalized();
+  return (r.candidates[static_cast<std::size_t>(k)].point + open_finger * radial).x();
+}
+
+}  // namespace
+
+TEST(GraspCheck, NoFingerLandsOnANeighbouringRing) {
+  // The blue ring 1 cm beyond the red one: the candidate facing it puts its outer finger (the
+  // pad's inner face 2.25 cm past the tube's centre circle, by hand: x = 0.6025) over the blue
+  // ring's tube (x 0.596 .. 0.608), so it is refused, at every heading tried; the one facing away
+  // passes. With the neighbour check off, the facing candidate passes: the check is what refused it.
+  const scene::Board b = board_with_neighbour(0.01);
+  robot::GraspCheckOptions o;
+  o.want_reachable = 8;  // every candidate checked
+  const double blue_inner = b.rings[1].centre.x() - kMajor - kMinor, blue_tube_out = b.rings[1].centre.x() - kMajor + kMinor;
+  core::Percept p = percept_with_neighbour(b);
+  ASSERT_GT(outer_finger_x(p, 0, o.open_finger), blue_inner);
+  ASSERT_LT(outer_finger_x(p, 0, o.open_finger), blue_tube_out) << "the hand check: candidate 0's outer finger is over the tube";
+  robot::GraspChecker checker(b, kReady, o);
+  checker.check(p);
+  const core::RingPercept& r = p.rings[core::kColourRed];
+  EXPECT_TRUE(r.candidates[0].checked());
+  EXPECT_FALSE(r.candidates[0].passed()) << "the candidate facing the blue ring";
+  EXPECT_TRUE(r.candidates[4].passed()) << "the candidate facing away";
+
+  o.neighbour_clearance = -1.0;
+  core::Percept p_off = percept_with_neighbour(b);
+  robot::GraspChecker unchecked(b, kReady, o);
+  unchecked.check(p_off);
+  EXPECT_TRUE(p_off.rings[core::kColourRed].candidates[0].passed()) << "without the neighbour check";
+
+  // 8 cm apart (tube to tube) the fingers, 2.25 cm out plus the pad, are clear: nothing refused.
+  const scene::Board far = board_with_neighbour(0.08);
+  o.neighbour_clearance = robot::GraspCheckOptions{}.neighbour_clearance;
+  core::Percept p_far = percept_with_neighbour(far);
+  robot::GraspChecker far_checker(far, kReady, o);
+  far_checker.check(p_far);
+  EXPECT_EQ(reachable_count(p_far), 8);
+}
+
+TEST(GraspCheck, ANeighbourThatMovesAwayIsCheckedAgain) {
+  // The answers are reused while the ring stays put, but not when a neighbour moved: candidate 0,
+  // refused beside the blue ring, passes once the blue ring is 8 cm off.
+  const scene::Board b = board_with_neighbour(0.01);
+  robot::GraspCheckOptions o;
+  o.want_reachable = 8;
+  robot::GraspChecker checker(b, kReady, o);
+  core::Percept p = percept_with_neighbour(b);
+  checker.check(p);
+  ASSERT_FALSE(p.rings[core::kColourRed].candidates[0].passed());
+  core::Percept moved = percept_with_neighbour(b);
+  moved.rings[core::kColourBlue].centre.x() += 0.07;
+  checker.check(moved);
+  EXPECT_TRUE(moved.rings[core::kColourRed].candidates[0].passed());
+  // And a blue ring carried above (its centre 10 cm up) is no neighbour.
+  core::Percept lifted = percept_with_neighbour(b);
+  lifted.rings[core::kColourBlue].centre.z() += 0.10;
+  checker.check(lifted);
+  EXPECT_TRUE(lifted.rings[core::kColourRed].candidates[0].passed());
+}

@@ -1,6 +1,7 @@
 // The robot-side grasp check (grasp_checker.hpp).
 #include "surgauto/robot/grasp_checker.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 
@@ -13,6 +14,86 @@ constexpr double kPi = 3.141592653589793;
 using core::planar_angle;
 double wrap(double a) { return core::wrap_angle(a); }
 
+// The footprint of one finger shape in plan view: the corners of what encloses it (a box's or a
+// mesh's bounding box, a capsule's or cylinder's axis, a sphere's centre), grown by `grow`.
+struct Footprint {
+  std::array<Eigen::Vector2d, 16> hull{};  ///< convex hull in plan view, counter-clockwise
+  int n = 0;
+  double grow = 0;   ///< m, added all round (a capsule's radius)
+  double z_min = 0;  ///< its lowest point, m
+};
+
+int shape_corners(const CollisionShape& s, std::array<Eigen::Vector3d, 8>& out, double& grow) {
+  grow = 0;
+  Eigen::Vector3d lo = Eigen::Vector3d::Zero(), hi = Eigen::Vector3d::Zero();
+  switch (s.type) {
+    case ShapeType::kBox: lo = -0.5 * s.box_size; hi = 0.5 * s.box_size; break;
+    case ShapeType::kMesh:
+      if (s.mesh) { lo = s.mesh->lower; hi = s.mesh->upper; }
+      break;
+    case ShapeType::kSphere: grow = s.radius; out[0] = Eigen::Vector3d::Zero(); return 1;
+    case ShapeType::kCapsule:
+    case ShapeType::kCylinder:
+      grow = s.radius;
+      out[0] = Eigen::Vector3d(0, 0, -0.5 * s.length);
+      out[1] = Eigen::Vector3d(0, 0, 0.5 * s.length);
+      return 2;
+  }
+  for (int k = 0; k < 8; ++k) out[static_cast<std::size_t>(k)] = Eigen::Vector3d(k & 1 ? hi.x() : lo.x(), k & 2 ? hi.y() : lo.y(), k & 4 ? hi.z() : lo.z());
+  return 8;
+}
+
+double cross(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+}
+
+// Convex hull (monotone chain) of pts[0..n) into f.hull; no allocation.
+void plan_hull(std::array<Eigen::Vector2d, 16>& pts, int n, Footprint& f) {
+  std::sort(pts.begin(), pts.begin() + n, [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  std::array<Eigen::Vector2d, 33> h{};
+  int k = 0;
+  for (int i = 0; i < n; ++i) {
+    while (k >= 2 && cross(h[static_cast<std::size_t>(k - 2)], h[static_cast<std::size_t>(k - 1)], pts[static_cast<std::size_t>(i)]) <= 0) --k;
+    h[static_cast<std::size_t>(k++)] = pts[static_cast<std::size_t>(i)];
+  }
+  for (int i = n - 2, lower = k + 1; i >= 0; --i) {
+    while (k >= lower && cross(h[static_cast<std::size_t>(k - 2)], h[static_cast<std::size_t>(k - 1)], pts[static_cast<std::size_t>(i)]) <= 0) --k;
+    h[static_cast<std::size_t>(k++)] = pts[static_cast<std::size_t>(i)];
+  }
+  f.n = std::max(1, std::min(16, k - 1));
+  for (int i = 0; i < f.n; ++i) f.hull[static_cast<std::size_t>(i)] = h[static_cast<std::size_t>(i)];
+}
+
+double segment_distance(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  const Eigen::Vector2d ab = b - a;
+  const double l2 = ab.squaredNorm();
+  const double t = l2 > 0 ? std::clamp((p - a).dot(ab) / l2, 0.0, 1.0) : 0.0;
+  return (a + t * ab - p).norm();
+}
+
+// Nearest and farthest distances from c to the footprint (0 nearest when c is inside).
+void distance_range(const Footprint& f, const Eigen::Vector2d& c, double& near, double& far) {
+  far = 0;
+  for (int i = 0; i < f.n; ++i) far = std::max(far, (f.hull[static_cast<std::size_t>(i)] - c).norm());
+  far += f.grow;
+  if (f.n == 1) {
+    near = (f.hull[0] - c).norm();
+  } else {
+    bool inside = f.n >= 3;
+    near = 1e300;
+    for (int i = 0; i < f.n; ++i) {
+      const Eigen::Vector2d& a = f.hull[static_cast<std::size_t>(i)];
+      const Eigen::Vector2d& b = f.hull[static_cast<std::size_t>((i + 1) % f.n)];
+      if (cross(a, b, c) < 0) inside = false;
+      near = std::min(near, segment_distance(c, a, b));
+    }
+    if (inside) near = 0;
+  }
+  near = std::max(0.0, near - f.grow);
+}
+
 }  // namespace
 
 GraspChecker::GraspChecker(const scene::Board& board, const Joints& seed_q, GraspCheckOptions options)
@@ -20,6 +101,7 @@ GraspChecker::GraspChecker(const scene::Board& board, const Joints& seed_q, Gras
   world_ = std::make_unique<CollisionWorld>(model_, load_skip_list(default_skip_list_path(), &model_));
   rng_.s = options_.seed * 0xD1B54A32D192ED03ull + 7;
   for (int i = 0; i < core::kMaxRings; ++i) target_[static_cast<std::size_t>(i)] = i;
+  init_fingers();
 }
 
 GraspChecker::GraspChecker(const RobotModel& model, const std::vector<LinkPair>& skip, const scene::Board& board,
@@ -28,9 +110,91 @@ GraspChecker::GraspChecker(const RobotModel& model, const std::vector<LinkPair>&
   world_ = std::make_unique<CollisionWorld>(model_, skip);
   rng_.s = options_.seed * 0xD1B54A32D192ED03ull + 7;
   for (int i = 0; i < core::kMaxRings; ++i) target_[static_cast<std::size_t>(i)] = i;
+  init_fingers();
 }
 
 GraspChecker::~GraspChecker() = default;
+
+void GraspChecker::init_fingers() {
+  kin_ = std::make_unique<Kinematics>(model_);
+  for (std::size_t i = 0; i < model_.shapes.size(); ++i)
+    if (!model_.shapes[i].slide_axis.isZero()) finger_shapes_.push_back(static_cast<int>(i));
+}
+
+double GraspChecker::minor_of(int colour) const {
+  for (const auto& r : board_.rings)
+    if (static_cast<int>(r.colour) == colour) return r.minor_radius;
+  return 0.006;
+}
+
+double GraspChecker::ring_major(int colour) const {
+  for (const auto& r : board_.rings)
+    if (static_cast<int>(r.colour) == colour) return r.major_radius;
+  return 0.03;
+}
+
+int GraspChecker::neighbours_of(const core::Percept& p, int slot, std::array<Neighbour, core::kMaxRings>& out) const {
+  // The other rings found lying on something (not one carried or falling: its centre no higher
+  // than a ring standing on its rim), near enough for a finger of this ring's grasp to reach.
+  const core::RingPercept& me = p.rings[static_cast<std::size_t>(slot)];
+  int n = 0;
+  for (int j = 0; j < static_cast<int>(p.rings.size()); ++j) {
+    const core::RingPercept& r = p.rings[static_cast<std::size_t>(j)];
+    if (j == slot || !r.found) continue;
+    const double major = ring_major(j), minor = minor_of(j);
+    if (r.centre.z() - board_.table_height > 2 * major + minor + 0.01) continue;  // carried or falling
+    const double reach = ring_major(slot) + minor_of(slot) + 2 * options_.open_finger + 0.05 + major + minor;
+    if (std::hypot(r.centre.x() - me.centre.x(), r.centre.y() - me.centre.y()) > reach) continue;
+    Neighbour& nb = out[static_cast<std::size_t>(n++)];
+    nb.slot = j;
+    nb.centre = r.centre;
+    nb.axis = r.axis;
+    nb.major = major;
+    nb.minor = minor;
+  }
+  return n;
+}
+
+bool GraspChecker::clear_of_neighbours(const Joints& q_grasp, double minor) const {
+  if (options_.neighbour_clearance < 0 || neighbour_count_ == 0) return true;
+  Frames frames;
+  kin_->frames(q_grasp, frames);
+  const double m = options_.neighbour_clearance;
+  for (const int index : finger_shapes_) {
+    const CollisionShape& s = model_.shapes[static_cast<std::size_t>(index)];
+    // The finger swept from open_finger in to the tube (the pads on it): the hull of both places.
+    std::array<Eigen::Vector3d, 8> corners{};
+    Footprint f;
+    const int nc = shape_corners(s, corners, f.grow);
+    std::array<Eigen::Vector2d, 16> pts{};
+    int np = 0;
+    f.z_min = 1e300;
+    for (const double finger : {options_.open_finger, minor}) {
+      const Eigen::Isometry3d pose = shape_pose(s, frames, finger);
+      for (int k = 0; k < nc; ++k) {
+        const Eigen::Vector3d w = pose * corners[static_cast<std::size_t>(k)];
+        pts[static_cast<std::size_t>(np++)] = w.head<2>();
+        f.z_min = std::min(f.z_min, w.z() - f.grow);
+      }
+    }
+    plan_hull(pts, np, f);
+    for (int j = 0; j < neighbour_count_; ++j) {
+      const Neighbour& nb = neighbours_[static_cast<std::size_t>(j)];
+      const double tilt_sin = std::sqrt(std::max(0.0, 1.0 - nb.axis.z() * nb.axis.z()));
+      const double top = nb.centre.z() + nb.minor + nb.major * tilt_sin;
+      if (f.z_min > top + m) continue;  // the finger stays above it
+      double near = 0, far = 0;
+      distance_range(f, nb.centre.head<2>(), near, far);
+      // Flat (within 10 degrees): its tube is the annulus R - r .. R + r in plan view; tilted: the
+      // whole disc it may cover.
+      const bool flat = std::abs(nb.axis.z()) >= std::cos(10.0 * kPi / 180.0);
+      const double outer = nb.major + nb.minor + m;
+      const double inner = flat ? nb.major - nb.minor - m : -1.0;
+      if (near < outer && far > inner) return false;
+    }
+  }
+  return true;
+}
 
 void GraspChecker::update_pegs(const core::Percept& p) {
   // Perception calibrates the pegs over frames: the world is made again when more are known (and
@@ -138,6 +302,7 @@ bool GraspChecker::reachable(const core::Vec3& point, const core::Vec3& centre, 
     if (!pose_free(pre, h, seed_q_, q_pre)) continue;
     if (!pose_free(grasp, h, q_pre, q_grasp)) continue;
     if (!ik_->segment_free(q_pre, q_grasp, options_.finger)) continue;  // the straight descent
+    if (!clear_of_neighbours(q_grasp, minor_of(colour))) continue;     // no finger on another ring
     if (!placeable(point - centre, colour, h, q_grasp)) continue;        // and the place
     heading_out = h;
     return true;
@@ -152,7 +317,13 @@ void GraspChecker::check(core::Percept& p) {
     core::RingPercept& r = p.rings[static_cast<std::size_t>(s)];
     if (!r.found || r.candidate_count <= 0) continue;
     Cached& c = cache_[static_cast<std::size_t>(s)];
-    const bool reuse = c.valid && (r.centre - c.centre).norm() <= options_.reuse_distance;
+    neighbour_count_ = neighbours_of(p, s, neighbours_);
+    bool reuse = c.valid && (r.centre - c.centre).norm() <= options_.reuse_distance && c.neighbour_count == neighbour_count_;
+    for (int j = 0; reuse && j < neighbour_count_; ++j) {
+      const Neighbour& a = neighbours_[static_cast<std::size_t>(j)];
+      const Neighbour& b = c.neighbours[static_cast<std::size_t>(j)];
+      reuse = a.slot == b.slot && (a.centre - b.centre).norm() <= options_.reuse_distance && (a.axis - b.axis).norm() <= 0.05;
+    }
     if (reuse) {
       for (int k = 0; k < r.candidate_count; ++k) {
         core::GraspCandidate& g = r.candidates[static_cast<std::size_t>(k)];
@@ -170,6 +341,8 @@ void GraspChecker::check(core::Percept& p) {
     c.valid = true;
     c.centre = r.centre;
     c.count = r.candidate_count;
+    c.neighbour_count = neighbour_count_;
+    c.neighbours = neighbours_;
     for (int k = 0; k < r.candidate_count; ++k) {
       core::GraspCandidate& g = r.candidates[static_cast<std::size_t>(k)];
       const auto ks = static_cast<std::size_t>(k);

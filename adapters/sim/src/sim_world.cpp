@@ -320,6 +320,10 @@ Status SimWorld::set_joint_targets(std::span<const double> q, std::span<const do
 Status SimWorld::set_finger_opening(double opening_m) {
   if (!std::isfinite(opening_m)) return Status::kNonFiniteCommand;
   if (opening_m < 0 || opening_m > settings_.finger_max_opening_m) return Status::kOutOfRange;
+  // A new opening starts from where the pads are, as a real gripper's move does (not from the
+  // last command: pads closed on a tube to a command of 0 would first wait out the ramp from 0 up
+  // to the tube before letting it go).
+  if (opening_m != impl_->goal_opening) impl_->cmd_opening = std::clamp(finger_opening(), 0.0, settings_.finger_max_opening_m);
   impl_->goal_opening = opening_m;
   return Status::kOk;
 }

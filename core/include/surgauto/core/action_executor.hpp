@@ -128,8 +128,10 @@ class ActionExecutor {
   Status follow_target(const WorldModel& world) noexcept;
   /// Advances the motion by dt_ns of time. setpoint: the pose the robot was last sent (the
   /// fingers' heading is checked on it); measured: the robot's measured TCP pose (arrival; a DMP's
-  /// clock slows while it or the set-point trails the DMP, in position or orientation).
-  Status advance(int64_t dt_ns, int64_t now_ns, const Pose& setpoint, const Pose& measured, const WorldModel& world,
+  /// clock slows while it or the set-point trails the DMP, in position or orientation); gripper_width:
+  /// the measured opening (letting a ring go, the tool backs up once it reads open).
+  Status advance(int64_t dt_ns, int64_t now_ns, const Pose& setpoint, const Pose& measured, double gripper_width,
+                 const WorldModel& world,
                  const ObstacleField* field) noexcept;
   /// Moves the tool, fingers as they are, straight (the zero-forcing DMP, around the pegs) to a
   /// place the camera may see past it, keeping the action and its ring; ends in kHold. The next
@@ -191,6 +193,8 @@ class ActionExecutor {
   bool straight(double dt) noexcept;  ///< moves the desired position toward goal_; true on it
   bool aimed(const Pose& setpoint) const noexcept;
   bool arrived(const Vec3& measured) const noexcept;
+  /// Letting a ring go: the fingers read open (the OpenGripper width), or motion.open_timeout_ns passed.
+  bool fingers_let_go() const noexcept;
   Status arrive() noexcept;  ///< a straight move arrived: the grasp target's answer, then the table
   void take_grasp(const Vec3& grasp) noexcept;  ///< the fingers aimed at the grasp target, which takes `grasp`
   void settle() noexcept;  ///< the settle judge's answer, then the table
@@ -234,6 +238,8 @@ class ActionExecutor {
   bool released_lifted_ = false;
   bool looking_ = false;  ///< the motion is a look aside (look_from), not the action's own
   bool release_confirmed_ = false;
+  int64_t open_since_ns_ = 0;  ///< when the fingers last began to open on a ring (kOpen, kRetreat)
+  double gripper_width_ = 0;   ///< the measured width at the last advance, m
   int64_t now_ns_ = 0;  ///< the clock at the last advance (a release entered between ticks takes it)
   int64_t blocked_since_ns_ = -1;
   Vec3 measured_ = Vec3::Zero();  ///< the measured tool position at the last advance  ///< a descent's set-point at its goal, the tool not there, since; -1: not so

@@ -38,6 +38,11 @@ struct MotionSettings {
   /// A grasp's descent whose set-point reached its goal while the measured tool stays farther than
   /// arrive_tolerance from it this long is blocked: the fingers close there (PhaseEvent::kBlocked).
   int64_t blocked_timeout_ns = kNsPerS;
+  /// Letting a ring go (a place's kOpen, a release's kRetreat), the tool backs up only once the
+  /// measured gripper width reads open (the ontology's OpenGripper width), or this long after the
+  /// fingers began to open: backing up while they still pinch the tube lifts the ring off its peg (a
+  /// real gripper takes about half a second to open; the physics world showed it, docs/controller.md).
+  int64_t open_timeout_ns = 2 * kNsPerS;
   double aim_tolerance = 0.01;           ///< rad: the set-point orientation this close to its target counts as aimed
   double pregrasp_height = 0.03;         ///< m: a grasp motion's DMP ends this far above the grasp point
   double prerelease_height = 0.05;       ///< m: a place motion's DMP ends this far above the release point
@@ -217,6 +222,7 @@ void visit_settings(S& s, V&& v) {
   v("motion.approach_speed", s.motion.approach_speed);
   v("motion.arrive_tolerance", s.motion.arrive_tolerance);
   v("motion.blocked_timeout_ns", s.motion.blocked_timeout_ns);
+  v("motion.open_timeout_ns", s.motion.open_timeout_ns);
   v("motion.aim_tolerance", s.motion.aim_tolerance);
   v("motion.pregrasp_height", s.motion.pregrasp_height);
   v("motion.prerelease_height", s.motion.prerelease_height);

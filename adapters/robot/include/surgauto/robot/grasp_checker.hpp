@@ -4,7 +4,9 @@
 // without collision (collision-free IK at both, tool down, the straight joint move between them
 // free), and, holding the ring there, reaches the place over its peg the same way (the release
 // pose and the one prerelease_height above it: a grasp that leaves the hand against the base or a
-// neighbouring peg at the release is no grasp), against the table and the pegs as perception calibrated them, fingers open. Of the two
+// neighbouring peg at the release is no grasp), against the table and the pegs as perception calibrated them, fingers open,
+// and with the fingers (opened to open_finger, descending and closing on the tube) clear of every other ring perception found
+// lying there. Of the two
 // equivalent finger headings, the one that keeps the wrist near the middle of its range is tried
 // first; when neither passes, each turned by oblique_heading to either side (a ring beside a tall
 // peg: the hand's long axis past the peg, not at it); the one that passes is written into the candidate. Candidates are checked in order until
@@ -15,10 +17,12 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <vector>
 
 #include "surgauto/core/percept.hpp"
 #include "surgauto/robot/collision_world.hpp"
 #include "surgauto/robot/ik.hpp"
+#include "surgauto/robot/kinematics.hpp"
 #include "surgauto/robot/robot_model.hpp"
 #include "surgauto/scene/board.hpp"
 
@@ -47,6 +51,16 @@ struct GraspCheckOptions {
   /// long axis then points past a peg beside the ring instead of at it. 0: radial headings only.
   /// Keep it within what the gripper holds (the simulator's grasp_max_misalignment, 45 degrees).
   double oblique_heading = 0.5235987755982988;
+  /// m: one finger's opening when the controller opens the hand before a grasp (half of
+  /// task.gripper_open_width). The fingers' footprint, from this opening in to the tube, is checked
+  /// against the other rings (below).
+  double open_finger = 0.0225;
+  /// m: the fingers, descending to the grasp and closing, keep this far from every other ring
+  /// perception found (its tube, in plan view, when the fingertips come down below its top): a pad
+  /// that lands on a neighbouring ring presses it into the table or shoves it. Covers the fit's
+  /// error of a ring's centre (about 1 mm), the pads' compliance and the ring being squeezed (3 mm let
+  /// a pad graze the neighbour: Monte Carlo seed 271828, episode 38). Negative: not checked.
+  double neighbour_clearance = 0.005;
 };
 
 class GraspChecker {
@@ -68,15 +82,29 @@ class GraspChecker {
   int64_t ik_checks() const noexcept { return ik_checks_; }
 
  private:
+  /// Another ring the fingers must keep clear of (as perceived).
+  struct Neighbour {
+    int slot = -1;
+    core::Vec3 centre = core::Vec3::Zero(), axis = core::Vec3::UnitZ();
+    double major = 0, minor = 0;
+  };
   struct Cached {
     bool valid = false;
     core::Vec3 centre = core::Vec3::Zero();
+    /// The neighbours the answers were found with (a neighbour that appears, goes or moves: checked again).
+    int neighbour_count = 0;
+    std::array<Neighbour, core::kMaxRings> neighbours{};
     int count = 0;
     std::array<double, core::kMaxGraspCandidates> angle{}, heading{};
     std::array<bool, core::kMaxGraspCandidates> checked{}, reachable{};
   };
   bool reachable(const core::Vec3& point, const core::Vec3& centre, int colour, double radial_heading, double& heading_out);
   bool placeable(const core::Vec3& offset, int colour, double heading, const Joints& from);
+  bool clear_of_neighbours(const Joints& q_grasp, double minor) const;
+  int neighbours_of(const core::Percept& p, int slot, std::array<Neighbour, core::kMaxRings>& out) const;
+  double minor_of(int colour) const;
+  double ring_major(int colour) const;
+  void init_fingers();
   bool pose_free(const core::Vec3& p, double heading, const Joints& from, Joints& q);
   void update_pegs(const core::Percept& percept);
 
@@ -85,6 +113,10 @@ class GraspChecker {
   GraspCheckOptions options_;
   std::unique_ptr<CollisionWorld> world_;
   std::unique_ptr<IkSolver> ik_;
+  std::unique_ptr<Kinematics> kin_;
+  std::vector<int> finger_shapes_;  ///< indices in model_.shapes of the shapes the finger joints carry
+  int neighbour_count_ = 0;  ///< the neighbours of the ring being checked
+  std::array<Neighbour, core::kMaxRings> neighbours_{};
   Joints seed_q_;
   RngState rng_;
   bool pegs_set_ = false;
