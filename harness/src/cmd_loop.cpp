@@ -204,12 +204,19 @@ int cmd_merge(const std::vector<std::string>& dirs, const std::string& out) {
   return r.successes == r.total ? kExitOk : kExitTaskFailed;
 }
 
+// surgauto run's world: physics wherever MuJoCo was built in.
+#if SURGAUTO_HAVE_SIM
+constexpr const char* kDefaultRunWorld = "physics";
+#else
+constexpr const char* kDefaultRunWorld = "kinematic";
+#endif
+
 }  // namespace
 
 void register_loop_commands(CLI::App& app) {
   {
     auto* c = app.add_subcommand("run", "Run a scenario closed-loop in simulation; write report, session and pictures");
-    static std::string scenario, out = "out/run", fixtures, task, world = "kinematic";
+    static std::string scenario, out = "out/run", fixtures, task, world = kDefaultRunWorld;
     static bool quiet = false, compress = false, trace = false;
     static int rate = 0;
     static RobotFlags robot_flags;
@@ -222,7 +229,7 @@ void register_loop_commands(CLI::App& app) {
     c->add_option("--task", task, "task folder: ontology.owx, dmps/ (default: FIXTURES/tasks/peg_and_ring)");
     c->add_flag("--quiet", quiet, "no progress line");
     c->add_flag("--compress", compress, "write session and outputs zstd-compressed (.zst)");
-    c->add_option("--world", world, "physics (MuJoCo: the rings, arm and fingers as bodies, the verdict from the physics state) or kinematic (default)");
+    c->add_option("--world", world, "physics (default; MuJoCo: the rings, arm and fingers as bodies, the verdict from the physics state) or kinematic (the hand-written ring rules)");
     c->add_flag("--trace-rings", trace, "also write rings.txt: the TCP, the gripper and every ring's true pose every 10 ms");
     add_robot_flags(c, robot_flags);
     c->callback([] { command_exit_code() = run_guarded("run", [] { return cmd_run(scenario, out, fixtures, task, quiet, compress, rate, robot_flags, sets, world, trace); }); });

@@ -1,6 +1,7 @@
 // The scenario's faults in the closed loop (fault_injector.hpp).
 #include "fault_injector.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string_view>
 
@@ -20,6 +21,7 @@ double gesture_duration(const core::ControllerConfig& c, core::ActionMotion moti
 // reach 3 cm above the tool centre point, the tips 5 mm below it: 4 cm clears the 6 mm tube).
 constexpr double kMissLift_m = 0.04;
 constexpr int64_t kMissHold_ns = 5 * core::kNsPerS;
+constexpr double kMendSpeed_m_s = 0.02;
 }  // namespace
 
 FaultInjector::FaultInjector(const std::vector<Fault>& faults, const core::ControllerConfig& config)
@@ -52,10 +54,20 @@ void FaultInjector::apply(int64_t t, int64_t period, int64_t action_start, const
                           RunResult& res) {
   const core::ActionMotion motion = core::motion_of(config_.rules, out.action);
   const bool physical = std::string_view(plant.arm().world_name()) == "physics";
-  if (miss_since_ >= 0 && (out.gripper_event == core::GripperAction::kOpen || motion != core::ActionMotion::kGrasp ||
-                           t - miss_since_ > kMissHold_ns)) {
-    plant.set_tool_offset(Eigen::Vector3d::Zero());
-    miss_since_ = -1;
+  // The slip is mended once the hand has backed away from the missed ring: the next grasp's or a
+  // place's motion begins (mended at the release, the arm dropped 4 cm toward the ring it missed).
+  const bool moved_on = (motion == core::ActionMotion::kGrasp && out.phase == core::MotionPhase::kDmp) ||
+                        (motion != core::ActionMotion::kGrasp && motion != core::ActionMotion::kRelease);
+  // Mended gradually (kMendSpeed): mended at once, the arm dropped 4 cm in a jerk and struck the
+  // table with a pad when the next grasp began from the grasp height.
+  if (miss_since_ >= 0 && (moved_on || t - miss_since_ > kMissHold_ns)) mending_ = true;
+  if (mending_) {
+    miss_offset_ = std::max(0.0, miss_offset_ - kMendSpeed_m_s * core::seconds(period));
+    plant.set_tool_offset(Eigen::Vector3d(0.0, 0.0, miss_offset_));
+    if (miss_offset_ <= 0.0) {
+      mending_ = false;
+      miss_since_ = -1;
+    }
   }
   for (std::size_t fi = 0; fi < faults_.size(); ++fi) {
     const Fault& f = faults_[fi];
@@ -93,9 +105,16 @@ void FaultInjector::apply(int64_t t, int64_t period, int64_t action_start, const
       }
     } else if (f.kind == FaultKind::kMissGrasp) {
       // The fingers close off the tube: on physics the tool is off it; kinematic, the ring slides away.
-      if (motion == core::ActionMotion::kGrasp && out.gripper_event == core::GripperAction::kClose && ring_ok && target_colour >= 0) {
+      // Physics: the calibration slips as the descent begins, so the hand comes down short of the tube
+      // and closes on air where the robot believes the tube is (a slip at the close made the arm jump
+      // 4 cm up and 1.5 cm aside with its pads on the table: FLS regression
+      // unchecked-candidate-after-a-miss, 24.7 N on the table).
+      const bool descending = motion == core::ActionMotion::kGrasp && out.phase == core::MotionPhase::kDescend && miss_since_ < 0;
+      const bool closing = motion == core::ActionMotion::kGrasp && out.gripper_event == core::GripperAction::kClose;
+      if ((physical ? descending : closing) && ring_ok && target_colour >= 0) {
         if (physical) {
-          // The robot closes where the core did not aim: the tool off the tube by a calibration slip.
+          miss_offset_ = kMissLift_m;
+          mending_ = false;
           plant.set_tool_offset(Eigen::Vector3d(0.0, 0.0, kMissLift_m));
           miss_since_ = t;
           --left_[fi];

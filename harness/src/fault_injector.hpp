@@ -40,6 +40,8 @@ class FaultInjector {
   /// Physics world: a missed grasp lifts the tool by kMissLift_m until the gripper next opens or
   /// the grasp motion ends (at most kMissHold_ns); -1: no miss in progress.
   int64_t miss_since_ = -1;
+  double miss_offset_ = 0;  ///< m: the calibration slip now (mended gradually, kMendSpeed)
+  bool mending_ = false;
 };
 
 }  // namespace surgauto::harness

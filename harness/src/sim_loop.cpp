@@ -135,7 +135,7 @@ void SimLoop::step_controller() {
   StageTiming& tm = res_.timing;
   in_.period_ns = pending_period_;
   pending_period_ = 0;
-  in_.robot = plant_->state();
+  in_.robot = plant_->reported_state();
   in_.percept = camera_->have_percept() ? camera_->percept() : core::Percept{};
   const auto c0 = Clock::now();
   controller_.step(in_, out_);

@@ -1,8 +1,8 @@
 #pragma once
 // The test's own judgement of a recorded verdict (session version 4), independent of the
 // simulator's and the core's code: the board is read from the scenario file with yaml-cpp, and
-// every ring must lie on its target peg (the file's `target`, else the peg of its colour) by plain geometry (its centre within the peg's
-// radius of the peg's axis, the ring flat and at rest on the board), with no collision and the
+// every ring must lie on its target peg (the file's `target`, else the peg of its colour) by plain geometry (the peg inside its
+// hole, the ring flat and at rest on the board), with no collision and the
 // task complete. An empty list of problems is a success.
 #include <cmath>
 #include <string>
@@ -81,15 +81,17 @@ inline std::vector<std::string> verdict_problems(const session::Session& s, cons
       bad.push_back("no " + c + " peg or ring on the board");
       continue;
     }
-    // On its peg: the ring's centre within the peg's radius of the peg's axis (x, y). Stricter than
-    // threading (the peg inside the hole allows 18 mm on the paper board): the ring was put down
-    // centred on its peg, as the placement aims. At rest: lying flat on the board, its centre one
-    // tube radius above it.
+    // On its peg: the peg inside the ring's hole, its axis within R - r - the peg's radius of the
+    // ring's centre (18 mm on the paper board), 0.5 mm more for the soft contacts (a ring resting
+    // against its peg in the physics world; the kinematic world put rings down centred). At rest: lying flat on the board, its centre one
+    // tube radius above it, within 0.5 mm (the physics world's soft contacts let a ring at rest sink
+    // about 20 um into the table; one on the peg's top or on another ring is centimetres up).
     const double off_axis = std::hypot(r.centre.x() - peg->x, r.centre.y() - peg->y);
-    if (!(off_axis <= peg->radius))
-      bad.push_back("the " + c + " ring's centre is " + std::to_string(off_axis * 1e3) + " mm from its peg's axis (more than the peg's radius, " +
-                    std::to_string(peg->radius * 1e3) + " mm)");
-    if (!(std::abs(r.centre.z() - (board.table_height + shape->minor_radius)) <= 1e-6))
+    const double hole = shape->major_radius - shape->minor_radius - peg->radius + 5e-4;
+    if (!(off_axis <= hole))
+      bad.push_back("the " + c + " ring's centre is " + std::to_string(off_axis * 1e3) + " mm from its peg's axis (its hole holds the peg within " +
+                    std::to_string(hole * 1e3) + " mm)");
+    if (!(std::abs(r.centre.z() - (board.table_height + shape->minor_radius)) <= 5e-4))
       bad.push_back("the " + c + " ring is not at rest on the board (centre z " + std::to_string(r.centre.z()) + " m)");
     if (!(std::abs(r.axis.z()) >= std::cos(1e-3) * r.axis.norm()))
       bad.push_back("the " + c + " ring does not lie flat");

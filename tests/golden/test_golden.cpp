@@ -81,7 +81,12 @@ TEST_P(Golden, RegeneratedFromItsScenarioGivesTheSameBytesAndASuccess) {
   const Scenario sc = load_scenario(scenario(name));
   Session s;
   std::vector<std::string> out;
-  const RunResult r = run_scenario(setup(name), sc, RunOptions{}, &s, &out);
+  // The goldens are physics runs (MuJoCo: the verdict from the physics state, docs/sim.md).
+  RunOptions opt;
+#if SURGAUTO_HAVE_SIM
+  opt.world = World::kPhysics;
+#endif
+  const RunResult r = run_scenario(setup(name), sc, opt, &s, &out);
   // The simulator's verdict, independent of the core's opinion, as it reports it ...
   EXPECT_TRUE(r.success) << name << ": " << r.reason;
   EXPECT_EQ(r.rings_placed, r.rings);
@@ -120,18 +125,22 @@ TEST(GoldenVerdict, ARingOffItsPegACollisionOrAnUnfinishedTaskIsRejected) {
     change(*s.verdict);
     return st::verdict_problems(session::parse_session(session::format_session(s), "changed"), board);
   };
-  // A ring centred within the peg's radius (6 mm) of its axis is on it; 7 mm off is not.
+  // A ring whose hole holds the peg (centre within R - r - peg radius = 18 mm of its axis, 0.5 mm
+  // more for soft contacts) is on it; 19 mm off is not.
   auto to_peg_offset = [&](session::Verdict& v, double dx) {
     v.rings[0].centre.x() = board.pegs[0].x + dx;  // ring 0 and peg 0: both red on the paper board
     v.rings[0].centre.y() = board.pegs[0].y;
   };
   ASSERT_EQ(st::colour_word(golden.verdict->rings[0].colour), board.pegs[0].colour);
-  EXPECT_TRUE(judged([&](session::Verdict& v) { to_peg_offset(v, 0.005); }).empty());
-  EXPECT_FALSE(judged([&](session::Verdict& v) { to_peg_offset(v, 0.007); }).empty());
+  EXPECT_TRUE(judged([&](session::Verdict& v) { to_peg_offset(v, 0.018); }).empty());
+  EXPECT_FALSE(judged([&](session::Verdict& v) { to_peg_offset(v, 0.019); }).empty());
   // Off its peg although the simulator's flag says on: the geometry decides.
   EXPECT_FALSE(judged([](session::Verdict& v) { v.rings[1].centre.x() += 0.05; }).empty());
   // On its peg but lying on the peg's top (not at rest on the board), or tilted.
   EXPECT_FALSE(judged([](session::Verdict& v) { v.rings[2].centre.z() += 0.08; }).empty());
+  // Sunk into the table by a soft contact (0.3 mm) is at rest; 2 mm up (on something) is not.
+  EXPECT_TRUE(judged([](session::Verdict& v) { v.rings[2].centre.z() -= 0.0003; }).empty());
+  EXPECT_FALSE(judged([](session::Verdict& v) { v.rings[2].centre.z() += 0.002; }).empty());
   EXPECT_FALSE(judged([](session::Verdict& v) { v.rings[2].axis = core::Vec3(0.0, 0.6, 0.8); }).empty());
   // On the peg of another colour: swap two rings' colours.
   EXPECT_FALSE(judged([](session::Verdict& v) { std::swap(v.rings[0].colour, v.rings[1].colour); }).empty());

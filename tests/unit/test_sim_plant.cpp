@@ -61,6 +61,24 @@ TEST(SimPlant, PhysicsWorldIsTheWorldSideAndTheArmHoldsItsStart) {
   EXPECT_TRUE(arm->fault_text().empty());
 }
 
+TEST(SimPlant, ACalibrationSlipMovesTheArmButNotWhatTheRobotReports) {
+  // The missed-grasp fault: every set-point offset by 4 cm up. The arm goes there (the physics
+  // state's tool rises), while the robot reports its tool where it believes it is: the set-point.
+  auto p = physics_plant(board());
+  core::Pose hold;
+  hold.position = p->state().tcp_position;
+  hold.orientation = p->state().tcp_orientation;
+  p->set_tool_offset(Eigen::Vector3d(0, 0, 0.04));
+  for (int i = 0; i < 1500; ++i) {
+    p->command(hold, core::GripperAction::kNone, 0.08);
+    p->step(kMs);
+  }
+  EXPECT_NEAR(p->state().tcp_position.z() - hold.position.z(), 0.04, 1e-3) << "the arm went to the offset set-point";
+  EXPECT_NEAR((p->reported_state().tcp_position - hold.position).norm(), 0.0, 1e-3) << "it reports the set-point it was sent";
+  p->set_tool_offset(Eigen::Vector3d::Zero());
+  EXPECT_EQ(p->reported_state().tcp_position, p->state().tcp_position);
+}
+
 TEST(SimPlant, TicksLongerThanAStepAdvanceWholeStepsAndCarryTheRest) {
   PhysicsArmOptions o;
   auto p = std::make_unique<robot::SimPlant>(panda(), robot::load_skip_list(robot::default_skip_list_path(), &panda()), board(),

@@ -66,6 +66,9 @@ void plan_hull(std::array<Eigen::Vector2d, 16>& pts, int n, Footprint& f) {
   for (int i = 0; i < f.n; ++i) f.hull[static_cast<std::size_t>(i)] = h[static_cast<std::size_t>(i)];
 }
 
+// A ring within 10 degrees of flat (its tube an annulus in plan view).
+bool lies_flat(const core::Vec3& axis) { return std::abs(axis.z()) >= std::cos(10.0 * kPi / 180.0) * axis.norm(); }
+
 double segment_distance(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
   const Eigen::Vector2d ab = b - a;
   const double l2 = ab.squaredNorm();
@@ -187,7 +190,7 @@ bool GraspChecker::clear_of_neighbours(const Joints& q_grasp, double minor) cons
       distance_range(f, nb.centre.head<2>(), near, far);
       // Flat (within 10 degrees): its tube is the annulus R - r .. R + r in plan view; tilted: the
       // whole disc it may cover.
-      const bool flat = std::abs(nb.axis.z()) >= std::cos(10.0 * kPi / 180.0);
+      const bool flat = lies_flat(nb.axis);
       const double outer = nb.major + nb.minor + m;
       const double inner = flat ? nb.major - nb.minor - m : -1.0;
       if (near < outer && far > inner) return false;
@@ -322,7 +325,10 @@ void GraspChecker::check(core::Percept& p) {
     for (int j = 0; reuse && j < neighbour_count_; ++j) {
       const Neighbour& a = neighbours_[static_cast<std::size_t>(j)];
       const Neighbour& b = c.neighbours[static_cast<std::size_t>(j)];
-      reuse = a.slot == b.slot && (a.centre - b.centre).norm() <= options_.reuse_distance && (a.axis - b.axis).norm() <= 0.05;
+      // Its centre, and whether it lies flat: the fit of a ring half hidden by a peg or the hand wanders
+      // by millimetres and degrees from frame to frame, and re-checking on that made the answers flicker
+      // (each check draws new IK seeds): a kinematic Monte Carlo episode re-aimed for 20 s.
+      reuse = a.slot == b.slot && (a.centre - b.centre).norm() <= options_.neighbour_reuse_distance && lies_flat(a.axis) == lies_flat(b.axis);
     }
     if (reuse) {
       for (int k = 0; k < r.candidate_count; ++k) {

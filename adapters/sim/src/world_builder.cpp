@@ -50,7 +50,7 @@ struct MjcfWriter {
   void header() {
     line("<mujoco model=\"surgauto_world\">");
     line("  <compiler angle=\"radian\" inertiafromgeom=\"auto\"/>");
-    line("  <option timestep=\"" + num(s.timestep_s) + "\" integrator=\"Euler\" cone=\"" +
+    line("  <option jacobian=\"" + std::string(s.sparse_jacobian ? "sparse" : "auto") + "\" timestep=\"" + num(s.timestep_s) + "\" integrator=\"Euler\" cone=\"" +
          (s.cone == Cone::kElliptic ? "elliptic" : "pyramidal") + "\" impratio=\"" + num(s.impratio) +
          "\" noslip_iterations=\"" + std::to_string(s.noslip_iterations) + "\" gravity=\"0 0 " +
          num(s.gravity_z_m_s2) + "\"/>");

@@ -61,6 +61,9 @@ struct GraspCheckOptions {
   /// error of a ring's centre (about 1 mm), the pads' compliance and the ring being squeezed (3 mm let
   /// a pad graze the neighbour: Monte Carlo seed 271828, episode 38). Negative: not checked.
   double neighbour_clearance = 0.005;
+  /// m: the answers are checked again when a neighbour moved farther than this (appeared, went, or
+  /// tilted), not on its fit's frame-to-frame wander; a smaller move eats into neighbour_clearance.
+  double neighbour_reuse_distance = 0.01;
 };
 
 class GraspChecker {

@@ -116,8 +116,16 @@ class SimPlant {
   /// A ring on the table is moved to a new centre (someone pushed it); false for the held one.
   bool move_ring(int index, const Eigen::Vector3d& centre) noexcept { return arm_->move_ring(index, centre); }
   /// A fault of the robot side's calibration: every set-point is offset by `offset` (base frame, m)
-  /// until cleared with zero. The fingers then close where the core did not aim (a missed grasp).
+  /// until cleared with zero, and the robot reports its tool where it believes it is
+  /// (reported_state()). The fingers then close where the core did not aim (a missed grasp).
   void set_tool_offset(const Eigen::Vector3d& offset) noexcept { tool_offset_ = offset; }
+  /// What the robot reports: state() with the tool where its calibration believes it is (the set-point
+  /// the core sent, not the offset one the arm went to). The core is given this.
+  core::RobotState reported_state() const noexcept {
+    core::RobotState s = arm_->state();
+    s.tcp_position -= tool_offset_;
+    return s;
+  }
 
   const scene::Board& board() const noexcept { return board_; }
   const RobotModel& model() const noexcept { return model_; }

@@ -28,6 +28,10 @@ struct PhysicsSettings {
   Cone cone = Cone::kElliptic;      ///< pyramidal without noslip dropped the ring
   double impratio = 10.0;           ///< impratio 1: 41 mm and 85 deg of slip in the fingers
   int32_t noslip_iterations = 5;    ///< 0: the held ring crept 1.3 mm in 5.5 s; 5 holds as 20 does
+  /// The constraint Jacobian sparse (mjJAC_SPARSE) rather than MuJoCo's automatic choice (dense
+  /// below 60 degrees of freedom): the same model, cheaper with many contacts. The FLS transfer (6
+  /// rings, about 150 ring-table contacts) ran 69 s dense and 52 s sparse on this machine.
+  bool sparse_jacobian = true;
   /// Noslip only while the fingers are commanded closed (the grasp closes or holds): the rest
   /// state then costs the no-noslip price. Off: noslip on every step.
   bool noslip_only_while_gripping = true;
@@ -108,6 +112,7 @@ void visit_physics_settings(S& s, V&& v) {
   v("cone", s.cone);
   v("impratio", s.impratio);
   v("noslip_iterations", s.noslip_iterations);
+  v("sparse_jacobian", s.sparse_jacobian);
   v("noslip_only_while_gripping", s.noslip_only_while_gripping);
   v("gravity_z_m_s2", s.gravity_z_m_s2);
   v("friction.table.sliding", s.table_friction.sliding);
