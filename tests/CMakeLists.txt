@@ -36,6 +36,9 @@ if(SURGAUTO_BUILD_TESTS)
   # ./dev's build directories from an absolute or a relative BUILD_DIR (./dev paths builds nothing).
   add_test(NAME dev.paths COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dev_paths.sh ${PROJECT_SOURCE_DIR})
   set_tests_properties(dev.paths PROPERTIES TIMEOUT 30)
+  # ./dev's ASan exclusion is an expression CTest reads, and excludes what it names.
+  add_test(NAME dev.asan_exclude COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dev_asan_exclude.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+  set_tests_properties(dev.asan_exclude PROPERTIES TIMEOUT 60)
   include(${CMAKE_CURRENT_SOURCE_DIR}/golden/determinism.cmake)
 endif()
 
