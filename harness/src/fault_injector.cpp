@@ -55,7 +55,8 @@ void FaultInjector::apply(int64_t t, int64_t period, int64_t action_start, const
   const core::ActionMotion motion = core::motion_of(config_.rules, out.action);
   const bool physical = std::string_view(plant.arm().world_name()) == "physics";
   // The slip is mended once the hand has backed away from the missed ring: the next grasp's or a
-  // place's motion begins (mended at the release, the arm dropped 4 cm toward the ring it missed).
+  // place's motion begins (mended at the release, the tool would come down 4 cm toward the ring it
+  // has just missed).
   const bool moved_on = (motion == core::ActionMotion::kGrasp && out.phase == core::MotionPhase::kDmp) ||
                         (motion != core::ActionMotion::kGrasp && motion != core::ActionMotion::kRelease);
   // Mended gradually (kMendSpeed): mended at once, the arm dropped 4 cm in a jerk and struck the
@@ -115,7 +116,7 @@ void FaultInjector::apply(int64_t t, int64_t period, int64_t action_start, const
         if (physical) {
           miss_offset_ = kMissLift_m;
           mending_ = false;
-          plant.set_tool_offset(Eigen::Vector3d(0.0, 0.0, kMissLift_m));
+          plant.set_tool_offset(Eigen::Vector3d(0.0, 0.0, miss_offset_));
           miss_since_ = t;
           --left_[fi];
           ++res.faults_applied;

@@ -263,10 +263,7 @@ bool GraspChecker::placeable(const core::Vec3& offset, int colour, double headin
   // top, the fingers on the tube's centre circle, one tube radius above its bottom.
   const int peg = colour >= 0 && colour < core::kMaxRings ? target_[static_cast<std::size_t>(colour)] : -1;
   if (peg < 0 || peg >= core::kMaxPegs || !peg_known_[static_cast<std::size_t>(peg)]) return true;  // nothing to check against yet
-  const scene::Ring* ring = nullptr;
-  for (const auto& r : board_.rings)
-    if (static_cast<int>(r.colour) == colour) ring = &r;
-  const double minor = ring ? ring->minor_radius : 0.006;
+  const double minor = minor_of(colour);
   const core::Vec3& top = peg_top_[static_cast<std::size_t>(peg)];
   const core::Vec3 release(top.x() + offset.x(), top.y() + offset.y(), top.z() + options_.release_clearance + minor);
   if (std::hypot(release.x(), release.y()) < options_.min_reach) return false;
@@ -326,8 +323,8 @@ void GraspChecker::check(core::Percept& p) {
       const Neighbour& a = neighbours_[static_cast<std::size_t>(j)];
       const Neighbour& b = c.neighbours[static_cast<std::size_t>(j)];
       // Its centre, and whether it lies flat: the fit of a ring half hidden by a peg or the hand wanders
-      // by millimetres and degrees from frame to frame, and re-checking on that made the answers flicker
-      // (each check draws new IK seeds): a kinematic Monte Carlo episode re-aimed for 20 s.
+      // by millimetres and degrees from frame to frame, and each re-check draws new IK seeds, so
+      // re-checking on that wander alone would let the answers change from frame to frame.
       reuse = a.slot == b.slot && (a.centre - b.centre).norm() <= options_.neighbour_reuse_distance && lies_flat(a.axis) == lies_flat(b.axis);
     }
     if (reuse) {
