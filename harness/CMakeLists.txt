@@ -32,25 +32,20 @@ if(TARGET surgauto_camera)
   target_compile_definitions(surgauto_harness_lib PUBLIC SURGAUTO_HAVE_CAMERA=1)
 endif()
 
-if(TARGET surgauto_sim)
-  # The physics world (MuJoCo) for the closed loop's --world physics.
-  target_link_libraries(surgauto_harness_lib PUBLIC surgauto::sim)
-  target_compile_definitions(surgauto_harness_lib PUBLIC SURGAUTO_HAVE_SIM=1)
-endif()
 
 if(SURGAUTO_INSTALL)
   install(TARGETS surgauto RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 
-# The closed loop needs all three adapters.
-if(TARGET surgauto_knowledge AND TARGET surgauto_robot AND TARGET surgauto_camera)
+# The closed loop needs the knowledge, robot and camera adapters and the physics world (MuJoCo).
+if(TARGET surgauto_knowledge AND TARGET surgauto_robot AND TARGET surgauto_camera AND TARGET surgauto_sim)
   find_package(yaml-cpp REQUIRED)
   find_package(nlohmann_json 3.10 REQUIRED)
   target_sources(surgauto_harness_lib PRIVATE src/scenario.cpp src/simulation.cpp src/sim_loop.cpp src/camera_feed.cpp src/fault_injector.cpp src/run_record.cpp
-    src/run_verdict.cpp src/stop_reason.cpp src/ring_lookup.cpp src/distribution.cpp src/montecarlo.cpp src/report.cpp src/cmd_loop.cpp)
+    src/run_verdict.cpp src/stop_reason.cpp src/ring_lookup.cpp src/plant_setup.cpp src/distribution.cpp src/montecarlo.cpp src/report.cpp src/cmd_loop.cpp)
   find_package(Threads REQUIRED)
   target_link_libraries(surgauto_harness_lib PUBLIC Threads::Threads)
-  target_link_libraries(surgauto_harness_lib PUBLIC surgauto::session surgauto::config yaml-cpp nlohmann_json::nlohmann_json)
+  target_link_libraries(surgauto_harness_lib PUBLIC surgauto::session surgauto::config surgauto::sim yaml-cpp nlohmann_json::nlohmann_json)
   target_compile_definitions(surgauto_harness_lib PUBLIC SURGAUTO_HAVE_LOOP=1)
   add_subdirectory(examples)
 endif()

@@ -1,6 +1,6 @@
 # surgauto::robot: the Panda from a URDF (urdfdom; collision meshes read with assimp), kinematics, the FCL collision
 # world with its certified swept-segment check, collision-free IK by seeded sampling + DLS, the
-# joint-space planner (OMPL RRT-Connect), and the simulated arm with its gripper.
+# joint-space planner (OMPL RRT-Connect), the joint reference (rate-limited joint targets) and the simulated plant (IK, planner) that drives a world.
 find_package(urdfdom REQUIRED)
 find_package(fcl REQUIRED)
 find_package(tinyxml2 REQUIRED)
@@ -21,7 +21,7 @@ add_library(surgauto_robot
   src/collision_segment.cpp
   src/ik.cpp
   src/joint_planner.cpp
-  src/simulated_arm.cpp
+  src/joint_reference.cpp
   src/sim_plant.cpp
   src/grasp_checker.cpp
 )

@@ -247,7 +247,7 @@ int main(int argc, char** argv) {
     const int64_t limit_ms = seconds > 0 ? static_cast<int64_t>(std::llround(seconds * 1000.0))
                                          : static_cast<int64_t>(std::llround(task.scenario.time_limit * 1000.0));
     const std::size_t n = static_cast<std::size_t>(limit_ms) + 16;
-    const std::unique_ptr<robot::SimPlant> plant_owner = examples::make_plant(task);
+    const std::unique_ptr<robot::SimPlant> plant_owner = examples::make_plant(task, core::kNsPerMs);  // libfranka: 1 kHz
     robot::SimPlant& plant = *plant_owner;
     camera::SimulatedCamera camera(task.scenario.board, task.scenario.camera_seed, task.scenario.full_perception_every);
     TripleBuffer<core::Percept> percepts;

@@ -46,7 +46,7 @@ using namespace examples;  // the interface names and indices
 class SimHardware {
  public:
   void on_configure(const examples::TaskSetup& task) {
-    plant_ = examples::make_plant(task);
+    plant_ = examples::make_plant(task, core::period_of_rate(task.scenario.robot_hz));  // the controller manager's rate
     read(Time{}, Duration{});
     for (int i = 0; i < 7; ++i) command_[static_cast<std::size_t>(i)] = state_[static_cast<std::size_t>(i)];  // hold where it is
     command_[kCWidth] = 0.08;

@@ -50,8 +50,7 @@ void make_dir(const std::string& d) {
 }
 
 int cmd_run(const std::string& scenario_path, const std::string& out, const std::string& fixtures, const std::string& task, bool quiet,
-            bool compress, int rate, const RobotFlags& robot_flags, const std::vector<std::string>& sets, const std::string& world,
-            bool trace) {
+            bool compress, int rate, const RobotFlags& robot_flags, const std::vector<std::string>& sets, bool trace) {
   Scenario sc = scenario_path.empty() ? paper_scenario() : load_scenario(scenario_path);
   for (const std::string& t : sets) sc.settings.push_back(parse_setting_override(t));  // over the scenario's settings:
   if (!sets.empty()) {
@@ -67,7 +66,6 @@ int cmd_run(const std::string& scenario_path, const std::string& out, const std:
   const LoopSetup setup = load_setup(task_dir(task, fixtures), fixtures_dir(fixtures));
   make_dir(out);
   RunOptions opt;
-  if (!parse_world(world, opt.world)) throw UsageError("--world must be physics or kinematic, got '" + world + "'");
   opt.quiet = quiet;
   opt.pictures = true;
   opt.picture_dir = out;
@@ -204,19 +202,12 @@ int cmd_merge(const std::vector<std::string>& dirs, const std::string& out) {
   return r.successes == r.total ? kExitOk : kExitTaskFailed;
 }
 
-// surgauto run's world: physics wherever MuJoCo was built in.
-#if SURGAUTO_HAVE_SIM
-constexpr const char* kDefaultRunWorld = "physics";
-#else
-constexpr const char* kDefaultRunWorld = "kinematic";
-#endif
-
 }  // namespace
 
 void register_loop_commands(CLI::App& app) {
   {
     auto* c = app.add_subcommand("run", "Run a scenario closed-loop in simulation; write report, session and pictures");
-    static std::string scenario, out = "out/run", fixtures, task, world = kDefaultRunWorld;
+    static std::string scenario, out = "out/run", fixtures, task;
     static bool quiet = false, compress = false, trace = false;
     static int rate = 0;
     static RobotFlags robot_flags;
@@ -229,10 +220,9 @@ void register_loop_commands(CLI::App& app) {
     c->add_option("--task", task, "task folder: ontology.owx, dmps/ (default: FIXTURES/tasks/peg_and_ring)");
     c->add_flag("--quiet", quiet, "no progress line");
     c->add_flag("--compress", compress, "write session and outputs zstd-compressed (.zst)");
-    c->add_option("--world", world, "physics (default; MuJoCo: the rings, arm and fingers as bodies, the verdict from the physics state) or kinematic (the hand-written ring rules)");
     c->add_flag("--trace-rings", trace, "also write rings.txt: the TCP, the gripper and every ring's true pose every 10 ms");
     add_robot_flags(c, robot_flags);
-    c->callback([] { command_exit_code() = run_guarded("run", [] { return cmd_run(scenario, out, fixtures, task, quiet, compress, rate, robot_flags, sets, world, trace); }); });
+    c->callback([] { command_exit_code() = run_guarded("run", [] { return cmd_run(scenario, out, fixtures, task, quiet, compress, rate, robot_flags, sets, trace); }); });
   }
   {
     auto* c = app.add_subcommand("replay", "Feed a recorded session through a fresh core; --check compares with golden outputs");
@@ -246,7 +236,7 @@ void register_loop_commands(CLI::App& app) {
     auto* c = app.add_subcommand("montecarlo",
                                  "Randomised layouts, viewpoints, objects, orders and faults on every core; JSON lines, summary, picture");
     static MonteCarloOptions o;
-    static std::string distribution, shard, fixtures, task, world = "kinematic";
+    static std::string distribution, shard, fixtures, task;
     static bool no_failures = false;
     static RobotFlags robot_flags;
     static std::vector<std::string> sets;
@@ -266,7 +256,6 @@ void register_loop_commands(CLI::App& app) {
     c->add_option("--out", o.out, "run directory (default out/montecarlo): run.json, episodes.jsonl, summary.json, summary.png, failures/");
     c->add_flag("--resume", o.resume, "continue the run in --out where it stopped (same parameters)");
     c->add_flag("--no-failures", no_failures, "do not write the scenario and session of failed episodes");
-    c->add_option("--world", world, "physics or kinematic (default): the world every episode runs in");
     c->add_option("--fixtures", fixtures, "fixtures directory");
     c->add_option("--task", task, "task folder: ontology.owx, dmps/ (default: FIXTURES/tasks/peg_and_ring)");
     c->add_flag("--quiet", o.quiet, "no progress bar");
@@ -280,7 +269,6 @@ void register_loop_commands(CLI::App& app) {
           core::ControllerSettings check{};
           apply_settings(o.settings, check, "--set");
         }
-        if (!parse_world(world, o.world)) throw UsageError("--world must be physics or kinematic, got '" + world + "'");
         return cmd_montecarlo(o, distribution, shard, fixtures, task, robot_flags);
       });
     });

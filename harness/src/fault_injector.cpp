@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <string_view>
 
 #include "ring_lookup.hpp"
 
@@ -17,7 +16,7 @@ double gesture_duration(const core::ControllerConfig& c, core::ActionMotion moti
   }
   return 0.0;
 }
-// Physics world: a missed grasp is the fingers closing off the tube, this far above it (the pads
+// A missed grasp is the fingers closing off the tube, this far above it (the pads
 // reach 3 cm above the tool centre point, the tips 5 mm below it: 4 cm clears the 6 mm tube).
 constexpr double kMissLift_m = 0.04;
 constexpr int64_t kMissHold_ns = 5 * core::kNsPerS;
@@ -53,7 +52,6 @@ bool FaultInjector::cycle_missed(int64_t t, int64_t cycle) const noexcept {
 void FaultInjector::apply(int64_t t, int64_t period, int64_t action_start, const core::ControllerOutput& out, robot::SimPlant& plant,
                           RunResult& res) {
   const core::ActionMotion motion = core::motion_of(config_.rules, out.action);
-  const bool physical = std::string_view(plant.arm().world_name()) == "physics";
   // The slip is mended once the hand has backed away from the missed ring: the next grasp's or a
   // place's motion begins (mended at the release, the tool would come down 4 cm toward the ring it
   // has just missed).
@@ -105,36 +103,19 @@ void FaultInjector::apply(int64_t t, int64_t period, int64_t action_start, const
         }
       }
     } else if (f.kind == FaultKind::kMissGrasp) {
-      // The fingers close off the tube: on physics the tool is off it; kinematic, the ring slides away.
-      // Physics: the calibration slips as the descent begins, so the hand comes down short of the tube
-      // and closes on air where the robot believes the tube is (a slip at the close made the arm jump
-      // 4 cm up and 1.5 cm aside with its pads on the table: FLS regression
+      // The fingers close off the tube: the calibration slips as the descent begins, so the hand comes
+      // down short of the tube and closes on air where the robot believes the tube is (a slip at the
+      // close made the arm jump 4 cm up and 1.5 cm aside with its pads on the table: FLS regression
       // unchecked-candidate-after-a-miss, 24.7 N on the table).
       const bool descending = motion == core::ActionMotion::kGrasp && out.phase == core::MotionPhase::kDescend && miss_since_ < 0;
-      const bool closing = motion == core::ActionMotion::kGrasp && out.gripper_event == core::GripperAction::kClose;
-      if ((physical ? descending : closing) && ring_ok && target_colour >= 0) {
-        if (physical) {
-          miss_offset_ = kMissLift_m;
-          mending_ = false;
-          plant.set_tool_offset(Eigen::Vector3d(0.0, 0.0, miss_offset_));
-          miss_since_ = t;
-          --left_[fi];
-          ++res.faults_applied;
-          res.fault_marks.push_back({t, "grasp missed"});
-          continue;
-        }
-        const int idx = plant_ring_of_colour(plant.rings(), target_colour);
-        const scene::Ring& r = plant.rings()[static_cast<std::size_t>(idx)];
-        Eigen::Vector3d c = r.centre;
-        Eigen::Vector3d away = c - plant.state().tcp_position;
-        away.z() = 0;
-        if (away.norm() < 1e-9) away = Eigen::Vector3d::UnitX();
-        c += away.normalized() * 0.02;
-        if (plant.move_ring(idx, c)) {
-          --left_[fi];
-          ++res.faults_applied;
-          res.fault_marks.push_back({t, "grasp missed"});
-        }
+      if (descending && ring_ok && target_colour >= 0) {
+        miss_offset_ = kMissLift_m;
+        mending_ = false;
+        plant.set_tool_offset(Eigen::Vector3d(0.0, 0.0, miss_offset_));
+        miss_since_ = t;
+        --left_[fi];
+        ++res.faults_applied;
+        res.fault_marks.push_back({t, "grasp missed"});
       }
     }
   }

@@ -37,8 +37,8 @@ class FaultInjector {
   const core::ControllerConfig& config_;
   double grasp_duration_ = 0, carry_duration_ = 0;  ///< s: the mean grasp and carry gestures
   std::vector<int> left_;  ///< how many times each fault may still happen
-  /// Physics world: a missed grasp lifts the tool by kMissLift_m until the gripper next opens or
-  /// the grasp motion ends (at most kMissHold_ns); -1: no miss in progress.
+  /// A missed grasp lifts the tool by kMissLift_m (a calibration slip from the descent's start),
+  /// mended once the next grasp's approach or a place begins (at most kMissHold_ns); -1: no miss.
   int64_t miss_since_ = -1;
   double miss_offset_ = 0;  ///< m: the calibration slip now (mended gradually, kMendSpeed)
   bool mending_ = false;

@@ -223,7 +223,7 @@ json run_parameters(const MonteCarloOptions& o) {
   if (!o.robot.is_default())  // only when given: run.json of a default run stays as it was
     p["robot"] = {{"urdf", o.robot.urdf}, {"skip", o.robot.skip}, {"base_link", o.robot.base_link},
                   {"tcp_link", o.robot.tcp_link}, {"tcp_offset", o.robot.tcp_offset}, {"package_path", o.robot.package_paths}};
-  if (o.world != World::kKinematic) p["world"] = world_name(o.world);  // likewise
+  p["world"] = "physics";  // a shard of a run before the kinematic world went has none: not merged with these
   if (!o.settings.empty()) {  // likewise
     json st = json::object();
     for (const auto& v : o.settings) st[v.name] = v.value;
@@ -396,7 +396,6 @@ MonteCarloReport run_montecarlo(const LoopSetup& setup, const MonteCarloOptions&
       sc.robot = o.robot;
       sc.settings = o.settings;
       RunOptions ro;
-      ro.world = o.world;
       ro.cancel = cancel;
       session::Session session;
       std::vector<std::string> outputs;

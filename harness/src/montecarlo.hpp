@@ -40,7 +40,6 @@ struct MonteCarloOptions {
   bool write_failures = true; ///< scenario + session of every failed episode
   RobotDescription robot;     ///< the robot of every episode (--urdf, --tcp-link ...)
   std::vector<SettingOverride> settings;  ///< controller settings of every episode (--set)
-  World world = World::kKinematic;        ///< the world every episode runs in (--world)
 };
 
 struct MonteCarloReport {

@@ -1,9 +1,7 @@
 // The simulator's verdict of a run (run_verdict.hpp).
 #include "run_verdict.hpp"
 
-#if SURGAUTO_HAVE_SIM
 #include "surgauto/sim/physics_arm.hpp"
-#endif
 
 #include <algorithm>
 #include <cmath>
@@ -56,14 +54,12 @@ RunVerdict::RunVerdict(const Scenario& sc, const core::TaskSettings& task, const
   const int stages = std::max(1, task_.stage_count);
   res_.transfer_times.assign(sc_.sequence.size() * static_cast<std::size_t>(stages), NAN);
   note_visits(plant, -1, GraspClock{});
-#if SURGAUTO_HAVE_SIM
   physics_ = dynamic_cast<const sim::PhysicsArm*>(&plant.arm());
   handled_.assign(plant.rings().size(), false);
-#endif
 }
 
 void RunVerdict::after_tick(const robot::SimPlant& plant, int64_t t, int64_t period, const GraspClock& grasps,
-                            const robot::Joints& q_before, double width_before, int target_colour) {
+                            int target_colour) {
   // Rings threaded on their pegs; one stage: a ring's transfer ends when it is first on its peg
   // after its grasp began.
   for (std::size_t i = 0; i < plant.rings().size(); ++i) {
@@ -78,19 +74,15 @@ void RunVerdict::after_tick(const robot::SimPlant& plant, int64_t t, int64_t per
     placed_[i] = on;
   }
   if (task_.stage_count > 1) note_visits(plant, t + period, grasps);
-  if (physics_ != nullptr) {
-    physics_contacts(plant, t + period, target_colour);
-    if (t % (10 * core::kNsPerMs) < period) {
-      clearance_.update(plant.q(), std::min(plant.world().finger_max(), 0.5 * plant.state().gripper_width), res_.peg_clearance);
-      for (double c : res_.peg_clearance) res_.min_clearance = std::min(res_.min_clearance, c);
-    }
-  } else {
-    contacts(plant, t, period, q_before, width_before);
+  if (physics_ == nullptr) return;
+  physics_contacts(plant, t + period, target_colour);
+  if (t % (10 * core::kNsPerMs) < period) {
+    clearance_.update(plant.q(), std::min(plant.world().finger_max(), 0.5 * plant.state().gripper_width), res_.peg_clearance);
+    for (double c : res_.peg_clearance) res_.min_clearance = std::min(res_.min_clearance, c);
   }
 }
 
 void RunVerdict::physics_contacts(const robot::SimPlant& plant, int64_t t, int target_colour) {
-#if SURGAUTO_HAVE_SIM
   const sim::SimWorld& w = physics_->world();
   const auto robot_part = [](sim::BodyKind k) {
     return k == sim::BodyKind::kArm || k == sim::BodyKind::kPalm || k == sim::BodyKind::kPad;
@@ -138,11 +130,6 @@ void RunVerdict::physics_contacts(const robot::SimPlant& plant, int64_t t, int t
     hit = true;
   }
   if (hit) ++res_.collisions;
-#else
-  (void)plant;
-  (void)t;
-  (void)target_colour;
-#endif
 }
 
 // The pegs each ring is threaded on, in order; a ring threaded on its peg of the stage it was
@@ -168,26 +155,6 @@ void RunVerdict::note_visits(const robot::SimPlant& plant, int64_t t, const Gras
         }
     }
   }
-}
-
-// Contacts, the simulator's verdict: every tick, and between ticks (the joint segment the arm
-// swept during the tick, certified by CollisionWorld::check_segment), arm, gripper and held ring
-// against pegs, table and itself. Clearance to each peg every 10 ms.
-void RunVerdict::contacts(const robot::SimPlant& plant, int64_t t, int64_t period, const robot::Joints& q_before, double width_before) {
-  const double finger = std::min(plant.world().finger_max(), 0.5 * std::max(width_before, plant.state().gripper_width));
-  const auto seg = plant.world().check_segment(q_before, plant.q(), finger);
-  if (!seg.free) {
-    const auto rep = plant.world().check(plant.q(), finger);
-    const auto at = plant.world().check(q_before + seg.at * (plant.q() - q_before), finger);
-    const auto& c = rep.free ? at : rep;
-    if (res_.collisions == 0)
-      res_.first_collision = (c.body_a >= 0 ? plant.world().body_name(c.body_a) + " and " + plant.world().body_name(c.body_b)
-                                            : std::string("the swept segment")) +
-                             " at t = " + at_time(t) + " s";
-    ++res_.collisions;
-  }
-  res_.min_clearance = std::min(res_.min_clearance, seg.min_distance);
-  if (t % (10 * core::kNsPerMs) < period) clearance_.update(plant.q(), finger, res_.peg_clearance);
 }
 
 // A task of stages: each ring on its peg of every stage, in turn (it ends where the last stage

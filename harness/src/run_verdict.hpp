@@ -1,8 +1,8 @@
 #pragma once
 // The simulator's verdict of a closed-loop run, read from the plant's state alone (never the
 // controller's models): rings threaded on their pegs and when (transfer times), the pegs each ring
-// was on in turn (a task of stages), contacts of the arm, gripper and held ring, clearance to each
-// peg, and at the end success and the one-line reason.
+// was on in turn (a task of stages), the physics world's contacts of the arm and gripper, clearance
+// to each peg, and at the end success and the one-line reason.
 #include <array>
 #include <cstdint>
 #include <memory>
@@ -47,12 +47,11 @@ class RunVerdict {
   /// transfer_times, min_clearance, peg_clearance). sc, task and res outlive the verdict.
   RunVerdict(const Scenario& sc, const core::TaskSettings& task, const robot::SimPlant& plant, RunResult& res);
 
-  /// After the plant stepped the tick [t, t + period) from q_before (gripper width_before):
-  /// rings newly threaded (transfer times from `grasps`), stage visits, contacts and clearance.
-  /// target_colour: the colour of the ring the controller works on (-1: none); on the physics
-  /// world the robot touching it is not a collision.
-  void after_tick(const robot::SimPlant& plant, int64_t t, int64_t period, const GraspClock& grasps, const robot::Joints& q_before,
-                  double width_before, int target_colour);
+  /// After the plant stepped the tick [t, t + period): rings newly threaded (transfer times from
+  /// `grasps`), stage visits, the physics world's contacts and the clearance to each peg.
+  /// target_colour: the colour of the ring the controller works on (-1: none); the robot touching
+  /// it is not a collision.
+  void after_tick(const robot::SimPlant& plant, int64_t t, int64_t period, const GraspClock& grasps, int target_colour);
 
   /// The run ended with `final_status` during `action`: rings placed and where they are, the
   /// session's verdict (when session is given), success and the reason (one a stop gave is kept).
@@ -60,7 +59,6 @@ class RunVerdict {
 
  private:
   void note_visits(const robot::SimPlant& plant, int64_t t, const GraspClock& grasps);
-  void contacts(const robot::SimPlant& plant, int64_t t, int64_t period, const robot::Joints& q_before, double width_before);
   /// The physics world's verdict: MuJoCo's contacts of a robot geom with a peg, with a ring other
   /// than the held one and the one worked on (or one of those still touched since, without a
   /// break), or with the table beyond kTableContactLimit_n.
@@ -75,7 +73,7 @@ class RunVerdict {
   const std::vector<int> peg_slot_;       ///< scene::peg_slots of the board
   std::vector<std::vector<int>> visits_;  ///< per plant ring: the peg slots it was threaded on, in order
   std::vector<bool> placed_;              ///< per plant ring: on its own peg after the last tick
-  const sim::PhysicsArm* physics_ = nullptr;  ///< the plant's physics world, when it has one
+  const sim::PhysicsArm* physics_ = nullptr;  ///< the plant's physics world (a plant of another world: no contacts judged)
   /// Per plant ring: the robot has been touching it without a break since it was held or worked
   /// on (the fingers letting it go, or leaving it as the next action begins): not a collision.
   std::vector<bool> handled_;

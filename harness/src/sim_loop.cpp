@@ -5,14 +5,13 @@
 #include <cmath>
 #include <cstdio>
 
+#include "plant_setup.hpp"
 #include "robot_options.hpp"
 #include "stop_reason.hpp"
 #include "surgauto/io/input_error.hpp"
 #include "surgauto/robot/robot_model.hpp"
 #include "surgauto/session/replay.hpp"
-#if SURGAUTO_HAVE_SIM
 #include "surgauto/sim/physics_arm.hpp"
-#endif
 
 namespace surgauto::harness {
 namespace {
@@ -41,40 +40,13 @@ SimLoop::SimLoop(const LoopSetup& setup, const Scenario& scenario, const RunOpti
     throw io::InputError(sc_.name, 0, 0, std::string("controller configuration rejected: ") + controller_.config_error().field + ": " +
                                              controller_.config_error().reason);
   if (session_) session::put_config_blobs(*session_, setup.texts, settings_);
-  // The plant: the project's Panda, or the scenario's robot description.
-  robot::PlantOptions po;
-  po.ik_seed = sc_.ik_seed;
-  if (opt_.world == World::kPhysics) {
-#if SURGAUTO_HAVE_SIM
-    const robot::RobotModel model =
-        sc_.robot.is_default() ? robot::load_robot_model(robot::default_urdf_path()) : load_robot(sc_.robot, setup.fixtures_dir);
-    skip_ = sc_.robot.is_default() ? robot::load_skip_list(robot::default_skip_list_path(), &model)
-                                   : load_robot_skip(sc_.robot, model, setup.fixtures_dir);
-    sim::PhysicsArmOptions pa;
-    pa.reference = po.arm;
-    // One physics step per tick up to 2 ms ticks (whole steps beyond): the measured state is then
-    // new at every tick, as the core expects of a robot's state (a width that changed only every
-    // other tick read as "the gripper stopped" while it closed).
-    pa.physics.timestep_s = core::seconds(period_) / std::ceil(core::seconds(period_) / 0.002 - 1e-9);
-    try {
-      plant_ = std::make_unique<robot::SimPlant>(model, skip_, sc_.board, settings_.motion.start_position, po, sim::physics_world(model, pa));
-    } catch (const sim::SimError& e) {
-      throw io::InputError(sc_.name, 0, 0, std::string("the physics world cannot be built: ") + e.what());
-    }
-    physics_ = dynamic_cast<const sim::PhysicsArm*>(&plant_->arm());
-    // The world the run happened in, with every physics setting (replay reads none of it).
-    if (session_ && physics_) session_->blobs["physics"] = sim::format_physics_settings(physics_->world().settings());
-#else
-    throw io::InputError(sc_.name, 0, 0, "the physics world was asked for, but this build has no MuJoCo (SURGAUTO_WITH_SIM off)");
-#endif
-  } else if (sc_.robot.is_default()) {
-    plant_ = std::make_unique<robot::SimPlant>(sc_.board, settings_.motion.start_position, po);
-    skip_ = robot::load_skip_list(robot::default_skip_list_path(), &plant_->model());
-  } else {
-    const robot::RobotModel model = load_robot(sc_.robot, setup.fixtures_dir);
-    skip_ = load_robot_skip(sc_.robot, model, setup.fixtures_dir);
-    plant_ = std::make_unique<robot::SimPlant>(model, skip_, sc_.board, settings_.motion.start_position, po);
-  }
+  // The plant: the scenario's robot in the physics world.
+  PlantSetup ps = make_plant(sc_, setup.fixtures_dir, settings_.motion.start_position, period_, opt_.physics_step_s);
+  plant_ = std::move(ps.plant);
+  skip_ = std::move(ps.skip);
+  physics_ = dynamic_cast<const sim::PhysicsArm*>(&plant_->arm());
+  // The world the run happened in, with every physics setting (replay reads none of it).
+  if (session_ && physics_) session_->blobs["physics"] = sim::format_physics_settings(physics_->world().settings());
   camera_ = std::make_unique<CameraFeed>(sc_, *plant_, skip_, settings_, opt_);
   verdict_ = std::make_unique<RunVerdict>(sc_, cfg_.settings.task, *plant_, res_);
 }
@@ -103,7 +75,7 @@ RunResult SimLoop::run() {
     faults_.apply(t, period_, record_.action_start(), out_, *plant_, res_);
     ArmTick arm;
     if (!step_robot(t, missed, arm)) break;
-    verdict_->after_tick(*plant_, t, period_, record_.grasps(), arm.q_before, arm.width_before,
+    verdict_->after_tick(*plant_, t, period_, record_.grasps(),
                          out_.target_ring >= 0 ? cfg_.settings.task.ring_colour[static_cast<std::size_t>(out_.target_ring)] : -1);
     res_.timing.arm += seconds_since(arm.commanded);  // the arm's step and the verdict's checks (arm_and_checks_s)
     if (opt_.ring_trace != nullptr && (t + period_) % (10 * core::kNsPerMs) < period_) trace_rings(t + period_);
@@ -174,15 +146,11 @@ bool SimLoop::step_robot(int64_t t, bool missed, ArmTick& arm) {
   }
   arm.commanded = Clock::now();
   res_.timing.ik += std::chrono::duration<double>(arm.commanded - i0).count();
-  arm.q_before = plant_->q();
-  arm.width_before = plant_->state().gripper_width;
   plant_->step(period_);
-#if SURGAUTO_HAVE_SIM
   if (physics_ != nullptr && !physics_->fault_text().empty()) {
     res_.reason = physics_->fault_text() + " at t = " + at_time(t) + " s";
     return false;
   }
-#endif
   return true;
 }
 

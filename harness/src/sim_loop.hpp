@@ -39,10 +39,8 @@ class SimLoop {
 
  private:
   using Clock = std::chrono::steady_clock;
-  /// What the robot part hands the verdict: the arm before the tick, when the command was sent.
+  /// What the robot part hands the timing: when the command was sent.
   struct ArmTick {
-    robot::Joints q_before;
-    double width_before = 0;
     Clock::time_point commanded;
   };
   bool cancelled(int64_t cycle) const;
@@ -73,7 +71,7 @@ class SimLoop {
   RunRecorder record_;
   std::vector<robot::LinkPair> skip_;
   std::unique_ptr<robot::SimPlant> plant_;
-  const sim::PhysicsArm* physics_ = nullptr;  ///< the plant's physics world (RunOptions::world), else null
+  const sim::PhysicsArm* physics_ = nullptr;  ///< the plant's physics world
   std::unique_ptr<CameraFeed> camera_;
   std::unique_ptr<RunVerdict> verdict_;
   core::ControllerInput in_;

@@ -67,13 +67,4 @@ RunResult run_scenario(const LoopSetup& setup, const Scenario& scenario, const R
   return loop.run();
 }
 
-const char* world_name(World w) noexcept { return w == World::kPhysics ? "physics" : "kinematic"; }
-
-bool parse_world(const std::string& text, World& out) noexcept {
-  if (text == "physics") out = World::kPhysics;
-  else if (text == "kinematic") out = World::kKinematic;
-  else return false;
-  return true;
-}
-
 }  // namespace surgauto::harness

@@ -1,10 +1,10 @@
 #pragma once
-// The closed loop in simulation: the plant (robot::SimPlant: IK-following kinematic arm) and the
+// The closed loop in simulation: the plant (robot::SimPlant: IK and planner driving the physics world, plant_setup) and the
 // camera (camera::SimulatedCamera: renderer + CameraStage) around core::Controller, at the
 // scenario's control rate; the faults the scenario asks for; the metrics of the run (transfer
 // times, recoveries, clearance, collisions: the simulator's own verdict, not the core's).
 // Its parts: sim_loop (the tick), camera_feed, fault_injector, run_record, run_verdict,
-// stop_reason, ring_lookup.
+// stop_reason, ring_lookup, plant_setup.
 #include <array>
 #include <atomic>
 #include <cstdint>
@@ -87,15 +87,10 @@ struct RunResult {
   std::vector<std::pair<int64_t, std::string>> fault_marks;  ///< time ns, what
 };
 
-/// The world a run happens in: the physics engine (MuJoCo: rings, arm and fingers as bodies, the
-/// verdict from the physics state) or the kinematic world (rings moved by hand-written rules).
-enum class World { kKinematic, kPhysics };
-const char* world_name(World w) noexcept;
-/// "kinematic" or "physics" to a World; false for anything else.
-bool parse_world(const std::string& text, World& out) noexcept;
-
 struct RunOptions {
-  World world = World::kKinematic;
+  /// The physics step, s; 0: the tick up to 2 ms (make_plant). Another step is another world: the
+  /// rate tests give every control rate the same one.
+  double physics_step_s = 0;
   bool quiet = true;            ///< no progress line
   /// When it becomes true the run stops at once (reason "cancelled"); null: never.
   const std::atomic<bool>* cancel = nullptr;

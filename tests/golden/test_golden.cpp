@@ -83,9 +83,6 @@ TEST_P(Golden, RegeneratedFromItsScenarioGivesTheSameBytesAndASuccess) {
   std::vector<std::string> out;
   // The goldens are physics runs (MuJoCo: the verdict from the physics state, docs/sim.md).
   RunOptions opt;
-#if SURGAUTO_HAVE_SIM
-  opt.world = World::kPhysics;
-#endif
   const RunResult r = run_scenario(setup(name), sc, opt, &s, &out);
   // The simulator's verdict, independent of the core's opinion, as it reports it ...
   EXPECT_TRUE(r.success) << name << ": " << r.reason;

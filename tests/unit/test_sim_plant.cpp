@@ -8,6 +8,8 @@
 #include <cstring>
 #include <limits>
 
+#include "surgauto/io/input_error.hpp"
+#include "surgauto/robot/joint_reference.hpp"
 #include "surgauto/robot/sim_plant.hpp"
 #include "surgauto/sim/physics_arm.hpp"
 #include "test_sim_boards.hpp"
@@ -157,6 +159,34 @@ TEST(SimPlant, TwoPlantsSteppedAlikeGiveTheSameBytes) {
   const auto qb = dynamic_cast<const PhysicsArm&>(b->arm()).world().qpos();
   ASSERT_EQ(qa.size(), qb.size());
   EXPECT_EQ(std::memcmp(qa.data(), qb.data(), qa.size() * sizeof(double)), 0);
+}
+
+TEST(SimPlant, AJointTargetAHairPastASoftLimitIsFollowedSaturated) {
+  // An arm braking at its acceleration limit can stop microradians past a soft limit, and a path
+  // leaving from there starts with a target as far past it. The joint reference refuses such a
+  // target; the plant kept sending it, and the robot stood still for good. The plant saturates its
+  // targets at the soft limits: the arm follows.
+  auto p = physics_plant(board());
+  const robot::Kinematics& kin = p->world().kinematics();
+  robot::Joints t = p->q();
+  t[0] += 0.2;
+  t[6] = kin.soft_upper()[6] + 6e-6;
+  robot::JointReference ref(kin, p->q());
+  core::RobotCommand c;
+  for (int i = 0; i < 7; ++i) c.q_target[static_cast<std::size_t>(i)] = t[i];
+  EXPECT_EQ(ref.command(c), robot::RobotStatus::kRejectedLimits) << "the reference refuses the target as it is";
+  for (int k = 0; k < 3000; ++k) {
+    p->command_joints(t, core::GripperAction::kNone, 0.08);
+    p->step(kMs);
+  }
+  EXPECT_NEAR(p->q()[0], t[0], 2e-3) << "followed";
+  EXPECT_NEAR(p->q()[6], kin.soft_upper()[6], 2e-3) << "to the soft limit";
+}
+
+TEST(SimPlant, APlantNeedsAWorld) {
+  EXPECT_THROW(robot::SimPlant(panda(), robot::load_skip_list(robot::default_skip_list_path(), &panda()), board(),
+                               Eigen::Vector3d(0.4, 0.0, 0.3), robot::PlantOptions{}, robot::PlantArmFactory{}),
+               io::InputError);
 }
 
 }  // namespace

@@ -68,6 +68,21 @@ TEST(SimWorld, TheModelHasTheBoardsBodiesAndTheGripper) {
   for (size_t i = 0; i < 3; ++i) EXPECT_TRUE(st.rings[i].centre.isApprox(board.rings[i].centre, 1e-12));
 }
 
+TEST(SimWorld, ARingOutsideTheWorkspaceStillLiesOnTheTable) {
+  // The table is under the workspace and under every ring and peg of the board: a ring beyond the
+  // robot's reach rests where the board puts it (one 6 cm past the workspace fell to the floor,
+  // and a test of a ring the image border cuts stopped for a ring that was not there).
+  auto board = three_rings_at_rest();
+  board.rings[2].centre.y() = board.workspace_min.y() - 0.06;
+  PhysicsSettings s;
+  SimWorld w(board, s, hand_away());
+  for (int i = 0; i < 500; ++i) ASSERT_EQ(w.step(s.timestep_s), Status::kOk);
+  const RingState r = w.ring(2);
+  EXPECT_NEAR(r.centre.z(), board.table_height + kMinor, 5e-4) << "on the table top, not fallen";
+  EXPECT_NEAR(r.centre.y(), board.rings[2].centre.y(), 1e-3);
+  EXPECT_GT(r.axis.z(), 0.999) << "flat";
+}
+
 TEST(SimWorld, TheTorusInertiaMatchesItsClosedForm) {
   // m = rho 2 pi^2 R r^2; about the axis m (R^2 + 3/4 r^2), about a diameter m (R^2/2 + 5/8 r^2).
   const auto in = torus_inertia(1000.0, 0.1, 0.02);

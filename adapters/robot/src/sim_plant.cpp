@@ -22,22 +22,11 @@ bool same(const core::Pose& a, const core::Pose& b) {
 
 }  // namespace
 
-SimPlant::SimPlant(const scene::Board& board, const Eigen::Vector3d& start, PlantOptions options)
-    : board_(board), model_(load_robot_model(default_urdf_path())), options_(options) {
-  world_ = std::make_unique<CollisionWorld>(model_, load_skip_list(default_skip_list_path(), &model_));
-  init(start, {});
-}
-
 SimPlant::SimPlant(const RobotModel& model, const std::vector<LinkPair>& skip, const scene::Board& board,
-                   const Eigen::Vector3d& start, PlantOptions options, PlantArmFactory world)
+                   const Eigen::Vector3d& start, PlantOptions options, const PlantArmFactory& world)
     : board_(board), model_(model), options_(options) {
+  if (!world) throw io::InputError("robot", 0, 0, "the plant was given no world to drive (a PlantArmFactory, sim::physics_world)");
   world_ = std::make_unique<CollisionWorld>(model_, skip);
-  init(start, world);
-}
-
-SimPlant::~SimPlant() = default;
-
-void SimPlant::init(const Eigen::Vector3d& start, const PlantArmFactory& world) {
   world_->set_board(board_);
   ik_ = std::make_unique<IkSolver>(*world_, options_.ik);
   planner_ = std::make_unique<JointPlanner>(*world_, options_.planner);
@@ -59,10 +48,11 @@ void SimPlant::init(const Eigen::Vector3d& start, const PlantArmFactory& world) 
     throw io::InputError("robot", 0, 0, std::string("no collision-free configuration at the start position: ") + ik_status_name(r.status));
   rng_ = r.rng;
   q_target_ = q_start_ = r.q;
-  if (world) arm_ = world(world_->kinematics(), board_, r.q);
-  else arm_ = std::make_unique<SimulatedArm>(world_->kinematics(), board_, r.q, options_.arm);
+  arm_ = world(world_->kinematics(), board_, r.q);
   arm_->step(0);
 }
+
+SimPlant::~SimPlant() = default;
 
 bool SimPlant::acceptable(const IkResult& r, const Joints& q_current) const noexcept {
   // kSolved: the straight joint segment to the answer was checked free, whatever its length.
@@ -188,7 +178,7 @@ IkOutcome SimPlant::command(const core::Pose& commanded, core::GripperAction gri
 void SimPlant::command_joints(const Joints& q_target, core::GripperAction gripper_event, double width) noexcept {
   // Within the soft limits, as a joint controller saturates its target: the arm, braking at its
   // acceleration limit, can stop a few microradians past a soft limit, and a path leaving from
-  // there began with a target the arm refuses (SimulatedArm::command); it kept the last one, and
+  // there began with a target the arm refuses (JointReference::command); it kept the last one, and
   // the robot stood still for good (a Monte Carlo episode: the core waiting on it for 20 s).
   const Kinematics& kin = world_->kinematics();
   const Joints t = q_target.cwiseMax(kin.soft_lower()).cwiseMin(kin.soft_upper());

@@ -9,11 +9,6 @@
 namespace surgauto::sim {
 namespace {
 
-scene::Board without_rings(scene::Board b) {
-  b.rings.clear();
-  return b;
-}
-
 ArmStart start_of(const robot::Joints& q, double opening) {
   ArmStart s;
   s.q = q;
@@ -35,9 +30,7 @@ PhysicsArm::PhysicsArm(const robot::RobotModel& model, const robot::Kinematics& 
     : kin_(kinematics), options_(options), board_(board), rings_(board.rings) {
   world_ = std::make_unique<SimWorld>(board_, model, start_of(q_start, options.physics.finger_max_opening_m), options.physics,
                                       options.rest);
-  robot::ArmOptions ref = options.reference;
-  ref.max_width = options.physics.finger_max_opening_m;
-  reference_ = std::make_unique<robot::SimulatedArm>(kin_, without_rings(board_), q_start, ref);
+  reference_ = std::make_unique<robot::JointReference>(kin_, q_start, options.reference);
   step_ns_ = std::llround(options.physics.timestep_s * 1e9);
   held_hold_steps_ = std::max<int64_t>(1, std::llround(options.held_hold_s / options.physics.timestep_s));
   goal_slot_.reserve(board_.rings.size());
@@ -47,7 +40,7 @@ PhysicsArm::PhysicsArm(const robot::RobotModel& model, const robot::Kinematics& 
 
 robot::RobotStatus PhysicsArm::command(const core::RobotCommand& c) noexcept {
   if (!fault_.empty()) return robot::RobotStatus::kFault;
-  // The reference refuses what the kinematic arm refuses (non-finite, outside the soft limits).
+  // The reference refuses a non-finite command and a target outside the soft limits.
   const robot::RobotStatus s = reference_->command(c);
   if (s != robot::RobotStatus::kOk) return s;
   switch (c.gripper) {
@@ -71,7 +64,7 @@ robot::RobotStatus PhysicsArm::step(int64_t period_ns) noexcept {
     pending_ns_ -= step_ns_;
     reference_->step(step_ns_);
     ArmJoints dq;
-    for (int i = 0; i < robot::kJoints; ++i) dq[i] = reference_->state().dq[static_cast<std::size_t>(i)];
+    for (int i = 0; i < robot::kJoints; ++i) dq[i] = reference_->dq()[i];
     Status st = world_->set_joint_targets(reference_->q(), dq);
     if (grip_off_steps_ > 0 && --grip_off_steps_ == 0) world_->set_grip_force_limit(options_.physics.finger_force_limit_n);
     if (st == Status::kOk) st = world_->step(dt);

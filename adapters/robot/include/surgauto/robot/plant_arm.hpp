@@ -1,8 +1,8 @@
 #pragma once
 // The world side of a simulated plant: the arm and gripper as the robot side drives them (joint
-// targets and gripper events in, the measured state out) together with the rings they meet. Two
-// worlds implement it: the kinematic one (SimulatedArm, rings moved by hand-written rules) and the
-// physics one (sim::PhysicsArm, MuJoCo). SimPlant, the robot side (IK, planner), drives either.
+// targets and gripper events in, the measured state out) together with the rings they meet. The
+// physics world (sim::PhysicsArm, MuJoCo) implements it; SimPlant, the robot side (IK, planner),
+// drives it, and a test may drive a world of its own.
 // Every call is real-time safe: no allocation, no I/O, no throw.
 #include <functional>
 #include <memory>
@@ -35,7 +35,7 @@ class PlantArm : public RobotInterface {
   /// Fault: a ring lying on the table is moved toward a new centre (someone pushes it). False (and
   /// nothing moves) for the held ring, an index out of range or a non-finite centre.
   virtual bool move_ring(int index, const Eigen::Vector3d& centre) noexcept = 0;
-  /// "kinematic" or "physics".
+  /// The world's name for reports ("physics").
   virtual const char* world_name() const noexcept = 0;
 };
 

@@ -1,8 +1,8 @@
 #pragma once
 // The one simulated plant behind every loop (surgauto run, montecarlo, both examples): what a real
 // Panda with its own Cartesian controller would be. A full tool-pose set-point in, collision-free
-// IK near the current configuration to joint targets, the world side (a PlantArm: the kinematic
-// SimulatedArm, or the physics world's sim::PhysicsArm) stepped by the real elapsed time of each
+// IK near the current configuration to joint targets, the world side (a PlantArm: the physics
+// world's sim::PhysicsArm) stepped by the real elapsed time of each
 // tick; the held ring enlarges the IK's collision set. Plus the simulator's ground truth (rings, the held ring, the threaded verdict)
 // and fault injection (a ring dropped or moved).
 //
@@ -25,13 +25,12 @@
 #include "surgauto/robot/joint_planner.hpp"
 #include "surgauto/robot/plant_arm.hpp"
 #include "surgauto/robot/robot_model.hpp"
-#include "surgauto/robot/simulated_arm.hpp"
+#include "surgauto/robot/joint_reference.hpp"
 #include "surgauto/scene/board.hpp"
 
 namespace surgauto::robot {
 
 struct PlantOptions {
-  ArmOptions arm{};
   IkOptions ik{};
   uint64_t ik_seed = 1;  ///< the IK's sampling generator starts from this (the same seed, the same run)
   /// rad: an IK answer whose straight joint segment from the current configuration is not
@@ -62,12 +61,11 @@ struct IkOutcome {
 
 class SimPlant {
  public:
-  /// The project's Panda (fixtures/robots/panda) on `board`, at rest at `start` (tool down).
-  SimPlant(const scene::Board& board, const Eigen::Vector3d& start, PlantOptions options = {});
-  /// Any robot model with its self-collision skip list. `world` makes the world side once the start
-  /// configuration is found (none: the kinematic SimulatedArm with options.arm).
+  /// A robot model with its self-collision skip list on `board`, at rest at `start` (tool down).
+  /// `world` makes the world side once the start configuration is found (sim::physics_world);
+  /// throws io::InputError when it is empty or no collision-free start configuration exists.
   SimPlant(const RobotModel& model, const std::vector<LinkPair>& skip, const scene::Board& board,
-           const Eigen::Vector3d& start, PlantOptions options = {}, PlantArmFactory world = {});
+           const Eigen::Vector3d& start, PlantOptions options, const PlantArmFactory& world);
   ~SimPlant();
   SimPlant(const SimPlant&) = delete;
   SimPlant& operator=(const SimPlant&) = delete;
@@ -131,7 +129,7 @@ class SimPlant {
   const RobotModel& model() const noexcept { return model_; }
   /// The collision world the IK uses (board, and the held ring while one is held).
   const CollisionWorld& world() const noexcept { return *world_; }
-  /// The world side: the kinematic arm or the physics one.
+  /// The world side (the physics world's arm).
   const PlantArm& arm() const noexcept { return *arm_; }
   PlantArm& arm() noexcept { return *arm_; }
   int ik_failures() const noexcept { return ik_failures_; }
@@ -149,7 +147,6 @@ class SimPlant {
   const std::string& obstruction() const noexcept { return obstruction_; }
 
  private:
-  void init(const Eigen::Vector3d& start, const PlantArmFactory& world);
   void sync_held_ring() noexcept;
   /// hint: the answer the arm is heading for (its previous target), nullptr for none.
   void add_to_path(const Joints& a, const Joints& b) noexcept;  ///< appends a..b in path_step targets

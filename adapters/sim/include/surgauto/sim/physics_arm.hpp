@@ -1,8 +1,7 @@
 #pragma once
 // The physics world as the world side of a plant (robot::PlantArm): the arm is a dynamic body in
 // SimWorld, its servos tracking a joint reference that moves toward the robot side's joint target
-// within the arm's velocity and acceleration limits (the same reference the kinematic arm
-// follows); the fingers close by a force-limited servo; the rings are free bodies that only
+// within the arm's velocity and acceleration limits (robot::JointReference); the fingers close by a force-limited servo; the rings are free bodies that only
 // physics moves. What the robot side reads (state(), q()) is measured from the physics state.
 // Faults are physical: a drop is the grip's force falling to zero for a while, a moved ring is a
 // push that the solver resolves.
@@ -16,7 +15,7 @@
 
 #include "surgauto/robot/plant_arm.hpp"
 #include "surgauto/robot/robot_model.hpp"
-#include "surgauto/robot/simulated_arm.hpp"
+#include "surgauto/robot/joint_reference.hpp"
 #include "surgauto/sim/sim_world.hpp"
 
 namespace surgauto::sim {
@@ -24,7 +23,7 @@ namespace surgauto::sim {
 struct PhysicsArmOptions {
   PhysicsSettings physics{};
   RestRule rest{};
-  /// The joint reference's limits (the kinematic arm's, with its margins).
+  /// The joint reference's limits (with their margins).
   robot::ArmOptions reference{};
   /// A drop: the grip's force falls to zero this long, then comes back (the fingers close on).
   double drop_force_off_s = 0.3;
@@ -70,7 +69,7 @@ class PhysicsArm final : public robot::PlantArm {
   PhysicsArmOptions options_;
   scene::Board board_;
   std::unique_ptr<SimWorld> world_;
-  std::unique_ptr<robot::SimulatedArm> reference_;  // the joint reference (a board without rings)
+  std::unique_ptr<robot::JointReference> reference_;  // what the servos track
   std::vector<scene::Ring> rings_;
   std::vector<int> goal_slot_;  // each ring's goal peg's slot
   robot::Joints q_ = robot::Joints::Zero();

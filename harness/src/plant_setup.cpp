@@ -1,0 +1,43 @@
+// The one simulated plant of a scenario (plant_setup.hpp).
+#include "plant_setup.hpp"
+
+#include <cmath>
+
+#include "robot_options.hpp"
+#include "surgauto/core/time.hpp"
+#include "surgauto/io/input_error.hpp"
+#include "surgauto/robot/robot_model.hpp"
+#include "surgauto/sim/physics_arm.hpp"
+
+namespace surgauto::harness {
+
+PlantSetup make_plant(const Scenario& sc, const std::string& fixtures_dir, const Eigen::Vector3d& start, int64_t period_ns,
+                      double physics_step_s) {
+  PlantSetup s;
+  const robot::RobotModel model =
+      sc.robot.is_default() ? robot::load_robot_model(robot::default_urdf_path()) : load_robot(sc.robot, fixtures_dir);
+  s.skip = sc.robot.is_default() ? robot::load_skip_list(robot::default_skip_list_path(), &model)
+                                 : load_robot_skip(sc.robot, model, fixtures_dir);
+  robot::PlantOptions po;
+  po.ik_seed = sc.ik_seed;
+  sim::PhysicsArmOptions pa;
+  // One physics step per tick up to 2 ms ticks (whole steps beyond): the measured state is then
+  // new at every tick, as the core expects of a robot's state (a width that changed only every
+  // other tick read as "the gripper stopped" while it closed).
+  const double period_s = core::seconds(period_ns);
+  pa.physics.timestep_s = period_s / std::ceil(period_s / 0.002 - 1e-9);
+  if (physics_step_s != 0) {
+    if (!(physics_step_s > 0) || physics_step_s > period_s * (1 + 1e-9))
+      throw io::InputError(sc.name, 0, 0, "the physics step (" + std::to_string(physics_step_s) + " s) must be positive and not longer than the control tick (" +
+                                              std::to_string(period_s) + " s)");
+    pa.physics.timestep_s = physics_step_s;
+  }
+  try {
+    s.plant = std::make_unique<robot::SimPlant>(model, s.skip, sc.board, start, po, sim::physics_world(model, pa));
+  } catch (const sim::SimError& e) {
+    throw io::InputError(sc.name, 0, 0, std::string("the physics world cannot be built: ") + e.what());
+  }
+  return s;
+}
+
+}  // namespace surgauto::harness

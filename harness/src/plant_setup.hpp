@@ -1,0 +1,30 @@
+#pragma once
+// The one simulated plant of a scenario, as surgauto run, montecarlo and both examples build it:
+// the scenario's robot (the project's Panda without `robot:` keys) in the physics world
+// (sim::PhysicsArm, MuJoCo), the robot side (IK, planner) driving it.
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "scenario.hpp"
+#include "surgauto/robot/sim_plant.hpp"
+
+namespace surgauto::harness {
+
+struct PlantSetup {
+  std::unique_ptr<robot::SimPlant> plant;
+  std::vector<robot::LinkPair> skip;  ///< the robot's self-collision skip list (the camera's and verdict's too)
+};
+
+/// Builds the plant of `sc` at rest at `start`. The physics steps once per tick for ticks up to
+/// 2 ms long (period_ns, the loop's nominal tick), in whole equal steps beyond; physics_step_s > 0
+/// sets the step instead (the same world under different control rates; it must not be longer
+/// than the tick, or the measured state would not be new at every tick). Throws io::InputError
+/// naming the scenario when the step, the robot or the physics world cannot be used.
+PlantSetup make_plant(const Scenario& sc, const std::string& fixtures_dir, const Eigen::Vector3d& start, int64_t period_ns,
+                      double physics_step_s = 0);
+
+}  // namespace surgauto::harness
