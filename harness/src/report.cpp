@@ -41,9 +41,11 @@ std::string format_report(const Scenario& sc, const LoopSetup& setup, const RunR
   j["rings"] = r.rings;
   j["rings_placed"] = r.rings_placed;
   json finals = json::array();
-  for (const auto& g : r.final_rings)
+  for (std::size_t i = 0; i < r.final_rings.size(); ++i) {
+    const scene::Ring& g = r.final_rings[i];
     finals.push_back({{"ring", scene::colour_name(g.colour)}, {"centre", {g.centre.x(), g.centre.y(), g.centre.z()}},
-                      {"on_its_peg", scene::ring_on_its_peg(g, sc.board)}});
+                      {"on_its_peg", i < r.final_on_peg.size() && r.final_on_peg[i]}});
+  }
   j["final_rings"] = finals;
   json seq = json::array(), transfers = json::array();
   for (std::size_t k = 0; k < sc.sequence.size(); ++k) seq.push_back(scene::colour_name(static_cast<scene::Colour>(sc.sequence[k])));

@@ -182,6 +182,8 @@ std::string RunVerdict::stage_missed(const robot::SimPlant& plant) const {
 void RunVerdict::finish(const robot::SimPlant& plant, core::Status final_status, const std::string& action, session::Session* session) {
   res_.rings_placed = plant.rings_on_pegs();
   res_.final_rings = plant.rings();
+  res_.final_on_peg.clear();
+  for (std::size_t i = 0; i < plant.rings().size(); ++i) res_.final_on_peg.push_back(plant.ring_placed(static_cast<int>(i)));
   if (session) {
     // The simulator's verdict, recorded with the inputs: the board as the run left it.
     session::Verdict v;

@@ -62,6 +62,7 @@ struct RunResult {
   core::Status final_status = core::Status::kOk;
   int rings = 0, rings_placed = 0;
   std::vector<scene::Ring> final_rings;  ///< where the rings ended (the simulator's state)
+  std::vector<bool> final_on_peg;        ///< per final ring: threaded on its own peg (the physics verdict)
   std::vector<double> transfer_times;  ///< per ring in sequence order, s (MoveAndGrasp start -> on peg); a task of stages: per stage, then ring
   int drops = 0, regrasps = 0, goal_changes = 0, faults_applied = 0;
   std::vector<TimelineEntry> timeline;

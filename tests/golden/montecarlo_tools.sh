@@ -8,7 +8,7 @@ exe=$1
 work=$2
 rm -rf "$work"
 mkdir -p "$work"
-args=(--episodes 4 --seed 5 --quiet --no-failures)
+args=(--episodes 2 --seed 5 --quiet --no-failures)  # 2 physics episodes (about 6 s each): one per worker and shard
 strip() { grep -v '"wall_s"\|"jobs"\|"episodes_per_minute"' "$1"; }  # wall time and workers apart
 # montecarlo and montecarlo-merge exit 0 when every episode succeeded and 1 (kExitTaskFailed) when
 # the run completed with failed episodes (harness/src/cmd_loop.cpp: cmd_montecarlo, cmd_merge). Both
@@ -55,7 +55,7 @@ case $status in
 esac
 [ -s "$work/killed/episodes.jsonl" ] || { echo "montecarlo_tools: no episode written within 60 s"; exit 1; }
 lines=$(wc -l <"$work/killed/episodes.jsonl")
-[ "$lines" -ge 1 ] && [ "$lines" -lt 4 ] || { echo "expected a part-way run, found $lines episodes"; exit 1; }
+[ "$lines" -eq 1 ] || { echo "expected a part-way run, found $lines episodes"; exit 1; }
 # Without --resume the directory is refused as an input error (exit 3, kExitBadInput), nothing else.
 status=0
 "$exe" montecarlo "${args[@]}" --jobs 1 --out "$work/killed" >/dev/null 2>&1 || status=$?

@@ -134,11 +134,16 @@ TEST(SimPhysics, ARingThatJamsLeaningOnItsPegIsNotThreaded) {
   EXPECT_FALSE(v.rings[0].threaded);
 }
 TEST(SimPhysics, ARingPushedOffTheTableIsReported) {
-  // Let go beyond the table's edge (workspace + margin): it falls to the floor.
+  // The table ends 5 cm past the workspace and the board's rings; a ring at the workspace's edge
+  // pushed 30 cm beyond it slides over the table's edge and falls to the floor.
   auto board = one_peg_one_ring({0.5, 0.0, kMinor});
-  board.rings[0].centre = {board.workspace_max.x() + 0.1, 0.0, 0.05};
+  board.rings[0].centre = {board.workspace_max.x(), 0.0, kMinor};
   SimWorld w(board, {}, hand_away());
-  ASSERT_EQ(w.step(1.0), Status::kOk) << w.last_error();
+  Push shove;
+  shove.max_force_n = 1.0;
+  shove.duration_s = 2.0;
+  ASSERT_EQ(w.push_ring(0, board.rings[0].centre + Eigen::Vector3d(0.3, 0.0, 0.0), shove), Status::kOk);
+  ASSERT_EQ(w.step(2.5), Status::kOk) << w.last_error();
   const auto v = judge(w.state(), w.board());
   EXPECT_TRUE(v.rings[0].off_table);
   EXPECT_EQ(v.off_table, 1);
