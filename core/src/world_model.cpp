@@ -8,8 +8,12 @@
 namespace surgauto::core {
 namespace {
 
-/// Two full percepts that would take a ring off its peg agree when their centres are this close, m.
-constexpr double kLeaveAgreement = 0.005;
+/// Two full percepts that would take a ring off its peg agree when their centres are this close, m:
+/// the ring at rest, as two fits of one still ring agree (about 1 mm each). 5 mm let a released ring
+/// still riding the opening finger (2.7 cm/s: 4.2 mm between full percepts 0.2 s apart) be judged
+/// off its peg in mid-air, a moment before it fell onto the peg (physics Monte Carlo, seed 8675309,
+/// episode 55: the regrasp then found no grasp around the peg and stopped).
+constexpr double kLeaveAgreement = 0.0025;
 
 bool percept_finite(const Percept& p) noexcept {
   for (const auto& r : p.rings)

@@ -934,4 +934,18 @@ TEST(WorldModel, ARingOnItsPegIsJudgedOffItOnlyOnTwoAgreeingCleanPercepts) {
     EXPECT_TRUE(w.ring_on_peg(0));
     EXPECT_NEAR(w.ring_centre(0).x(), world.ring[0].x(), 1e-12) << "seen on it again";
   }
+  {
+    // A ring still moving (riding an opening finger at 2.2 cm/s: 4.5 mm between full percepts) is
+    // not at rest: not judged off its peg until two percepts find it still.
+    WorldModel w;
+    w.configure(s, rules);
+    w.ingest(at(100, 100, Vec3::Zero(), 0), 100 * kNsPerMs, -1);
+    w.ingest(at(300, 300, off, 0), 300 * kNsPerMs, -1);
+    w.ingest(at(500, 500, off + Vec3(0.0, 0.0045, 0.0), 0), 500 * kNsPerMs, -1);
+    EXPECT_TRUE(w.ring_on_peg(0)) << "moving";
+    w.ingest(at(700, 700, off + Vec3(0.0, 0.009, 0.0), 0), 700 * kNsPerMs, -1);
+    EXPECT_TRUE(w.ring_on_peg(0)) << "still moving";
+    w.ingest(at(900, 900, off + Vec3(0.0, 0.0105, 0.0), 0), 900 * kNsPerMs, -1);
+    EXPECT_FALSE(w.ring_on_peg(0)) << "come to rest (1.5 mm: within two fits' agreement) beside its peg";
+  }
 }
