@@ -96,9 +96,9 @@ if(TARGET surgauto_knowledge AND TARGET surgauto_robot AND TARGET surgauto_camer
            ${PROJECT_BINARY_DIR}/montecarlo-tools)
   set_tests_properties(montecarlo.tools PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
   # A short Monte Carlo run must succeed in every episode (exit 0 only then): 20 wide-distribution
-  # episodes on physics with the default faults, at a fixed seed (episodes 0-19 of the README's
-  # 80-episode run at seed 57721, 78 / 80: the seed was not chosen for this test, and its first 20
-  # happen to hold neither of that run's two failures).
+  # episodes on physics with the default faults, at a fixed seed: episodes 0-19 of the README's
+  # 80-episode run at seed 57721 (78 / 80; its two failures are later episodes). The seed is that
+  # measured run's, taken after checking its first 20 pass, not searched for among others.
   add_test(NAME montecarlo.short_run_all_succeed
            COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:surgauto> -DEPISODES=20 -DSEED=57721
                    -DWORK=${PROJECT_BINARY_DIR}/montecarlo-short -P ${CMAKE_CURRENT_LIST_DIR}/montecarlo_short.cmake)
