@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "ring_lookup.hpp"
 #include "stop_reason.hpp"
@@ -55,6 +56,8 @@ RunVerdict::RunVerdict(const Scenario& sc, const core::TaskSettings& task, const
   res_.transfer_times.assign(sc_.sequence.size() * static_cast<std::size_t>(stages), NAN);
   note_visits(plant, -1, GraspClock{});
   physics_ = dynamic_cast<const sim::PhysicsArm*>(&plant.arm());
+  // Contacts are read from the physics world: a plant of another world would be judged free of them.
+  if (physics_ == nullptr) throw std::logic_error("RunVerdict: the plant's world is not the physics world (harness::make_plant)");
   handled_.assign(plant.rings().size(), false);
 }
 
@@ -74,7 +77,6 @@ void RunVerdict::after_tick(const robot::SimPlant& plant, int64_t t, int64_t per
     placed_[i] = on;
   }
   if (task_.stage_count > 1) note_visits(plant, t + period, grasps);
-  if (physics_ == nullptr) return;
   physics_contacts(plant, t + period, target_colour);
   if (t % (10 * core::kNsPerMs) < period) {
     clearance_.update(plant.q(), std::min(plant.world().finger_max(), 0.5 * plant.state().gripper_width), res_.peg_clearance);

@@ -45,6 +45,7 @@ class RunVerdict {
  public:
   /// Before the first tick: where the rings begin, res's counters and clearances (rings,
   /// transfer_times, min_clearance, peg_clearance). sc, task and res outlive the verdict.
+  /// Throws std::logic_error when the plant's world is not the physics world.
   RunVerdict(const Scenario& sc, const core::TaskSettings& task, const robot::SimPlant& plant, RunResult& res);
 
   /// After the plant stepped the tick [t, t + period): rings newly threaded (transfer times from
@@ -73,7 +74,7 @@ class RunVerdict {
   const std::vector<int> peg_slot_;       ///< scene::peg_slots of the board
   std::vector<std::vector<int>> visits_;  ///< per plant ring: the peg slots it was threaded on, in order
   std::vector<bool> placed_;              ///< per plant ring: on its own peg after the last tick
-  const sim::PhysicsArm* physics_ = nullptr;  ///< the plant's physics world (a plant of another world: no contacts judged)
+  const sim::PhysicsArm* physics_ = nullptr;  ///< the plant's physics world (the constructor refuses any other)
   /// Per plant ring: the robot has been touching it without a break since it was held or worked
   /// on (the fingers letting it go, or leaving it as the next action begins): not a collision.
   std::vector<bool> handled_;

@@ -908,6 +908,8 @@ TEST(WorldModel, ARingOnItsPegIsJudgedOffItOnlyOnTwoAgreeingCleanPercepts) {
     return p;
   };
   const Vec3 off(0.05, 0.0, 0.0);  // beside its peg
+  // A clean full percept of the ring, shifted from its place on the peg, taken and ingested at ms.
+  auto seen = [&](WorldModel& w, int64_t ms, const Vec3& shift) { w.ingest(at(ms, ms, shift, 0), ms * kNsPerMs, -1); };
   {
     WorldModel w;
     w.configure(s, rules);
@@ -926,11 +928,11 @@ TEST(WorldModel, ARingOnItsPegIsJudgedOffItOnlyOnTwoAgreeingCleanPercepts) {
   {
     WorldModel w;
     w.configure(s, rules);
-    w.ingest(at(100, 100, Vec3::Zero(), 0), 100 * kNsPerMs, -1);
-    w.ingest(at(200, 200, off, 0), 200 * kNsPerMs, -1);
-    w.ingest(at(300, 300, off + Vec3(0.0, 0.02, 0.0), 0), 300 * kNsPerMs, -1);
+    seen(w, 100, Vec3::Zero());
+    seen(w, 200, off);
+    seen(w, 300, off + Vec3(0.0, 0.02, 0.0));
     EXPECT_TRUE(w.ring_on_peg(0)) << "two that disagree do not";
-    w.ingest(at(400, 400, Vec3::Zero(), 0), 400 * kNsPerMs, -1);
+    seen(w, 400, Vec3::Zero());
     EXPECT_TRUE(w.ring_on_peg(0));
     EXPECT_NEAR(w.ring_centre(0).x(), world.ring[0].x(), 1e-12) << "seen on it again";
   }
@@ -939,13 +941,13 @@ TEST(WorldModel, ARingOnItsPegIsJudgedOffItOnlyOnTwoAgreeingCleanPercepts) {
     // not at rest: not judged off its peg until two percepts find it still.
     WorldModel w;
     w.configure(s, rules);
-    w.ingest(at(100, 100, Vec3::Zero(), 0), 100 * kNsPerMs, -1);
-    w.ingest(at(300, 300, off, 0), 300 * kNsPerMs, -1);
-    w.ingest(at(500, 500, off + Vec3(0.0, 0.0045, 0.0), 0), 500 * kNsPerMs, -1);
+    seen(w, 100, Vec3::Zero());
+    seen(w, 300, off);
+    seen(w, 500, off + Vec3(0.0, 0.0045, 0.0));
     EXPECT_TRUE(w.ring_on_peg(0)) << "moving";
-    w.ingest(at(700, 700, off + Vec3(0.0, 0.009, 0.0), 0), 700 * kNsPerMs, -1);
+    seen(w, 700, off + Vec3(0.0, 0.009, 0.0));
     EXPECT_TRUE(w.ring_on_peg(0)) << "still moving";
-    w.ingest(at(900, 900, off + Vec3(0.0, 0.0105, 0.0), 0), 900 * kNsPerMs, -1);
+    seen(w, 900, off + Vec3(0.0, 0.0105, 0.0));
     EXPECT_FALSE(w.ring_on_peg(0)) << "come to rest (1.5 mm: within two fits' agreement) beside its peg";
   }
 }
