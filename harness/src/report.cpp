@@ -78,6 +78,7 @@ std::string format_report(const Scenario& sc, const LoopSetup& setup, const RunR
   j["collisions"] = r.collisions;
   if (!r.first_collision.empty()) j["first_collision"] = r.first_collision;
   j["ik_failures"] = r.ik_failures;
+  j["physics_use"] = {{"max_contacts", r.physics_max_contacts}, {"nconmax", r.physics_nconmax}, {"max_rows", r.physics_max_rows}, {"njmax", r.physics_njmax}};
   j["ik_obstructed"] = r.ik_obstructed;
   json faults = json::array();
   for (const auto& [t, what] : r.fault_marks) faults.push_back({{"t_s", core::seconds(t)}, {"fault", what}});

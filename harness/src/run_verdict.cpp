@@ -184,6 +184,10 @@ std::string RunVerdict::stage_missed(const robot::SimPlant& plant) const {
 void RunVerdict::finish(const robot::SimPlant& plant, core::Status final_status, const std::string& action, session::Session* session) {
   res_.rings_placed = plant.rings_on_pegs();
   res_.final_rings = plant.rings();
+  res_.physics_max_contacts = physics_->world().max_contacts_used();
+  res_.physics_max_rows = physics_->world().max_rows_used();
+  res_.physics_nconmax = physics_->world().settings().nconmax;
+  res_.physics_njmax = physics_->world().settings().njmax;
   res_.final_on_peg.clear();
   for (std::size_t i = 0; i < plant.rings().size(); ++i) res_.final_on_peg.push_back(plant.ring_placed(static_cast<int>(i)));
   if (session) {

@@ -71,6 +71,8 @@ struct RunResult {
   int collisions = 0;          ///< sampled configurations in collision
   std::string first_collision; ///< bodies and time of the first one
   double table_force_max_n = 0; ///< physics world: the largest force of the robot on the table, N
+  /// The physics world's peak use of its fixed sizes: contacts (of nconmax) and constraint rows (of njmax).
+  int physics_max_contacts = 0, physics_nconmax = 0, physics_max_rows = 0, physics_njmax = 0;
   int ik_failures = 0;
   /// IK calls that reached the pose only in collision (IkStatus::kObstructed): the tool itself,
   /// not the arm's redundancy, was in the way.

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 
 #include <Eigen/Geometry>
 
@@ -193,6 +194,58 @@ TEST_P(SimPhysicsAcross, ARingHeldByFrictionStaysPutWhileCarried) {
 INSTANTIATE_TEST_SUITE_P(StepsAndCapsules, SimPhysicsAcross,
                          ::testing::Values(std::tuple{0.001, 12}, std::tuple{0.004, 12}, std::tuple{0.002, 8},
                                            std::tuple{0.002, 16}, std::tuple{0.004, 8}));
+
+}  // namespace
+}  // namespace surgauto::sim
+
+namespace surgauto::sim {
+namespace {
+
+/// A ring of major radius `major` (tube 7 mm) gripped across its tube at `phi_deg` about its axis
+/// (the polygons' vertices are at multiples of 360 / N degrees), lifted 3 cm and let go: the
+/// fingers open to the controller's 4.5 cm. Returns the ring centre's height 0.8 s later (m).
+double height_after_letting_go(const PhysicsSettings& s, double major, double phi_deg) {
+  auto board = one_peg_one_ring({0.45, 0.0, 0.007});
+  board.rings[0].major_radius = major;
+  board.rings[0].minor_radius = 0.007;
+  board.pegs[0].base = {0.45, 0.2, 0.0};
+  const double phi = phi_deg * std::numbers::pi / 180;
+  const auto& r = board.rings[0];
+  HandStart h;
+  h.position = {r.centre.x() + major * std::cos(phi), r.centre.y() + major * std::sin(phi), r.centre.z() - r.minor_radius + 0.011};
+  h.yaw = phi - std::numbers::pi / 2;  // the pads close along the radius
+  h.opening = 0.03;
+  SimWorld w(board, s, h);
+  EXPECT_EQ(w.set_finger_opening(0.0), Status::kOk);
+  EXPECT_EQ(w.step(0.8), Status::kOk) << w.last_error();
+  const Eigen::Vector3d start = w.hand_pose().position;
+  EXPECT_EQ(w.set_hand_target({start + Eigen::Vector3d(0, 0, 0.03), h.yaw}), Status::kOk);
+  EXPECT_EQ(w.step(0.6), Status::kOk) << w.last_error();
+  EXPECT_GT(w.state().rings[0].centre.z(), 0.03) << "lifted with the hand";
+  EXPECT_EQ(w.set_finger_opening(0.045), Status::kOk);
+  EXPECT_EQ(w.step(0.8), Status::kOk) << w.last_error();
+  return w.state().rings[0].centre.z();
+}
+
+TEST(SimPhysics, AnOpenedGripLetsARingGoAtEveryGraspAngle) {
+  // Small to large rings; the grasp on a vertex of both polygons (90), between (93.75, 97.5) and
+  // on the robot polygon's next vertex (105). Back on the table: centre one tube radius up.
+  for (double major : {0.024, 0.026, 0.033})
+    for (double phi : {90.0, 93.75, 97.5, 105.0}) {
+      const double z = height_after_letting_go({}, major, phi);
+      std::printf("R %.3f phi %6.2f: %.4f m\n", major, phi, z);
+      EXPECT_LT(z, 0.012) << "R " << major << " at " << phi << " deg rode the opened fingers";
+    }
+}
+
+TEST(SimPhysics, WithTheWorldsCoarsePolygonForThePadsTooAnOpenedGripCarriesASmallRing) {
+  // Why the robot meets a finer polygon: on the 12-gon's inner corner the pad's edge wedges (the
+  // two faces' normals 150 degrees apart, past the friction angle at mu 1.2) and the opened grip
+  // carries the ring up with it. This is the test above's case with that one setting changed.
+  PhysicsSettings s;
+  s.ring_robot_capsules = s.ring_capsules;
+  EXPECT_GT(height_after_letting_go(s, 0.025, 90.0), 0.03);
+}
 
 }  // namespace
 }  // namespace surgauto::sim

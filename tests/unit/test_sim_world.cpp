@@ -35,13 +35,40 @@ std::string error_of(F&& f) {
   return "";
 }
 
+TEST(SimWorld, ThePadsTouchTheRingsRobotPolygonAndTheTableItsWorldPolygon) {
+  // A ring gripped where it lies: it touches the table and both pads at once.
+  const auto board = one_peg_one_ring({0.45, 0.0, kMinor});
+  SimWorld w(board, {}, hand_at_tube(board.rings[0], 0.03));
+  ASSERT_EQ(w.set_finger_opening(0.0), Status::kOk);
+  ASSERT_EQ(w.step(0.8), Status::kOk) << w.last_error();
+  const mjModel* m = w.model();
+  const mjData* d = w.data();
+  const auto name = [&](int g) { return std::string(mj_id2name(m, mjOBJ_GEOM, g)); };
+  const auto robot_polygon = [](const std::string& n) { return n.find("_robot_") != std::string::npos; };
+  int pad_ring = 0, table_ring = 0;
+  for (int i = 0; i < d->ncon; ++i) {
+    std::string a = name(d->contact[i].geom1), b = name(d->contact[i].geom2);
+    if (b.rfind("ring", 0) != 0) std::swap(a, b);
+    if (b.rfind("ring", 0) != 0) continue;  // not a ring's contact
+    if (a.find("pad") != std::string::npos) {
+      ++pad_ring;
+      EXPECT_TRUE(robot_polygon(b)) << a << " touched " << b;
+    } else {
+      ++table_ring;
+      EXPECT_FALSE(robot_polygon(b)) << a << " touched " << b;
+    }
+  }
+  EXPECT_GE(pad_ring, 2);
+  EXPECT_GE(table_ring, 3);
+}
+
 TEST(SimWorld, TheModelHasTheBoardsBodiesAndTheGripper) {
   const auto board = three_rings_at_rest();
   PhysicsSettings s;
   SimWorld w(board, s, hand_away());
   const mjModel* m = w.model();
   // Table, floor, 3 pegs, 3 rings of N capsules, palm, 2 pads.
-  EXPECT_EQ(m->ngeom, 2 + 3 + 3 * s.ring_capsules + 3);
+  EXPECT_EQ(m->ngeom, 2 + 3 + 3 * (s.ring_capsules + s.ring_robot_capsules) + 3);
   // 3 free rings (7 + 6 each), hand x, y, z, yaw, 2 fingers.
   EXPECT_EQ(m->nq, 3 * 7 + 4 + 2);
   EXPECT_EQ(m->nv, 3 * 6 + 4 + 2);
@@ -102,6 +129,7 @@ TEST(SimWorld, EverySettingIsRecordedAsNameValueLines) {
   EXPECT_NE(text.find("friction.pad.sliding 1.2\n"), std::string::npos);
   EXPECT_NE(text.find("finger.force_limit_n 70\n"), std::string::npos);
   EXPECT_NE(text.find("ring.capsules 12\n"), std::string::npos);
+  EXPECT_NE(text.find("ring.robot_capsules 24\n"), std::string::npos);
   EXPECT_NE(text.find("size.nstack 150000\n"), std::string::npos);
   int lines = 0, fields = 0;
   for (char c : text) lines += c == '\n';
@@ -207,6 +235,9 @@ TEST(SimWorld, BadSettingsAndAHandStartOutOfRangeAreRefused) {
   s = {};
   s.ring_capsules = 2;
   EXPECT_NE(error_of([&] { SimWorld w(board, s); }).find("ring.capsules"), std::string::npos);
+  s = {};
+  s.ring_robot_capsules = 65;
+  EXPECT_NE(error_of([&] { SimWorld w(board, s); }).find("ring.robot_capsules"), std::string::npos);
   HandStart h;
   h.opening = 0.2;
   EXPECT_NE(error_of([&] { SimWorld w(board, {}, h); }).find("opening"), std::string::npos);

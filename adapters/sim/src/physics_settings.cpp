@@ -95,6 +95,7 @@ std::string validate_physics_settings(const PhysicsSettings& s) {
     fail("arm.solimp_dmin", "need 0 < dmin <= dmax < 1");
   positive("arm.solimp_width_m", s.arm_solimp_width_m);
   if (s.ring_capsules < 6 || s.ring_capsules > 64) fail("ring.capsules", "must be in [6, 64]");
+  if (s.ring_robot_capsules < 6 || s.ring_robot_capsules > 64) fail("ring.robot_capsules", "must be in [6, 64]");
   positive("ring.density_kg_m3", s.ring_density_kg_m3);
   if (s.njmax < 10 || s.njmax > 100000) fail("size.njmax", "must be in [10, 100000]");
   if (s.nconmax < 10 || s.nconmax > 100000) fail("size.nconmax", "must be in [10, 100000]");

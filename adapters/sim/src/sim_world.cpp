@@ -476,6 +476,8 @@ RingState SimWorld::ring(std::size_t r) const noexcept {
 }
 
 int SimWorld::contact_count() const noexcept { return impl_->d->ncon; }
+int SimWorld::max_contacts_used() const noexcept { return impl_->d->maxuse_con; }
+int SimWorld::max_rows_used() const noexcept { return impl_->d->maxuse_efc; }
 
 Contact SimWorld::contact(int i, bool with_force) const noexcept {
   const Impl& w = *impl_;

@@ -29,6 +29,18 @@ std::string rgba(scene::Colour c) {
 }
 bool finite(const Eigen::Vector3d& v) { return v.allFinite(); }
 
+/// Who touches whom (MJCF contype / conaffinity; two geoms meet when either's contype shares a bit
+/// with the other's conaffinity). The table, floor and pegs keep MuJoCo's default (1, 1).
+/// - the robot (links, palm, pads): type 2, affinity 1: the table, the pegs and the rings' robot
+///   polygon, not itself;
+/// - a ring's world polygon: type 4, affinity 1|4: the table, the pegs, the other rings;
+/// - a ring's robot polygon: type 8, affinity 2: the robot only.
+struct Bits {
+  static constexpr const char* kRobot = "contype=\"2\" conaffinity=\"1\"";
+  static constexpr const char* kRingWorld = "contype=\"4\" conaffinity=\"5\"";
+  static constexpr const char* kRingRobot = "contype=\"8\" conaffinity=\"2\"";
+};
+
 /// The links that ride on the finger joints, in the order their shapes come (the first: the left pad).
 std::vector<std::string> finger_links(const robot::RobotModel& robot) {
   std::vector<std::string> links;
@@ -104,15 +116,19 @@ struct MjcfWriter {
       line("      <freejoint name=\"" + name + "\"/>");
       line("      <inertial pos=\"0 0 0\" mass=\"" + num(in.mass) + "\" diaginertia=\"" +
            nums({in.diametral, in.diametral, in.axial}) + "\"/>");
-      const int n = s.ring_capsules;
-      for (int k = 0; k < n; ++k) {
-        const double a0 = 2 * std::numbers::pi * k / n, a1 = 2 * std::numbers::pi * (k + 1) / n;
-        line("      <geom name=\"" + name + "_" + std::to_string(k) + "\" type=\"capsule\" fromto=\"" +
-             nums({r.major_radius * std::cos(a0), r.major_radius * std::sin(a0), 0, r.major_radius * std::cos(a1),
-                   r.major_radius * std::sin(a1), 0}) +
-             "\" size=\"" + num(r.minor_radius) + "\" friction=\"" + friction(s.ring_friction) + "\" rgba=\"" +
-             rgba(r.colour) + "\"/>");
-      }
+      // Two polygons of the same tube: one the world touches, a finer one the robot touches.
+      const auto polygon = [&](int n, const char* suffix, const char* bits) {
+        for (int k = 0; k < n; ++k) {
+          const double a0 = 2 * std::numbers::pi * k / n, a1 = 2 * std::numbers::pi * (k + 1) / n;
+          line("      <geom name=\"" + name + suffix + std::to_string(k) + "\" type=\"capsule\" fromto=\"" +
+               nums({r.major_radius * std::cos(a0), r.major_radius * std::sin(a0), 0, r.major_radius * std::cos(a1),
+                     r.major_radius * std::sin(a1), 0}) +
+               "\" size=\"" + num(r.minor_radius) + "\" " + bits + " friction=\"" + friction(s.ring_friction) + "\" rgba=\"" +
+               rgba(r.colour) + "\"/>");
+        }
+      };
+      polygon(s.ring_capsules, "_", Bits::kRingWorld);
+      polygon(s.ring_robot_capsules, "_robot_", Bits::kRingRobot);
       line("    </body>");
     }
   }
@@ -134,7 +150,7 @@ struct MjcfWriter {
     line("      <inertial pos=\"0 0 " + num(palm_z) + "\" mass=\"" + num(mh) + "\" diaginertia=\"" +
          nums({mh / 12 * (ay * ay + az * az), mh / 12 * (ax * ax + az * az), mh / 12 * (ax * ax + ay * ay)}) + "\"/>");
     line("      <geom name=\"" + std::string(kPalmGeom) + "\" type=\"box\" pos=\"0 0 " + num(palm_z) + "\" size=\"" +
-         nums({Geometry::kPalmHalfX, Geometry::kPalmHalfY, Geometry::kPalmHalfZ}) + "\" rgba=\"0.9 0.9 0.9 1\"/>");
+         nums({Geometry::kPalmHalfX, Geometry::kPalmHalfY, Geometry::kPalmHalfZ}) + "\" " + Bits::kRobot + " rgba=\"0.9 0.9 0.9 1\"/>");
     for (int side = 0; side < 2; ++side) {
       const double sign = side == 0 ? 1.0 : -1.0;
       line("      <body name=\"" + std::string(kFingerBodies[side]) + "\">");
@@ -142,7 +158,7 @@ struct MjcfWriter {
            " 0\" limited=\"true\" range=\"0 " + num(s.finger_max_opening_m / 2) + "\" damping=\"" +
            num(s.finger_damping_n_s_per_m) + "\"/>");
       line("        <geom name=\"" + std::string(kPadGeoms[side]) + "\" type=\"box\" pos=\"0 " + num(sign * Geometry::kPadHalfY) +
-           " 0\" size=\"" + nums({Geometry::kPadHalfX, Geometry::kPadHalfY, Geometry::kPadHalfZ}) + "\" mass=\"" +
+           " 0\" size=\"" + nums({Geometry::kPadHalfX, Geometry::kPadHalfY, Geometry::kPadHalfZ}) + "\" " + Bits::kRobot + " mass=\"" +
            num(s.finger_mass_kg) + "\" friction=\"" + friction(s.pad_friction) + "\" condim=\"" + std::to_string(s.pad_condim) +
            "\" priority=\"1\" solref=\"" + nums({s.pad_solref_timeconst_s, s.pad_solref_dampratio}) + "\" solimp=\"" +
            nums({s.pad_solimp_dmin, s.pad_solimp_dmax, s.pad_solimp_width_m}) + "\" rgba=\"0.3 0.3 0.3 1\"/>");
@@ -159,9 +175,9 @@ struct MjcfWriter {
     const Eigen::Quaterniond q(p.linear());
     return "pos=\"" + vec(p.translation()) + "\" quat=\"" + nums({q.w(), q.x(), q.y(), q.z()}) + "\"";
   }
-  /// Arm geoms collide with the world's (contype 1) but not with each other: contype 2, conaffinity 1.
+  /// Arm geoms collide with the world's and the rings' robot polygons, not with each other (Bits).
   std::string shape_geom(const robot::CollisionShape& c, const Eigen::Isometry3d& at, const std::string& name, size_t k) const {
-    std::string g = "<geom name=\"" + name + "\" " + pose(at) + " contype=\"2\" conaffinity=\"1\" ";
+    std::string g = "<geom name=\"" + name + "\" " + pose(at) + " " + Bits::kRobot + " ";
     switch (c.type) {
       case robot::ShapeType::kCapsule: g += "type=\"capsule\" size=\"" + nums({c.radius, c.length / 2}) + "\""; break;
       case robot::ShapeType::kCylinder: g += "type=\"cylinder\" size=\"" + nums({c.radius, c.length / 2}) + "\""; break;

@@ -93,13 +93,21 @@ struct PhysicsSettings {
   double arm_solimp_width_m = 0.001;
 
   // Rings.
-  int32_t ring_capsules = 12;            ///< polygon error R(1-cos(pi/N)): 1.0 mm at 12, 2.3 mm at 8
+  /// The ring's contact with the table, the pegs and the other rings: capsules whose axes are the
+  /// chords of the tube's centre circle. Polygon error R(1-cos(pi/N)): 1.0 mm at 12, 2.3 mm at 8.
+  int32_t ring_capsules = 12;
+  /// The ring's contact with the robot (pads, palm, links): a finer polygon of its own, so that a
+  /// flat pad meets a smooth tube. At 12 the pad's edge wedged in the polygon's inner corner (150
+  /// degrees) and an opened grip carried a ring of R 2.4-2.6 cm up with it; at 16, 20 and 24 it
+  /// falls at every grasp angle (test). These capsules touch only the robot, so the rows of the
+  /// rings resting on the table do not grow with them.
+  int32_t ring_robot_capsules = 24;
   double ring_density_kg_m3 = 470.0;     ///< 10 g for the task's ring (R 3 cm, r 6 mm)
 
   // Memory: fixed sizes (2.2.2's automatic stack makes mjData 55 MB; these make it about 6 MB at
   // the same speed; the most used in the prototype: 102 contacts, 444 rows).
-  int32_t njmax = 600;
-  int32_t nconmax = 150;
+  int32_t njmax = 800;
+  int32_t nconmax = 250;
   int32_t nstack = 150000;               ///< mjtNum entries
 };
 
@@ -160,6 +168,7 @@ void visit_physics_settings(S& s, V&& v) {
   v("arm.solimp_dmax", s.arm_solimp_dmax);
   v("arm.solimp_width_m", s.arm_solimp_width_m);
   v("ring.capsules", s.ring_capsules);
+  v("ring.robot_capsules", s.ring_robot_capsules);
   v("ring.density_kg_m3", s.ring_density_kg_m3);
   v("size.njmax", s.njmax);
   v("size.nconmax", s.nconmax);

@@ -155,6 +155,10 @@ class SimWorld {
   std::size_t ring_count() const noexcept;
   RingState ring(std::size_t index) const noexcept;  ///< as state().rings[index]
   int contact_count() const noexcept;
+  /// The most contacts and constraint rows any step has used so far (MuJoCo's maxuse_con and
+  /// maxuse_efc), against size.nconmax and size.njmax: how close a run came to a full list.
+  int max_contacts_used() const noexcept;
+  int max_rows_used() const noexcept;
   /// As contacts()[index]; with_force false leaves the forces 0 (mj_contactForce not called).
   Contact contact(int index, bool with_force = true) const noexcept;
   /// The ring both pads touch now, -1 when none (ground truth of the grasp).
