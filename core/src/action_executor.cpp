@@ -36,7 +36,7 @@ using F = PhaseEffect;
 }  // namespace
 
 // from, any phase, event, motions, to, effect
-const std::array<PhaseTransition, 22> kPhaseTable{{
+const std::array<PhaseTransition, 24> kPhaseTable{{
     {P::kIdle, true, E::kReset, kAllMotions, P::kIdle, F::kNone},
     {P::kIdle, true, E::kClimb, kAllMotions, P::kLift, F::kNone},
     {P::kIdle, true, E::kDmpStarted, kAllMotions, P::kDmp, F::kFirstDmpStep},
@@ -52,6 +52,8 @@ const std::array<PhaseTransition, 22> kPhaseTable{{
     {P::kApproach, false, E::kArrived, kOtherBits, P::kHold, F::kNone},
     {P::kDescend, false, E::kArrived, kGraspBit, P::kClose, F::kCloseGripper},
     {P::kDescend, false, E::kBlocked, kGraspBit, P::kClose, F::kCloseWhereBlocked},
+    {P::kClose, false, E::kCloseStalled, kGraspBit, P::kBackOff, F::kBackOffClosing},
+    {P::kBackOff, false, E::kArrived, kGraspBit, P::kHold, F::kNone},
     {P::kDescend, false, E::kArrived, kPlaceBit, P::kSettle, F::kStartSettle},
     {P::kDescend, false, E::kArrived, kOtherBits | kLookBit, P::kHold, F::kNone},
     {P::kSettle, false, E::kOffPeg, kPlaceBit, P::kCorrect, F::kCorrect},
@@ -80,6 +82,7 @@ const char* phase_name(MotionPhase p) noexcept {
     case P::kHold: return "hold";
     case P::kRetreat: return "retreat";
     case P::kLift: return "lift";
+    case P::kBackOff: return "back off";
   }
   return "?";
 }
@@ -99,6 +102,7 @@ const char* event_name(PhaseEvent e) noexcept {
     case E::kRetreat: return "retreat";
     case E::kHalt: return "halt";
     case E::kBlocked: return "blocked";
+    case E::kCloseStalled: return "close stalled";
   }
   return "?";
 }
@@ -116,6 +120,7 @@ const char* effect_name(PhaseEffect e) noexcept {
     case F::kCorrect: return "goal: moved by the judge's correction";
     case F::kLetGo: return "open the gripper, goal: retreat_height up (once the fingers read open), note the release";
     case F::kBeginMove: return "the move the climb was for begins";
+    case F::kBackOffClosing: return "goal: retreat_height up; the fingers keep closing";
   }
   return "?";
 }
@@ -160,12 +165,18 @@ Status ActionExecutor::apply(PhaseEffect effect) noexcept {
       return Status::kOk;
     case F::kCloseGripper:
       gripper_ = GripperAction::kClose;
+      close_since_ns_ = now_ns_;
       return Status::kOk;
     case F::kCloseWhereBlocked:
       // The set-point stops pressing the fingers onto what blocked them, then they close.
       goal_ = measured_ + Vec3(0.0, 0.0, config_->settings.motion.arrive_tolerance);
       desired_.position = goal_;
       gripper_ = GripperAction::kClose;
+      close_since_ns_ = now_ns_;
+      return Status::kOk;
+    case F::kBackOffClosing:
+      // Off what the pads stand on: in the air they close on nothing, which the rules judge.
+      goal_ = desired_.position + Vec3(0, 0, config_->settings.motion.retreat_height);
       return Status::kOk;
     case F::kStartSettle:
       settle_.start(now_ns_);
@@ -532,6 +543,15 @@ Status ActionExecutor::advance(int64_t dt_ns, int64_t now_ns, const Pose& setpoi
       break;
     case MotionPhase::kLift:
       if (straight(seconds(left)) && arrived(measured)) return fire(PhaseEvent::kArrived);
+      break;
+    case MotionPhase::kClose:
+      // A close that never leaves the open width: the pads stand on something instead.
+      if (route() == kGraspBit && gripper_width_ >= config_->thresholds.open_width &&
+          now_ns_ - close_since_ns_ >= config_->settings.motion.close_timeout_ns)
+        return fire(PhaseEvent::kCloseStalled);
+      break;
+    case MotionPhase::kBackOff:
+      if (straight(seconds(left))) return fire(PhaseEvent::kArrived);
       break;
     case MotionPhase::kOpen:
       // The fingers open, then the tool backs straight up; the next action starts from wherever this got to.

@@ -261,6 +261,7 @@ json episode_record(int index, const Scenario& sc, const RunResult& r) {
           {"transfer_times_s", transfers},
           {"ik_failures", r.ik_failures},
           {"ik_obstructed", r.ik_obstructed},
+          {"physics_use", {{"max_contacts", r.physics_max_contacts}, {"max_rows", r.physics_max_rows}}},
           {"sequence", seq},
           {"faults", faults},
           {"layout", {{"pegs", pegs}, {"rings", rings}, {"camera_eye", {eye.x(), eye.y(), eye.z()}}}}};
@@ -270,6 +271,7 @@ json summarise(const json& parameters, std::vector<json> eps, double wall_s, int
   std::sort(eps.begin(), eps.end(), [](const json& a, const json& b) { return a["episode"].get<int>() < b["episode"].get<int>(); });
   int ok = 0, drops = 0, regrasps = 0, contacts = 0, with_contact = 0, time_limits = 0;
   int64_t obstructed = 0, with_obstructed = 0;
+  int max_contacts = 0, max_rows = 0;  // the physics world's peak use of its fixed sizes
   double min_clear = INFINITY, sim = 0;
   std::vector<double> transfers;
   json reasons = json::object(), failed = json::array();
@@ -284,6 +286,10 @@ json summarise(const json& parameters, std::vector<json> eps, double wall_s, int
     obstructed += ob;
     with_obstructed += ob > 0 ? 1 : 0;
     if (e["min_clearance_m"].is_number()) min_clear = std::min(min_clear, e["min_clearance_m"].get<double>());
+    if (e.contains("physics_use")) {  // older runs (a merge, a resume) lack it
+      max_contacts = std::max(max_contacts, e["physics_use"].value("max_contacts", 0));
+      max_rows = std::max(max_rows, e["physics_use"].value("max_rows", 0));
+    }
     sim += e["simulated_s"].get<double>();
     for (const auto& t : e["transfer_times_s"])
       if (t.is_number()) transfers.push_back(t.get<double>());
@@ -314,6 +320,7 @@ json summarise(const json& parameters, std::vector<json> eps, double wall_s, int
           {"ik_obstructed", obstructed},
           {"episodes_with_ik_obstructed", with_obstructed},
           {"min_clearance_m", num(min_clear)},
+          {"physics_use", {{"max_contacts", max_contacts}, {"max_rows", max_rows}}},
           {"mean_transfer_s", mean},
           {"transfer_s", {{"p50", num(percentile(transfers, 0.5))}, {"p90", num(percentile(transfers, 0.9))},
                           {"p99", num(percentile(transfers, 0.99))}, {"max", num(percentile(transfers, 1.0))}}},

@@ -84,3 +84,18 @@ foreach(i RANGE ${top})
   endforeach()
 endforeach()
 message(STATUS "rings.txt: ${records} records, ${rings} rings, its last centres are the report's")
+
+# report.json's physics_use: the peak of the world's fixed sizes, within them, and at least what the
+# board alone needs (a hand count): every ring starts flat on the table, and each of its 12 world
+# capsules (ring.capsules) lies on the table box with 2 contacts, 3 constraint rows each (condim 3).
+string(JSON used GET "${report}" physics_use max_contacts)
+string(JSON cap GET "${report}" physics_use nconmax)
+string(JSON rows GET "${report}" physics_use max_rows)
+string(JSON rows_cap GET "${report}" physics_use njmax)
+math(EXPR resting "${rings} * 12 * 2")
+math(EXPR resting_rows "${resting} * 3")
+if(used LESS resting OR used GREATER cap OR rows LESS resting_rows OR rows GREATER rows_cap)
+  message(FATAL_ERROR "report.json physics_use: ${used} contacts of ${cap}, ${rows} rows of ${rows_cap}; "
+                      "${rings} rings resting on the table need at least ${resting} contacts and ${resting_rows} rows")
+endif()
+message(STATUS "physics_use: ${used} of ${cap} contacts, ${rows} of ${rows_cap} rows")

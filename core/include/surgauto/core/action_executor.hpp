@@ -45,8 +45,9 @@ enum class MotionPhase : int8_t {
   kHold = 8,      ///< holding position: a move's end (start, finish, a look aside, a retreat), or an abort / a lost target
   kRetreat = 9,   ///< a release (drop, missed grasp): the gripper open, the tool backing straight up
   kLift = 10,     ///< straight up first: a place's lift, or a move that would leave from below a peg top it passes
+  kBackOff = 11,  ///< a grasp's close stalled open: the tool backs straight up, the fingers still closing
 };
-inline constexpr int kMotionPhaseCount = 11;
+inline constexpr int kMotionPhaseCount = 12;
 const char* phase_name(MotionPhase p) noexcept;
 
 /// What happened, for the phase table. Fixed values.
@@ -64,8 +65,9 @@ enum class PhaseEvent : int8_t {
   kRetreat = 10,    ///< a release begins: open and back up
   kHalt = 11,       ///< an abort: hold
   kBlocked = 12,    ///< a grasp's descent: the set-point at its goal, the measured tool short of it for motion.blocked_timeout_ns
+  kCloseStalled = 13,  ///< a grasp's close: the fingers still read open motion.close_timeout_ns after they began to close
 };
-inline constexpr int kPhaseEventCount = 13;
+inline constexpr int kPhaseEventCount = 14;
 const char* event_name(PhaseEvent e) noexcept;
 
 /// What a transition does besides changing the phase. Fixed values.
@@ -81,6 +83,7 @@ enum class PhaseEffect : int8_t {
   kLetGo = 8,           ///< the gripper opens, the goal backs up by retreat_height, the release is noted
   kBeginMove = 9,       ///< the move the climb was for begins (raises dmp_started or dmp_done)
   kCloseWhereBlocked = 10,  ///< the goal: the tool where it stopped, arrive_tolerance up (no longer pressing); close the gripper
+  kBackOffClosing = 11,     ///< the goal: the tool where it is, retreat_height up; the fingers keep closing
 };
 const char* effect_name(PhaseEffect e) noexcept;
 
@@ -101,7 +104,7 @@ struct PhaseTransition {
 };
 
 /// The phase table: the first row that matches (phase, event, motion) applies.
-extern const std::array<PhaseTransition, 22> kPhaseTable;
+extern const std::array<PhaseTransition, 24> kPhaseTable;
 /// The row for (phase, event, motion bit), or null when none.
 const PhaseTransition* find_transition(MotionPhase from, PhaseEvent event, uint8_t motion) noexcept;
 
@@ -242,6 +245,7 @@ class ActionExecutor {
   double gripper_width_ = 0;   ///< the measured width at the last advance, m
   int64_t now_ns_ = 0;  ///< the clock at the last advance (a release entered between ticks takes it)
   int64_t blocked_since_ns_ = -1;
+  int64_t close_since_ns_ = 0;  ///< when the fingers last began to close on a grasp (kClose)
   Vec3 measured_ = Vec3::Zero();  ///< the measured tool position at the last advance  ///< a descent's set-point at its goal, the tool not there, since; -1: not so
   uint32_t clamped_mask_ = 0;
 };

@@ -43,6 +43,13 @@ struct MotionSettings {
   /// fingers began to open: backing up while they still pinch the tube lifts the ring off its peg (a
   /// real gripper takes about half a second to open; the physics world showed it, docs/controller.md).
   int64_t open_timeout_ns = 2 * kNsPerS;
+  /// A grasp's close whose fingers still read open (the ontology's OpenGripper width) this long
+  /// after they began to close has stalled: the pads stand on something (a tube's top, a ring moved
+  /// under them) instead of closing across the tube. The tool backs up retreat_height with the
+  /// fingers still closing (PhaseEvent::kCloseStalled), so that they close on nothing and the rules
+  /// judge a failed grasp (tried again at most maxGraspAttempts times). A close across a tube takes
+  /// about 0.6 s from 4.5 cm at the physics world's finger speed.
+  int64_t close_timeout_ns = 1500 * kNsPerMs;
   double aim_tolerance = 0.01;           ///< rad: the set-point orientation this close to its target counts as aimed
   double pregrasp_height = 0.03;         ///< m: a grasp motion's DMP ends this far above the grasp point
   double prerelease_height = 0.05;       ///< m: a place motion's DMP ends this far above the release point
@@ -223,6 +230,7 @@ void visit_settings(S& s, V&& v) {
   v("motion.arrive_tolerance", s.motion.arrive_tolerance);
   v("motion.blocked_timeout_ns", s.motion.blocked_timeout_ns);
   v("motion.open_timeout_ns", s.motion.open_timeout_ns);
+  v("motion.close_timeout_ns", s.motion.close_timeout_ns);
   v("motion.aim_tolerance", s.motion.aim_tolerance);
   v("motion.pregrasp_height", s.motion.pregrasp_height);
   v("motion.prerelease_height", s.motion.prerelease_height);
