@@ -104,8 +104,9 @@ struct PhysicsSettings {
   int32_t ring_robot_capsules = 24;
   double ring_density_kg_m3 = 470.0;     ///< 10 g for the task's ring (R 3 cm, r 6 mm)
 
-  // Memory: fixed sizes (2.2.2's automatic stack makes mjData 55 MB; these make it about 6 MB at
-  // the same speed; the most used in the prototype: 102 contacts, 444 rows).
+  // Memory: fixed sizes (2.2.2's automatic stack makes mjData 55 MB; fixed sizes a few MB at the
+  // same speed). The most used: the FLS transfer 148 contacts, 456 rows; a run's peak is in
+  // report.json (physics_use). A full list is a physics error, never dropped contacts.
   int32_t njmax = 800;
   int32_t nconmax = 250;
   int32_t nstack = 150000;               ///< mjtNum entries
