@@ -211,7 +211,7 @@ Status ActionExecutor::apply(PhaseEffect effect) noexcept {
 void ActionExecutor::reset(const Pose& start) noexcept {
   if (config_ != nullptr) {
     plan_.configure(config_->settings);
-    target_.configure(plan_, config_->settings.perception);
+    target_.configure(plan_, config_->settings.perception, config_->settings.motion.max_reaims);
     settle_.configure(config_->settings.placement, config_->settings.perception.on_peg_radius);
   }
   action_ = config_ ? config_->rules.initial_action : ActionId{0};
@@ -406,9 +406,10 @@ Status ActionExecutor::arrive() noexcept {
   if (phase_ == MotionPhase::kApproach && route() == kGraspBit) {
     Vec3 grasp, pre;
     const GraspTarget::Update u = target_.on_arrival(*world_, ring_, grasp, pre);
-    if (u.answer == GraspTarget::Answer::kOutOfReach) {
+    if (u.answer == GraspTarget::Answer::kOutOfReach || u.answer == GraspTarget::Answer::kUnsteady) {
       const Status s = fire(PhaseEvent::kLost);
-      return is_ok(s) ? Status::kRingOutOfReach : s;
+      if (!is_ok(s)) return s;
+      return u.answer == GraspTarget::Answer::kOutOfReach ? Status::kRingOutOfReach : Status::kGraspTargetUnsteady;
     }
     if (u.answer == GraspTarget::Answer::kReaim) {
       // Over at this height, turning to the new heading; then down.

@@ -35,6 +35,7 @@ ConfigError validate(const ControllerConfig& c) noexcept {
   if (s.motion.blocked_timeout_ns < 10 * kNsPerMs) fail(bad, "motion.blocked_timeout_ns", "must be >= 10 ms");
   if (s.motion.open_timeout_ns < 0) fail(bad, "motion.open_timeout_ns", "must be >= 0 ns");
   if (s.motion.close_timeout_ns < 10 * kNsPerMs) fail(bad, "motion.close_timeout_ns", "must be >= 10 ms");
+  if (s.motion.max_reaims < 0) fail(bad, "motion.max_reaims", "must be >= 0");
   if (!pos(s.motion.aim_tolerance)) fail(bad, "motion.aim_tolerance", "must be > 0 rad");
   if (!nonneg(s.motion.pregrasp_height)) fail(bad, "motion.pregrasp_height", "must be >= 0 m");
   if (!nonneg(s.motion.prerelease_height)) fail(bad, "motion.prerelease_height", "must be >= 0 m");

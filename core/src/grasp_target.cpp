@@ -10,7 +10,8 @@ void GraspTarget::reset() noexcept {
   angle_ = 0.0;
   target_ = offset_ = Vec3::Zero();
   target_angle_ = 0.0;
-  refused_ = false;
+  refused_ = passed_ = false;
+  reaims_ = 0;
 }
 
 bool GraspTarget::any_passed(const WorldModel& w, int ring) noexcept {
@@ -34,6 +35,7 @@ void GraspTarget::use(const WorldModel& w, int ring, const GraspCandidate& c) no
 
 Status GraspTarget::choose(const WorldModel& w, int ring, int32_t failures) noexcept {
   use_candidate_ = false;
+  reaims_ = 0;
   const int n = w.candidate_count(ring);
   if (n <= 0) return Status::kOk;
   const bool passed_any = any_passed(w, ring);
@@ -69,7 +71,9 @@ GraspTarget::Association GraspTarget::associate(const WorldModel& w, int ring) c
         a.matched = &c;
       }
     }
-    if (c.refused() && at_target(c) && std::abs(wrap_angle(angle - target_angle_)) < kSameDirection) a.refused_here = true;
+    if (!at_target(c) || std::abs(wrap_angle(angle - target_angle_)) >= kSameDirection) continue;
+    a.refused_here = a.refused_here || c.refused();
+    a.passed_here = a.passed_here || c.passed();
   }
   return a;
 }
@@ -96,17 +100,19 @@ void GraspTarget::take(const WorldModel& w, int ring, const Vec3& grasp) noexcep
   offset_ = point(w, ring) - w.ring_centre(ring);
   target_ = grasp;
   target_angle_ = planar_angle(grasp - w.ring_centre(ring));
-  refused_ = false;
-  note_refusal(w, ring);
+  refused_ = passed_ = false;
+  note_verdicts(w, ring);
 }
 
-void GraspTarget::note_refusal(const WorldModel& w, int ring) noexcept {
-  if (associate(w, ring).refused_here) refused_ = true;
+void GraspTarget::note_verdicts(const WorldModel& w, int ring) noexcept {
+  const Association a = associate(w, ring);
+  refused_ = refused_ || a.refused_here;
+  passed_ = passed_ || a.passed_here;
 }
 
 GraspTarget::Update GraspTarget::follow(const WorldModel& w, int ring, const Vec3& hand, const Vec3& goal, Vec3& grasp,
                                         Vec3& pregrasp) noexcept {
-  note_refusal(w, ring);
+  note_verdicts(w, ring);
   if ((hand - point(w, ring)).norm() < perception_->freeze_distance) return {Answer::kKeep, Reason::kCloseAbove};
   if (!w.ring_seen_whole(ring)) return {Answer::kKeep, Reason::kPartView};
   const double angle_before = angle_;
@@ -134,9 +140,12 @@ GraspTarget::Update GraspTarget::follow(const WorldModel& w, int ring, const Vec
 
 GraspTarget::Update GraspTarget::on_arrival(const WorldModel& w, int ring, Vec3& grasp, Vec3& pregrasp) noexcept {
   const GraspCandidate* c = associate(w, ring).matched;
-  note_refusal(w, ring);
-  const bool not_passed = c && !c->passed() && w.ring_seen_whole(ring) && (c->checked() || any_passed(w, ring));
+  note_verdicts(w, ring);
+  const bool no_verdict_since_passed = passed_ && c && !c->checked();
+  const bool not_passed =
+      c && !c->passed() && !no_verdict_since_passed && w.ring_seen_whole(ring) && (c->checked() || any_passed(w, ring));
   if (!refused_ && !not_passed) return {Answer::kKeep, Reason::kGrasp};
+  if (reaims_ >= max_reaims_) return {Answer::kUnsteady, Reason::kReaimLimit};
   const Reason why = refused_ ? Reason::kRefusedHere : Reason::kNotPassed;
   for (int k = 0; k < w.candidate_count(ring); ++k) {
     const GraspCandidate& o = w.candidate(ring, k);
@@ -145,6 +154,7 @@ GraspTarget::Update GraspTarget::on_arrival(const WorldModel& w, int ring, Vec3&
     use(w, ring, o);
     grasp = plan_->grasp_goal(point(w, ring));
     pregrasp = plan_->pregrasp_goal(w, grasp);
+    ++reaims_;
     return {Answer::kReaim, why};
   }
   return {Answer::kOutOfReach, Reason::kNonePassed};

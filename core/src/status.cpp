@@ -26,6 +26,7 @@ const char* status_name(Status s) noexcept {
     case Status::kPlacementUnseen: return "placement_unseen";
     case Status::kPegNotFound: return "peg_not_found";
     case Status::kNoProgress: return "no_progress";
+    case Status::kGraspTargetUnsteady: return "grasp_target_unsteady";
     case Status::kRuleTableInvalid: return "rule_table_invalid";
     case Status::kRuleConflict: return "rule_conflict";
     case Status::kFactsOutOfTable: return "facts_out_of_table";

@@ -18,6 +18,7 @@ StopFacts stop_facts(const core::ControllerSettings& settings, const scene::Boar
   f.action = action;
   f.unseen_wait_ns = settings.perception.ring_not_found_ns;
   f.stall_timeout_ns = task.stall_timeout_ns;
+  f.max_reaims = settings.motion.max_reaims;
   const bool awaited = out.status == core::Status::kRingNotFound || out.status == core::Status::kPegNotFound;
   const int named = awaited && controller.awaited_ring() >= 0 ? controller.awaited_ring() : out.target_ring;
   const int rc = named >= 0 ? task.ring_colour[static_cast<std::size_t>(named)] : -1;
@@ -63,6 +64,9 @@ std::string stop_reason(core::Status status, const StopFacts& f) {
         near = " (it lies beside " + f.near_peg + ": the hand, closing across the tube, cannot come down without meeting that peg)";
       return "safe stop: the " + f.ring + " is out of reach (no grasp candidate passed the reachability check)" + near + at;
     }
+    case core::Status::kGraspTargetUnsteady:
+      return "safe stop: the " + f.ring + " was not grasped: the hand re-aimed " + std::to_string(f.max_reaims) +
+             " times above it without descending, the reachability check's verdicts on its grasp candidates changing as it moved (grasp_target_unsteady)" + at;
     case core::Status::kRingNotFound:
       return "safe stop: the " + f.ring + " was not seen for " + wait + " s at each of three places when the rules wanted it (ring_not_found; " +
              (f.object_at_edge ? "the last frame had an object cut by the image border, which perception does not report" : "is it in the camera's view?") +

@@ -28,6 +28,7 @@ struct StopFacts {
   std::string missing_peg; ///< the first of the task's pegs the last percept lacks ("" : none)
   int64_t unseen_wait_ns = 0;    ///< perception.ring_not_found_ns
   int64_t stall_timeout_ns = 0;  ///< task.stall_timeout_ns
+  int32_t max_reaims = 0;        ///< motion.max_reaims
 };
 
 /// The facts of the stop `out.status` at tick t. The one place StopFacts is filled.

@@ -23,7 +23,7 @@ struct Fixture {
   GraspTarget t;
   Fixture() {
     plan.configure(h.cfg.settings);
-    t.configure(plan, h.cfg.settings.perception);
+    t.configure(plan, h.cfg.settings.perception, h.cfg.settings.motion.max_reaims);
     t.reset();
   }
   double angle_of(const Vec3& p) const {
@@ -114,7 +114,7 @@ TEST(GraspTarget, ArrivingAboveARefusedTargetReaimsAtAPassedOneAndWithoutOneIsOu
   f.h.ring(kColourRed).candidates[0].verdict = Verdict::kRefused;
   f.h.ring(kColourRed).candidates[1].verdict = Verdict::kPassed;
   ASSERT_EQ(f.h.see(), Status::kOk);
-  f.t.note_refusal(f.h.world, kRed);
+  f.t.note_verdicts(f.h.world, kRed);
   EXPECT_TRUE(f.t.refused());
   // A refusal is remembered whatever later views say.
   f.h.ring(kColourRed).candidates[0].verdict = Verdict::kUnchecked;
@@ -151,7 +151,7 @@ TEST(GraspTarget, ARefusalOfAnotherPoseAtTheSamePointIsNoVerdictOnTheTarget) {
   f.h.add_candidate(kColourRed, kPi / 2, Verdict::kRefused);
   ASSERT_LT(std::hypot(r.candidates[0].point.x() - target.x(), r.candidates[0].point.y() - target.y()), GraspTarget::kSamePoint);
   ASSERT_EQ(f.h.see(), Status::kOk);
-  f.t.note_refusal(f.h.world, kRed);
+  f.t.note_verdicts(f.h.world, kRed);
   EXPECT_FALSE(f.t.refused());
 }
 
@@ -176,4 +176,80 @@ TEST(GraspTarget, AMovedRingIsFollowedUnlessTheHandIsCloseAboveOrTheViewIsPartia
   r.partial = true;
   ASSERT_EQ(f.h.see(), Status::kOk);
   EXPECT_EQ(f.t.follow(f.h.world, kRed, far_hand, pre0, grasp, pre).reason, GraspTarget::Reason::kPartView);
+}
+
+TEST(GraspTarget, ATargetTheCheckPassedAndThenLeftUncheckedIsDescendedOntoButOneNeverPassedIsNot) {
+  // The check stops after want_reachable passed, so a later frame may leave the target unchecked
+  // while it passes others: no verdict on the target, which it passed when it was taken.
+  Fixture f;
+  f.h.add_candidate(kColourRed, 0.0, Verdict::kPassed, 1.0);
+  f.h.add_candidate(kColourRed, kPi / 2, Verdict::kUnchecked);
+  ASSERT_EQ(f.h.see(), Status::kOk);
+  ASSERT_EQ(f.t.choose(f.h.world, kRed, 0), Status::kOk);
+  f.t.take(f.h.world, kRed, f.plan.grasp_goal(f.t.point(f.h.world, kRed)));
+  EXPECT_TRUE(f.t.passed());
+  auto& r = f.h.ring(kColourRed);
+  r.candidates[0].verdict = Verdict::kUnchecked;
+  r.candidates[1].verdict = Verdict::kPassed;
+  ASSERT_EQ(f.h.see(), Status::kOk);
+  Vec3 grasp, pre;
+  const GraspTarget::Update u = f.t.on_arrival(f.h.world, kRed, grasp, pre);
+  EXPECT_EQ(u.answer, GraspTarget::Answer::kKeep);
+  EXPECT_EQ(u.reason, GraspTarget::Reason::kGrasp);
+
+  // The same frames, but the target was never passed (taken while nothing was checked).
+  Fixture g;
+  g.h.add_candidate(kColourRed, 0.0, Verdict::kUnchecked);
+  g.h.add_candidate(kColourRed, kPi / 2, Verdict::kUnchecked);
+  ASSERT_EQ(g.h.see(), Status::kOk);
+  ASSERT_EQ(g.t.choose(g.h.world, kRed, 0), Status::kOk);
+  g.t.take(g.h.world, kRed, g.plan.grasp_goal(g.t.point(g.h.world, kRed)));
+  EXPECT_FALSE(g.t.passed());
+  g.h.ring(kColourRed).candidates[1].verdict = Verdict::kPassed;
+  ASSERT_EQ(g.h.see(), Status::kOk);
+  const GraspTarget::Update v = g.t.on_arrival(g.h.world, kRed, grasp, pre);
+  EXPECT_EQ(v.answer, GraspTarget::Answer::kReaim);
+  EXPECT_EQ(v.reason, GraspTarget::Reason::kNotPassed);
+  EXPECT_NEAR(g.angle_of(grasp), kPi / 2, 1e-9);
+
+  // A refusal since take() still wins over an earlier pass.
+  r.candidates[0].verdict = Verdict::kRefused;
+  ASSERT_EQ(f.h.see(), Status::kOk);
+  f.t.note_verdicts(f.h.world, kRed);
+  r.candidates[0].verdict = Verdict::kUnchecked;
+  ASSERT_EQ(f.h.see(), Status::kOk);
+  EXPECT_EQ(f.t.on_arrival(f.h.world, kRed, grasp, pre).reason, GraspTarget::Reason::kRefusedHere);
+}
+
+TEST(GraspTarget, VerdictsThatFlipWithEveryArrivalEndInAnUnsteadyStopAfterMaxReaims) {
+  // Two candidates; on each arrival the check refuses the one the hand is above and passes the
+  // other (as when the hand hides part of the ring or of its neighbour).
+  Fixture f;
+  const int max_reaims = f.h.cfg.settings.motion.max_reaims;
+  ASSERT_GE(max_reaims, 1);
+  f.h.add_candidate(kColourRed, 0.0, Verdict::kPassed);
+  f.h.add_candidate(kColourRed, kPi / 2, Verdict::kPassed);
+  ASSERT_EQ(f.h.see(), Status::kOk);
+  ASSERT_EQ(f.t.choose(f.h.world, kRed, 0), Status::kOk);
+  f.t.take(f.h.world, kRed, f.plan.grasp_goal(f.t.point(f.h.world, kRed)));
+  auto& r = f.h.ring(kColourRed);
+  Vec3 grasp, pre;
+  for (int k = 0; k <= max_reaims; ++k) {
+    const int here = std::abs(f.angle_of(f.t.target())) < 0.1 ? 0 : 1;
+    r.candidates[here].verdict = Verdict::kRefused;
+    r.candidates[1 - here].verdict = Verdict::kPassed;
+    ASSERT_EQ(f.h.see(), Status::kOk);
+    const GraspTarget::Update u = f.t.on_arrival(f.h.world, kRed, grasp, pre);
+    if (k < max_reaims) {
+      ASSERT_EQ(u.answer, GraspTarget::Answer::kReaim) << "arrival " << k;
+      f.t.take(f.h.world, kRed, grasp);
+      EXPECT_EQ(f.t.reaims(), k + 1);
+    } else {
+      EXPECT_EQ(u.answer, GraspTarget::Answer::kUnsteady);
+      EXPECT_EQ(u.reason, GraspTarget::Reason::kReaimLimit);
+    }
+  }
+  // A new grasp counts afresh.
+  ASSERT_EQ(f.t.choose(f.h.world, kRed, 1), Status::kOk);
+  EXPECT_EQ(f.t.reaims(), 0);
 }

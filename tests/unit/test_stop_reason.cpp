@@ -53,6 +53,10 @@ TEST(StopReason, EachSafeStopSaysWhatItIsAbout) {
             "(peg_not_found), at t = 12.345 s during MoveAndGrasp");
   EXPECT_EQ(stop_reason(core::Status::kNoProgress, f),
             "safe stop: no action began for 20 s (no_progress), at t = 12.345 s during MoveAndGrasp");
+  f.max_reaims = 4;
+  EXPECT_EQ(stop_reason(core::Status::kGraspTargetUnsteady, f),
+            "safe stop: the blue ring was not grasped: the hand re-aimed 4 times above it without descending, the reachability "
+            "check's verdicts on its grasp candidates changing as it moved (grasp_target_unsteady), at t = 12.345 s");
   EXPECT_EQ(stop_reason(core::Status::kPlacementUnseen, f),
             "safe stop: every ring was let go over its peg but not every one was seen there within 1 s at the start location and "
             "at two places aside (placement_unseen), at t = 12.345 s");

@@ -50,6 +50,10 @@ struct MotionSettings {
   /// judge a failed grasp (tried again at most maxGraspAttempts times). A close across a tube takes
   /// about 0.6 s from 4.5 cm at the physics world's finger speed.
   int64_t close_timeout_ns = 1500 * kNsPerMs;
+  /// Re-aims (GraspTarget::on_arrival: over to another candidate the check passed) one grasp may
+  /// make before it stops with kGraspTargetUnsteady: the check's verdicts, redrawn as the hand
+  /// hides part of the ring or its neighbour, can move a target back and forth for ever.
+  int32_t max_reaims = 4;
   double aim_tolerance = 0.01;           ///< rad: the set-point orientation this close to its target counts as aimed
   double pregrasp_height = 0.03;         ///< m: a grasp motion's DMP ends this far above the grasp point
   double prerelease_height = 0.05;       ///< m: a place motion's DMP ends this far above the release point
@@ -231,6 +235,7 @@ void visit_settings(S& s, V&& v) {
   v("motion.blocked_timeout_ns", s.motion.blocked_timeout_ns);
   v("motion.open_timeout_ns", s.motion.open_timeout_ns);
   v("motion.close_timeout_ns", s.motion.close_timeout_ns);
+  v("motion.max_reaims", s.motion.max_reaims);
   v("motion.aim_tolerance", s.motion.aim_tolerance);
   v("motion.pregrasp_height", s.motion.pregrasp_height);
   v("motion.prerelease_height", s.motion.prerelease_height);

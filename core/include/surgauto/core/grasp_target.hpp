@@ -28,6 +28,7 @@ class GraspTarget {
     kReaim = 2,           ///< over to another candidate the check passed, at no lower height, then down
     kOutOfReach = 3,      ///< no candidate the check passed is left: kRingOutOfReach
     kOutOfWorkspace = 4,  ///< the moved ring's grasp point is outside the workspace
+    kUnsteady = 5,        ///< a re-aim is due but this grasp made max_reaims already: kGraspTargetUnsteady
   };
   /// Why, for the explanation of a decision (docs/controller.md).
   enum class Reason : int8_t {
@@ -41,30 +42,35 @@ class GraspTarget {
     kNotPassed = 7,      ///< the target is one the check did not pass (refused, or unchecked beside passed ones)
     kNonePassed = 8,     ///< ... and no other candidate the check passed is left
     kGrasp = 9,          ///< nothing against the target: descend
+    kReaimLimit = 10,    ///< (with kUnsteady) the grasp re-aimed max_reaims times
   };
   struct Update {
     Answer answer = Answer::kKeep;
     Reason reason = Reason::kNone;
   };
-  /// The frame's view of the target: its candidate, and whether the check refused its pose.
+  /// The frame's view of the target: its candidate, and whether the check refused or passed its pose.
   struct Association {
     const GraspCandidate* matched = nullptr;  ///< null when the target is the percept's own grasp point
     bool refused_here = false;
+    bool passed_here = false;
   };
 
-  /// The plan is kept by reference and must outlive the target.
-  void configure(const MotionPlan& plan, const PerceptionSettings& perception) noexcept {
+  /// The plan is kept by reference and must outlive the target; `max_reaims`: re-aims one grasp
+  /// may make (motion.max_reaims).
+  void configure(const MotionPlan& plan, const PerceptionSettings& perception, int32_t max_reaims) noexcept {
     plan_ = &plan;
     perception_ = &perception;
+    max_reaims_ = max_reaims;
   }
-  /// No target, no refusal remembered.
+  /// No target, no verdict remembered, no re-aim counted.
   void reset() noexcept;
 
   /// A grasp of `ring` begins, after `failures` grasps of it closed on nothing: takes the
   /// failures-th usable candidate (mod their count) in perception's order. Usable: not refused,
   /// its grasp inside the workspace, and one the check passed whenever it passed any. kOk (also
   /// when the ring has no candidates: its grasp point), kOutOfWorkspace (the only candidates not
-  /// refused lie outside the workspace) or kRingOutOfReach (every candidate refused).
+  /// refused lie outside the workspace) or kRingOutOfReach (every candidate refused). The grasp's
+  /// re-aims are counted from here.
   Status choose(const WorldModel& world, int ring, int32_t failures) noexcept;
   /// The one place a frame's candidates are associated with the target.
   Association associate(const WorldModel& world, int ring) const noexcept;
@@ -75,10 +81,10 @@ class GraspTarget {
   /// point is the ring's centre), `heading` unchanged.
   bool aim(const WorldModel& world, int ring, double current, double& heading) const noexcept;
   /// The pre-grasp is set over `grasp`: it becomes the target, its offset from the ring centre is
-  /// kept for the release, and its refusals are remembered from this frame on.
+  /// kept for the release, and the check's verdicts on its pose are remembered from this frame on.
   void take(const WorldModel& world, int ring, const Vec3& grasp) noexcept;
-  /// Every frame of the approach: remembers a refusal of the target's pose.
-  void note_refusal(const WorldModel& world, int ring) noexcept;
+  /// Every frame of the approach: remembers a refusal, and a pass, of the target's pose.
+  void note_verdicts(const WorldModel& world, int ring) noexcept;
 
   /// While the hand approaches (hand: its desired position; goal: the pre-grasp now): kKeep, or
   /// kRetarget with the new grasp and pre-grasp points (the caller aims and take()s), or
@@ -86,9 +92,11 @@ class GraspTarget {
   /// or to the first the check passed when that one did not pass and others did.
   Update follow(const WorldModel& world, int ring, const Vec3& hand, const Vec3& goal, Vec3& grasp, Vec3& pregrasp) noexcept;
   /// The hand arrived above the ring: kKeep (descend onto target()), kReaim with the new grasp and
-  /// pre-grasp points (the caller aims and take()s), or kOutOfReach. It does not descend onto a
-  /// pose the check refused on any percept since take(), nor onto one it did not pass while it
-  /// passed another (or refused this one) on a whole view of the ring.
+  /// pre-grasp points (the caller aims and take()s), kOutOfReach, or kUnsteady (a re-aim is due and
+  /// max_reaims were made). It does not descend onto a pose the check refused on any percept since
+  /// take(), nor onto one it did not pass while it passed another (or refused this one) on a whole
+  /// view of the ring, unless the check passed that pose since take() and has left it unchecked
+  /// since (it stops checking a ring's candidates after want_reachable passed: no verdict).
   Update on_arrival(const WorldModel& world, int ring, Vec3& grasp, Vec3& pregrasp) noexcept;
 
   /// The grasp point the pre-grasp was set over (where the descent goes).
@@ -96,6 +104,9 @@ class GraspTarget {
   /// It minus the ring's centre, as seen before the fingers came close, m.
   const Vec3& offset() const noexcept { return offset_; }
   bool refused() const noexcept { return refused_; }
+  /// A percept since take() had the check pass the target's pose.
+  bool passed() const noexcept { return passed_; }
+  int32_t reaims() const noexcept { return reaims_; }
 
   /// m: a candidate this close (in the plane) to the target is a verdict on its point (a fit moves
   /// about a millimetre from frame to frame; neighbouring candidates are 2 cm apart).
@@ -118,6 +129,9 @@ class GraspTarget {
   double target_angle_ = 0.0;   ///< the target's planar angle around the ring centre when taken
   Vec3 offset_ = Vec3::Zero();
   bool refused_ = false;        ///< a percept since take() had the check refuse the target's pose
+  bool passed_ = false;         ///< ... pass it
+  int32_t max_reaims_ = 4;
+  int32_t reaims_ = 0;          ///< since choose()
 };
 
 }  // namespace surgauto::core

@@ -33,6 +33,7 @@ enum class Status : int32_t {
   kPlacementUnseen = -14,  ///< every ring was let go on its peg, but one was never seen there afterwards (1 s at the start location)
   kPegNotFound = -15,      ///< a peg was never seen (1 s after the rules wanted a ring grasped): no ring is picked up it could not be placed
   kNoProgress = -16,       ///< no action or look aside began for task.stall_timeout_ns (20 s): the task is held up
+  kGraspTargetUnsteady = -17,  ///< a grasp re-aimed motion.max_reaims times without descending: the check's verdicts on the ring's candidates keep changing
   kRuleTableInvalid = -20,  ///< rules: the compiled rule table fails validation
   kRuleConflict = -21,      ///< rules: two rules of equal priority chose different decisions
   kFactsOutOfTable = -22,   ///< rules: ring count or target ring does not fit the table
