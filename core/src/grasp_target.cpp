@@ -118,7 +118,8 @@ GraspTarget::Update GraspTarget::follow(const WorldModel& w, int ring, const Vec
   const double angle_before = angle_;
   Reason why = Reason::kMoved;
   const GraspCandidate* m = associate(w, ring).matched;
-  if (m && !m->passed() && any_passed(w, ring)) {
+  const bool no_verdict_since_passed = m && passed_ && !m->checked() && at_target(*m);
+  if (m && !m->passed() && !no_verdict_since_passed && any_passed(w, ring)) {
     for (int k = 0; k < w.candidate_count(ring); ++k) {
       const GraspCandidate& c = w.candidate(ring, k);
       if (!c.passed() || !plan_->grasp_inside(c)) continue;

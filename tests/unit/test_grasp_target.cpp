@@ -253,3 +253,30 @@ TEST(GraspTarget, VerdictsThatFlipWithEveryArrivalEndInAnUnsteadyStopAfterMaxRea
   ASSERT_EQ(f.t.choose(f.h.world, kRed, 1), Status::kOk);
   EXPECT_EQ(f.t.reaims(), 0);
 }
+
+TEST(GraspTarget, AnApproachKeepsATargetTheCheckPassedThatALaterCheckLeftUnchecked) {
+  // The ring has not moved; a later check passes others first and leaves the target unchecked
+  // (a neighbour hidden, then seen again): no verdict, so the approach keeps it. Had the check
+  // refused it, the approach goes over to the first passed one.
+  Fixture f;
+  f.h.add_candidate(kColourRed, 0.0, Verdict::kPassed, 1.0);
+  f.h.add_candidate(kColourRed, kPi / 2, Verdict::kPassed, 2.0);
+  ASSERT_EQ(f.h.see(), Status::kOk);
+  ASSERT_EQ(f.t.choose(f.h.world, kRed, 1), Status::kOk);  // the one at a quarter turn
+  const Vec3 grasp0 = f.plan.grasp_goal(f.t.point(f.h.world, kRed));
+  const Vec3 pre0 = f.plan.pregrasp_goal(f.h.world, grasp0);
+  f.t.take(f.h.world, kRed, grasp0);
+  auto& r = f.h.ring(kColourRed);
+  r.candidates[1].verdict = Verdict::kUnchecked;
+  ASSERT_EQ(f.h.see(), Status::kOk);
+  Vec3 grasp, pre;
+  const Vec3 far_hand(0.40, 0.0, 0.30);
+  EXPECT_EQ(f.t.follow(f.h.world, kRed, far_hand, pre0, grasp, pre).answer, GraspTarget::Answer::kKeep);
+  EXPECT_NEAR(f.angle_of(f.t.point(f.h.world, kRed)), kPi / 2, 1e-9);
+  r.candidates[1].verdict = Verdict::kRefused;
+  ASSERT_EQ(f.h.see(), Status::kOk);
+  const GraspTarget::Update u = f.t.follow(f.h.world, kRed, far_hand, pre0, grasp, pre);
+  EXPECT_EQ(u.answer, GraspTarget::Answer::kRetarget);
+  EXPECT_EQ(u.reason, GraspTarget::Reason::kMovedToPassed);
+  EXPECT_NEAR(f.angle_of(grasp), 0.0, 1e-9);
+}

@@ -279,3 +279,33 @@ TEST(GraspCheck, ANeighbourThatMovesAwayIsCheckedAgain) {
   checker.check(lifted);
   EXPECT_TRUE(lifted.rings[core::kColourRed].candidates[0].passed());
 }
+
+TEST(GraspCheck, ANeighbourTheArmHidesIsStillKeptClearOf) {
+  // Candidate 0 of the red ring is refused beside the blue ring. A later frame does not find the
+  // blue ring (the arm hides it) and finds the red one 4 mm off (so its candidates are checked
+  // again): the blue ring is still where it was last found, and candidate 0 stays refused. A
+  // checker that never found the blue ring passes it: the memory is what refuses it.
+  const scene::Board b = board_with_neighbour(0.01);
+  robot::GraspCheckOptions o;
+  o.want_reachable = 8;
+  robot::GraspChecker checker(b, kReady, o);
+  core::Percept p = percept_with_neighbour(b);
+  checker.check(p);
+  ASSERT_FALSE(p.rings[core::kColourRed].candidates[0].passed());
+  auto hidden = [&] {
+    core::Percept h = percept_with_neighbour(b);
+    h.rings[core::kColourBlue] = core::RingPercept{};
+    auto& r = h.rings[core::kColourRed];
+    r.centre.y() += 0.004;
+    for (int k = 0; k < r.candidate_count; ++k) r.candidates[static_cast<std::size_t>(k)].point.y() += 0.004;
+    return h;
+  };
+  core::Percept later = hidden();
+  checker.check(later);
+  EXPECT_TRUE(later.rings[core::kColourRed].candidates[0].checked());
+  EXPECT_FALSE(later.rings[core::kColourRed].candidates[0].passed()) << "the hidden blue ring is still beside it";
+  robot::GraspChecker fresh(b, kReady, o);
+  core::Percept never = hidden();
+  fresh.check(never);
+  EXPECT_TRUE(never.rings[core::kColourRed].candidates[0].passed()) << "no blue ring ever found";
+}

@@ -137,13 +137,14 @@ double GraspChecker::ring_major(int colour) const {
 }
 
 int GraspChecker::neighbours_of(const core::Percept& p, int slot, std::array<Neighbour, core::kMaxRings>& out) const {
-  // The other rings found lying on something (not one carried or falling: its centre no higher
-  // than a ring standing on its rim), near enough for a finger of this ring's grasp to reach.
+  // The other rings lying on something (not one carried or falling: its centre no higher than a
+  // ring standing on its rim), near enough for a finger of this ring's grasp to reach, each where
+  // it was last found.
   const core::RingPercept& me = p.rings[static_cast<std::size_t>(slot)];
   int n = 0;
   for (int j = 0; j < static_cast<int>(p.rings.size()); ++j) {
-    const core::RingPercept& r = p.rings[static_cast<std::size_t>(j)];
-    if (j == slot || !r.found) continue;
+    const LastSeen& r = last_seen_[static_cast<std::size_t>(j)];
+    if (j == slot || !r.valid) continue;
     const double major = ring_major(j), minor = minor_of(j);
     if (r.centre.z() - board_.table_height > 2 * major + minor + 0.01) continue;  // carried or falling
     const double reach = ring_major(slot) + minor_of(slot) + 2 * options_.open_finger + 0.05 + major + minor;
@@ -312,6 +313,8 @@ bool GraspChecker::reachable(const core::Vec3& point, const core::Vec3& centre, 
 
 void GraspChecker::check(core::Percept& p) {
   update_pegs(p);
+  for (std::size_t j = 0; j < p.rings.size(); ++j)
+    if (p.rings[j].found) last_seen_[j] = {true, p.rings[j].centre, p.rings[j].axis};
   if (!pegs_set_) return;  // nothing calibrated to check against yet
   for (int s = 0; s < static_cast<int>(p.rings.size()); ++s) {
     core::RingPercept& r = p.rings[static_cast<std::size_t>(s)];

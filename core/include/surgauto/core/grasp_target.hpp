@@ -89,7 +89,8 @@ class GraspTarget {
   /// While the hand approaches (hand: its desired position; goal: the pre-grasp now): kKeep, or
   /// kRetarget with the new grasp and pre-grasp points (the caller aims and take()s), or
   /// kOutOfWorkspace. A moved ring is followed to the candidate at the old one's angle around it,
-  /// or to the first the check passed when that one did not pass and others did.
+  /// or to the first the check passed when that one did not pass and others did (a target the check
+  /// passed since take() and has only left unchecked since, at its point, is kept).
   Update follow(const WorldModel& world, int ring, const Vec3& hand, const Vec3& goal, Vec3& grasp, Vec3& pregrasp) noexcept;
   /// The hand arrived above the ring: kKeep (descend onto target()), kReaim with the new grasp and
   /// pre-grasp points (the caller aims and take()s), kOutOfReach, or kUnsteady (a re-aim is due and

@@ -6,7 +6,7 @@
 // pose and the one prerelease_height above it: a grasp that leaves the hand against the base or a
 // neighbouring peg at the release is no grasp), against the table and the pegs as perception calibrated them, fingers open,
 // and with the fingers (opened to open_finger, descending and closing on the tube) clear of every other ring perception found
-// lying there. Of the two
+// lying there (a ring not found in this frame, hidden by the arm, is where it was last found). Of the two
 // equivalent finger headings, the one that keeps the wrist near the middle of its range is tried
 // first; when neither passes, each turned by oblique_heading to either side (a ring beside a tall
 // peg: the hand's long axis past the peg, not at it); the one that passes is written into the candidate. Candidates are checked in order until
@@ -127,6 +127,12 @@ class GraspChecker {
   std::array<bool, core::kMaxPegs> peg_known_{};
   std::array<core::Vec3, core::kMaxPegs> peg_top_{};
   std::array<Cached, core::kMaxRings> cache_{};
+  /// Each ring slot's last fit (a ring the arm hides from the camera is still there).
+  struct LastSeen {
+    bool valid = false;
+    core::Vec3 centre = core::Vec3::Zero(), axis = core::Vec3::UnitZ();
+  };
+  std::array<LastSeen, core::kMaxRings> last_seen_{};
   std::array<int32_t, core::kMaxRings> target_{};  ///< peg slot of each ring slot
   int64_t ik_checks_ = 0;
 };
