@@ -309,3 +309,50 @@ TEST(GraspCheck, ANeighbourTheArmHidesIsStillKeptClearOf) {
   fresh.check(never);
   EXPECT_TRUE(never.rings[core::kColourRed].candidates[0].passed()) << "no blue ring ever found";
 }
+
+TEST(GraspCheck, NoPadComesDownOnTheCrestOfTheRingsOwnTube) {
+  // A small ring with a thick tube (R 2.62 cm, r 7.1 mm: Monte Carlo seed 24122026, episode 371)
+  // beside the tall peg, where only turned headings clear it. Turned 30 degrees, the pad inside
+  // the ring reaches 2.3-2.6 cm from its centre (the box 2 cm wide, its inner face 2.25 cm from the
+  // tool centre: by hand), past the middle of the tube (R - r / 2 = 2.27 cm), so the check refuses
+  // it; with that check off the same headings pass. (A 3 cm ring with a 6 mm tube keeps its turned
+  // grasps: ARingBesideATallPegIsReachedWithTheClosingAxisTurnedPastThePeg.)
+  const double major = 0.0262, minor = 0.0071;
+  scene::Board b = board_beside(0.050);
+  b.rings[0].major_radius = major;
+  b.rings[0].minor_radius = minor;
+  b.rings[0].centre.z() = minor;
+  auto small_percept = [&] {
+    core::Percept p = percept_of(b);
+    core::RingPercept& r = p.rings[core::kColourRed];
+    for (int k = 0; k < r.candidate_count; ++k) {
+      const double th = 2 * kPi * k / 8;
+      r.candidates[static_cast<std::size_t>(k)].point = r.centre + major * Eigen::Vector3d(std::cos(th), std::sin(th), 0);
+    }
+    return p;
+  };
+  robot::GraspCheckOptions off;
+  off.own_tube_overlap = -1.0;
+  off.want_reachable = 8;
+  core::Percept p_off = small_percept();
+  robot::GraspChecker unchecked(b, kReady, off);
+  unchecked.check(p_off);
+  int turned_off = 0;
+  for (int k = 0; k < 8; ++k) {
+    const core::GraspCandidate& c = p_off.rings[core::kColourRed].candidates[static_cast<std::size_t>(k)];
+    if (c.passed() && off_radial(c, b.rings[0].centre) > 0.1) ++turned_off;
+  }
+  ASSERT_GE(turned_off, 1) << "without the check a turned heading passes";
+
+  robot::GraspCheckOptions on = off;
+  on.own_tube_overlap = robot::GraspCheckOptions{}.own_tube_overlap;
+  core::Percept p_on = small_percept();
+  robot::GraspChecker checker(b, kReady, on);
+  checker.check(p_on);
+  for (int k = 0; k < 8; ++k) {
+    const core::GraspCandidate& c = p_on.rings[core::kColourRed].candidates[static_cast<std::size_t>(k)];
+    if (c.passed()) {
+      EXPECT_LT(off_radial(c, b.rings[0].centre), 1e-9) << "candidate " << k << " passed turned";
+    }
+  }
+}

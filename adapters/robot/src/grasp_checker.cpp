@@ -200,6 +200,32 @@ bool GraspChecker::clear_of_neighbours(const Joints& q_grasp, double minor) cons
   return true;
 }
 
+bool GraspChecker::straddles_own_tube(const Joints& q_grasp, const core::Vec3& centre, int colour) const {
+  if (options_.own_tube_overlap < 0) return true;
+  Frames frames;
+  kin_->frames(q_grasp, frames);
+  const double major = ring_major(colour), keep = (1.0 - options_.own_tube_overlap) * minor_of(colour);
+  for (const int index : finger_shapes_) {
+    const CollisionShape& s = model_.shapes[static_cast<std::size_t>(index)];
+    std::array<Eigen::Vector3d, 8> corners{};
+    Footprint f;
+    const int nc = shape_corners(s, corners, f.grow);
+    std::array<Eigen::Vector2d, 16> pts{};
+    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+    const Eigen::Isometry3d pose = shape_pose(s, frames, options_.open_finger);
+    for (int k = 0; k < nc; ++k) {
+      pts[static_cast<std::size_t>(k)] = (pose * corners[static_cast<std::size_t>(k)]).head<2>();
+      mean += pts[static_cast<std::size_t>(k)] / nc;
+    }
+    plan_hull(pts, nc, f);
+    double near = 0, far = 0;
+    distance_range(f, centre.head<2>(), near, far);
+    const bool inside = (mean - centre.head<2>()).norm() < major;
+    if (inside ? far > major - keep : near < major + keep) return false;
+  }
+  return true;
+}
+
 void GraspChecker::update_pegs(const core::Percept& p) {
   // Perception calibrates the pegs over frames: the world is made again when more are known (and
   // the answers found without them are forgotten).
@@ -304,6 +330,7 @@ bool GraspChecker::reachable(const core::Vec3& point, const core::Vec3& centre, 
     if (!pose_free(grasp, h, q_pre, q_grasp)) continue;
     if (!ik_->segment_free(q_pre, q_grasp, options_.finger)) continue;  // the straight descent
     if (!clear_of_neighbours(q_grasp, minor_of(colour))) continue;     // no finger on another ring
+    if (!straddles_own_tube(q_grasp, centre, colour)) continue;          // nor on this one's tube
     if (!placeable(point - centre, colour, h, q_grasp)) continue;        // and the place
     heading_out = h;
     return true;

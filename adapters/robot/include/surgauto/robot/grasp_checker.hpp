@@ -64,6 +64,13 @@ struct GraspCheckOptions {
   /// m: the answers are checked again when a neighbour moved farther than this (appeared, went, or
   /// tilted), not on its fit's frame-to-frame wander; a smaller move eats into neighbour_clearance.
   double neighbour_reuse_distance = 0.01;
+  /// Of the ring's own tube radius, the part a pad (opened to open_finger) may come down over at the
+  /// grasp pose: the pad inside the ring keeps within R - (1 - own_tube_overlap) r of its centre, the
+  /// pad outside beyond R + (1 - own_tube_overlap) r, in plan view. A pad over the tube's edge meets
+  /// its inner or outer slope and shoves the ring aside; one nearer its crest lands on it, and the
+  /// fingers close above the tube's middle and lose the ring at the lift (a thick tube on a small
+  /// ring at a turned heading: Monte Carlo seed 24122026, episodes 371 and 859). Negative: not checked.
+  double own_tube_overlap = 0.5;
 };
 
 class GraspChecker {
@@ -104,6 +111,7 @@ class GraspChecker {
   bool reachable(const core::Vec3& point, const core::Vec3& centre, int colour, double radial_heading, double& heading_out);
   bool placeable(const core::Vec3& offset, int colour, double heading, const Joints& from);
   bool clear_of_neighbours(const Joints& q_grasp, double minor) const;
+  bool straddles_own_tube(const Joints& q_grasp, const core::Vec3& centre, int colour) const;
   int neighbours_of(const core::Percept& p, int slot, std::array<Neighbour, core::kMaxRings>& out) const;
   double minor_of(int colour) const;
   double ring_major(int colour) const;
