@@ -39,6 +39,18 @@ StopFacts stop_facts(const core::ControllerSettings& settings, const scene::Boar
       f.near_peg = scene::peg_label(board, task.peg_colour_in(controller.stage(), i));
     }
   }
+  // Near no peg: over another ring found (a ring dropped onto it).
+  for (int i = 0; i < task.ring_count && rp && rp->found && f.near == StopFacts::NearPeg::kNone && f.over_ring.empty(); ++i) {
+    const int oc = task.ring_colour[static_cast<std::size_t>(i)];
+    if (i == named || oc < 0 || oc >= core::kMaxRings) continue;
+    const core::RingPercept& o = percept.rings[static_cast<std::size_t>(oc)];
+    if (!o.found) continue;
+    const core::Vec3 d = rp->centre - o.centre;
+    if (std::hypot(d.x(), d.y()) >= task.ring_major_radius[static_cast<std::size_t>(named)] + task.ring_major_radius[static_cast<std::size_t>(i)])
+      continue;
+    f.over_ring = std::string(scene::colour_name(static_cast<scene::Colour>(oc))) + " ring";
+    f.on_top = d.z() >= 0;
+  }
   // Perception leaves out a ring or peg the image border cuts (its fit would be off), and the
   // looks aside move the hand, not the camera.
   f.object_at_edge = (percept.missing & core::kPerceptObjectAtImageEdge) != 0u;
@@ -62,6 +74,9 @@ std::string stop_reason(core::Status status, const StopFacts& f) {
       if (f.near == StopFacts::NearPeg::kAround) near = " (it lies around " + f.near_peg + ": no top-down grasp clears that peg)";
       if (f.near == StopFacts::NearPeg::kBeside)
         near = " (it lies beside " + f.near_peg + ": the hand, closing across the tube, cannot come down without meeting that peg)";
+      if (f.near == StopFacts::NearPeg::kNone && !f.over_ring.empty())
+        near = std::string(" (it lies ") + (f.on_top ? "on" : "under") + " the " + f.over_ring +
+               ": no finger comes down beside its tube without meeting that ring)";
       return "safe stop: the " + f.ring + " is out of reach (no grasp candidate passed the reachability check)" + near + at;
     }
     case core::Status::kGraspTargetUnsteady:

@@ -24,6 +24,10 @@ struct StopFacts {
   /// Where that ring lies (ring_out_of_reach): around another ring's peg, or beside a peg.
   enum class NearPeg { kNone, kAround, kBeside } near = NearPeg::kNone;
   std::string near_peg;    ///< the peg it lies around or beside
+  /// ... or, near no peg, over another ring (their circles overlap in plan view): that ring, e.g.
+  /// "red ring", and whether this one lies on it (its centre the higher) or under it.
+  std::string over_ring;
+  bool on_top = true;
   bool object_at_edge = false;  ///< the last frame had a ring or peg cut by the image border
   std::string missing_peg; ///< the first of the task's pegs the last percept lacks ("" : none)
   int64_t unseen_wait_ns = 0;    ///< perception.ring_not_found_ns

@@ -37,6 +37,15 @@ TEST(StopReason, EachSafeStopSaysWhatItIsAbout) {
   EXPECT_EQ(stop_reason(core::Status::kRingOutOfReach, f),
             "safe stop: the blue ring is out of reach (no grasp candidate passed the reachability check) (it lies beside the green "
             "peg: the hand, closing across the tube, cannot come down without meeting that peg), at t = 12.345 s");
+  StopFacts o = facts();
+  o.over_ring = "red ring";
+  EXPECT_EQ(stop_reason(core::Status::kRingOutOfReach, o),
+            "safe stop: the blue ring is out of reach (no grasp candidate passed the reachability check) (it lies on the red "
+            "ring: no finger comes down beside its tube without meeting that ring), at t = 12.345 s");
+  o.on_top = false;
+  EXPECT_EQ(stop_reason(core::Status::kRingOutOfReach, o),
+            "safe stop: the blue ring is out of reach (no grasp candidate passed the reachability check) (it lies under the red "
+            "ring: no finger comes down beside its tube without meeting that ring), at t = 12.345 s");
   EXPECT_EQ(stop_reason(core::Status::kRingNotFound, f),
             "safe stop: the blue ring was not seen for 1 s at each of three places when the rules wanted it (ring_not_found; is it "
             "in the camera's view?), at t = 12.345 s during MoveAndGrasp");
