@@ -41,7 +41,7 @@ if(TARGET surgauto_knowledge AND TARGET surgauto_robot AND TARGET surgauto_camer
   # build/tests/CMakeFiles/surgauto_replay_O0.dir/{flags.make,link.txt}).
   target_compile_options(surgauto_replay_O0 PRIVATE -O0)
   # Every task's recorded sessions (fixtures/tasks/<task>/sessions).
-  file(GLOB _golden_sessions ${SURGAUTO_FIXTURES_DIR}/tasks/*/sessions/*.session.txt.zst)
+  file(GLOB _golden_sessions CONFIGURE_DEPENDS ${SURGAUTO_FIXTURES_DIR}/tasks/*/sessions/*.session.txt.zst)
   foreach(s ${_golden_sessions})
     get_filename_component(name ${s} NAME)
     string(REPLACE ".session.txt.zst" "" name ${name})
@@ -72,7 +72,7 @@ if(TARGET surgauto_knowledge AND TARGET surgauto_robot AND TARGET surgauto_camer
   # Wide-distribution Monte Carlo episodes that failed before a fix (each file says which): they
   # must complete, collision-free, closed loop.
   # Every task's (fixtures/tasks/<task>/scenarios/regressions/), run with its task folder.
-  file(GLOB regressions ${PROJECT_SOURCE_DIR}/fixtures/tasks/*/scenarios/regressions/*.yaml)
+  file(GLOB regressions CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/fixtures/tasks/*/scenarios/regressions/*.yaml)
   foreach(f ${regressions})
     get_filename_component(n ${f} NAME_WE)
     get_filename_component(task ${f} DIRECTORY)
@@ -82,7 +82,7 @@ if(TARGET surgauto_knowledge AND TARGET surgauto_robot AND TARGET surgauto_camer
   endforeach()
   # Every task's scenarios that have no recorded session (fixtures/tasks/<task>/sessions/<name>.*)
   # run closed loop: they must complete, collision-free (surgauto run exits non-zero otherwise).
-  file(GLOB _task_scenarios ${PROJECT_SOURCE_DIR}/fixtures/tasks/*/scenarios/*.yaml)
+  file(GLOB _task_scenarios CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/fixtures/tasks/*/scenarios/*.yaml)
   foreach(f ${_task_scenarios})
     get_filename_component(n ${f} NAME_WE)
     get_filename_component(task ${f} DIRECTORY)
