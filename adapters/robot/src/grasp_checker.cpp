@@ -21,6 +21,7 @@ struct Footprint {
   int n = 0;
   double grow = 0;   ///< m, added all round (a capsule's radius)
   double z_min = 0;  ///< its lowest point, m
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();  ///< the mean of its corners, m
 };
 
 int shape_corners(const CollisionShape& s, std::array<Eigen::Vector3d, 8>& out, double& grow) {
@@ -97,6 +98,29 @@ void distance_range(const Footprint& f, const Eigen::Vector2d& c, double& near, 
   near = std::max(0.0, near - f.grow);
 }
 
+// A finger shape's plan-view footprint at the grasp pose (`frames`), opened to `open` and to
+// `closed` (the hull of both; the same value twice: one place), its lowest point and its centre.
+Footprint finger_footprint(const CollisionShape& s, const Frames& frames, double open, double closed) {
+  std::array<Eigen::Vector3d, 8> corners{};
+  Footprint f;
+  const int nc = shape_corners(s, corners, f.grow);
+  std::array<Eigen::Vector2d, 16> pts{};
+  int np = 0;
+  f.z_min = 1e300;
+  const int places = open == closed ? 1 : 2;
+  for (int i = 0; i < places; ++i) {
+    const Eigen::Isometry3d pose = shape_pose(s, frames, i == 0 ? open : closed);
+    for (int k = 0; k < nc; ++k) {
+      const Eigen::Vector3d w = pose * corners[static_cast<std::size_t>(k)];
+      pts[static_cast<std::size_t>(np++)] = w.head<2>();
+      f.centre += w.head<2>() / (nc * places);
+      f.z_min = std::min(f.z_min, w.z() - f.grow);
+    }
+  }
+  plan_hull(pts, np, f);
+  return f;
+}
+
 }  // namespace
 
 GraspChecker::GraspChecker(const scene::Board& board, const Joints& seed_q, GraspCheckOptions options)
@@ -159,29 +183,12 @@ int GraspChecker::neighbours_of(const core::Percept& p, int slot, std::array<Nei
   return n;
 }
 
-bool GraspChecker::clear_of_neighbours(const Joints& q_grasp, double minor) const {
+bool GraspChecker::clear_of_neighbours(const Frames& frames, double minor) const {
   if (options_.neighbour_clearance < 0 || neighbour_count_ == 0) return true;
-  Frames frames;
-  kin_->frames(q_grasp, frames);
   const double m = options_.neighbour_clearance;
   for (const int index : finger_shapes_) {
-    const CollisionShape& s = model_.shapes[static_cast<std::size_t>(index)];
     // The finger swept from open_finger in to the tube (the pads on it): the hull of both places.
-    std::array<Eigen::Vector3d, 8> corners{};
-    Footprint f;
-    const int nc = shape_corners(s, corners, f.grow);
-    std::array<Eigen::Vector2d, 16> pts{};
-    int np = 0;
-    f.z_min = 1e300;
-    for (const double finger : {options_.open_finger, minor}) {
-      const Eigen::Isometry3d pose = shape_pose(s, frames, finger);
-      for (int k = 0; k < nc; ++k) {
-        const Eigen::Vector3d w = pose * corners[static_cast<std::size_t>(k)];
-        pts[static_cast<std::size_t>(np++)] = w.head<2>();
-        f.z_min = std::min(f.z_min, w.z() - f.grow);
-      }
-    }
-    plan_hull(pts, np, f);
+    const Footprint f = finger_footprint(model_.shapes[static_cast<std::size_t>(index)], frames, options_.open_finger, minor);
     for (int j = 0; j < neighbour_count_; ++j) {
       const Neighbour& nb = neighbours_[static_cast<std::size_t>(j)];
       const double tilt_sin = std::sqrt(std::max(0.0, 1.0 - nb.axis.z() * nb.axis.z()));
@@ -200,27 +207,15 @@ bool GraspChecker::clear_of_neighbours(const Joints& q_grasp, double minor) cons
   return true;
 }
 
-bool GraspChecker::straddles_own_tube(const Joints& q_grasp, const core::Vec3& centre, int colour) const {
+bool GraspChecker::straddles_own_tube(const Frames& frames, const core::Vec3& centre, int colour) const {
   if (options_.own_tube_overlap < 0) return true;
-  Frames frames;
-  kin_->frames(q_grasp, frames);
   const double major = ring_major(colour), keep = (1.0 - options_.own_tube_overlap) * minor_of(colour);
   for (const int index : finger_shapes_) {
-    const CollisionShape& s = model_.shapes[static_cast<std::size_t>(index)];
-    std::array<Eigen::Vector3d, 8> corners{};
-    Footprint f;
-    const int nc = shape_corners(s, corners, f.grow);
-    std::array<Eigen::Vector2d, 16> pts{};
-    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-    const Eigen::Isometry3d pose = shape_pose(s, frames, options_.open_finger);
-    for (int k = 0; k < nc; ++k) {
-      pts[static_cast<std::size_t>(k)] = (pose * corners[static_cast<std::size_t>(k)]).head<2>();
-      mean += pts[static_cast<std::size_t>(k)] / nc;
-    }
-    plan_hull(pts, nc, f);
+    const Footprint f =
+        finger_footprint(model_.shapes[static_cast<std::size_t>(index)], frames, options_.open_finger, options_.open_finger);
     double near = 0, far = 0;
     distance_range(f, centre.head<2>(), near, far);
-    const bool inside = (mean - centre.head<2>()).norm() < major;
+    const bool inside = (f.centre - centre.head<2>()).norm() < major;
     if (inside ? far > major - keep : near < major + keep) return false;
   }
   return true;
@@ -329,8 +324,10 @@ bool GraspChecker::reachable(const core::Vec3& point, const core::Vec3& centre, 
     if (!pose_free(pre, h, seed_q_, q_pre)) continue;
     if (!pose_free(grasp, h, q_pre, q_grasp)) continue;
     if (!ik_->segment_free(q_pre, q_grasp, options_.finger)) continue;  // the straight descent
-    if (!clear_of_neighbours(q_grasp, minor_of(colour))) continue;     // no finger on another ring
-    if (!straddles_own_tube(q_grasp, centre, colour)) continue;          // nor on this one's tube
+    Frames frames;
+    kin_->frames(q_grasp, frames);
+    if (!clear_of_neighbours(frames, minor_of(colour))) continue;     // no finger on another ring
+    if (!straddles_own_tube(frames, centre, colour)) continue;          // nor on this one's tube
     if (!placeable(point - centre, colour, h, q_grasp)) continue;        // and the place
     heading_out = h;
     return true;

@@ -110,8 +110,8 @@ class GraspChecker {
   };
   bool reachable(const core::Vec3& point, const core::Vec3& centre, int colour, double radial_heading, double& heading_out);
   bool placeable(const core::Vec3& offset, int colour, double heading, const Joints& from);
-  bool clear_of_neighbours(const Joints& q_grasp, double minor) const;
-  bool straddles_own_tube(const Joints& q_grasp, const core::Vec3& centre, int colour) const;
+  bool clear_of_neighbours(const Frames& grasp_frames, double minor) const;
+  bool straddles_own_tube(const Frames& grasp_frames, const core::Vec3& centre, int colour) const;
   int neighbours_of(const core::Percept& p, int slot, std::array<Neighbour, core::kMaxRings>& out) const;
   double minor_of(int colour) const;
   double ring_major(int colour) const;
