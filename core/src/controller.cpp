@@ -106,21 +106,10 @@ Status Controller::decide(const ControllerInput& in, ControllerOutput& out) noex
   last_width_ = in.robot.gripper_width;
   have_width_ = true;
   obs.tracking_valid = world_.tracking_valid();
-  // Every ring seen on its peg of a stage that is not the last: the next stage (latched). Its pegs
-  // are the rings' targets from here on, and the grasp attempts count afresh.
-  if (!world_.final_stage() && world_.all_on_peg() && world_.placements_seen()) {
-    world_.advance_stage();
-    grasp_attempts_.fill(0);
-    grasp_failures_.fill(0);  // and the grasps that closed on nothing (they chose among the candidates)
-  }
-  obs.final_stage = world_.final_stage();
   obs.ring_count = task.ring_count;
-  for (int i = 0; i < task.ring_count; ++i) obs.ring_on_peg[static_cast<std::size_t>(i)] = world_.ring_on_peg(i);
-  obs.sequence = world_.sequence();
   obs.current_action = exec_.action();
   obs.targeted_actions = targeted_;
   obs.target_ring = exec_.target_ring();
-  obs.grasp_attempts = grasp_attempts_;
   // Each ring's sighting, counted only when whole and after the fingers last let it go.
   for (int i = 0; i < task.ring_count; ++i) {
     const int64_t seen = world_.ring_time(i);
@@ -131,7 +120,23 @@ Status Controller::decide(const ControllerInput& in, ControllerOutput& out) noex
   obs.pegs_known = world_.pegs_calibrated();
   obs.look_attempts = looks_;
   obs.can_look = config_.settings.motion.view_offset.squaredNorm() != 0;
+  observe_stage(obs);
   TaskFacts facts;
+  Status fs = compute_facts(obs, config_.thresholds, facts);
+  if (fs != Status::kOk) return fs;
+  Decision d = engine_.evaluate(facts);
+  // The rules concluded that every ring was seen on its peg of a stage before the last: the next
+  // stage is latched (its pegs are the rings' targets from here on, and the grasp attempts count
+  // afresh), and the tick decides on the new stage's facts.
+  if (concluded(config_.rules, d.facts, kConcludeNextStage)) {
+    world_.advance_stage();
+    grasp_attempts_.fill(0);
+    grasp_failures_.fill(0);  // and the grasps that closed on nothing (they chose among the candidates)
+    observe_stage(obs);
+    fs = compute_facts(obs, config_.thresholds, facts);
+    if (fs != Status::kOk) return fs;
+    d = engine_.evaluate(facts);
+  }
   // After the fingers let a ring go, where it came to rest is what the next decision rests on:
   // the rules wait (at most ring_not_found_ns) for a percept of it taken after the release began,
   // rather than decide on where it was seen in the gripper.
@@ -139,41 +144,35 @@ Status Controller::decide(const ControllerInput& in, ControllerOutput& out) noex
       !exec_.release_confirmed() && world_.ring_time(exec_.target_ring()) <= exec_.release_time() &&
       now_ - exec_.release_time() < config_.settings.perception.ring_not_found_ns)
     return Status::kOk;
-  const Status fs = compute_facts(obs, config_.thresholds, facts);
-  if (fs != Status::kOk) return fs;
-  const Decision d = engine_.evaluate(facts);
   if (!is_ok(d.status)) return d.status;
   out.fired_count = d.fired_count;
   out.fired = d.fired;
 
   // A new action (or a new target ring) starts its motion from the current desired pose.
   if (d.status == Status::kOk && (d.action != exec_.action() || d.target_ring != exec_.target_ring())) {
-    // A grasp begins only when its ring was seen recently and the pegs are known (the observed
-    // facts ring_seen_recently and pegs_known: a ring in the fingers with nowhere to put it is
-    // worse than one on the table); otherwise the controller waits, and when the wait runs out
-    // the rules choose a look aside or nothing (then the stop).
-    const bool needs_ring = motion_of(d.action) == ActionMotion::kGrasp;
-    const bool ring_recent = d.target_ring >= 0 && facts.bits.test(kFactRingSeenRecently + d.target_ring);
+    const Status s = enter(d.action, d.target_ring);
+    if (s != Status::kOk) return s;
+    out.decided_by = d.decided_by;
+    out.action_changed = true;
+    unseen_since_ = -1;
+    awaited_ring_ = -1;
+    looks_ = 0;
+    // The rules gave up on a ring (its attempts reached the ontology's maximum): a safe stop
+    // that says so, latched like every other.
+    if (motion_of(d.action) == ActionMotion::kAbort) return Status::kGraspAttemptsExhausted;
+  } else if (concluded(config_.rules, d.facts, kConcludeAwaitsSighting)) {
+    // The rules want the next ring but it was not seen recently, or the pegs are not known: wait
+    // for perception; when the wait runs out, the rules choose a look aside or nothing (the stop).
+    const int ring = next_ring(obs);
+    const bool ring_recent = ring >= 0 && facts.bits.test(kFactRingSeenRecently + ring);
     const bool pegs_known = facts.bits.test(kFactPegsKnown);
-    if (!needs_ring || (ring_recent && pegs_known)) {
-      const Status s = enter(d.action, d.target_ring);
-      if (s != Status::kOk) return s;
-      out.decided_by = d.decided_by;
-      out.action_changed = true;
-      unseen_since_ = -1;
-      awaited_ring_ = -1;
-      looks_ = 0;
-      // The rules gave up on a ring (its attempts reached the ontology's maximum): a safe stop
-      // that says so, latched like every other.
-      if (motion_of(d.action) == ActionMotion::kAbort) return Status::kGraspAttemptsExhausted;
-    } else if (unseen_since_ < 0) {
-      unseen_since_ = now_;  // wait for perception to find the ring
-      awaited_ring_ = d.target_ring;
+    if (unseen_since_ < 0) {
+      unseen_since_ = now_;
+      awaited_ring_ = static_cast<int8_t>(ring);
     } else if (exec_.looking() && !exec_.looked()) {
       unseen_since_ = now_;  // the wait starts again once the tool is where it looks from
     } else if (now_ - unseen_since_ > config_.settings.perception.ring_not_found_ns) {
-      // The hand may be what hides it: look from the side while the rules say so, then stop with the reason.
-      if (!rules_choose_look(false) || !look_aside()) return ring_recent && !pegs_known ? Status::kPegNotFound : Status::kRingNotFound;
+      if (!chooses_look(after_wait(false)) || !look_aside()) return ring_recent && !pegs_known ? Status::kPegNotFound : Status::kRingNotFound;
       unseen_since_ = now_;
     }
   } else if (exec_.idle() && exec_.action() == config_.rules.initial_action) {
@@ -215,20 +214,22 @@ Status Controller::check_done() noexcept {
 }
 
 Status Controller::wait_then_look(int64_t& since) noexcept {
-  // A place still unseen ring_not_found_ns after `since`: look from the side while the rules say so, then stop.
   if (since < 0) since = now_;
   if (now_ - since <= config_.settings.perception.ring_not_found_ns) return Status::kOk;
-  if (!rules_choose_look(true) || !look_aside()) return Status::kPlacementUnseen;
-  since = -1;
+  const Decision d = after_wait(true);
+  if (chooses_look(d)) {
+    if (!look_aside()) return Status::kPlacementUnseen;
+  } else if (!is_ok(d.status) || concluded(config_.rules, d.facts, kConcludePlacementUnseen)) {
+    return Status::kPlacementUnseen;
+  }
+  since = -1;  // a look began, or the rules neither look nor give up: the wait starts again
   return Status::kOk;
 }
 
 Status Controller::check_stage() noexcept {
-  // A stage before the last gives way to the next once every ring was seen on its peg, not only
-  // assumed there from its release. The hand, backing off over the peg it let the last ring go on,
-  // may hide that ring (nothing else moves it: no rule has a ring left to take): a place still
-  // unseen a while after the release is looked at from the side (as the rules allow), then a stop that says so
-  // (a side camera waited the 20 s no-progress stop here).
+  // A stage before the last gives way to the next once the rules see every ring on its peg
+  // (kConcludeNextStage), not only assumed there from its release: while the last place of a stage
+  // is unseen after the release, wait, look aside while the rules choose it, then placement_unseen.
   if (world_.final_stage() || !world_.all_on_peg() || world_.placements_seen() || !(exec_.letting_go() || exec_.holding(ActionMotion::kPlace))) {
     stage_wait_since_ = -1;
     return Status::kOk;
@@ -236,7 +237,7 @@ Status Controller::check_stage() noexcept {
   return wait_then_look(stage_wait_since_);
 }
 
-bool Controller::rules_choose_look(bool placement) noexcept {
+Decision Controller::after_wait(bool placement) noexcept {
   TaskObservation o = obs_;
   o.current_action = exec_.action();
   o.target_ring = exec_.target_ring();
@@ -244,9 +245,21 @@ bool Controller::rules_choose_look(bool placement) noexcept {
   o.wait_expired = true;
   o.awaits_placement = placement;
   TaskFacts f;
-  if (compute_facts(o, config_.thresholds, f) != Status::kOk) return false;
-  const Decision d = engine_.evaluate(f);
-  return d.status == Status::kOk && motion_of(d.action) == ActionMotion::kLookAside;
+  const Status s = compute_facts(o, config_.thresholds, f);
+  if (s != Status::kOk) {
+    Decision d;
+    d.status = s;
+    return d;
+  }
+  return engine_.evaluate(f);
+}
+
+void Controller::observe_stage(TaskObservation& obs) const noexcept {
+  obs.final_stage = world_.final_stage();
+  for (int i = 0; i < config_.settings.task.ring_count; ++i) obs.ring_on_peg[static_cast<std::size_t>(i)] = world_.ring_on_peg(i);
+  obs.placements_seen = world_.placements_seen();
+  obs.sequence = world_.sequence();
+  obs.grasp_attempts = grasp_attempts_;
 }
 
 bool Controller::look_aside() noexcept {

@@ -45,6 +45,8 @@ Status validate(const RuleTable& t) noexcept {
   if (t.initial_action < 0 || t.initial_action >= t.action_count ||
       t.actions[static_cast<std::size_t>(t.initial_action)].motion != ActionMotion::kToStart)
     return Status::kRuleTableInvalid;
+  for (const int16_t f : t.conclusion_fact)
+    if (f != -1 && (f < kFirstDerivedFact || f >= t.fact_count)) return Status::kRuleTableInvalid;
   FactSet consumed;  // derived facts that an earlier rule already tested
   for (int i = 0; i < t.rule_count; ++i) {
     const CompiledRule& r = t.rules[static_cast<std::size_t>(i)];

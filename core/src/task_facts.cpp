@@ -78,6 +78,9 @@ Status compute_facts(const TaskObservation& o, const FactThresholds& t, TaskFact
     all_placed = all_placed && on;
   }
   f.set(kFactAllRingsPlaced, all_placed && o.final_stage);  // placed in a stage before the last: the next one starts
+  f.set(kFactStageRingsPlaced, all_placed);
+  f.set(kFactFinalStage, o.final_stage);
+  f.set(kFactPlacementsSeen, o.placements_seen);
   f.set(kFactPegsKnown, o.pegs_known);
   f.set(kFactWaitExpired, o.wait_expired);
   f.set(kFactLooksExhausted, looks_exhausted(o, t));

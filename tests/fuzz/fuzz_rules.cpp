@@ -6,7 +6,9 @@
 //   then 4 bytes per tick: flags, rings on pegs, override, raw gripper width. Flag 64 overrides
 //   the grasp attempts of ring (override & 3) with (pegs >> 3) - 1 (which may be negative);
 //   otherwise the attempts are counted as the controller counts them: one per Move and Grasp the
-//   rules choose for a ring.
+//   rules choose for a ring. Flag 128: perception lacks something: bit 5 of the rings byte, the
+//   pegs are not known; bit 6, no ring was seen recently (otherwise every ring was just seen and
+//   the pegs are known).
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -66,6 +68,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     o.tracking_valid = flags & 4;
     o.gripper_width = 0.1 * width / 255.0;
     for (int r = 0; r < 3; ++r) o.ring_on_peg[static_cast<std::size_t>(r)] = pegs & (1u << r);
+    const bool lacking = flags & 128;
+    o.pegs_known = !(lacking && (pegs & 32));
+    for (int r = 0; r < 3; ++r) o.ring_sighting_age_ns[static_cast<std::size_t>(r)] = lacking && (pegs & 64) ? -1 : 0;
     if (flags & 8) o.current_action = static_cast<core::ActionId>(over % 8);  // may be invalid
     if (flags & 16) o.target_ring = static_cast<int8_t>(static_cast<int>(over >> 4) % 5 - 1);  // may be out of range
     if (flags & 32) o.ring_count = 1 + (over & 7);  // may not match the table
@@ -98,7 +103,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const bool holds = core::gripper_holds_ring(o, th);
     bool all = true;
     for (int r = 0; r < 3; ++r) all = all && o.ring_on_peg[static_cast<std::size_t>(r)];
-    if (d.action == Act::kCarryAndLeave && !holds) violated("CarryAndLeave without a ring in the gripper", tick);
+    // A Carry and Leave that left its ring is kept only while the rules await a sighting of the
+    // next ring (the controller waits for perception; the executor holds).
+    const bool awaits = core::concluded(k.table, d.facts, core::kConcludeAwaitsSighting);
+    if (d.action == Act::kCarryAndLeave && !holds && !(awaits && d.decided_by < 0))
+      violated("CarryAndLeave without a ring in the gripper", tick);
     if (d.action == Act::kEnd && !all) violated("End with a ring off its peg", tick);
     if (d.action == Act::kDrop && !d.open_gripper) violated("Drop without opening the gripper", tick);
     if (d.target_ring < -1 || d.target_ring >= 3) violated("target ring out of range", tick);
@@ -118,6 +127,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if ((fresh && d.action == Act::kStop) != must_stop)
       violated("Stop chosen other than exactly when ready and the next ring is exhausted", tick);
     if (must_stop && d.target_ring != next) violated("Stop not aimed at the exhausted next ring", tick);
+    // The rules await a sighting exactly when they are ready for a ring that perception has not
+    // seen recently, or the pegs are not known; then no Move and Grasp is chosen.
+    const bool perceived = next >= 0 && core::ring_seen_recently(o, th, next) && o.pegs_known;
+    if (awaits != (ready && next >= 0 && !perceived)) violated("AwaitsSighting other than exactly when ready and not perceived", tick);
+    if (awaits && fresh && d.action == Act::kMoveAndGrasp) violated("MoveAndGrasp while awaiting a sighting", tick);
     if (d.action == Act::kStop && !d.open_gripper) violated("Stop without opening the gripper", tick);
     // No wait ran out in these ticks (the controller asks the rules with wait_expired only then).
     if (fresh && d.action == Act::kLookAside) violated("LookAside without a wait that ran out", tick);

@@ -38,6 +38,27 @@ ControllerConfig paper_config() {
   return c;
 }
 
+/// The paper configuration with the named rules taken out of the shipped ontology (written to
+/// `file` in the build directory): what the controller does is what the rules that are left say.
+ControllerConfig config_without_rules(std::initializer_list<const char*> rules, const char* file) {
+  std::ifstream in(fx("tasks/peg_and_ring/ontology.owx"));
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string owx = text.str();
+  for (const char* rule : rules) {
+    const std::size_t at = owx.find(std::string("<Literal>") + rule + "</Literal>");
+    EXPECT_NE(at, std::string::npos) << rule;
+    if (at == std::string::npos) continue;
+    const std::size_t begin = owx.rfind("<DLSafeRule>", at), end = owx.find("</DLSafeRule>", at) + std::string("</DLSafeRule>").size();
+    owx.erase(begin, end - begin);
+  }
+  const std::string path = std::string(SURGAUTO_BINARY_DIR) + "/" + file;
+  std::ofstream(path) << owx;
+  config::TaskOptions opt;
+  opt.sequence = {"red", "blue", "green"};
+  return config::load_controller_config(path, fx("tasks/peg_and_ring/dmps"), fx("tasks/peg_and_ring/scenes/paper.yaml"), opt);
+}
+
 bool finite(const ControllerOutput& o) {
   return all_finite(o.setpoint.position) && all_finite(o.setpoint.orientation.coeffs()) && all_finite(o.linear_velocity) &&
          all_finite(o.angular_velocity) && std::isfinite(o.gripper_width);
@@ -405,6 +426,39 @@ TEST(Controller, TheLooksAsideAreTheOntologysMaximumAndItsRule) {
   EXPECT_EQ(look_places_visited(c), 2);
   EXPECT_LT(seconds(b.w.now), seconds(a.w.now));
   EXPECT_LT(seconds(a.w.now), seconds(c.w.now));
+}
+
+TEST(Controller, TheWaitForARingUnseenIsTheRulesConclusion) {
+  // The shipped rules conclude AwaitsSighting for a ring not seen recently: wait, look from both
+  // sides, then ring_not_found naming the ring (ARingNeverSeenEndsInASafeStopWithTheReason).
+  // Without rule-2-await-ring nothing concludes the wait: no look and no ring_not_found; the task
+  // stands still (Rule 2 still needs the ring seen) until the no-progress watchdog stops it.
+  ScriptedRun r(config_without_rules({"rule-2-await-ring"}, "controller_no_await_ring.owx"));
+  r.w.hide_blue = true;
+  EXPECT_EQ(r.run_until(60.0), Status::kNoProgress);
+  EXPECT_EQ(look_places_visited(r), 0);
+  EXPECT_EQ(r.c.awaited_ring(), -1);
+  EXPECT_TRUE(r.w.on_peg(0)) << "the red ring is placed first";
+  EXPECT_TRUE(std::none_of(r.outs.begin(), r.outs.end(), [](const ControllerOutput& o) { return o.target_ring == 2; }))
+      << "no grasp of the unseen blue ring began";
+}
+
+TEST(Controller, TheNextStageIsTheRulesConclusion) {
+  // A task of two stages whose ontology lacks rule-8-next-stage never leaves its first: every ring
+  // is placed on its first peg, no rule then ends the task (only the last stage's allRingsPlaced
+  // does) and none begins the next: the no-progress stop, in stage 0
+  // (ASecondStageMovesEveryRingOnOnceAllAreSeenOnTheirFirstPegs runs the same with the rule).
+  ControllerConfig cfg = config_without_rules({"rule-8-next-stage"}, "controller_no_next_stage.owx");
+  cfg.settings.task.stage_count = 2;
+  cfg.rules.stage_count = 2;
+  for (int i = 0; i < 3; ++i) {
+    cfg.settings.task.later_peg_colour[0][static_cast<std::size_t>(i)] = World::colour_of((i + 1) % 3);
+    cfg.rules.stage_ring_peg[1][static_cast<std::size_t>(i)] = cfg.rules.ring_peg[static_cast<std::size_t>((i + 1) % 3)];
+  }
+  ScriptedRun r(cfg);
+  EXPECT_EQ(r.run_until(90.0), Status::kNoProgress);
+  EXPECT_EQ(r.c.stage(), 0);
+  for (int i = 0; i < 3; ++i) EXPECT_TRUE(r.w.on_peg(i)) << "ring " << i << " on its first peg";
 }
 
 TEST(Controller, ARingTheHandHidesIsSoughtFromTheSideAndThenPlaced) {

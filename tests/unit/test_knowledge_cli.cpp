@@ -57,6 +57,11 @@ TEST(KnowledgeCli, DecisionsOnThePaperSituations) {
       {"last-ring-released-off-peg", "\"action\": \"Drop\", \"target_ring\": \"ring_blue\""},
       {"red-exhausted-open-after-drop", "\"action\": \"Stop\", \"target_ring\": \"ring_red\", \"target_peg\": \"peg_red\", \"open_gripper\": true, \"status\": \"ok\", \"decided_by\": \"rule-6-attempts-exhausted[ring_red]\""},
       {"stopped", "\"action\": \"Stop\", \"target_ring\": \"ring_red\", \"target_peg\": \"peg_red\", \"open_gripper\": true, \"status\": \"action_kept\", \"decided_by\": null, \"fired\": []"},
+      // Perception's waits and the stages: no action rule decides, and the rules conclude what the
+      // controller reads (a wait for a sighting; the next stage, not End, in a stage before the last).
+      {"start-pegs-unknown", "\"action\": \"MoveToStart\", \"target_ring\": null, \"target_peg\": null, \"open_gripper\": true, \"status\": \"action_kept\", \"decided_by\": null, \"fired\": [\"rule-1-start\", \"rule-2-await-pegs[ring_green]\"], \"concluded\": [\"awaits_sighting\"]"},
+      {"green-left-red-unseen", "\"action\": \"CarryAndLeave\", \"target_ring\": \"ring_green\", \"target_peg\": \"peg_green\", \"open_gripper\": false, \"status\": \"action_kept\", \"decided_by\": null, \"fired\": [\"rule-4-ring-left[ring_green]\", \"rule-2-await-ring[ring_red]\"], \"concluded\": [\"awaits_sighting\"]"},
+      {"first-stage-seen-done", "\"action\": \"CarryAndLeave\", \"target_ring\": \"ring_blue\", \"target_peg\": \"peg_blue\", \"open_gripper\": false, \"status\": \"action_kept\", \"decided_by\": null, \"fired\": [\"rule-4-ring-left[ring_blue]\", \"rule-8-next-stage\"], \"concluded\": [\"next_stage\"]"},
   };
   for (const auto& [name, decision] : expected)
     EXPECT_NE(r.out.find("{\"name\": \"" + std::string(name) + "\", " + decision), std::string::npos) << name << "\n" << r.out;

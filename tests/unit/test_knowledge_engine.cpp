@@ -38,11 +38,21 @@ TEST(KnowledgeRules, ShippedOntologyCompiles) {
   // The rule added for Stop comes after the older ones: their table indices (recorded in sessions)
   // are unchanged.
   ASSERT_EQ(k.table.rule_count, SURGAUTO_SHIPPED_GROUND_RULES);
-  // Then the look aside's, once (it names no ring), last.
-  const std::size_t first_stop = SURGAUTO_SHIPPED_GROUND_RULES - 1 - SURGAUTO_SHIPPED_RINGS;  // once per ring
+  // Then the look aside's, once (it names no ring); then the waits of perception (once per ring
+  // each), the placement's stop and the next stage (once each), last.
+  const std::size_t waits = 2 * SURGAUTO_SHIPPED_RINGS + 2;
+  const std::size_t first_stop = SURGAUTO_SHIPPED_GROUND_RULES - 1 - SURGAUTO_SHIPPED_RINGS - waits;  // once per ring
   EXPECT_EQ(k.rule_names[first_stop], "rule-6-attempts-exhausted[ring_red]");
-  EXPECT_EQ(k.rule_names[SURGAUTO_SHIPPED_GROUND_RULES - 2], "rule-6-attempts-exhausted[ring_blue]");
-  EXPECT_EQ(k.rule_names[SURGAUTO_SHIPPED_GROUND_RULES - 1], "rule-7-look-aside");
+  EXPECT_EQ(k.rule_names[first_stop + SURGAUTO_SHIPPED_RINGS - 1], "rule-6-attempts-exhausted[ring_blue]");
+  EXPECT_EQ(k.rule_names[first_stop + SURGAUTO_SHIPPED_RINGS], "rule-7-look-aside");
+  EXPECT_EQ(k.rule_names[first_stop + SURGAUTO_SHIPPED_RINGS + 1], "rule-2-await-ring[ring_red]");
+  EXPECT_EQ(k.rule_names[first_stop + 2 * SURGAUTO_SHIPPED_RINGS + 1], "rule-2-await-pegs[ring_red]");
+  EXPECT_EQ(k.rule_names[SURGAUTO_SHIPPED_GROUND_RULES - 2], "rule-7-placement-unseen");
+  EXPECT_EQ(k.rule_names[SURGAUTO_SHIPPED_GROUND_RULES - 1], "rule-8-next-stage");
+  // The conclusions the controller reads, each a fact of the task.
+  EXPECT_EQ(k.fact_names[static_cast<std::size_t>(k.table.conclusion_fact[core::kConcludeAwaitsSighting])], "AwaitsSighting(task)");
+  EXPECT_EQ(k.fact_names[static_cast<std::size_t>(k.table.conclusion_fact[core::kConcludeNextStage])], "NextStage(task)");
+  EXPECT_EQ(k.fact_names[static_cast<std::size_t>(k.table.conclusion_fact[core::kConcludePlacementUnseen])], "PlacementUnseen(task)");
   EXPECT_EQ(k.table.actions[TaskAction::kLookAside].motion, core::ActionMotion::kLookAside);
   core::RuleEngine e;
   EXPECT_EQ(e.configure(k.table), core::Status::kOk);
@@ -380,7 +390,8 @@ TEST(KnowledgeRules, AttemptsExhaustedIsAPredicateOfTheCountAndTheMaximum) {
   static_assert(core::kFactRingOnPeg == 8 && core::kFactNextRing == 16 && core::kFactTargetRing == 24);
   static_assert(core::kFactCurrentAction == 32 && core::kFactRingExhausted == 40 && core::kFactRingSeenRecently == 48);
   static_assert(core::kFactPegsKnown == 56 && core::kFactWaitExpired == 57 && core::kFactLooksExhausted == 58 &&
-                core::kFactAwaitsPlacement == 59 && core::kFirstDerivedFact == 60);
+                core::kFactAwaitsPlacement == 59 && core::kFactStageRingsPlaced == 60 && core::kFactFinalStage == 61 &&
+                core::kFactPlacementsSeen == 62 && core::kFirstDerivedFact == 63);
 }
 
 TEST(KnowledgeRules, ARingIsSeenRecentlyUpToTheThresholdAndOnlyWhenSeenSinceItsRelease) {

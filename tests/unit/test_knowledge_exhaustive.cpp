@@ -17,7 +17,11 @@
 // Each case is decided four times: with no wait run out (the invariants below), and with a wait run
 // out (the facts the controller observes when it asks the rules at a wait's end): with a look left
 // (awaiting a ring: LookAside, by rule-7, whatever else holds), with the looks used up (awaiting a
-// placement) and with nowhere to look from: then exactly the decision of no wait run out.
+// placement: then the rules also conclude PlacementUnseen) and with nowhere to look from: then
+// exactly the decision of no wait run out. And with perception lacking (no ring seen recently; the
+// pegs not known): the rules await a sighting exactly when ready for a ring, and a Move and Grasp
+// they chose becomes that wait; and in a stage before the last (every place seen, or not): the
+// next stage exactly when every ring is on its peg and every place was seen, and never End.
 // The current action is never LookAside (a look runs beside the current action).
 #include <algorithm>
 #include <cstdio>
@@ -67,7 +71,7 @@ TEST_P(ExhaustiveTask, SafetyInvariantsHoldForEveryInput) {
     orders.push_back(evens_then_odds);
   }
   for (const auto& seq : orders) ASSERT_TRUE(std::is_permutation(seq.begin(), seq.begin() + n, first, last));
-  int cases = 0, decided = 0, stops = 0, looks = 0;
+  int cases = 0, decided = 0, stops = 0, looks = 0, awaited = 0, stages = 0;
   std::array<int, st::kTaskActionCount> chosen{}, chosen_by_a_rule{};
   // bits: ring r on its peg (bit r), at start (bit n), moving (n + 1), tracking (n + 2), ring r
   // exhausted (bit n + 3 + r); for three rings the 9 bits in the order the test always had.
@@ -104,13 +108,30 @@ TEST_P(ExhaustiveTask, SafetyInvariantsHoldForEveryInput) {
               ++looks;
               ++chosen_by_a_rule[static_cast<std::size_t>(look.action)];
               ++chosen[static_cast<std::size_t>(look.action)];
+              ASSERT_FALSE(core::concluded(k.table, look.facts, core::kConcludePlacementUnseen)) << st::to_text(k, look);
+              w.awaits_placement = true;  // a look is left: a look, not the placement's stop
+              const auto look_at_place = st::decide(k, e, w);
+              ASSERT_EQ(look_at_place.action, TaskAction::kLookAside) << st::to_text(k, look_at_place);
+              ASSERT_FALSE(core::concluded(k.table, look_at_place.facts, core::kConcludePlacementUnseen)) << st::to_text(k, look_at_place);
               for (int variant = 0; variant < 2; ++variant) {
                 w.look_attempts = variant == 0 ? max_looks : 0;
                 w.can_look = variant == 0;
                 w.awaits_placement = variant == 0;
                 const auto none = st::decide(k, e, w);
+                // The same decision; awaiting a place with no look left, the rules also conclude
+                // PlacementUnseen (a rule that chooses no action: the only one more that fires).
+                const bool unseen = core::concluded(k.table, none.facts, core::kConcludePlacementUnseen);
+                ASSERT_EQ(unseen, variant == 0) << st::to_text(k, none);
+                std::vector<int> a, b;
+                for (int i = 0; i < none.fired_count; ++i) {
+                  const auto& r = k.table.rules[none.fired[static_cast<std::size_t>(i)]];
+                  const bool concludes = r.derive.test(k.table.conclusion_fact[core::kConcludePlacementUnseen]);
+                  ASSERT_TRUE(!concludes || r.action < 0) << st::to_text(k, none);
+                  if (!concludes) a.push_back(none.fired[static_cast<std::size_t>(i)]);
+                }
+                for (int i = 0; i < d.fired_count; ++i) b.push_back(d.fired[static_cast<std::size_t>(i)]);
                 ASSERT_TRUE(none.status == d.status && none.action == d.action && none.target_ring == d.target_ring &&
-                            none.decided_by == d.decided_by && none.fired_count == d.fired_count && none.fired == d.fired)
+                            none.decided_by == d.decided_by && a == b)
                     << st::to_text(k, none) << " against " << st::to_text(k, d);
               }
             }
@@ -170,6 +191,41 @@ TEST_P(ExhaustiveTask, SafetyInvariantsHoldForEveryInput) {
               ASSERT_EQ(d.target_ring, next) << where();
               ++stops;
             }
+            // Perception's waits: the same case with no ring seen recently, and with the pegs not
+            // known. The rules await a sighting exactly when the task is ready for a ring and one
+            // is left; a Move and Grasp they chose becomes that wait (no rule decides, the current
+            // action and target stay); every other decision stays as it was.
+            ASSERT_FALSE(core::concluded(k.table, d.facts, core::kConcludeAwaitsSighting)) << where();
+            for (int variant = 0; variant < 2; ++variant) {
+              auto u = o;
+              if (variant == 0) u.ring_sighting_age_ns.fill(-1);
+              else u.pegs_known = false;
+              const auto waiting = st::decide(k, e, u);
+              ASSERT_EQ(core::concluded(k.table, waiting.facts, core::kConcludeAwaitsSighting), ready && next >= 0) << where();
+              if (fresh && d.action == TaskAction::kMoveAndGrasp) {
+                ASSERT_TRUE(waiting.status == core::Status::kActionKept && waiting.action == current && waiting.target_ring == target)
+                    << st::to_text(k, waiting) << " against " << where();
+                ++awaited;
+              } else {
+                ASSERT_TRUE(waiting.status == d.status && waiting.action == d.action && waiting.target_ring == d.target_ring &&
+                            waiting.decided_by == d.decided_by)
+                    << st::to_text(k, waiting) << " against " << where();
+              }
+            }
+            // Stages: the next one begins (NextStage) exactly when, in a stage before the last,
+            // every ring is on its peg and every place was seen; only the last stage ends the task.
+            ASSERT_FALSE(core::concluded(k.table, d.facts, core::kConcludeNextStage)) << where();
+            for (int seen = 0; seen < 2; ++seen) {
+              auto u = o;
+              u.final_stage = false;
+              u.placements_seen = seen == 1;
+              const auto staged = st::decide(k, e, u);
+              ASSERT_EQ(core::concluded(k.table, staged.facts, core::kConcludeNextStage), all_placed && seen == 1) << where();
+              ASSERT_FALSE(staged.decided_by >= 0 && staged.action == TaskAction::kEnd) << st::to_text(k, staged) << " against " << where();
+              stages += all_placed && seen == 1;
+              u.final_stage = true;
+              ASSERT_FALSE(core::concluded(k.table, st::decide(k, e, u).facts, core::kConcludeNextStage)) << where();
+            }
             // Stop, once current, is kept: no action rule fires away from it.
             if (current == TaskAction::kStop) {
               ASSERT_EQ(d.action, TaskAction::kStop) << where();
@@ -201,11 +257,13 @@ TEST_P(ExhaustiveTask, SafetyInvariantsHoldForEveryInput) {
     EXPECT_EQ(cases, 4 * (4 * 7 + 2 * 6) * 3 * 32768);  // four orders, the rest in full: 15,728,640
   }
   std::printf("%s: %d rings, %d cases (%d perceived orders, %d boolean inputs), %d decided by a rule, %d stops; each with a wait "
-              "run out: %d looks aside, and with none left the same decision\n", GetParam(), n,
-              cases, static_cast<int>(orders.size()), 2 * n + 3, decided, stops, looks);
+              "run out: %d looks aside, and with none left the same decision; %d grasps awaiting a sighting, %d stages ending\n", GetParam(), n,
+              cases, static_cast<int>(orders.size()), 2 * n + 3, decided, stops, looks, awaited, stages);
   EXPECT_EQ(looks, cases);
   EXPECT_GT(decided, 0);
   EXPECT_GT(stops, 0);
+  EXPECT_GT(awaited, 0);
+  EXPECT_GT(stages, 0);
   for (int a = 0; a < st::kTaskActionCount; ++a) {
     EXPECT_GT(chosen[static_cast<std::size_t>(a)], 0) << a;
     EXPECT_GT(chosen_by_a_rule[static_cast<std::size_t>(a)], 0) << knowledge::action_name(k, static_cast<core::ActionId>(a));

@@ -70,6 +70,9 @@ struct Expected {
 const char* kChoose[st::kTaskActionCount] = {"ChoosesMoveToStart", "ChoosesMoveAndGrasp", "ChoosesCarryAndLeave",
                                                "ChoosesDrop", "ChoosesEnd", "ChoosesStop", "ChoosesLookAside"};
 
+// The classes of the conclusions, by core::Conclusion (the shipped ontologies' names).
+const char* kConclusionClass[core::kConclusionCount] = {"AwaitsSighting", "NextStage", "PlacementUnseen"};
+
 std::string boolean(bool b) {
   return std::string("<Literal datatypeIRI=\"http://www.w3.org/2001/XMLSchema#boolean\">") + (b ? "true" : "false") + "</Literal>";
 }
@@ -126,16 +129,37 @@ int oracle_next_ring(int rings, const std::array<int8_t, core::kMaxRings>& seque
   return -1;
 }
 
-Choice oracle(const core::TaskObservation& o) {
+/// The observed facts of the waits, by hand: ring r seen recently (a sighting since its release
+/// at most the threshold old), and no look left.
+bool oracle_seen_recently(const core::TaskObservation& o, int r, int64_t threshold_ns) {
+  const int64_t age = o.ring_sighting_age_ns[static_cast<std::size_t>(r)];
+  return age >= 0 && age <= threshold_ns;
+}
+
+/// What the rules conclude for the controller besides the action (the conclude: roles).
+struct Conclusions {
+  bool awaits_sighting = false, next_stage = false, placement_unseen = false;
+  bool operator==(const Conclusions& o) const {
+    return awaits_sighting == o.awaits_sighting && next_stage == o.next_stage && placement_unseen == o.placement_unseen;
+  }
+};
+std::string to_text(const Conclusions& c) {
+  return std::string(c.awaits_sighting ? "AwaitsSighting " : "") + (c.next_stage ? "NextStage " : "") +
+         (c.placement_unseen ? "PlacementUnseen" : "") + "{}";
+}
+
+Choice oracle(const core::TaskObservation& o, int64_t recent_ns, Conclusions* concluded = nullptr) {
   const auto a = static_cast<TaskAction>(o.current_action);
   const int t = o.target_ring;
   const double w = o.gripper_width;
   const bool at_start = (o.ee_position - o.start_position).norm() <= kOracleAtStart;
   const bool open = w >= kOracleOpen, on_ring = w >= kOracleOnRing && w < kOracleOpen, empty = w < kOracleOnRing;
   const auto& on_peg = o.ring_on_peg;
-  bool all_placed = true;
-  for (int r = 0; r < o.ring_count; ++r) all_placed = all_placed && on_peg[static_cast<std::size_t>(r)];
+  bool stage_placed = true;  // every ring on its peg of the current stage
+  for (int r = 0; r < o.ring_count; ++r) stage_placed = stage_placed && on_peg[static_cast<std::size_t>(r)];
+  const bool all_placed = stage_placed && o.final_stage;  // allRingsPlaced: only the last stage ends the task
   const int next = oracle_next_ring(o.ring_count, o.sequence, on_peg);
+  const bool next_seen = next >= 0 && oracle_seen_recently(o, next, recent_ns);
   const bool next_exhausted = next >= 0 && o.grasp_attempts[static_cast<std::size_t>(next)] >= kOracleMaxAttempts;
   const bool target_on_peg = t >= 0 && on_peg[static_cast<std::size_t>(t)];
   // ReadyForNextRing: rule-1-start, rule-4-ring-left, rule-5-replan.
@@ -148,7 +172,7 @@ Choice oracle(const core::TaskObservation& o) {
     int target;  // -1: the rule names no ring (the current target stays)
   };
   std::vector<Candidate> c;
-  if (ready && open && next >= 0) c.push_back({20, TaskAction::kMoveAndGrasp, next});                    // rule-2
+  if (ready && open && next >= 0 && next_seen && o.pegs_known) c.push_back({20, TaskAction::kMoveAndGrasp, next});  // rule-2
   if (ready && next_exhausted) c.push_back({25, TaskAction::kStop, next});                               // rule-6
   if (a == TaskAction::kMoveAndGrasp && on_ring && !o.gripper_moving) c.push_back({30, TaskAction::kCarryAndLeave, -1});  // rule-3
   if (a == TaskAction::kMoveAndGrasp && empty && !o.gripper_moving) c.push_back({40, TaskAction::kDrop, -1});  // rule-3-grasp-failed
@@ -159,6 +183,11 @@ Choice oracle(const core::TaskObservation& o) {
   if (a == TaskAction::kEnd && !all_placed) c.push_back({5, TaskAction::kMoveToStart, -1});               // rule-1-restart
   const bool looks_left = o.can_look && o.look_attempts < kOracleMaxLooks;
   if (o.wait_expired && looks_left) c.push_back({60, TaskAction::kLookAside, -1});                       // rule-7-look-aside
+  if (concluded) {
+    concluded->awaits_sighting = ready && open && next >= 0 && !(next_seen && o.pegs_known);  // rule-2-await-ring, -pegs
+    concluded->next_stage = stage_placed && !o.final_stage && o.placements_seen;              // rule-8-next-stage
+    concluded->placement_unseen = o.wait_expired && o.awaits_placement && !looks_left;         // rule-7-placement-unseen
+  }
   Choice out{a, t, true, static_cast<int>(c.size())};
   int best = -1;
   for (const auto& x : c)
@@ -175,12 +204,6 @@ Choice oracle(const core::TaskObservation& o) {
 /// inferences is the action of the highest band.
 constexpr int kActionBand[st::kTaskActionCount] = {5, 20, 30, 50, 15, 25, 60};
 
-/// The observed facts of the waits, by hand: ring r seen recently (a sighting since its release
-/// at most the threshold old), and no look left.
-bool oracle_seen_recently(const core::TaskObservation& o, int r, int64_t threshold_ns) {
-  const int64_t age = o.ring_sighting_age_ns[static_cast<std::size_t>(r)];
-  return age >= 0 && age <= threshold_ns;
-}
 
 TEST_P(KoncludeTask, InferredClassesAndChoicesMatchTheEngineAndTheOracleOnRandomSituations) {
   const int total = st::situation_count();
@@ -210,7 +233,7 @@ TEST_P(KoncludeTask, InferredClassesAndChoicesMatchTheEngineAndTheOracleOnRandom
   ASSERT_NE(tbox_end, std::string::npos);
   std::array<int, st::kTaskActionCount> chosen{}, oracle_chosen{};
   int class_mismatches = 0, choice_mismatches = 0, oracle_core = 0, oracle_konclude = 0, next_ring_agree = 0, calls = 0, contested = 0,
-      wait_facts_agree = 0, looks = 0;
+      wait_facts_agree = 0, looks = 0, concluded_agree = 0, awaits = 0, stages = 0, unseen = 0;
   for (int b0 = 0; b0 < total; b0 += kBatch) {
     const int b1 = std::min(total, b0 + kBatch);
     std::ostringstream abox;
@@ -231,6 +254,8 @@ TEST_P(KoncludeTask, InferredClassesAndChoicesMatchTheEngineAndTheOracleOnRandom
         if (r.target_ring >= 0) ex.targets.insert(r.target_ring);
       }
       if (d.facts.test(ready_fact)) ex.classes.insert("ReadyForNextRing");
+      for (int c = 0; c < core::kConclusionCount; ++c)
+        if (core::concluded(k.table, d.facts, static_cast<core::Conclusion>(c))) ex.classes.insert(kConclusionClass[c]);
       if (ex.classes.count("ChoosesEnd")) ex.classes.insert("FinalState");
       if (ex.classes.count("ReadyForNextRing")) ex.classes.insert("TransitionState");
       if (ex.classes.count("FinalState") || ex.classes.count("TransitionState")) ex.classes.insert("State");
@@ -271,6 +296,9 @@ TEST_P(KoncludeTask, InferredClassesAndChoicesMatchTheEngineAndTheOracleOnRandom
       fact("waitExpired", s, core::kFactWaitExpired);
       fact("lookAttemptsExhausted", s, core::kFactLooksExhausted);
       fact("awaitsPlacement", s, core::kFactAwaitsPlacement);
+      fact("stageRingsPlaced", s, core::kFactStageRingsPlaced);
+      fact("finalStage", s, core::kFactFinalStage);
+      fact("placementsSeen", s, core::kFactPlacementsSeen);
       for (int r = 0; r < rings; ++r) {
         const std::string ri = s + "_r" + std::to_string(r);
         abox << "<Declaration>" << ind(ri) << "</Declaration>\n<ClassAssertion><Class IRI=\"#Ring\"/>" << ind(ri) << "</ClassAssertion>\n"
@@ -343,7 +371,9 @@ TEST_P(KoncludeTask, InferredClassesAndChoicesMatchTheEngineAndTheOracleOnRandom
       bool wait_agrees = x.facts.bits.test(core::kFactLooksExhausted) == !(x.o.can_look && x.o.look_attempts < kOracleMaxLooks) &&
                          x.facts.bits.test(core::kFactWaitExpired) == x.o.wait_expired &&
                          x.facts.bits.test(core::kFactPegsKnown) == x.o.pegs_known &&
-                         x.facts.bits.test(core::kFactAwaitsPlacement) == x.o.awaits_placement;
+                         x.facts.bits.test(core::kFactAwaitsPlacement) == x.o.awaits_placement &&
+                         x.facts.bits.test(core::kFactFinalStage) == x.o.final_stage &&
+                         x.facts.bits.test(core::kFactPlacementsSeen) == x.o.placements_seen;
       for (int ring = 0; ring < rings; ++ring)
         wait_agrees = wait_agrees && x.facts.bits.test(core::kFactRingSeenRecently + ring) ==
                                          oracle_seen_recently(x.o, ring, k.thresholds.ring_recent_ns);
@@ -351,7 +381,21 @@ TEST_P(KoncludeTask, InferredClassesAndChoicesMatchTheEngineAndTheOracleOnRandom
       EXPECT_TRUE(wait_agrees) << "situation " << s << ": the facts of the waits differ from the oracle's";
 
       // The choice three ways: core's engine, Konclude's inferences by priority band, the oracle.
-      const Choice want = oracle(x.o);
+      Conclusions want_concluded;
+      const Choice want = oracle(x.o, k.thresholds.ring_recent_ns, &want_concluded);
+      // The conclusions three ways: core's derived facts, Konclude's classes, the oracle.
+      const Conclusions by_core_concluded{core::concluded(k.table, d.facts, core::kConcludeAwaitsSighting),
+                                          core::concluded(k.table, d.facts, core::kConcludeNextStage),
+                                          core::concluded(k.table, d.facts, core::kConcludePlacementUnseen)};
+      const Conclusions by_konclude_concluded{got.count(kConclusionClass[0]) > 0, got.count(kConclusionClass[1]) > 0,
+                                              got.count(kConclusionClass[2]) > 0};
+      concluded_agree += by_core_concluded == want_concluded && by_konclude_concluded == want_concluded;
+      awaits += want_concluded.awaits_sighting;
+      stages += want_concluded.next_stage;
+      unseen += want_concluded.placement_unseen;
+      EXPECT_TRUE(by_core_concluded == want_concluded && by_konclude_concluded == want_concluded)
+          << "situation " << s << ": the oracle concludes " << to_text(want_concluded) << ", core " << to_text(by_core_concluded)
+          << ", Konclude " << to_text(by_konclude_concluded);
       ++oracle_chosen[static_cast<std::size_t>(want.action)];
       looks += want.action == TaskAction::kLookAside && !want.kept;
       contested += want.rules >= 2;
@@ -381,6 +425,12 @@ TEST_P(KoncludeTask, InferredClassesAndChoicesMatchTheEngineAndTheOracleOnRandom
   EXPECT_EQ(choice_mismatches, 0);
   EXPECT_EQ(wait_facts_agree, from_observations);
   EXPECT_GT(looks, 0);
+  EXPECT_EQ(concluded_agree, from_observations);
+  EXPECT_GT(awaits, 0);
+  EXPECT_GT(stages, 0);
+  EXPECT_GT(unseen, 0);
+  std::printf("Konclude cross-check (%s): the conclusions as the oracle's on %d of %d (AwaitsSighting %d, NextStage %d, "
+              "PlacementUnseen %d)\n", GetParam(), concluded_agree, from_observations, awaits, stages, unseen);
   std::printf("Konclude cross-check (%s): the facts of the waits as the oracle's on %d of %d; the oracle chose LookAside in %d\n",
               GetParam(), wait_facts_agree, from_observations, looks);
   std::printf("Konclude cross-check (%s, %d rings): %d situations (%d from observations) in %d Konclude call(s); inferred classes "

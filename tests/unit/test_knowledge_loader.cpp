@@ -295,13 +295,14 @@ TEST(KnowledgeLoader, TheMaximumOfLooksAsideIsTheOntologysAndNamedWhenBad) {
   e = load_error(with_looks("two"));
   EXPECT_NE(e.find("bad.owx:" + std::to_string(line) + ": maxLookAttempts of task must be an integer literal (xsd:integer), found 'two'"),
             std::string::npos) << e;
-  // Missing while rule-7 tests the looks left: the atom's line; without rule-7 core's default stays.
+  // Missing while rule-7 tests the looks left: the atom's line; without the rules that test them
+  // (rule-7-look-aside, rule-7-placement-unseen) core's default stays.
   const std::string no_max = replace(shipped_text(), kMaxLooks, "");
   e = load_error(no_max);
   EXPECT_NE(e.find("bad.owx:" + std::to_string(line_of(no_max, "<DataPropertyAtom><DataProperty IRI=\"#lookAttemptsExhausted\"/>")) +
                    ": rule rule-7-look-aside tests lookAttemptsExhausted (looks_exhausted), but no individual has a maxLookAttempts value"),
             std::string::npos) << e;
-  const std::string neither = without_rule(no_max, "rule-7-look-aside");
+  const std::string neither = without_rule(without_rule(no_max, "rule-7-look-aside"), "rule-7-placement-unseen");
   EXPECT_EQ(load_error(neither), "");
   EXPECT_EQ(knowledge::compile_rules(knowledge::read_ontology_text(neither, "t.owx")).thresholds.max_look_attempts,
             core::FactThresholds{}.max_look_attempts);

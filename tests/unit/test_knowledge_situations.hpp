@@ -102,6 +102,10 @@ inline std::vector<RandomSituation> random_situations(int total, const knowledge
         const int64_t ages[] = {-1, 0, recent, recent + 1, static_cast<int64_t>(waits.below(1000)) * (recent / 500 + 1)};
         o.ring_sighting_age_ns[static_cast<std::size_t>(r)] = ages[waits.below(5)];
       }
+      // The stage: a stage before the last in a quarter, every place seen or not (drawn after the
+      // older draws, so that they stay as they were).
+      o.final_stage = waits.below(4) != 0;
+      o.placements_seen = waits.coin();
       x.observed = true;
       x.o = o;
       EXPECT_EQ(core::compute_facts(o, k.thresholds, facts), core::Status::kOk);
@@ -123,6 +127,7 @@ inline std::vector<RandomSituation> random_situations(int total, const knowledge
       facts.bits.set(core::kFactWaitExpired, waits.below(4) == 0);
       facts.bits.set(core::kFactLooksExhausted, waits.coin());
       for (int r = 0; r < rings; ++r) facts.bits.set(core::kFactRingSeenRecently + r, waits.coin());
+      for (int f : {core::kFactStageRingsPlaced, core::kFactFinalStage, core::kFactPlacementsSeen}) facts.bits.set(f, waits.coin());
       facts.current_action = static_cast<TaskAction>(rng.below(kCurrentActionCount));
       facts.bits.set(core::kFactCurrentAction + static_cast<int>(facts.current_action));
       facts.target_ring = static_cast<int8_t>(rng.below(rings + 1) - 1);

@@ -107,6 +107,10 @@ inline core::TaskObservation task_observation(const knowledge::CompiledKnowledge
     o.ring_on_peg[static_cast<std::size_t>(i)] = on_peg[static_cast<std::size_t>(i)];
     o.sequence[static_cast<std::size_t>(i)] = sequence[static_cast<std::size_t>(i)];
   }
+  // Perception has found every ring just now and knows the pegs (the waits' facts: a test of a
+  // wait clears them).
+  o.pegs_known = true;
+  for (int i = 0; i < o.ring_count; ++i) o.ring_sighting_age_ns[static_cast<std::size_t>(i)] = 0;
   o.current_action = current;
   o.targeted_actions = core::targeted_actions(k.table);
   o.target_ring = static_cast<int8_t>(target);

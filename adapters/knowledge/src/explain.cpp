@@ -31,6 +31,12 @@ std::string ring_name(const CompiledKnowledge& k, int r) {
 std::string peg_name(const CompiledKnowledge& k, int p) {
   return p >= 0 && p < static_cast<int>(k.peg_names.size()) ? k.peg_names[static_cast<std::size_t>(p)] : "";
 }
+// The conclusions the controller reads (core::Conclusion), by their surgautoRole names.
+constexpr const char* kConclusionNames[core::kConclusionCount] = {"awaits_sighting", "next_stage", "placement_unseen"};
+constexpr const char* kConclusionMeaning[core::kConclusionCount] = {
+    "the controller waits for perception, then asks the rules for a look or stops",
+    "the controller begins the next stage and decides on its facts",
+    "the controller stops: placement_unseen"};
 std::string rule_name(const CompiledKnowledge& k, int i) {
   return i >= 0 && i < static_cast<int>(k.rule_names.size()) ? k.rule_names[static_cast<std::size_t>(i)] : "?";
 }
@@ -46,6 +52,13 @@ std::string decision_json(const std::string& name, const core::Decision& d, cons
   o += ", \"decided_by\": " + (d.decided_by >= 0 ? json_string(rule_name(k, d.decided_by)) : std::string("null"));
   o += ", \"fired\": [";
   for (int i = 0; i < d.fired_count; ++i) o += (i ? ", " : "") + json_string(rule_name(k, d.fired[static_cast<std::size_t>(i)]));
+  o += "], \"concluded\": [";
+  bool first = true;
+  for (int c = 0; c < core::kConclusionCount; ++c)
+    if (core::concluded(k.table, d.facts, static_cast<core::Conclusion>(c))) {
+      o += (first ? "" : ", ") + json_string(kConclusionNames[c]);
+      first = false;
+    }
   return o + "]}";
 }
 
@@ -67,6 +80,9 @@ std::string decision_words(const std::string& name, const core::Decision& d, con
     if (!why.empty()) o.append(": ").append(why);
     o.append("\n");
   }
+  for (int c = 0; c < core::kConclusionCount; ++c)
+    if (core::concluded(k.table, d.facts, static_cast<core::Conclusion>(c)))
+      o.append("  concludes: ").append(kConclusionNames[c]).append(" (").append(kConclusionMeaning[c]).append(")\n");
   if (d.fired_count > 0 && d.decided_by < 0 && core::is_ok(d.status)) o += "  no action rule fired, so the current action continues\n";
   return o;
 }

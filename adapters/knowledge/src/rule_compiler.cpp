@@ -44,13 +44,20 @@ constexpr ObservedRole kObservedRoles[] = {
     {"wait_expired", Observed::kScalar, core::kFactWaitExpired, EntityKind::kDataProperty},
     {"looks_exhausted", Observed::kScalar, core::kFactLooksExhausted, EntityKind::kDataProperty},
     {"awaits_placement", Observed::kScalar, core::kFactAwaitsPlacement, EntityKind::kDataProperty},
+    {"stage_rings_placed", Observed::kScalar, core::kFactStageRingsPlaced, EntityKind::kDataProperty},
+    {"final_stage", Observed::kScalar, core::kFactFinalStage, EntityKind::kDataProperty},
+    {"placements_seen", Observed::kScalar, core::kFactPlacementsSeen, EntityKind::kDataProperty},
     {"next_ring", Observed::kNextRing, core::kFactNextRing, EntityKind::kObjectProperty},
     {"target_ring", Observed::kTargetRing, core::kFactTargetRing, EntityKind::kObjectProperty},
     {"current_action", Observed::kCurrentAction, core::kFactCurrentAction, EntityKind::kObjectProperty},
 };
 
+// What the controller reads from the rules besides the action (surgautoRole "conclude:<name>" on
+// a class a rule head asserts of the task; core::Conclusion). Every one is required.
+constexpr const char* kConclusionRoles[core::kConclusionCount] = {"awaits_sighting", "next_stage", "placement_unseen"};
+
 enum class Role {
-  kNone, kObserved, kDecideAction, kDecideTarget, kOpensGripper, kTargetPeg, kColour, kMaxGraspAttempts, kMaxLookAttempts,
+  kNone, kObserved, kConclusion, kDecideAction, kDecideTarget, kOpensGripper, kTargetPeg, kColour, kMaxGraspAttempts, kMaxLookAttempts,
   kMotion, kGesture, kObstacleRadius
 };
 // Roles of static task data: read from the assertions, never concluded by a rule; a rule body
@@ -120,6 +127,7 @@ class Compiler {
     for (std::size_t i = 0; i < o_.rules.size(); ++i) derived_predicates(o_.rules[i]);
     for (std::size_t i = 0; i < o_.rules.size(); ++i) ground(static_cast<int>(i));
     drop_unreachable();
+    conclusions();
     order();
     conflicts();
     return emit();
@@ -172,6 +180,17 @@ class Compiler {
           want = lits[0].first->entity;
           observed_[a.subject] = lits[0].first;
         }
+      } else if (a.value.compare(0, 9, "conclude:") == 0) {
+        const std::string name = a.value.substr(9);
+        int c = -1;
+        for (int i = 0; i < core::kConclusionCount; ++i)
+          if (name == kConclusionRoles[i]) c = i;
+        if (c < 0) fail(a.line, "unknown conclusion '" + name + "' (awaits_sighting, next_stage or placement_unseen)");
+        if (!conclusion_class_[static_cast<std::size_t>(c)].empty())
+          fail(a.line, "two classes have surgautoRole '" + a.value + "'");
+        conclusion_class_[static_cast<std::size_t>(c)] = a.subject;
+        role = Role::kConclusion;
+        want = EntityKind::kClass;
       } else if (a.value == "decide:action") {
         role = Role::kDecideAction;
         want = EntityKind::kObjectProperty;
@@ -234,6 +253,12 @@ class Compiler {
     if (target_peg_prop_.empty()) fail(0, "no object property has surgautoRole 'data:target_peg'");
     if (motion_prop_.empty()) fail(0, "no data property has surgautoRole 'data:motion' (what each action runs)");
     if (radius_prop_.empty()) fail(0, "no data property has surgautoRole 'data:obstacle_radius'");
+    for (int c = 0; c < core::kConclusionCount; ++c) {
+      if (conclusion_class_[static_cast<std::size_t>(c)].empty())
+        fail(0, std::string("no class has surgautoRole 'conclude:") + kConclusionRoles[c] +
+                    "' (the controller reads it from the rules: docs/knowledge.md; a session recorded before it existed does not replay, re-record it from its scenario)");
+      derived_.insert(conclusion_class_[static_cast<std::size_t>(c)]);  // only rule heads assert it
+    }
   }
   Role role(const std::string& iri) const {
     const auto it = role_.find(iri);
@@ -524,7 +549,7 @@ class Compiler {
       if (ro == Role::kObserved) fail(a.line, "a rule head cannot assert the observed fact " + short_name(a.predicate));
       if (is_task_data(ro))
         fail(a.line, "a rule head cannot change the task data " + short_name(a.predicate));
-      if (ro == Role::kNone) {
+      if (ro == Role::kNone || ro == Role::kConclusion) {
         if (a.kind == AtomKind::kDataProperty) fail(a.line, "a rule head cannot derive a data property value");
         derived_.insert(a.predicate);
       }
@@ -745,6 +770,26 @@ class Compiler {
     }
   }
 
+  // Each conclusion's fact: the one derived fact of its class (of one individual, the task); a
+  // conclusion no rule derives still gets a fact, never set.
+  void conclusions() {
+    for (int c = 0; c < core::kConclusionCount; ++c) {
+      const std::string prefix = short_name(conclusion_class_[static_cast<std::size_t>(c)]) + "(";
+      int fact = -1;
+      FactSet made;
+      for (const Ground& g : grounds_) made |= g.derive;
+      for (const auto& [key, index] : derived_index_) {
+        if (key.compare(0, prefix.size(), prefix) != 0 || !made.test(index)) continue;
+        if (fact >= 0)
+          fail(0, "the conclusion " + prefix.substr(0, prefix.size() - 1) + " is derived of two individuals (" +
+                      derived_names_[fact] + ", " + key + "): the controller reads one fact of the task");
+        fact = index;
+      }
+      if (fact < 0) fact = derived_fact(prefix + ")", 0);
+      table_.conclusion_fact[static_cast<std::size_t>(c)] = static_cast<int16_t>(fact);
+    }
+  }
+
   int rule_line(const Ground& g) const { return o_.rules[static_cast<std::size_t>(g.source)].line; }
 
   // Producers before consumers (stable: file order otherwise); a cycle is an error.
@@ -879,7 +924,8 @@ class Compiler {
   std::map<std::string, std::vector<std::pair<const ObservedRole*, bool>>> observed_class_;
   core::FactThresholds thresholds_{};
   std::string opens_gripper_prop_, target_peg_prop_, colour_prop_, max_attempts_prop_, max_looks_prop_;
-  std::array<std::string, core::kMaxStages> stage_peg_prop_{};  ///< data:target_peg:N, by stage (0 unused)
+  std::array<std::string, core::kMaxStages> stage_peg_prop_{};
+  std::array<std::string, core::kConclusionCount> conclusion_class_{};  ///< by core::Conclusion  ///< data:target_peg:N, by stage (0 unused)
   std::string motion_prop_, gesture_prop_, radius_prop_;
   std::map<std::string, std::set<std::string>> supers_, super_props_;
   std::map<std::string, std::set<std::string>> types_;

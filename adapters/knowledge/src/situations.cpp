@@ -53,11 +53,11 @@ std::vector<Situation> parse_situations(const std::string& text, const std::stri
     where += " ('" + sit.name + "')";
     static const std::set<std::string> kKeys = {"name", "current_action", "target_ring", "ee_at_start", "gripper",
                                                 "gripper_moving", "tracking_valid", "rings_on_pegs", "attempts_exhausted",
-                                                "sequence"};
+                                                "sequence", "unseen_rings", "pegs_known", "final_stage", "placements_seen"};
     for (auto it = s.begin(); it != s.end(); ++it)
       if (!kKeys.count(it.key())) fail(where, "unknown field \"" + it.key() + "\"");
-    const auto boolean = [&](const char* key) {
-      if (!s.contains(key)) return false;
+    const auto boolean = [&](const char* key, bool absent = false) {
+      if (!s.contains(key)) return absent;
       if (!s[key].is_boolean()) fail(where, std::string("\"") + key + "\" must be true or false");
       return s[key].get<bool>();
     };
@@ -106,7 +106,20 @@ std::vector<Situation> parse_situations(const std::string& text, const std::stri
       f.bits.set(core::kFactRingOnPeg + r, on[static_cast<std::size_t>(r)]);
       all = all && on[static_cast<std::size_t>(r)];
     }
-    f.bits.set(core::kFactAllRingsPlaced, all);
+    // The stage (optional: the last by default): every ring on its peg ends the task only in the
+    // last stage; before it, the rules latch the next stage once every place was seen.
+    const bool final_stage = boolean("final_stage", true);
+    f.bits.set(core::kFactStageRingsPlaced, all);
+    f.bits.set(core::kFactFinalStage, final_stage);
+    f.bits.set(core::kFactAllRingsPlaced, all && final_stage);
+    f.bits.set(core::kFactPlacementsSeen, boolean("placements_seen", true));
+    // What perception found (optional: the pegs known and every ring seen recently by default).
+    f.bits.set(core::kFactPegsKnown, boolean("pegs_known", true));
+    for (int r = 0; r < rings; ++r) f.bits.set(core::kFactRingSeenRecently + r);
+    if (s.contains("unseen_rings")) {
+      if (!s["unseen_rings"].is_array()) fail(where, "\"unseen_rings\" must be an array of ring names");
+      for (const json& r : s["unseen_rings"]) f.bits.set(core::kFactRingSeenRecently + ring(r, "unseen_rings"), false);
+    }
     // The rings whose grasp attempts reached the ontology's maximum (optional, none by default).
     if (s.contains("attempts_exhausted")) {
       if (!s["attempts_exhausted"].is_array()) fail(where, "\"attempts_exhausted\" must be an array of ring names");

@@ -113,10 +113,17 @@ class Controller {
   Status filter(double dt) noexcept;
   Status check_done() noexcept;
   Status check_stage() noexcept;
-  Status wait_then_look(int64_t& since) noexcept;  ///< a place unseen: wait, look aside while the rules say so, then placement_unseen
-  /// A wait ran out: the rules, on the tick's observation with the wait's facts (wait_expired,
-  /// awaits_placement, the looks left), choose a look aside or nothing (then the wait's stop).
-  bool rules_choose_look(bool placement) noexcept;
+  /// A place unseen: wait, then look aside while the rules choose it; placement_unseen once they
+  /// conclude it (or a look cannot begin); a wait that ends in neither starts again.
+  Status wait_then_look(int64_t& since) noexcept;
+  /// A wait ran out: the rules' decision on the tick's observation with the wait's facts
+  /// (wait_expired, awaits_placement, the looks left): a look aside, a conclusion, or nothing.
+  Decision after_wait(bool placement) noexcept;
+  /// That decision chose a look aside.
+  bool chooses_look(const Decision& d) const noexcept { return d.status == Status::kOk && motion_of(d.action) == ActionMotion::kLookAside; }
+  /// The parts of the tick's observation a stage advance changes: the stage, each ring on its
+  /// peg of it, whether every place was seen, the grasp attempts and the perceived order.
+  void observe_stage(TaskObservation& obs) const noexcept;
   Status enter(ActionId action, int8_t ring) noexcept;
   ActionMotion motion_of(ActionId a) const noexcept { return core::motion_of(config_.rules, a); }
   bool look_aside() noexcept;  ///< starts the next look aside (the rules chose it); false when it cannot begin

@@ -24,6 +24,19 @@ struct CompiledRule {
   int16_t source = -1;      ///< index of the SWRL rule it was ground from (for names)
 };
 
+/// What the controller reads from the rules besides the action: a derived fact of the task
+/// (surgautoRole "conclude:<name>" on its class, docs/knowledge.md). The rules conclude
+/// - kAwaitsSighting: a ring is wanted but not seen recently, or the pegs are not known: wait for
+///   perception (the controller times the wait, then asks the rules for a look or a stop);
+/// - kNextStage: every ring was seen on its peg of a stage before the last: latch the next stage;
+/// - kPlacementUnseen: a wait for a ring's place ran out with no look left: stop and say so.
+enum Conclusion : int {
+  kConcludeAwaitsSighting = 0,
+  kConcludeNextStage = 1,
+  kConcludePlacementUnseen = 2,
+  kConclusionCount = 3,
+};
+
 /// A task's rules in evaluation order (a rule comes after every rule that derives a fact it
 /// needs), and the per-ring and per-action data the decision needs.
 struct RuleTable {
@@ -41,12 +54,21 @@ struct RuleTable {
   std::array<ActionSpec, kMaxActions> actions{};             ///< what each action runs
   /// The action a task starts in (and falls back to): the first whose motion is to_start.
   ActionId initial_action = 0;
+  /// The derived fact of each Conclusion (kFirstDerivedFact .. fact_count - 1), -1 for one the
+  /// table never concludes (a table built by hand; the loader requires all of them).
+  std::array<int16_t, kConclusionCount> conclusion_fact{-1, -1, -1};
 };
 
 /// The peg index of ring `ring` in stage `stage` (both in range: see validate()).
 constexpr int8_t peg_in(const RuleTable& t, int stage, int ring) noexcept {
   return stage <= 0 ? t.ring_peg[static_cast<std::size_t>(ring)]
                     : t.stage_ring_peg[static_cast<std::size_t>(stage)][static_cast<std::size_t>(ring)];
+}
+
+/// The rules concluded `c` in `facts` (a decision's facts, observed and derived).
+constexpr bool concluded(const RuleTable& t, const FactSet& facts, Conclusion c) noexcept {
+  const int f = t.conclusion_fact[static_cast<std::size_t>(c)];
+  return f >= 0 && facts.test(f);
 }
 
 /// The motion action `a` runs; kAbort for an index outside the table (a safe reading: hold).

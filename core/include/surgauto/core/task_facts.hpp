@@ -34,7 +34,10 @@ enum FactIndex : int {
   kFactWaitExpired = kFactPegsKnown + 1,       ///< a wait for perception ran past its time (the controller's timer)
   kFactLooksExhausted = kFactWaitExpired + 1,  ///< no look aside is left (max_look_attempts, or nowhere to look from)
   kFactAwaitsPlacement = kFactLooksExhausted + 1,  ///< the wait is for a ring's place to be seen (not for a ring or a peg)
-  kFirstDerivedFact = kFactAwaitsPlacement + 1,
+  kFactStageRingsPlaced = kFactAwaitsPlacement + 1,  ///< every ring sits on its peg of the current stage (last or not)
+  kFactFinalStage = kFactStageRingsPlaced + 1,       ///< the task is in its last stage
+  kFactPlacementsSeen = kFactFinalStage + 1,         ///< every ring's place was seen by perception, not only assumed from its release
+  kFirstDerivedFact = kFactPlacementsSeen + 1,
 };
 static_assert(kFirstDerivedFact < kMaxFacts, "no room left for derived facts");
 
@@ -83,6 +86,9 @@ struct TaskObservation {
   int32_t look_attempts = 0;      ///< looks aside begun in the current wait (never negative)
   bool can_look = true;           ///< there is a place to look from (motion.view_offset is not zero)
   bool awaits_placement = false;  ///< the wait is for a ring's place to be seen
+  /// every ring's place (on its peg of this stage, or off it) was seen by perception since its
+  /// release, not only assumed from where the fingers let it go (WorldModel::placements_seen)
+  bool placements_seen = false;
 };
 static_assert(kMaxRings == 8, "TaskObservation::ring_sighting_age_ns lists kMaxRings values");
 
