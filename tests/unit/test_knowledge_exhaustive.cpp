@@ -13,7 +13,8 @@
 //   by one (1 2 3 4 5 0) and evens then odds (0 2 4 1 3 5, not monotone); with every on-peg subset
 //   each ring is the next ring in each of them. Everything else is in full (every action, target,
 //   gripper state and every combination of the 15 boolean inputs):
-//   4 * (4*7 + 2*6) * 3 * 2^15 = 15,728,640 cases for six rings (about 1.7 s in a Release build).
+//   4 * (4*7 + 2*6) * 3 * 2^15 = 15,728,640 cases for six rings (about 11 s in a Release build,
+//   six decisions a case on average).
 // Each case is decided four times: with no wait run out (the invariants below), and with a wait run
 // out (the facts the controller observes when it asks the rules at a wait's end): with a look left
 // (awaiting a ring: LookAside, by rule-7, whatever else holds), with the looks used up (awaiting a
@@ -109,10 +110,12 @@ TEST_P(ExhaustiveTask, SafetyInvariantsHoldForEveryInput) {
               ++chosen_by_a_rule[static_cast<std::size_t>(look.action)];
               ++chosen[static_cast<std::size_t>(look.action)];
               ASSERT_FALSE(core::concluded(k.table, look.facts, core::kConcludePlacementUnseen)) << st::to_text(k, look);
-              w.awaits_placement = true;  // a look is left: a look, not the placement's stop
-              const auto look_at_place = st::decide(k, e, w);
-              ASSERT_EQ(look_at_place.action, TaskAction::kLookAside) << st::to_text(k, look_at_place);
-              ASSERT_FALSE(core::concluded(k.table, look_at_place.facts, core::kConcludePlacementUnseen)) << st::to_text(k, look_at_place);
+              if (st::Grip(grip) == st::Grip::kOpen) {  // (the placement's waits are with the gripper open)
+                w.awaits_placement = true;  // a look is left: a look, not the placement's stop
+                const auto look_at_place = st::decide(k, e, w);
+                ASSERT_EQ(look_at_place.action, TaskAction::kLookAside) << st::to_text(k, look_at_place);
+                ASSERT_FALSE(core::concluded(k.table, look_at_place.facts, core::kConcludePlacementUnseen)) << st::to_text(k, look_at_place);
+              }
               for (int variant = 0; variant < 2; ++variant) {
                 w.look_attempts = variant == 0 ? max_looks : 0;
                 w.can_look = variant == 0;
@@ -122,16 +125,17 @@ TEST_P(ExhaustiveTask, SafetyInvariantsHoldForEveryInput) {
                 // PlacementUnseen (a rule that chooses no action: the only one more that fires).
                 const bool unseen = core::concluded(k.table, none.facts, core::kConcludePlacementUnseen);
                 ASSERT_EQ(unseen, variant == 0) << st::to_text(k, none);
-                std::vector<int> a, b;
+                std::array<uint8_t, core::kMaxRules> kept{};  // the fired rules but those that conclude it
+                int n_kept = 0;
                 for (int i = 0; i < none.fired_count; ++i) {
                   const auto& r = k.table.rules[none.fired[static_cast<std::size_t>(i)]];
                   const bool concludes = r.derive.test(k.table.conclusion_fact[core::kConcludePlacementUnseen]);
                   ASSERT_TRUE(!concludes || r.action < 0) << st::to_text(k, none);
-                  if (!concludes) a.push_back(none.fired[static_cast<std::size_t>(i)]);
+                  if (!concludes) kept[static_cast<std::size_t>(n_kept++)] = none.fired[static_cast<std::size_t>(i)];
                 }
-                for (int i = 0; i < d.fired_count; ++i) b.push_back(d.fired[static_cast<std::size_t>(i)]);
                 ASSERT_TRUE(none.status == d.status && none.action == d.action && none.target_ring == d.target_ring &&
-                            none.decided_by == d.decided_by && a == b)
+                            none.decided_by == d.decided_by && n_kept == d.fired_count &&
+                            std::equal(kept.begin(), kept.begin() + n_kept, d.fired.begin()))
                     << st::to_text(k, none) << " against " << st::to_text(k, d);
               }
             }
@@ -196,7 +200,9 @@ TEST_P(ExhaustiveTask, SafetyInvariantsHoldForEveryInput) {
             // is left; a Move and Grasp they chose becomes that wait (no rule decides, the current
             // action and target stay); every other decision stays as it was.
             ASSERT_FALSE(core::concluded(k.table, d.facts, core::kConcludeAwaitsSighting)) << where();
-            for (int variant = 0; variant < 2; ++variant) {
+            // (Ready needs the gripper open: with it closed, lacking perception changes nothing the
+            // rules test but the two facts, which no rule reads without an open gripper.)
+            for (int variant = 0; variant < (open ? 2 : 0); ++variant) {
               auto u = o;
               if (variant == 0) u.ring_sighting_age_ns.fill(-1);
               else u.pegs_known = false;
@@ -215,7 +221,8 @@ TEST_P(ExhaustiveTask, SafetyInvariantsHoldForEveryInput) {
             // Stages: the next one begins (NextStage) exactly when, in a stage before the last,
             // every ring is on its peg and every place was seen; only the last stage ends the task.
             ASSERT_FALSE(core::concluded(k.table, d.facts, core::kConcludeNextStage)) << where();
-            for (int seen = 0; seen < 2; ++seen) {
+            // (With a ring off its peg only the stage's facts change; one variant shows it.)
+            for (int seen = all_placed ? 0 : 1; seen < 2; ++seen) {
               auto u = o;
               u.final_stage = false;
               u.placements_seen = seen == 1;
@@ -223,7 +230,10 @@ TEST_P(ExhaustiveTask, SafetyInvariantsHoldForEveryInput) {
               ASSERT_EQ(core::concluded(k.table, staged.facts, core::kConcludeNextStage), all_placed && seen == 1) << where();
               ASSERT_FALSE(staged.decided_by >= 0 && staged.action == TaskAction::kEnd) << st::to_text(k, staged) << " against " << where();
               stages += all_placed && seen == 1;
-              u.final_stage = true;
+            }
+            if (all_placed) {
+              auto u = o;  // the last stage, every place seen: the task ends, no next stage
+              u.placements_seen = true;
               ASSERT_FALSE(core::concluded(k.table, st::decide(k, e, u).facts, core::kConcludeNextStage)) << where();
             }
             // Stop, once current, is kept: no action rule fires away from it.
