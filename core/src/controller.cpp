@@ -80,10 +80,13 @@ void Controller::aim_tool_points() noexcept {
 }
 
 Status Controller::enter(ActionId action, int8_t ring) noexcept {
-  // The attempts per ring: every start of a grasp counts (the rules bound them); a release right
-  // after a grasp is a grasp that closed on nothing: the next grasp takes the next candidate.
+  // The attempts per ring: every start of a grasp counts (the rules bound them). A release right
+  // after a grasp is a grasp that closed on nothing, and one while a place lifts its ring is a ring
+  // that slipped out of that grasp: either way the grasp was bad, and the next takes the next candidate.
   const ActionMotion m = motion_of(action);
-  if (m == ActionMotion::kRelease && exec_.motion() == ActionMotion::kGrasp && exec_.target_ring() >= 0)
+  const bool bad_grasp = exec_.motion() == ActionMotion::kGrasp ||
+                         (exec_.motion() == ActionMotion::kPlace && exec_.phase() == MotionPhase::kLift);
+  if (m == ActionMotion::kRelease && bad_grasp && exec_.target_ring() >= 0)
     ++grasp_failures_[static_cast<std::size_t>(exec_.target_ring())];
   if (m == ActionMotion::kGrasp && ring >= 0) ++grasp_attempts_[static_cast<std::size_t>(ring)];
   if (world_.pegs_calibrated()) field_.set_action(static_cast<int>(action));

@@ -99,6 +99,8 @@ struct World {
   bool red_turned_candidate = false;
   bool red_far_first = false;         ///< red's far side offered first, its near side second
   bool red_near_unchecked = false;    ///< red's near side left unchecked by the check (it stopped after others passed)
+  bool red_slips_from_near = false;   ///< red, taken from its near side (y below its centre), slips out as the tool lifts it
+  double grasped_z = 0.0;             ///< the tool's height when it took the ring it holds
   int miss_grasps = 0;                ///< this many closings catch nothing (a missed grasp each)
   bool missing = false;               ///< the fingers now closing are one of those
   int64_t now = 0;
@@ -196,6 +198,7 @@ struct World {
         const double rho = std::hypot(d.x(), d.y());
         if (!missing && width <= 2 * kMinor && std::abs(rho - kMajor) < 0.004 && std::abs(d.z()) < 0.004) {
           held = i;
+          grasped_z = tcp.position.z();
           held_offset = ring[static_cast<std::size_t>(i)] - tcp.position + grasp_slip;
           width = 2 * kMinor;
         }
@@ -204,6 +207,10 @@ struct World {
       width = std::min(0.08, width + 0.1 * dt);
     }
     if (held >= 0) ring[static_cast<std::size_t>(held)] = tcp.position + held_offset;
+    if (red_slips_from_near && held == 0 && held_offset.y() > 0 && tcp.position.z() > grasped_z + 0.015) {
+      ring[0].z() = kMinor;  // out of the fingers, back onto the table; they close on nothing
+      held = -1;
+    }
     now += period_ns;
   }
 
@@ -673,6 +680,28 @@ TEST(Controller, APreGraspWhosePointTurnedUnreachableGoesOverToOneThatPassed) {
   EXPECT_TRUE(r.w.red_near_blocked);
   ASSERT_TRUE(closed);
   EXPECT_NEAR(close_y, 0.12 + World::kMajor, 0.003) << "closed on the far side (y 0.15), not the near one (0.09)";
+  EXPECT_EQ(r.limits.check(r.c.config().settings.limits), "");
+}
+
+TEST(Controller, ARingThatSlipsOutAsItIsLiftedIsGraspedAtTheNextCandidateNextTime) {
+  // Red is offered at its near and far side, both passed; taken from the near side it slips out
+  // of the fingers as the place lifts it (a bad grasp that closed on the ring). The retry takes the
+  // next candidate, as after a grasp that closed on nothing: the far side, and the task is done.
+  // Counted as no bad grasp, every retry took the near side again until the attempts ran out
+  // (Monte Carlo seed 6022141 episode 987: four slips at the lift, grasp_attempts_exhausted).
+  ScriptedRun r;
+  r.w.red_candidates = true;
+  r.w.red_slips_from_near = true;
+  std::vector<double> close_y;
+  const Status s = r.run_until(120.0, [&] {
+    if (r.out.target_ring == 0 && r.out.gripper_event == GripperAction::kClose) close_y.push_back(r.out.setpoint.position.y());
+    return false;
+  });
+  EXPECT_EQ(s, Status::kTaskDone) << status_name(s) << " at " << seconds(r.w.now);
+  ASSERT_EQ(close_y.size(), 2u);
+  EXPECT_NEAR(close_y[0], 0.12 - World::kMajor, 0.003) << "first the near side";
+  EXPECT_NEAR(close_y[1], 0.12 + World::kMajor, 0.003) << "then the far side";
+  EXPECT_EQ(r.c.grasp_failures(0), 1);
   EXPECT_EQ(r.limits.check(r.c.config().settings.limits), "");
 }
 
