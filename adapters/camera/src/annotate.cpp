@@ -1,7 +1,10 @@
 #include "surgauto/camera/annotate.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -25,6 +28,54 @@ bool to_pixel(const scene::CameraModel& cam, const Eigen::Vector3d& p, cv::Point
   return true;
 }
 
+// Text on a ground that contrasts with it whatever the image holds there: a dark box under light text.
+void label(cv::Mat& img, const std::string& text, cv::Point org, double scale, const cv::Scalar& colour) {
+  int base = 0;
+  const cv::Size sz = cv::getTextSize(text, cv::FONT_HERSHEY_SIMPLEX, scale, 1, &base);
+  const cv::Rect box(org.x - 2, org.y - sz.height - 2, sz.width + 4, sz.height + base + 3);
+  const cv::Rect inside = box & cv::Rect(0, 0, img.cols, img.rows);
+  if (inside.area() > 0) {
+    cv::Mat roi = img(inside);
+    roi = roi * 0.25;  // the ground shows through a little
+  }
+  cv::putText(img, text, org, cv::FONT_HERSHEY_SIMPLEX, scale, colour, 1, cv::LINE_AA);
+}
+
+// The picture, not the sensor: a frame rendered at a pixel stride (every other pixel, for speed)
+// leaves the pixels between black; each takes the rendered one to its left, else above.
+void fill_stride_gaps(cv::Mat& img) {
+  const auto black = [](const cv::Vec3b& p) { return p[0] == 0 && p[1] == 0 && p[2] == 0; };
+  for (int v = 0; v < img.rows; ++v)
+    for (int u = 1; u < img.cols; ++u)
+      if (black(img.at<cv::Vec3b>(v, u))) img.at<cv::Vec3b>(v, u) = img.at<cv::Vec3b>(v, u - 1);
+  for (int v = 1; v < img.rows; ++v)
+    for (int u = 0; u < img.cols; ++u)
+      if (black(img.at<cv::Vec3b>(v, u))) img.at<cv::Vec3b>(v, u) = img.at<cv::Vec3b>(v - 1, u);
+}
+
+// The picture, not the sensor: a linear stretch of the frame's brightness so that its 1st and 99th
+// percentiles (of the mean of the channels) span 0 .. 255, the same for every channel (hues kept).
+// A rendered table is dark in a dim scene; the stretch makes the board and pegs visible.
+void stretch(cv::Mat& img) {
+  std::array<int, 256> hist{};
+  for (int v = 0; v < img.rows; ++v)
+    for (int u = 0; u < img.cols; ++u) {
+      const cv::Vec3b p = img.at<cv::Vec3b>(v, u);
+      ++hist[static_cast<std::size_t>((p[0] + p[1] + p[2]) / 3)];
+    }
+  const long total = static_cast<long>(img.rows) * img.cols;
+  int lo = 0, hi = 255;
+  long seen = 0;
+  for (int i = 0; i < 256; ++i) {
+    seen += hist[static_cast<std::size_t>(i)];
+    if (seen <= total / 100) lo = i;
+    if (seen < total - total / 100) hi = i + 1;
+  }
+  if (hi - lo < 8) return;  // a flat frame: nothing to stretch
+  const double gain = 255.0 / (hi - lo);
+  img.convertTo(img, CV_8UC3, gain, -gain * lo);
+}
+
 }  // namespace
 
 std::vector<uint8_t> annotate(const Frame& frame, const core::Percept& percept, const Segmentation& seg,
@@ -36,10 +87,13 @@ std::vector<uint8_t> annotate(const Frame& frame, const core::Percept& percept, 
       const uint8_t* s = &frame.rgb[3 * (static_cast<std::size_t>(v) * w + u)];
       img.at<cv::Vec3b>(v, u) = cv::Vec3b(s[2], s[1], s[0]);
     }
-  // Segmented points: rings white-edged dots, pegs cyan, unknown magenta; the table dimmed.
+  fill_stride_gaps(img);
+  stretch(img);
+  // Segmented points: rings white-edged dots, pegs cyan, unknown magenta; the table tinted green.
   for (const std::size_t i : seg.table_pixels) {
     auto& px = img.at<cv::Vec3b>(static_cast<int>(i / w), static_cast<int>(i % w));
-    px = cv::Vec3b(px[0] / 2, px[1] / 2 + 40, px[2] / 2);
+    px = cv::Vec3b(static_cast<uint8_t>(px[0] * 3 / 4), static_cast<uint8_t>(std::min(255, px[1] * 3 / 4 + 48)),
+                   static_cast<uint8_t>(px[2] * 3 / 4));
   }
   for (const auto& s : seg.segments) {
     const cv::Vec3b mark = s.kind == Segment::kRing ? cv::Vec3b(255, 255, 255)
@@ -66,15 +120,14 @@ std::vector<uint8_t> annotate(const Frame& frame, const core::Percept& percept, 
       cv::drawMarker(img, g, cv::Scalar(255, 255, 255), cv::MARKER_CROSS, 10, 1);
     }
     if (to_pixel(cam, r.centre, c))
-      cv::putText(img, scene::colour_name(static_cast<scene::Colour>(r.colour)), c + cv::Point(-18, -28),
-                  cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 2, cv::LINE_AA);
+      label(img, scene::colour_name(static_cast<scene::Colour>(r.colour)), c + cv::Point(-18, -28), 0.45, cv::Scalar(255, 255, 255));
   }
   for (const auto& p : percept.pegs) {
     cv::Point t;
     if (!p.found || !to_pixel(cam, p.top, t)) continue;
     cv::circle(img, t, 6, bgr_of(p.colour), 2, cv::LINE_AA);
-    cv::putText(img, std::string("peg ") + scene::colour_name(static_cast<scene::Colour>(p.colour)),
-                t + cv::Point(8, -6), cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+    label(img, std::string("peg ") + scene::colour_name(static_cast<scene::Colour>(p.colour)), t + cv::Point(8, -6), 0.4,
+          cv::Scalar(255, 255, 255));
   }
   if (tracking && tracking->in_view) {
     const cv::Point t(static_cast<int>(std::lround(tracking->tcp_u)), static_cast<int>(std::lround(tracking->tcp_v)));
@@ -88,8 +141,7 @@ std::vector<uint8_t> annotate(const Frame& frame, const core::Percept& percept, 
   char line[160];
   std::snprintf(line, sizeof line, "t=%lld ns  rings %d  pegs %d  missing 0x%x", static_cast<long long>(percept.time_ns),
                 percept.ring_count(), percept.peg_count(), percept.missing);
-  cv::putText(img, line, cv::Point(8, 18), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 2, cv::LINE_AA);
-  cv::putText(img, line, cv::Point(8, 18), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+  label(img, line, cv::Point(8, 18), 0.5, cv::Scalar(255, 255, 255));
   std::vector<uint8_t> rgb(static_cast<std::size_t>(w) * h * 3);
   for (int v = 0; v < h; ++v)
     for (int u = 0; u < w; ++u) {
