@@ -3,6 +3,7 @@
 find_package(nlohmann_json 3.10 REQUIRED)
 add_subdirectory(io)
 add_subdirectory(scene)
+add_subdirectory(mcap)       # the MCAP writer (Foxglove recordings): zstd only
 if(SURGAUTO_WITH_KNOWLEDGE AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/knowledge/CMakeLists.txt)
   add_subdirectory(knowledge)
   add_subdirectory(config)    # a ControllerConfig from files (ontology, DMPs, board)
