@@ -44,6 +44,10 @@ void register_camera_commands(CLI::App& app);
 /// run, replay, montecarlo (the closed loop: needs the knowledge, robot and camera adapters).
 void register_loop_commands(CLI::App& app);
 #endif
+#ifdef SURGAUTO_HAVE_EXPORT
+/// export (a recorded session as an MCAP file for Foxglove).
+void register_export_commands(CLI::App& app);
+#endif
 
 /// Parses "a,b,c,..." into exactly n doubles (all finite); throws UsageError naming the option.
 std::vector<double> parse_list(const std::string& option, const std::string& text, std::size_t n);

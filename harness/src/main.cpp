@@ -20,6 +20,9 @@ int main(int argc, char** argv) {
 #ifdef SURGAUTO_HAVE_LOOP
   register_loop_commands(app);
 #endif
+#ifdef SURGAUTO_HAVE_EXPORT
+  register_export_commands(app);
+#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
