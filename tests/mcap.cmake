@@ -1,5 +1,23 @@
-# MCAP tests: the writer's bytes by hand-computed expectations (and, in tests/mcap/, the export of
-# a golden session read back by an independent reader, @mcap/core).
+# MCAP tests: the writer's bytes by hand-computed expectations; the export of every golden session
+# read back by an independent reader (@mcap/core, installed by scripts/install-mcap-check.sh into
+# the build directory; a skip without it); bad input to `surgauto export`.
 if(TARGET surgauto_mcap)
   surgauto_add_test(test_mcap_writer SOURCES unit/test_mcap_writer.cpp LIBS surgauto::mcap PkgConfig::ZSTD)
+endif()
+if(TARGET surgauto AND TARGET surgauto_session AND TARGET surgauto_mcap)
+  file(GLOB _mcap_sessions CONFIGURE_DEPENDS ${SURGAUTO_FIXTURES_DIR}/tasks/*/sessions/*.session.txt.zst)
+  foreach(_session ${_mcap_sessions})
+    get_filename_component(_name ${_session} NAME)
+    string(REPLACE ".session.txt.zst" "" _name ${_name})
+    string(REPLACE ".session.txt.zst" ".outputs.txt.zst" _outputs ${_session})
+    add_test(NAME mcap.export.${_name}
+      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mcap/check_export.sh $<TARGET_FILE:surgauto> ${PROJECT_BINARY_DIR}/mcap-check
+              ${_session} ${_outputs} ${CMAKE_CURRENT_BINARY_DIR}/mcap-out)
+    set_tests_properties(mcap.export.${_name} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+  endforeach()
+  set(_paper ${SURGAUTO_FIXTURES_DIR}/tasks/peg_and_ring/sessions/paper)
+  add_test(NAME mcap.export.bad_input
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mcap/check_bad_input.sh $<TARGET_FILE:surgauto> ${_paper}.session.txt.zst
+            ${_paper}.outputs.txt.zst ${CMAKE_CURRENT_BINARY_DIR}/mcap-bad)
+  set_tests_properties(mcap.export.bad_input PROPERTIES TIMEOUT 120)
 endif()
