@@ -21,3 +21,12 @@ if(TARGET surgauto AND TARGET surgauto_session AND TARGET surgauto_mcap)
             ${_paper}.outputs.txt.zst ${CMAKE_CURRENT_BINARY_DIR}/mcap-bad)
   set_tests_properties(mcap.export.bad_input PROPERTIES TIMEOUT 120)
 endif()
+# The outputs decoder of `export` and the export of what it decodes (tests/fuzz/fuzz.cmake).
+if(TARGET surgauto_session AND TARGET surgauto_mcap)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz.cmake)
+  find_package(nlohmann_json 3.10 REQUIRED)
+  surgauto_add_fuzz(fuzz_outputs SOURCES fuzz/fuzz_outputs.cpp ${PROJECT_SOURCE_DIR}/harness/src/session_mcap.cpp
+    LIBS surgauto::session surgauto::mcap nlohmann_json::nlohmann_json
+    CORPUS ${SURGAUTO_FIXTURES_DIR}/fuzz/outputs MUTATIONS 3000)
+  target_include_directories(fuzz_outputs PRIVATE ${PROJECT_SOURCE_DIR}/harness/src)
+endif()

@@ -1,6 +1,7 @@
 #include "session_mcap.hpp"
 
 #include <array>
+#include <cctype>
 #include <cmath>
 
 #include <nlohmann/json.hpp>
@@ -278,8 +279,14 @@ std::vector<OutputRecord> parse_outputs(const std::string& text, const std::stri
     };
     OutputRecord r;
     r.time_ns = integer();
-    r.status = f[i++];
-    r.action = f[i++];
+    auto name_field = [&]() {  // a status or action name: letters, digits, underscores (JSON-safe)
+      for (const char ch : f[i])
+        if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '_')
+          throw io::InputError(name, line_no, column[i], session::output_field_names()[i] + ": '" + f[i] + "' is not a name");
+      return f[i++];
+    };
+    r.status = name_field();
+    r.action = name_field();
     r.target_ring = static_cast<int32_t>(integer());
     r.target_peg = static_cast<int32_t>(integer());
     r.phase = static_cast<int32_t>(integer());
