@@ -278,6 +278,7 @@ std::vector<OutputRecord> parse_outputs(const std::string& text, const std::stri
       return static_cast<int64_t>(v);
     };
     OutputRecord r;
+    r.line = line_no;
     r.time_ns = integer();
     auto name_field = [&]() {  // a status or action name: letters, digits, underscores (JSON-safe)
       for (const char ch : f[i])
@@ -327,13 +328,11 @@ std::map<std::string, uint64_t> export_session_mcap(const session::Session& s, c
                                                  std::to_string(s.ticks.size()) + " ticks (expected one line per tick)");
   for (std::size_t k = 0; with_outputs && k < outputs.size(); ++k)
     if (outputs[k].time_ns != s.ticks[k].time_ns)
-      throw io::InputError(outputs_name, static_cast<int64_t>(k) + 1, 1,
+      throw io::InputError(outputs_name, outputs[k].line, 1,
                            "time " + std::to_string(outputs[k].time_ns) + " ns, the session's tick " + std::to_string(k) +
                                " is at " + std::to_string(s.ticks[k].time_ns) + " ns (outputs of another session?)");
 
-  mcap::WriterOptions options;
-  options.profile = "";
-  mcap::Writer w(out, options);
+  mcap::Writer w(out);
   std::map<std::string, uint64_t> counts;
   auto channel = [&](const std::string& topic, const json& schema) {
     const uint16_t id = w.add_schema(schema.at("title").get<std::string>(), "jsonschema", schema.dump());

@@ -14,6 +14,7 @@ namespace surgauto::harness {
 
 /// One line of a session's outputs file (session::format_output), the fields the export uses.
 struct OutputRecord {
+  int64_t line = 0;  ///< its line in the outputs file
   int64_t time_ns = 0;
   std::string status, action;
   int32_t target_ring = -1, target_peg = -1, phase = 0;

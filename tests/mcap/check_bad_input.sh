@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # CTest mcap.export.bad_input: `surgauto export` on a session cut inside a tick record, on a file
-# that is not a session and on outputs cut inside a line exits 3 with one line naming the file and the line.
+# that is not a session, on a missing file, on outputs cut inside a line and on another run's outputs exits 3 with
+# one line naming the file (and the line).
 # Usage: check_bad_input.sh SURGAUTO SESSION OUTPUTS WORKDIR
 set -uo pipefail
 surgauto=$1 session=$2 outputs=$3 work=$4
@@ -28,3 +29,8 @@ zstd -dcq "$outputs" | head -n 10 >"$work/cut.outputs.txt"
 zstd -dcq "$outputs" | sed -n 11p | cut -c1-30 >>"$work/cut.outputs.txt"
 expect truncated_outputs "cut\.outputs\.txt:11: .*fields" \
   "$surgauto" export "$session" --outputs "$work/cut.outputs.txt" --mcap "$work/cut2.mcap"
+# Another run's outputs: not one line per tick of this session.
+other=${outputs/paper./drop.}
+expect other_outputs "drop\.outputs\.txt\.zst: has [0-9]+ output lines, the session [0-9]+ ticks" \
+  "$surgauto" export "$session" --outputs "$other" --mcap "$work/other.mcap"
+[ ! -e "$work/other.mcap" ] || fail "other_outputs: a half-written $work/other.mcap was left"
