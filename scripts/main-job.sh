@@ -13,7 +13,7 @@ mkdir -p "$out"
 #    friction, the verdict from the physics state): ontology decides, DMPs move, the arm avoids
 #    the pegs, the camera sees.
 status=0
-"$exe" run "$scenario" --out "$out/run" || status=$?
+"$exe" run "$scenario" --out "$out/run" --mcap || status=$?
 
 # 2. The CarryAndLeave DMP against its 15 (synthetic) demonstrations, adapted to a new start and
 #    goal with the green peg in the way at the 8 cm carrying radius (the paper's Fig. 6).

@@ -15,6 +15,11 @@ if(TARGET surgauto AND TARGET surgauto_session AND TARGET surgauto_mcap)
               ${_session} ${_outputs} ${CMAKE_CURRENT_BINARY_DIR}/mcap-out)
     set_tests_properties(mcap.export.${_name} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
   endforeach()
+  # surgauto run --mcap (what ./dev run writes as out/run/run.mcap), the paper scenario on physics.
+  add_test(NAME mcap.run.paper
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mcap/check_run.sh $<TARGET_FILE:surgauto> ${PROJECT_BINARY_DIR}/mcap-check
+            ${SURGAUTO_FIXTURES_DIR}/tasks/peg_and_ring/scenarios/paper.yaml ${CMAKE_CURRENT_BINARY_DIR}/mcap-run)
+  set_tests_properties(mcap.run.paper PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
   set(_paper ${SURGAUTO_FIXTURES_DIR}/tasks/peg_and_ring/sessions/paper)
   add_test(NAME mcap.export.bad_input
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mcap/check_bad_input.sh $<TARGET_FILE:surgauto> ${_paper}.session.txt.zst

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 
 #include <nlohmann/json.hpp>
 
@@ -13,6 +14,9 @@
 #include "distribution.hpp"
 #include "report.hpp"
 #include "scenario.hpp"
+#if SURGAUTO_HAVE_EXPORT
+#include "session_mcap.hpp"
+#endif
 #include "surgauto/session/replay.hpp"
 #include "surgauto/session/session.hpp"
 #include "montecarlo.hpp"
@@ -50,7 +54,7 @@ void make_dir(const std::string& d) {
 }
 
 int cmd_run(const std::string& scenario_path, const std::string& out, const std::string& fixtures, const std::string& task, bool quiet,
-            bool compress, int rate, const RobotFlags& robot_flags, const std::vector<std::string>& sets, bool trace) {
+            bool compress, int rate, const RobotFlags& robot_flags, const std::vector<std::string>& sets, bool trace, bool mcap) {
   Scenario sc = scenario_path.empty() ? paper_scenario() : load_scenario(scenario_path);
   for (const std::string& t : sets) sc.settings.push_back(parse_setting_override(t));  // over the scenario's settings:
   if (!sets.empty()) {
@@ -91,6 +95,18 @@ int cmd_run(const std::string& scenario_path, const std::string& out, const std:
     write_text(out + "/rings.txt" + ext, text);
   }
   write_pictures(out, sc, setup, r);
+  if (mcap) {  // the run for Foxglove (docs/viewing.md): the session and its outputs as `export` writes them
+#if !SURGAUTO_HAVE_EXPORT
+    throw UsageError("--mcap: this surgauto was built without the MCAP export (surgauto::mcap)");
+#else
+    const std::string path = out + "/run.mcap";
+    std::ofstream file(path, std::ios::binary | std::ios::trunc);
+    if (!file) throw io::InputError(path, 0, 0, "cannot write file");
+    export_session_mcap(session, parse_outputs(golden, out + "/outputs.txt" + ext), out + "/outputs.txt" + ext, file);
+    file.close();
+    if (!file) throw io::InputError(path, 0, 0, "cannot write file");
+#endif
+  }
   const double rtf = r.timing.total > 0 ? r.simulated_s / r.timing.total : 0;
   std::printf("%s: %s (%d/%d rings in %.1f s simulated, %.1f s wall, %.1fx real time, %d drop(s), %d regrasp(s), "
               "min clearance %.3f m, %d collision(s)) -> %s\n",
@@ -208,7 +224,7 @@ void register_loop_commands(CLI::App& app) {
   {
     auto* c = app.add_subcommand("run", "Run a scenario closed-loop in simulation; write report, session and pictures");
     static std::string scenario, out = "out/run", fixtures, task;
-    static bool quiet = false, compress = false, trace = false;
+    static bool quiet = false, compress = false, trace = false, mcap = false;
     static int rate = 0;
     static RobotFlags robot_flags;
     static std::vector<std::string> sets;
@@ -221,8 +237,9 @@ void register_loop_commands(CLI::App& app) {
     c->add_flag("--quiet", quiet, "no progress line");
     c->add_flag("--compress", compress, "write session and outputs zstd-compressed (.zst)");
     c->add_flag("--trace-rings", trace, "also write rings.txt: the TCP, the gripper and every ring's true pose every 10 ms");
+    c->add_flag("--mcap", mcap, "also write run.mcap: the session and its outputs for Foxglove (as `surgauto export` writes them)");
     add_robot_flags(c, robot_flags);
-    c->callback([] { command_exit_code() = run_guarded("run", [] { return cmd_run(scenario, out, fixtures, task, quiet, compress, rate, robot_flags, sets, trace); }); });
+    c->callback([] { command_exit_code() = run_guarded("run", [] { return cmd_run(scenario, out, fixtures, task, quiet, compress, rate, robot_flags, sets, trace, mcap); }); });
   }
   {
     auto* c = app.add_subcommand("replay", "Feed a recorded session through a fresh core; --check compares with golden outputs");
