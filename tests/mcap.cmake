@@ -20,6 +20,11 @@ if(TARGET surgauto AND TARGET surgauto_session AND TARGET surgauto_mcap)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mcap/check_run.sh $<TARGET_FILE:surgauto> ${PROJECT_BINARY_DIR}/mcap-check
             ${SURGAUTO_FIXTURES_DIR}/tasks/peg_and_ring/scenarios/paper.yaml ${CMAKE_CURRENT_BINARY_DIR}/mcap-run)
   set_tests_properties(mcap.run.paper PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+  # A failed Monte Carlo episode's failures/episode-k.mcap.
+  add_test(NAME mcap.montecarlo.failure
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mcap/check_mc_failure.sh $<TARGET_FILE:surgauto> ${PROJECT_BINARY_DIR}/mcap-check
+            ${CMAKE_CURRENT_BINARY_DIR}/mcap-mc)
+  set_tests_properties(mcap.montecarlo.failure PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
   set(_paper ${SURGAUTO_FIXTURES_DIR}/tasks/peg_and_ring/sessions/paper)
   add_test(NAME mcap.export.bad_input
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mcap/check_bad_input.sh $<TARGET_FILE:surgauto> ${_paper}.session.txt.zst

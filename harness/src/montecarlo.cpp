@@ -21,6 +21,9 @@
 #include "surgauto/io/input_error.hpp"
 #include "surgauto/io/read_file.hpp"
 #include "surgauto/session/session.hpp"
+#if SURGAUTO_HAVE_EXPORT
+#include "session_mcap.hpp"
+#endif
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -423,6 +426,14 @@ MonteCarloReport run_montecarlo(const LoopSetup& setup, const MonteCarloOptions&
           std::string text;
           for (const auto& l : outputs) text += l + "\n";
           session::write_text(base + ".outputs.txt.zst", text);
+#if SURGAUTO_HAVE_EXPORT
+          // The episode for Foxglove (docs/viewing.md), as `surgauto export` writes it.
+          std::ofstream mcap(base + ".mcap", std::ios::binary | std::ios::trunc);
+          if (!mcap) throw io::InputError(base + ".mcap", 0, 0, "cannot write file");
+          export_session_mcap(session, parse_outputs(text, base + ".outputs.txt.zst"), base + ".outputs.txt.zst", mcap);
+          mcap.close();
+          if (!mcap) throw io::InputError(base + ".mcap", 0, 0, "cannot write file");
+#endif
         } catch (const std::exception& e) {
           std::lock_guard<std::mutex> lock(mu);
           errors.push_back(e.what());
