@@ -12,10 +12,10 @@ echo "tests: $all, kept under ASan: $kept"
 [ "$kept" -lt "$all" ] || { echo "the exclusion excludes nothing (is the expression well formed?)"; exit 1; }
 # What it names is gone, and what it keeps is there.
 listed=$(ctest --test-dir "$build" -N -E "$re")
-for gone in 'Paper/' 'regression\.' 'compilers\.run\.transfer$' 'physics\.determinism'; do
+for gone in 'Paper/' 'regression\.' 'compilers\.run\.transfer$' 'physics\.determinism' 'Tasks/ExhaustiveTask\..*fls_peg_transfer'; do
   if printf '%s\n' "$listed" | grep -Eq "Test +#[0-9]+: $gone"; then echo "excluded under ASan but kept: $gone"; exit 1; fi
 done
-for kept_name in 'compilers\.run\.paper$' 'compilers\.replay\.transfer$'; do
+for kept_name in 'compilers\.run\.paper$' 'compilers\.replay\.transfer$' 'Tasks/ExhaustiveTask\..*peg_and_ring'; do
   if ! ctest --test-dir "$build" -N | grep -Eq "Test +#[0-9]+: $kept_name"; then continue; fi  # not built here
   printf '%s\n' "$listed" | grep -Eq "Test +#[0-9]+: $kept_name" || { echo "kept under ASan but excluded: $kept_name"; exit 1; }
 done
