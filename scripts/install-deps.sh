@@ -12,6 +12,11 @@ packages=(
   libcli11-dev nlohmann-json3-dev libyaml-cpp-dev libtinyxml2-dev libzstd-dev zstd
   konclude gringo clang libclang-rt-14-dev parallel
 )
+# Node and npm for the independent MCAP check (@mcap/core, tests/mcap): Debian's, unless a node is
+# there already (a NodeSource nodejs brings its own npm, which Debian's npm package conflicts with).
+if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
+  packages+=(nodejs npm)
+fi
 
 missing=()
 for p in "${packages[@]}"; do
