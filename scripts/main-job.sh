@@ -21,5 +21,5 @@ status=0
   --start 0.42,-0.03,0.012 --goal 0.62,-0.25,0.11 --peg 0.60,-0.12,0.08 --peg 0.42,0.25,0.08 \
   --out "$out/dmp_fig6.png" >/dev/null
 
-echo "main job: report $out/run/report.json; pictures $out/run/{camera_view,trajectories,timeline}.png, $out/dmp_fig6.png"
+echo "main job: report $out/run/report.json; pictures $out/run/{camera_view,trajectories,timeline}.png, $out/dmp_fig6.png; for Foxglove $out/run/run.mcap (docs/viewing.md)"
 exit $status
