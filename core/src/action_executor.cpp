@@ -27,7 +27,8 @@ constexpr uint8_t kGraspBit = motion_bit(ActionMotion::kGrasp);
 constexpr uint8_t kPlaceBit = motion_bit(ActionMotion::kPlace);
 constexpr uint8_t kReleaseBit = motion_bit(ActionMotion::kRelease);
 constexpr uint8_t kAbortBit = motion_bit(ActionMotion::kAbort);
-constexpr uint8_t kOtherBits = static_cast<uint8_t>(kAllMotions & ~(kGraspBit | kPlaceBit | kLookBit));
+constexpr uint8_t kPushBit = motion_bit(ActionMotion::kPush);
+constexpr uint8_t kOtherBits = static_cast<uint8_t>(kAllMotions & ~(kGraspBit | kPlaceBit | kLookBit | kPushBit));
 
 using P = MotionPhase;
 using E = PhaseEvent;
@@ -36,7 +37,7 @@ using F = PhaseEffect;
 }  // namespace
 
 // from, any phase, event, motions, to, effect
-const std::array<PhaseTransition, 24> kPhaseTable{{
+const std::array<PhaseTransition, 30> kPhaseTable{{
     {P::kIdle, true, E::kReset, kAllMotions, P::kIdle, F::kNone},
     {P::kIdle, true, E::kClimb, kAllMotions, P::kLift, F::kNone},
     {P::kIdle, true, E::kDmpStarted, kAllMotions, P::kDmp, F::kFirstDmpStep},
@@ -49,6 +50,7 @@ const std::array<PhaseTransition, 24> kPhaseTable{{
     {P::kApproach, false, E::kRefused, kGraspBit, P::kApproach, F::kNone},
     {P::kApproach, false, E::kLost, kGraspBit, P::kHold, F::kNone},
     {P::kApproach, false, E::kArrived, kPlaceBit, P::kDescend, F::kDescendToRelease},
+    {P::kApproach, false, E::kArrived, kPushBit, P::kDescend, F::kDescendIntoRing},
     {P::kApproach, false, E::kArrived, kOtherBits, P::kHold, F::kNone},
     {P::kDescend, false, E::kArrived, kGraspBit, P::kClose, F::kCloseGripper},
     {P::kDescend, false, E::kBlocked, kGraspBit, P::kClose, F::kCloseWhereBlocked},
@@ -56,6 +58,11 @@ const std::array<PhaseTransition, 24> kPhaseTable{{
     {P::kBackOff, false, E::kArrived, kGraspBit, P::kHold, F::kNone},
     {P::kDescend, false, E::kArrived, kPlaceBit, P::kSettle, F::kStartSettle},
     {P::kDescend, false, E::kArrived, kOtherBits | kLookBit, P::kHold, F::kNone},
+    {P::kDescend, false, E::kArrived, kPushBit, P::kPush, F::kDrag},
+    {P::kDescend, false, E::kBlocked, kPushBit, P::kRise, F::kRiseClosed},
+    {P::kPush, false, E::kArrived, kPushBit, P::kRise, F::kRiseClosed},
+    {P::kPush, false, E::kBlocked, kPushBit, P::kRise, F::kRiseClosed},
+    {P::kRise, false, E::kArrived, kPushBit, P::kHold, F::kOpenAfterPush},
     {P::kSettle, false, E::kOffPeg, kPlaceBit, P::kCorrect, F::kCorrect},
     {P::kSettle, false, E::kSettled, kPlaceBit, P::kOpen, F::kLetGo},
     {P::kSettle, false, E::kTimeout, kPlaceBit, P::kOpen, F::kLetGo},
@@ -83,6 +90,8 @@ const char* phase_name(MotionPhase p) noexcept {
     case P::kRetreat: return "retreat";
     case P::kLift: return "lift";
     case P::kBackOff: return "back off";
+    case P::kPush: return "push";
+    case P::kRise: return "rise";
   }
   return "?";
 }
@@ -121,6 +130,10 @@ const char* effect_name(PhaseEffect e) noexcept {
     case F::kLetGo: return "open the gripper, goal: retreat_height up (once the fingers read open), note the release";
     case F::kBeginMove: return "the move the climb was for begins";
     case F::kBackOffClosing: return "goal: retreat_height up; the fingers keep closing";
+    case F::kDescendIntoRing: return "goal: the push's start, in the ring's hole";
+    case F::kDrag: return "goal: the push's end";
+    case F::kRiseClosed: return "goal: the tool where it is, retreat_height up; the fingers stay closed";
+    case F::kOpenAfterPush: return "open the gripper, note the push's end";
   }
   return "?";
 }
@@ -139,6 +152,7 @@ Status ActionExecutor::fire(PhaseEvent e) noexcept {
   if (t == nullptr) return Status::kNoTransition;
   phase_ = t->to;
   blocked_since_ns_ = -1;
+  if (phase_ == MotionPhase::kHold && !looking_) motion_done_ = true;
   return apply(t->effect);
 }
 
@@ -196,6 +210,27 @@ Status ActionExecutor::apply(PhaseEffect effect) noexcept {
       released_lifted_ = true;
       release_confirmed_ = settle_.release_confirmed();
       return Status::kOk;
+    case F::kDescendIntoRing:
+      goal_ = push_.start;
+      return Status::kOk;
+    case F::kDrag:
+      goal_ = push_.end;
+      return Status::kOk;
+    case F::kRiseClosed:
+      // From where the tool is (a blocked descent or drag stops short of its goal), straight up.
+      desired_.position = measured_;
+      goal_ = measured_ + Vec3(0, 0, config_->settings.motion.retreat_height);
+      return Status::kOk;
+    case F::kOpenAfterPush:
+      // Up and clear of the ring: the fingers open (inside the hole they would have lifted it). Where
+      // it came to rest is what the next grasp rests on: a sighting from now on (released_ring).
+      gripper_ = GripperAction::kOpen;
+      release_ns_ = now_ns_;
+      open_since_ns_ = now_ns_;
+      released_ring_ = ring_;
+      released_lifted_ = false;
+      release_confirmed_ = false;
+      return Status::kOk;
     case F::kBeginMove: {
       if (pending_ == nullptr) return begin_carry();
       DmpRollout* const r = pending_;
@@ -218,6 +253,7 @@ void ActionExecutor::reset(const Pose& start) noexcept {
   motion_ = ActionMotion::kToStart;
   ring_ = -1;
   looking_ = false;
+  motion_done_ = false;
   fire(PhaseEvent::kReset);
   gripper_ = GripperAction::kOpen;
   desired_ = start;
@@ -314,13 +350,20 @@ Status ActionExecutor::enter(ActionId action, int8_t ring, const WorldModel& w, 
   if (action < 0 || action >= config_->rules.action_count) return Status::kNoAction;
   // A look aside is no action of its own: look_from() runs it beside the current one.
   if (config_->rules.actions[static_cast<std::size_t>(action)].motion == ActionMotion::kLookAside) return Status::kNoAction;
+  const ActionMotion next = config_->rules.actions[static_cast<std::size_t>(action)].motion;
+  if (next == ActionMotion::kPush) {
+    // Planned before anything changes: a push that cannot begin leaves the executor as it was.
+    if (ring < 0 || !w.ring_seen(ring) || !w.pegs_calibrated()) return Status::kNoAction;
+    if (!plan_.plan_push(w, ring, push_)) return Status::kRingOutOfReach;
+  }
   world_ = &w;
   field_ = field;
   looking_ = false;
+  motion_done_ = false;
   const ActionMotion was = motion_;
   action_ = action;
   pending_ = nullptr;
-  motion_ = config_->rules.actions[static_cast<std::size_t>(action)].motion;
+  motion_ = next;
   ring_ = ring;
   switch (motion_) {
     case ActionMotion::kToStart:
@@ -374,6 +417,15 @@ Status ActionExecutor::enter(ActionId action, int8_t ring, const WorldModel& w, 
       gripper_ = GripperAction::kOpen;
       active_ = nullptr;
       return fire(PhaseEvent::kHalt);
+    case ActionMotion::kPush: {
+      // The closed fingers, the hand's long axis across the drag (its narrow side toward what the
+      // ring is pushed from), by the grasp's gesture to above the push's start.
+      gripper_ = GripperAction::kClose;
+      heading_ = plan_.choose_heading(push_.axis_heading, push_.start, heading_);
+      desired_.orientation = tool_down(heading_);
+      const double tau = s.motion.grasp_tau > 0 ? s.motion.grasp_tau : gesture_duration();
+      return begin_move(gesture_rollout(), plan_.pregrasp_goal(w, push_.start), tau);
+    }
     case ActionMotion::kLookAside:
       break;  // refused above
   }
@@ -524,13 +576,17 @@ Status ActionExecutor::advance(int64_t dt_ns, int64_t now_ns, const Pose& setpoi
   switch (phase_) {
     case MotionPhase::kApproach:
     case MotionPhase::kDescend:
-    case MotionPhase::kCorrect: {
+    case MotionPhase::kCorrect:
+    case MotionPhase::kPush: {
       const bool there = straight(seconds(left)) && aimed(setpoint);
       if (there && arrived(measured)) return arrive();
       // A grasp's descent the tool cannot finish (a finger on the tube, on a neighbour): the
       // fingers close where the tool is; what they close on is the rules' to judge (a grasp that
-      // closed on nothing is tried again, at most maxGraspAttempts times).
-      if (phase_ == MotionPhase::kDescend && route() == kGraspBit && there) {
+      // closed on nothing is tried again, at most maxGraspAttempts times). A push's descent or drag
+      // that stops short (the fingers on the tube, the ring against something): straight up.
+      const bool may_block = (phase_ == MotionPhase::kDescend && (route() == kGraspBit || route() == kPushBit)) ||
+                             (phase_ == MotionPhase::kPush && route() == kPushBit);
+      if (may_block && there) {
         if (blocked_since_ns_ < 0) blocked_since_ns_ = now_ns_;
         if (now_ns_ - blocked_since_ns_ >= config_->settings.motion.blocked_timeout_ns) return fire(PhaseEvent::kBlocked);
       } else {
@@ -543,6 +599,7 @@ Status ActionExecutor::advance(int64_t dt_ns, int64_t now_ns, const Pose& setpoi
       if (fingers_let_go() && straight(seconds(left))) return fire(PhaseEvent::kArrived);
       break;
     case MotionPhase::kLift:
+    case MotionPhase::kRise:
       if (straight(seconds(left)) && arrived(measured)) return fire(PhaseEvent::kArrived);
       break;
     case MotionPhase::kClose:

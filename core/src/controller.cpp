@@ -33,6 +33,8 @@ void Controller::reset() noexcept {
   have_width_ = false;
   grasp_attempts_.fill(0);
   grasp_failures_.fill(0);
+  push_attempts_.fill(0);
+  out_of_reach_.fill(false);
 }
 
 Status Controller::validate(const ControllerInput& in) const noexcept {
@@ -89,6 +91,10 @@ Status Controller::enter(ActionId action, int8_t ring) noexcept {
   if (m == ActionMotion::kRelease && bad_grasp && exec_.target_ring() >= 0)
     ++grasp_failures_[static_cast<std::size_t>(exec_.target_ring())];
   if (m == ActionMotion::kGrasp && ring >= 0) ++grasp_attempts_[static_cast<std::size_t>(ring)];
+  if (m == ActionMotion::kPush && ring >= 0) {
+    ++push_attempts_[static_cast<std::size_t>(ring)];
+    out_of_reach_[static_cast<std::size_t>(ring)] = false;  // judged again on where the push leaves it
+  }
   if (world_.pegs_calibrated()) field_.set_action(static_cast<int>(action));
   progress_ns_ = now_;
   const Status s = exec_.enter(action, ring, world_, world_.pegs_calibrated() ? &field_ : nullptr,
@@ -123,6 +129,7 @@ Status Controller::decide(const ControllerInput& in, ControllerOutput& out) noex
   obs.pegs_known = world_.pegs_calibrated();
   obs.look_attempts = looks_;
   obs.can_look = config_.settings.motion.view_offset.squaredNorm() != 0;
+  obs.motion_done = exec_.motion_done();
   observe_stage(obs);
   TaskFacts facts;
   Status fs = compute_facts(obs, config_.thresholds, facts);
@@ -135,10 +142,25 @@ Status Controller::decide(const ControllerInput& in, ControllerOutput& out) noex
     world_.advance_stage();
     grasp_attempts_.fill(0);
     grasp_failures_.fill(0);  // and the grasps that closed on nothing (they chose among the candidates)
+    push_attempts_.fill(0);
+    out_of_reach_.fill(false);
     observe_stage(obs);
     fs = compute_facts(obs, config_.thresholds, facts);
     if (fs != Status::kOk) return fs;
     d = engine_.evaluate(facts);
+  }
+  // A grasp the rules want of a ring no candidate of which the robot side's check passed: that is
+  // observed (ringOutOfReach), and the tick decides on it (a push, or the stop that names it).
+  if (d.status == Status::kOk && motion_of(d.action) == ActionMotion::kGrasp && d.target_ring >= 0 &&
+      (d.action != exec_.action() || d.target_ring != exec_.target_ring())) {
+    const auto r = static_cast<std::size_t>(d.target_ring);
+    if (!out_of_reach_[r] && exec_.grasp_reach(world_, d.target_ring, grasp_failures_[r]) == Status::kRingOutOfReach) {
+      out_of_reach_[r] = true;
+      observe_stage(obs);
+      fs = compute_facts(obs, config_.thresholds, facts);
+      if (fs != Status::kOk) return fs;
+      d = engine_.evaluate(facts);
+    }
   }
   // After the fingers let a ring go, where it came to rest is what the next decision rests on:
   // the rules wait (at most ring_not_found_ns) for a percept of it taken after the release began,
@@ -151,9 +173,12 @@ Status Controller::decide(const ControllerInput& in, ControllerOutput& out) noex
   out.fired_count = d.fired_count;
   out.fired = d.fired;
 
-  // A new action (or a new target ring) starts its motion from the current desired pose.
-  if (d.status == Status::kOk && (d.action != exec_.action() || d.target_ring != exec_.target_ring())) {
+  // A new action (or a new target ring) starts its motion from the current desired pose; so does a
+  // push the rules choose again for the ring its finished push left out of reach.
+  const bool again = motion_of(d.action) == ActionMotion::kPush && exec_.motion() == ActionMotion::kPush && exec_.motion_done();
+  if (d.status == Status::kOk && (d.action != exec_.action() || d.target_ring != exec_.target_ring() || again)) {
     const Status s = enter(d.action, d.target_ring);
+    if (s == Status::kRingOutOfReach) awaited_ring_ = d.target_ring;  // the ring the stop is about (no push or grasp began)
     if (s != Status::kOk) return s;
     out.decided_by = d.decided_by;
     out.action_changed = true;
@@ -162,7 +187,9 @@ Status Controller::decide(const ControllerInput& in, ControllerOutput& out) noex
     looks_ = 0;
     // The rules gave up on a ring (its attempts reached the ontology's maximum): a safe stop
     // that says so, latched like every other.
-    if (motion_of(d.action) == ActionMotion::kAbort) return Status::kGraspAttemptsExhausted;
+    if (motion_of(d.action) == ActionMotion::kAbort)
+      return d.target_ring >= 0 && out_of_reach_[static_cast<std::size_t>(d.target_ring)] ? Status::kRingOutOfReach
+                                                                                          : Status::kGraspAttemptsExhausted;
   } else if (concluded(config_.rules, d.facts, kConcludeAwaitsSighting)) {
     // The rules want the next ring but it was not seen recently, or the pegs are not known: wait
     // for perception; when the wait runs out, the rules choose a look aside or nothing (the stop).
@@ -193,6 +220,12 @@ Status Controller::execute(const ControllerInput& in) noexcept {
   const Status a = exec_.advance(started_ ? in.period_ns : 0, now_, filter_.pose(),
                                  Pose{in.robot.tcp_position, in.robot.tcp_orientation.normalized()}, in.robot.gripper_width, world_,
                                  world_.pegs_calibrated() ? &field_ : nullptr);
+  // Above the ring, no candidate the check passed is left: observed (ringOutOfReach); the rules
+  // decide next tick (a push, or the stop). A task without a push action stops here.
+  if (a == Status::kRingOutOfReach && has_push_ && exec_.motion() == ActionMotion::kGrasp && exec_.target_ring() >= 0) {
+    out_of_reach_[static_cast<std::size_t>(exec_.target_ring())] = true;
+    return Status::kOk;
+  }
   // Released where it threads onto its peg: on its peg, until a percept of it says otherwise (the
   // hand over it may hide it from the camera until the arm moves on).
   if (!was_letting_go && exec_.letting_go() && exec_.release_confirmed())
@@ -263,6 +296,9 @@ void Controller::observe_stage(TaskObservation& obs) const noexcept {
   obs.placements_seen = world_.placements_seen();
   obs.sequence = world_.sequence();
   obs.grasp_attempts = grasp_attempts_;
+  obs.push_attempts = push_attempts_;
+  for (int i = 0; i < config_.settings.task.ring_count; ++i)
+    obs.ring_out_of_reach[static_cast<std::size_t>(i)] = out_of_reach_[static_cast<std::size_t>(i)];
 }
 
 bool Controller::look_aside() noexcept {

@@ -45,6 +45,10 @@ ConfigError validate(const ControllerConfig& c) noexcept {
   if (!nonneg(s.motion.lift_height)) fail(bad, "motion.lift_height", "must be >= 0 m");
   if (!finite_vec(s.motion.view_offset)) fail(bad, "motion.view_offset", "must be finite");
   if (!is_finite(s.motion.heading_reference)) fail(bad, "motion.heading_reference", "must be finite");
+  if (!pos(s.motion.push_distance) || s.motion.push_distance > 0.2) fail(bad, "motion.push_distance", "must be > 0 and <= 0.2 m");
+  if (!nonneg(s.motion.push_clearance)) fail(bad, "motion.push_clearance", "must be >= 0 m");
+  if (!pos(s.motion.finger_half_width)) fail(bad, "motion.finger_half_width", "must be > 0 m");
+  if (!pos(s.motion.finger_half_depth)) fail(bad, "motion.finger_half_depth", "must be > 0 m");
   // Obstacles.
   if (!pos(s.obstacles.finger_radius)) fail(bad, "obstacles.finger_radius", "must be > 0 m");
   if (!pos(s.obstacles.peg_height)) fail(bad, "obstacles.peg_height", "must be > 0 m");
@@ -186,6 +190,9 @@ Status Controller::configure(const ControllerConfig& config) {
     return s;
   }
   targeted_ = targeted_actions(config_.rules);
+  has_push_ = false;
+  for (int i = 0; i < config_.rules.action_count; ++i)
+    has_push_ = has_push_ || config_.rules.actions[static_cast<std::size_t>(i)].motion == ActionMotion::kPush;
   world_.configure(config_.settings, config_.rules);
   filter_.configure(config_.settings.limits);
   s = exec_.configure(config_);

@@ -38,14 +38,10 @@ Status GraspTarget::choose(const WorldModel& w, int ring, int32_t failures) noex
   reaims_ = 0;
   const int n = w.candidate_count(ring);
   if (n <= 0) return Status::kOk;
+  if (const Status s = reach(w, ring, failures); s != Status::kOk) return s;
   const bool passed_any = any_passed(w, ring);
-  int count = 0, not_refused = 0;
-  for (int k = 0; k < n; ++k) {
-    const GraspCandidate& c = w.candidate(ring, k);
-    not_refused += c.refused() ? 0 : 1;
-    count += usable(c, passed_any) ? 1 : 0;
-  }
-  if (count == 0) return not_refused > 0 ? Status::kOutOfWorkspace : Status::kRingOutOfReach;
+  int count = 0;
+  for (int k = 0; k < n; ++k) count += usable(w.candidate(ring, k), passed_any) ? 1 : 0;
   int want = failures % count;
   for (int k = 0; k < n; ++k) {
     const GraspCandidate& c = w.candidate(ring, k);
@@ -56,6 +52,21 @@ Status GraspTarget::choose(const WorldModel& w, int ring, int32_t failures) noex
     }
   }
   return Status::kRingOutOfReach;
+}
+
+Status GraspTarget::reach(const WorldModel& w, int ring, int32_t failures) const noexcept {
+  (void)failures;  // which candidate, not whether one
+  const int n = w.candidate_count(ring);
+  if (n <= 0) return Status::kOk;
+  const bool passed_any = any_passed(w, ring);
+  int count = 0, not_refused = 0;
+  for (int k = 0; k < n; ++k) {
+    const GraspCandidate& c = w.candidate(ring, k);
+    not_refused += c.refused() ? 0 : 1;
+    count += usable(c, passed_any) ? 1 : 0;
+  }
+  if (count == 0) return not_refused > 0 ? Status::kOutOfWorkspace : Status::kRingOutOfReach;
+  return Status::kOk;
 }
 
 GraspTarget::Association GraspTarget::associate(const WorldModel& w, int ring) const noexcept {

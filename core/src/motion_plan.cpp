@@ -8,6 +8,24 @@ namespace surgauto::core {
 namespace {
 
 constexpr double kPi = 3.141592653589793;
+/// m: the closed fingers keep this far inside the ring's hole (a ring's fitted centre is about a
+/// millimetre off).
+constexpr double kHoleMargin = 0.003;
+/// The ways a push tries: away from what is in the way, then turned by these (rad) to either side,
+/// round to straight at it (a ring squeezed between two things goes out sideways).
+constexpr double kPushTurns[] = {0.0,          kPi / 6,          -kPi / 6,     kPi / 3,  -kPi / 3, kPi / 2,
+                                 -kPi / 2,     2 * kPi / 3,      -2 * kPi / 3, 5 * kPi / 6, -5 * kPi / 6, kPi};
+/// Samples along the drag at which the hand and the ring are checked.
+constexpr int kPushSamples = 8;
+
+double planar_distance(const Vec3& a, const Vec3& b) noexcept { return std::hypot(a.x() - b.x(), a.y() - b.y()); }
+
+/// In the plane: from p to the segment a +- u * half.
+double distance_to_span(const Vec3& p, const Vec3& a, const Vec3& u, double half) noexcept {
+  const double dx = p.x() - a.x(), dy = p.y() - a.y();
+  const double t = std::fmax(-half, std::fmin(half, dx * u.x() + dy * u.y()));
+  return std::hypot(dx - t * u.x(), dy - t * u.y());
+}
 
 }  // namespace
 
@@ -103,6 +121,83 @@ Quat MotionPlan::wrist_way(const Vec3& from, const Quat& from_q, const Vec3& to,
   const double turn = (wrap_angle(h1 - ref1) - wrap_angle(h0 - ref0)) + wrap_angle(ref1 - ref0);
   if (!(std::abs(turn) > kMaxDmpTurn)) return to_q;
   return tool_down(h0 + std::copysign(kMaxDmpTurn, turn));
+}
+
+bool MotionPlan::plan_push(const WorldModel& w, int ring, Push& out) const noexcept {
+  if (ring < 0 || ring >= s_->task.ring_count || !w.ring_seen(ring)) return false;
+  const TaskSettings& task = s_->task;
+  const MotionSettings& m = s_->motion;
+  const ObstacleSettings& o = s_->obstacles;
+  const Vec3 c = w.ring_centre(ring);
+  const double big = task.ring_major_radius[static_cast<std::size_t>(ring)], small = task.ring_minor_radius;
+  const double hole = big - small;
+  const double finger_reach = std::hypot(m.finger_half_width, m.finger_half_depth);  // the closed fingers' corners
+  if (finger_reach + kHoleMargin > hole) return false;
+  // What is in the way: the nearest peg or other ring, by the gap between them in plan view.
+  double nearest = std::numeric_limits<double>::infinity();
+  Vec3 from = Vec3::Zero();
+  for (int j = 0; j < w.place_count(); ++j) {
+    const double d = planar_distance(c, w.place_top(j));
+    if (d < hole) return false;  // the peg stands in the ring's hole
+    if (d - (big + small) < nearest) {
+      nearest = d - (big + small);
+      from = w.place_top(j);
+    }
+  }
+  for (int k = 0; k < task.ring_count; ++k) {
+    if (k == ring || !w.ring_seen(k)) continue;
+    const double d = planar_distance(c, w.ring_centre(k));
+    const double gap = d - (big + small) - (task.ring_major_radius[static_cast<std::size_t>(k)] + small);
+    if (gap < nearest && d > 1e-6) {
+      nearest = gap;
+      from = w.ring_centre(k);
+    }
+  }
+  if (!std::isfinite(nearest) || planar_distance(c, from) < 1e-6) return false;
+  const double away = std::atan2(c.y() - from.y(), c.x() - from.x());
+  // The fingers go down at the hole's far side from it (against the tube there), at a grasp's height.
+  const double offset = std::fmax(0.0, hole - m.finger_half_width - kHoleMargin);
+  const double hand_bottom = o.hand_height - o.hand_radius;  // above the TCP
+  const double moved = m.push_distance - (hole - offset - m.finger_half_width);  // the ring's travel
+  for (const double turn : kPushTurns) {
+    const double a = away + turn;
+    const Vec3 dir(std::cos(a), std::sin(a), 0.0), u(-std::sin(a), std::cos(a), 0.0);
+    const Vec3 start = grasp_goal(Vec3(c.x(), c.y(), c.z()) + dir * offset);
+    const Vec3 end = start + dir * m.push_distance;
+    if (!inside_workspace(start) || !inside_workspace(end)) continue;
+    bool clear = true;
+    for (int j = 0; j < w.place_count() && clear; ++j) {
+      const Vec3& top = w.place_top(j);
+      const double need_hand = o.hand_radius + m.push_clearance;
+      const bool hand_meets = top.z() > start.z() + hand_bottom;
+      const double ring0 = planar_distance(c, top) - (big + small);
+      for (int i = 0; i <= kPushSamples && clear; ++i) {
+        const double f = static_cast<double>(i) / kPushSamples;
+        if (hand_meets && distance_to_span(top, start + dir * (f * m.push_distance), u, o.hand_half_span) < need_hand) clear = false;
+        if (planar_distance(c + dir * (f * moved), top) - (big + small) < std::fmin(m.push_clearance, ring0)) clear = false;
+      }
+    }
+    for (int k = 0; k < task.ring_count && clear; ++k) {
+      if (k == ring || !w.ring_seen(k)) continue;
+      const double big_k = task.ring_major_radius[static_cast<std::size_t>(k)];
+      const double radii = big + small + big_k + small;
+      const double ring0 = planar_distance(c, w.ring_centre(k)) - radii;
+      for (int i = 0; i <= kPushSamples && clear; ++i) {
+        const double f = static_cast<double>(i) / kPushSamples;
+        if (i > 0 && planar_distance(c + dir * (f * moved), w.ring_centre(k)) - radii < std::fmin(m.push_clearance, ring0)) clear = false;
+        // The fingers never come down on, or drag over, another ring's tube (a ring lying on
+        // another: the lower one's tube under the hole; the pads would press it).
+        const double over = std::abs(planar_distance(start + dir * (f * m.push_distance), w.ring_centre(k)) - big_k);
+        if (over < small + finger_reach + kHoleMargin) clear = false;
+      }
+    }
+    if (!clear) continue;
+    out.start = start;
+    out.end = end;
+    out.axis_heading = a;  // tool_down's heading: the closing axis (-sin a, cos a) = u, across the drag
+    return true;
+  }
+  return false;
 }
 
 double MotionPlan::choose_heading(double axis_heading, const Vec3& target, double current) const noexcept {

@@ -38,6 +38,11 @@ bool looks_exhausted(const TaskObservation& o, const FactThresholds& t) noexcept
   return !o.can_look || o.look_attempts >= t.max_look_attempts;
 }
 
+bool ring_pushes_exhausted(const TaskObservation& o, const FactThresholds& t, int ring) noexcept {
+  if (ring < 0 || ring >= o.ring_count || ring >= kMaxRings) return false;
+  return o.push_attempts[static_cast<std::size_t>(ring)] >= t.max_push_attempts;
+}
+
 Status validate(const TaskObservation& o) noexcept {
   if (!all_finite(o.ee_position) || !all_finite(o.start_position) || !is_finite(o.gripper_width))
     return Status::kInvalidInput;
@@ -51,7 +56,8 @@ Status validate(const TaskObservation& o) noexcept {
     seen[static_cast<std::size_t>(r)] = true;
   }
   for (int r = 0; r < o.ring_count; ++r)
-    if (o.grasp_attempts[static_cast<std::size_t>(r)] < 0) return Status::kInvalidInput;
+    if (o.grasp_attempts[static_cast<std::size_t>(r)] < 0 || o.push_attempts[static_cast<std::size_t>(r)] < 0)
+      return Status::kInvalidInput;
   if (o.look_attempts < 0) return Status::kInvalidInput;
   if (o.target_ring < -1 || o.target_ring >= o.ring_count) return Status::kInvalidInput;
   const bool needs_target = ((o.targeted_actions >> o.current_action) & 1u) != 0;
@@ -75,6 +81,8 @@ Status compute_facts(const TaskObservation& o, const FactThresholds& t, TaskFact
     f.set(kFactRingOnPeg + r, on);
     f.set(kFactRingExhausted + r, ring_attempts_exhausted(o, t, r));
     f.set(kFactRingSeenRecently + r, ring_seen_recently(o, t, r));
+    f.set(kFactRingOutOfReach + r, o.ring_out_of_reach[static_cast<std::size_t>(r)]);
+    f.set(kFactPushesExhausted + r, ring_pushes_exhausted(o, t, r));
     all_placed = all_placed && on;
   }
   f.set(kFactAllRingsPlaced, all_placed && o.final_stage);  // placed in a stage before the last: the next one starts
@@ -85,6 +93,7 @@ Status compute_facts(const TaskObservation& o, const FactThresholds& t, TaskFact
   f.set(kFactWaitExpired, o.wait_expired);
   f.set(kFactLooksExhausted, looks_exhausted(o, t));
   f.set(kFactAwaitsPlacement, o.awaits_placement);
+  f.set(kFactMotionDone, o.motion_done);
   const int next = next_ring(o);
   if (next >= 0) f.set(kFactNextRing + next);
   if (o.target_ring >= 0) f.set(kFactTargetRing + o.target_ring);

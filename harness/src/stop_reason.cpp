@@ -19,11 +19,16 @@ StopFacts stop_facts(const core::ControllerSettings& settings, const scene::Boar
   f.unseen_wait_ns = settings.perception.ring_not_found_ns;
   f.stall_timeout_ns = task.stall_timeout_ns;
   f.max_reaims = settings.motion.max_reaims;
-  const bool awaited = out.status == core::Status::kRingNotFound || out.status == core::Status::kPegNotFound;
+  const bool awaited = out.status == core::Status::kRingNotFound || out.status == core::Status::kPegNotFound ||
+                       out.status == core::Status::kRingOutOfReach;
   const int named = awaited && controller.awaited_ring() >= 0 ? controller.awaited_ring() : out.target_ring;
   const int rc = named >= 0 ? task.ring_colour[static_cast<std::size_t>(named)] : -1;
   if (named >= 0) f.ring = std::string(scene::colour_name(static_cast<scene::Colour>(rc))) + " ring";
-  if (out.target_ring >= 0) f.attempts = controller.grasp_attempts(out.target_ring);
+  if (named >= 0) f.attempts = controller.grasp_attempts(named);
+  for (int a = 0; a < controller.config().rules.action_count; ++a)
+    f.can_push = f.can_push || controller.config().rules.actions[static_cast<std::size_t>(a)].motion == core::ActionMotion::kPush;
+  if (named >= 0) f.pushes = controller.push_attempts(named);
+  f.max_pushes = controller.config().thresholds.max_push_attempts;
   // Where the ring lies: around another ring's peg (the hand, closing across the tube, would meet
   // it), or beside one (within the 8 cm the wide distribution keeps between rings and pegs).
   constexpr double kBesidePeg = 0.08;
@@ -77,7 +82,12 @@ std::string stop_reason(core::Status status, const StopFacts& f) {
       if (f.near == StopFacts::NearPeg::kNone && !f.over_ring.empty())
         near = std::string(" (it lies ") + (f.on_top ? "on" : "under") + " the " + f.over_ring +
                ": no finger comes down beside its tube without meeting that ring)";
-      return "safe stop: the " + f.ring + " is out of reach (no grasp candidate passed the reachability check)" + near + at;
+      std::string pushed;
+      if (f.can_push && f.pushes >= f.max_pushes)
+        pushed = ", pushed " + std::to_string(f.pushes) + " time" + (f.pushes == 1 ? "" : "s") + " (the ontology's maximum)";
+      else if (f.can_push)
+        pushed = ", and no push clears it (the hand would meet a peg, or the ring another peg or ring, whichever way)";
+      return "safe stop: the " + f.ring + " is out of reach (no grasp candidate passed the reachability check)" + near + pushed + at;
     }
     case core::Status::kGraspTargetUnsteady:
       return "safe stop: the " + f.ring + " was not grasped: the hand re-aimed " + std::to_string(f.max_reaims) +

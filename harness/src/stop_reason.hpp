@@ -33,6 +33,11 @@ struct StopFacts {
   int64_t unseen_wait_ns = 0;    ///< perception.ring_not_found_ns
   int64_t stall_timeout_ns = 0;  ///< task.stall_timeout_ns
   int32_t max_reaims = 0;        ///< motion.max_reaims
+  /// ring_out_of_reach: whether the task has a push, the pushes of that ring begun and the
+  /// ontology's maximum (fewer than it: the push could not begin, no way clears the ring).
+  bool can_push = false;
+  int32_t pushes = 0;
+  int32_t max_pushes = 0;
 };
 
 /// The facts of the stop `out.status` at tick t. The one place StopFacts is filled.

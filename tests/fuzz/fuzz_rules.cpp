@@ -3,12 +3,15 @@
 // becomes the next current action) unless the input overrides it. Every tick checks the
 // invariants; a violation traps.
 //   byte 0: perceived ring order (a permutation index), byte 1: start action;
-//   then 4 bytes per tick: flags, rings on pegs, override, raw gripper width. Flag 64 overrides
+//   then 5 bytes per tick: flags, rings on pegs, override, raw gripper width, push. Flag 64 overrides
 //   the grasp attempts of ring (override & 3) with (pegs >> 3) - 1 (which may be negative);
 //   otherwise the attempts are counted as the controller counts them: one per Move and Grasp the
 //   rules choose for a ring. Flag 128: perception lacks something: bit 5 of the rings byte, the
 //   pegs are not known; bit 6, no ring was seen recently (otherwise every ring was just seen and
-//   the pegs are known).
+//   the pegs are known). The push byte: bit r (0-2), ring r is out of reach; bit 3 + r, its pushes
+//   are used up (otherwise counted as the controller counts them: one per push the rules choose);
+//   bit 6, the current action's motion is done.
+#include <array>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -26,12 +29,13 @@ const knowledge::CompiledKnowledge& compiled() {
       knowledge::load_knowledge(SURGAUTO_FIXTURES_DIR "/tasks/peg_and_ring/ontology.owx");
   return k;
 }
+int32_t th_max_pushes() { return compiled().thresholds.max_push_attempts; }
 
 // The shipped task's actions by index (the order of its ontology's hasMotion assertions; checked
 // against the compiled names on the first input).
-enum Act : int8_t { kMoveToStart = 0, kMoveAndGrasp = 1, kCarryAndLeave = 2, kDrop = 3, kEnd = 4, kStop = 5, kLookAside = 6 };
-constexpr int kActionCount = 7;
-constexpr int kCurrentActions = 6;  // all but LookAside, which is never current
+enum Act : int8_t { kMoveToStart = 0, kMoveAndGrasp = 1, kCarryAndLeave = 2, kDrop = 3, kEnd = 4, kStop = 5, kLookAside = 6, kPushAway = 7 };
+constexpr int kActionCount = 8;
+constexpr int kCurrentActions = 7;  // all but LookAside, which is never current (drawn 0 .. 6, 6 standing for PushAway)
 
 [[noreturn]] void violated(const char* what, int tick) {
   std::fprintf(stderr, "fuzz_rules: invariant violated at tick %d: %s\n", tick, what);
@@ -44,7 +48,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   static const core::RuleEngine engine = [] {
     core::RuleEngine e;
     if (e.configure(compiled().table) != core::Status::kOk) std::abort();
-    const char* names[kActionCount] = {"MoveToStart", "MoveAndGrasp", "CarryAndLeave", "Drop", "End", "Stop", "LookAside"};
+    const char* names[kActionCount] = {"MoveToStart", "MoveAndGrasp", "CarryAndLeave", "Drop", "End", "Stop", "LookAside", "PushAway"};
     if (compiled().table.action_count != kActionCount) std::abort();
     for (int a = 0; a < kActionCount; ++a)
       if (knowledge::action_index(compiled(), names[a]) != a) std::abort();
@@ -58,11 +62,19 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   o.targeted_actions = core::targeted_actions(k.table);
   for (int i = 0; i < 3; ++i) o.sequence[static_cast<std::size_t>(i)] = kPerms[data[0] % 6][i];
   o.current_action = static_cast<core::ActionId>(data[1] % kCurrentActions);
+  if (o.current_action == Act::kLookAside) o.current_action = Act::kPushAway;
+  if (o.current_action == Act::kPushAway) o.target_ring = 0;  // a push has its ring
+  std::array<int32_t, 3> pushes_counted{};
   o.start_position = core::Vec3(0.4, 0.0, 0.3);
   const core::FactThresholds th = k.thresholds;
   int tick = 0;
-  for (size_t at = 2; at + 4 <= size && tick < 4096; at += 4, ++tick) {
-    const uint8_t flags = data[at], pegs = data[at + 1], over = data[at + 2], width = data[at + 3];
+  for (size_t at = 2; at + 5 <= size && tick < 4096; at += 5, ++tick) {
+    const uint8_t flags = data[at], pegs = data[at + 1], over = data[at + 2], width = data[at + 3], push = data[at + 4];
+    for (int r = 0; r < 3; ++r) {
+      o.ring_out_of_reach[static_cast<std::size_t>(r)] = push & (1u << r);
+      o.push_attempts[static_cast<std::size_t>(r)] = push & (8u << r) ? th_max_pushes() : pushes_counted[static_cast<std::size_t>(r)];
+    }
+    o.motion_done = push & 64;
     o.ee_position = (flags & 1) ? o.start_position : core::Vec3(0.5, 0.1, 0.05);
     o.gripper_moving = flags & 2;
     o.tracking_valid = flags & 4;
@@ -118,18 +130,33 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const int next = core::next_ring(o);
     if (fresh && d.action == Act::kMoveAndGrasp && core::ring_attempts_exhausted(o, th, d.target_ring))
       violated("MoveAndGrasp aimed at a ring whose grasp attempts are used up", tick);
-    const bool ready = core::gripper_open(o, th) &&
-                       ((o.current_action == Act::kMoveToStart && core::ee_at_start(o, th)) ||
-                        o.current_action == Act::kDrop ||
-                        (o.current_action == Act::kCarryAndLeave && o.target_ring >= 0 &&
-                         o.ring_on_peg[static_cast<std::size_t>(o.target_ring)] && !all));
-    const bool must_stop = ready && next >= 0 && core::ring_attempts_exhausted(o, th, next);
+    const bool open = core::gripper_open(o, th);
+    const bool ready = open && ((o.current_action == Act::kMoveToStart && core::ee_at_start(o, th)) ||
+                                o.current_action == Act::kDrop ||
+                                (o.current_action == Act::kCarryAndLeave && o.target_ring >= 0 &&
+                                 o.ring_on_peg[static_cast<std::size_t>(o.target_ring)] && !all) ||
+                                (o.current_action == Act::kPushAway && o.motion_done));
+    // The push: a ring out of reach (ready for it, or the hand above it with the gripper open) is
+    // pushed while its pushes last, then the task stops naming it (the grasp attempts' stop first).
+    const auto oor = [&](int r) { return r >= 0 && r < 3 && o.ring_out_of_reach[static_cast<std::size_t>(r)]; };
+    const bool above = o.current_action == Act::kMoveAndGrasp && open && oor(o.target_ring);
+    const int pushed = above ? o.target_ring : next;
+    const bool unreachable = (ready && oor(next)) || above;
+    const bool pushes_left = unreachable && !core::ring_pushes_exhausted(o, th, pushed);
+    const bool perceived = next >= 0 && core::ring_seen_recently(o, th, next) && o.pegs_known;
+    const bool exhausted_stop = ready && next >= 0 && core::ring_attempts_exhausted(o, th, next);
+    const bool must_stop = exhausted_stop || (unreachable && !pushes_left);
     if ((fresh && d.action == Act::kStop) != must_stop)
-      violated("Stop chosen other than exactly when ready and the next ring is exhausted", tick);
-    if (must_stop && d.target_ring != next) violated("Stop not aimed at the exhausted next ring", tick);
+      violated("Stop chosen other than exactly when ready and the next ring is exhausted, or a ring out of reach has no push left", tick);
+    if (must_stop && d.target_ring != (exhausted_stop ? next : pushed)) violated("Stop not aimed at the ring it stops for", tick);
+    const bool must_push = !must_stop && pushes_left && (above || perceived);
+    if ((fresh && d.action == Act::kPushAway) != must_push)
+      violated("PushAway chosen other than exactly for a ring out of reach with pushes left", tick);
+    if (must_push && d.target_ring != pushed) violated("PushAway not aimed at the ring out of reach", tick);
+    if (o.current_action == Act::kPushAway && !(o.motion_done && open) && (fresh || d.action != Act::kPushAway))
+      violated("a push interrupted before its motion was done and the gripper open", tick);
     // The rules await a sighting exactly when they are ready for a ring that perception has not
     // seen recently, or the pegs are not known; then no Move and Grasp is chosen.
-    const bool perceived = next >= 0 && core::ring_seen_recently(o, th, next) && o.pegs_known;
     if (awaits != (ready && next >= 0 && !perceived)) violated("AwaitsSighting other than exactly when ready and not perceived", tick);
     if (awaits && fresh && d.action == Act::kMoveAndGrasp) violated("MoveAndGrasp while awaiting a sighting", tick);
     if (d.action == Act::kStop && !d.open_gripper) violated("Stop without opening the gripper", tick);
@@ -140,6 +167,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (fresh && d.action == Act::kMoveAndGrasp && d.target_ring >= 0) {
       int32_t& a = o.grasp_attempts[static_cast<std::size_t>(d.target_ring)];
       if (a < 1000000) ++a;  // the controller counts every start of Move and Grasp for a ring
+    }
+    if (fresh && d.action == Act::kPushAway && d.target_ring >= 0 && d.target_ring < 3) {
+      int32_t& p = pushes_counted[static_cast<std::size_t>(d.target_ring)];
+      if (p < 1000000) ++p;  // ... and of the push
     }
     o.current_action = d.action;
     o.target_ring = d.target_ring;

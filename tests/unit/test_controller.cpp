@@ -26,6 +26,8 @@ namespace {
 
 /// The shipped ontology's grasp action (its second; KnowledgeLoader checks the order).
 constexpr ActionId kMoveAndGrasp = 1;
+constexpr ActionId kStop = 5;      ///< ... its stop
+constexpr ActionId kPushAway = 7;  ///< ... and its push
 
 std::string fx(const std::string& p) { return std::string(SURGAUTO_FIXTURES_DIR) + "/" + p; }
 
@@ -100,6 +102,12 @@ struct World {
   bool red_far_first = false;         ///< red's far side offered first, its near side second
   bool red_near_unchecked = false;    ///< red's near side left unchecked by the check (it stopped after others passed)
   bool red_slips_from_near = false;   ///< red, taken from its near side (y below its centre), slips out as the tool lifts it
+  /// Red offered with two candidates the check refuses while red lies within 2 cm of where it began
+  /// (no grasp reaches it there), passes once it was pushed farther; `red_never_reachable`: refused wherever.
+  bool red_unreachable_here = false;
+  bool red_never_reachable = false;
+  Vec3 red_start = Vec3(0.42, 0.12, kMinor);
+  int pushes_felt = 0;                ///< ticks the closed fingers dragged a ring
   double grasped_z = 0.0;             ///< the tool's height when it took the ring it holds
   int miss_grasps = 0;                ///< this many closings catch nothing (a missed grasp each)
   bool missing = false;               ///< the fingers now closing are one of those
@@ -134,6 +142,13 @@ struct World {
       const Vec3 c = r.centre;
       r.grasp = std::abs(c.y()) < kMajor ? Vec3(c.x() - std::sqrt(kMajor * kMajor - c.y() * c.y()), 0.0, c.z())
                                          : Vec3(c.x(), c.y() - std::copysign(kMajor, c.y()), c.z());
+      if (i == 0 && red_unreachable_here) {
+        const bool moved = std::hypot(c.x() - red_start.x(), c.y() - red_start.y()) > 0.02;
+        const Verdict v = moved && !red_never_reachable ? Verdict::kPassed : Verdict::kRefused;
+        r.candidate_count = 2;
+        r.candidates[0] = {c - Vec3(0, kMajor, 0), 3.141592653589793, v};
+        r.candidates[1] = {c + Vec3(0, kMajor, 0), 0.0, v};
+      }
       if (i == 0 && (red_candidates || red_turned_candidate)) {
         r.candidate_count = 2;
         r.candidates[0] = {c - Vec3(0, kMajor, 0), 3.141592653589793, make_verdict(true, !red_near_blocked || (r.partial && red_near_passes_in_part))};
@@ -207,6 +222,17 @@ struct World {
       width = std::min(0.08, width + 0.1 * dt);
     }
     if (held >= 0) ring[static_cast<std::size_t>(held)] = tcp.position + held_offset;
+    // Closed fingers (2 cm wide) low inside a ring's hole drag it along once they meet its tube.
+    if (held < 0 && closing && width < 2 * kMinor)
+      for (auto& x : ring) {
+        const Vec3 d = tcp.position - x;
+        const double rho = std::hypot(d.x(), d.y()), reach = kMajor - kMinor - 0.01;
+        if (rho < kMajor - kMinor && d.z() < kMinor + 0.01 && rho > reach) {
+          x.x() += d.x() * (1 - reach / rho);
+          x.y() += d.y() * (1 - reach / rho);
+          ++pushes_felt;
+        }
+      }
     if (red_slips_from_near && held == 0 && held_offset.y() > 0 && tcp.position.z() > grasped_z + 0.015) {
       ring[0].z() = kMinor;  // out of the fingers, back onto the table; they close on nothing
       held = -1;
@@ -703,6 +729,56 @@ TEST(Controller, ARingThatSlipsOutAsItIsLiftedIsGraspedAtTheNextCandidateNextTim
   EXPECT_NEAR(close_y[1], 0.12 + World::kMajor, 0.003) << "then the far side";
   EXPECT_EQ(r.c.grasp_failures(0), 1);
   EXPECT_EQ(r.limits.check(r.c.config().settings.limits), "");
+}
+
+TEST(Controller, ARingNoGraspReachesIsPushedClearAndThenPlaced) {
+  // The check refuses every grasp of red where it lies (beside something, say): the rules push it
+  // (ringOutOfReach, rule-9-push-away), the closed fingers go down into its hole and drag it away
+  // from the nearest thing in the way (the blue ring, 12 cm along -y: so along +y), and red is then
+  // grasped where it came to rest and placed. Without the push this was the ring_out_of_reach stop.
+  ScriptedRun r;
+  r.w.red_unreachable_here = true;
+  std::vector<MotionPhase> phases;
+  int closes_while_pushing = 0;
+  const Status s = r.run_until(120.0, [&] {
+    const ControllerOutput& o = r.out;
+    if (o.action == kPushAway && (phases.empty() || phases.back() != o.phase)) phases.push_back(o.phase);
+    if (o.action == kPushAway && o.gripper_event == GripperAction::kClose) ++closes_while_pushing;
+    return false;
+  });
+  EXPECT_EQ(s, Status::kTaskDone) << status_name(s) << " at " << seconds(r.w.now);
+  for (int i = 0; i < 3; ++i) EXPECT_TRUE(r.w.on_peg(i)) << "ring " << i;
+  EXPECT_EQ(r.c.push_attempts(0), 1);
+  EXPECT_GT(r.w.pushes_felt, 0) << "the fingers dragged red";
+  EXPECT_EQ(closes_while_pushing, 1) << "closed fingers for the push";
+  const std::vector<MotionPhase> want = {MotionPhase::kDmp,  MotionPhase::kApproach, MotionPhase::kDescend,
+                                         MotionPhase::kPush, MotionPhase::kRise,     MotionPhase::kHold};
+  ASSERT_GE(phases.size(), want.size());
+  EXPECT_TRUE(std::equal(want.begin(), want.end(), phases.begin())) << "the push's phases";
+  EXPECT_EQ(r.limits.check(r.c.config().settings.limits), "");
+}
+
+TEST(Controller, ARingNoPushFreesEndsInTheStopThatNamesItAfterTheOntologysMaximum) {
+  // The check refuses red wherever it lies: maxPushAttempts (2) pushes, then the stop
+  // ring_out_of_reach (rule-9-out-of-reach), bounded, with the fingers open.
+  ScriptedRun r;
+  r.w.red_unreachable_here = r.w.red_never_reachable = true;
+  const Status s = r.run_until(120.0);
+  EXPECT_EQ(s, Status::kRingOutOfReach) << status_name(s) << " at " << seconds(r.w.now);
+  EXPECT_EQ(r.c.push_attempts(0), r.c.config().thresholds.max_push_attempts);
+  EXPECT_EQ(r.c.push_attempts(0), 2);
+  EXPECT_EQ(r.out.action, kStop);
+  EXPECT_EQ(r.out.target_ring, 0);
+  EXPECT_EQ(r.c.grasp_attempts(0), 0) << "no grasp began on a ring no grasp reaches";
+}
+
+TEST(Controller, WithoutThePushRulesARingNoGraspReachesStopsAsBefore) {
+  // The ontology decides: without rule-9-push-away the rules choose the grasp, which cannot begin.
+  ScriptedRun r(config_without_rules({"rule-9-push-away"}, "no_push.owx"));
+  r.w.red_unreachable_here = true;
+  const Status s = r.run_until(60.0);
+  EXPECT_EQ(s, Status::kRingOutOfReach) << status_name(s) << " at " << seconds(r.w.now);
+  EXPECT_EQ(r.c.push_attempts(0), 0);
 }
 
 TEST(Controller, APointTurnedUnreachableIsLeftEvenWhenTheHandHidesPartOfItsRing) {

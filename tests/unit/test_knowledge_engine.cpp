@@ -35,25 +35,38 @@ TEST(KnowledgeRules, ShippedOntologyCompiles) {
   EXPECT_FALSE(k.table.actions[TaskAction::kCarryAndLeave].opens_gripper);
   EXPECT_TRUE(k.table.actions[TaskAction::kStop].opens_gripper);
   EXPECT_EQ(k.action_individuals[static_cast<int>(TaskAction::kStop)], "stop_task");
-  // The rule added for Stop comes after the older ones: their table indices (recorded in sessions)
-  // are unchanged.
+  // The table is in file order but where a rule tests a fact another derives: the deriving rule
+  // comes first (the engine evaluates the table once, in order). Each rule of the file is there,
+  // over each ring where it names one.
   ASSERT_EQ(k.table.rule_count, SURGAUTO_SHIPPED_GROUND_RULES);
-  // Then the look aside's, once (it names no ring); then the waits of perception (once per ring
-  // each), the placement's stop and the next stage (once each), last.
-  const std::size_t waits = 2 * SURGAUTO_SHIPPED_RINGS + 2;
-  const std::size_t first_stop = SURGAUTO_SHIPPED_GROUND_RULES - 1 - SURGAUTO_SHIPPED_RINGS - waits;  // once per ring
-  EXPECT_EQ(k.rule_names[first_stop], "rule-6-attempts-exhausted[ring_red]");
-  EXPECT_EQ(k.rule_names[first_stop + SURGAUTO_SHIPPED_RINGS - 1], "rule-6-attempts-exhausted[ring_blue]");
-  EXPECT_EQ(k.rule_names[first_stop + SURGAUTO_SHIPPED_RINGS], "rule-7-look-aside");
-  EXPECT_EQ(k.rule_names[first_stop + SURGAUTO_SHIPPED_RINGS + 1], "rule-2-await-ring[ring_red]");
-  EXPECT_EQ(k.rule_names[first_stop + 2 * SURGAUTO_SHIPPED_RINGS + 1], "rule-2-await-pegs[ring_red]");
-  EXPECT_EQ(k.rule_names[SURGAUTO_SHIPPED_GROUND_RULES - 2], "rule-7-placement-unseen");
-  EXPECT_EQ(k.rule_names[SURGAUTO_SHIPPED_GROUND_RULES - 1], "rule-8-next-stage");
+  const auto index_of = [&](const std::string& name) {
+    const auto it = std::find(k.rule_names.begin(), k.rule_names.end(), name);
+    EXPECT_NE(it, k.rule_names.end()) << name;
+    return static_cast<int>(it - k.rule_names.begin());
+  };
+  for (const char* ringed : {"rule-2-move-and-grasp", "rule-6-attempts-exhausted", "rule-2-await-ring", "rule-2-await-pegs",
+                             "rule-9-push-away", "rule-9-push-on-arrival", "rule-9-out-of-reach", "rule-9-out-of-reach-on-arrival"})
+    for (const char* ring : {"ring_red", "ring_green", "ring_blue"}) index_of(std::string(ringed) + "[" + ring + "]");
+  for (const char* once : {"rule-7-look-aside", "rule-7-placement-unseen", "rule-8-next-stage", "rule-9-pushed"}) index_of(once);
+  int ready_fact = -1;
+  for (std::size_t f = 0; f < k.fact_names.size(); ++f)
+    if (k.fact_names[f] == "ReadyForNextRing(task)") ready_fact = static_cast<int>(f);
+  ASSERT_GE(ready_fact, 0);
+  int last_deriving = -1, first_testing = k.table.rule_count;
+  for (int i = 0; i < k.table.rule_count; ++i) {
+    const auto& r = k.table.rules[static_cast<std::size_t>(i)];
+    if (r.derive.test(ready_fact)) last_deriving = std::max(last_deriving, i);
+    if (r.require.test(ready_fact)) first_testing = std::min(first_testing, i);
+  }
+  EXPECT_LT(last_deriving, first_testing) << "every rule deriving ReadyForNextRing before every rule testing it";
+  EXPECT_EQ(last_deriving, index_of("rule-9-pushed"));
   // The conclusions the controller reads, each a fact of the task.
   EXPECT_EQ(k.fact_names[static_cast<std::size_t>(k.table.conclusion_fact[core::kConcludeAwaitsSighting])], "AwaitsSighting(task)");
   EXPECT_EQ(k.fact_names[static_cast<std::size_t>(k.table.conclusion_fact[core::kConcludeNextStage])], "NextStage(task)");
   EXPECT_EQ(k.fact_names[static_cast<std::size_t>(k.table.conclusion_fact[core::kConcludePlacementUnseen])], "PlacementUnseen(task)");
   EXPECT_EQ(k.table.actions[TaskAction::kLookAside].motion, core::ActionMotion::kLookAside);
+  EXPECT_EQ(k.table.actions[TaskAction::kPushAway].motion, core::ActionMotion::kPush);
+  EXPECT_EQ(k.thresholds.max_push_attempts, 2);  // the ontology's maxPushAttempts
   core::RuleEngine e;
   EXPECT_EQ(e.configure(k.table), core::Status::kOk);
 }
@@ -391,7 +404,17 @@ TEST(KnowledgeRules, AttemptsExhaustedIsAPredicateOfTheCountAndTheMaximum) {
   static_assert(core::kFactCurrentAction == 32 && core::kFactRingExhausted == 40 && core::kFactRingSeenRecently == 48);
   static_assert(core::kFactPegsKnown == 56 && core::kFactWaitExpired == 57 && core::kFactLooksExhausted == 58 &&
                 core::kFactAwaitsPlacement == 59 && core::kFactStageRingsPlaced == 60 && core::kFactFinalStage == 61 &&
-                core::kFactPlacementsSeen == 62 && core::kFirstDerivedFact == 63);
+                core::kFactPlacementsSeen == 62 && core::kFactRingOutOfReach == 63 && core::kFactPushesExhausted == 71 &&
+                core::kFactMotionDone == 79 && core::kFirstDerivedFact == 80);
+  // The pushes: at the ontology's maximum a ring's are used up, below it not; negative is invalid.
+  o.grasp_attempts = {0, 0, 0, 0};
+  o.push_attempts = {0, 2, 1, 0};
+  ASSERT_EQ(core::compute_facts(o, t, f), core::Status::kOk);
+  EXPECT_FALSE(f.bits.test(core::kFactPushesExhausted + 0));
+  EXPECT_TRUE(f.bits.test(core::kFactPushesExhausted + 1));
+  EXPECT_FALSE(f.bits.test(core::kFactPushesExhausted + 2));
+  o.push_attempts = {0, 0, -1, 0};
+  EXPECT_EQ(core::compute_facts(o, t, f), core::Status::kInvalidInput);
 }
 
 TEST(KnowledgeRules, ARingIsSeenRecentlyUpToTheThresholdAndOnlyWhenSeenSinceItsRelease) {

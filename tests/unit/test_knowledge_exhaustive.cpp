@@ -23,7 +23,8 @@
 // pegs not known): the rules await a sighting exactly when ready for a ring, and a Move and Grasp
 // they chose becomes that wait; and in a stage before the last (every place seen, or not): the
 // next stage exactly when every ring is on its peg and every place was seen, and never End.
-// The current action is never LookAside (a look runs beside the current action).
+// The current action is never LookAside (a look runs beside the current action). No ring is out of
+// reach here (the push's facts are all false); PushInvariantsHoldForEveryInput below covers them.
 #include <algorithm>
 #include <cstdio>
 #include <vector>
@@ -275,7 +276,115 @@ TEST_P(ExhaustiveTask, SafetyInvariantsHoldForEveryInput) {
   EXPECT_GT(awaited, 0);
   EXPECT_GT(stages, 0);
   for (int a = 0; a < st::kTaskActionCount; ++a) {
+    if (a == TaskAction::kPushAway) continue;  // only for a ring out of reach (the test below)
     EXPECT_GT(chosen[static_cast<std::size_t>(a)], 0) << a;
     EXPECT_GT(chosen_by_a_rule[static_cast<std::size_t>(a)], 0) << knowledge::action_name(k, static_cast<core::ActionId>(a));
   }
+}
+
+// The push: every current action (PushAway included) with every target, every gripper state, each
+// ring out of reach or not and with its pushes used up or not, the motion done or not, at start
+// or not, fingers moving or not, the grasp attempts used up or not (every ring alike), in the
+// identity order. Up to three rings every on-peg subset and every ring's push facts; beyond, the
+// on-peg sets are the order's prefixes (each ring is the next one in one of them) and the push
+// facts one code for the next ring, one for the target ring and one for all the others.
+// The invariants: one decision; a push or the stop of a ring out of reach is chosen exactly when
+// the ontology's rules say (ready for the next ring, or above the target with the gripper open,
+// that ring out of reach: a push while pushes are left, else the stop, the grasp attempts' stop
+// first), aimed at that ring; a push, once current, runs until its motion is done and the gripper
+// open; the push commands closed fingers.
+TEST_P(ExhaustiveTask, PushInvariantsHoldForEveryInput) {
+  const auto e = st::task_engine(GetParam());
+  const auto& k = st::task_knowledge(GetParam());
+  ASSERT_TRUE(st::has_shipped_actions(k)) << "TaskAction indexes peg-and-ring's actions";
+  ASSERT_FALSE(k.table.actions[TaskAction::kPushAway].opens_gripper);
+  ASSERT_EQ(k.table.actions[TaskAction::kPushAway].motion, core::ActionMotion::kPush);
+  const int n = k.table.ring_count;
+  const int max_attempts = k.thresholds.max_grasp_attempts, max_pushes = k.thresholds.max_push_attempts;
+  ASSERT_GE(max_pushes, 1);
+  st::RingOrder seq{};
+  for (int i = 0; i < n; ++i) seq[static_cast<std::size_t>(i)] = static_cast<int8_t>(i);
+  const bool full = n <= 3;
+  const int peg_sets = full ? (1 << n) : n + 1;
+  const int codes = full ? (1 << (2 * n)) : 64;
+  long cases = 0;
+  int pushes = 0, pushes_on_arrival = 0, unreachable_stops = 0, exhausted_stops = 0, pushes_kept = 0, pushes_ended = 0;
+  for (const TaskAction current : st::kCurrentActions)
+    for (int target = -1; target < n; ++target) {
+      const bool targeted = current == TaskAction::kMoveAndGrasp || current == TaskAction::kCarryAndLeave || current == TaskAction::kPushAway;
+      if (targeted && target < 0) continue;
+      for (int grip = 0; grip < 3; ++grip)
+        for (int pegs = 0; pegs < peg_sets; ++pegs)
+          for (int code = 0; code < codes; ++code)
+            for (int rest = 0; rest < 16; ++rest) {
+              st::RingFlags on_peg{};
+              for (int r = 0; r < n; ++r) on_peg[static_cast<std::size_t>(r)] = full ? ((pegs >> r) & 1) != 0 : r < pegs;
+              const bool at_start = rest & 1, moving = (rest >> 1) & 1, done = (rest >> 2) & 1, grasps_used = (rest >> 3) & 1;
+              auto o = st::task_observation(k, current, target, static_cast<st::Grip>(grip), false, on_peg, at_start, moving, seq);
+              const int next = core::next_ring(o);
+              std::array<bool, core::kMaxRings> unreachable{}, used_up{};
+              for (int r = 0; r < n; ++r) {
+                int c = 0;
+                if (full) c = (code >> (2 * r)) & 3;
+                else c = r == next ? code & 3 : r == target ? (code >> 2) & 3 : (code >> 4) & 3;
+                unreachable[static_cast<std::size_t>(r)] = (c & 1) != 0;
+                used_up[static_cast<std::size_t>(r)] = (c & 2) != 0;
+                o.ring_out_of_reach[static_cast<std::size_t>(r)] = unreachable[static_cast<std::size_t>(r)];
+                o.push_attempts[static_cast<std::size_t>(r)] = used_up[static_cast<std::size_t>(r)] ? max_pushes : max_pushes - 1;
+                o.grasp_attempts[static_cast<std::size_t>(r)] = grasps_used ? max_attempts : max_attempts - 1;
+              }
+              o.motion_done = done;
+              const auto d = st::decide(k, e, o);
+              ++cases;
+              const auto where = [&] {
+                return st::to_text(k, d) + " from current " + knowledge::action_name(k, current) + " target " + std::to_string(target) +
+                       " grip " + std::to_string(grip) + " pegs " + std::to_string(pegs) + " code " + std::to_string(code) + " rest " +
+                       std::to_string(rest);
+              };
+              ASSERT_TRUE(d.status == core::Status::kOk || d.status == core::Status::kActionKept) << where();
+              const bool fresh = d.decided_by >= 0;
+              const bool open = st::Grip(grip) == st::Grip::kOpen;
+              bool all_placed = true;
+              for (int r = 0; r < n; ++r) all_placed = all_placed && on_peg[static_cast<std::size_t>(r)];
+              const auto oor = [&](int r) { return r >= 0 && unreachable[static_cast<std::size_t>(r)]; };
+              const auto left = [&](int r) { return r >= 0 && !used_up[static_cast<std::size_t>(r)]; };
+              const bool ready = open && ((current == TaskAction::kMoveToStart && at_start) || current == TaskAction::kDrop ||
+                                          (current == TaskAction::kCarryAndLeave && on_peg[static_cast<std::size_t>(target)] && !all_placed) ||
+                                          (current == TaskAction::kPushAway && done));
+              const bool above = current == TaskAction::kMoveAndGrasp && open && oor(target);
+              const bool ready_unreachable = ready && next >= 0 && oor(next);
+              const bool must_stop_exhausted = ready && next >= 0 && grasps_used;
+              const bool must_stop_unreachable = (ready_unreachable && !left(next)) || (above && !left(target));
+              const bool must_push = !must_stop_exhausted && !must_stop_unreachable &&
+                                     ((ready_unreachable && left(next)) || (above && left(target)));
+              ASSERT_EQ(fresh && d.action == TaskAction::kPushAway, must_push) << where();
+              ASSERT_EQ(fresh && d.action == TaskAction::kStop, must_stop_exhausted || must_stop_unreachable) << where();
+              if (must_push || must_stop_unreachable || must_stop_exhausted) {
+                ASSERT_EQ(d.target_ring, ready ? next : target) << where();
+              }
+              pushes += must_push;
+              pushes_on_arrival += must_push && above;
+              unreachable_stops += must_stop_unreachable && !must_stop_exhausted;
+              exhausted_stops += must_stop_exhausted;
+              // A push runs until its motion is done and the gripper open: nothing else is chosen.
+              if (current == TaskAction::kPushAway && !(done && open)) {
+                ASSERT_TRUE(d.status == core::Status::kActionKept && d.action == TaskAction::kPushAway && d.target_ring == target) << where();
+                ++pushes_kept;
+              }
+              // ... and once it is, the task is ready for a ring (a new decision, or the wait for a sighting).
+              if (current == TaskAction::kPushAway && done && open) {
+                ASSERT_TRUE(fresh || all_placed || core::concluded(k.table, d.facts, core::kConcludeAwaitsSighting) || next < 0) << where();
+                ++pushes_ended;
+              }
+            }
+    }
+  std::printf("%s: %ld push cases; pushes chosen %d (%d above the ring), stops for a ring out of reach %d, for the grasp attempts %d; "
+              "pushes running %d, ended %d\n", GetParam(), cases, pushes, pushes_on_arrival, unreachable_stops, exhausted_stops,
+              pushes_kept, pushes_ended);
+  EXPECT_GT(pushes, 0);
+  EXPECT_GT(pushes_on_arrival, 0);
+  EXPECT_GT(pushes - pushes_on_arrival, 0);
+  EXPECT_GT(unreachable_stops, 0);
+  EXPECT_GT(pushes_kept, 0);
+  EXPECT_GT(pushes_ended, 0);
 }

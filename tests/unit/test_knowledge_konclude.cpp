@@ -68,7 +68,7 @@ struct Expected {
 };
 
 const char* kChoose[st::kTaskActionCount] = {"ChoosesMoveToStart", "ChoosesMoveAndGrasp", "ChoosesCarryAndLeave",
-                                               "ChoosesDrop", "ChoosesEnd", "ChoosesStop", "ChoosesLookAside"};
+                                               "ChoosesDrop", "ChoosesEnd", "ChoosesStop", "ChoosesLookAside", "ChoosesPushAway"};
 
 // The classes of the conclusions, by core::Conclusion (the shipped ontologies' names).
 const char* kConclusionClass[core::kConclusionCount] = {"AwaitsSighting", "NextStage", "PlacementUnseen"};
@@ -105,6 +105,7 @@ constexpr double kOracleOpen = 0.04;      // OpenGripper: gripperWidth >= 40 mm
 constexpr double kOracleOnRing = 0.004;   // GripperOnRing: [4 mm, 40 mm); EmptyGripper: < 4 mm
 constexpr int kOracleMaxAttempts = 4;     // maxGraspAttempts of the task individual
 constexpr int kOracleMaxLooks = 2;        // maxLookAttempts of the task individual
+constexpr int kOracleMaxPushes = 2;       // maxPushAttempts of the task individual
 
 struct Choice {
   TaskAction action = TaskAction::kMoveToStart;
@@ -162,9 +163,13 @@ Choice oracle(const core::TaskObservation& o, int64_t recent_ns, Conclusions* co
   const bool next_seen = next >= 0 && oracle_seen_recently(o, next, recent_ns);
   const bool next_exhausted = next >= 0 && o.grasp_attempts[static_cast<std::size_t>(next)] >= kOracleMaxAttempts;
   const bool target_on_peg = t >= 0 && on_peg[static_cast<std::size_t>(t)];
-  // ReadyForNextRing: rule-1-start, rule-4-ring-left, rule-5-replan.
+  // ReadyForNextRing: rule-1-start, rule-4-ring-left, rule-5-replan, rule-9-pushed.
   const bool ready = (a == TaskAction::kMoveToStart && at_start && open) ||
-                     (a == TaskAction::kCarryAndLeave && open && target_on_peg && !all_placed) || (a == TaskAction::kDrop && open);
+                     (a == TaskAction::kCarryAndLeave && open && target_on_peg && !all_placed) || (a == TaskAction::kDrop && open) ||
+                     (a == TaskAction::kPushAway && o.motion_done && open);
+  // The push's facts: a ring no grasp reaches, and whether pushes of it are left.
+  const auto out_of_reach = [&](int r) { return r >= 0 && o.ring_out_of_reach[static_cast<std::size_t>(r)]; };
+  const auto pushes_left = [&](int r) { return o.push_attempts[static_cast<std::size_t>(r)] < kOracleMaxPushes; };
   // The action rules that hold, each with its surgautoPriority; the highest wins.
   struct Candidate {
     int priority;
@@ -183,6 +188,12 @@ Choice oracle(const core::TaskObservation& o, int64_t recent_ns, Conclusions* co
   if (a == TaskAction::kEnd && !all_placed) c.push_back({5, TaskAction::kMoveToStart, -1});               // rule-1-restart
   const bool looks_left = o.can_look && o.look_attempts < kOracleMaxLooks;
   if (o.wait_expired && looks_left) c.push_back({60, TaskAction::kLookAside, -1});                       // rule-7-look-aside
+  if (ready && open && next_seen && o.pegs_known && out_of_reach(next) && pushes_left(next))
+    c.push_back({22, TaskAction::kPushAway, next});                                                       // rule-9-push-away
+  const bool grasping_open = a == TaskAction::kMoveAndGrasp && t >= 0 && open && out_of_reach(t);
+  if (grasping_open && pushes_left(t)) c.push_back({23, TaskAction::kPushAway, t});                       // rule-9-push-on-arrival
+  if (ready && open && out_of_reach(next) && !pushes_left(next)) c.push_back({26, TaskAction::kStop, next});  // rule-9-out-of-reach
+  if (grasping_open && !pushes_left(t)) c.push_back({27, TaskAction::kStop, t});                          // ... on arrival
   if (concluded) {
     concluded->awaits_sighting = ready && open && next >= 0 && !(next_seen && o.pegs_known);  // rule-2-await-ring, -pegs
     concluded->next_stage = stage_placed && !o.final_stage && o.placements_seen;              // rule-8-next-stage
@@ -200,9 +211,9 @@ Choice oracle(const core::TaskObservation& o, int64_t recent_ns, Conclusions* co
 
 /// Konclude has no priorities: it infers every action whose rule holds. Each action's rules lie in
 /// one priority band that no other action's overlaps (MoveToStart 5, End 10-15, MoveAndGrasp 20,
-/// Stop 25, CarryAndLeave 30, Drop 40-50, LookAside 60), so the priority choice among its
-/// inferences is the action of the highest band.
-constexpr int kActionBand[st::kTaskActionCount] = {5, 20, 30, 50, 15, 25, 60};
+/// PushAway 22-23, Stop 25-27, CarryAndLeave 30, Drop 40-50, LookAside 60), so the priority choice
+/// among its inferences is the action of the highest band.
+constexpr int kActionBand[st::kTaskActionCount] = {5, 20, 30, 50, 15, 27, 60, 23};
 
 
 TEST_P(KoncludeTask, InferredClassesAndChoicesMatchTheEngineAndTheOracleOnRandomSituations) {
@@ -213,6 +224,7 @@ TEST_P(KoncludeTask, InferredClassesAndChoicesMatchTheEngineAndTheOracleOnRandom
   const auto& k = st::task_knowledge(GetParam());
   ASSERT_EQ(k.thresholds.max_grasp_attempts, kOracleMaxAttempts) << "the oracle was written for maxGraspAttempts 4";
   ASSERT_EQ(k.thresholds.max_look_attempts, kOracleMaxLooks) << "the oracle was written for maxLookAttempts 2";
+  ASSERT_EQ(k.thresholds.max_push_attempts, kOracleMaxPushes) << "the oracle was written for maxPushAttempts 2";
   ASSERT_TRUE(k.thresholds.start_tolerance == kOracleAtStart && k.thresholds.open_width == kOracleOpen &&
               k.thresholds.ring_width_min == kOracleOnRing)
       << "the oracle was written for the thresholds 5 mm, 40 mm, 4 mm";
@@ -227,7 +239,7 @@ TEST_P(KoncludeTask, InferredClassesAndChoicesMatchTheEngineAndTheOracleOnRandom
   const std::vector<st::RandomSituation> situations = st::random_situations(total, k);
 
   const char* action_ind[st::kTaskActionCount] = {"move_to_start", "move_and_grasp", "carry_and_leave", "drop", "end_of_task", "stop_task",
-                                                  "look_from_the_side"};
+                                                  "look_from_the_side", "push_away"};
   const std::string tbox = read_text(st::task_ontology_path(GetParam()));
   const std::size_t tbox_end = tbox.rfind("</Ontology>");
   ASSERT_NE(tbox_end, std::string::npos);
@@ -299,6 +311,7 @@ TEST_P(KoncludeTask, InferredClassesAndChoicesMatchTheEngineAndTheOracleOnRandom
       fact("stageRingsPlaced", s, core::kFactStageRingsPlaced);
       fact("finalStage", s, core::kFactFinalStage);
       fact("placementsSeen", s, core::kFactPlacementsSeen);
+      fact("motionDone", s, core::kFactMotionDone);
       for (int r = 0; r < rings; ++r) {
         const std::string ri = s + "_r" + std::to_string(r);
         abox << "<Declaration>" << ind(ri) << "</Declaration>\n<ClassAssertion><Class IRI=\"#Ring\"/>" << ind(ri) << "</ClassAssertion>\n"
@@ -306,6 +319,8 @@ TEST_P(KoncludeTask, InferredClassesAndChoicesMatchTheEngineAndTheOracleOnRandom
         fact("ringOnPeg", ri, core::kFactRingOnPeg + r);
         fact("graspAttemptsExhausted", ri, core::kFactRingExhausted + r);
         fact("ringSeenRecently", ri, core::kFactRingSeenRecently + r);
+        fact("ringOutOfReach", ri, core::kFactRingOutOfReach + r);
+        fact("pushAttemptsExhausted", ri, core::kFactPushesExhausted + r);
         if (facts.bits.test(core::kFactNextRing + r))
           abox << "<ObjectPropertyAssertion><ObjectProperty IRI=\"#isNextRing\"/>" << ind(s) << ind(ri) << "</ObjectPropertyAssertion>\n";
         if (facts.bits.test(core::kFactTargetRing + r))
@@ -373,10 +388,14 @@ TEST_P(KoncludeTask, InferredClassesAndChoicesMatchTheEngineAndTheOracleOnRandom
                          x.facts.bits.test(core::kFactPegsKnown) == x.o.pegs_known &&
                          x.facts.bits.test(core::kFactAwaitsPlacement) == x.o.awaits_placement &&
                          x.facts.bits.test(core::kFactFinalStage) == x.o.final_stage &&
-                         x.facts.bits.test(core::kFactPlacementsSeen) == x.o.placements_seen;
+                         x.facts.bits.test(core::kFactPlacementsSeen) == x.o.placements_seen &&
+                         x.facts.bits.test(core::kFactMotionDone) == x.o.motion_done;
       for (int ring = 0; ring < rings; ++ring)
-        wait_agrees = wait_agrees && x.facts.bits.test(core::kFactRingSeenRecently + ring) ==
-                                         oracle_seen_recently(x.o, ring, k.thresholds.ring_recent_ns);
+        wait_agrees = wait_agrees &&
+                      x.facts.bits.test(core::kFactRingSeenRecently + ring) == oracle_seen_recently(x.o, ring, k.thresholds.ring_recent_ns) &&
+                      x.facts.bits.test(core::kFactRingOutOfReach + ring) == x.o.ring_out_of_reach[static_cast<std::size_t>(ring)] &&
+                      x.facts.bits.test(core::kFactPushesExhausted + ring) ==
+                          (x.o.push_attempts[static_cast<std::size_t>(ring)] >= kOracleMaxPushes);
       wait_facts_agree += wait_agrees;
       EXPECT_TRUE(wait_agrees) << "situation " << s << ": the facts of the waits differ from the oracle's";
 
@@ -408,7 +427,8 @@ TEST_P(KoncludeTask, InferredClassesAndChoicesMatchTheEngineAndTheOracleOnRandom
           band = kActionBand[a];
           by_konclude = {static_cast<TaskAction>(a), x.o.target_ring, false};
         }
-      if (!by_konclude.kept && (by_konclude.action == TaskAction::kMoveAndGrasp || by_konclude.action == TaskAction::kStop))
+      if (!by_konclude.kept && (by_konclude.action == TaskAction::kMoveAndGrasp || by_konclude.action == TaskAction::kStop ||
+                                by_konclude.action == TaskAction::kPushAway))
         by_konclude.target = got_targets.size() == 1 ? *got_targets.begin() : -2;
       oracle_core += by_core == want;
       oracle_konclude += by_konclude == want;

@@ -117,17 +117,18 @@ TEST(KnowledgeLoader, RejectsAHeadVariableTheBodyDoesNotBind) {
 }
 
 TEST(KnowledgeLoader, RejectsARuleSetLargerThanCoreCapacity) {
-  // 50 more copies of a rule (each with its own name) ground to more than kMaxRules rules.
+  // kMaxRules more copies of a rule (each with its own name) ground to more than kMaxRules rules.
   std::string text = shipped_text();
   const std::size_t begin = text.find("    <DLSafeRule>", text.find("rule-5-ring-slipped") - 200);
   const std::size_t end = text.find(kRuleEnd, begin) + std::string(kRuleEnd).size();
   const std::string rule = text.substr(begin, end - begin);
   std::string extra;
-  for (int i = 0; i < 50; ++i) extra += replace(rule, "rule-5-ring-slipped", "copy-" + std::to_string(i));
+  for (int i = 0; i < core::kMaxRules; ++i) extra += replace(rule, "rule-5-ring-slipped", "copy-" + std::to_string(i));
   text.insert(end, extra);
   const std::string e = load_error(text);
   EXPECT_NE(e.find("more than core's capacity kMaxRules"), std::string::npos) << e;
-  // The rules before the copies ground to 17 rules, so copy 47 is the 65th: its DLSafeRule line.
+  // The rules before the copies ground to 17 rules, so copy kMaxRules - 17 is the one past the
+  // capacity: its DLSafeRule line.
   EXPECT_NE(e.find("bad.owx:" + std::to_string(line_of(text, "copy-" + std::to_string(core::kMaxRules - 17)) - 1) + ":"), std::string::npos) << e;
 }
 
@@ -368,15 +369,16 @@ TEST(KnowledgeLoader, ShippedActionsHaveTheirMotionsInTheirOrder) {
   // assertions, with the motion, gesture, obstacle radius and gripper command the file gives.
   const auto& k = st::shipped();
   ASSERT_EQ(k.table.action_count, st::kTaskActionCount);
-  const char* names[] = {"MoveToStart", "MoveAndGrasp", "CarryAndLeave", "Drop", "End", "Stop", "LookAside"};
-  const char* individuals[] = {"move_to_start", "move_and_grasp", "carry_and_leave", "drop", "end_of_task", "stop_task", "look_from_the_side"};
+  const char* names[] = {"MoveToStart", "MoveAndGrasp", "CarryAndLeave", "Drop", "End", "Stop", "LookAside", "PushAway"};
+  const char* individuals[] = {"move_to_start", "move_and_grasp", "carry_and_leave", "drop", "end_of_task", "stop_task", "look_from_the_side",
+                               "push_away"};
   const core::ActionMotion motions[] = {core::ActionMotion::kToStart, core::ActionMotion::kGrasp, core::ActionMotion::kPlace,
                                         core::ActionMotion::kRelease, core::ActionMotion::kFinish, core::ActionMotion::kAbort,
-                                        core::ActionMotion::kLookAside};
+                                        core::ActionMotion::kLookAside, core::ActionMotion::kPush};
   // the paper: 3 cm moving to grasp, 8 cm carrying; the look aside states none (it keeps the
   // current action's potentials and gripper command: ActionSpec's defaults, never read)
-  const double radii[] = {0.03, 0.03, 0.08, 0.03, 0.03, 0.03, 0.03};
-  const bool opens[] = {true, true, false, true, true, true, true};
+  const double radii[] = {0.03, 0.03, 0.08, 0.03, 0.03, 0.03, 0.03, 0.03};
+  const bool opens[] = {true, true, false, true, true, true, true, false};
   for (int a = 0; a < st::kTaskActionCount; ++a) {
     const core::ActionSpec& x = k.table.actions[static_cast<std::size_t>(a)];
     EXPECT_EQ(k.action_names[static_cast<std::size_t>(a)], names[a]);
@@ -393,7 +395,8 @@ TEST(KnowledgeLoader, ShippedActionsHaveTheirMotionsInTheirOrder) {
   EXPECT_EQ(k.table.actions[st::kCarryAndLeave].gesture, 1);
   EXPECT_EQ(k.table.actions[st::kMoveToStart].gesture, core::kNoGesture);
   EXPECT_EQ(k.table.actions[st::kDrop].gesture, core::kNoGesture);
-  EXPECT_EQ(core::targeted_actions(k.table), (1u << st::kMoveAndGrasp) | (1u << st::kCarryAndLeave));
+  EXPECT_EQ(k.table.actions[st::kPushAway].gesture, 0);  // the grasp's gesture
+  EXPECT_EQ(core::targeted_actions(k.table), (1u << st::kMoveAndGrasp) | (1u << st::kCarryAndLeave) | (1u << st::kPushAway));
   EXPECT_EQ(knowledge::action_index(k, "Fly"), -1);
   EXPECT_EQ(knowledge::action_name(k, 9), "?");
 }
@@ -403,9 +406,13 @@ TEST(KnowledgeLoader, AnOntologyWithoutStopLoads) {
   const std::string motion = "<DataPropertyAssertion><DataProperty IRI=\"#hasMotion\"/><NamedIndividual IRI=\"#stop_task\"/>"
                              "<Literal datatypeIRI=\"http://www.w3.org/2001/XMLSchema#string\">abort</Literal></DataPropertyAssertion>";
   ASSERT_NE(shipped_text().find(motion), std::string::npos);
-  const std::string text = replace(without_rule(shipped_text(), "rule-6-attempts-exhausted"), motion, "");
+  // (The rules that stop for a ring out of reach go with it.)
+  const std::string text = replace(without_rule(without_rule(without_rule(shipped_text(), "rule-6-attempts-exhausted"),
+                                                             "rule-9-out-of-reach-on-arrival"),
+                                                "rule-9-out-of-reach"),
+                                   motion, "");
   const auto k = knowledge::compile_rules(knowledge::read_ontology_text(text, "t.owx"));
-  EXPECT_EQ(k.table.rule_count, SURGAUTO_SHIPPED_GROUND_RULES - SURGAUTO_SHIPPED_RINGS);  // rule 6 grounded once per ring
+  EXPECT_EQ(k.table.rule_count, SURGAUTO_SHIPPED_GROUND_RULES - 3 * SURGAUTO_SHIPPED_RINGS);  // each grounded once per ring
   EXPECT_EQ(k.table.action_count, st::kTaskActionCount - 1);
   EXPECT_EQ(knowledge::action_index(k, "Stop"), -1);
   // A rule that names stop_task then fails: without a motion it is not an action individual.
@@ -444,7 +451,7 @@ TEST(KnowledgeLoader, ActionDataErrorsNameTheLine) {
   // A gesture on a motion that has none, or one that cannot be a file name.
   t = replace(base, motion_of("drop", "release"), motion_of("drop", "release") + gesture_of("drop", "MoveAndGrasp"));
   e = load_error(t);
-  EXPECT_NE(e.find("action drop runs the motion release, which uses no gesture (only grasp and place do)"), std::string::npos) << e;
+  EXPECT_NE(e.find("action drop runs the motion release, which uses no gesture (only grasp, place and push do)"), std::string::npos) << e;
   t = replace(base, gesture_of("move_and_grasp", "MoveAndGrasp"), gesture_of("move_and_grasp", "../grasp"));
   e = load_error(t);
   EXPECT_NE(e.find(":" + std::to_string(line_of(t, ">../grasp<")) + ": hasGesture of move_and_grasp is '../grasp': a gesture name is"), std::string::npos) << e;

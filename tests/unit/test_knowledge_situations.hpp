@@ -58,6 +58,8 @@ inline std::vector<RandomSituation> random_situations(int total, const knowledge
   // The facts of the waits (wait expired, looks left, awaits a placement, pegs known, each ring seen
   // recently) from a generator of their own, so that the older draws stay as they were.
   Rng waits{core::SplitMix64(20261213)};
+  // ... and the push's (the push current, each ring out of reach and its pushes, the motion done).
+  Rng pushes{core::SplitMix64(20261214)};
   const int64_t recent = k.thresholds.ring_recent_ns;
   std::vector<RandomSituation> situations;
   situations.reserve(static_cast<std::size_t>(total));
@@ -68,8 +70,10 @@ inline std::vector<RandomSituation> random_situations(int total, const knowledge
       st::RingOrder seq{};
       for (int i = 0; i < rings; ++i) seq[static_cast<std::size_t>(i)] = static_cast<int8_t>(i);
       for (int i = rings - 1; i > 0; --i) std::swap(seq[static_cast<std::size_t>(i)], seq[static_cast<std::size_t>(rng.below(i + 1))]);
-      const auto current = static_cast<TaskAction>(rng.below(kCurrentActionCount));
-      const bool needs = current == TaskAction::kMoveAndGrasp || current == TaskAction::kCarryAndLeave;
+      auto current = static_cast<TaskAction>(rng.below(kCurrentActionCount));
+      if (pushes.below(8) == 0) current = TaskAction::kPushAway;
+      const bool needs =
+          current == TaskAction::kMoveAndGrasp || current == TaskAction::kCarryAndLeave || current == TaskAction::kPushAway;
       const int target = needs ? rng.below(rings) : rng.below(rings + 1) - 1;
       const bool tracking = rng.coin();
       st::RingFlags on_peg{};
@@ -106,6 +110,11 @@ inline std::vector<RandomSituation> random_situations(int total, const knowledge
       // older draws, so that they stay as they were).
       o.final_stage = waits.below(4) != 0;
       o.placements_seen = waits.coin();
+      for (int r = 0; r < rings; ++r) {
+        o.ring_out_of_reach[static_cast<std::size_t>(r)] = pushes.below(3) == 0;
+        o.push_attempts[static_cast<std::size_t>(r)] = pushes.below(k.thresholds.max_push_attempts + 2);
+      }
+      o.motion_done = pushes.coin();
       x.observed = true;
       x.o = o;
       EXPECT_EQ(core::compute_facts(o, k.thresholds, facts), core::Status::kOk);
@@ -129,6 +138,12 @@ inline std::vector<RandomSituation> random_situations(int total, const knowledge
       for (int r = 0; r < rings; ++r) facts.bits.set(core::kFactRingSeenRecently + r, waits.coin());
       for (int f : {core::kFactStageRingsPlaced, core::kFactFinalStage, core::kFactPlacementsSeen}) facts.bits.set(f, waits.coin());
       facts.current_action = static_cast<TaskAction>(rng.below(kCurrentActionCount));
+      if (pushes.below(8) == 0) facts.current_action = TaskAction::kPushAway;
+      for (int r = 0; r < rings; ++r) {
+        facts.bits.set(core::kFactRingOutOfReach + r, pushes.below(3) == 0);
+        facts.bits.set(core::kFactPushesExhausted + r, pushes.coin());
+      }
+      facts.bits.set(core::kFactMotionDone, pushes.coin());
       facts.bits.set(core::kFactCurrentAction + static_cast<int>(facts.current_action));
       facts.target_ring = static_cast<int8_t>(rng.below(rings + 1) - 1);
       if (facts.target_ring >= 0) facts.bits.set(core::kFactTargetRing + facts.target_ring);

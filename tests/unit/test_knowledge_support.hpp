@@ -53,10 +53,15 @@ enum TaskAction : int8_t {
   kEnd = 4,
   kStop = 5,
   kLookAside = 6,  ///< chosen only when a wait for perception ran out; never the current action
+  kPushAway = 7,   ///< a ring no grasp reaches, pushed clear
 };
-inline constexpr int kTaskActionCount = 7;
-/// The actions the controller makes current: all but LookAside (a look runs beside the current one).
+inline constexpr int kTaskActionCount = 8;
+/// The actions the controller makes current before the push came: 0 .. 5 (the draws of the random
+/// situations were made over these; the push is drawn on its own).
 inline constexpr int kCurrentActionCount = 6;
+/// Every action the controller makes current: all but LookAside (a look runs beside the current one).
+inline constexpr std::array<TaskAction, 7> kCurrentActions = {kMoveToStart, kMoveAndGrasp, kCarryAndLeave, kDrop,
+                                                              kEnd,        kStop,         kPushAway};
 
 /// The shipped ontology's name of an action ("MoveAndGrasp").
 inline const char* action_name(int a) { return knowledge::action_name(shipped(), static_cast<core::ActionId>(a)).c_str(); }

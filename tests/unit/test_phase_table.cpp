@@ -54,7 +54,7 @@ TEST(PhaseTable, EveryRowIsReachableAndNoTwoRowsShareAKey) {
     bool reached = false;
     for (int p = 0; p < kMotionPhaseCount; ++p) {
       if (!t.any_phase && p != static_cast<int>(t.from)) continue;
-      for (int m = 0; m < 7; ++m) {
+      for (int m = 0; m < kActionMotionCount; ++m) {
         const uint8_t bit = static_cast<uint8_t>(1u << m);
         if (!(t.motions & bit)) continue;
         reached = reached || find_transition(static_cast<MotionPhase>(p), t.event, bit) == &t;

@@ -46,6 +46,17 @@ TEST(StopReason, EachSafeStopSaysWhatItIsAbout) {
   EXPECT_EQ(stop_reason(core::Status::kRingOutOfReach, o),
             "safe stop: the blue ring is out of reach (no grasp candidate passed the reachability check) (it lies under the red "
             "ring: no finger comes down beside its tube without meeting that ring), at t = 12.345 s");
+  // A task with a push: its pushes used up, or none that could begin.
+  StopFacts p = facts();
+  p.can_push = true;
+  p.pushes = p.max_pushes = 2;
+  EXPECT_EQ(stop_reason(core::Status::kRingOutOfReach, p),
+            "safe stop: the blue ring is out of reach (no grasp candidate passed the reachability check), pushed 2 times (the "
+            "ontology's maximum), at t = 12.345 s");
+  p.pushes = 1;
+  EXPECT_EQ(stop_reason(core::Status::kRingOutOfReach, p),
+            "safe stop: the blue ring is out of reach (no grasp candidate passed the reachability check), and no push clears it (the "
+            "hand would meet a peg, or the ring another peg or ring, whichever way), at t = 12.345 s");
   EXPECT_EQ(stop_reason(core::Status::kRingNotFound, f),
             "safe stop: the blue ring was not seen for 1 s at each of three places when the rules wanted it (ring_not_found; is it "
             "in the camera's view?), at t = 12.345 s during MoveAndGrasp");

@@ -21,7 +21,8 @@ namespace {
 using core::FactSet;
 
 // The observation vocabulary an ontology can map its entities onto (surgautoRole "observe:<name>").
-// kRingBool: a boolean data property of a ring (ring_on_peg, attempts_exhausted, ring_seen_recently); kNextRing and
+// kRingBool: a boolean data property of a ring (ring_on_peg, attempts_exhausted, ring_seen_recently,
+// ring_out_of_reach, pushes_exhausted); kNextRing and
 // kTargetRing: an object property from the task to a ring; kCurrentAction: to an action.
 enum class Observed { kNone, kScalar, kRingBool, kNextRing, kTargetRing, kCurrentAction };
 struct ObservedRole {
@@ -47,6 +48,9 @@ constexpr ObservedRole kObservedRoles[] = {
     {"stage_rings_placed", Observed::kScalar, core::kFactStageRingsPlaced, EntityKind::kDataProperty},
     {"final_stage", Observed::kScalar, core::kFactFinalStage, EntityKind::kDataProperty},
     {"placements_seen", Observed::kScalar, core::kFactPlacementsSeen, EntityKind::kDataProperty},
+    {"ring_out_of_reach", Observed::kRingBool, core::kFactRingOutOfReach, EntityKind::kDataProperty},
+    {"pushes_exhausted", Observed::kRingBool, core::kFactPushesExhausted, EntityKind::kDataProperty},
+    {"motion_done", Observed::kScalar, core::kFactMotionDone, EntityKind::kDataProperty},
     {"next_ring", Observed::kNextRing, core::kFactNextRing, EntityKind::kObjectProperty},
     {"target_ring", Observed::kTargetRing, core::kFactTargetRing, EntityKind::kObjectProperty},
     {"current_action", Observed::kCurrentAction, core::kFactCurrentAction, EntityKind::kObjectProperty},
@@ -58,13 +62,13 @@ constexpr const char* kConclusionRoles[core::kConclusionCount] = {"awaits_sighti
 
 enum class Role {
   kNone, kObserved, kConclusion, kDecideAction, kDecideTarget, kOpensGripper, kTargetPeg, kColour, kMaxGraspAttempts, kMaxLookAttempts,
-  kMotion, kGesture, kObstacleRadius
+  kMaxPushAttempts, kMotion, kGesture, kObstacleRadius
 };
 // Roles of static task data: read from the assertions, never concluded by a rule; a rule body
 // may test them like any other asserted property.
 bool is_task_data(Role r) {
   return r == Role::kOpensGripper || r == Role::kTargetPeg || r == Role::kColour || r == Role::kMaxGraspAttempts ||
-         r == Role::kMaxLookAttempts ||
+         r == Role::kMaxLookAttempts || r == Role::kMaxPushAttempts ||
          r == Role::kMotion || r == Role::kGesture || r == Role::kObstacleRadius;
 }
 
@@ -124,6 +128,8 @@ class Compiler {
               thresholds_.max_grasp_attempts);
     max_count(max_looks_prop_, "data:max_look_attempts", "look attempts", core::kFactLooksExhausted, "looks_exhausted",
               thresholds_.max_look_attempts);
+    max_count(max_pushes_prop_, "data:max_push_attempts", "push attempts", core::kFactPushesExhausted, "pushes_exhausted",
+              thresholds_.max_push_attempts);
     for (std::size_t i = 0; i < o_.rules.size(); ++i) derived_predicates(o_.rules[i]);
     for (std::size_t i = 0; i < o_.rules.size(); ++i) ground(static_cast<int>(i));
     drop_unreachable();
@@ -240,6 +246,10 @@ class Compiler {
         role = Role::kMaxLookAttempts;
         want = EntityKind::kDataProperty;
         max_looks_prop_ = a.subject;
+      } else if (a.value == "data:max_push_attempts") {
+        role = Role::kMaxPushAttempts;
+        want = EntityKind::kDataProperty;
+        max_pushes_prop_ = a.subject;
       } else {
         fail(a.line, "unknown surgautoRole '" + a.value + "'");
       }
@@ -385,7 +395,7 @@ class Compiler {
         }
       if (!known)
         fail(d.line, short_name(motion_prop_) + " of " + short_name(d.subject) + " is '" + d.literal +
-                         "': the core's motions are to_start, grasp, place, release, finish, abort and look_aside");
+                         "': the core's motions are to_start, grasp, place, release, finish, abort, look_aside and push");
       action_[d.subject] = static_cast<int>(actions_.size());
       actions_.push_back(d.subject);
       action_line_.push_back(d.line);
@@ -479,7 +489,7 @@ class Compiler {
         if (gesture_prop_.empty() || d.property != gesture_prop_ || d.subject != a) continue;
         if (!core::is_targeted(spec.motion))
           fail(d.line, "action " + short_name(a) + " runs the motion " + core::motion_name(spec.motion) +
-                           ", which uses no gesture (only grasp and place do)");
+                           ", which uses no gesture (only grasp, place and push do)");
         if (spec.gesture >= 0) fail(d.line, "action " + short_name(a) + " has two " + short_name(gesture_prop_) + " values");
         if (!is_gesture_name(d.literal))
           fail(d.line, short_name(gesture_prop_) + " of " + short_name(a) + " is '" + d.literal +
@@ -923,7 +933,7 @@ class Compiler {
   std::map<std::string, const ObservedRole*> observed_;
   std::map<std::string, std::vector<std::pair<const ObservedRole*, bool>>> observed_class_;
   core::FactThresholds thresholds_{};
-  std::string opens_gripper_prop_, target_peg_prop_, colour_prop_, max_attempts_prop_, max_looks_prop_;
+  std::string opens_gripper_prop_, target_peg_prop_, colour_prop_, max_attempts_prop_, max_looks_prop_, max_pushes_prop_;
   std::array<std::string, core::kMaxStages> stage_peg_prop_{};
   std::array<std::string, core::kConclusionCount> conclusion_class_{};  ///< by core::Conclusion  ///< data:target_peg:N, by stage (0 unused)
   std::string motion_prop_, gesture_prop_, radius_prop_;

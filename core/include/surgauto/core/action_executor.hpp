@@ -46,8 +46,10 @@ enum class MotionPhase : int8_t {
   kRetreat = 9,   ///< a release (drop, missed grasp): the gripper open, the tool backing straight up
   kLift = 10,     ///< straight up first: a place's lift, or a move that would leave from below a peg top it passes
   kBackOff = 11,  ///< a grasp's close stalled open: the tool backs straight up, the fingers still closing
+  kPush = 12,     ///< a push: the closed fingers dragged straight across the table inside the ring's hole
+  kRise = 13,     ///< a push's end: straight up, the fingers still closed (they open once up: kHold)
 };
-inline constexpr int kMotionPhaseCount = 12;
+inline constexpr int kMotionPhaseCount = 14;
 const char* phase_name(MotionPhase p) noexcept;
 
 /// What happened, for the phase table. Fixed values.
@@ -84,6 +86,10 @@ enum class PhaseEffect : int8_t {
   kBeginMove = 9,       ///< the move the climb was for begins (raises dmp_started or dmp_done)
   kCloseWhereBlocked = 10,  ///< the goal: the tool where it stopped, arrive_tolerance up (no longer pressing); close the gripper
   kBackOffClosing = 11,     ///< the goal: the tool where it is, retreat_height up; the fingers keep closing
+  kDescendIntoRing = 12,    ///< the goal: the push's start, in the ring's hole
+  kDrag = 13,               ///< the goal: the push's end
+  kRiseClosed = 14,         ///< the goal: the tool where it is, retreat_height up; the fingers stay closed
+  kOpenAfterPush = 15,      ///< open the gripper, note the push's end (the ring is awaited where it came to rest)
 };
 const char* effect_name(PhaseEffect e) noexcept;
 
@@ -91,7 +97,7 @@ const char* effect_name(PhaseEffect e) noexcept;
 inline constexpr uint8_t motion_bit(ActionMotion m) noexcept { return static_cast<uint8_t>(1u << static_cast<int>(m)); }
 inline constexpr uint8_t kLookBit = motion_bit(ActionMotion::kLookAside);
 inline constexpr uint8_t kAllMotions = static_cast<uint8_t>((1u << kActionMotionCount) - 1u);
-static_assert(kAllMotions == 0x7f, "the phase table's motions are seven bits");
+static_assert(kAllMotions == 0xff, "the phase table's motions are eight bits");
 
 /// One row of the phase table. `any_phase`: the row applies whatever the phase.
 struct PhaseTransition {
@@ -104,7 +110,7 @@ struct PhaseTransition {
 };
 
 /// The phase table: the first row that matches (phase, event, motion) applies.
-extern const std::array<PhaseTransition, 24> kPhaseTable;
+extern const std::array<PhaseTransition, 30> kPhaseTable;
 /// The row for (phase, event, motion bit), or null when none.
 const PhaseTransition* find_transition(MotionPhase from, PhaseEvent event, uint8_t motion) noexcept;
 
@@ -155,6 +161,14 @@ class ActionExecutor {
   bool looking() const noexcept { return looking_; }
   /// A look aside that reached the place it looks from.
   bool looked() const noexcept { return looking_ && phase_ == MotionPhase::kHold; }
+  /// Whether a grasp of `ring` would find a candidate (GraspTarget::choose's answer, nothing changed):
+  /// kOk, kOutOfWorkspace or kRingOutOfReach.
+  Status grasp_reach(const WorldModel& world, int ring, int32_t grasp_failures) const noexcept {
+    return target_.reach(world, ring, grasp_failures);
+  }
+  /// The current action's own motion reached its end (kHold) since it began; a look aside after it
+  /// does not undo that.
+  bool motion_done() const noexcept { return motion_done_; }
   /// A place letting its ring go (kOpen).
   bool letting_go() const noexcept { return motion_ == ActionMotion::kPlace && phase_ == MotionPhase::kOpen; }
   /// A motion that ended where it holds (kHold) for the motion m.
@@ -236,10 +250,12 @@ class ActionExecutor {
   Quat setpoint_q_ = Quat::Identity();
   bool dmp_done_ = false;
   Vec3 release_ = Vec3::Zero();
+  MotionPlan::Push push_{};  ///< the push under way
   int64_t release_ns_ = 0;
   int8_t released_ring_ = -1;
   bool released_lifted_ = false;
   bool looking_ = false;  ///< the motion is a look aside (look_from), not the action's own
+  bool motion_done_ = false;  ///< the action's own motion reached kHold (motion_done())
   bool release_confirmed_ = false;
   int64_t open_since_ns_ = 0;  ///< when the fingers last began to open on a ring (kOpen, kRetreat)
   double gripper_width_ = 0;   ///< the measured width at the last advance, m

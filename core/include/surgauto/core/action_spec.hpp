@@ -29,14 +29,20 @@ enum class ActionMotion : int8_t {
   /// a wait for perception ran out; it runs beside the current action (which stays current) and keeps
   /// that action's gripper command and potentials.
   kLookAside = 6,
+  /// "push": a ring no grasp reaches (beside a peg, on another ring) is pushed clear. Its gesture to
+  /// above the far side of the ring's hole (away from what is in the way), the closed fingers straight
+  /// down into the hole, a straight drag of motion.push_distance away, straight up, then open.
+  kPush = 7,
 };
-inline constexpr int kActionMotionCount = 7;
+inline constexpr int kActionMotionCount = 8;
 
 constexpr bool is_valid(ActionMotion m) noexcept {
   return static_cast<int>(m) >= 0 && static_cast<int>(m) < kActionMotionCount;
 }
 /// Whether the motion is aimed at an object (it needs a target).
-constexpr bool is_targeted(ActionMotion m) noexcept { return m == ActionMotion::kGrasp || m == ActionMotion::kPlace; }
+constexpr bool is_targeted(ActionMotion m) noexcept {
+  return m == ActionMotion::kGrasp || m == ActionMotion::kPlace || m == ActionMotion::kPush;
+}
 
 /// The ontology's word for a motion, e.g. "grasp". Never null ("?" when out of range).
 constexpr const char* motion_name(ActionMotion m) noexcept {
@@ -48,6 +54,7 @@ constexpr const char* motion_name(ActionMotion m) noexcept {
     case ActionMotion::kFinish: return "finish";
     case ActionMotion::kAbort: return "abort";
     case ActionMotion::kLookAside: return "look_aside";
+    case ActionMotion::kPush: return "push";
   }
   return "?";
 }
@@ -56,7 +63,7 @@ constexpr const char* motion_name(ActionMotion m) noexcept {
 struct ActionSpec {
   ActionMotion motion = ActionMotion::kToStart;
   /// Index of the learned gesture that moves the tool (ControllerConfig::gestures); kNoGesture: the
-  /// straight, zero-forcing DMP. Only grasp and place motions use one.
+  /// straight, zero-forcing DMP. Only grasp, place and push motions use one.
   int8_t gesture = -1;
   double obstacle_radius = 0.03;  ///< m: the radius of the places' potentials while it runs
   bool opens_gripper = true;      ///< the action commands an open gripper

@@ -15,7 +15,7 @@ inline constexpr int kMaxPegs = 12;      ///< places (pegs) of a board
 inline constexpr int kMaxStages = 4;     ///< stages of a task (each ring to a peg per stage: over, then back)
 inline constexpr int kJoints = 7;        ///< joints of the arm (Panda)
 inline constexpr int kMaxFacts = 128;    ///< ground facts of a task (observed + derived)
-inline constexpr int kMaxRules = 64;     ///< ground rules after grounding the SWRL rules
+inline constexpr int kMaxRules = 96;     ///< ground rules after grounding the SWRL rules (the FLS board: 78)
 inline constexpr int kMaxGraspCandidates = 8;  ///< grasp points offered per ring (percept)
 inline constexpr int kMaxControlPoints = 4;    ///< points of the tool the obstacle potentials act on
 

@@ -102,9 +102,12 @@ class Controller {
   /// How many times a grasp started for a ring, and how many of those grasps closed on nothing.
   int32_t grasp_attempts(int ring) const noexcept { return grasp_attempts_[static_cast<std::size_t>(ring)]; }
   /// The ring the rules want grasped while perception has not found it recently (or its peg is
-  /// unknown), -1 otherwise: what a ring_not_found or peg_not_found stop was waiting for.
+  /// unknown), -1 otherwise: what a ring_not_found or peg_not_found stop was waiting for; after a
+  /// ring_out_of_reach stop where no push or grasp could begin, that ring.
   int8_t awaited_ring() const noexcept { return awaited_ring_; }
   int32_t grasp_failures(int ring) const noexcept { return grasp_failures_[static_cast<std::size_t>(ring)]; }
+  int32_t push_attempts(int ring) const noexcept { return push_attempts_[static_cast<std::size_t>(ring)]; }
+  bool ring_out_of_reach(int ring) const noexcept { return out_of_reach_[static_cast<std::size_t>(ring)]; }
 
  private:
   Status validate(const ControllerInput& in) const noexcept;
@@ -157,6 +160,11 @@ class Controller {
   bool have_width_ = false;
   std::array<int32_t, kMaxRings> grasp_attempts_{};  ///< grasp starts per ring
   std::array<int32_t, kMaxRings> grasp_failures_{};  ///< grasps per ring that closed on nothing
+  std::array<int32_t, kMaxRings> push_attempts_{};   ///< push starts per ring
+  /// per ring: no grasp reaches it (the check refused every candidate when a grasp was due, or on
+  /// the hand's arrival); cleared when a push of it begins
+  std::array<bool, kMaxRings> out_of_reach_{};
+  bool has_push_ = false;  ///< the rules have a push action (configure())
 };
 
 }  // namespace surgauto::core

@@ -69,6 +69,20 @@ struct MotionSettings {
   /// quarter turn of (azimuth of the target seen from the base + this) is chosen, so the wrist
   /// stays near the middle of its range whatever the direction of the target.
   double heading_reference = 3.141592653589793;  ///< the Panda: its hand closes along -y at the ready pose
+  /// m: a push (ActionMotion::kPush) drags the closed fingers this far across the table inside the
+  /// ring's hole, from its side away from what is in the way (MotionPlan::plan_push): the ring moves
+  /// about this far less the gap between the fingers and its tube.
+  double push_distance = 0.05;
+  /// m: along a push the hand (its capsule, obstacles.hand_radius around the closing axis) keeps this
+  /// far beyond its radius from a peg's axis that stands above the hand's bottom, and the pushed ring
+  /// ends this far from every peg's axis and every other ring beyond their radii (the peg's own
+  /// radius is part of it).
+  double push_clearance = 0.008;
+  /// m: the closed fingers in the plane, half of each side: across the closing axis (the finger's
+  /// width; the Panda's: 2 cm) and along it (two fingers' thickness; the Panda's: 2 x 12 mm). A push
+  /// puts them into the ring's hole, which must hold them.
+  double finger_half_width = 0.01;
+  double finger_half_depth = 0.012;
 };
 
 /// The pegs as obstacles of the DMPs. Their radius while an action runs is the action's
@@ -245,6 +259,10 @@ void visit_settings(S& s, V&& v) {
   v("motion.lift_height", s.motion.lift_height);
   v("motion.view_offset", s.motion.view_offset);
   v("motion.heading_reference", s.motion.heading_reference);
+  v("motion.push_distance", s.motion.push_distance);
+  v("motion.push_clearance", s.motion.push_clearance);
+  v("motion.finger_half_width", s.motion.finger_half_width);
+  v("motion.finger_half_depth", s.motion.finger_half_depth);
   v("obstacles.finger_radius", s.obstacles.finger_radius);
   v("obstacles.peg_height", s.obstacles.peg_height);
   v("obstacles.top_margin", s.obstacles.top_margin);

@@ -72,6 +72,8 @@ class GraspTarget {
   /// refused lie outside the workspace) or kRingOutOfReach (every candidate refused). The grasp's
   /// re-aims are counted from here.
   Status choose(const WorldModel& world, int ring, int32_t failures) noexcept;
+  /// What choose() would answer, with nothing changed.
+  Status reach(const WorldModel& world, int ring, int32_t failures) const noexcept;
   /// The one place a frame's candidates are associated with the target.
   Association associate(const WorldModel& world, int ring) const noexcept;
   /// The target's grasp point in this frame (the percept's grasp point when no candidate is in use).

@@ -11,6 +11,7 @@
 //   keep_in_bounds  the floor and the workspace a DMP sample stays within
 //   wrist_way       the wrist's half turn: a turn the DMP takes the way the wrist has room for
 //   choose_heading  which of the two equivalent finger headings to close with
+//   plan_push       where a push puts the closed fingers into a ring's hole, which way it drags them
 //
 // Every function is real-time safe: no allocation, no I/O, no throw.
 #include "surgauto/core/controller_config.hpp"
@@ -58,6 +59,25 @@ class MotionPlan {
   /// Of the two headings of a closing axis, the one nearer `current`, unless it lies more than a
   /// quarter turn (plus hysteresis) from the wrist's middle over `target`.
   double choose_heading(double axis_heading, const Vec3& target, double current) const noexcept;
+
+  /// A push of a ring (ActionMotion::kPush): the closed fingers go down at `start` (inside the
+  /// ring's hole, on its side away from what is in the way, at the height a grasp takes the tube)
+  /// and are dragged straight to `end`; `axis_heading`: the fingers' heading (tool_down's: the
+  /// closing axis) across the drag, so that the hand's narrow side leads and trails.
+  struct Push {
+    Vec3 start = Vec3::Zero(), end = Vec3::Zero();
+    double axis_heading = 0.0;
+  };
+  /// The push of `ring`: away from the nearest peg or other ring perception found (in plan view,
+  /// beyond their radii), or turned from there by 30, 60, ... 180 degrees, the first way along which
+  /// the hand keeps motion.push_clearance beyond obstacles.hand_radius from every peg standing above
+  /// its bottom (from the start), the ring keeps motion.push_clearance from every peg and ring (or
+  /// gets no nearer one already closer at the start), the closed fingers keep off every other ring's
+  /// tube (a ring lying on another is pushed only where the fingers miss the lower one), and they
+  /// stay inside the workspace. False when no way does, when a peg stands
+  /// inside the ring's hole (a push cannot take it off; it needs a lift), or when the hole cannot hold
+  /// the closed fingers.
+  bool plan_push(const WorldModel& world, int ring, Push& out) const noexcept;
 
   /// rad: the most a DMP turns the fingers' heading (wrist_way).
   static constexpr double kMaxDmpTurn = 2.6;

@@ -37,7 +37,12 @@ enum FactIndex : int {
   kFactStageRingsPlaced = kFactAwaitsPlacement + 1,  ///< every ring sits on its peg of the current stage (last or not)
   kFactFinalStage = kFactStageRingsPlaced + 1,       ///< the task is in its last stage
   kFactPlacementsSeen = kFactFinalStage + 1,         ///< every ring's place was seen by perception, not only assumed from its release
-  kFirstDerivedFact = kFactPlacementsSeen + 1,
+  /// + ring: no grasp reaches it: the robot side's check refused every candidate when a grasp of it
+  /// was due, or on the hand's arrival above it (until a push of it begins)
+  kFactRingOutOfReach = kFactPlacementsSeen + 1,
+  kFactPushesExhausted = kFactRingOutOfReach + kMaxRings,  ///< + ring: its pushes reached the maximum
+  kFactMotionDone = kFactPushesExhausted + kMaxRings,      ///< the current action's motion ended where it holds
+  kFirstDerivedFact = kFactMotionDone + 1,
 };
 static_assert(kFirstDerivedFact < kMaxFacts, "no room left for derived facts");
 
@@ -53,6 +58,9 @@ struct FactThresholds {
   /// Looks aside per wait after which none is left (the ontology's maxLookAttempts, surgautoRole
   /// "data:max_look_attempts"): looks >= this.
   int32_t max_look_attempts = 2;
+  /// Pushes per ring after which none is left (the ontology's maxPushAttempts, surgautoRole
+  /// "data:max_push_attempts"): pushes >= this.
+  int32_t max_push_attempts = 2;
   /// ns: a sighting at most this old is recent (the setting perception.ring_not_found_ns, which
   /// Controller::configure copies here; the ontology states no time).
   int64_t ring_recent_ns = 1'000'000'000;
@@ -89,6 +97,14 @@ struct TaskObservation {
   /// every ring's place (on its peg of this stage, or off it) was seen by perception since its
   /// release, not only assumed from where the fingers let it go (WorldModel::placements_seen)
   bool placements_seen = false;
+  /// per ring index: no grasp reaches it (the controller's latch: the check refused every candidate
+  /// when a grasp of it was due, or when the hand arrived above it; cleared when a push of it begins)
+  std::array<bool, kMaxRings> ring_out_of_reach{};
+  /// per ring index: pushes of it begun (never negative)
+  std::array<int32_t, kMaxRings> push_attempts{};
+  /// the current action's own motion has ended where it holds (ActionExecutor::motion_done: a look
+  /// aside after it does not undo that)
+  bool motion_done = false;
 };
 static_assert(kMaxRings == 8, "TaskObservation::ring_sighting_age_ns lists kMaxRings values");
 
@@ -118,9 +134,12 @@ bool ring_attempts_exhausted(const TaskObservation& o, const FactThresholds& t, 
 bool ring_seen_recently(const TaskObservation& o, const FactThresholds& t, int ring) noexcept;
 /// No look aside is left: !can_look, or look_attempts >= t.max_look_attempts.
 bool looks_exhausted(const TaskObservation& o, const FactThresholds& t) noexcept;
+/// Ring `ring` has used up its pushes: push_attempts[ring] >= t.max_push_attempts (false for a ring
+/// index outside [0, ring_count)).
+bool ring_pushes_exhausted(const TaskObservation& o, const FactThresholds& t, int ring) noexcept;
 
 /// Checks an observation: finite numbers, ring_count in range, sequence a permutation of the
-/// rings, no negative grasp attempts (of the task's rings) or look attempts, current action in 0 .. kMaxActions - 1,
+/// rings, no negative grasp or push attempts (of the task's rings) or look attempts, current action in 0 .. kMaxActions - 1,
 /// target ring in range (and present when the current action is one of targeted_actions). Real-time safe.
 Status validate(const TaskObservation& o) noexcept;
 
