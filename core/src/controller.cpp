@@ -154,7 +154,7 @@ Status Controller::decide(const ControllerInput& in, ControllerOutput& out) noex
   if (d.status == Status::kOk && motion_of(d.action) == ActionMotion::kGrasp && d.target_ring >= 0 &&
       (d.action != exec_.action() || d.target_ring != exec_.target_ring())) {
     const auto r = static_cast<std::size_t>(d.target_ring);
-    if (!out_of_reach_[r] && exec_.grasp_reach(world_, d.target_ring, grasp_failures_[r]) == Status::kRingOutOfReach) {
+    if (!out_of_reach_[r] && exec_.grasp_reach(world_, d.target_ring) == Status::kRingOutOfReach) {
       out_of_reach_[r] = true;
       observe_stage(obs);
       fs = compute_facts(obs, config_.thresholds, facts);

@@ -38,7 +38,7 @@ Status GraspTarget::choose(const WorldModel& w, int ring, int32_t failures) noex
   reaims_ = 0;
   const int n = w.candidate_count(ring);
   if (n <= 0) return Status::kOk;
-  if (const Status s = reach(w, ring, failures); s != Status::kOk) return s;
+  if (const Status s = reach(w, ring); s != Status::kOk) return s;
   const bool passed_any = any_passed(w, ring);
   int count = 0;
   for (int k = 0; k < n; ++k) count += usable(w.candidate(ring, k), passed_any) ? 1 : 0;
@@ -54,8 +54,7 @@ Status GraspTarget::choose(const WorldModel& w, int ring, int32_t failures) noex
   return Status::kRingOutOfReach;
 }
 
-Status GraspTarget::reach(const WorldModel& w, int ring, int32_t failures) const noexcept {
-  (void)failures;  // which candidate, not whether one
+Status GraspTarget::reach(const WorldModel& w, int ring) const noexcept {
   const int n = w.candidate_count(ring);
   if (n <= 0) return Status::kOk;
   const bool passed_any = any_passed(w, ring);

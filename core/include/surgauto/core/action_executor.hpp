@@ -163,9 +163,7 @@ class ActionExecutor {
   bool looked() const noexcept { return looking_ && phase_ == MotionPhase::kHold; }
   /// Whether a grasp of `ring` would find a candidate (GraspTarget::choose's answer, nothing changed):
   /// kOk, kOutOfWorkspace or kRingOutOfReach.
-  Status grasp_reach(const WorldModel& world, int ring, int32_t grasp_failures) const noexcept {
-    return target_.reach(world, ring, grasp_failures);
-  }
+  Status grasp_reach(const WorldModel& world, int ring) const noexcept { return target_.reach(world, ring); }
   /// The current action's own motion reached its end (kHold) since it began; a look aside after it
   /// does not undo that.
   bool motion_done() const noexcept { return motion_done_; }

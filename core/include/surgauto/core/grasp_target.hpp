@@ -73,7 +73,7 @@ class GraspTarget {
   /// re-aims are counted from here.
   Status choose(const WorldModel& world, int ring, int32_t failures) noexcept;
   /// What choose() would answer, with nothing changed.
-  Status reach(const WorldModel& world, int ring, int32_t failures) const noexcept;
+  Status reach(const WorldModel& world, int ring) const noexcept;
   /// The one place a frame's candidates are associated with the target.
   Association associate(const WorldModel& world, int ring) const noexcept;
   /// The target's grasp point in this frame (the percept's grasp point when no candidate is in use).
