@@ -514,7 +514,7 @@ Status ActionExecutor::step_dmp(int64_t& left_ns) noexcept {
   }
   const double f = static_cast<double>(dmp_time_ns_) / static_cast<double>(kDmpStepNs);
   const Vec3 before = desired_.position;
-  desired_.position = plan_.keep_in_bounds(dmp_prev_ + (dmp_next_ - dmp_prev_) * f, before, motion_start_, goal_);
+  desired_.position = plan_.keep_in_bounds(dmp_prev_ + (dmp_next_ - dmp_prev_) * f, before, motion_start_, goal_, tick_s_);
   desired_.orientation = dmp_prev_q_.slerp(f, dmp_next_q_);
   return Status::kOk;
 }
@@ -563,6 +563,7 @@ Status ActionExecutor::advance(int64_t dt_ns, int64_t now_ns, const Pose& setpoi
   world_ = &w;
   field_ = field;
   now_ns_ = now_ns;
+  tick_s_ = seconds(dt_ns);
   setpoint_q_ = setpoint.orientation;
   gripper_width_ = gripper_width;
   int64_t left = dt_ns;

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace surgauto::core {
 namespace {
@@ -299,6 +300,33 @@ void Controller::observe_stage(TaskObservation& obs) const noexcept {
   obs.push_attempts = push_attempts_;
   for (int i = 0; i < config_.settings.task.ring_count; ++i)
     obs.ring_out_of_reach[static_cast<std::size_t>(i)] = out_of_reach_[static_cast<std::size_t>(i)];
+  observe_piles(obs);
+}
+
+void Controller::observe_piles(TaskObservation& obs) const noexcept {
+  // Ring j lies on ring i: both seen lying off their pegs (not carried: j's centre no higher above
+  // the table than a ring standing on its rim), overlapping in plan view (the centres nearer than
+  // the two major radii and a tube), j's centre more than half a tube radius higher, and j last
+  // seen whole (a fit of the part of a ring the arm leaves in view lands centimetres off).
+  const TaskSettings& task = config_.settings.task;
+  const double r = task.ring_minor_radius, table = config_.settings.limits.table_height;
+  auto lying = [&](int i) {
+    const double big = task.ring_major_radius[static_cast<std::size_t>(i)];
+    return world_.ring_seen(i) && !world_.ring_on_peg(i) && world_.ring_centre(i).z() - table <= 2.0 * big + r;
+  };
+  for (int i = 0; i < task.ring_count; ++i) {
+    if (!lying(i)) continue;
+    const Vec3& ci = world_.ring_centre(i);
+    double highest = -std::numeric_limits<double>::infinity();
+    for (int j = 0; j < task.ring_count; ++j) {
+      if (j == i || !lying(j) || !world_.ring_seen_whole(j)) continue;
+      const Vec3& cj = world_.ring_centre(j);
+      const double reach = task.ring_major_radius[static_cast<std::size_t>(i)] + task.ring_major_radius[static_cast<std::size_t>(j)] + r;
+      if (std::hypot(cj.x() - ci.x(), cj.y() - ci.y()) >= reach || cj.z() - ci.z() <= 0.5 * r || cj.z() <= highest) continue;
+      highest = cj.z();
+      obs.covered_by[static_cast<std::size_t>(i)] = static_cast<int8_t>(j);
+    }
+  }
 }
 
 bool Controller::look_aside() noexcept {

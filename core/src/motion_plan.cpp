@@ -101,13 +101,21 @@ Vec3 MotionPlan::lift_goal(const WorldModel& w, int ring, const Vec3& from) cons
   return goal;
 }
 
-Vec3 MotionPlan::keep_in_bounds(const Vec3& desired, const Vec3& before, const Vec3& motion_start, const Vec3& goal) const noexcept {
+Vec3 MotionPlan::keep_in_bounds(const Vec3& desired, const Vec3& before, const Vec3& motion_start, const Vec3& goal,
+                                double dt) const noexcept {
   // The floor includes `before`: a floor that rose under the tool (a goal raised mid-gesture) holds
   // it where it is rather than lifting it in one tick; the DMP climbs by itself.
   const double ends = std::fmin(std::fmin(motion_start.z(), goal.z()), before.z());
   const double floor = std::fmax(ends, s_->limits.table_height + s_->motion.min_grasp_height);
   Vec3 x = desired;
   x.z() = std::fmax(x.z(), floor);
+  // Coming down onto the floor, it brakes: no faster than it can stop at kFloorBraking of the
+  // set-point's acceleration limit. A sample cut off at the floor in one tick would leave the
+  // safety filter, still moving down at the DMP's speed, to stop by itself below the floor (by
+  // v^2 / 2a: 2 cm from 0.4 m/s at 4 m/s^2), where the hand meets what the floor keeps it above.
+  const double above = before.z() - floor;
+  if (above > 0.0 && dt > 0.0)
+    x.z() = std::fmax(x.z(), before.z() - dt * std::sqrt(2.0 * kFloorBraking * s_->limits.max_acceleration * above));
   // A sample between two inside points runs along the boundary; one that began outside is not
   // pulled in by more than it moves.
   const Vec3 lo = s_->limits.workspace_min.cwiseMin(before), hi = s_->limits.workspace_max.cwiseMax(before);

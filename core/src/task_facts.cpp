@@ -16,11 +16,18 @@ bool gripper_holds_ring(const TaskObservation& o, const FactThresholds& t) noexc
 }
 
 int next_ring(const TaskObservation& o) noexcept {
-  for (int i = 0; i < o.ring_count && i < kMaxRings; ++i) {
+  int next = -1;
+  for (int i = 0; i < o.ring_count && i < kMaxRings && next < 0; ++i) {
     const int r = o.sequence[static_cast<std::size_t>(i)];
-    if (r >= 0 && r < o.ring_count && !o.ring_on_peg[static_cast<std::size_t>(r)]) return r;
+    if (r >= 0 && r < o.ring_count && !o.ring_on_peg[static_cast<std::size_t>(r)]) next = r;
   }
-  return -1;
+  // Up the pile: the ring lying on it first (a cycle, which no pile has, ends after ring_count steps).
+  for (int k = 0; k < o.ring_count && next >= 0; ++k) {
+    const int top = o.covered_by[static_cast<std::size_t>(next)];
+    if (top < 0 || top >= o.ring_count || top == next || o.ring_on_peg[static_cast<std::size_t>(top)]) break;
+    next = top;
+  }
+  return next;
 }
 
 bool ring_attempts_exhausted(const TaskObservation& o, const FactThresholds& t, int ring) noexcept {
@@ -55,9 +62,12 @@ Status validate(const TaskObservation& o) noexcept {
     if (r < 0 || r >= o.ring_count || seen[static_cast<std::size_t>(r)]) return Status::kInvalidInput;
     seen[static_cast<std::size_t>(r)] = true;
   }
-  for (int r = 0; r < o.ring_count; ++r)
+  for (int r = 0; r < o.ring_count; ++r) {
     if (o.grasp_attempts[static_cast<std::size_t>(r)] < 0 || o.push_attempts[static_cast<std::size_t>(r)] < 0)
       return Status::kInvalidInput;
+    const int top = o.covered_by[static_cast<std::size_t>(r)];
+    if (top < -1 || top >= o.ring_count || top == r) return Status::kInvalidInput;
+  }
   if (o.look_attempts < 0) return Status::kInvalidInput;
   if (o.target_ring < -1 || o.target_ring >= o.ring_count) return Status::kInvalidInput;
   const bool needs_target = ((o.targeted_actions >> o.current_action) & 1u) != 0;

@@ -417,6 +417,38 @@ TEST(KnowledgeRules, AttemptsExhaustedIsAPredicateOfTheCountAndTheMaximum) {
   EXPECT_EQ(core::compute_facts(o, t, f), core::Status::kInvalidInput);
 }
 
+TEST(KnowledgeRules, ARingUnderAnotherIsTakenAfterTheOneOnTop) {
+  // Found on physics (seed 24122030, episode 64): the red ring, dropped, came to rest on the green
+  // one, the first of the sequence; no grasp of the green ring keeps a finger off the red one, and
+  // the task stopped. The next ring is the one on top, then the one beneath.
+  const auto e = st::shipped_engine();
+  auto o = observation(TaskAction::kMoveToStart, -1, Grip::kOpen, false, kNone, true);  // sequence green, red, blue
+  ASSERT_EQ(core::next_ring(o), 1);
+  o.covered_by[1] = 0;  // red lies on green
+  EXPECT_EQ(core::next_ring(o), 0);
+  const auto d = st::decide(e, o);
+  EXPECT_EQ(d.action, TaskAction::kMoveAndGrasp);
+  EXPECT_EQ(d.target_ring, 0);
+  EXPECT_EQ(st::decided_by(d), "rule-2-move-and-grasp[ring_red]");
+  // Up the pile: blue on red on green.
+  o.covered_by[0] = 2;
+  EXPECT_EQ(core::next_ring(o), 2);
+  // A ring on top that sits on its peg is not taken off it.
+  o.ring_on_peg[2] = true;
+  EXPECT_EQ(core::next_ring(o), 0);
+  o.ring_on_peg[2] = false;
+  // A cycle (no pile has one) ends after ring_count steps; an index outside the task, or the ring
+  // itself, is invalid input.
+  o.covered_by = {2, 0, 1, -1, -1, -1, -1, -1};
+  EXPECT_GE(core::next_ring(o), 0);
+  core::TaskFacts f;
+  core::FactThresholds t;
+  o.covered_by = {-1, 3, -1, -1, -1, -1, -1, -1};
+  EXPECT_EQ(core::compute_facts(o, t, f), core::Status::kInvalidInput);
+  o.covered_by = {-1, 1, -1, -1, -1, -1, -1, -1};
+  EXPECT_EQ(core::validate(o), core::Status::kInvalidInput);
+}
+
 TEST(KnowledgeRules, ARingIsSeenRecentlyUpToTheThresholdAndOnlyWhenSeenSinceItsRelease) {
   auto o = st::observation(TaskAction::kDrop, 0, st::Grip::kOpen, false, {false, false, false});
   core::FactThresholds t;

@@ -10,7 +10,8 @@
 // on-peg facts) and the priority choice (which action, and which ring, wins when several rules
 // fire); core's next-ring fact, core's decision and Konclude's inferences taken by priority must
 // all equal it.
-// Konclude traps handled here: always -w 2 and a timeout (it can hang otherwise), and any
+// Konclude traps handled here: always -w 2 and a timeout (it can hang otherwise; a call that
+// hung is made again, at most twice), and any
 // "{error}" line fails the test (its exit code is 0 even when parsing failed).
 #include <algorithm>
 #include <array>
@@ -52,9 +53,22 @@ std::string read_text(const std::string& path) {
 }
 
 std::string konclude_command(const std::string& what, const std::string& in, const std::string& out) {
-  std::string c = "timeout 600 " + std::string(konclude()) + " " + what + " -w 2 -i '" + in + "'";
+  std::string c = "timeout 180 " + std::string(konclude()) + " " + what + " -w 2 -i '" + in + "'";
   if (!out.empty()) c += " -o '" + out + "'";
   return c;
+}
+
+// Konclude now and then hangs on an input it answers in 40 s on the next call (seen once in a
+// ctest -j2 run: the FLS batch at the ctest timeout of 600 s; alone, the same batch took 38 s).
+// A call `timeout` ended (exit 124) is made again, at most twice, with the same input; the answer
+// then read is checked as any other.
+RunResult run_konclude(const std::string& what, const std::string& in, const std::string& out) {
+  RunResult r = run(konclude_command(what, in, out));
+  for (int again = 0; again < 2 && r.exit_code == 124; ++again) {
+    std::fprintf(stderr, "Konclude hung on %s (timeout 180 s): called again\n", in.c_str());
+    r = run(konclude_command(what, in, out));
+  }
+  return r;
 }
 
 void expect_no_error_lines(const RunResult& r) {
@@ -81,7 +95,7 @@ class KoncludeTask : public ::testing::TestWithParam<const char*> {};
 INSTANTIATE_TEST_SUITE_P(Tasks, KoncludeTask, ::testing::ValuesIn(st::kTasks));
 
 TEST_P(KoncludeTask, OntologyIsConsistent) {
-  const RunResult r = run(konclude_command("consistency", st::task_ontology_path(GetParam()), ""));
+  const RunResult r = run_konclude("consistency", st::task_ontology_path(GetParam()), "");
   expect_no_error_lines(r);
   EXPECT_NE(r.output.find("is consistent"), std::string::npos) << r.output;
 }
@@ -336,7 +350,7 @@ TEST_P(KoncludeTask, InferredClassesAndChoicesMatchTheEngineAndTheOracleOnRandom
     const std::string out = std::string(SURGAUTO_BINARY_DIR) + "/konclude_situations" + tag + ".realized.owx";
     std::ofstream(in) << text;
     std::remove(out.c_str());
-    const RunResult r = run(konclude_command("realization", in, out));
+    const RunResult r = run_konclude("realization", in, out);
     ++calls;
     expect_no_error_lines(r);
 

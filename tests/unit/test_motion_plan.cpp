@@ -6,6 +6,7 @@
 
 #include "core_world_fixture.hpp"
 #include "surgauto/core/motion_plan.hpp"
+#include "surgauto/core/safety_filter.hpp"
 
 using namespace surgauto;
 using namespace surgauto::core;
@@ -74,12 +75,48 @@ TEST(MotionPlan, ADmpSampleStaysAboveTheLowerOfItsEndsAndInsideTheWorkspace) {
   Fixture f;
   const LimitSettings& l = f.h.cfg.settings.limits;
   const Vec3 start(0.40, 0.0, 0.20), goal(0.50, 0.10, 0.10);
-  EXPECT_DOUBLE_EQ(f.plan.keep_in_bounds(Vec3(0.45, 0.05, 0.05), Vec3(0.45, 0.05, 0.12), start, goal).z(), 0.10);
-  const Vec3 out = f.plan.keep_in_bounds(Vec3(l.workspace_max.x() + 0.1, 0.0, 0.2), Vec3(0.5, 0.0, 0.2), start, goal);
+  EXPECT_DOUBLE_EQ(f.plan.keep_in_bounds(Vec3(0.45, 0.05, 0.05), Vec3(0.45, 0.05, 0.12), start, goal, 0.0).z(), 0.10);
+  const Vec3 out = f.plan.keep_in_bounds(Vec3(l.workspace_max.x() + 0.1, 0.0, 0.2), Vec3(0.5, 0.0, 0.2), start, goal, 0.004);
   EXPECT_DOUBLE_EQ(out.x(), l.workspace_max.x());
   // Begun outside: not pulled in by more than it moves.
   const Vec3 before(l.workspace_max.x() + 0.05, 0.0, 0.2);
-  EXPECT_DOUBLE_EQ(f.plan.keep_in_bounds(before + Vec3(0.01, 0, 0), before, before, goal).x(), before.x());
+  EXPECT_DOUBLE_EQ(f.plan.keep_in_bounds(before + Vec3(0.01, 0, 0), before, before, goal, 0.004).x(), before.x());
+}
+
+// Found on physics (seed 24122030, episodes 942 and 971): a gesture's DMP came down at 0.4 m/s
+// onto its floor (the pre-grasp's height) and was cut off there in one tick; the safety filter,
+// braking by itself at 4 m/s^2, went 1.4-1.9 cm below the floor, and the hand met a neighbouring
+// ring and a peg's top. Coming down onto the floor the sample brakes, and the real filter following
+// it stays within a millimetre of the floor.
+TEST(MotionPlan, ADmpSampleComingDownOntoItsFloorBrakesSoThatTheSafetyFilterStopsThere) {
+  Fixture f;
+  const LimitSettings& l = f.h.cfg.settings.limits;
+  const Vec3 start(0.40, 0.0, 0.30), goal(0.50, 0.10, 0.10);
+  constexpr double kDt = 0.004, kSpeed = 0.4;
+  auto lowest = [&](bool brake) {
+    SafetyFilter filter;
+    filter.configure(l);
+    Pose p{start, tool_down(0.0)};
+    filter.reset(p);
+    Vec3 before = start, dmp = start;
+    double low = 1e9, max_drop = 0;
+    for (int k = 0; k < 1000; ++k) {
+      dmp.z() -= kSpeed * kDt;  // a DMP sample going on down past the floor
+      const Vec3 x = f.plan.keep_in_bounds(dmp, before, start, goal, brake ? kDt : 0.0);
+      max_drop = std::fmax(max_drop, before.z() - x.z());
+      before = x;
+      p.position = x;
+      filter.track(p, kDt);
+      low = std::fmin(low, filter.pose().position.z());
+    }
+    EXPECT_DOUBLE_EQ(before.z(), goal.z()) << "it ends on the floor";
+    EXPECT_LE(max_drop, kSpeed * kDt + 1e-12) << "never faster than the DMP";
+    return low;
+  };
+  EXPECT_GE(lowest(true), goal.z() - 0.001);
+  // Cut off in one tick (dt 0: no braking), the same filter overshoots by centimetres: what the
+  // braking is for.
+  EXPECT_LT(lowest(false), goal.z() - 0.01);
 }
 
 TEST(MotionPlan, AHalfTurnOfTheFingersGoesTheWayTheWristHasRoomFor) {

@@ -280,6 +280,86 @@ TEST(GraspCheck, ANeighbourThatMovesAwayIsCheckedAgain) {
   EXPECT_TRUE(lifted.rings[core::kColourRed].candidates[0].passed());
 }
 
+TEST(GraspCheck, AnAnswerIsReusedOnlyForTheGraspPointItWasFoundFor) {
+  // Found on physics (seed 24122030, episode 432): a ring dropped against a neighbour was checked
+  // while it still rocked, its grasp point beside the neighbour 8 mm higher than where it came to
+  // rest, 1 mm from the same centre; the fingertips there passed above the neighbour, and that
+  // answer was reused for the lower point: a pad came down on the neighbour. Here candidate 0 of the
+  // red ring, facing the blue ring 1 cm off, is first seen 2 cm up (the fingertips above the blue
+  // ring's top and margin: passed), then at rest with the same centre: checked again, refused.
+  const scene::Board b = board_with_neighbour(0.01);
+  robot::GraspCheckOptions o;
+  o.want_reachable = 8;
+  auto rocking = [&] {
+    core::Percept p = percept_with_neighbour(b);
+    p.rings[core::kColourRed].candidates[0].point.z() += 0.02;
+    return p;
+  };
+  auto answers = [&](const robot::GraspCheckOptions& opt, bool& first, bool& at_rest) {
+    robot::GraspChecker checker(b, kReady, opt);
+    core::Percept p = rocking();
+    checker.check(p);
+    first = p.rings[core::kColourRed].candidates[0].passed();
+    core::Percept settled = percept_with_neighbour(b);
+    checker.check(settled);
+    at_rest = settled.rings[core::kColourRed].candidates[0].passed();
+  };
+  bool first = false, at_rest = true;
+  answers(o, first, at_rest);
+  ASSERT_TRUE(first) << "2 cm up the fingertips stay above the blue ring";
+  EXPECT_FALSE(at_rest) << "at rest the same grasp puts a pad on the blue ring";
+  // Matched by the centre and the angle alone (what the cache did before), the stale pass stays.
+  o.point_reuse_distance = 1.0;
+  answers(o, first, at_rest);
+  EXPECT_TRUE(at_rest);
+}
+
+TEST(GraspCheck, ARingLyingOnAnotherIsGraspedAboveIt) {
+  // Found on physics (seed 24122030, episodes 178 and 486): a ring dropped onto another has no grasp
+  // whose fingers stay off the ring beneath, and every candidate was refused. Here the red ring
+  // lies on the blue one (its centre 3 r up, candidate 0 right over the blue ring's tube, whose top
+  // is 2 r up). Its fingers' lowest point is 5 mm below the tool centre (the finger boxes of the
+  // URDF end 0.1084 m below the flange, the TCP 0.1034: by hand), 1 mm above the blue ring's top:
+  // raised by 2 mm they clear it by neighbour_top_clearance (3 mm) and still reach 3 mm below the
+  // tube's centre (more than a third of r). So candidate 0 passes with its point 2 mm up; with no
+  // raise allowed it is refused.
+  scene::Board b = board_with_neighbour(-2 * kMinor);
+  b.rings[0].centre.z() = 3 * kMinor;
+  auto on_blue = [&] {
+    core::Percept p = percept_with_neighbour(b);
+    core::RingPercept& red = p.rings[core::kColourRed];
+    red.centre.z() = 3 * kMinor;
+    for (int k = 0; k < red.candidate_count; ++k) red.candidates[static_cast<std::size_t>(k)].point.z() = 3 * kMinor;
+    return p;
+  };
+  robot::GraspCheckOptions o;
+  o.want_reachable = 8;
+  const double blue_top = 2 * kMinor;
+  core::Percept p = on_blue();
+  ASSERT_NEAR(p.rings[core::kColourRed].candidates[0].point.x(), b.rings[1].centre.x() - kMajor, 1e-12) << "over the blue tube";
+  robot::GraspChecker checker(b, kReady, o);
+  checker.check(p);
+  const core::GraspCandidate& c0 = p.rings[core::kColourRed].candidates[0];
+  ASSERT_TRUE(c0.passed());
+  EXPECT_NEAR(c0.point.z(), 3 * kMinor + 0.002, 2e-4);
+  EXPECT_GE(c0.point.z() - 0.005, blue_top + o.neighbour_top_clearance - 2e-4) << "the fingertips above the blue ring";
+  EXPECT_LE(c0.point.z() - 0.005, 3 * kMinor - o.raised_grip_depth * kMinor) << "and still down the red tube";
+  // The candidate facing away from the blue ring is not raised.
+  EXPECT_TRUE(p.rings[core::kColourRed].candidates[4].passed());
+  EXPECT_DOUBLE_EQ(p.rings[core::kColourRed].candidates[4].point.z(), 3 * kMinor);
+  // Reused on the next frame, raised the same.
+  core::Percept again = on_blue();
+  checker.check(again);
+  EXPECT_TRUE(again.rings[core::kColourRed].candidates[0].passed());
+  EXPECT_DOUBLE_EQ(again.rings[core::kColourRed].candidates[0].point.z(), c0.point.z());
+  // No raise: refused, as before.
+  o.raised_grip_depth = -1.0;
+  core::Percept flat = on_blue();
+  robot::GraspChecker unraised(b, kReady, o);
+  unraised.check(flat);
+  EXPECT_FALSE(flat.rings[core::kColourRed].candidates[0].passed());
+}
+
 TEST(GraspCheck, ANeighbourTheArmHidesIsStillKeptClearOf) {
   // Candidate 0 of the red ring is refused beside the blue ring. A later frame does not find the
   // blue ring (the arm hides it) and finds the red one 4 mm off (so its candidates are checked
@@ -308,6 +388,38 @@ TEST(GraspCheck, ANeighbourTheArmHidesIsStillKeptClearOf) {
   core::Percept never = hidden();
   fresh.check(never);
   EXPECT_TRUE(never.rings[core::kColourRed].candidates[0].passed()) << "no blue ring ever found";
+}
+
+TEST(GraspCheck, ANeighboursPartFitDoesNotMoveItWhereItWasSeenWhole) {
+  // Found on physics (seed 24122030, episode 64): the arm hid most of the red ring, the fit of what
+  // it left in view put the red ring 6 cm off, on the green one, and every grasp of the green ring
+  // was refused. Here the blue ring, seen whole 8 cm beyond the red one, is then fitted in part 1 cm
+  // beyond it (and the red ring 4 mm off, so its candidates are checked again): the blue ring stays
+  // where it was seen whole, and candidate 0 still passes. A checker that never saw it whole takes
+  // the part fit, and refuses candidate 0.
+  const scene::Board far = board_with_neighbour(0.08), near = board_with_neighbour(0.01);
+  robot::GraspCheckOptions o;
+  o.want_reachable = 8;
+  auto part_fit = [&] {
+    core::Percept p = percept_with_neighbour(near);
+    p.rings[core::kColourBlue].partial = true;
+    auto& r = p.rings[core::kColourRed];
+    r.centre.y() += 0.004;
+    for (int k = 0; k < r.candidate_count; ++k) r.candidates[static_cast<std::size_t>(k)].point.y() += 0.004;
+    return p;
+  };
+  robot::GraspChecker checker(far, kReady, o);
+  core::Percept whole = percept_with_neighbour(far);
+  checker.check(whole);
+  ASSERT_TRUE(whole.rings[core::kColourRed].candidates[0].passed());
+  core::Percept later = part_fit();
+  checker.check(later);
+  EXPECT_TRUE(later.rings[core::kColourRed].candidates[0].checked());
+  EXPECT_TRUE(later.rings[core::kColourRed].candidates[0].passed()) << "the blue ring is where it was seen whole";
+  robot::GraspChecker fresh(far, kReady, o);
+  core::Percept only_part = part_fit();
+  fresh.check(only_part);
+  EXPECT_FALSE(only_part.rings[core::kColourRed].candidates[0].passed()) << "never seen whole: the part fit is all there is";
 }
 
 TEST(GraspCheck, NoPadComesDownOnTheCrestOfTheRingsOwnTube) {

@@ -183,9 +183,10 @@ int GraspChecker::neighbours_of(const core::Percept& p, int slot, std::array<Nei
   return n;
 }
 
-bool GraspChecker::clear_of_neighbours(const Frames& frames, double minor) const {
-  if (options_.neighbour_clearance < 0 || neighbour_count_ == 0) return true;
-  const double m = options_.neighbour_clearance;
+double GraspChecker::neighbour_raise(const Frames& frames, double minor) const {
+  if (options_.neighbour_clearance < 0 || neighbour_count_ == 0) return 0.0;
+  const double m = options_.neighbour_clearance, above = std::max(0.0, options_.neighbour_top_clearance);
+  double raise = 0.0;
   for (const int index : finger_shapes_) {
     // The finger swept from open_finger in to the tube (the pads on it): the hull of both places.
     const Footprint f = finger_footprint(model_.shapes[static_cast<std::size_t>(index)], frames, options_.open_finger, minor);
@@ -193,7 +194,7 @@ bool GraspChecker::clear_of_neighbours(const Frames& frames, double minor) const
       const Neighbour& nb = neighbours_[static_cast<std::size_t>(j)];
       const double tilt_sin = std::sqrt(std::max(0.0, 1.0 - nb.axis.z() * nb.axis.z()));
       const double top = nb.centre.z() + nb.minor + nb.major * tilt_sin;
-      if (f.z_min > top + m) continue;  // the finger stays above it
+      if (f.z_min > top + above) continue;  // the finger stays above it
       double near = 0, far = 0;
       distance_range(f, nb.centre.head<2>(), near, far);
       // Flat (within 10 degrees): its tube is the annulus R - r .. R + r in plan view; tilted: the
@@ -201,10 +202,17 @@ bool GraspChecker::clear_of_neighbours(const Frames& frames, double minor) const
       const bool flat = lies_flat(nb.axis);
       const double outer = nb.major + nb.minor + m;
       const double inner = flat ? nb.major - nb.minor - m : -1.0;
-      if (near < outer && far > inner) return false;
+      if (near < outer && far > inner) raise = std::max(raise, top + above - f.z_min);
     }
   }
-  return true;
+  return raise;
+}
+
+double GraspChecker::fingers_bottom(const Frames& frames) const {
+  double z = 1e300;
+  for (const int index : finger_shapes_)
+    z = std::min(z, finger_footprint(model_.shapes[static_cast<std::size_t>(index)], frames, options_.open_finger, options_.open_finger).z_min);
+  return z;
 }
 
 bool GraspChecker::straddles_own_tube(const Frames& frames, const core::Vec3& centre, int colour) const {
@@ -296,7 +304,9 @@ bool GraspChecker::placeable(const core::Vec3& offset, int colour, double headin
   return ik_->segment_free(q_pre, q_rel, minor);
 }
 
-bool GraspChecker::reachable(const core::Vec3& point, const core::Vec3& centre, int colour, double radial_heading, double& heading_out) {
+bool GraspChecker::reachable(const core::Vec3& point, const core::Vec3& centre, int colour, double radial_heading, double& heading_out,
+                             double& raise_out) {
+  raise_out = 0.0;
   core::Vec3 grasp = point;
   grasp.z() = std::fmax(grasp.z(), board_.table_height + options_.min_grasp_height);
   if (std::hypot(grasp.x(), grasp.y()) < options_.min_reach) return false;
@@ -326,10 +336,22 @@ bool GraspChecker::reachable(const core::Vec3& point, const core::Vec3& centre, 
     if (!ik_->segment_free(q_pre, q_grasp, options_.finger)) continue;  // the straight descent
     Frames frames;
     kin_->frames(q_grasp, frames);
-    if (!clear_of_neighbours(frames, minor_of(colour))) continue;     // no finger on another ring
+    // No finger on another ring: where one would come down on a neighbour, the grasp held higher,
+    // above that ring's top, if the pads still reach far enough down the tube.
+    const double minor = minor_of(colour);
+    const double raise = neighbour_raise(frames, minor);
+    if (raise > 0.0) {
+      if (options_.raised_grip_depth < 0 || fingers_bottom(frames) + raise > point.z() - options_.raised_grip_depth * minor) continue;
+      const core::Vec3 raised = grasp + core::Vec3(0, 0, raise);
+      if (!pose_free(raised, h, q_pre, q_grasp)) continue;
+      if (!ik_->segment_free(q_pre, q_grasp, options_.finger)) continue;
+      kin_->frames(q_grasp, frames);
+      if (neighbour_raise(frames, minor) > 1e-4) continue;  // the raised pose's own fingers, as solved
+    }
     if (!straddles_own_tube(frames, centre, colour)) continue;          // nor on this one's tube
     if (!placeable(point - centre, colour, h, q_grasp)) continue;        // and the place
     heading_out = h;
+    raise_out = raise;
     return true;
   }
   return false;
@@ -338,7 +360,11 @@ bool GraspChecker::reachable(const core::Vec3& point, const core::Vec3& centre, 
 void GraspChecker::check(core::Percept& p) {
   update_pegs(p);
   for (std::size_t j = 0; j < p.rings.size(); ++j)
-    if (p.rings[j].found) last_seen_[j] = {true, p.rings[j].centre, p.rings[j].axis};
+    // Where a neighbour is: its last whole sighting (a fit of the part the arm leaves in view lands
+    // centimetres off: one put the red ring on the green one, 6 cm from where it lay, and every
+    // grasp of the green ring was refused: seed 24122030, episode 64); a part fit only when it was
+    // never seen whole.
+    if (p.rings[j].found && (!p.rings[j].partial || !last_seen_[j].whole)) last_seen_[j] = {true, !p.rings[j].partial, p.rings[j].centre, p.rings[j].axis};
   if (!pegs_set_) return;  // nothing calibrated to check against yet
   for (int s = 0; s < static_cast<int>(p.rings.size()); ++s) {
     core::RingPercept& r = p.rings[static_cast<std::size_t>(s)];
@@ -354,6 +380,16 @@ void GraspChecker::check(core::Percept& p) {
       // re-checking on that wander alone would let the answers change from frame to frame.
       reuse = a.slot == b.slot && (a.centre - b.centre).norm() <= options_.neighbour_reuse_distance && lies_flat(a.axis) == lies_flat(b.axis);
     }
+    // Each answer for its own grasp point: a candidate matched to one found for a point farther
+    // off (the ring tilted, or checked while it still rocked) has them all checked again.
+    for (int k = 0; reuse && k < r.candidate_count; ++k) {
+      const core::GraspCandidate& g = r.candidates[static_cast<std::size_t>(k)];
+      const double ang = planar_angle(g.point - r.centre);
+      for (int j = 0; j < c.count; ++j)
+        if (std::abs(wrap(ang - c.angle[static_cast<std::size_t>(j)])) < 10.0 * kPi / 180.0 && c.checked[static_cast<std::size_t>(j)] &&
+            (g.point - c.point[static_cast<std::size_t>(j)]).norm() > options_.point_reuse_distance)
+          reuse = false;
+    }
     if (reuse) {
       for (int k = 0; k < r.candidate_count; ++k) {
         core::GraspCandidate& g = r.candidates[static_cast<std::size_t>(k)];
@@ -361,7 +397,10 @@ void GraspChecker::check(core::Percept& p) {
         for (int j = 0; j < c.count; ++j)
           if (std::abs(wrap(ang - c.angle[static_cast<std::size_t>(j)])) < 10.0 * kPi / 180.0) {
             g.verdict = core::make_verdict(c.checked[static_cast<std::size_t>(j)], c.reachable[static_cast<std::size_t>(j)]);
-            if (g.passed()) g.heading = c.heading[static_cast<std::size_t>(j)];
+            if (g.passed()) {
+              g.heading = c.heading[static_cast<std::size_t>(j)];
+              g.point.z() += c.raise[static_cast<std::size_t>(j)];
+            }
           }
       }
       continue;
@@ -377,12 +416,15 @@ void GraspChecker::check(core::Percept& p) {
       core::GraspCandidate& g = r.candidates[static_cast<std::size_t>(k)];
       const auto ks = static_cast<std::size_t>(k);
       c.angle[ks] = planar_angle(g.point - r.centre);
+      c.point[ks] = g.point;
       if (passed >= options_.want_reachable) continue;  // enough: the rest stay unchecked
-      double h = g.heading;
-      const bool ok = reachable(g.point, r.centre, s, g.heading, h);
+      double h = g.heading, raise = 0.0;
+      const bool ok = reachable(g.point, r.centre, s, g.heading, h, raise);
       g.verdict = ok ? core::Verdict::kPassed : core::Verdict::kRefused;
       if (ok) {
         g.heading = h;
+        g.point.z() += raise;  // held above the neighbour it lies on (0 for most)
+        c.raise[ks] = raise;
         ++passed;
       }
       c.checked[ks] = true;

@@ -258,6 +258,7 @@ class ActionExecutor {
   int64_t open_since_ns_ = 0;  ///< when the fingers last began to open on a ring (kOpen, kRetreat)
   double gripper_width_ = 0;   ///< the measured width at the last advance, m
   int64_t now_ns_ = 0;  ///< the clock at the last advance (a release entered between ticks takes it)
+  double tick_s_ = 0.0;  ///< s: the last advance's real period (the floor's braking, keep_in_bounds)
   int64_t blocked_since_ns_ = -1;  ///< a descent's set-point at its goal, the tool not there, since; -1: not so
   int64_t close_since_ns_ = 0;  ///< when the fingers last began to close on a grasp (kClose)
   Vec3 measured_ = Vec3::Zero();  ///< the measured tool position at the last advance

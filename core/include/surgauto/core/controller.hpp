@@ -126,6 +126,7 @@ class Controller {
   bool chooses_look(const Decision& d) const noexcept { return d.status == Status::kOk && motion_of(d.action) == ActionMotion::kLookAside; }
   /// The parts of the tick's observation a stage advance changes: the stage, each ring on its
   /// peg of it, whether every place was seen, the grasp attempts and the perceived order.
+  void observe_piles(TaskObservation& obs) const noexcept;  ///< covered_by: which ring lies on which
   void observe_stage(TaskObservation& obs) const noexcept;
   Status enter(ActionId action, int8_t ring) noexcept;
   ActionMotion motion_of(ActionId a) const noexcept { return core::motion_of(config_.rules, a); }

@@ -49,9 +49,12 @@ class MotionPlan {
   /// Straight up by lift_height from `from`; a ring whose centre lies within its major radius of a
   /// peg's axis, below the top, is also moved over by its offset from that axis (the nearest such peg).
   Vec3 lift_goal(const WorldModel& world, int ring, const Vec3& from) const noexcept;
-  /// A DMP sample `desired`, moved from `before`, kept no lower than the lower of the motion's two
-  /// ends and of `before` (and than the fingers grasp), and inside the workspace widened to `before`.
-  Vec3 keep_in_bounds(const Vec3& desired, const Vec3& before, const Vec3& motion_start, const Vec3& goal) const noexcept;
+  /// A DMP sample `desired`, moved from `before` in `dt` seconds, kept no lower than the lower of the
+  /// motion's two ends and of `before` (and than the fingers grasp), coming down onto that floor no
+  /// faster than it can stop there at kFloorBraking x limits.max_acceleration (v = sqrt(2 a h)), and
+  /// inside the workspace widened to `before`.
+  Vec3 keep_in_bounds(const Vec3& desired, const Vec3& before, const Vec3& motion_start, const Vec3& goal,
+                      double dt) const noexcept;
   /// The orientation a DMP from (from, from_q) to (to, to_q) turns to: to_q when the turn of the
   /// heading relative to the wrist's middle is at most kMaxDmpTurn, else kMaxDmpTurn of it, the way
   /// that never crosses the half turn opposite the wrist's middle.
@@ -83,6 +86,10 @@ class MotionPlan {
   static constexpr double kMaxDmpTurn = 2.6;
   /// rad: a heading already chosen is kept while it is this far past a quarter turn from the reference.
   static constexpr double kHeadingHysteresis = 0.35;
+  /// The share of limits.max_acceleration a DMP sample brakes at onto its floor (keep_in_bounds): a
+  /// quarter, so that the safety filter, whose own braking reaches the whole limit, follows it down
+  /// without overshooting the floor.
+  static constexpr double kFloorBraking = 0.25;
 
  private:
   const ControllerSettings* s_ = nullptr;

@@ -105,8 +105,11 @@ struct TaskObservation {
   /// the current action's own motion has ended where it holds (ActionExecutor::motion_done: a look
   /// aside after it does not undo that)
   bool motion_done = false;
+  /// per ring index: the ring lying on it (off its peg, the two overlapping in plan view, its centre
+  /// higher), -1 for none. The next ring is then the one on top (next_ring).
+  std::array<int8_t, kMaxRings> covered_by{-1, -1, -1, -1, -1, -1, -1, -1};
 };
-static_assert(kMaxRings == 8, "TaskObservation::ring_sighting_age_ns lists kMaxRings values");
+static_assert(kMaxRings == 8, "TaskObservation::ring_sighting_age_ns and covered_by list kMaxRings values");
 
 /// The facts of one tick plus the two numbers the engine keeps when no rule decides.
 struct TaskFacts {
@@ -124,7 +127,9 @@ bool ee_at_start(const TaskObservation& o, const FactThresholds& t) noexcept;
 bool gripper_open(const TaskObservation& o, const FactThresholds& t) noexcept;
 /// Fingers stopped between `t.ring_width_min` and `t.open_width`: closed on a ring.
 bool gripper_holds_ring(const TaskObservation& o, const FactThresholds& t) noexcept;
-/// The first ring of the perceived sequence that is not on its peg, or -1 when all are placed.
+/// The first ring of the perceived sequence that is not on its peg, or -1 when all are placed;
+/// when another ring off its peg lies on it (covered_by), that one (and so on up, at most
+/// ring_count steps): a ring is taken from under another only once the one on top is gone.
 int next_ring(const TaskObservation& o) noexcept;
 /// Ring `ring` has used up its grasp attempts: grasp_attempts[ring] >= t.max_grasp_attempts
 /// (false for a ring index outside [0, ring_count)).

@@ -11,8 +11,9 @@
 // first; when neither passes, each turned by oblique_heading to either side (a ring beside a tall
 // peg: the hand's long axis past the peg, not at it); the one that passes is written into the candidate. Candidates are checked in order until
 // `want_reachable` passed (the rest stay unchecked). A ring seen again within `reuse_distance` of
-// where it was checked reuses the answers (matched by angle around the ring), so the check runs
-// when a ring appears or moves, not on every frame. Deterministic: the same percepts in the same
+// where it was checked reuses the answers (matched by angle around the ring, each for a grasp point
+// within `point_reuse_distance` of its own), so the check runs when a ring appears, moves or tilts,
+// not on every frame. Deterministic: the same percepts in the same
 // order give the same answers.
 #include <array>
 #include <cstdint>
@@ -35,6 +36,12 @@ struct GraspCheckOptions {
   double heading_reference = 3.141592653589793;  ///< the controller's motion.heading_reference
   int want_reachable = 4;          ///< stop checking a ring's candidates after this many passed
   double reuse_distance = 0.003;   ///< m
+  /// m: an answer is for a grasp point: one is reused only for a candidate within this of the point
+  /// it was found for (matched by angle). The ring's centre alone is not enough: a ring checked while
+  /// it still rocked after a fall had its grasp point 8 mm higher than where it came to rest, 1 mm
+  /// from that centre, and the answer (the fingertips above the neighbour it lay against) was reused
+  /// for the lower point: a pad came down on the neighbour (Monte Carlo seed 24122030, episode 432).
+  double point_reuse_distance = 0.005;
   uint64_t seed = 1;
   /// m: the arm and hand at the pre-grasp and grasp poses keep this far from the pegs and the table
   /// (so the DMP's potentials on the hand do not push it off a goal it could reach).
@@ -61,6 +68,10 @@ struct GraspCheckOptions {
   /// error of a ring's centre (about 1 mm), the pads' compliance and the ring being squeezed (3 mm let
   /// a pad graze the neighbour: Monte Carlo seed 271828, episode 38). Negative: not checked.
   double neighbour_clearance = 0.005;
+  /// m: a finger whose lowest point stays this far above a neighbour's top passes over it (the
+  /// vertical margin: the height of a ring's fit is good to about 1 mm, and the descent ends at its
+  /// goal, slowly; the horizontal one, neighbour_clearance, also covers the ring being squeezed).
+  double neighbour_top_clearance = 0.003;
   /// m: the answers are checked again when a neighbour moved farther than this (appeared, went, or
   /// tilted), not on its fit's frame-to-frame wander; a smaller move eats into neighbour_clearance.
   double neighbour_reuse_distance = 0.01;
@@ -71,6 +82,14 @@ struct GraspCheckOptions {
   /// fingers close above the tube's middle and lose the ring at the lift (a thick tube on a small
   /// ring at a turned heading: Monte Carlo seed 24122026, episodes 371 and 859). Negative: not checked.
   double own_tube_overlap = 0.5;
+  /// Of the ring's own tube radius, how far below the tube's centre the fingers' lowest point must
+  /// still reach when a grasp is raised over a neighbour. A finger whose footprint comes over a
+  /// neighbour's tube below its top (and neighbour_top_clearance) does not refuse the grasp at once:
+  /// the grasp is raised until every finger clears that height, as long as the pads still reach this
+  /// far below the tube's centre (their faces then meet it where it is widest). A ring lying on
+  /// another ring has no grasp whose fingers do not come over the ring beneath; held from above
+  /// that ring's top it is taken (Monte Carlo seed 24122030, episodes 178 and 486). Negative: no raise.
+  double raised_grip_depth = 0.33;
 };
 
 class GraspChecker {
@@ -106,11 +125,17 @@ class GraspChecker {
     std::array<Neighbour, core::kMaxRings> neighbours{};
     int count = 0;
     std::array<double, core::kMaxGraspCandidates> angle{}, heading{};
+    std::array<core::Vec3, core::kMaxGraspCandidates> point{};  ///< the grasp point each answer is for
+    std::array<double, core::kMaxGraspCandidates> raise{};      ///< m: the passed grasp raised over a neighbour
     std::array<bool, core::kMaxGraspCandidates> checked{}, reachable{};
   };
-  bool reachable(const core::Vec3& point, const core::Vec3& centre, int colour, double radial_heading, double& heading_out);
+  bool reachable(const core::Vec3& point, const core::Vec3& centre, int colour, double radial_heading, double& heading_out,
+                 double& raise_out);
   bool placeable(const core::Vec3& offset, int colour, double heading, const Joints& from);
-  bool clear_of_neighbours(const Frames& grasp_frames, double minor) const;
+  /// m: how far the grasp pose must rise for every finger to clear every neighbour (0: clear as it is).
+  double neighbour_raise(const Frames& grasp_frames, double minor) const;
+  /// m: the lowest point of the finger shapes at the grasp pose.
+  double fingers_bottom(const Frames& grasp_frames) const;
   bool straddles_own_tube(const Frames& grasp_frames, const core::Vec3& centre, int colour) const;
   int neighbours_of(const core::Percept& p, int slot, std::array<Neighbour, core::kMaxRings>& out) const;
   double minor_of(int colour) const;
@@ -138,6 +163,7 @@ class GraspChecker {
   /// Each ring slot's last fit (a ring the arm hides from the camera is still there).
   struct LastSeen {
     bool valid = false;
+    bool whole = false;  ///< from a whole sighting (not a partial fit)
     core::Vec3 centre = core::Vec3::Zero(), axis = core::Vec3::UnitZ();
   };
   std::array<LastSeen, core::kMaxRings> last_seen_{};
