@@ -135,6 +135,42 @@ TEST(RobotCollision, HeldRingEnlargesTheCollisionSet) {
   EXPECT_TRUE(w.check(q, 0.006).free);
 }
 
+TEST(RobotCollision, ARingTakenAgainstAPegIsNotCheckedAgainstItUntilLiftedClear) {
+  // Found on physics (Monte Carlo seed 24122031 episode 218; the FLS board, seed 24122027 episodes
+  // 66 and 98): a ring lying against a peg, taken by the fingers, was against the peg at once, and
+  // the IK refused every answer while they closed. The world's own contact is allowed: the ring's
+  // pairs with the peg it touched when taken are left out until the ring is 5 mm clear of it. Here
+  // the held ring of HeldRingEnlargesTheCollisionSet, over the green peg's top.
+  robot::CollisionWorld w = make_world();
+  const robot::Joints q = reach({0.54, -0.12, 0.084}, kDown, robot::IkTarget::kPose);
+  Eigen::Isometry3d tcp_from_ring = Eigen::Isometry3d::Identity();
+  tcp_from_ring.linear() = kDown.transpose();
+  tcp_from_ring.translation() = Eigen::Vector3d(0.03, 0, 0);
+  w.attach_ring(tcp_from_ring, 0.03, 0.006);
+  ASSERT_FALSE(w.check(q, 0.006).free);
+  const int pairs_all = w.pair_count();
+  w.allow_ring_touches(q, 0.006, 0.002);
+  EXPECT_EQ(w.allowed_touches(), 1) << "the green peg";
+  EXPECT_TRUE(w.check(q, 0.006).free);
+  EXPECT_LT(w.pair_count(), pairs_all);
+  // Lifted 1 mm: still against it, still allowed.
+  const robot::Joints q_up1 = reach({0.54, -0.12, 0.085}, kDown, robot::IkTarget::kPose);
+  EXPECT_FALSE(w.update_ring_allowance(q_up1, 0.006, 0.005));
+  EXPECT_EQ(w.allowed_touches(), 1);
+  // Lifted 5 cm, the ring well above the top: the allowance ends, and back at the peg it is checked.
+  const robot::Joints q_up = reach({0.54, -0.12, 0.134}, kDown, robot::IkTarget::kPose);
+  EXPECT_TRUE(w.update_ring_allowance(q_up, 0.006, 0.005));
+  EXPECT_EQ(w.allowed_touches(), 0);
+  EXPECT_EQ(w.pair_count(), pairs_all);
+  EXPECT_FALSE(w.check(q, 0.006).free);
+  // A ring taken clear of everything has no allowance; letting it go ends any.
+  w.allow_ring_touches(q_up, 0.006, 0.002);
+  EXPECT_EQ(w.allowed_touches(), 0);
+  w.allow_ring_touches(q, 0.006, 0.002);
+  w.detach_ring();
+  EXPECT_EQ(w.allowed_touches(), 0);
+}
+
 TEST(RobotCollision, AHeldRingsCapsulesReachAtMostAMillimetreIntoItsHole) {
   // The chords grow with the ring: the capsules enclose the torus (below) and reach at most twice
   // the sagitta (1 mm) into the hole, so a ring resting 1 mm from a peg inside it is held clear of it.

@@ -155,6 +155,7 @@ CollisionWorld::CollisionWorld(CollisionWorld&&) noexcept = default;
 CollisionWorld& CollisionWorld::operator=(CollisionWorld&&) noexcept = default;
 
 void CollisionWorld::clear_obstacles() {
+  allowed_.clear();  // obstacle indices: gone with them
   std::vector<Body> keep;
   for (Body& b : bodies_)
     if (b.kind == Kind::kRobot || b.kind == Kind::kRing) keep.push_back(std::move(b));
@@ -221,7 +222,46 @@ void CollisionWorld::detach_ring() {
     if (b.kind != Kind::kRing) keep.push_back(std::move(b));
   bodies_ = std::move(keep);
   holding_ = false;
+  allowed_.clear();
   rebuild_pairs();
+}
+
+void CollisionWorld::allow_ring_touches(const Joints& q, double finger, double touch) {
+  allowed_.clear();
+  if (!holding_ || !place(q, finger)) {
+    rebuild_pairs();
+    return;
+  }
+  const int n = static_cast<int>(bodies_.size());
+  for (int j = robot_bodies_; j < n; ++j) {
+    const Kind kind = bodies_[static_cast<std::size_t>(j)].kind;
+    if (kind != Kind::kTable && kind != Kind::kPeg) continue;
+    bool near = false;
+    for (int i = robot_bodies_; i < n && !near; ++i)
+      if (bodies_[static_cast<std::size_t>(i)].kind == Kind::kRing) near = distance(Pair{j, i}, false) < touch;
+    if (near) allowed_.push_back(j);
+  }
+  rebuild_pairs();
+}
+
+bool CollisionWorld::update_ring_allowance(const Joints& q, double finger, double clear) {
+  if (allowed_.empty() || !place(q, finger)) return false;
+  const int n = static_cast<int>(bodies_.size());
+  bool ended = false;
+  for (std::size_t k = 0; k < allowed_.size();) {
+    const int j = allowed_[k];
+    double d = std::numeric_limits<double>::infinity();
+    for (int i = robot_bodies_; i < n; ++i)
+      if (bodies_[static_cast<std::size_t>(i)].kind == Kind::kRing) d = std::min(d, distance(Pair{j, i}, false));
+    if (d >= clear) {
+      allowed_.erase(allowed_.begin() + static_cast<std::ptrdiff_t>(k));
+      ended = true;
+    } else {
+      ++k;
+    }
+  }
+  if (ended) rebuild_pairs();
+  return ended;
 }
 
 void CollisionWorld::rebuild_pairs() {
@@ -240,9 +280,12 @@ void CollisionWorld::rebuild_pairs() {
         if (b.kind == Kind::kTable && exempt(options_.table_exempt_links, a.link)) continue;
         if (b.kind == Kind::kRing && exempt(options_.ring_exempt_links, a.link)) continue;
       } else {
-        // obstacle-obstacle never; ring-ring never; ring-peg yes; ring-table if asked
+        // obstacle-obstacle never; ring-ring never; ring-peg yes; ring-table if asked; not an
+        // obstacle the ring touched when it was taken (allow_ring_touches)
         if (a.kind == b.kind || (a.kind != Kind::kRing && b.kind != Kind::kRing)) continue;
         if ((a.kind == Kind::kTable || b.kind == Kind::kTable) && !options_.ring_vs_table) continue;
+        const int obstacle = a.kind == Kind::kRing ? j : i;
+        if (std::find(allowed_.begin(), allowed_.end(), obstacle) != allowed_.end()) continue;
       }
       pairs_.push_back({i, j});
     }

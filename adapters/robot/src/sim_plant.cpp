@@ -190,10 +190,15 @@ void SimPlant::command_joints(const Joints& q_target, core::GripperAction grippe
 }
 
 void SimPlant::sync_held_ring() noexcept {
-  if (arm_->held_ring() == held_before_) return;
+  const double finger = 0.5 * arm_->state().gripper_width;
+  if (arm_->held_ring() == held_before_) {
+    if (held_before_ >= 0) world_->update_ring_allowance(arm_->q(), finger, kRingTouchClear);
+    return;
+  }
   if (arm_->held_ring() >= 0) {
     const auto& r = arm_->rings()[static_cast<std::size_t>(arm_->held_ring())];
     world_->attach_ring(arm_->tcp_from_held_ring(), r.major_radius, r.minor_radius);
+    world_->allow_ring_touches(arm_->q(), finger, kRingTouch);
   } else {
     world_->detach_ring();
   }
@@ -222,9 +227,15 @@ void SimPlant::ik_job(const core::Pose& setpoint, int64_t seq, IkJob& job) const
 
 void SimPlant::solve(const IkJob& job, IkAnswer& answer) noexcept {
   if (job.held != held_before_) {
-    if (job.held >= 0) world_->attach_ring(job.tcp_from_ring, job.ring_major, job.ring_minor);
-    else world_->detach_ring();
+    if (job.held >= 0) {
+      world_->attach_ring(job.tcp_from_ring, job.ring_major, job.ring_minor);
+      world_->allow_ring_touches(job.q_current, job.finger, kRingTouch);
+    } else {
+      world_->detach_ring();
+    }
     held_before_ = job.held;
+  } else if (job.held >= 0) {
+    world_->update_ring_allowance(job.q_current, job.finger, kRingTouchClear);
   }
   const IkResult r = solve_pose(job.setpoint, job.q_current, job.finger);
   answer.seq = job.seq;

@@ -113,6 +113,16 @@ class CollisionWorld {
   void attach_ring(const Eigen::Isometry3d& tcp_from_ring, double major_radius, double minor_radius);
   void detach_ring();
   bool holding_ring() const noexcept { return holding_; }
+  /// A ring taken where it already touches an obstacle (lying against a peg, leaning on it): the
+  /// held ring's pairs with every obstacle nearer than `touch` at q are left out of the checks, the
+  /// world's own contact, not one the arm makes. update_ring_allowance ends each allowance once the
+  /// arm has the ring `clear` away from that obstacle. Set-up work (allocates); detach_ring and
+  /// set_board end every allowance.
+  void allow_ring_touches(const Joints& q, double finger, double touch);
+  /// Ends the allowances of the obstacles the held ring is now at least `clear` from at q (true
+  /// when one ended). Allocates only when one ends.
+  bool update_ring_allowance(const Joints& q, double finger, double clear);
+  int allowed_touches() const noexcept { return static_cast<int>(allowed_.size()); }
 
   /// Full query: whether q is free and the smallest distance over all pairs (exact minimum,
   /// pruned by bounding spheres). finger: one finger's opening, m (gripper width / 2).
@@ -221,6 +231,7 @@ class CollisionWorld {
   std::vector<Body> bodies_;             // robot bodies first, then obstacles, then ring
   int robot_bodies_ = 0;
   bool holding_ = false;
+  std::vector<int> allowed_;  // obstacle bodies the held ring touched when taken (allow_ring_touches)
   std::vector<Pair> pairs_;
   mutable std::vector<Eigen::Isometry3d> poses_;
   mutable std::vector<std::pair<double, int>> order_;

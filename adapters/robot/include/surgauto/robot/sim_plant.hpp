@@ -171,6 +171,13 @@ class SimPlant {
   core::Pose last_setpoint_{};
   bool have_setpoint_ = false;
   int held_before_ = -1;
+  /// m: a ring taken nearer than this to a peg (or the table) already touches it: that pair is left
+  /// out of the IK's checks until the arm has the ring kRingTouchClear away (CollisionWorld::
+  /// allow_ring_touches). A ring lying against a peg, grasped, put the held ring against the peg at
+  /// once, and every IK answer was refused while the fingers closed: the task stopped (physics
+  /// Monte Carlo, seed 24122031 episode 218; the FLS board, seed 24122027 episodes 66 and 98).
+  static constexpr double kRingTouch = 0.002;
+  static constexpr double kRingTouchClear = 0.005;
   bool async_ik_ = false;
   int ik_failures_ = 0;
   int64_t ik_calls_ = 0, ik_fail_run_ = 0, ik_sampled_ = 0, ik_obstructed_ = 0;
