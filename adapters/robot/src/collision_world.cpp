@@ -226,6 +226,14 @@ void CollisionWorld::detach_ring() {
   rebuild_pairs();
 }
 
+double CollisionWorld::ring_distance(int obstacle) const noexcept {
+  // The held ring's capsules at the placed poses (place), nearest first found; 0 when touching.
+  double d = std::numeric_limits<double>::infinity();
+  for (int i = robot_bodies_; i < static_cast<int>(bodies_.size()); ++i)
+    if (bodies_[static_cast<std::size_t>(i)].kind == Kind::kRing) d = std::min(d, distance(Pair{obstacle, i}, false));
+  return d;
+}
+
 void CollisionWorld::allow_ring_touches(const Joints& q, double finger, double touch) {
   allowed_.clear();
   if (!holding_ || !place(q, finger)) {
@@ -236,24 +244,16 @@ void CollisionWorld::allow_ring_touches(const Joints& q, double finger, double t
   for (int j = robot_bodies_; j < n; ++j) {
     const Kind kind = bodies_[static_cast<std::size_t>(j)].kind;
     if (kind != Kind::kTable && kind != Kind::kPeg) continue;
-    bool near = false;
-    for (int i = robot_bodies_; i < n && !near; ++i)
-      if (bodies_[static_cast<std::size_t>(i)].kind == Kind::kRing) near = distance(Pair{j, i}, false) < touch;
-    if (near) allowed_.push_back(j);
+    if (ring_distance(j) < touch) allowed_.push_back(j);
   }
   rebuild_pairs();
 }
 
 bool CollisionWorld::update_ring_allowance(const Joints& q, double finger, double clear) {
   if (allowed_.empty() || !place(q, finger)) return false;
-  const int n = static_cast<int>(bodies_.size());
   bool ended = false;
   for (std::size_t k = 0; k < allowed_.size();) {
-    const int j = allowed_[k];
-    double d = std::numeric_limits<double>::infinity();
-    for (int i = robot_bodies_; i < n; ++i)
-      if (bodies_[static_cast<std::size_t>(i)].kind == Kind::kRing) d = std::min(d, distance(Pair{j, i}, false));
-    if (d >= clear) {
+    if (ring_distance(allowed_[k]) >= clear) {
       allowed_.erase(allowed_.begin() + static_cast<std::ptrdiff_t>(k));
       ended = true;
     } else {

@@ -186,6 +186,7 @@ class CollisionWorld {
     int a, b;
   };
   void rebuild_pairs();
+  double ring_distance(int obstacle) const noexcept;  ///< held ring to obstacle body, at the placed poses
   // Segment check (collision_segment.cpp): per-body, per-joint axis distance bounds, enclosing
   // capsules and the per-pair sweep weights (set-up); the capsules placed at the current poses,
   // and a pair's distance lower bound from them (query).
