@@ -99,6 +99,7 @@ struct World {
   /// heading across x (pi/2): with the hand starting at heading -80 degrees the turn the wrist has
   /// room for is 190 degrees (through the heading of its middle), the shorter way 170.
   bool red_turned_candidate = false;
+  double turned_shift = 0.0;  ///< rad added to that candidate's heading (the test turns it with motion.heading_reference)
   bool red_far_first = false;         ///< red's far side offered first, its near side second
   bool red_near_unchecked = false;    ///< red's near side left unchecked by the check (it stopped after others passed)
   bool red_slips_from_near = false;   ///< red, taken from its near side (y below its centre), slips out as the tool lifts it
@@ -158,7 +159,7 @@ struct World {
         if (red_far_first) std::swap(r.candidates[0], r.candidates[1]);
         if (red_turned_candidate) {
           r.candidate_count = 1;
-          r.candidates[0] = {c - Vec3(kMajor, 0, 0), 1.5707963267948966, Verdict::kPassed};
+          r.candidates[0] = {c - Vec3(kMajor, 0, 0), 1.5707963267948966 + turned_shift, Verdict::kPassed};
         }
         if (misfit_aside_refused && held != i && std::hypot(d.x(), d.y()) < 0.08 && d.z() > 0.015) {
           r.partial = true;
@@ -571,8 +572,11 @@ TEST(Controller, AHalfTurnOfTheFingersGoesTheWayTheWristHasRoomFor) {
   ScriptedRun r;
   r.w.red_turned_candidate = true;
   constexpr double kPi = 3.141592653589793;
-  r.w.tcp.orientation = tool_down(-80.0 * kPi / 180.0);
   const double ref_offset = r.c.config().settings.motion.heading_reference;
+  // The headings below are the Panda's with the reference at pi; both turn with the reference (5 pi / 4
+  // now), so that the turn is the same relative to the wrist's middle.
+  r.w.turned_shift = ref_offset - kPi;
+  r.w.tcp.orientation = tool_down(-80.0 * kPi / 180.0 + r.w.turned_shift);
   double worst = 0, first = 0, last = 0;
   bool seen = false, grasped = false;
   const Status s = r.run_until(240.0, [&] {

@@ -155,8 +155,10 @@ TEST(PegSlots, TwelvePegsOfOneColourAreEachFoundInTheSlotOfTheBoardsPegWhereThey
   EXPECT_TRUE(pm.has(core::kPerceptPegMissing));
   EXPECT_TRUE(pm.has(core::kPerceptUnknownObject));
   EXPECT_FALSE(fresh.calibration_complete());
-  for (std::size_t i = 0; i < board.pegs.size(); ++i)
-    if (i != 3) EXPECT_TRUE(pm.pegs[static_cast<std::size_t>(slots[i])].found) << board.pegs[i].name;
+  for (std::size_t i = 0; i < board.pegs.size(); ++i) {
+    if (i == 3) continue;
+    EXPECT_TRUE(pm.pegs[static_cast<std::size_t>(slots[i])].found) << board.pegs[i].name;
+  }
 }
 
 TEST(PegSlots, TheOntologysPegsAreTheBoardsPegsOfTheSameName) {

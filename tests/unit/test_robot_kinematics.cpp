@@ -8,6 +8,8 @@
 #include <random>
 
 #include "alloc_guard.hpp"
+#include "surgauto/core/controller_config.hpp"
+#include "surgauto/core/pose.hpp"
 #include "surgauto/robot/kinematics.hpp"
 #include "surgauto/robot/robot_model.hpp"
 
@@ -84,6 +86,38 @@ TEST(RobotKinematics, PublishedFigureAtZero) {
   const Eigen::Vector3d flange = f[7] * Eigen::Vector3d(0, 0, 0.107);
   EXPECT_NEAR((flange - Eigen::Vector3d(0.088, 0, 0.926)).norm(), 0, 1e-12);
   EXPECT_NEAR((k.tcp(robot::Joints::Zero()).translation() - Eigen::Vector3d(0.088, 0, 0.926 - 0.1034)).norm(), 0, 1e-12);
+}
+
+// The controller's motion.heading_reference is the wrist's middle: with joint 7 at the middle of its
+// range and the arm unturned (joints 3 and 5 at 0, the tool pointing straight down), the fingers'
+// closing axis points at (azimuth of the tool + heading_reference), from the published DH table (not
+// the URDF) over azimuths and reaches. A reference at the ready pose's heading instead (pi, joint 7 at
+// pi/4) put the model's wrist room a quarter of a half turn off the joint's: Monte Carlo seed 24122031
+// episode 355 turned joint 7 into its limit.
+TEST(RobotKinematics, TheHeadingReferenceIsTheWristsMiddle) {
+  const robot::Kinematics k(model());
+  const double mid7 = 0.5 * (k.hard_lower()[6] + k.hard_upper()[6]);
+  EXPECT_NEAR(mid7, 0.0, 1e-9);  // the Panda's joint 7: +-2.8973
+  const double ref = core::ControllerSettings{}.motion.heading_reference;
+  int cases = 0;
+  for (const double azimuth : {-1.6, -0.8, -0.2, 0.0, 0.4, 1.1, 1.9})
+    for (const auto& [q2, q4] : {std::pair{-kPi / 4, -3 * kPi / 4}, std::pair{0.3, -2.0}, std::pair{0.7, -1.6}, std::pair{-0.3, -2.8}}) {
+      robot::Joints q;
+      q << azimuth, q2, 0.0, q4, 0.0, q2 - q4, mid7;
+      const Eigen::Isometry3d t = dh_tcp(q);
+      ASSERT_NEAR(t.linear().col(2).z(), -1.0, 1e-9) << "the tool points down";
+      const double bearing = std::atan2(t.translation().y(), t.translation().x());
+      const double h = core::finger_heading(core::Quat(t.linear()));
+      EXPECT_NEAR(std::remainder(h - bearing - ref, 2 * kPi), 0.0, 1e-9) << "azimuth " << azimuth << ", q2 " << q2;
+      // And joint 7 turns the heading the other way, one for one (what MotionPlan::wrist_way assumes
+      // of the wrist's room: ref +- pi is joint 7 at -+pi, beyond its +-2.8973 by 0.24 rad).
+      robot::Joints qt = q;
+      qt[6] = mid7 + 0.5;
+      const double ht = core::finger_heading(core::Quat(dh_tcp(qt).linear()));
+      EXPECT_NEAR(std::remainder(ht - h + 0.5, 2 * kPi), 0.0, 1e-9);
+      ++cases;
+    }
+  EXPECT_EQ(cases, 28);
 }
 
 TEST(RobotKinematics, JacobianMatchesFiniteDifferences) {

@@ -65,10 +65,18 @@ struct MotionSettings {
   /// it): start_position + (x, +y, z), then + (x, -y, z); a wait of ring_not_found_ns at each.
   /// Zero: no looking aside (the stop comes after the first wait).
   Vec3 view_offset{-0.10, 0.25, 0.10};
-  /// rad: of the two equivalent finger headings (the fingers are symmetric) the one within a
-  /// quarter turn of (azimuth of the target seen from the base + this) is chosen, so the wrist
-  /// stays near the middle of its range whatever the direction of the target.
-  double heading_reference = 3.141592653589793;  ///< the Panda: its hand closes along -y at the ready pose
+  /// rad: the heading of the fingers' closing axis, less the azimuth of the tool seen from the base,
+  /// at which the wrist's last joint is at the middle of its range (the arm unturned: elbow over the
+  /// shoulder-wrist plane). Of the two equivalent finger headings (the fingers are symmetric) the one
+  /// within a quarter turn of (azimuth + this) is chosen, and a DMP's turn keeps away from the half
+  /// turn opposite it (MotionPlan::wrist_way), so the wrist stays near the middle of its range
+  /// whatever the direction of the target. The Panda: 5 pi / 4, the heading at joint 7 = 0 (its hand
+  /// is mounted -pi/4 about the flange; the ready pose, joint 7 at pi/4, closes along -y: pi). It was
+  /// pi, the ready pose's heading, until Monte Carlo seed 24122031 episode 355: the wrist's "middle"
+  /// then lay at joint 7 = pi/4, a turn the model gave room for ran joint 7 into its limit at 2.9,
+  /// the arm twisted its elbow to finish the turn and the IK's far answers after it took 17 s
+  /// (RobotKinematics.TheHeadingReferenceIsTheWristsMiddle derives it from the published DH table).
+  double heading_reference = 3.9269908169872414;
   /// m: a push (ActionMotion::kPush) drags the closed fingers this far across the table inside the
   /// ring's hole, from its side away from what is in the way (MotionPlan::plan_push): the ring moves
   /// about this far less the gap between the fingers and its tube.

@@ -33,7 +33,7 @@ struct GraspCheckOptions {
   double pregrasp_height = 0.03;   ///< m above the grasp point (the controller's motion.pregrasp_height)
   double min_grasp_height = 0.008; ///< m above the table (the controller's motion.min_grasp_height)
   double finger = 0.04;            ///< one finger's opening, m (open)
-  double heading_reference = 3.141592653589793;  ///< the controller's motion.heading_reference
+  double heading_reference = 3.9269908169872414;  ///< the controller's motion.heading_reference (the Panda's: 5 pi / 4)
   int want_reachable = 4;          ///< stop checking a ring's candidates after this many passed
   double reuse_distance = 0.003;   ///< m
   /// m: an answer is for a grasp point: one is reused only for a candidate within this of the point
