@@ -44,6 +44,18 @@ StopFacts stop_facts(const core::ControllerSettings& settings, const scene::Boar
       f.near_peg = scene::peg_label(board, task.peg_colour_in(controller.stage(), i));
     }
   }
+  // Tangled with another ring: the centre circles cross, the centres at about one height.
+  for (int i = 0; i < task.ring_count && rp && rp->found && f.tangled_ring.empty(); ++i) {
+    const int oc = task.ring_colour[static_cast<std::size_t>(i)];
+    if (i == named || oc < 0 || oc >= core::kMaxRings) continue;
+    const core::RingPercept& o = percept.rings[static_cast<std::size_t>(oc)];
+    if (!o.found) continue;
+    const core::Vec3 d = rp->centre - o.centre;
+    const double a = task.ring_major_radius[static_cast<std::size_t>(named)], b = task.ring_major_radius[static_cast<std::size_t>(i)];
+    const double plan = std::hypot(d.x(), d.y());
+    if (plan < a + b && plan > std::abs(a - b) && std::abs(d.z()) <= 0.5 * task.ring_minor_radius)
+      f.tangled_ring = std::string(scene::colour_name(static_cast<scene::Colour>(oc))) + " ring";
+  }
   // Near no peg: over another ring found (a ring dropped onto it).
   for (int i = 0; i < task.ring_count && rp && rp->found && f.near == StopFacts::NearPeg::kNone && f.over_ring.empty(); ++i) {
     const int oc = task.ring_colour[static_cast<std::size_t>(i)];
@@ -82,6 +94,8 @@ std::string stop_reason(core::Status status, const StopFacts& f) {
       if (f.near == StopFacts::NearPeg::kNone && !f.over_ring.empty())
         near = std::string(" (it lies ") + (f.on_top ? "on" : "under") + " the " + f.over_ring +
                ": no finger comes down beside its tube without meeting that ring)";
+      if (!f.tangled_ring.empty())
+        near = " (it is tangled with the " + f.tangled_ring + ", neither on top: lifting it would drag that ring along)";
       std::string pushed;
       if (f.can_push && f.pushes >= f.max_pushes)
         pushed = ", pushed " + std::to_string(f.pushes) + " time" + (f.pushes == 1 ? "" : "s") + " (the ontology's maximum)";

@@ -28,6 +28,9 @@ struct StopFacts {
   /// "red ring", and whether this one lies on it (its centre the higher) or under it.
   std::string over_ring;
   bool on_top = true;
+  /// Another ring the named one crosses in plan view at about its height, neither on top (the
+  /// robot-side check refuses a tangled ring's grasps: GraspCheckOptions::tangle_height).
+  std::string tangled_ring;
   bool object_at_edge = false;  ///< the last frame had a ring or peg cut by the image border
   std::string missing_peg; ///< the first of the task's pegs the last percept lacks ("" : none)
   int64_t unseen_wait_ns = 0;    ///< perception.ring_not_found_ns

@@ -80,6 +80,17 @@ if(TARGET surgauto_knowledge AND TARGET surgauto_robot AND TARGET surgauto_camer
     get_filename_component(task ${task} DIRECTORY)
     add_test(NAME regression.${n} COMMAND surgauto run ${f} --task ${task} --quiet --out ${PROJECT_BINARY_DIR}/regression-${n})
   endforeach()
+  # Monte Carlo episodes whose answer is a bounded stop (each file's "# stop: TEXT" line gives its
+  # reason): it must stop so, with no contact (tests/golden/expect_stop.cmake).
+  file(GLOB _stops CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/fixtures/tasks/*/scenarios/stops/*.yaml)
+  foreach(f ${_stops})
+    get_filename_component(n ${f} NAME_WE)
+    get_filename_component(task ${f} DIRECTORY)
+    get_filename_component(task ${task} DIRECTORY)
+    get_filename_component(task ${task} DIRECTORY)
+    add_test(NAME stop.${n} COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:surgauto> -DSCENARIO=${f} -DTASK=${task}
+             -DWORK=${PROJECT_BINARY_DIR}/stop-${n} -P ${CMAKE_CURRENT_SOURCE_DIR}/golden/expect_stop.cmake)
+  endforeach()
   # Every task's scenarios that have no recorded session (fixtures/tasks/<task>/sessions/<name>.*)
   # run closed loop: they must complete, collision-free (surgauto run exits non-zero otherwise).
   file(GLOB _task_scenarios CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/fixtures/tasks/*/scenarios/*.yaml)

@@ -468,3 +468,38 @@ TEST(GraspCheck, NoPadComesDownOnTheCrestOfTheRingsOwnTube) {
     }
   }
 }
+
+TEST(GraspCheck, RingsTangledWithNeitherOnTopAreNotGrasped) {
+  // Found on physics (seed 24122031, episode 218): two dropped rings came to rest across each other,
+  // tilted 11-13 degrees, centres 3.8 cm apart at one height; lifting the green one dragged the red
+  // one along and flipped it, a pad on it as the fingers closed. Here the blue ring's centre circle
+  // crosses the red one's (centres 5.5 cm apart, R 3 cm: the tubes overlap by 5 mm plus both tube
+  // radii) at the red one's height: every red candidate is refused and the check names the blue
+  // ring. Without the tangle check the candidate facing away passes (its inner finger's centre
+  // 6.25 cm from the blue centre, the blue tube's outer edge 3.6 cm): the check is what refused it.
+  // With the blue centre 2 r higher it lies on the red ring, not tangled.
+  const scene::Board b = board_with_neighbour(0.055 - 2 * (kMajor + kMinor));
+  ASSERT_NEAR(b.rings[1].centre.x() - b.rings[0].centre.x(), 0.055, 1e-12);
+  robot::GraspCheckOptions o;
+  o.want_reachable = 8;
+  core::Percept p = percept_with_neighbour(b);
+  robot::GraspChecker checker(b, kReady, o);
+  checker.check(p);
+  EXPECT_EQ(reachable_count(p), 0);
+  EXPECT_TRUE(p.rings[core::kColourRed].candidates[4].refused());
+  EXPECT_EQ(checker.tangled_with(core::kColourRed), core::kColourBlue);
+
+  o.tangle_height = -1.0;
+  core::Percept off = percept_with_neighbour(b);
+  robot::GraspChecker unchecked(b, kReady, o);
+  unchecked.check(off);
+  EXPECT_TRUE(off.rings[core::kColourRed].candidates[4].passed()) << "the candidate facing away, without the tangle check";
+  EXPECT_EQ(unchecked.tangled_with(core::kColourRed), -1);
+
+  o.tangle_height = robot::GraspCheckOptions{}.tangle_height;
+  core::Percept on_top = percept_with_neighbour(b);
+  on_top.rings[core::kColourBlue].centre.z() += 2 * kMinor;
+  robot::GraspChecker piled(b, kReady, o);
+  piled.check(on_top);
+  EXPECT_EQ(piled.tangled_with(core::kColourRed), -1) << "the blue ring on top: a pile, not a tangle";
+}

@@ -46,6 +46,14 @@ TEST(StopReason, EachSafeStopSaysWhatItIsAbout) {
   EXPECT_EQ(stop_reason(core::Status::kRingOutOfReach, o),
             "safe stop: the blue ring is out of reach (no grasp candidate passed the reachability check) (it lies under the red "
             "ring: no finger comes down beside its tube without meeting that ring), at t = 12.345 s");
+  // Tangled with another ring: that, whatever else is near (a peg beside it).
+  StopFacts t = facts();
+  t.near = StopFacts::NearPeg::kBeside;
+  t.near_peg = "green peg";
+  t.tangled_ring = "red ring";
+  EXPECT_EQ(stop_reason(core::Status::kRingOutOfReach, t),
+            "safe stop: the blue ring is out of reach (no grasp candidate passed the reachability check) (it is tangled with the "
+            "red ring, neither on top: lifting it would drag that ring along), at t = 12.345 s");
   // A task with a push: its pushes used up, or none that could begin.
   StopFacts p = facts();
   p.can_push = true;

@@ -128,6 +128,7 @@ GraspChecker::GraspChecker(const scene::Board& board, const Joints& seed_q, Gras
   world_ = std::make_unique<CollisionWorld>(model_, load_skip_list(default_skip_list_path(), &model_));
   rng_.s = options_.seed * 0xD1B54A32D192ED03ull + 7;
   for (int i = 0; i < core::kMaxRings; ++i) target_[static_cast<std::size_t>(i)] = i;
+  tangled_with_.fill(-1);
   init_fingers();
 }
 
@@ -137,6 +138,7 @@ GraspChecker::GraspChecker(const RobotModel& model, const std::vector<LinkPair>&
   world_ = std::make_unique<CollisionWorld>(model_, skip);
   rng_.s = options_.seed * 0xD1B54A32D192ED03ull + 7;
   for (int i = 0; i < core::kMaxRings; ++i) target_[static_cast<std::size_t>(i)] = i;
+  tangled_with_.fill(-1);
   init_fingers();
 }
 
@@ -181,6 +183,20 @@ int GraspChecker::neighbours_of(const core::Percept& p, int slot, std::array<Nei
     nb.minor = minor;
   }
   return n;
+}
+
+int GraspChecker::tangled_neighbour(int slot, const core::Vec3& centre) const {
+  if (options_.tangle_height < 0) return -1;
+  const double major = ring_major(slot), minor = minor_of(slot);
+  for (int j = 0; j < neighbour_count_; ++j) {
+    const Neighbour& nb = neighbours_[static_cast<std::size_t>(j)];
+    const double d = std::hypot(nb.centre.x() - centre.x(), nb.centre.y() - centre.y());
+    // The centre circles cross: the tubes overlap in plan view (one ring inside the other's hole,
+    // or the two apart, they do not).
+    if (!(d < major + nb.major && d > std::abs(major - nb.major))) continue;
+    if (std::abs(nb.centre.z() - centre.z()) <= options_.tangle_height * std::max(minor, nb.minor)) return nb.slot;
+  }
+  return -1;
 }
 
 double GraspChecker::neighbour_raise(const Frames& frames, double minor) const {
@@ -371,6 +387,13 @@ void GraspChecker::check(core::Percept& p) {
     if (!r.found || r.candidate_count <= 0) continue;
     Cached& c = cache_[static_cast<std::size_t>(s)];
     neighbour_count_ = neighbours_of(p, s, neighbours_);
+    // Tangled with another ring (neither on top): no grasp lifts it alone.
+    tangled_with_[static_cast<std::size_t>(s)] = tangled_neighbour(s, r.centre);
+    if (tangled_with_[static_cast<std::size_t>(s)] >= 0) {
+      for (int k = 0; k < r.candidate_count; ++k) r.candidates[static_cast<std::size_t>(k)].verdict = core::Verdict::kRefused;
+      c.valid = false;  // checked afresh once it is not
+      continue;
+    }
     bool reuse = c.valid && (r.centre - c.centre).norm() <= options_.reuse_distance && c.neighbour_count == neighbour_count_;
     for (int j = 0; reuse && j < neighbour_count_; ++j) {
       const Neighbour& a = neighbours_[static_cast<std::size_t>(j)];

@@ -90,6 +90,15 @@ struct GraspCheckOptions {
   /// another ring has no grasp whose fingers do not come over the ring beneath; held from above
   /// that ring's top it is taken (Monte Carlo seed 24122030, episodes 178 and 486). Negative: no raise.
   double raised_grip_depth = 0.33;
+  /// Of the larger tube radius: two rings whose centre circles cross in plan view (their tubes
+  /// overlap, so neither lies flat on the table beside the other) with their centres within this of
+  /// each other's height are tangled: each lies partly on the other and neither is on top (a ring
+  /// on top is held above the lower one, raised_grip_depth; the core takes it first). Lifting one
+  /// drags the other with it: its grasps are refused (the ring is out of reach, and the rules push
+  /// it or stop naming it). Two rings dropped onto each other, tilted 11-13 degrees, centres 3.8 cm
+  /// apart at the same height: lifting one flipped the other over, a pad on it as the fingers closed
+  /// (Monte Carlo seed 24122031, episode 218). Negative: not checked.
+  double tangle_height = 0.5;
 };
 
 class GraspChecker {
@@ -109,6 +118,10 @@ class GraspChecker {
   /// answers checked against the other pegs are forgotten).
   void set_targets(const std::array<int32_t, core::kMaxRings>& peg_of_ring);
   int64_t ik_checks() const noexcept { return ik_checks_; }
+  /// The ring slot that ring `slot`'s grasps were last refused for being tangled with (-1: none).
+  int tangled_with(int slot) const noexcept {
+    return slot >= 0 && slot < core::kMaxRings ? tangled_with_[static_cast<std::size_t>(slot)] : -1;
+  }
 
  private:
   /// Another ring the fingers must keep clear of (as perceived).
@@ -167,6 +180,9 @@ class GraspChecker {
     core::Vec3 centre = core::Vec3::Zero(), axis = core::Vec3::UnitZ();
   };
   std::array<LastSeen, core::kMaxRings> last_seen_{};
+  std::array<int, core::kMaxRings> tangled_with_{};  ///< set in the constructor to -1
+  /// The neighbour (of neighbours_) ring `slot`, seen at `centre`, is tangled with, or -1.
+  int tangled_neighbour(int slot, const core::Vec3& centre) const;
   std::array<int32_t, core::kMaxRings> target_{};  ///< peg slot of each ring slot
   int64_t ik_checks_ = 0;
 };

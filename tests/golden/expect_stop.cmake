@@ -1,0 +1,28 @@
+# Runs SCENARIO (a file of fixtures/tasks/<task>/scenarios/stops/) with EXE and requires the bounded
+# stop it names: a non-zero exit, the reason of its "# stop: TEXT" line in what the run printed,
+# no contact ("0 collision(s)" in the run's summary line), and a report whose verdict is not a
+# success. The failure such a scenario records is one the controller must answer by stopping.
+file(STRINGS ${SCENARIO} _stop REGEX "^# stop: ")
+if(NOT _stop)
+  message(FATAL_ERROR "${SCENARIO}: no '# stop: TEXT' line")
+endif()
+list(GET _stop 0 _stop)
+string(REGEX REPLACE "^# stop: " "" reason "${_stop}")
+file(REMOVE_RECURSE ${WORK})
+execute_process(COMMAND ${EXE} run ${SCENARIO} --task ${TASK} --quiet --out ${WORK} RESULT_VARIABLE r OUTPUT_VARIABLE out ERROR_VARIABLE err)
+set(all "${out}${err}")
+if(r EQUAL 0)
+  message(FATAL_ERROR "${SCENARIO}: the run succeeded; it must stop with: ${reason}\n${all}")
+endif()
+string(FIND "${all}" "${reason}" at)
+if(at LESS 0)
+  message(FATAL_ERROR "${SCENARIO}: the stop's reason is not '${reason}':\n${all}")
+endif()
+if(NOT all MATCHES " 0 collision\\(s\\)")
+  message(FATAL_ERROR "${SCENARIO}: the run had a contact:\n${all}")
+endif()
+file(READ ${WORK}/report.json report)
+if(report MATCHES "\"success\": true")
+  message(FATAL_ERROR "${SCENARIO}: the report says success")
+endif()
+message(STATUS "stopped as required: ${reason}")
