@@ -95,6 +95,29 @@ TEST(SimWorld, TheModelHasTheBoardsBodiesAndTheGripper) {
   for (size_t i = 0; i < 3; ++i) EXPECT_TRUE(st.rings[i].centre.isApprox(board.rings[i].centre, 1e-12));
 }
 
+TEST(SimWorld, ARingDrivenIntoTheTableEdgeOnComesOutOnTop) {
+  // A ring pressed edge-on into the table can sink its lowest capsule into it. MuJoCo resolves a
+  // capsule in a box through the box's nearest face: past the middle of a 2 cm slab that was its
+  // bottom face, and the ring ended threaded on the table, the slab through its hole, most of it
+  // below the top (FLS Monte Carlo seed 24122027, episode 87: the 5.5 cm ring turned upright in the
+  // grip and the arm pressed it into the table; it stood there, its centre 1.8 cm above the top,
+  // and perception never saw it again). The table is 20 cm thick: here the FLS's ring stands
+  // edge-on with its tube's centre circle 18 mm into the top (past the old slab's middle), and
+  // comes out on top.
+  auto board = three_rings_at_rest();
+  auto& r = board.rings[2];
+  r.major_radius = 0.055;
+  r.axis = Eigen::Vector3d::UnitX();
+  r.centre.z() = board.table_height + r.major_radius - 0.018;
+  PhysicsSettings s;
+  SimWorld w(board, s, hand_away());
+  for (int i = 0; i < 1000; ++i) ASSERT_EQ(w.step(s.timestep_s), Status::kOk);
+  const RingState st = w.ring(2);
+  const double tilt_sin = std::sqrt(std::max(0.0, 1.0 - st.axis.z() * st.axis.z()));
+  const double lowest = st.centre.z() - r.major_radius * tilt_sin - r.minor_radius;
+  EXPECT_GT(lowest, board.table_height - 0.002) << "the ring's lowest point (centre z " << st.centre.z() << ")";
+}
+
 TEST(SimWorld, ARingOutsideTheWorkspaceStillLiesOnTheTable) {
   // The table is under the workspace and under every ring and peg of the board: a ring beyond the
   // robot's reach rests where the board puts it (one 6 cm past the workspace fell to the floor,
@@ -314,9 +337,13 @@ namespace surgauto::sim {
 namespace {
 
 TEST(SimWorld, MoreContactsThanTheListHoldsIsAPhysicsErrorNotSilentlyDropped) {
-  // Twelve rings put in one place: far more contacts than size.nconmax.
-  auto board = testing::one_peg_one_ring({0.4, 0.1, testing::kMinor});
-  for (int i = 0; i < 12; ++i) board.rings.push_back(testing::ring_at({0.4, 0.1, testing::kMinor}));
+  // Seven rings put in one place, in the air: far more contacts than size.nconmax among them.
+  // (Thirteen, as this test had them on the table top, overflow MuJoCo's stack already when the
+  // world is built since the table is 20 cm thick, in the air too, from nine rings: also an error,
+  // "MuJoCo refused the world", but not this one; why the slab's thickness moves that bound is not
+  // known. The runs' own contact counts did not change: the goldens' at most 76 and 149.)
+  auto board = testing::one_peg_one_ring({0.4, 0.1, 0.05});
+  for (int i = 0; i < 6; ++i) board.rings.push_back(testing::ring_at({0.4, 0.1, 0.05}));
   SimWorld w(board, {}, testing::hand_away());
   EXPECT_EQ(w.step(0.1), Status::kPhysicsError);
   EXPECT_NE(w.last_error().find("contact list full"), std::string::npos) << w.last_error();

@@ -50,7 +50,7 @@ struct Geometry {
   static constexpr double kPalmHalfY = 0.055;     ///< covers the pads fully open
   static constexpr double kPalmHalfZ = 0.01;      ///< palm bottom at the pads' top (TCP + 1 cm)
   static constexpr double kTableMargin = 0.05;    ///< table = the board's workspace and every ring and peg on it (x, y) + this margin
-  static constexpr double kTableThickness = 0.02;
+  static constexpr double kTableThickness = 0.2;
   static constexpr double kFloorDepth = 0.3;      ///< floor plane this far below the table top
 };
 
