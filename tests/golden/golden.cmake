@@ -73,11 +73,16 @@ if(TARGET surgauto_knowledge AND TARGET surgauto_robot AND TARGET surgauto_camer
   # must complete, collision-free, closed loop.
   # Every task's (fixtures/tasks/<task>/scenarios/regressions/), run with its task folder.
   file(GLOB regressions CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/fixtures/tasks/*/scenarios/regressions/*.yaml)
+  # The task folder of fixtures/tasks/<task>/scenarios/<kind>/NAME.yaml.
+  function(_scenario_task f out)
+    get_filename_component(t ${f} DIRECTORY)
+    get_filename_component(t ${t} DIRECTORY)
+    get_filename_component(t ${t} DIRECTORY)
+    set(${out} ${t} PARENT_SCOPE)
+  endfunction()
   foreach(f ${regressions})
     get_filename_component(n ${f} NAME_WE)
-    get_filename_component(task ${f} DIRECTORY)
-    get_filename_component(task ${task} DIRECTORY)
-    get_filename_component(task ${task} DIRECTORY)
+    _scenario_task(${f} task)
     add_test(NAME regression.${n} COMMAND surgauto run ${f} --task ${task} --quiet --out ${PROJECT_BINARY_DIR}/regression-${n})
   endforeach()
   # Monte Carlo episodes whose answer is a bounded stop (each file's "# stop: TEXT" line gives its
@@ -85,9 +90,7 @@ if(TARGET surgauto_knowledge AND TARGET surgauto_robot AND TARGET surgauto_camer
   file(GLOB _stops CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/fixtures/tasks/*/scenarios/stops/*.yaml)
   foreach(f ${_stops})
     get_filename_component(n ${f} NAME_WE)
-    get_filename_component(task ${f} DIRECTORY)
-    get_filename_component(task ${task} DIRECTORY)
-    get_filename_component(task ${task} DIRECTORY)
+    _scenario_task(${f} task)
     add_test(NAME stop.${n} COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:surgauto> -DSCENARIO=${f} -DTASK=${task}
              -DWORK=${PROJECT_BINARY_DIR}/stop-${n} -P ${CMAKE_CURRENT_SOURCE_DIR}/golden/expect_stop.cmake)
   endforeach()
