@@ -53,7 +53,7 @@ endif()
 # export: a recorded session as an MCAP file (needs the session and MCAP adapters).
 if(TARGET surgauto_session AND TARGET surgauto_mcap)
   find_package(nlohmann_json 3.10 REQUIRED)
-  target_sources(surgauto_harness_lib PRIVATE src/cmd_export.cpp src/session_mcap.cpp)
+  target_sources(surgauto_harness_lib PRIVATE src/cmd_export.cpp src/session_mcap.cpp src/mcap_json.cpp src/world_mcap.cpp)
   target_link_libraries(surgauto_harness_lib PUBLIC surgauto::session surgauto::mcap nlohmann_json::nlohmann_json)
   target_compile_definitions(surgauto_harness_lib PUBLIC SURGAUTO_HAVE_EXPORT=1)
 endif()

@@ -3,7 +3,12 @@
 
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <utility>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "surgauto/camera/annotate.hpp"
 
@@ -19,6 +24,28 @@ robot::GraspCheckOptions grasp_check_options(const core::ControllerSettings& set
   go.open_finger = 0.5 * settings.task.gripper_open_width;
   go.seed = seed;
   return go;
+}
+
+/// The pixels a full perception read (every stride-th of the full-size frame) as a small image:
+/// the colour as JPEG, the depth along the camera's z in mm (0: none).
+WorldTrace::Image traced_image(const camera::Frame& f, int stride, int64_t time_ns) {
+  WorldTrace::Image im;
+  im.time_ns = time_ns;
+  im.width = (f.width() + stride - 1) / stride;
+  im.height = (f.height() + stride - 1) / stride;
+  cv::Mat bgr(im.height, im.width, CV_8UC3);
+  im.depth_mm.assign(static_cast<std::size_t>(im.width) * static_cast<std::size_t>(im.height), 0);
+  for (int j = 0; j < im.height; ++j)
+    for (int i = 0; i < im.width; ++i) {
+      const std::size_t p = static_cast<std::size_t>(j * stride) * static_cast<std::size_t>(f.width()) + static_cast<std::size_t>(i * stride);
+      cv::Vec3b& px = bgr.at<cv::Vec3b>(j, i);
+      px = cv::Vec3b(f.rgb[3 * p + 2], f.rgb[3 * p + 1], f.rgb[3 * p]);
+      const float z = f.xyz[3 * p + 2];
+      if (std::isfinite(z) && z > 0 && z < 65.5f)
+        im.depth_mm[static_cast<std::size_t>(j * im.width + i)] = static_cast<uint16_t>(std::lround(z * 1000.0f));
+    }
+  cv::imencode(".jpg", bgr, im.jpeg, {cv::IMWRITE_JPEG_QUALITY, 90});
+  return im;
 }
 }  // namespace
 
@@ -55,7 +82,10 @@ void CameraFeed::advance(int64_t t, const robot::SimPlant& plant, int32_t track_
       core::Percept p;
       camera::Frame full;
       const bool want_picture = opt_.pictures && !opt_.picture_dir.empty() && frame_k_ == 0;
-      if (cam_.frame(snap, frame_k_, p, want_picture ? &full : nullptr)) {
+      const bool want_full = want_picture || opt_.world_trace != nullptr;
+      if (cam_.frame(snap, frame_k_, p, want_full ? &full : nullptr)) {
+        // The run for Foxglove: what a full perception read (a tracking frame leaves `full` empty).
+        if (opt_.world_trace != nullptr && !full.rgb.empty()) opt_.world_trace->images.push_back(traced_image(full, cam_.stride(), t));
         if (want_picture) {
           camera::Segmentation seg;
           const core::Percept shown = cam_.perceiver().perceive(full, nullptr, &seg);

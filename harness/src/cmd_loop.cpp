@@ -77,6 +77,13 @@ int cmd_run(const std::string& scenario_path, const std::string& out, const std:
   std::vector<std::string> outputs;
   std::vector<std::string> rings;
   if (trace) opt.ring_trace = &rings;
+  WorldTrace world;  // what run.mcap shows beyond the session
+  if (mcap) {
+#if !SURGAUTO_HAVE_EXPORT
+    throw UsageError("--mcap: this surgauto was built without the MCAP export (surgauto::mcap)");
+#endif
+    opt.world_trace = &world;
+  }
   if (!quiet) std::fprintf(stderr, "surgauto run: scenario %s\n", sc.name.c_str());
   // A layout the camera does not wholly see runs all the same (it is the user's set-up), but it is
   // said first: a ring or peg out of view ends in a ring_not_found or peg_not_found stop.
@@ -95,18 +102,16 @@ int cmd_run(const std::string& scenario_path, const std::string& out, const std:
     write_text(out + "/rings.txt" + ext, text);
   }
   write_pictures(out, sc, setup, r);
-  if (mcap) {  // the run for Foxglove (docs/viewing.md): the session and its outputs as `export` writes them
-#if !SURGAUTO_HAVE_EXPORT
-    throw UsageError("--mcap: this surgauto was built without the MCAP export (surgauto::mcap)");
-#else
+#if SURGAUTO_HAVE_EXPORT
+  if (mcap) {  // the run for Foxglove (docs/viewing.md): the session, its outputs and the world the run recorded
     const std::string path = out + "/run.mcap";
     std::ofstream file(path, std::ios::binary | std::ios::trunc);
     if (!file) throw io::InputError(path, 0, 0, "cannot write file");
-    export_session_mcap(session, parse_outputs(golden, out + "/outputs.txt" + ext), out + "/outputs.txt" + ext, file);
+    export_session_mcap(session, parse_outputs(golden, out + "/outputs.txt" + ext), out + "/outputs.txt" + ext, file, &world);
     file.close();
     if (!file) throw io::InputError(path, 0, 0, "cannot write file");
-#endif
   }
+#endif
   const double rtf = r.timing.total > 0 ? r.simulated_s / r.timing.total : 0;
   std::printf("%s: %s (%d/%d rings in %.1f s simulated, %.1f s wall, %.1fx real time, %d drop(s), %d regrasp(s), "
               "min clearance %.3f m, %d collision(s)) -> %s\n",
@@ -237,7 +242,7 @@ void register_loop_commands(CLI::App& app) {
     c->add_flag("--quiet", quiet, "no progress line");
     c->add_flag("--compress", compress, "write session and outputs zstd-compressed (.zst)");
     c->add_flag("--trace-rings", trace, "also write rings.txt: the TCP, the gripper and every ring's true pose every 10 ms");
-    c->add_flag("--mcap", mcap, "also write run.mcap: the session and its outputs for Foxglove (as `surgauto export` writes them)");
+    c->add_flag("--mcap", mcap, "also write run.mcap for Foxglove: the session and its outputs (as `surgauto export` writes them), the robot, the true scene and the camera images");
     add_robot_flags(c, robot_flags);
     c->callback([] { command_exit_code() = run_guarded("run", [] { return cmd_run(scenario, out, fixtures, task, quiet, compress, rate, robot_flags, sets, trace, mcap); }); });
   }

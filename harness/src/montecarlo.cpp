@@ -422,15 +422,26 @@ MonteCarloReport run_montecarlo(const LoopSetup& setup, const MonteCarloOptions&
         try {
           const std::string base = o.out + "/failures/episode-" + std::to_string(k);
           session::write_text(base + ".yaml", format_scenario(sc));
-          session::write_text(base + ".session.txt.zst", session::format_session(session));
+          const std::string session_text = session::format_session(session);
+          session::write_text(base + ".session.txt.zst", session_text);
           std::string text;
           for (const auto& l : outputs) text += l + "\n";
           session::write_text(base + ".outputs.txt.zst", text);
 #if SURGAUTO_HAVE_EXPORT
-          // The episode for Foxglove (docs/viewing.md), as `surgauto export` writes it.
+          // The episode for Foxglove (docs/viewing.md), as `surgauto run --mcap` writes it: run again
+          // (only a failure pays for it) with the world recorded, which must not change a byte.
+          WorldTrace world;
+          RunOptions again = ro;
+          again.world_trace = &world;
+          session::Session replayed;
+          std::vector<std::string> replayed_outputs;
+          run_scenario(setup, sc, again, &replayed, &replayed_outputs);
+          if (session::format_session(replayed) != session_text)
+            throw io::InputError(base + ".mcap", 0, 0, "episode " + std::to_string(k) +
+                                                         " run again with its world recorded gave another session: not written (a determinism bug)");
           std::ofstream mcap(base + ".mcap", std::ios::binary | std::ios::trunc);
           if (!mcap) throw io::InputError(base + ".mcap", 0, 0, "cannot write file");
-          export_session_mcap(session, parse_outputs(text, base + ".outputs.txt.zst"), base + ".outputs.txt.zst", mcap);
+          export_session_mcap(session, parse_outputs(text, base + ".outputs.txt.zst"), base + ".outputs.txt.zst", mcap, &world);
           mcap.close();
           if (!mcap) throw io::InputError(base + ".mcap", 0, 0, "cannot write file");
 #endif

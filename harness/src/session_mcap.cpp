@@ -1,109 +1,29 @@
 #include "session_mcap.hpp"
 
-#include <array>
+#include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 
 #include <nlohmann/json.hpp>
 
+#include "mcap_json.hpp"
+#include "surgauto/core/action_executor.hpp"
 #include "surgauto/core/percept.hpp"
 #include "surgauto/core/status.hpp"
 #include "surgauto/io/input_error.hpp"
 #include "surgauto/io/number_format.hpp"
 #include "surgauto/mcap/writer.hpp"
+#include "surgauto/session/replay.hpp"
+#include "world_mcap.hpp"
 
 namespace surgauto::harness {
 namespace {
 
 using nlohmann::json;
-constexpr double kPi = 3.14159265358979323846;
+using namespace mcapjson;
 
-// ---- schemas: the @foxglove/schemas JSON schemas, with the fields the export fills -----------
-json number() { return {{"type", "number"}}; }
-json integer(int64_t minimum = INT64_MIN) {
-  json j = {{"type", "integer"}};
-  if (minimum != INT64_MIN) j["minimum"] = minimum;
-  return j;
-}
-json string_type() { return {{"type", "string"}}; }
-json object(const std::string& title, json properties) {
-  json j = {{"type", "object"}, {"properties", std::move(properties)}};
-  if (!title.empty()) j["title"] = title;
-  return j;
-}
-json array_of(json items) { return {{"type", "array"}, {"items", std::move(items)}}; }
-json time_schema() {
-  return object("time", {{"sec", integer(0)}, {"nsec", {{"type", "integer"}, {"minimum", 0}, {"maximum", 999999999}}}});
-}
-json duration_schema() {
-  return object("duration", {{"sec", {{"type", "integer"}}}, {"nsec", {{"type", "integer"}, {"minimum", 0}, {"maximum", 999999999}}}});
-}
-json vector3_schema() { return object("foxglove.Vector3", {{"x", number()}, {"y", number()}, {"z", number()}}); }
-json point3_schema() { return object("foxglove.Point3", {{"x", number()}, {"y", number()}, {"z", number()}}); }
-json quaternion_schema() {
-  return object("foxglove.Quaternion", {{"x", number()}, {"y", number()}, {"z", number()}, {"w", number()}});
-}
-json pose_schema() { return object("foxglove.Pose", {{"position", vector3_schema()}, {"orientation", quaternion_schema()}}); }
-json color_schema() { return object("foxglove.Color", {{"r", number()}, {"g", number()}, {"b", number()}, {"a", number()}}); }
-
-json frame_transforms_schema() {
-  json t = object("foxglove.FrameTransform", {{"timestamp", time_schema()},
-                                              {"parent_frame_id", string_type()},
-                                              {"child_frame_id", string_type()},
-                                              {"translation", vector3_schema()},
-                                              {"rotation", quaternion_schema()}});
-  json j = object("foxglove.FrameTransforms", {{"transforms", array_of(t)}});
-  j["description"] = "An array of FrameTransform messages";
-  return j;
-}
-
-json scene_update_schema() {
-  json deletion = object("foxglove.SceneEntityDeletion",
-                         {{"timestamp", time_schema()},
-                          {"type", {{"oneOf", json::array({{{"title", "MATCHING_ID"}, {"const", 0}}, {{"title", "ALL"}, {"const", 1}}})}}},
-                          {"id", string_type()}});
-  json cylinder = object("foxglove.CylinderPrimitive", {{"pose", pose_schema()},
-                                                        {"size", vector3_schema()},
-                                                        {"bottom_scale", number()},
-                                                        {"top_scale", number()},
-                                                        {"color", color_schema()}});
-  json line = object("foxglove.LinePrimitive",
-                     {{"type", {{"oneOf", json::array({{{"title", "LINE_STRIP"}, {"const", 0}},
-                                                       {{"title", "LINE_LOOP"}, {"const", 1}},
-                                                       {{"title", "LINE_LIST"}, {"const", 2}}})}}},
-                      {"pose", pose_schema()},
-                      {"thickness", {{"type", "number"}, {"minimum", 0}}},
-                      {"scale_invariant", {{"type", "boolean"}}},
-                      {"points", array_of(point3_schema())},
-                      {"color", color_schema()},
-                      {"colors", array_of(color_schema())},
-                      {"indices", array_of(integer(0))}});
-  json entity = object("foxglove.SceneEntity", {{"timestamp", time_schema()},
-                                                {"frame_id", string_type()},
-                                                {"id", string_type()},
-                                                {"lifetime", duration_schema()},
-                                                {"frame_locked", {{"type", "boolean"}}},
-                                                {"cylinders", array_of(cylinder)},
-                                                {"lines", array_of(line)}});
-  json j = object("foxglove.SceneUpdate", {{"deletions", array_of(deletion)}, {"entities", array_of(entity)}});
-  j["description"] = "An update to the entities displayed in a 3D scene";
-  return j;
-}
-
-json log_schema() {
-  json levels = json::array();
-  const char* names[] = {"UNKNOWN", "DEBUG", "INFO", "WARNING", "ERROR", "FATAL"};
-  for (int i = 0; i < 6; ++i) levels.push_back({{"title", names[i]}, {"const", i}});
-  json j = object("foxglove.Log", {{"timestamp", time_schema()},
-                                   {"level", {{"title", "foxglove.LogLevel"}, {"oneOf", levels}}},
-                                   {"message", string_type()},
-                                   {"name", string_type()},
-                                   {"file", string_type()},
-                                   {"line", integer(0)}});
-  j["description"] = "A log message";
-  return j;
-}
-
+// ---- the own schemas (surgauto.*) ------------------------------------------------------------
 json controller_schema() {
   json j = object("surgauto.ControllerOutput",
                   {{"timestamp", time_schema()},
@@ -144,29 +64,6 @@ json verdict_schema() {
 }
 
 // ---- messages ------------------------------------------------------------------------------
-json stamp(int64_t ns) {
-  const int64_t t = ns < 0 ? 0 : ns;
-  return {{"sec", t / 1000000000}, {"nsec", t % 1000000000}};
-}
-json vec(const core::Vec3& v) { return {{"x", v.x()}, {"y", v.y()}, {"z", v.z()}}; }
-json quat(double w, double x, double y, double z) { return {{"x", x}, {"y", y}, {"z", z}, {"w", w}}; }
-json transform(int64_t ns, const std::string& child, const core::Vec3& p, double w, double x, double y, double z) {
-  return {{"timestamp", stamp(ns)}, {"parent_frame_id", "base"}, {"child_frame_id", child},
-          {"translation", vec(p)}, {"rotation", quat(w, x, y, z)}};
-}
-
-constexpr std::array<const char*, core::kColourCount> kColourNames = {"red", "green", "blue", "yellow", "cyan", "magenta", "purple"};
-json colour(int32_t c, double alpha) {
-  static constexpr std::array<std::array<double, 3>, core::kColourCount> rgb = {{
-      {0.9, 0.1, 0.1}, {0.1, 0.75, 0.2}, {0.15, 0.35, 0.95}, {0.95, 0.85, 0.1}, {0.1, 0.85, 0.9}, {0.9, 0.2, 0.85}, {0.55, 0.25, 0.8}}};
-  const auto& k = c >= 0 && c < core::kColourCount ? rgb[static_cast<std::size_t>(c)] : std::array<double, 3>{0.6, 0.6, 0.6};
-  return {{"r", k[0]}, {"g", k[1]}, {"b", k[2]}, {"a", alpha}};
-}
-std::string colour_name(int32_t c) {
-  return c >= 0 && c < core::kColourCount ? kColourNames[static_cast<std::size_t>(c)] : "colour" + std::to_string(c);
-}
-json identity_pose() { return {{"position", vec(core::Vec3::Zero())}, {"orientation", quat(1, 0, 0, 0)}}; }
-
 /// The first value of a setting in the session's settings blob ("name v1 v2 ..." lines), or `fallback`.
 double setting(const session::Session& s, const std::string& name, double fallback) {
   const auto it = s.blobs.find("settings");
@@ -188,45 +85,115 @@ double setting(const session::Session& s, const std::string& name, double fallba
   return fallback;
 }
 
-/// The rings and pegs of a percept: each peg a cylinder below its top, each ring a closed line
-/// (a loop of 48 points, as thick as the ring) around its axis; what was not found is left out.
-json scene_update(const core::Percept& p, double major, double minor, double peg_height, double peg_radius) {
+/// /perception: the rings, pegs and grasp candidates of a percept. Each peg a cylinder below its
+/// top; each ring a closed line (48 points, as thick as the ring) around its fitted axis, half
+/// transparent when fitted from a partial view; each grasp candidate a sphere on the tube with a
+/// line along its closing axis, green when the robot side passed it, red when it refused it, grey
+/// when unchecked. What was not found is left out: every update replaces the topic's scene.
+json perception_update(const core::Percept& p, double major, double minor, double peg_height, double peg_radius) {
   json entities = json::array();
   for (const auto& g : p.pegs) {
     if (!g.found) continue;
-    json pose = {{"position", vec(g.top - core::Vec3(0, 0, peg_height / 2))}, {"orientation", quat(1, 0, 0, 0)}};
-    json cylinder = {{"pose", pose},
-                     {"size", vec(core::Vec3(2 * peg_radius, 2 * peg_radius, peg_height))},
-                     {"bottom_scale", 1.0},
-                     {"top_scale", 1.0},
-                     {"color", colour(g.colour, 1.0)}};
-    entities.push_back({{"timestamp", stamp(p.time_ns)}, {"frame_id", "base"}, {"id", "peg/" + colour_name(g.colour)},
-                        {"lifetime", {{"sec", 0}, {"nsec", 0}}}, {"frame_locked", false},
-                        {"cylinders", json::array({cylinder})}, {"lines", json::array()}});
+    json e = entity(p.time_ns, "base", "peg/" + colour_name(g.colour));
+    e["cylinders"].push_back(cylinder(Eigen::Isometry3d(Eigen::Translation3d(g.top - core::Vec3(0, 0, peg_height / 2))), peg_radius,
+                                      peg_height, colour(g.colour, 1.0)));
+    entities.push_back(std::move(e));
   }
   for (const auto& r : p.rings) {
     if (!r.found) continue;
-    core::Vec3 axis = r.axis.norm() > 1e-9 ? core::Vec3(r.axis.normalized()) : core::Vec3::UnitZ();
-    const core::Vec3 helper = std::abs(axis.x()) < 0.9 ? core::Vec3::UnitX() : core::Vec3::UnitY();
-    const core::Vec3 u = axis.cross(helper).normalized(), v = axis.cross(u);
-    json points = json::array();
-    constexpr int kPoints = 48;
-    for (int k = 0; k < kPoints; ++k) {
-      const double a = 2 * kPi * k / kPoints;
-      points.push_back(vec(r.centre + major * (std::cos(a) * u + std::sin(a) * v)));
+    json e = entity(p.time_ns, "base", "ring/" + colour_name(r.colour));
+    e["lines"].push_back(ring_loop(r.centre, r.axis, major, minor, colour(r.colour, r.partial ? 0.5 : 1.0)));
+    const int n = std::clamp<int>(r.candidate_count, 0, static_cast<int>(r.candidates.size()));
+    if (n > 0) {
+      json axes = json::array(), axis_colours = json::array();
+      for (int k = 0; k < n; ++k) {
+        const core::GraspCandidate& c = r.candidates[static_cast<std::size_t>(k)];
+        const json verdict = c.passed() ? rgba(0.1, 0.85, 0.2, 1.0) : c.refused() ? rgba(0.9, 0.1, 0.1, 1.0) : rgba(0.6, 0.6, 0.6, 1.0);
+        e["spheres"].push_back(sphere(Eigen::Isometry3d(Eigen::Translation3d(c.point)), 1.2 * minor, verdict));
+        const core::Vec3 across(std::cos(c.heading), std::sin(c.heading), 0.0);
+        for (const double side : {-1.0, 1.0}) {
+          axes.push_back(vec(c.point + side * 2.5 * minor * across));
+          axis_colours.push_back(verdict);
+        }
+      }
+      e["lines"].push_back({{"type", 2},           {"pose", identity_pose()}, {"thickness", 0.002}, {"scale_invariant", false},
+                            {"points", axes},      {"color", rgba(0.6, 0.6, 0.6, 1.0)}, {"colors", axis_colours},
+                            {"indices", json::array()}});
     }
-    json line = {{"type", 1},          {"pose", identity_pose()}, {"thickness", 2 * minor}, {"scale_invariant", false},
-                 {"points", points},   {"color", colour(r.colour, r.partial ? 0.5 : 1.0)},
-                 {"colors", json::array()}, {"indices", json::array()}};
-    entities.push_back({{"timestamp", stamp(p.time_ns)}, {"frame_id", "base"}, {"id", "ring/" + colour_name(r.colour)},
-                        {"lifetime", {{"sec", 0}, {"nsec", 0}}}, {"frame_locked", false},
-                        {"cylinders", json::array()}, {"lines", json::array({line})}});
+    entities.push_back(std::move(e));
   }
-  // Every update replaces the scene: what this frame did not see disappears.
-  json deletions = json::array({{{"timestamp", stamp(p.time_ns)}, {"type", 1}, {"id", ""}}});
-  return {{"deletions", deletions}, {"entities", entities}};
+  return {{"deletions", json::array({delete_all(p.time_ns)})}, {"entities", entities}};
 }
 
+/// What the replayed core knew at a tick that the outputs do not say.
+struct ReplayedTick {
+  int32_t phase = 0, action = -1;
+  core::Vec3 setpoint = core::Vec3::Zero(), start = core::Vec3::Zero(), goal = core::Vec3::Zero();
+};
+struct Replayed {
+  std::vector<ReplayedTick> ticks;
+  /// /scene/potentials updates: the tick each is due at, and the message.
+  std::vector<std::pair<std::size_t, json>> potentials;
+};
+
+/// The superquadrics the core's potentials are made of at this tick (each enabled obstacle with the
+/// action's radius), as a key that changes when any of them changes by 0.1 mm.
+std::string potentials_key(const core::ObstacleField& f) {
+  std::string key = std::to_string(f.action());
+  char buf[96];
+  for (int i = 0; i < f.count(); ++i) {
+    if (!f.enabled(i)) continue;
+    const core::Superquadric& q = f.active_shape(i);
+    std::snprintf(buf, sizeof buf, " %d:%.0f,%.0f,%.0f/%.0f,%.0f,%.0f", i, q.centre.x() * 1e4, q.centre.y() * 1e4, q.centre.z() * 1e4,
+                  q.semi_axes.x() * 1e4, q.semi_axes.y() * 1e4, q.semi_axes.z() * 1e4);
+    key += buf;
+  }
+  return key;
+}
+
+json potentials_update(const core::ObstacleField& f, int64_t time_ns) {
+  json entities = json::array();
+  for (int i = 0; i < f.count(); ++i) {
+    if (!f.enabled(i)) continue;
+    json e = entity(time_ns, "base", "potential/" + std::to_string(i));
+    e["triangles"].push_back(superquadric_triangles(f.active_shape(i), rgba(1.0, 0.55, 0.1, 0.25)));
+    entities.push_back(std::move(e));
+  }
+  return {{"deletions", json::array({delete_all(time_ns)})}, {"entities", entities}};
+}
+
+/// Replays the session through a fresh core (its blobs hold the configuration): the phase, the
+/// set-point and the motion's start and goal at each tick, and the potentials when they change.
+Replayed replay_for_export(const session::Session& s) {
+  Replayed r;
+  r.ticks.reserve(s.ticks.size());
+  std::string last_key;
+  session::replay_session(s, [&](std::size_t k, const core::Controller& c, const core::ControllerOutput& o) {
+    r.ticks.push_back({static_cast<int32_t>(o.phase), static_cast<int32_t>(o.action), o.setpoint.position, c.motion_start(), c.motion_goal()});
+    std::string key = potentials_key(c.obstacles());
+    if (k == 0 || key != last_key) {
+      r.potentials.emplace_back(k, potentials_update(c.obstacles(), s.ticks[k].time_ns));
+      last_key = std::move(key);
+    }
+  });
+  return r;
+}
+
+/// /scene/plan at tick k of a DMP phase's first tick: the set-points of the whole phase as a line
+/// (every 10th tick and the last), its start and its goal; at the tick after, an empty update.
+json plan_update(const session::Session& s, const Replayed& r, std::size_t k0, std::size_t k1) {
+  const int64_t t = s.ticks[k0].time_ns;
+  if (k1 <= k0) return {{"deletions", json::array({delete_all(t)})}, {"entities", json::array()}};
+  json points = json::array();
+  for (std::size_t k = k0; k < k1; k += 10) points.push_back(vec(r.ticks[k].setpoint));
+  points.push_back(vec(r.ticks[k1 - 1].setpoint));
+  json e = entity(t, "base", "plan/dmp");
+  e["lines"].push_back({{"type", 0},        {"pose", identity_pose()}, {"thickness", 0.003}, {"scale_invariant", false},
+                        {"points", points}, {"color", rgba(0.2, 0.9, 1.0, 1.0)}, {"colors", json::array()}, {"indices", json::array()}});
+  e["spheres"].push_back(sphere(Eigen::Isometry3d(Eigen::Translation3d(r.ticks[k0].start)), 0.012, rgba(1.0, 1.0, 1.0, 0.8)));
+  e["spheres"].push_back(sphere(Eigen::Isometry3d(Eigen::Translation3d(r.ticks[k0].goal)), 0.012, rgba(0.2, 0.9, 1.0, 0.8)));
+  return {{"deletions", json::array({delete_all(t)})}, {"entities", json::array({e})}};
+}
 bool status_is_error(const std::string& name) {
   for (int32_t c = -64; c < 0; ++c)
     if (name == core::status_name(static_cast<core::Status>(c))) return true;
@@ -321,7 +288,7 @@ std::vector<OutputRecord> parse_outputs(const std::string& text, const std::stri
 }
 
 std::map<std::string, uint64_t> export_session_mcap(const session::Session& s, const std::vector<OutputRecord>& outputs,
-                                                    const std::string& outputs_name, std::ostream& out) {
+                                                    const std::string& outputs_name, std::ostream& out, const WorldTrace* world) {
   const bool with_outputs = !outputs_name.empty();
   if (with_outputs && outputs.size() != s.ticks.size())
     throw io::InputError(outputs_name, 0, 0, "has " + std::to_string(outputs.size()) + " output lines, the session " +
@@ -331,6 +298,10 @@ std::map<std::string, uint64_t> export_session_mcap(const session::Session& s, c
       throw io::InputError(outputs_name, outputs[k].line, 1,
                            "time " + std::to_string(outputs[k].time_ns) + " ns, the session's tick " + std::to_string(k) +
                                " is at " + std::to_string(s.ticks[k].time_ns) + " ns (outputs of another session?)");
+  // A session that holds its controller's configuration is replayed through a fresh core: the
+  // potentials and the DMP's path come from there (a refused configuration is an error naming it).
+  const bool replayed = s.blobs.count("settings") != 0;
+  const Replayed rep = replayed ? replay_for_export(s) : Replayed{};
 
   mcap::Writer w(out);
   std::map<std::string, uint64_t> counts;
@@ -339,12 +310,25 @@ std::map<std::string, uint64_t> export_session_mcap(const session::Session& s, c
     counts[topic] = 0;
     return w.add_channel(topic, "json", id);
   };
+  const json scene_schema = scene_update_schema();
   const uint16_t tf = channel("/tf", frame_transforms_schema());
-  const uint16_t scene = channel("/scene", scene_update_schema());
-  uint16_t controller = 0, decisions = 0, verdict = 0;
+  const uint16_t perception = channel("/perception", scene_schema);
+  uint16_t controller = 0, decisions = 0, verdict = 0, potentials = 0, plan = 0;
+  uint16_t scene = 0, robot = 0, color = 0, depth = 0, calibration = 0;
   if (with_outputs) {
     controller = channel("/controller", controller_schema());
     decisions = channel("/decisions", log_schema());
+  }
+  if (replayed) {
+    potentials = channel("/scene/potentials", scene_schema);
+    plan = channel("/scene/plan", scene_schema);
+  }
+  if (world) {
+    scene = channel("/scene", scene_schema);
+    robot = channel("/scene/robot", scene_schema);
+    color = channel("/camera/color", compressed_image_schema());
+    depth = channel("/camera/depth", raw_image_schema());
+    calibration = channel("/camera/calibration", camera_calibration_schema());
   }
   if (s.verdict) verdict = channel("/verdict", verdict_schema());
   auto write = [&](uint16_t id, const std::string& topic, int64_t time, const json& message) {
@@ -355,22 +339,61 @@ std::map<std::string, uint64_t> export_session_mcap(const session::Session& s, c
   const double major = setting(s, "task.ring_major_radius", 0.03), minor = setting(s, "task.ring_minor_radius", 0.006);
   const double peg_height = setting(s, "obstacles.peg_height", 0.08);
   constexpr double kPegRadius = 0.006;  // the boards' pegs (display only: the session does not record it)
-  std::size_t next_percept = 0;
-  auto percepts_until = [&](int64_t time) {
+  std::size_t next_percept = 0, next_sample = 0, next_image = 0, next_potentials = 0;
+  // Everything recorded by `time`, in time order per topic.
+  auto due_until = [&](int64_t time) {
     for (; next_percept < s.percepts.size() && s.percepts[next_percept].time_ns <= time; ++next_percept) {
       const core::Percept& p = s.percepts[next_percept];
-      write(scene, "/scene", p.time_ns, scene_update(p, major, minor, peg_height, kPegRadius));
+      write(perception, "/perception", p.time_ns, perception_update(p, major, minor, peg_height, kPegRadius));
+    }
+    if (!world) return;
+    for (; next_sample < world->samples.size() && world->samples[next_sample].time_ns <= time; ++next_sample) {
+      const WorldTrace::Sample& sample = world->samples[next_sample];
+      if (next_sample == 0) write(robot, "/scene/robot", sample.time_ns, robot_scene(*world, sample.time_ns));
+      write(tf, "/tf", sample.time_ns, world_transforms(*world, sample));
+      write(scene, "/scene", sample.time_ns, world_scene(*world, sample));
+    }
+    for (; next_image < world->images.size() && world->images[next_image].time_ns <= time; ++next_image) {
+      const WorldTrace::Image& im = world->images[next_image];
+      write(calibration, "/camera/calibration", im.time_ns, camera_calibration(*world, im.time_ns));
+      write(color, "/camera/color", im.time_ns, color_image(im));
+      write(depth, "/camera/depth", im.time_ns, depth_image(im));
     }
   };
   std::string last_action, last_status;
+  std::size_t plan_end = 0;  // the tick after the DMP phase on show (0: none)
   for (std::size_t k = 0; k < s.ticks.size(); ++k) {
     const session::SessionTick& t = s.ticks[k];
-    percepts_until(t.time_ns);
-    json transforms = json::array({transform(t.time_ns, "tcp", t.tcp, t.orientation.w(), t.orientation.x(), t.orientation.y(),
-                                             t.orientation.z())});
+    due_until(t.time_ns);
+    if (replayed) {
+      for (; next_potentials < rep.potentials.size() && rep.potentials[next_potentials].first <= k; ++next_potentials)
+        write(potentials, "/scene/potentials", t.time_ns, rep.potentials[next_potentials].second);
+      const ReplayedTick& r = rep.ticks[k];
+      const bool dmp = r.phase == static_cast<int32_t>(core::MotionPhase::kDmp);
+      const bool starts = dmp && (k == 0 || rep.ticks[k - 1].phase != r.phase || rep.ticks[k - 1].action != r.action);
+      if (plan_end != 0 && k == plan_end) {
+        write(plan, "/scene/plan", t.time_ns, plan_update(s, rep, k, k));  // the phase ended: nothing on show
+        plan_end = 0;
+      }
+      if (starts) {
+        std::size_t end = k + 1;
+        while (end < rep.ticks.size() && rep.ticks[end].phase == r.phase && rep.ticks[end].action == r.action) ++end;
+        write(plan, "/scene/plan", t.time_ns, plan_update(s, rep, k, end));
+        plan_end = end < s.ticks.size() ? end : 0;
+      }
+    }
+    json transforms = json::array({{{"timestamp", stamp(t.time_ns)},
+                                    {"parent_frame_id", "base"},
+                                    {"child_frame_id", "tcp"},
+                                    {"translation", vec(t.tcp)},
+                                    {"rotation", quat(t.orientation.w(), t.orientation.x(), t.orientation.y(), t.orientation.z())}}});
     if (with_outputs) {
       const OutputRecord& o = outputs[k];
-      transforms.push_back(transform(t.time_ns, "tcp_setpoint", o.position, o.qw, o.qx, o.qy, o.qz));
+      transforms.push_back({{"timestamp", stamp(t.time_ns)},
+                            {"parent_frame_id", "base"},
+                            {"child_frame_id", "tcp_setpoint"},
+                            {"translation", vec(o.position)},
+                            {"rotation", quat(o.qw, o.qx, o.qy, o.qz)}});
       write(controller, "/controller", t.time_ns,
             {{"timestamp", stamp(t.time_ns)},
              {"time_ns", t.time_ns},
@@ -410,7 +433,7 @@ std::map<std::string, uint64_t> export_session_mcap(const session::Session& s, c
     }
     write(tf, "/tf", t.time_ns, {{"transforms", transforms}});
   }
-  percepts_until(INT64_MAX);
+  due_until(INT64_MAX);
   if (s.verdict) {
     const int64_t end = s.ticks.empty() ? 0 : s.ticks.back().time_ns;
     json rings = json::array();

@@ -9,6 +9,7 @@
 
 #include "surgauto/core/types.hpp"
 #include "surgauto/session/session.hpp"
+#include "world_trace.hpp"
 
 namespace surgauto::harness {
 
@@ -31,8 +32,11 @@ std::vector<OutputRecord> parse_outputs(const std::string& text, const std::stri
 
 /// Writes the MCAP file of a session to `out`; `outputs_name` empty: no outputs (no /controller,
 /// /decisions or commanded set-point). The outputs must be one per tick, at the ticks' times (io::InputError
-/// naming `outputs_name` otherwise). Returns the messages written per topic.
+/// naming `outputs_name` otherwise). A session holding its controller's configuration (its blobs) is
+/// replayed through a fresh core for the potentials and the DMP's path; `world`, from a live run,
+/// adds the robot, the true scene and the camera images. Returns the messages written per topic.
 std::map<std::string, uint64_t> export_session_mcap(const session::Session& s, const std::vector<OutputRecord>& outputs,
-                                                    const std::string& outputs_name, std::ostream& out);
+                                                    const std::string& outputs_name, std::ostream& out,
+                                                    const WorldTrace* world = nullptr);
 
 }  // namespace surgauto::harness

@@ -12,6 +12,7 @@
 #include "surgauto/robot/robot_model.hpp"
 #include "surgauto/session/replay.hpp"
 #include "surgauto/sim/physics_arm.hpp"
+#include "surgauto/sim/world_builder.hpp"
 
 namespace surgauto::harness {
 namespace {
@@ -49,11 +50,13 @@ SimLoop::SimLoop(const LoopSetup& setup, const Scenario& scenario, const RunOpti
   if (session_ && physics_) session_->blobs["physics"] = sim::format_physics_settings(physics_->world().settings());
   camera_ = std::make_unique<CameraFeed>(sc_, *plant_, skip_, settings_, opt_);
   verdict_ = std::make_unique<RunVerdict>(sc_, cfg_.settings.task, *plant_, res_);
+  if (opt_.world_trace != nullptr) trace_world_setup();
 }
 
 RunResult SimLoop::run() {
   const int64_t limit = static_cast<int64_t>(std::llround(sc_.time_limit * 1e9));
   int64_t cycle = 0;
+  if (opt_.world_trace != nullptr) trace_world(0);
   for (int64_t t = 0; t <= limit; t += period_, ++cycle) {
     camera_->set_stage(controller_.stage(), cfg_.settings.task);
     if (cancelled(cycle)) {
@@ -79,6 +82,7 @@ RunResult SimLoop::run() {
                          out_.target_ring >= 0 ? cfg_.settings.task.ring_colour[static_cast<std::size_t>(out_.target_ring)] : -1);
     res_.timing.arm += seconds_since(arm.commanded);  // the arm's step and the verdict's checks (arm_and_checks_s)
     if (opt_.ring_trace != nullptr && (t + period_) % (10 * core::kNsPerMs) < period_) trace_rings(t + period_);
+    if (opt_.world_trace != nullptr && (t + period_) % opt_.world_trace->sample_period_ns < period_) trace_world(t + period_);
     progress(t);
   }
   finish();
@@ -97,6 +101,63 @@ void SimLoop::trace_rings(int64_t t) const {
     line += buf;
   }
   opt_.ring_trace->push_back(std::move(line));
+}
+
+void SimLoop::trace_world_setup() {
+  WorldTrace& w = *opt_.world_trace;
+  const robot::RobotModel& model = plant_->model();
+  trace_kin_ = std::make_unique<robot::Kinematics>(model);
+  w.robot = model.name;
+  w.shapes.clear();
+  for (const robot::CollisionShape& c : model.shapes) {
+    WorldTrace::Shape s;
+    s.name = c.link + "/" + c.name;
+    s.radius = c.radius;
+    s.length = c.length;
+    s.box_size = c.box_size;
+    switch (c.type) {
+      case robot::ShapeType::kBox: s.kind = WorldTrace::Shape::Kind::kBox; break;
+      case robot::ShapeType::kSphere: s.kind = WorldTrace::Shape::Kind::kSphere; break;
+      case robot::ShapeType::kCylinder: s.kind = WorldTrace::Shape::Kind::kCylinder; break;
+      case robot::ShapeType::kCapsule: s.kind = WorldTrace::Shape::Kind::kCapsule; break;
+      case robot::ShapeType::kMesh:
+        s.kind = WorldTrace::Shape::Kind::kMesh;
+        if (c.mesh)
+          for (const auto& tri : c.mesh->triangles)
+            for (const int v : tri) s.triangles.push_back(c.mesh->vertices[static_cast<std::size_t>(v)]);
+        break;
+    }
+    w.shapes.push_back(std::move(s));
+  }
+  w.pegs.clear();
+  for (const scene::Peg& p : sc_.board.pegs) w.pegs.push_back({static_cast<int32_t>(p.colour), p.base, p.radius, p.height});
+  const sim::TableBox table = sim::table_box(sc_.board);
+  w.table_centre = table.centre;
+  w.table_half = table.half;
+  // The images are every stride-th pixel: pixel (i, j) is the camera's (i s, j s).
+  const scene::CameraModel& cam = sc_.board.camera;
+  const int s = camera_->camera().stride();
+  w.camera.width = (cam.width + s - 1) / s;
+  w.camera.height = (cam.height + s - 1) / s;
+  w.camera.fx = cam.fx / s;
+  w.camera.fy = cam.fy / s;
+  w.camera.cx = cam.cx / s;
+  w.camera.cy = cam.cy / s;
+  w.camera.base_from_camera = cam.base_from_camera;
+}
+
+void SimLoop::trace_world(int64_t t) {
+  WorldTrace& w = *opt_.world_trace;
+  const core::RobotState& s = plant_->state();
+  robot::Frames frames;
+  trace_kin_->frames(robot::to_joints(s.q), frames);
+  WorldTrace::Sample sample;
+  sample.time_ns = t;
+  for (const robot::CollisionShape& c : plant_->model().shapes) sample.shape_poses.push_back(robot::shape_pose(c, frames, 0.5 * s.gripper_width));
+  for (const scene::Ring& r : plant_->rings())
+    sample.rings.push_back({static_cast<int32_t>(r.colour), r.centre, r.axis, r.major_radius, r.minor_radius});
+  sample.held_ring = plant_->held_ring();
+  w.samples.push_back(std::move(sample));
 }
 
 bool SimLoop::cancelled(int64_t cycle) const {

@@ -16,6 +16,7 @@
 #include "scenario.hpp"
 #include "simulation.hpp"
 #include "surgauto/core/controller.hpp"
+#include "surgauto/robot/kinematics.hpp"
 #include "surgauto/robot/sim_plant.hpp"
 
 namespace surgauto::sim {
@@ -45,6 +46,10 @@ class SimLoop {
   };
   bool cancelled(int64_t cycle) const;
   void trace_rings(int64_t t) const;
+  /// The static world of opt.world_trace (the robot's shapes, the pegs, the table, the camera).
+  void trace_world_setup();
+  /// One sample of opt.world_trace at t: each shape's pose from the measured joints and fingers, the rings.
+  void trace_world(int64_t t);
   void step_controller();
   /// After the tick is recorded: true when the run ends here (task done, no fresh percept for
   /// 2 s, a safe stop: res_.reason says why).
@@ -74,6 +79,7 @@ class SimLoop {
   const sim::PhysicsArm* physics_ = nullptr;  ///< the plant's physics world
   std::unique_ptr<CameraFeed> camera_;
   std::unique_ptr<RunVerdict> verdict_;
+  std::unique_ptr<robot::Kinematics> trace_kin_;  ///< the world trace's forward kinematics (only with opt.world_trace)
   core::ControllerInput in_;
   core::ControllerOutput out_;
   int64_t pending_period_ = 0;  ///< time since the controller last ran (missed cycles)

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "scenario.hpp"
+#include "world_trace.hpp"
 #include "surgauto/config/controller_files.hpp"
 #include "surgauto/core/controller.hpp"
 #include "surgauto/session/session.hpp"
@@ -103,6 +104,9 @@ struct RunOptions {
   /// --trace-rings writes them to rings.txt): t, the TCP, the gripper's width, the held ring, and
   /// each ring's colour, centre and axis. For looking at what the rings did; nothing reads it back.
   std::vector<std::string>* ring_trace = nullptr;
+  /// When given: what the run's MCAP file shows beyond the session (world_trace.hpp): the robot's
+  /// shapes and the rings every 20 ms of simulated time, and each image a full perception read.
+  WorldTrace* world_trace = nullptr;
 };
 
 /// Sets every board ring's target peg (scene::Ring::target) to the one the task's ontology gives

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # CTest mcap.export.<name>: exports a recorded session (and its outputs) as MCAP, then reads it
-# back with the independent checker (check_mcap.mjs, @mcap/core) and compares the message counts
-# per channel with the session's own records, counted here from its text: /tf and /controller one
-# per T record, /scene one per P record, /verdict one. Exit 77 (a CTest skip) without node or
+# back with the independent checker (check_mcap.mjs: @mcap/core, and @foxglove/schemas with ajv) and
+# compares the message counts per channel with the session's own records, counted from its text
+# (expect_counts.sh) Exit 77 (a CTest skip) without node or
 # without the checker installed (scripts/install-mcap-check.sh BUILD_DIR).
 # Usage: check_export.sh SURGAUTO CHECKER_DIR SESSION OUTPUTS WORKDIR
 set -euo pipefail
@@ -18,9 +18,6 @@ out=$work/$(basename "$session" .session.txt.zst).mcap
 t0=$(date +%s%N)
 "$surgauto" export "$session" --outputs "$outputs" --mcap "$out"
 t1=$(date +%s%N)
-text() { case $1 in *.zst) zstd -dcq "$1" ;; *) cat "$1" ;; esac; }
-ticks=$(text "$session" | grep -c '^T ' || true)
-percepts=$(text "$session" | grep -c '^P ' || true)
-verdicts=$(text "$session" | grep -c '^V ' || true)
-echo "session: $ticks ticks, $percepts percepts, $verdicts verdict; export took $(( (t1 - t0) / 1000000 )) ms, $(stat -c %s "$out") bytes"
-node "$checker/check_mcap.mjs" "$out" --expect "/tf=$ticks,/controller=$ticks,/scene=$percepts,/verdict=$verdicts"
+echo "export took $(( (t1 - t0) / 1000000 )) ms, $(stat -c %s "$out") bytes"
+# shellcheck disable=SC2046 # the options are words
+node "$checker/check_mcap.mjs" "$out" $("$(dirname "$0")/expect_counts.sh" "$session")

@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # CTest mcap.montecarlo.failure: a Monte Carlo episode that fails (a 1 s no-progress watchdog under
 # a 5 s move to the start: a no_progress stop within the first second) leaves failures/episode-0.mcap
-# beside its session; the independent checker (check_mcap.mjs, @mcap/core) reads it back, and its
-# counts per channel equal that session's records. Exit 77 (a CTest skip) without node or the checker.
+# beside its session, with the world the episode ran again to record (a failure's session must be
+# the same bytes the second time); the independent checker (check_mcap.mjs: @mcap/core, and
+# @foxglove/schemas with ajv) reads it back, and its counts per channel equal what that session's
+# records say (expect_counts.sh --world). Exit 77 (a CTest skip) without node or the checker.
 # Usage: check_mc_failure.sh SURGAUTO CHECKER_DIR WORKDIR
 set -euo pipefail
 surgauto=$1 checker=$2 work=$3
@@ -20,8 +22,7 @@ status=0
 grep -q '"kind":"safe stop: no action began' "$work/episodes.jsonl" || { echo "not the no_progress stop:"; cat "$work/episodes.jsonl"; exit 1; }
 f=$work/failures/episode-0
 [ -s "$f.mcap" ] || { echo "no $f.mcap"; exit 1; }
-ticks=$(zstd -dcq "$f.session.txt.zst" | grep -c '^T ' || true)
-percepts=$(zstd -dcq "$f.session.txt.zst" | grep -c '^P ' || true)
-[ "$ticks" -gt 0 ] || { echo "the failure's session has no tick"; exit 1; }
-echo "failure: $ticks ticks, $percepts percepts, $(stat -c %s "$f.mcap") bytes of MCAP"
-node "$checker/check_mcap.mjs" "$f.mcap" --expect "/tf=$ticks,/controller=$ticks,/scene=$percepts,/verdict=1"
+[ "$(zstd -dcq "$f.session.txt.zst" | grep -c '^T ' || true)" -gt 0 ] || { echo "the failure's session has no tick"; exit 1; }
+echo "failure: $(stat -c %s "$f.mcap") bytes of MCAP"
+# shellcheck disable=SC2046 # the options are words
+node "$checker/check_mcap.mjs" "$f.mcap" $("$(dirname "$0")/expect_counts.sh" "$f.session.txt.zst" --world)

@@ -1,7 +1,7 @@
 // Reads an MCAP file back with @mcap/core, a reader independent of surgauto's writer, and prints
 // what it found as one JSON object: per-channel message counts, chunks, schemas.
 //
-//   node check_mcap.mjs FILE.mcap [--expect /topic=N,/other=M]
+//   node check_mcap.mjs FILE.mcap [--expect /topic=N,...] [--at-least /topic=N,...] [--period /topic=NS,...]
 //
 // It opens the file with McapIndexedReader (the Footer, the summary, the summary CRC and the
 // chunk indexes must be right to get anywhere), reads every message through the chunk and message
@@ -9,11 +9,32 @@
 // second time in order with McapStreamReader (every record parsed, every CRC checked), checks
 // that both passes and the Statistics record agree, and JSON-parses every message and checks it
 // against its channel's JSON schema (the keywords the schemas use: type, properties, items,
-// oneOf/const). Exit 0 when every check passes, 1 otherwise (the first failure on stderr).
+// oneOf/const), and every message of a foxglove.* schema against @foxglove/schemas' own JSON schema
+// of that name with ajv. --expect: exact counts per topic; --at-least: lower bounds; --period: the
+// topic's messages at 0, NS, 2 NS, ... (a sampled topic without a gap). Exit 0 when every check passes, 1 otherwise (the first failure on stderr).
 import { readFile } from "node:fs/promises";
 import { McapIndexedReader, McapStreamReader } from "@mcap/core";
 import { crc32 } from "@foxglove/crc";
 import { decompress } from "fzstd";
+import { createRequire } from "node:module";
+
+// The reference for every foxglove.* channel: the JSON schemas @foxglove/schemas publishes (the ones
+// Foxglove itself is generated from), checked by ajv, a general JSON Schema validator. The schema a
+// file embeds is written by surgauto, so it is checked too but proves nothing on its own.
+const require = createRequire(import.meta.url);
+const foxgloveSchemas = require("@foxglove/schemas/jsonschema.js");
+const Ajv = require("ajv");
+const ajv = new Ajv({ strict: false, allErrors: false });
+const official = new Map();  // schema name -> compiled validator
+function officialValidator(name) {
+  if (!name.startsWith("foxglove.")) return null;
+  if (!official.has(name)) {
+    const schema = foxgloveSchemas[name.slice("foxglove.".length)];
+    if (!schema) fail(`schema ${name}: @foxglove/schemas has no such schema`);
+    official.set(name, ajv.compile(schema));
+  }
+  return official.get(name);
+}
 
 function fail(message) {
   process.stderr.write(`check_mcap: ${message}\n`);
@@ -21,18 +42,23 @@ function fail(message) {
 }
 
 const args = process.argv.slice(2);
-if (args.length < 1) fail("usage: node check_mcap.mjs FILE.mcap [--expect /topic=N,...]");
+if (args.length < 1) fail("usage: node check_mcap.mjs FILE.mcap [--expect /topic=N,...] [--at-least /topic=N,...] [--period /topic=NS,...]");
 const path = args[0];
-let expected = null;
+let expected = null, atLeast = null, periods = null;
+function pairs(text, flag) {
+  const out = {};
+  for (const pair of text.split(",")) {
+    const [topic, n] = pair.split("=");
+    if (!topic || !/^[0-9]+$/.test(n ?? "")) fail(`${flag}: '${pair}' is not /topic=N`);
+    out[topic] = Number(n);
+  }
+  return out;
+}
 for (let i = 1; i < args.length; ++i) {
-  if (args[i] === "--expect" && i + 1 < args.length) {
-    expected = {};
-    for (const pair of args[++i].split(",")) {
-      const [topic, n] = pair.split("=");
-      if (!topic || !/^[0-9]+$/.test(n ?? "")) fail(`--expect: '${pair}' is not /topic=N`);
-      expected[topic] = Number(n);
-    }
-  } else fail(`unknown argument '${args[i]}'`);
+  if (args[i] === "--expect" && i + 1 < args.length) expected = pairs(args[++i], "--expect");
+  else if (args[i] === "--at-least" && i + 1 < args.length) atLeast = pairs(args[++i], "--at-least");
+  else if (args[i] === "--period" && i + 1 < args.length) periods = pairs(args[++i], "--period");
+  else fail(`unknown argument '${args[i]}'`);
 }
 
 const bytes = new Uint8Array(await readFile(path));
@@ -103,7 +129,7 @@ for (const [id, s] of reader.schemasById) {
 }
 const counts = {};
 for (const c of reader.channelsById.values()) counts[c.topic] = 0;
-let total = 0;
+let total = 0, checkedOfficial = 0;
 const decoder = new TextDecoder("utf-8", { fatal: true });
 try {
   for await (const m of reader.readMessages({ validateCrcs: true })) {
@@ -120,7 +146,20 @@ try {
     if (!schema) fail(`${channel.topic}: no schema`);
     const error = validate(value, schema, channel.topic);
     if (error) fail(`message ${m.sequence} at ${m.logTime} ns: ${error}`);
+    const reference = officialValidator(reader.schemasById.get(channel.schemaId).name);
+    if (reference) {
+      if (!reference(value)) {
+        const e = reference.errors[0];
+        fail(`message ${m.sequence} at ${m.logTime} ns on ${channel.topic}: against @foxglove/schemas ${reader.schemasById.get(channel.schemaId).name}: ${e.instancePath || "/"} ${e.message}` + (e.params ? ` (${JSON.stringify(e.params)})` : ""));
+      }
+      ++checkedOfficial;
+    }
     counts[channel.topic] += 1;
+    if (periods && channel.topic in periods) {
+      // Messages on a sampled topic come every period from 0 (the indexed reader yields them in log-time order).
+      const k = BigInt(counts[channel.topic] - 1), want = k * BigInt(periods[channel.topic]);
+      if (m.logTime !== want) fail(`${channel.topic}: message ${k} at ${m.logTime} ns, expected ${want} ns (every ${periods[channel.topic]} ns from 0)`);
+    }
     ++total;
   }
 } catch (e) {
@@ -150,9 +189,13 @@ for (const [id, n] of stats.channelMessageCounts) {
   const topic = reader.channelsById.get(id)?.topic;
   if (Number(n) !== counts[topic]) fail(`Statistics: ${n} messages on ${topic}, read ${counts[topic]}`);
 }
-const report = { file: path, messages: total, chunks, schemas: reader.schemasById.size, channels: counts };
+const report = { file: path, messages: total, against_foxglove_schemas: checkedOfficial, chunks, schemas: reader.schemasById.size, channels: counts };
 process.stdout.write(JSON.stringify(report) + "\n");
 if (expected) {
   for (const [topic, n] of Object.entries(expected))
     if (counts[topic] !== n) fail(`${topic}: ${counts[topic] ?? "no channel"} messages, expected ${n}`);
+}
+if (atLeast) {
+  for (const [topic, n] of Object.entries(atLeast))
+    if (!(counts[topic] >= n)) fail(`${topic}: ${counts[topic] ?? "no channel"} messages, expected at least ${n}`);
 }

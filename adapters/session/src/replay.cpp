@@ -45,21 +45,26 @@ std::vector<std::string> session_action_names(const Session& s) {
   return knowledge::compile_rules(knowledge::read_ontology_text(t.ontology, "session blob 'ontology.owx'")).action_names;
 }
 
-std::vector<std::string> replay_session(const Session& session) {
+void replay_session(const Session& session,
+                    const std::function<void(std::size_t tick, const core::Controller& controller, const core::ControllerOutput& out)>& each) {
   const core::ControllerConfig cfg = controller_config_from_session(session);
-  const std::vector<std::string> actions = session_action_names(session);
   core::Controller controller;
   const core::Status s = controller.configure(cfg);
   if (s != core::Status::kOk)
     throw io::InputError("session", 0, 0, std::string("controller configuration rejected: ") + core::status_name(s) + " (" +
                                               controller.config_error().field + ": " + controller.config_error().reason + ")");
+  core::ControllerOutput o;
+  for (std::size_t k = 0; k < session.ticks.size(); ++k) {
+    controller.step(input_of(session, session.ticks[k]), o);
+    each(k, controller, o);
+  }
+}
+
+std::vector<std::string> replay_session(const Session& session) {
+  const std::vector<std::string> actions = session_action_names(session);
   std::vector<std::string> out;
   out.reserve(session.ticks.size());
-  core::ControllerOutput o;
-  for (const auto& t : session.ticks) {
-    controller.step(input_of(session, t), o);
-    out.push_back(format_output(o, actions));
-  }
+  replay_session(session, [&](std::size_t, const core::Controller&, const core::ControllerOutput& o) { out.push_back(format_output(o, actions)); });
   return out;
 }
 

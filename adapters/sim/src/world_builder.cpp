@@ -76,22 +76,9 @@ struct MjcfWriter {
     const double z = board.table_height;
     line("    <geom name=\"" + std::string(kFloorGeom) + "\" type=\"plane\" pos=\"0 0 " + num(z - Geometry::kFloorDepth) +
          "\" size=\"3 3 0.1\" friction=\"" + friction(s.table_friction) + "\"/>");
-    // The table is under the workspace and under everything the board puts on it: a ring or peg
-    // outside the robot's workspace still lies on the table (out of reach, not in the air).
-    double lo_x = board.workspace_min.x(), hi_x = board.workspace_max.x(), lo_y = board.workspace_min.y(), hi_y = board.workspace_max.y();
-    const auto cover = [&](double x, double y, double reach) {
-      lo_x = std::min(lo_x, x - reach);
-      hi_x = std::max(hi_x, x + reach);
-      lo_y = std::min(lo_y, y - reach);
-      hi_y = std::max(hi_y, y + reach);
-    };
-    for (const auto& r : board.rings) cover(r.centre.x(), r.centre.y(), r.major_radius + r.minor_radius);
-    for (const auto& p : board.pegs) cover(p.base.x(), p.base.y(), p.radius);
-    const double x0 = lo_x - Geometry::kTableMargin, x1 = hi_x + Geometry::kTableMargin;
-    const double y0 = lo_y - Geometry::kTableMargin, y1 = hi_y + Geometry::kTableMargin;
-    const double h = Geometry::kTableThickness / 2;
-    line("    <geom name=\"" + std::string(kTableGeom) + "\" type=\"box\" pos=\"" + nums({(x0 + x1) / 2, (y0 + y1) / 2, z - h}) +
-         "\" size=\"" + nums({(x1 - x0) / 2, (y1 - y0) / 2, h}) + "\" friction=\"" + friction(s.table_friction) +
+    const TableBox t = table_box(board);
+    line("    <geom name=\"" + std::string(kTableGeom) + "\" type=\"box\" pos=\"" + nums({t.centre.x(), t.centre.y(), t.centre.z()}) +
+         "\" size=\"" + nums({t.half.x(), t.half.y(), t.half.z()}) + "\" friction=\"" + friction(s.table_friction) +
          "\" rgba=\"0.85 0.85 0.8 1\"/>");
   }
 
@@ -304,6 +291,26 @@ struct MjcfWriter {
 };
 
 }  // namespace
+
+TableBox table_box(const scene::Board& board) {
+  double lo_x = board.workspace_min.x(), hi_x = board.workspace_max.x(), lo_y = board.workspace_min.y(), hi_y = board.workspace_max.y();
+  const auto cover = [&](double x, double y, double reach) {
+    lo_x = std::min(lo_x, x - reach);
+    hi_x = std::max(hi_x, x + reach);
+    lo_y = std::min(lo_y, y - reach);
+    hi_y = std::max(hi_y, y + reach);
+  };
+  // A ring or peg outside the robot's workspace still lies on the table (out of reach, not in the air).
+  for (const auto& r : board.rings) cover(r.centre.x(), r.centre.y(), r.major_radius + r.minor_radius);
+  for (const auto& p : board.pegs) cover(p.base.x(), p.base.y(), p.radius);
+  const double x0 = lo_x - Geometry::kTableMargin, x1 = hi_x + Geometry::kTableMargin;
+  const double y0 = lo_y - Geometry::kTableMargin, y1 = hi_y + Geometry::kTableMargin;
+  const double h = Geometry::kTableThickness / 2;
+  TableBox t;
+  t.centre = Eigen::Vector3d((x0 + x1) / 2, (y0 + y1) / 2, board.table_height - h);
+  t.half = Eigen::Vector3d((x1 - x0) / 2, (y1 - y0) / 2, h);
+  return t;
+}
 
 TorusInertia torus_inertia(double density, double R, double r) noexcept {
   const double m = density * 2 * std::numbers::pi * std::numbers::pi * R * r * r;

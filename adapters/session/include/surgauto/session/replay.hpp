@@ -2,6 +2,8 @@
 // Rebuilding the controller from a session's blobs and replaying the recorded inputs through it.
 // Depends on core, io, config and the knowledge adapter only (no camera, no robot), so that the
 // same replay can be built at another optimisation level (tests/golden: the -O0 replay).
+#include <cstddef>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -23,6 +25,10 @@ std::vector<std::string> session_action_names(const Session& session);
 /// Replays a session through a fresh core; returns one output line per tick. Throws
 /// io::InputError when a replayed tick's clock differs from the recorded one.
 std::vector<std::string> replay_session(const Session& session);
+/// The same replay, handing each tick's controller (after its step) and output to `each`, with the
+/// tick's index: what the state behind the outputs was (the export's potentials and motion goal).
+void replay_session(const Session& session,
+                    const std::function<void(std::size_t tick, const core::Controller& controller, const core::ControllerOutput& out)>& each);
 
 /// Where two output texts first differ: line (1-based, 0 when equal), the field's name and both
 /// values; `more` says which text has more lines when one is a prefix of the other.

@@ -63,6 +63,15 @@ struct TorusInertia {
 };
 TorusInertia torus_inertia(double density, double major_radius, double minor_radius) noexcept;
 
+/// The table box the world is built with (centre and half sizes, base frame): under the board's
+/// workspace and everything the board puts on it, plus Geometry::kTableMargin, its top at the
+/// board's table height, Geometry::kTableThickness thick.
+struct TableBox {
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  Eigen::Vector3d half = Eigen::Vector3d::Zero();
+};
+TableBox table_box(const scene::Board& board);
+
 /// What is wrong with the board for a physics world ("rings[1].minor_radius: ..."), or "".
 /// Refused: no pegs, a non-finite or non-positive size, minor radius >= major, a zero ring axis,
 /// a peg or ring below the table top.
