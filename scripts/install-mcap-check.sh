@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Installs the independent MCAP checker (tests/mcap: @mcap/core and fzstd from npm, the exact
+# Installs the independent MCAP checker (tests/mcap: @mcap/core, fzstd, @foxglove/schemas and ajv from npm, the exact
 # versions of tests/mcap/package-lock.json) into BUILD_DIR/mcap-check, where the CTest mcap.export.*
 # finds it. Idempotent: nothing to do when the installed lock file is the same. Without npm, or
 # when the registry cannot be reached, it says so and exits 0: those tests then report a skip.
