@@ -503,3 +503,29 @@ TEST(GraspCheck, RingsTangledWithNeitherOnTopAreNotGrasped) {
   piled.check(on_top);
   EXPECT_EQ(piled.tangled_with(core::kColourRed), -1) << "the blue ring on top: a pile, not a tangle";
 }
+
+TEST(GraspCheck, ThePadsClosingOntoTheTubeClearThePegs) {
+  // Found on physics (FLS board, seed 24122033, episode 137): a dropped ring's tube lay 12 mm from
+  // another ring's peg; the grasp was free with the hand opened wide and at the grasp pose, and the
+  // outer pad, closing from 2.25 cm onto the tube, went through the peg. Here a short peg (4 mm,
+  // below the hand's palm and its clearance) stands 13 mm beyond candidate 0 along its radius: the
+  // pad opened wide (4 cm, 3.5 .. 4.5 cm out, by hand) keeps 1.7 cm from it and the IK passes it, but
+  // the pad's sweep from 2.25 cm in to the tube (0.6 .. 2.75 cm out) covers the peg (0.8 .. 1.8 cm
+  // out): refused. Without the sweep check it passes: the check is what refused it.
+  scene::Board b = board_beside(0.1, false);
+  const Eigen::Vector3d point = b.rings[0].centre + Eigen::Vector3d(kMajor, 0, 0);
+  b.pegs.push_back({scene::Colour::kBlue, Eigen::Vector3d(point.x() + 0.013, point.y(), 0.0), 0.005, 0.004, ""});
+  robot::GraspCheckOptions o;
+  o.want_reachable = 8;
+  core::Percept p = percept_of(b);
+  robot::GraspChecker checker(b, kReady, o);
+  checker.check(p);
+  EXPECT_TRUE(p.rings[core::kColourRed].candidates[0].refused()) << "the candidate whose closing pad sweeps the peg";
+  EXPECT_TRUE(p.rings[core::kColourRed].candidates[4].passed()) << "the candidate facing away";
+
+  o.peg_sweep_clearance = -1.0;
+  core::Percept off = percept_of(b);
+  robot::GraspChecker unchecked(b, kReady, o);
+  unchecked.check(off);
+  EXPECT_TRUE(off.rings[core::kColourRed].candidates[0].passed()) << "without the sweep check";
+}

@@ -224,6 +224,24 @@ double GraspChecker::neighbour_raise(const Frames& frames, double minor) const {
   return raise;
 }
 
+bool GraspChecker::closing_meets_peg(const Frames& frames, double minor) const {
+  if (options_.peg_sweep_clearance < 0) return false;
+  for (const int index : finger_shapes_) {
+    // The finger swept from open_finger in to the tube (the pads on it): the hull of both places.
+    const Footprint f = finger_footprint(model_.shapes[static_cast<std::size_t>(index)], frames, options_.open_finger, minor);
+    for (int slot = 0; slot < core::kMaxPegs; ++slot) {
+      if (!peg_known_[static_cast<std::size_t>(slot)]) continue;
+      const core::Vec3& top = peg_top_[static_cast<std::size_t>(slot)];
+      if (f.z_min > top.z()) continue;  // the finger stays above it
+      const scene::Peg* model = scene::peg_in_slot(board_, slot);
+      double near = 0, far = 0;
+      distance_range(f, top.head<2>(), near, far);
+      if (near < (model ? model->radius : 0.006) + options_.peg_sweep_clearance) return true;
+    }
+  }
+  return false;
+}
+
 double GraspChecker::fingers_bottom(const Frames& frames) const {
   double z = 1e300;
   for (const int index : finger_shapes_)
@@ -364,6 +382,7 @@ bool GraspChecker::reachable(const core::Vec3& point, const core::Vec3& centre, 
       kin_->frames(q_grasp, frames);
       if (neighbour_raise(frames, minor) > 1e-4) continue;  // the raised pose's own fingers, as solved
     }
+    if (closing_meets_peg(frames, minor)) continue;                    // the closing pads clear the pegs
     if (!straddles_own_tube(frames, centre, colour)) continue;          // nor on this one's tube
     if (!placeable(point - centre, colour, h, q_grasp)) continue;        // and the place
     heading_out = h;

@@ -68,6 +68,12 @@ struct GraspCheckOptions {
   /// error of a ring's centre (about 1 mm), the pads' compliance and the ring being squeezed (3 mm let
   /// a pad graze the neighbour: Monte Carlo seed 271828, episode 38). Negative: not checked.
   double neighbour_clearance = 0.005;
+  /// m: the fingers, closing from open_finger onto the tube, keep this far from every peg in plan view
+  /// where they are below its top. The IK checks the hand at the grasp pose opened wide (`finger`) and
+  /// closed is where the pads meet the tube; a peg between the two is struck as they close: a ring
+  /// dropped onto a neighbour, its tube 12 mm from that ring's peg, had the outer pad close through the
+  /// peg (FLS board, Monte Carlo seed 24122033, episode 137). Negative: not checked.
+  double peg_sweep_clearance = 0.002;
   /// m: a finger whose lowest point stays this far above a neighbour's top passes over it (the
   /// vertical margin: the height of a ring's fit is good to about 1 mm, and the descent ends at its
   /// goal, slowly; the horizontal one, neighbour_clearance, also covers the ring being squeezed).
@@ -149,6 +155,9 @@ class GraspChecker {
   double neighbour_raise(const Frames& grasp_frames, double minor) const;
   /// m: the lowest point of the finger shapes at the grasp pose.
   double fingers_bottom(const Frames& grasp_frames) const;
+  /// Whether a finger closing from open_finger onto a tube of radius `minor` sweeps within
+  /// peg_sweep_clearance of a peg below its top, at the grasp pose.
+  bool closing_meets_peg(const Frames& grasp_frames, double minor) const;
   bool straddles_own_tube(const Frames& grasp_frames, const core::Vec3& centre, int colour) const;
   int neighbours_of(const core::Percept& p, int slot, std::array<Neighbour, core::kMaxRings>& out) const;
   double minor_of(int colour) const;
