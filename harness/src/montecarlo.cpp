@@ -30,6 +30,8 @@ using nlohmann::json;
 
 namespace surgauto::harness {
 namespace {
+/// A failed episode run again for its MCAP file was cancelled (the user stopped the run): no file.
+struct Cancelled {};
 
 using Clock = std::chrono::steady_clock;
 
@@ -435,7 +437,8 @@ MonteCarloReport run_montecarlo(const LoopSetup& setup, const MonteCarloOptions&
           again.world_trace = &world;
           session::Session replayed;
           std::vector<std::string> replayed_outputs;
-          run_scenario(setup, sc, again, &replayed, &replayed_outputs);
+          const RunResult second = run_scenario(setup, sc, again, &replayed, &replayed_outputs);
+          if (second.reason == "cancelled") throw Cancelled{};  // stopped by the user: no file, and no error
           if (session::format_session(replayed) != session_text)
             throw io::InputError(base + ".mcap", 0, 0, "episode " + std::to_string(k) +
                                                          " run again with its world recorded gave another session: not written (a determinism bug)");
@@ -445,6 +448,7 @@ MonteCarloReport run_montecarlo(const LoopSetup& setup, const MonteCarloOptions&
           mcap.close();
           if (!mcap) throw io::InputError(base + ".mcap", 0, 0, "cannot write file");
 #endif
+        } catch (const Cancelled&) {
         } catch (const std::exception& e) {
           std::lock_guard<std::mutex> lock(mu);
           errors.push_back(e.what());
