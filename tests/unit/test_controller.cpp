@@ -620,7 +620,7 @@ TEST(Controller, AGoalRaisedOverAPegMidGestureIsClimbedToNotJumpedTo) {
   // (the floor "never below the lower end" rising under it), the set-point lagged 5 cm and the
   // task stopped with velocity_limit (a Monte Carlo episode did).
   ScriptedRun r;
-  r.w.peg_top[0] = Vec3(0.42, 0.196, 0.11);  // a tall peg: the raised pre-grasp is 9.4 cm higher
+  r.w.peg_top[0] = Vec3(0.42, 0.19, 0.11);  // a tall peg: the raised pre-grasp is 9.4 cm higher
   bool pushed = false;
   double lowest_before_push = 1.0;
   const Status s = r.run_until(90.0, [&] {
@@ -628,7 +628,7 @@ TEST(Controller, AGoalRaisedOverAPegMidGestureIsClimbedToNotJumpedTo) {
     if (!pushed && o.action == kMoveAndGrasp && o.target_ring == 0 && o.phase == MotionPhase::kDmp) {
       lowest_before_push = std::min(lowest_before_push, o.setpoint.position.z());
       if (o.setpoint.position.z() < 0.075) {
-        r.w.ring[0].y() += 0.01;  // grasp point 10.6 cm from the peg, then 9.6 cm: inside the hand's reach (10.2 cm)
+        r.w.ring[0].y() += 0.01;  // grasp point 10 cm from the peg, then 9 cm: inside the hand's reach (9.6 cm)
         pushed = true;
       }
     }
@@ -648,7 +648,7 @@ TEST(Controller, AMoveLeavingFromBelowATallPegItPassesClimbsStraightUpFirst) {
   // top of a peg within the hand's reach of its path first climbs straight up to top_margin over it.
   ScriptedRun r;
   r.w.miss_grasps = 1;
-  r.w.peg_top[0] = Vec3(0.42, 0.17, 0.11);  // red's peg, 8 cm from the red ring's grasp point: within the hand's reach (10.2 cm)
+  r.w.peg_top[0] = Vec3(0.42, 0.17, 0.11);  // red's peg, 8 cm from the red ring's grasp point: within the hand's reach (9.6 cm)
   const Status s = r.run_until(120.0);
   EXPECT_EQ(s, Status::kTaskDone) << status_name(s) << " at " << seconds(r.w.now);
   for (int i = 0; i < 3; ++i) EXPECT_TRUE(r.w.on_peg(i)) << "ring " << i;

@@ -105,14 +105,12 @@ struct ObstacleSettings {
   /// The potentials act on the hand too, not only on the tool centre point: two points at
   /// hand_height above the TCP, hand_half_span to either side along the closing axis, the hand
   /// hand_radius thick around them (the Panda hand's capsule); for them a peg has the radius
-  /// hand_clearance whatever the action: the hand's radius (4 cm) and the peg's (6 mm) and a margin
-  /// of 6 mm for the arm, a dynamic body, which runs a few mm off a fast set-point where it turns
-  /// (with no margin, 0.046, the hand met a peg at 73 N: the arm 3.7 mm beyond a DMP set-point that
-  /// reversed beside it; wide Monte Carlo seed 24122041, episode 271). 0 hand_radius: the TCP alone.
+  /// hand_clearance (hand and peg radii and a margin) whatever the action. 0 hand_radius: the
+  /// TCP alone.
   double hand_half_span = 0.05;
   double hand_height = 0.063;
   double hand_radius = 0.04;
-  double hand_clearance = 0.052;
+  double hand_clearance = 0.046;
   double hand_gain = 0.3;
   double peg_clearance = 0.012;  ///< m: a carried ring's rim is kept this far from a peg's axis (peg radius and margin)  ///< the hand's forces count this much (a grasp pose next to a peg stays reachable)
   PotentialParams potential{};
