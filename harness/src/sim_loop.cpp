@@ -107,7 +107,6 @@ void SimLoop::trace_world_setup() {
   WorldTrace& w = *opt_.world_trace;
   const robot::RobotModel& model = plant_->model();
   trace_kin_ = std::make_unique<robot::Kinematics>(model);
-  w.robot = model.name;
   w.shapes.clear();
   for (const robot::CollisionShape& c : model.shapes) {
     WorldTrace::Shape s;
@@ -156,7 +155,6 @@ void SimLoop::trace_world(int64_t t) {
   for (const robot::CollisionShape& c : plant_->model().shapes) sample.shape_poses.push_back(robot::shape_pose(c, frames, 0.5 * s.gripper_width));
   for (const scene::Ring& r : plant_->rings())
     sample.rings.push_back({static_cast<int32_t>(r.colour), r.centre, r.axis, r.major_radius, r.minor_radius});
-  sample.held_ring = plant_->held_ring();
   w.samples.push_back(std::move(sample));
 }
 

@@ -38,7 +38,6 @@ struct WorldTrace {
     int64_t time_ns = 0;
     std::vector<Eigen::Isometry3d> shape_poses;  ///< one per shape
     std::vector<Ring> rings;
-    int32_t held_ring = -1;  ///< the ring physics has between the pads (index into rings), -1: none
   };
   /// A frame perception read in full: every stride-th pixel, as perception read them (the images
   /// are width x height = the camera's size / stride).
@@ -54,7 +53,6 @@ struct WorldTrace {
     Eigen::Isometry3d base_from_camera = Eigen::Isometry3d::Identity();  ///< x right, y down, z forward
   };
 
-  std::string robot;  ///< the robot model's name
   std::vector<Shape> shapes;
   std::vector<Peg> pegs;
   Eigen::Vector3d table_centre = Eigen::Vector3d::Zero(), table_half = Eigen::Vector3d::Zero();
