@@ -64,7 +64,7 @@ void Controller::aim_tool_points() noexcept {
   int n = 3;
   p[1].offset = r * Vec3(0.0, o.hand_half_span, -o.hand_height);
   p[2].offset = r * Vec3(0.0, -o.hand_half_span, -o.hand_height);
-  p[1].radius = p[2].radius = o.hand_clearance;
+  p[1].radius = p[2].radius = o.hand_clearance + o.hand_margin;
   p[1].lift = p[2].lift = o.hand_radius;
   p[1].gain = p[2].gain = o.hand_gain;
   if (exec_.motion() == ActionMotion::kPlace) {

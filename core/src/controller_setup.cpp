@@ -57,6 +57,7 @@ ConfigError validate(const ControllerConfig& c) noexcept {
   if (!is_finite(s.obstacles.hand_height)) fail(bad, "obstacles.hand_height", "must be finite");
   if (!nonneg(s.obstacles.hand_radius)) fail(bad, "obstacles.hand_radius", "must be >= 0 m");
   if (!nonneg(s.obstacles.hand_clearance)) fail(bad, "obstacles.hand_clearance", "must be >= 0 m");
+  if (!nonneg(s.obstacles.hand_margin)) fail(bad, "obstacles.hand_margin", "must be >= 0 m");
   if (!(s.obstacles.hand_gain >= 0 && s.obstacles.hand_gain <= 1)) fail(bad, "obstacles.hand_gain", "must be 0 .. 1");
   if (!nonneg(s.obstacles.peg_clearance)) fail(bad, "obstacles.peg_clearance", "must be >= 0 m");
   if (!s.obstacles.potential.valid()) fail(bad, "obstacles.potential", "invalid potential parameters (superquadric.hpp)");

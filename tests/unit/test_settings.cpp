@@ -130,4 +130,20 @@ TEST(Settings, TextWithoutTheStageSettingsReadsAsOneStage) {
   expect_error(old.substr(old.find('\n') + 1), "s.txt:", "'control_period_ns' is missing");
 }
 
+TEST(Settings, TextWithoutTheHandMarginReadsAsNone) {
+  // Sessions recorded before obstacles.hand_margin ran with none: absent, it is 0, not the default.
+  const std::string good = io::format_settings(core::ControllerSettings{});
+  const std::size_t at = good.find("obstacles.hand_margin ");
+  ASSERT_NE(at, std::string::npos);
+  const std::string old = good.substr(0, at) + good.substr(good.find('\n', at) + 1);
+  ASSERT_GT(core::ControllerSettings{}.obstacles.hand_margin, 0.0);
+  const core::ControllerSettings s = io::parse_settings(old, "old.txt");
+  EXPECT_EQ(s.obstacles.hand_margin, 0.0);
+  core::ControllerSettings expected;
+  expected.obstacles.hand_margin = 0.0;
+  EXPECT_EQ(io::format_settings(s), io::format_settings(expected));
+  // Given, it is read.
+  EXPECT_EQ(io::parse_settings(good, "new.txt").obstacles.hand_margin, core::ControllerSettings{}.obstacles.hand_margin);
+}
+
 }  // namespace

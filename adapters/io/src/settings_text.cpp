@@ -133,6 +133,11 @@ core::ControllerSettings parse_settings(const std::string& text, const std::stri
     // (one stage), which is what those sessions ran with.
     const std::string k = key;
     if (it == lines.end() && (k == "task.stage_count" || k.rfind("task.peg_colour_stage", 0) == 0)) return;
+    // The hand's margin came later still: absent, it is 0, what those sessions ran with.
+    if (it == lines.end() && k == "obstacles.hand_margin") {
+      s.obstacles.hand_margin = 0.0;
+      return;
+    }
     if (it == lines.end()) throw InputError(name, 0, 0, std::string("setting '") + key + "' is missing");
     read_value(value, it->second, name, key);
     ++used;

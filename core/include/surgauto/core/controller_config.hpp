@@ -105,14 +105,19 @@ struct ObstacleSettings {
   /// The potentials act on the hand too, not only on the tool centre point: two points at
   /// hand_height above the TCP, hand_half_span to either side along the closing axis, the hand
   /// hand_radius thick around them (the Panda hand's capsule); for them a peg has the radius
-  /// hand_clearance (hand and peg radii and a margin) whatever the action. 0 hand_radius: the
-  /// TCP alone.
+  /// hand_clearance (hand and peg radii: where they touch) whatever the action, which is also what
+  /// the reach checks give a grasp beside a peg (MotionPlan::hand_reach, the camera's candidates).
+  /// 0 hand_radius: the TCP alone.
   double hand_half_span = 0.05;
   double hand_height = 0.063;
   double hand_radius = 0.04;
   double hand_clearance = 0.046;
-  double hand_gain = 0.3;
-  double peg_clearance = 0.012;  ///< m: a carried ring's rim is kept this far from a peg's axis (peg radius and margin)  ///< the hand's forces count this much (a grasp pose next to a peg stays reachable)
+  /// m: the moving hand's potentials give a peg this much more than hand_clearance: the arm, a
+  /// dynamic body, runs past its set-point where the set-point turns (3.7 mm measured beside a peg,
+  /// docs/robustness.md). Only the potentials: a grasp beside a peg may still use hand_clearance.
+  double hand_margin = 0.006;
+  double hand_gain = 0.3;  ///< the hand's forces count this much (a grasp pose next to a peg stays reachable)
+  double peg_clearance = 0.012;  ///< m: a carried ring's rim is kept this far from a peg's axis (peg radius and margin)
   PotentialParams potential{};
 };
 
@@ -278,6 +283,7 @@ void visit_settings(S& s, V&& v) {
   v("obstacles.hand_height", s.obstacles.hand_height);
   v("obstacles.hand_radius", s.obstacles.hand_radius);
   v("obstacles.hand_clearance", s.obstacles.hand_clearance);
+  v("obstacles.hand_margin", s.obstacles.hand_margin);
   v("obstacles.hand_gain", s.obstacles.hand_gain);
   v("obstacles.peg_clearance", s.obstacles.peg_clearance);
   v("obstacles.potential.kind", s.obstacles.potential.kind);
