@@ -209,6 +209,12 @@ std::string reason_kind(const std::string& reason) {
       for (auto p = r.find(from); p != std::string::npos; p = r.find(from)) r.replace(p, from.size(), to);
     }
   }
+  // Nor how far a ring leans.
+  const std::string tilted = "tilted ";
+  if (const auto c = r.find(tilted); c != std::string::npos) {
+    const auto e = r.find(" degrees", c);
+    if (e != std::string::npos) r.replace(c, e + 8 - c, "tilted");
+  }
   // Nor how many ticks a contact lasted.
   const std::string collided = "collided ";
   if (const auto c = r.find(collided); c != std::string::npos) {

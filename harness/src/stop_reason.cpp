@@ -33,10 +33,11 @@ StopFacts stop_facts(const core::ControllerSettings& settings, const scene::Boar
   // it), or beside one (within the 8 cm the wide distribution keeps between rings and pegs).
   constexpr double kBesidePeg = 0.08;
   const core::RingPercept* rp = rc >= 0 && rc < core::kMaxRings ? &percept.rings[static_cast<std::size_t>(rc)] : nullptr;
+  if (rp && rp->found) f.tilt_deg = std::acos(std::fmin(1.0, std::abs(rp->axis.normalized().z()))) * 180.0 / 3.141592653589793;
   for (int i = 0; i < task.ring_count && rp && rp->found && controller.pegs_calibrated(); ++i) {
     const core::Vec3 d = rp->centre - controller.peg_top(i);
     const double off = std::hypot(d.x(), d.y());
-    if (i != named && off < task.ring_major_radius[static_cast<std::size_t>(named)]) {
+    if (i != named && peg_through_hole(rp->centre, rp->axis, controller.peg_top(i), task.ring_major_radius[static_cast<std::size_t>(named)])) {
       f.near = StopFacts::NearPeg::kAround;
       f.near_peg = scene::peg_label(board, task.peg_colour_in(controller.stage(), i));
     } else if (f.near == StopFacts::NearPeg::kNone && off < kBesidePeg) {
@@ -80,6 +81,14 @@ StopFacts stop_facts(const core::ControllerSettings& settings, const scene::Boar
   return f;
 }
 
+bool peg_through_hole(const core::Vec3& centre, const core::Vec3& axis, const core::Vec3& peg, double major) {
+  const double dx = peg.x() - centre.x(), dy = peg.y() - centre.y();
+  const core::Vec3 n = axis.normalized();
+  if (!(std::abs(n.z()) > 0.1)) return false;  // on edge: the vertical axis runs along its plane
+  const double dz = -(n.x() * dx + n.y() * dy) / n.z();  // where the peg's axis meets the ring's plane
+  return std::sqrt(dx * dx + dy * dy + dz * dz) < major;
+}
+
 std::string stop_reason(core::Status status, const StopFacts& f) {
   const std::string at = ", at t = " + at_time(f.time_ns) + " s";
   const std::string wait = io::format_double(core::seconds(f.unseen_wait_ns));
@@ -87,13 +96,15 @@ std::string stop_reason(core::Status status, const StopFacts& f) {
     case core::Status::kGraspAttemptsExhausted:
       return "safe stop: the " + f.ring + " cannot be grasped after " + std::to_string(f.attempts) + " attempts (the ontology's maximum)" + at;
     case core::Status::kRingOutOfReach: {
-      std::string near;
-      if (f.near == StopFacts::NearPeg::kAround) near = " (it lies around " + f.near_peg + ": no top-down grasp clears that peg)";
+      // A steep ring has few top-down grasps (the pads meet its tube's slope): the tilt is named.
+      const bool tilted = f.tilt_deg >= StopFacts::kNamedTilt;
+      const std::string lies = tilted ? " (it lies tilted " + std::to_string(static_cast<int>(std::lround(f.tilt_deg))) + " degrees" : " (it lies";
+      std::string near = tilted ? lies + ")" : "";
+      if (f.near == StopFacts::NearPeg::kAround) near = lies + " around " + f.near_peg + ": no top-down grasp clears that peg)";
       if (f.near == StopFacts::NearPeg::kBeside)
-        near = " (it lies beside " + f.near_peg + ": the hand, closing across the tube, cannot come down without meeting that peg)";
+        near = lies + " beside " + f.near_peg + ": the hand, closing across the tube, cannot come down without meeting that peg)";
       if (f.near == StopFacts::NearPeg::kNone && !f.over_ring.empty())
-        near = std::string(" (it lies ") + (f.on_top ? "on" : "under") + " the " + f.over_ring +
-               ": no finger comes down beside its tube without meeting that ring)";
+        near = lies + (f.on_top ? " on" : " under") + " the " + f.over_ring + ": no finger comes down beside its tube without meeting that ring)";
       if (!f.tangled_ring.empty())
         near = " (it is tangled with the " + f.tangled_ring + ", neither on top: lifting it would drag that ring along)";
       std::string pushed;

@@ -21,9 +21,14 @@ struct StopFacts {
   /// ring_not_found and peg_not_found, else the output's target.
   std::string ring = "ring";
   int32_t attempts = 0;    ///< grasp starts for the output's target ring
-  /// Where that ring lies (ring_out_of_reach): around another ring's peg, or beside a peg.
+  /// Where that ring lies (ring_out_of_reach): around another ring's peg (the peg's axis passes
+  /// through its hole, peg_through_hole), or beside a peg.
   enum class NearPeg { kNone, kAround, kBeside } near = NearPeg::kNone;
   std::string near_peg;    ///< the peg it lies around or beside
+  /// degrees: how far the ring's fitted axis leans from the vertical (ring_out_of_reach names a
+  /// tilt of kNamedTilt or more: the grasps are built top-down, and a steep ring has few).
+  double tilt_deg = 0.0;
+  static constexpr double kNamedTilt = 10.0;
   /// ... or, near no peg, over another ring (their circles overlap in plan view): that ring, e.g.
   /// "red ring", and whether this one lies on it (its centre the higher) or under it.
   std::string over_ring;
@@ -42,6 +47,12 @@ struct StopFacts {
   int32_t pushes = 0;
   int32_t max_pushes = 0;
 };
+
+/// Whether a vertical peg axis through `peg` (x, y) passes through the hole of the ring of centre
+/// `centre`, unit `axis` and major radius `major`: where the axis meets the ring's plane is within
+/// `major` of the centre (a flat ring: the centre within `major` of the axis in plan view; a ring
+/// on edge, its axis within about 6 degrees of horizontal: never).
+bool peg_through_hole(const core::Vec3& centre, const core::Vec3& axis, const core::Vec3& peg, double major);
 
 /// The facts of the stop `out.status` at tick t. The one place StopFacts is filled.
 StopFacts stop_facts(const core::ControllerSettings& settings, const scene::Board& board, const core::Controller& controller,

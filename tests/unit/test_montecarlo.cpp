@@ -222,6 +222,11 @@ TEST(MonteCarlo, FailureKindsLeaveOutTheRingThePegTheTimeAndTheCount) {
                         "green peg: no top-down grasp clears that peg), at t = 25.482 s"),
             "safe stop: a ring is out of reach (no grasp candidate passed the reachability check) (it lies around a peg: no top-down "
             "grasp clears that peg)");
+  EXPECT_EQ(reason_kind("safe stop: the blue ring is out of reach (no grasp candidate passed the reachability check) (it lies tilted 59 "
+                        "degrees beside the green peg: the hand, closing across the tube, cannot come down without meeting that peg), at t "
+                        "= 27.4 s"),
+            "safe stop: a ring is out of reach (no grasp candidate passed the reachability check) (it lies tilted beside a peg: the "
+            "hand, closing across the tube, cannot come down without meeting that peg)");
 }
 
 }  // namespace

@@ -159,6 +159,42 @@ TEST(GraspCheck, AFreeRingIsReachedRadiallyAsBefore) {
   }
 }
 
+TEST(GraspCheck, CandidatesTurnedRoundAnUnmovedRingAreCheckedNotLeftWithoutAVerdict) {
+  // Monte Carlo seed 24122049, episode 419: a ring leaning 59 degrees against a peg had every
+  // candidate refused; as its fit settled the candidates turned round it by 12-13 degrees, its
+  // centre within reuse_distance, and the answers were reused for those each matched. Two matched
+  // none and were left unchecked, which the core takes for not judged when none passed: it grasped
+  // one, and a pad met the peg. Here the ring is checked, then seen again with its candidates
+  // turned 22.5 degrees (halfway between the answers' angles): each gets a verdict.
+  const scene::Board b = board_beside(0.0, false);
+  robot::GraspCheckOptions o;
+  o.want_reachable = 8;
+  robot::GraspChecker checker(b, kReady, o);
+  core::Percept p = percept_of(b);
+  checker.check(p);
+  const core::RingPercept& r = p.rings[core::kColourRed];
+  for (int k = 0; k < r.candidate_count; ++k) ASSERT_TRUE(r.candidates[static_cast<std::size_t>(k)].checked()) << "candidate " << k;
+  core::Percept turned = percept_of(b);
+  core::RingPercept& t = turned.rings[core::kColourRed];
+  for (int k = 0; k < t.candidate_count; ++k) {
+    const double th = 2 * kPi * k / 8 + kPi / 8;
+    core::GraspCandidate& c = t.candidates[static_cast<std::size_t>(k)];
+    c.point = t.centre + kMajor * Eigen::Vector3d(std::cos(th), std::sin(th), 0);
+    const Eigen::Vector3d radial = c.point - t.centre;
+    c.heading = std::atan2(-radial.x(), radial.y());
+  }
+  checker.check(turned);
+  for (int k = 0; k < t.candidate_count; ++k) EXPECT_TRUE(t.candidates[static_cast<std::size_t>(k)].checked()) << "candidate " << k;
+  // Seen again as first checked, the answers are reused (nothing to check afresh).
+  const int64_t before = checker.ik_checks();
+  core::Percept again = turned;
+  for (auto& c : again.rings[core::kColourRed].candidates) c.verdict = core::Verdict{};
+  checker.check(again);
+  EXPECT_EQ(checker.ik_checks(), before);
+  for (int k = 0; k < t.candidate_count; ++k)
+    EXPECT_EQ(again.rings[core::kColourRed].candidates[static_cast<std::size_t>(k)].passed(), t.candidates[static_cast<std::size_t>(k)].passed());
+}
+
 TEST(GraspCheck, ARingLyingBesideAPegHasAGraspOnEverySideOfIt) {
   // The map of how close is too close: a ring lying beside a 6 or a 10 cm peg, its tube 3 mm to
   // 2 cm off the peg (centre to axis 4.5-6 cm; touching is 4.2), in 8 directions around it. The

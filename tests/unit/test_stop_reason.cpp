@@ -90,6 +90,45 @@ TEST(StopReason, EachSafeStopSaysWhatItIsAbout) {
             "at two places aside (placement_unseen), at t = 12.345 s");
 }
 
+TEST(StopReason, ATiltedRingSaysHowFarItLeans) {
+  // Monte Carlo seed 24122049, episode 419: the blue ring, dropped, came to rest leaning 59 degrees
+  // against the green peg; no top-down candidate passed.
+  StopFacts f = facts();
+  f.tilt_deg = 58.6;
+  EXPECT_EQ(stop_reason(core::Status::kRingOutOfReach, f),
+            "safe stop: the blue ring is out of reach (no grasp candidate passed the reachability check) (it lies tilted 59 "
+            "degrees), at t = 12.345 s");
+  f.near = StopFacts::NearPeg::kBeside;
+  f.near_peg = "the green peg";
+  EXPECT_EQ(stop_reason(core::Status::kRingOutOfReach, f),
+            "safe stop: the blue ring is out of reach (no grasp candidate passed the reachability check) (it lies tilted 59 "
+            "degrees beside the green peg: the hand, closing across the tube, cannot come down without meeting that peg), at t = "
+            "12.345 s");
+  // Below kNamedTilt the fit's wander is no tilt to speak of.
+  f.tilt_deg = 9.9;
+  EXPECT_EQ(stop_reason(core::Status::kRingOutOfReach, f).find("tilted"), std::string::npos);
+}
+
+TEST(StopReason, APegIsAroundARingWhenItsAxisPassesThroughTheHole) {
+  const core::Vec3 c(0.5, 0.0, 0.03);
+  const double major = 0.03;
+  // Flat: the plan distance decides.
+  EXPECT_TRUE(peg_through_hole(c, core::Vec3::UnitZ(), core::Vec3(0.5 + 0.029, 0.0, 0.1), major));
+  EXPECT_FALSE(peg_through_hole(c, core::Vec3::UnitZ(), core::Vec3(0.5 + 0.031, 0.0, 0.1), major));
+  // Tilted by a about the y axis: the plane z = c.z - tan(a) (x - c.x); a peg at plan distance d
+  // along x meets it d / cos(a) from the centre. At 60 degrees, d = 0.014 is 0.028 off (through
+  // the hole), d = 0.016 is 0.032 (outside), though both are well within `major` in plan view.
+  const double a = 60.0 * 3.141592653589793 / 180.0;
+  const core::Vec3 n(std::sin(a), 0.0, std::cos(a));
+  EXPECT_TRUE(peg_through_hole(c, n, core::Vec3(0.5 + 0.014, 0.0, 0.1), major));
+  EXPECT_FALSE(peg_through_hole(c, n, core::Vec3(0.5 + 0.016, 0.0, 0.1), major));
+  // Across the tilt the plane is level: the plan distance again.
+  EXPECT_TRUE(peg_through_hole(c, n, core::Vec3(0.5, 0.029, 0.1), major));
+  EXPECT_FALSE(peg_through_hole(c, n, core::Vec3(0.5, 0.031, 0.1), major));
+  // On edge: never.
+  EXPECT_FALSE(peg_through_hole(c, core::Vec3::UnitX(), core::Vec3(0.5, 0.0, 0.1), major));
+}
+
 TEST(StopReason, AnyOtherSafeStopNamesItsStatusAndAction) {
   EXPECT_EQ(stop_reason(core::Status::kOutOfWorkspace, facts()),
             std::string("safe stop: ") + core::status_name(core::Status::kOutOfWorkspace) + " at t = 12.345 s during MoveAndGrasp");

@@ -423,14 +423,22 @@ void GraspChecker::check(core::Percept& p) {
       reuse = a.slot == b.slot && (a.centre - b.centre).norm() <= options_.neighbour_reuse_distance && lies_flat(a.axis) == lies_flat(b.axis);
     }
     // Each answer for its own grasp point: a candidate matched to one found for a point farther
-    // off (the ring tilted, or checked while it still rocked) has them all checked again.
+    // off (the ring tilted, or checked while it still rocked) has them all checked again. So does
+    // a candidate no answer was found near: left without a verdict it reads as not judged, which
+    // the core takes when none passed. The candidates of a tilted ring turn round it as its fit
+    // settles; two of them, 12-13 degrees from every answer, were left so, and the core grasped one
+    // beside a peg every checked candidate had been refused for (Monte Carlo seed 24122049, episode 419).
     for (int k = 0; reuse && k < r.candidate_count; ++k) {
       const core::GraspCandidate& g = r.candidates[static_cast<std::size_t>(k)];
       const double ang = planar_angle(g.point - r.centre);
+      bool answered = false;
       for (int j = 0; j < c.count; ++j)
-        if (std::abs(wrap(ang - c.angle[static_cast<std::size_t>(j)])) < 10.0 * kPi / 180.0 && c.checked[static_cast<std::size_t>(j)] &&
-            (g.point - c.point[static_cast<std::size_t>(j)]).norm() > options_.point_reuse_distance)
-          reuse = false;
+        if (std::abs(wrap(ang - c.angle[static_cast<std::size_t>(j)])) < 10.0 * kPi / 180.0) {
+          answered = true;
+          if (c.checked[static_cast<std::size_t>(j)] && (g.point - c.point[static_cast<std::size_t>(j)]).norm() > options_.point_reuse_distance)
+            reuse = false;
+        }
+      if (!answered) reuse = false;
     }
     if (reuse) {
       for (int k = 0; k < r.candidate_count; ++k) {
