@@ -163,47 +163,58 @@ bool MotionPlan::plan_push(const WorldModel& w, int ring, Push& out) const noexc
   }
   if (!std::isfinite(nearest) || planar_distance(c, from) < 1e-6) return false;
   const double away = std::atan2(c.y() - from.y(), c.x() - from.x());
-  // The fingers go down at the hole's far side from it (against the tube there), at a grasp's height.
-  const double offset = std::fmax(0.0, hole - m.finger_half_width - kHoleMargin);
   const double hand_bottom = o.hand_height - o.hand_radius;  // above the TCP
-  const double moved = m.push_distance - (hole - offset - m.finger_half_width);  // the ring's travel
-  for (const double turn : kPushTurns) {
-    const double a = away + turn;
-    const Vec3 dir(std::cos(a), std::sin(a), 0.0), u(-std::sin(a), std::cos(a), 0.0);
-    const Vec3 start = grasp_goal(Vec3(c.x(), c.y(), c.z()) + dir * offset);
-    const Vec3 end = start + dir * m.push_distance;
-    if (!inside_workspace(start) || !inside_workspace(end)) continue;
-    bool clear = true;
-    for (int j = 0; j < w.place_count() && clear; ++j) {
-      const Vec3& top = w.place_top(j);
-      const double need_hand = o.hand_radius + m.push_clearance;
-      const bool hand_meets = top.z() > start.z() + hand_bottom;
-      const double ring0 = planar_distance(c, top) - (big + small);
-      for (int i = 0; i <= kPushSamples && clear; ++i) {
-        const double f = static_cast<double>(i) / kPushSamples;
-        if (hand_meets && distance_to_span(top, start + dir * (f * m.push_distance), u, o.hand_half_span) < need_hand) clear = false;
-        if (planar_distance(c + dir * (f * moved), top) - (big + small) < std::fmin(m.push_clearance, ring0)) clear = false;
+  // The hand's narrow side leads (the closing axis across the drag) on every way first; only when
+  // none clears does the hand turn its long side to the drag (the closing axis along it): beside a
+  // peg at the workspace's edge, the ways that leave the edge run past the peg, and across them
+  // the hand's 10 cm span reaches the peg (Monte Carlo seed 24122051, episode 121).
+  for (const bool along : {false, true}) {
+    // The fingers go down at the hole's far side from it (against the tube there), at a grasp's
+    // height; what leads is the fingers' half width across the closing axis, or their half depth along it.
+    const double lead = along ? m.finger_half_depth : m.finger_half_width;
+    const double offset = std::fmax(0.0, hole - lead - kHoleMargin);
+    const double moved = m.push_distance - (hole - offset - lead);  // the ring's travel
+    for (const double turn : kPushTurns) {
+      const double a = away + turn;
+      const Vec3 dir(std::cos(a), std::sin(a), 0.0), u(-std::sin(a), std::cos(a), 0.0);
+      const Vec3 span = along ? dir : u;  // the hand's long axis (its closing axis)
+      const Vec3 start = grasp_goal(Vec3(c.x(), c.y(), c.z()) + dir * offset);
+      const Vec3 end = start + dir * m.push_distance;
+      if (!inside_workspace(start) || !inside_workspace(end)) continue;
+      bool clear = true;
+      for (int j = 0; j < w.place_count() && clear; ++j) {
+        const Vec3& top = w.place_top(j);
+        const double need_hand = o.hand_radius + m.push_clearance;
+        const bool hand_meets = top.z() > start.z() + hand_bottom;
+        const double ring0 = planar_distance(c, top) - (big + small);
+        for (int i = 0; i <= kPushSamples && clear; ++i) {
+          const double f = static_cast<double>(i) / kPushSamples;
+          if (hand_meets && distance_to_span(top, start + dir * (f * m.push_distance), span, o.hand_half_span) < need_hand) clear = false;
+          if (planar_distance(c + dir * (f * moved), top) - (big + small) < std::fmin(m.push_clearance, ring0)) clear = false;
+        }
       }
-    }
-    for (int k = 0; k < task.ring_count && clear; ++k) {
-      if (k == ring || !w.ring_seen(k)) continue;
-      const double big_k = task.ring_major_radius[static_cast<std::size_t>(k)];
-      const double radii = big + small + big_k + small;
-      const double ring0 = planar_distance(c, w.ring_centre(k)) - radii;
-      for (int i = 0; i <= kPushSamples && clear; ++i) {
-        const double f = static_cast<double>(i) / kPushSamples;
-        if (i > 0 && planar_distance(c + dir * (f * moved), w.ring_centre(k)) - radii < std::fmin(m.push_clearance, ring0)) clear = false;
-        // The fingers never come down on, or drag over, another ring's tube (a ring lying on
-        // another: the lower one's tube under the hole; the pads would press it).
-        const double over = std::abs(planar_distance(start + dir * (f * m.push_distance), w.ring_centre(k)) - big_k);
-        if (over < small + finger_reach + kHoleMargin) clear = false;
+      for (int k = 0; k < task.ring_count && clear; ++k) {
+        if (k == ring || !w.ring_seen(k)) continue;
+        const double big_k = task.ring_major_radius[static_cast<std::size_t>(k)];
+        const double radii = big + small + big_k + small;
+        const double ring0 = planar_distance(c, w.ring_centre(k)) - radii;
+        for (int i = 0; i <= kPushSamples && clear; ++i) {
+          const double f = static_cast<double>(i) / kPushSamples;
+          if (i > 0 && planar_distance(c + dir * (f * moved), w.ring_centre(k)) - radii < std::fmin(m.push_clearance, ring0)) clear = false;
+          // The fingers never come down on, or drag over, another ring's tube (a ring lying on
+          // another: the lower one's tube under the hole; the pads would press it).
+          const double over = std::abs(planar_distance(start + dir * (f * m.push_distance), w.ring_centre(k)) - big_k);
+          if (over < small + finger_reach + kHoleMargin) clear = false;
+        }
       }
+      if (!clear) continue;
+      out.start = start;
+      out.end = end;
+      // tool_down's heading h puts the closing axis at (-sin h, cos h): u for a = h (across the
+      // drag), dir for h = a - pi / 2 (along it).
+      out.axis_heading = along ? a - 0.5 * kPi : a;
+      return true;
     }
-    if (!clear) continue;
-    out.start = start;
-    out.end = end;
-    out.axis_heading = a;  // tool_down's heading: the closing axis (-sin a, cos a) = u, across the drag
-    return true;
   }
   return false;
 }

@@ -133,3 +133,47 @@ TEST(MotionPlan, AHalfTurnOfTheFingersGoesTheWayTheWristHasRoomFor) {
   const Quat way = f.plan.wrist_way(p, from, p, to);
   EXPECT_NEAR(std::remainder(finger_heading(way) - (ref + a - MotionPlan::kMaxDmpTurn), 2 * kPi), 0.0, 1e-9);
 }
+
+TEST(MotionPlan, ARingAtTheWorkspacesEdgeBesideAPegIsPushedWithTheHandsLongSideLeading) {
+  // Monte Carlo seed 24122051, episode 121: a ring moved to the workspace's edge nearest the robot
+  // (centre 0.5 mm outside it), a tall peg 5.8 cm on its other side. The ways that keep the fingers
+  // inside the workspace run past the peg, and across each of them the hand's 10 cm span reached
+  // it: no push with the narrow side leading. With the closing axis along the drag one clears.
+  struct {
+    HandWorld h;
+    MotionPlan plan;
+  } f;
+  f.h.cfg.settings.limits.workspace_min.x() = 0.25;
+  f.h.peg_top[1] = Vec3(0.3082, 0.010, 0.08);  // the pegs are calibrated from the first frame
+  f.h.p.pegs[1].top = f.h.peg_top[1];
+  const Vec3 c(0.2495, 0.0, 0.006);
+  f.h.set_ring(kColourRed, c);
+  f.plan.configure(f.h.cfg.settings);
+  ASSERT_EQ(f.h.see(), Status::kOk);
+  ASSERT_NEAR((f.h.world.place_top(1) - f.h.peg_top[1]).norm(), 0.0, 1e-12);
+  MotionPlan::Push push;
+  ASSERT_TRUE(f.plan.plan_push(f.h.world, 0, push));
+  const Vec3 drag = (push.end - push.start).normalized();
+  const Vec3 closing(-std::sin(push.axis_heading), std::cos(push.axis_heading), 0.0);
+  EXPECT_NEAR(std::abs(closing.dot(drag)), 1.0, 1e-9) << "the closing axis along the drag";
+  EXPECT_TRUE(f.plan.inside_workspace(push.start));
+  EXPECT_TRUE(f.plan.inside_workspace(push.end));
+  // Independently: the hand (its long axis along the drag, hand_half_span to either side of the
+  // TCP, hand_radius thick) keeps push_clearance from every peg all the way, in plan view.
+  const ObstacleSettings& o = f.h.cfg.settings.obstacles;
+  const double need = o.hand_radius + f.h.cfg.settings.motion.push_clearance;
+  for (int i = 0; i <= 100; ++i) {
+    const Vec3 tcp = push.start + (push.end - push.start) * (i / 100.0);
+    for (const Vec3& top : f.h.peg_top) {
+      double nearest = 1e9;
+      for (int k = -50; k <= 50; ++k) {
+        const Vec3 q = tcp + drag * (o.hand_half_span * k / 50.0);
+        nearest = std::fmin(nearest, std::hypot(q.x() - top.x(), q.y() - top.y()));
+      }
+      EXPECT_GE(nearest, need - 1e-3) << "at " << i << "% of the drag";
+    }
+  }
+  // The fingers go down inside the ring's hole.
+  const double hole = f.h.cfg.settings.task.ring_major_radius[0] - f.h.cfg.settings.task.ring_minor_radius;
+  EXPECT_LT(std::hypot(push.start.x() - c.x(), push.start.y() - c.y()), hole);
+}

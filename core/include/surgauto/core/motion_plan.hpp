@@ -66,7 +66,8 @@ class MotionPlan {
   /// A push of a ring (ActionMotion::kPush): the closed fingers go down at `start` (inside the
   /// ring's hole, on its side away from what is in the way, at the height a grasp takes the tube)
   /// and are dragged straight to `end`; `axis_heading`: the fingers' heading (tool_down's: the
-  /// closing axis) across the drag, so that the hand's narrow side leads and trails.
+  /// closing axis), across the drag so that the hand's narrow side leads and trails, or along it
+  /// when no way clears with the narrow side leading.
   struct Push {
     Vec3 start = Vec3::Zero(), end = Vec3::Zero();
     double axis_heading = 0.0;
@@ -77,7 +78,8 @@ class MotionPlan {
   /// its bottom (from the start), the ring keeps motion.push_clearance from every peg and ring (or
   /// gets no nearer one already closer at the start), the closed fingers keep off every other ring's
   /// tube (a ring lying on another is pushed only where the fingers miss the lower one), and they
-  /// stay inside the workspace. False when no way does, when a peg stands
+  /// stay inside the workspace; every way with the closing axis across the drag first, then every
+  /// way with it along the drag (the hand's long side leading). False when no way does, when a peg stands
   /// inside the ring's hole (a push cannot take it off; it needs a lift), or when the hole cannot hold
   /// the closed fingers.
   bool plan_push(const WorldModel& world, int ring, Push& out) const noexcept;
