@@ -21,15 +21,14 @@ PlantSetup make_plant(const Scenario& sc, const std::string& fixtures_dir, const
   robot::PlantOptions po;
   po.ik_seed = sc.ik_seed;
   sim::PhysicsArmOptions pa;
-  // One physics step per tick up to 2 ms ticks (whole steps beyond): the measured state is then
-  // new at every tick, as the core expects of a robot's state (a width that changed only every
-  // other tick read as "the gripper stopped" while it closed).
+  // The physics steps 2 ms (the step the grasp was measured to hold at), whatever the controller's
+  // rate: a faster tick reads the state interpolated between two steps (sim::PhysicsArm), a slower
+  // one takes whole equal steps of at most 2 ms.
   const double period_s = core::seconds(period_ns);
-  pa.physics.timestep_s = period_s / std::ceil(period_s / 0.002 - 1e-9);
+  pa.physics.timestep_s = period_s <= 0.002 ? 0.002 : period_s / std::ceil(period_s / 0.002 - 1e-9);
   if (physics_step_s != 0) {
-    if (!(physics_step_s > 0) || physics_step_s > period_s * (1 + 1e-9))
-      throw io::InputError(sc.name, 0, 0, "the physics step (" + std::to_string(physics_step_s) + " s) must be positive and not longer than the control tick (" +
-                                              std::to_string(period_s) + " s)");
+    if (!(physics_step_s > 0) || physics_step_s > 0.01)
+      throw io::InputError(sc.name, 0, 0, "the physics step (" + std::to_string(physics_step_s) + " s) must be positive and at most 0.01 s");
     pa.physics.timestep_s = physics_step_s;
   }
   try {

@@ -19,11 +19,11 @@ struct PlantSetup {
   std::vector<robot::LinkPair> skip;  ///< the robot's self-collision skip list (the camera's and verdict's too)
 };
 
-/// Builds the plant of `sc` at rest at `start`. The physics steps once per tick for ticks up to
-/// 2 ms long (period_ns, the loop's nominal tick), in whole equal steps beyond; physics_step_s > 0
-/// sets the step instead (the same world under different control rates; it must not be longer
-/// than the tick, or the measured state would not be new at every tick). Throws io::InputError
-/// naming the scenario when the step, the robot or the physics world cannot be used.
+/// Builds the plant of `sc` at rest at `start`. The physics steps 2 ms for ticks up to 2 ms long
+/// (period_ns, the loop's nominal tick; a faster tick reads the state interpolated between steps),
+/// in whole equal steps of at most 2 ms beyond; physics_step_s > 0 (at most 0.01 s) sets the step
+/// instead (the same world under different control rates). Throws io::InputError naming the
+/// scenario when the step, the robot or the physics world cannot be used.
 PlantSetup make_plant(const Scenario& sc, const std::string& fixtures_dir, const Eigen::Vector3d& start, int64_t period_ns,
                       double physics_step_s = 0);
 

@@ -172,9 +172,10 @@ Scenario parse_scenario_yaml(const std::string& text, const std::string& name) {
     for (const auto& r : s.board.rings) s.sequence.push_back(static_cast<int>(r.colour));
   }
   if (const auto r = root["rates"]) {
-    ctx.keys(r, "rates", {"robot_hz", "camera_hz"});
+    ctx.keys(r, "rates", {"robot_hz", "camera_hz", "physics_step_s"});
     if (r["robot_hz"]) s.robot_hz = ctx.integer(r["robot_hz"], "rates.robot_hz", 250, 4000);
     if (r["camera_hz"]) s.camera_hz = ctx.integer(r["camera_hz"], "rates.camera_hz", 1, 90);
+    if (r["physics_step_s"]) s.physics_step_s = ctx.number(r["physics_step_s"], "rates.physics_step_s", 1e-5, 0.01);
   }
   if (const auto sd = root["seeds"]) {
     ctx.keys(sd, "seeds", {"camera", "ik"});
@@ -281,7 +282,8 @@ std::string format_scenario(const Scenario& s) {
   out += "sequence: [";
   for (std::size_t i = 0; i < s.sequence.size(); ++i) out += (i ? ", " : "") + colour(s.sequence[i]);
   out += "]\n";
-  out += "rates: {robot_hz: " + std::to_string(s.robot_hz) + ", camera_hz: " + std::to_string(s.camera_hz) + "}\n";
+  out += "rates: {robot_hz: " + std::to_string(s.robot_hz) + ", camera_hz: " + std::to_string(s.camera_hz) +
+         (s.physics_step_s != 0 ? ", physics_step_s: " + num(s.physics_step_s) : std::string()) + "}\n";
   out += "seeds: {camera: " + std::to_string(s.camera_seed) + ", ik: " + std::to_string(s.ik_seed) + "}\n";
   out += "time_limit: " + num(s.time_limit) + "\n";
   out += "perception: {full_every: " + std::to_string(s.full_perception_every) + "}\n";

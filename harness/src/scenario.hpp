@@ -48,6 +48,10 @@ struct Scenario {
   std::vector<int> sequence; ///< colour ids in the order to place them
   int robot_hz = 1000;       ///< the controller's rate, 250 .. 4000 Hz
   int camera_hz = 30;
+  /// The physics step (`rates.physics_step_s`, at most 0.01 s); 0: the default, 2 ms (whole equal
+  /// steps of at most 2 ms for ticks longer than that). A recorded failure's scenario sets it when it
+  /// happened in a world stepped otherwise, so that it reproduces there.
+  double physics_step_s = 0.0;
   uint64_t camera_seed = 1;
   uint64_t ik_seed = 1;
   double time_limit = 90.0;  ///< s of simulated time

@@ -42,7 +42,8 @@ SimLoop::SimLoop(const LoopSetup& setup, const Scenario& scenario, const RunOpti
                                              controller_.config_error().reason);
   if (session_) session::put_config_blobs(*session_, setup.texts, settings_);
   // The plant: the scenario's robot in the physics world.
-  PlantSetup ps = make_plant(sc_, setup.fixtures_dir, settings_.motion.start_position, period_, opt_.physics_step_s);
+  PlantSetup ps = make_plant(sc_, setup.fixtures_dir, settings_.motion.start_position, period_,
+                                opt_.physics_step_s != 0 ? opt_.physics_step_s : sc_.physics_step_s);
   plant_ = std::move(ps.plant);
   skip_ = std::move(ps.skip);
   physics_ = dynamic_cast<const sim::PhysicsArm*>(&plant_->arm());

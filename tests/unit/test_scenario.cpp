@@ -56,6 +56,19 @@ TEST(Scenario, AnyFileThatParsesFormatsToAFixedPoint) {
   expect_scenario_error("", "s.yaml:1:", "expected a mapping at the top level");
 }
 
+TEST(Scenario, APhysicsStepIsReadCheckedAndWrittenBackOnlyWhenGiven) {
+  const std::string b = std::string(kBoard) + "sequence: [blue, red]\n";
+  const Scenario plain = parse_scenario(b, "s.yaml");
+  EXPECT_EQ(plain.physics_step_s, 0.0);
+  EXPECT_EQ(format_scenario(plain).find("physics_step_s"), std::string::npos);
+  const Scenario pinned = parse_scenario(b + "rates: {robot_hz: 2000, physics_step_s: 0.0005}\n", "s.yaml");
+  EXPECT_EQ(pinned.physics_step_s, 0.0005);
+  EXPECT_EQ(parse_scenario(format_scenario(pinned), "s.yaml").physics_step_s, 0.0005);
+  expect_scenario_error(b + "rates: {physics_step_s: 0.05}\n", "s.yaml:5:", "out of range");
+  expect_scenario_error(b + "rates: {physics_step_s: 0}\n", "s.yaml:5:", "out of range");
+  expect_scenario_error(b + "rates: {physics_step_s: .nan}\n", "s.yaml:5:", "finite");
+}
+
 TEST(Scenario, MissedCyclesParse) {
   const Scenario s = parse_scenario(std::string(kBoard) + "faults:\n  - {type: missed_cycles, from: 1, to: 2, every: 5, length: 2}\n", "s.yaml");
   ASSERT_EQ(s.faults.size(), 1u);

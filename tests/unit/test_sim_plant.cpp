@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <vector>
 
 #include "surgauto/io/input_error.hpp"
 #include "surgauto/robot/joint_reference.hpp"
@@ -81,18 +82,76 @@ TEST(SimPlant, ACalibrationSlipMovesTheArmButNotWhatTheRobotReports) {
   EXPECT_EQ(p->reported_state().tcp_position, p->state().tcp_position);
 }
 
-TEST(SimPlant, TicksLongerThanAStepAdvanceWholeStepsAndCarryTheRest) {
+TEST(SimPlant, ATickStepsThePhysicsUntilItHasReachedTheTicksTime) {
   PhysicsArmOptions o;
   auto p = std::make_unique<robot::SimPlant>(panda(), robot::load_skip_list(robot::default_skip_list_path(), &panda()), board(),
                                              Eigen::Vector3d(0.4, 0.0, 0.3), robot::PlantOptions{}, physics_world(panda(), o));
   const auto* arm = dynamic_cast<const PhysicsArm*>(&p->arm());
   ASSERT_NE(arm, nullptr);
   ASSERT_EQ(o.physics.timestep_s, 0.002);
-  p->step(3 * kMs);  // one 2 ms step, 1 ms carried
-  EXPECT_EQ(arm->physics_steps(), 1);
-  p->step(1 * kMs);  // the carried ms and this one: a second step
+  p->step(3 * kMs);  // two 2 ms steps: the physics at 4 ms, the state read at 3 ms
+  EXPECT_EQ(arm->physics_steps(), 2);
+  EXPECT_EQ(p->state().time_ns, 3 * kMs);
+  p->step(1 * kMs);  // the physics is there already: no step
   EXPECT_EQ(arm->physics_steps(), 2);
   EXPECT_EQ(p->state().time_ns, 4 * kMs);
+  p->step(4 * kMs);  // two whole steps
+  EXPECT_EQ(arm->physics_steps(), 4);
+  EXPECT_EQ(p->state().time_ns, 8 * kMs);
+}
+
+// A 1 kHz controller over 2 ms physics steps: at the even milliseconds the state is the physics
+// step's, the same bytes as a plant ticked every 2 ms; at the odd ones it lies halfway between its
+// neighbours, so that the gripper's width, closing, is new at every tick.
+TEST(SimPlant, ATickBetweenTwoStepsReadsTheStateInterpolatedAtItsTime) {
+  PhysicsArmOptions o;
+  ASSERT_EQ(o.physics.timestep_s, 0.002);
+  const auto make = [&] {
+    return std::make_unique<robot::SimPlant>(panda(), robot::load_skip_list(robot::default_skip_list_path(), &panda()), board(),
+                                             Eigen::Vector3d(0.4, 0.0, 0.3), robot::PlantOptions{}, physics_world(panda(), o));
+  };
+  auto fast = make(), slow = make();
+  core::Pose goal;
+  goal.position = fast->state().tcp_position + Eigen::Vector3d(0.0, 0.02, -0.02);
+  goal.orientation = fast->state().tcp_orientation;
+  // One command for both (the gripper closes, the arm moves), then only ticks.
+  fast->command(goal, core::GripperAction::kClose, 0.0);
+  slow->command(goal, core::GripperAction::kClose, 0.0);
+  constexpr int kTicks = 120;
+  std::vector<core::RobotState> f(kTicks + 1), s(kTicks + 1);
+  f[0] = fast->state();
+  for (int ms = 1; ms <= kTicks; ++ms) {
+    fast->step(kMs);
+    f[static_cast<std::size_t>(ms)] = fast->state();
+    if (ms % 2 == 0) {
+      slow->step(2 * kMs);
+      s[static_cast<std::size_t>(ms)] = slow->state();
+      for (std::size_t r = 0; r < fast->rings().size(); ++r) EXPECT_EQ(fast->rings()[r].centre, slow->rings()[r].centre);
+    }
+  }
+  for (int ms = 1; ms <= kTicks; ++ms) {
+    const core::RobotState& now = f[static_cast<std::size_t>(ms)];
+    EXPECT_EQ(now.time_ns, ms * kMs);
+    if (ms > 2) {
+      EXPECT_LT(now.gripper_width, f[static_cast<std::size_t>(ms - 1)].gripper_width) << "the width is new at every tick, " << ms << " ms";
+    }
+    if (ms % 2 == 0) {
+      const core::RobotState& e = s[static_cast<std::size_t>(ms)];
+      EXPECT_EQ(0, std::memcmp(now.q.data(), e.q.data(), sizeof now.q)) << ms << " ms";
+      EXPECT_EQ(0, std::memcmp(now.dq.data(), e.dq.data(), sizeof now.dq)) << ms << " ms";
+      EXPECT_EQ(now.tcp_position, e.tcp_position) << ms << " ms";
+      EXPECT_EQ(now.gripper_width, e.gripper_width) << ms << " ms";
+    } else if (ms < kTicks) {
+      const core::RobotState& a = f[static_cast<std::size_t>(ms - 1)];
+      const core::RobotState& b = f[static_cast<std::size_t>(ms + 1)];
+      for (std::size_t j = 0; j < now.q.size(); ++j) EXPECT_NEAR(now.q[j], 0.5 * (a.q[j] + b.q[j]), 1e-12) << ms << " ms, joint " << j;
+      EXPECT_LT((now.tcp_position - 0.5 * (a.tcp_position + b.tcp_position)).norm(), 1e-12) << ms << " ms";
+      EXPECT_NEAR(now.gripper_width, 0.5 * (a.gripper_width + b.gripper_width), 1e-12) << ms << " ms";
+      EXPECT_LT(now.tcp_orientation.angularDistance(a.tcp_orientation.slerp(0.5, b.tcp_orientation)), 1e-9) << ms << " ms";
+    }
+  }
+  EXPECT_GT(f[0].gripper_width - f[kTicks].gripper_width, 1e-3) << "the fingers closed";
+  EXPECT_GT((f[kTicks].tcp_position - f[0].tcp_position).norm(), 1e-4) << "the arm moved";
 }
 
 TEST(SimPlant, APushedRingSlidesToWhereItIsPushedAndStaysFlat) {

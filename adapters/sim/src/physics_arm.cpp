@@ -33,6 +33,7 @@ PhysicsArm::PhysicsArm(const robot::RobotModel& model, const robot::Kinematics& 
   reference_ = std::make_unique<robot::JointReference>(kin_, q_start, options.reference);
   step_ns_ = std::llround(options.physics.timestep_s * 1e9);
   held_hold_steps_ = std::max<int64_t>(1, std::llround(options.held_hold_s / options.physics.timestep_s));
+  rings_before_.resize(board_.rings.size());
   goal_slot_.reserve(board_.rings.size());
   for (const auto& r : board_.rings) goal_slot_.push_back(r.target ? *r.target : scene::slot_of_peg(board_, scene::colour_name(r.colour)));
   publish();
@@ -55,19 +56,20 @@ robot::RobotStatus PhysicsArm::command(const core::RobotCommand& c) noexcept {
 
 robot::RobotStatus PhysicsArm::step(int64_t period_ns) noexcept {
   if (!fault_.empty()) return robot::RobotStatus::kFault;
-  if (period_ns > 0) {
-    pending_ns_ += period_ns;
-    time_ns_ += period_ns;
-  }
+  if (period_ns > 0) time_ns_ += period_ns;
   const double dt = options_.physics.timestep_s;
-  while (pending_ns_ >= step_ns_) {
-    pending_ns_ -= step_ns_;
+  // The physics steps until it has reached the tick's time (it may end up to one step past it:
+  // a step longer than the tick). Before the step that passes the tick, the state is kept to
+  // interpolate from.
+  while (physics_ns_ < time_ns_) {
+    if (physics_ns_ + step_ns_ > time_ns_) keep_before_step();
     reference_->step(step_ns_);
     ArmJoints dq;
     for (int i = 0; i < robot::kJoints; ++i) dq[i] = reference_->dq()[i];
     Status st = world_->set_joint_targets(reference_->q(), dq);
     if (grip_off_steps_ > 0 && --grip_off_steps_ == 0) world_->set_grip_force_limit(options_.physics.finger_force_limit_n);
     if (st == Status::kOk) st = world_->step(dt);
+    physics_ns_ += step_ns_;
     if (st != Status::kOk) {
       fault_ = std::string("physics: ") + status_name(st) + ": " +
                (world_->last_error().empty() ? world_->command_error() : world_->last_error());
@@ -77,6 +79,15 @@ robot::RobotStatus PhysicsArm::step(int64_t period_ns) noexcept {
   }
   publish();
   return fault_.empty() ? robot::RobotStatus::kOk : robot::RobotStatus::kFault;
+}
+
+void PhysicsArm::keep_before_step() noexcept {
+  before_ = world_->robot_state();
+  before_.gripper_width = std::max(0.0, before_.gripper_width);
+  for (std::size_t r = 0; r < rings_.size(); ++r) {
+    const RingState s = world_->ring(r);
+    rings_before_[r] = {s.centre, s.axis};
+  }
 }
 
 void PhysicsArm::update_held() noexcept {
@@ -96,16 +107,37 @@ void PhysicsArm::update_held() noexcept {
 
 void PhysicsArm::publish() noexcept {
   state_ = world_->robot_state();
-  state_.time_ns = time_ns_;
   // A gripper reports no width below zero: pads closed on nothing press into their joint stops by
   // the constraint's softness (a fraction of a mm), which read as a negative, invalid width.
   state_.gripper_width = std::max(0.0, state_.gripper_width);
-  for (int i = 0; i < robot::kJoints; ++i) q_[i] = state_.q[static_cast<std::size_t>(i)];
   for (std::size_t r = 0; r < rings_.size(); ++r) {
     const RingState s = world_->ring(r);
     rings_[r].centre = s.centre;
     rings_[r].axis = s.axis;
   }
+  // Between two physics steps (a step longer than the tick): the state measured at the tick's time
+  // is interpolated between the steps' states, so that it is new at every tick (a width held for
+  // several ticks reads as a gripper that stopped). Exactly the step's state when the times meet.
+  if (physics_ns_ > time_ns_ && physics_ns_ - step_ns_ < time_ns_) {
+    const double f = static_cast<double>(time_ns_ - (physics_ns_ - step_ns_)) / static_cast<double>(step_ns_);
+    const core::RobotState& a = before_;
+    core::RobotState& b = state_;
+    for (std::size_t j = 0; j < b.q.size(); ++j) {
+      b.q[j] = a.q[j] + f * (b.q[j] - a.q[j]);
+      b.dq[j] = a.dq[j] + f * (b.dq[j] - a.dq[j]);
+    }
+    b.tcp_position = a.tcp_position + f * (b.tcp_position - a.tcp_position);
+    b.tcp_orientation = a.tcp_orientation.slerp(f, b.tcp_orientation).normalized();
+    b.gripper_width = a.gripper_width + f * (b.gripper_width - a.gripper_width);
+    if (f < 0.5) b.gripper_grasped = a.gripper_grasped;  // the nearer step's
+    for (std::size_t r = 0; r < rings_.size(); ++r) {
+      rings_[r].centre = rings_before_[r].centre + f * (rings_[r].centre - rings_before_[r].centre);
+      const Eigen::Vector3d axis = rings_before_[r].axis + f * (rings_[r].axis - rings_before_[r].axis);
+      if (axis.norm() > 1e-9) rings_[r].axis = axis.normalized();
+    }
+  }
+  state_.time_ns = time_ns_;
+  for (int i = 0; i < robot::kJoints; ++i) q_[i] = state_.q[static_cast<std::size_t>(i)];
 }
 
 bool PhysicsArm::ring_on_peg(int index, const scene::Peg& peg) const noexcept {

@@ -5,8 +5,10 @@
 // physics moves. What the robot side reads (state(), q()) is measured from the physics state.
 // Faults are physical: a drop is the grip's force falling to zero for a while, a moved ring is a
 // push that the solver resolves.
-// The physics steps at its own timestep; a tick of any length advances it by the whole steps the
-// elapsed time holds (the remainder carried to the next tick). command() and step() do not
+// The physics steps at its own timestep; a tick advances it until it has reached the tick's time.
+// A step longer than the tick (2 ms physics under a 1 kHz controller) ends up to one step past the
+// tick, and what the robot side reads is interpolated between the two steps' states at the tick's
+// time (the rings' poses too), so that the measured state is new at every tick. command() and step() do not
 // allocate and never throw; a physics error stops the arm (RobotStatus::kFault, fault_text()).
 #include <cstdint>
 #include <memory>
@@ -64,6 +66,12 @@ class PhysicsArm final : public robot::PlantArm {
  private:
   void publish() noexcept;
   void update_held() noexcept;
+  void keep_before_step() noexcept;
+
+  struct RingPose {
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
+  };
 
   const robot::Kinematics& kin_;
   PhysicsArmOptions options_;
@@ -73,11 +81,13 @@ class PhysicsArm final : public robot::PlantArm {
   std::vector<scene::Ring> rings_;
   std::vector<int> goal_slot_;  // each ring's goal peg's slot
   robot::Joints q_ = robot::Joints::Zero();
-  int64_t step_ns_ = 0, pending_ns_ = 0, time_ns_ = 0;
+  int64_t step_ns_ = 0, physics_ns_ = 0, time_ns_ = 0;  // physics_ns_ >= time_ns_ after a tick
   int64_t grip_off_steps_ = 0, held_lost_steps_ = 0, held_hold_steps_ = 0;
   int held_ = -1;
   Eigen::Isometry3d tcp_from_ring_ = Eigen::Isometry3d::Identity();
   core::RobotState state_{};
+  core::RobotState before_{};             // the state before the step that passed the tick
+  std::vector<RingPose> rings_before_;    // and the rings' poses then
   std::string fault_;
 };
 
