@@ -36,6 +36,13 @@ target_link_libraries(surgauto_core
   PRIVATE SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared $<BUILD_INTERFACE:surgauto_warnings>)
 # core never throws: build it without exceptions so that a throw cannot creep in.
 target_compile_options(surgauto_core PRIVATE -fno-exceptions)
+# In the fuzz build the core keeps its edge coverage (what guides the fuzzer through the tick) but
+# not libFuzzer's comparison tracing: at -O1 Eigen's fixed-size loops are not unrolled, and the
+# hook on every loop counter's compare was half of fuzz_controller's time (44 inputs a second).
+# The comparisons the fuzzer has to solve are the target's own byte decoding, which keeps it.
+if(SURGAUTO_SANITIZE AND SURGAUTO_FUZZ AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  target_compile_options(surgauto_core PRIVATE -fno-sanitize-coverage=trace-cmp)
+endif()
 
 # surgauto::learning: learning DMPs from demonstrations (offline; allocates: Eigen dynamic
 # matrices). Apart from the tick path so that surgauto::core is exactly what runs per tick.

@@ -11,6 +11,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev libyaml-cpp-dev libtinyxml2-dev libzstd-dev zstd
   konclude gringo clang libclang-rt-14-dev parallel
+  slurmctld slurmd slurm-client
 )
 # Node and npm for the independent MCAP check (@mcap/core, tests/mcap): Debian's, unless a node is
 # there already (a NodeSource nodejs brings its own npm, which Debian's npm package conflicts with).

@@ -55,4 +55,9 @@ if(TARGET surgauto_config)
   surgauto_add_fuzz(fuzz_controller SOURCES fuzz/fuzz_controller.cpp LIBS ${_controller_libs}
     CORPUS ${SURGAUTO_FIXTURES_DIR}/fuzz/controller MUTATIONS 2000)
   target_include_directories(fuzz_controller PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  if(SURGAUTO_SANITIZE AND SURGAUTO_FUZZ AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    # As the core (core/CMakeLists.txt): Eigen's loops instantiated here are the ones the linker
+    # keeps for the core too. Edge coverage stays; the target's byte decoding needs no magic values.
+    target_compile_options(fuzz_controller PRIVATE -fno-sanitize-coverage=trace-cmp)
+  endif()
 endif()

@@ -18,6 +18,14 @@ namespace {
 
 scene::Board board_at(int width) {
   scene::Board b = scene::paper_board();
+  if (width == 320) {  // the same view at half the resolution
+    b.camera.width = 320;
+    b.camera.height = 240;
+    b.camera.fx /= 2;
+    b.camera.fy /= 2;
+    b.camera.cx /= 2;
+    b.camera.cy /= 2;
+  }
   if (width == 1280) {
     b.camera.width = 1280;
     b.camera.height = 720;
@@ -49,7 +57,7 @@ void BM_Render(benchmark::State& state) {
     benchmark::DoNotOptimize(f.xyz.data());
   }
 }
-BENCHMARK(BM_Render)->Arg(640)->Arg(1280)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Render)->Arg(320)->Arg(640)->Arg(1280)->Unit(benchmark::kMillisecond);
 
 // What the closed loop renders (harness/src/camera_feed.cpp): every 2nd pixel in u and v for the
 // point-cloud pipeline, and a 215 x 215 window (1.5 x 70 px + 2 each side) around the projected TCP
@@ -171,7 +179,7 @@ void BM_Perceive(benchmark::State& state) {
     benchmark::DoNotOptimize(p);
   }
 }
-BENCHMARK(BM_Perceive)->Arg(640)->Arg(1280)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Perceive)->Arg(320)->Arg(640)->Arg(1280)->Unit(benchmark::kMillisecond);
 
 void BM_PerceiveBoardOnly(benchmark::State& state) {  // no gripper: the start-of-task frame
   SimScene sim;

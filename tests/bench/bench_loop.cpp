@@ -36,6 +36,7 @@ struct Recorded {
   core::ControllerConfig config;
   std::vector<core::ControllerInput> inputs;
   std::vector<core::MotionPhase> phase;  ///< per tick, from an untimed replay
+  std::vector<uint8_t> changed;          ///< per tick: its action or phase differs from the tick before's
   core::Status final_status = core::Status::kNotConfigured;
   std::size_t dmp_begin = 0, dmp_end = 0;  ///< the longest run of ticks in the DMP phase
   std::string error;
@@ -62,8 +63,10 @@ Recorded record(int hz) {
       core::ControllerOutput o;
       std::size_t run = 0;
       for (std::size_t i = 0; i < x.inputs.size(); ++i) {
+        const core::ControllerOutput before = o;
         c.step(x.inputs[i], o);
         x.phase.push_back(o.phase);
+        x.changed.push_back(i > 0 && (o.phase != before.phase || o.action != before.action) ? 1 : 0);
         run = o.phase == core::MotionPhase::kDmp ? run + 1 : 0;
         if (run > x.dmp_end - x.dmp_begin) {
           x.dmp_begin = i + 1 - run;
@@ -136,6 +139,23 @@ void BM_SessionTick(benchmark::State& state) {
       if (r.phase[i] == core::MotionPhase::kDmp) dmp.push_back(ns[i]);
   }
   state.counters["ticks"] = static_cast<double>(r.inputs.size());
+  // What the slowest 0.1 % of ticks were doing (the last pass's times): in the DMP phase (one tick in
+  // 10 ms integrates a DMP step), or where the action or phase changed (a decision: a new rollout,
+  // a plan).
+  {
+    std::vector<int32_t> sorted = ns;
+    std::sort(sorted.begin(), sorted.end());
+    const double cut = percentile(sorted, 0.999);
+    double tail = 0, in_dmp = 0, at_change = 0;
+    for (std::size_t i = 0; i < ns.size(); ++i) {
+      if (ns[i] < cut) continue;
+      ++tail;
+      in_dmp += r.phase[i] == core::MotionPhase::kDmp ? 1 : 0;
+      at_change += r.changed[i];
+    }
+    state.counters["tail_in_dmp_phase"] = tail > 0 ? in_dmp / tail : 0;
+    state.counters["tail_at_a_change"] = tail > 0 ? at_change / tail : 0;
+  }
   distribution(state, all, "");
   distribution(state, dmp, "dmp_");
   state.SetItemsProcessed(static_cast<int64_t>(state.iterations()) * static_cast<int64_t>(r.inputs.size()));

@@ -13,7 +13,7 @@
 //   - step() allocates nothing (AllocGuard in a plain build, the sanitizer's malloc hook under
 //     AddressSanitizer);
 // and, for one input in 8, the whole sequence replayed after reset() gives the same outputs bit
-// for bit. At most kMaxTicks ticks per input.
+// for bit. At most kMaxTicks (256) ticks per input.
 //   Per tick: op byte, then what it asks for (bytes past the end read as 0); see tick().
 #include <cmath>
 #include <cstdint>
@@ -201,7 +201,7 @@ void spoil(Percept& p, Bytes& b) {
   }
 }
 
-constexpr int kMaxTicks = 1000;  // 1 s at 1 kHz per input: a longer task costs throughput
+constexpr int kMaxTicks = 256;  // 0.26 s at 1 kHz (longer with the periods the bytes choose): a longer sequence costs throughput
 
 struct Run {
   std::vector<ControllerOutput> outs;
