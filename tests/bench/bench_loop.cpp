@@ -146,15 +146,21 @@ void BM_SessionTick(benchmark::State& state) {
     std::vector<int32_t> sorted = ns;
     std::sort(sorted.begin(), sorted.end());
     const double cut = percentile(sorted, 0.999);
-    double tail = 0, in_dmp = 0, at_change = 0;
+    double tail = 0, in_dmp = 0, at_change = 0, new_frame = 0, new_scene = 0;
     for (std::size_t i = 0; i < ns.size(); ++i) {
       if (ns[i] < cut) continue;
       ++tail;
       in_dmp += r.phase[i] == core::MotionPhase::kDmp ? 1 : 0;
       at_change += r.changed[i];
+      const core::Percept& p = r.inputs[i].percept;
+      const core::Percept* q = i > 0 ? &r.inputs[i - 1].percept : nullptr;
+      new_frame += q == nullptr || p.time_ns != q->time_ns ? 1 : 0;             // a camera frame came in
+      new_scene += q == nullptr || p.scene_time_ns != q->scene_time_ns ? 1 : 0;  // a full perception did
     }
     state.counters["tail_in_dmp_phase"] = tail > 0 ? in_dmp / tail : 0;
     state.counters["tail_at_a_change"] = tail > 0 ? at_change / tail : 0;
+    state.counters["tail_with_a_new_frame"] = tail > 0 ? new_frame / tail : 0;
+    state.counters["tail_with_a_new_scene"] = tail > 0 ? new_scene / tail : 0;
   }
   distribution(state, all, "");
   distribution(state, dmp, "dmp_");
