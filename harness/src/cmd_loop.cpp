@@ -54,7 +54,8 @@ void make_dir(const std::string& d) {
 }
 
 int cmd_run(const std::string& scenario_path, const std::string& out, const std::string& fixtures, const std::string& task, bool quiet,
-            bool compress, int rate, const RobotFlags& robot_flags, const std::vector<std::string>& sets, bool trace, bool mcap) {
+            bool compress, int rate, double physics_step, const RobotFlags& robot_flags, const std::vector<std::string>& sets, bool trace,
+            bool mcap) {
   Scenario sc = scenario_path.empty() ? paper_scenario() : load_scenario(scenario_path);
   for (const std::string& t : sets) sc.settings.push_back(parse_setting_override(t));  // over the scenario's settings:
   if (!sets.empty()) {
@@ -66,6 +67,10 @@ int cmd_run(const std::string& scenario_path, const std::string& out, const std:
   if (rate != 0) {
     if (rate < 250 || rate > 4000) throw UsageError("--rate must be 250 .. 4000 Hz");
     sc.robot_hz = rate;
+  }
+  if (physics_step != 0) {
+    if (!(physics_step > 0 && physics_step <= 0.01)) throw UsageError("--physics-step must be in (0, 0.01] s");
+    sc.physics_step_s = physics_step;
   }
   const LoopSetup setup = load_setup(task_dir(task, fixtures), fixtures_dir(fixtures));
   make_dir(out);
@@ -171,6 +176,7 @@ int cmd_montecarlo(MonteCarloOptions o, const std::string& distribution, const s
   for (double p : {o.faults.drop, o.faults.move, o.faults.miss, o.faults.frames})
     if (!(p >= 0 && p <= 1)) throw UsageError("fault probabilities must be in [0, 1]");
   if (o.jobs < 0 || o.jobs > 1024) throw UsageError("--jobs must be in 0..1024 (0: one per hardware thread)");
+  if (o.physics_step_s != 0 && !(o.physics_step_s > 0 && o.physics_step_s <= 0.01)) throw UsageError("--physics-step must be in (0, 0.01] s");
   if (!shard.empty()) parse_shard(shard, o.shard, o.shards);
   const std::string dir = task_dir(task, fixtures);
   const LoopSetup setup = load_setup(dir, fixtures_dir(fixtures));
@@ -231,11 +237,13 @@ void register_loop_commands(CLI::App& app) {
     static std::string scenario, out = "out/run", fixtures, task;
     static bool quiet = false, compress = false, trace = false, mcap = false;
     static int rate = 0;
+    static double physics_step = 0;
     static RobotFlags robot_flags;
     static std::vector<std::string> sets;
     c->add_option("scenario", scenario, "scenario YAML (default: the paper's layout)");
     c->add_option("--set", sets, "NAME=VALUE: a controller setting over the scenario's (repeatable; names as in a session's settings, a vector as x,y,z)");
     c->add_option("--rate", rate, "control rate in Hz, 250 .. 4000 (default: the scenario's rates.robot_hz, 1000)");
+    c->add_option("--physics-step", physics_step, "the physics world's step in s, at most 0.01 (default: the scenario's rates.physics_step_s, else 2 ms)");
     c->add_option("--out", out, "output directory (default out/run)");
     c->add_option("--fixtures", fixtures, "fixtures directory (default: the source tree's)");
     c->add_option("--task", task, "task folder: ontology.owx, dmps/ (default: FIXTURES/tasks/peg_and_ring)");
@@ -244,7 +252,7 @@ void register_loop_commands(CLI::App& app) {
     c->add_flag("--trace-rings", trace, "also write rings.txt: the TCP, the gripper and every ring's true pose every 10 ms");
     c->add_flag("--mcap", mcap, "also write run.mcap for Foxglove: the session and its outputs (as `surgauto export` writes them), the robot, the true scene and the camera images");
     add_robot_flags(c, robot_flags);
-    c->callback([] { command_exit_code() = run_guarded("run", [] { return cmd_run(scenario, out, fixtures, task, quiet, compress, rate, robot_flags, sets, trace, mcap); }); });
+    c->callback([] { command_exit_code() = run_guarded("run", [] { return cmd_run(scenario, out, fixtures, task, quiet, compress, rate, physics_step, robot_flags, sets, trace, mcap); }); });
   }
   {
     auto* c = app.add_subcommand("replay", "Feed a recorded session through a fresh core; --check compares with golden outputs");
@@ -275,6 +283,7 @@ void register_loop_commands(CLI::App& app) {
     c->add_option("--p-frames", o.faults.frames, "probability of a window of late or dropped frames (default 0.15)");
     c->add_option("--shard", shard, "run the slice i/n: the episodes k with k % n == i (default 0/1)");
     c->add_option("--jobs", o.jobs, "worker threads (default 0: one per hardware thread); results do not depend on it");
+    c->add_option("--physics-step", o.physics_step_s, "the physics world's step in s for every episode, at most 0.01 (default 2 ms; recorded in run.json and each failure's scenario)");
     c->add_option("--out", o.out, "run directory (default out/montecarlo): run.json, episodes.jsonl, summary.json, summary.png, failures/");
     c->add_flag("--resume", o.resume, "continue the run in --out where it stopped (same parameters)");
     c->add_flag("--no-failures", no_failures, "do not write the scenario and session of failed episodes");

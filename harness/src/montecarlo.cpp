@@ -19,6 +19,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "surgauto/io/input_error.hpp"
+#include "surgauto/io/number_format.hpp"
 #include "surgauto/io/read_file.hpp"
 #include "surgauto/session/session.hpp"
 #if SURGAUTO_HAVE_EXPORT
@@ -235,6 +236,10 @@ json run_parameters(const MonteCarloOptions& o) {
     p["robot"] = {{"urdf", o.robot.urdf}, {"skip", o.robot.skip}, {"base_link", o.robot.base_link},
                   {"tcp_link", o.robot.tcp_link}, {"tcp_offset", o.robot.tcp_offset}, {"package_path", o.robot.package_paths}};
   p["world"] = "physics";  // a shard of a run before the kinematic world went has none: not merged with these
+  // The physics step: a run before the 2 ms step at every rate (the tick's length up to 2 ms before)
+  // has none, so it is neither resumed nor merged with these.
+  p["physics_step"] = o.physics_step_s != 0 ? io::format_double(o.physics_step_s) + " s"
+                                            : std::string("2 ms (ticks longer than 2 ms: whole equal steps of at most 2 ms)");
   if (!o.settings.empty()) {  // likewise
     json st = json::object();
     for (const auto& v : o.settings) st[v.name] = v.value;
@@ -413,6 +418,7 @@ MonteCarloReport run_montecarlo(const LoopSetup& setup, const MonteCarloOptions&
                                                            : random_scenario(o.distribution, o.seed, k, o.faults);
       sc.robot = o.robot;
       sc.settings = o.settings;
+      sc.physics_step_s = o.physics_step_s;
       RunOptions ro;
       ro.cancel = cancel;
       session::Session session;

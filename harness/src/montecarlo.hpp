@@ -40,6 +40,7 @@ struct MonteCarloOptions {
   bool write_failures = true; ///< scenario + session of every failed episode
   RobotDescription robot;     ///< the robot of every episode (--urdf, --tcp-link ...)
   std::vector<SettingOverride> settings;  ///< controller settings of every episode (--set)
+  double physics_step_s = 0.0;  ///< the physics step of every episode (--physics-step); 0: the default, 2 ms
 };
 
 struct MonteCarloReport {

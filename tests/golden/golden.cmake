@@ -113,7 +113,7 @@ if(TARGET surgauto_knowledge AND TARGET surgauto_robot AND TARGET surgauto_camer
   # started by the test (a skip without Slurm or root).
   add_test(NAME montecarlo.slurm COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/golden/montecarlo_slurm.sh $<TARGET_FILE:surgauto>
            ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/montecarlo-slurm)
-  set_tests_properties(montecarlo.slurm PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
+  set_tests_properties(montecarlo.slurm PROPERTIES TIMEOUT 300 PROCESSORS 2 SKIP_RETURN_CODE 77)
   # A short Monte Carlo run must succeed in every episode (exit 0 only then): 20 wide-distribution
   # episodes on physics with the default faults, at a fixed seed: episodes 0-19 of the README's
   # 80-episode run at seed 57721 (78 / 80; its two failures are later episodes). The seed is that

@@ -82,14 +82,27 @@ fi
 export SURGAUTO=$exe
 run=$work/run
 mkdir -p "$run"
-array=$(sbatch --parsable --chdir="$src" --output="$work/task-%a.out" --array=0-1 "$src/scripts/montecarlo-slurm.sh" "$episodes" "$seed" "$run")
+# --cpus-per-task=1 over the script's 2: both tasks at once on this node's 2 CPUs.
+array=$(sbatch --parsable --chdir="$src" --output="$work/task-%a.out" --cpus-per-task=1 --array=0-1 \
+  "$src/scripts/montecarlo-slurm.sh" "$episodes" "$seed" "$run")
 array=${array%%;*}
-status=0
-sbatch --wait --parsable --chdir="$src" --output="$work/merge.out" --dependency="afterok:$array" --kill-on-invalid-dep=yes \
-  --wrap "'$exe' montecarlo-merge '$run/shard-0' '$run/shard-1' --out '$run/merged'" >/dev/null || status=$?
-# montecarlo-merge exits 0 when every episode succeeded, 1 when some failed: both a completed run.
-if [ $status -gt 1 ] || [ ! -s "$run/merged/episodes.jsonl" ]; then
-  echo "montecarlo_slurm: no merged report (sbatch --wait of the merge job: $status); the tasks' and the merge's output:" >&2
+merge=$(sbatch --parsable --chdir="$src" --output="$work/merge.out" --dependency="afterok:$array" --kill-on-invalid-dep=yes \
+  --wrap "'$exe' montecarlo-merge '$run/shard-0' '$run/shard-1' --out '$run/merged'")
+merge=${merge%%;*}
+# Until the merge job has ended (sbatch --wait polls at long intervals: 30 s here), at most 4 min.
+state=""
+for _ in $(seq 1 1200); do
+  state=$(scontrol show job "$merge" 2>/dev/null | sed -n 's/.*JobState=\([A-Z_]*\).*/\1/p' | head -1)
+  case $state in
+    COMPLETED | FAILED | CANCELLED | TIMEOUT | NODE_FAIL | OUT_OF_MEMORY | BOOT_FAIL | DEADLINE | PREEMPTED) break ;;
+  esac
+  sleep 0.2
+done
+# montecarlo-merge exits 0 when every episode succeeded, 1 when some failed: both a completed run
+# (FAILED with exit code 1 is that); a cancelled merge is a task that failed.
+exit_code=$(scontrol show job "$merge" 2>/dev/null | sed -n 's/.* ExitCode=\([0-9]*\):.*/\1/p' | head -1)
+if { [ "$state" != COMPLETED ] && ! { [ "$state" = FAILED ] && [ "$exit_code" = 1 ]; }; } || [ ! -s "$run/merged/episodes.jsonl" ]; then
+  echo "montecarlo_slurm: no merged report (the merge job: ${state:-unknown}, exit ${exit_code:-?}); the tasks' and the merge's output:" >&2
   cat "$work"/task-*.out "$work/merge.out" >&2 2>/dev/null || true
   squeue >&2 || true
   exit 1

@@ -44,6 +44,19 @@ TEST(MonteCarlo, AnEpisodeIsAFunctionOfSeedAndIndexAndReadsBackFromItsYaml) {
     }
 }
 
+// A run's parameters say the physics step, so that a run (or shard) in another world is neither
+// resumed nor merged with it: the default, and a step given with --physics-step.
+TEST(MonteCarlo, RunParametersNameThePhysicsStep) {
+  MonteCarloOptions o;
+  const auto plain = run_parameters(o);
+  ASSERT_TRUE(plain.contains("physics_step"));
+  EXPECT_NE(plain["physics_step"].get<std::string>().find("2 ms"), std::string::npos);
+  o.physics_step_s = 0.001;
+  const auto given = run_parameters(o);
+  EXPECT_EQ(given["physics_step"].get<std::string>(), "0.001 s");
+  EXPECT_NE(plain, given);
+}
+
 TEST(MonteCarlo, TheWideDistributionHoldsItsPromises) {
   const FaultRates rates;
   const PlacementRegion region;
