@@ -69,7 +69,7 @@ int cmd_run(const std::string& scenario_path, const std::string& out, const std:
     sc.robot_hz = rate;
   }
   if (physics_step != 0) {
-    if (!(physics_step > 0 && physics_step <= 0.01)) throw UsageError("--physics-step must be in (0, 0.01] s");
+    if (!valid_physics_step(physics_step)) throw UsageError("--physics-step must be in [1e-5, 0.01] s");
     sc.physics_step_s = physics_step;
   }
   const LoopSetup setup = load_setup(task_dir(task, fixtures), fixtures_dir(fixtures));
@@ -176,7 +176,7 @@ int cmd_montecarlo(MonteCarloOptions o, const std::string& distribution, const s
   for (double p : {o.faults.drop, o.faults.move, o.faults.miss, o.faults.frames})
     if (!(p >= 0 && p <= 1)) throw UsageError("fault probabilities must be in [0, 1]");
   if (o.jobs < 0 || o.jobs > 1024) throw UsageError("--jobs must be in 0..1024 (0: one per hardware thread)");
-  if (o.physics_step_s != 0 && !(o.physics_step_s > 0 && o.physics_step_s <= 0.01)) throw UsageError("--physics-step must be in (0, 0.01] s");
+  if (o.physics_step_s != 0 && !valid_physics_step(o.physics_step_s)) throw UsageError("--physics-step must be in [1e-5, 0.01] s");
   if (!shard.empty()) parse_shard(shard, o.shard, o.shards);
   const std::string dir = task_dir(task, fixtures);
   const LoopSetup setup = load_setup(dir, fixtures_dir(fixtures));

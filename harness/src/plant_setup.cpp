@@ -25,10 +25,11 @@ PlantSetup make_plant(const Scenario& sc, const std::string& fixtures_dir, const
   // rate: a faster tick reads the state interpolated between two steps (sim::PhysicsArm), a slower
   // one takes whole equal steps of at most 2 ms.
   const double period_s = core::seconds(period_ns);
-  pa.physics.timestep_s = period_s <= 0.002 ? 0.002 : period_s / std::ceil(period_s / 0.002 - 1e-9);
+  constexpr double h = kDefaultPhysicsStep_s;
+  pa.physics.timestep_s = period_s <= h ? h : period_s / std::ceil(period_s / h - 1e-9);
   if (physics_step_s != 0) {
-    if (!(physics_step_s > 0) || physics_step_s > 0.01)
-      throw io::InputError(sc.name, 0, 0, "the physics step (" + std::to_string(physics_step_s) + " s) must be positive and at most 0.01 s");
+    if (!valid_physics_step(physics_step_s))
+      throw io::InputError(sc.name, 0, 0, "the physics step (" + std::to_string(physics_step_s) + " s) must be in [1e-5, 0.01] s");
     pa.physics.timestep_s = physics_step_s;
   }
   try {

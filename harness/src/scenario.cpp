@@ -175,7 +175,7 @@ Scenario parse_scenario_yaml(const std::string& text, const std::string& name) {
     ctx.keys(r, "rates", {"robot_hz", "camera_hz", "physics_step_s"});
     if (r["robot_hz"]) s.robot_hz = ctx.integer(r["robot_hz"], "rates.robot_hz", 250, 4000);
     if (r["camera_hz"]) s.camera_hz = ctx.integer(r["camera_hz"], "rates.camera_hz", 1, 90);
-    if (r["physics_step_s"]) s.physics_step_s = ctx.number(r["physics_step_s"], "rates.physics_step_s", 1e-5, 0.01);
+    if (r["physics_step_s"]) s.physics_step_s = ctx.number(r["physics_step_s"], "rates.physics_step_s", kMinPhysicsStep_s, kMaxPhysicsStep_s);
   }
   if (const auto sd = root["seeds"]) {
     ctx.keys(sd, "seeds", {"camera", "ik"});

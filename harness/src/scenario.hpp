@@ -42,6 +42,12 @@ struct SettingOverride {
   int line = 0;       ///< where it was given (0: the command line)
 };
 
+/// The physics world's step: 2 ms by default (whole equal steps of at most that for longer ticks);
+/// one given (a scenario's `rates.physics_step_s`, `--physics-step`) lies in [kMinPhysicsStep_s,
+/// kMaxPhysicsStep_s] (the physics settings refuse more than 10 ms: the contacts of a 6 mm tube).
+inline constexpr double kDefaultPhysicsStep_s = 0.002, kMinPhysicsStep_s = 1e-5, kMaxPhysicsStep_s = 0.01;
+inline bool valid_physics_step(double s) { return s >= kMinPhysicsStep_s && s <= kMaxPhysicsStep_s; }
+
 struct Scenario {
   std::string name;          ///< file stem or "paper"
   scene::Board board;

@@ -33,7 +33,7 @@ PhysicsArm::PhysicsArm(const robot::RobotModel& model, const robot::Kinematics& 
   reference_ = std::make_unique<robot::JointReference>(kin_, q_start, options.reference);
   step_ns_ = std::llround(options.physics.timestep_s * 1e9);
   held_hold_steps_ = std::max<int64_t>(1, std::llround(options.held_hold_s / options.physics.timestep_s));
-  rings_before_.resize(board_.rings.size());
+  rings_before_ = rings_;
   goal_slot_.reserve(board_.rings.size());
   for (const auto& r : board_.rings) goal_slot_.push_back(r.target ? *r.target : scene::slot_of_peg(board_, scene::colour_name(r.colour)));
   publish();
@@ -81,12 +81,17 @@ robot::RobotStatus PhysicsArm::step(int64_t period_ns) noexcept {
   return fault_.empty() ? robot::RobotStatus::kOk : robot::RobotStatus::kFault;
 }
 
-void PhysicsArm::keep_before_step() noexcept {
-  before_ = world_->robot_state();
-  before_.gripper_width = std::max(0.0, before_.gripper_width);
-  for (std::size_t r = 0; r < rings_.size(); ++r) {
+void PhysicsArm::keep_before_step() noexcept { read_world(before_, rings_before_); }
+
+void PhysicsArm::read_world(core::RobotState& state, std::vector<scene::Ring>& rings) const noexcept {
+  state = world_->robot_state();
+  // A gripper reports no width below zero: pads closed on nothing press into their joint stops by
+  // the constraint's softness (a fraction of a mm), which read as a negative, invalid width.
+  state.gripper_width = std::max(0.0, state.gripper_width);
+  for (std::size_t r = 0; r < rings.size(); ++r) {
     const RingState s = world_->ring(r);
-    rings_before_[r] = {s.centre, s.axis};
+    rings[r].centre = s.centre;
+    rings[r].axis = s.axis;
   }
 }
 
@@ -106,15 +111,7 @@ void PhysicsArm::update_held() noexcept {
 }
 
 void PhysicsArm::publish() noexcept {
-  state_ = world_->robot_state();
-  // A gripper reports no width below zero: pads closed on nothing press into their joint stops by
-  // the constraint's softness (a fraction of a mm), which read as a negative, invalid width.
-  state_.gripper_width = std::max(0.0, state_.gripper_width);
-  for (std::size_t r = 0; r < rings_.size(); ++r) {
-    const RingState s = world_->ring(r);
-    rings_[r].centre = s.centre;
-    rings_[r].axis = s.axis;
-  }
+  read_world(state_, rings_);
   // Between two physics steps (a step longer than the tick): the state measured at the tick's time
   // is interpolated between the steps' states, so that it is new at every tick (a width held for
   // several ticks reads as a gripper that stopped). Exactly the step's state when the times meet.

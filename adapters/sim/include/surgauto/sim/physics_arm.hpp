@@ -67,11 +67,8 @@ class PhysicsArm final : public robot::PlantArm {
   void publish() noexcept;
   void update_held() noexcept;
   void keep_before_step() noexcept;
-
-  struct RingPose {
-    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-    Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
-  };
+  /// The measured state and the rings' poses of the physics state now (the last step's).
+  void read_world(core::RobotState& state, std::vector<scene::Ring>& rings) const noexcept;
 
   const robot::Kinematics& kin_;
   PhysicsArmOptions options_;
@@ -87,7 +84,7 @@ class PhysicsArm final : public robot::PlantArm {
   Eigen::Isometry3d tcp_from_ring_ = Eigen::Isometry3d::Identity();
   core::RobotState state_{};
   core::RobotState before_{};             // the state before the step that passed the tick
-  std::vector<RingPose> rings_before_;    // and the rings' poses then
+  std::vector<scene::Ring> rings_before_; // and the rings' poses then
   std::string fault_;
 };
 
